@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(motion VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(MOTION_WERROR "Treat warnings as errors" OFF)
+option(MOTION_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(MOTION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOTION_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MOTION_BUILD_BENCH "Build the Google Benchmark suites" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
+# Eigen kernels are inlined (a known false positive, GCC PR 105593).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
+if(MOTION_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(MOTION_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(MOTION_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Where the read-only reference material lives (goldens, spec, sample data).
+set(MOTION_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared reference folder")
+
+if(MOTION_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# motion_add_test(NAME src...): a GoogleTest binary registered with ctest.
+function(motion_add_test name)
+  if(NOT MOTION_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE motion_core motion_test_support GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "MOTION_SHARED_DIR=${MOTION_SHARED_DIR}")
+endfunction()
+
+add_subdirectory(core)
+if(MOTION_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(MOTION_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(tools)

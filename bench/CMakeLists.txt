@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB MOTION_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(MOTION_BENCH_SOURCES)
+  add_executable(motion_bench ${MOTION_BENCH_SOURCES})
+  target_link_libraries(motion_bench PRIVATE motion_core benchmark::benchmark)
+endif()

@@ -1,0 +1,66 @@
+// A node of the autograd graph: the op that produced one tensor.
+//
+// backward() maps the gradient of the output to the gradients of the inputs
+// and is written only with differentiable ops. When the engine runs it with
+// grad mode on (create_graph), the gradients it returns carry their own graph
+// and can be differentiated again (double backward).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/autograd/grad_mode.h"
+#include "core/tensor/tensor.h"
+
+namespace motion {
+
+template <typename T>
+class Node {
+ public:
+  using Tensors = std::vector<Tensor<T>>;
+  // grad_output has the output's shape. needs[i] says whether input i's
+  // gradient is wanted; the result has one entry per input, undefined where
+  // not wanted or where the input does not influence the output.
+  using BackwardFn = std::function<Tensors(const Tensor<T>& grad_output, const std::vector<bool>& needs)>;
+
+  Node(std::string name, Tensors inputs, BackwardFn backward)
+      : name_(std::move(name)), inputs_(std::move(inputs)), backward_(std::move(backward)) {}
+
+  const std::string& name() const { return name_; }
+  const Tensors& inputs() const { return inputs_; }
+  Tensors backward(const Tensor<T>& grad_output, const std::vector<bool>& needs) const {
+    return backward_(grad_output, needs);
+  }
+
+ private:
+  std::string name_;
+  Tensors inputs_;
+  BackwardFn backward_;
+};
+
+// True when an op on these inputs must record a node.
+template <typename T>
+bool should_record(const std::vector<Tensor<T>>& inputs) {
+  if (!GradMode::enabled()) return false;
+  for (const auto& t : inputs) {
+    if (t.defined() && t.requires_grad()) return true;
+  }
+  return false;
+}
+
+// Attaches a node to an op's freshly computed output when grad mode is on and
+// an input requires grad. The backward function must not capture `output`
+// (that would make a reference cycle); it may capture inputs and constants.
+template <typename T>
+Tensor<T> record(Tensor<T> output, const char* name, std::vector<Tensor<T>> inputs,
+                 typename Node<T>::BackwardFn backward) {
+  if (should_record(inputs)) {
+    output.set_grad_fn(std::make_shared<Node<T>>(name, std::move(inputs), std::move(backward)));
+  }
+  return output;
+}
+
+}  // namespace motion

@@ -1,0 +1,185 @@
+#include "core/ops/conv1d.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "core/autograd/node.h"
+#include "core/ops/gemm.h"
+#include "core/parallel/thread_pool.h"
+
+namespace motion {
+namespace {
+
+struct ConvGeometry {
+  int64_t batch, in_channels, out_channels, kernel, in_length, out_length;
+  Conv1dOptions options;
+  int64_t columns() const { return batch * out_length; }
+  int64_t patch() const { return in_channels * kernel; }
+};
+
+ConvGeometry geometry(int64_t batch, int64_t in_channels, int64_t out_channels, int64_t kernel, int64_t in_length,
+                      const Conv1dOptions& options) {
+  if (options.stride < 1 || options.dilation < 1 || options.padding < 0) {
+    throw std::invalid_argument("conv1d: stride and dilation must be >= 1 and padding >= 0");
+  }
+  ConvGeometry g{batch, in_channels, out_channels, kernel, in_length, 0, options};
+  g.out_length = conv1d_output_length(in_length, kernel, options);
+  if (g.out_length < 1) {
+    throw std::invalid_argument("conv1d: input length " + std::to_string(in_length) + " too short for kernel " +
+                                std::to_string(kernel) + " with this padding and dilation");
+  }
+  return g;
+}
+
+// cols[(c*K + k), b*T_out + t] = x[b, c, t*s + k*d - p]
+template <typename T>
+void im2col(const T* x, const ConvGeometry& g, T* cols) {
+  const int64_t ncols = g.columns();
+  parallel_for(g.patch(), 8, [&](int64_t begin, int64_t end) {
+    for (int64_t row = begin; row < end; ++row) {
+      const int64_t c = row / g.kernel, k = row % g.kernel;
+      T* out = cols + row * ncols;
+      for (int64_t b = 0; b < g.batch; ++b) {
+        const T* src = x + (b * g.in_channels + c) * g.in_length;
+        for (int64_t t = 0; t < g.out_length; ++t) {
+          const int64_t i = t * g.options.stride + k * g.options.dilation - g.options.padding;
+          out[b * g.out_length + t] = (i >= 0 && i < g.in_length) ? src[i] : T(0);
+        }
+      }
+    }
+  });
+}
+
+// gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
+template <typename T>
+void col2im(const T* cols, const ConvGeometry& g, T* x) {
+  const int64_t ncols = g.columns();
+  parallel_for(g.in_channels, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t c = begin; c < end; ++c) {
+      for (int64_t b = 0; b < g.batch; ++b) {
+        T* dst = x + (b * g.in_channels + c) * g.in_length;
+        for (int64_t i = 0; i < g.in_length; ++i) dst[i] = T(0);
+        for (int64_t k = 0; k < g.kernel; ++k) {
+          const T* src = cols + (c * g.kernel + k) * ncols + b * g.out_length;
+          for (int64_t t = 0; t < g.out_length; ++t) {
+            const int64_t i = t * g.options.stride + k * g.options.dilation - g.options.padding;
+            if (i >= 0 && i < g.in_length) dst[i] += src[t];
+          }
+        }
+      }
+    }
+  });
+}
+
+// (B, C, T) <-> (C, B*T)
+template <typename T>
+void batch_major_to_channel_major(const T* src, int64_t batch, int64_t channels, int64_t length, T* dst) {
+  for (int64_t b = 0; b < batch; ++b)
+    for (int64_t c = 0; c < channels; ++c)
+      std::copy_n(src + (b * channels + c) * length, length, dst + c * batch * length + b * length);
+}
+template <typename T>
+void channel_major_to_batch_major(const T* src, int64_t batch, int64_t channels, int64_t length, T* dst) {
+  for (int64_t b = 0; b < batch; ++b)
+    for (int64_t c = 0; c < channels; ++c)
+      std::copy_n(src + c * batch * length + b * length, length, dst + (b * channels + c) * length);
+}
+
+void check_rank3(const Shape& s, const char* what, const char* op) {
+  if (s.size() != 3) {
+    throw std::invalid_argument(std::string(op) + ": " + what + " must be 3-D, got " + shape_to_string(s));
+  }
+}
+
+}  // namespace
+
+int64_t conv1d_output_length(int64_t input_length, int64_t kernel, const Conv1dOptions& o) {
+  return (input_length + 2 * o.padding - o.dilation * (kernel - 1) - 1) / o.stride + 1;
+}
+
+template <typename T>
+Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& options) {
+  check_rank3(x.shape(), "input", "conv1d");
+  check_rank3(w.shape(), "weight", "conv1d");
+  if (x.size(1) != w.size(1)) {
+    throw std::invalid_argument("conv1d: input has " + std::to_string(x.size(1)) + " channels, weight expects " +
+                                std::to_string(w.size(1)));
+  }
+  const ConvGeometry g = geometry(x.size(0), x.size(1), w.size(0), w.size(2), x.size(2), options);
+  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+  im2col(x.data(), g, cols.data());
+  Tensor<T> y2 = Tensor<T>::empty({g.out_channels, g.columns()});
+  gemm<T>(w.data(), g.out_channels, g.patch(), false, cols.data(), g.patch(), g.columns(), false, y2.data(), false);
+  Tensor<T> y = Tensor<T>::empty({g.batch, g.out_channels, g.out_length});
+  channel_major_to_batch_major(y2.data(), g.batch, g.out_channels, g.out_length, y.data());
+  const int64_t in_length = g.in_length, kernel = g.kernel;
+  return record(y, "conv1d", {x, w},
+                [x, w, in_length, kernel, options](const Tensor<T>& gy, const std::vector<bool>& needs) {
+                  std::vector<Tensor<T>> out(2);
+                  if (needs[0]) out[0] = conv1d_backward_input(gy, w, in_length, options);
+                  if (needs[1]) out[1] = conv1d_backward_weight(x, gy, kernel, options);
+                  return out;
+                });
+}
+
+template <typename T>
+Tensor<T> conv1d_backward_input(const Tensor<T>& grad_y, const Tensor<T>& w, int64_t input_length,
+                                const Conv1dOptions& options) {
+  check_rank3(grad_y.shape(), "grad_y", "conv1d_backward_input");
+  check_rank3(w.shape(), "weight", "conv1d_backward_input");
+  const ConvGeometry g = geometry(grad_y.size(0), w.size(1), w.size(0), w.size(2), input_length, options);
+  if (grad_y.size(1) != g.out_channels || grad_y.size(2) != g.out_length) {
+    throw std::invalid_argument("conv1d_backward_input: grad_y of shape " + shape_to_string(grad_y.shape()) +
+                                " does not match the weight and input length");
+  }
+  Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
+  batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
+  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+  gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(),
+          false);
+  Tensor<T> gx = Tensor<T>::empty({g.batch, g.in_channels, g.in_length});
+  col2im(cols.data(), g, gx.data());
+  const int64_t kernel = g.kernel;
+  return record(gx, "conv1d_backward_input", {grad_y, w},
+                [grad_y, w, kernel, options](const Tensor<T>& G, const std::vector<bool>& needs) {
+                  std::vector<Tensor<T>> out(2);
+                  if (needs[0]) out[0] = conv1d(G, w, options);
+                  if (needs[1]) out[1] = conv1d_backward_weight(G, grad_y, kernel, options);
+                  return out;
+                });
+}
+
+template <typename T>
+Tensor<T> conv1d_backward_weight(const Tensor<T>& x, const Tensor<T>& grad_y, int64_t kernel,
+                                 const Conv1dOptions& options) {
+  check_rank3(x.shape(), "input", "conv1d_backward_weight");
+  check_rank3(grad_y.shape(), "grad_y", "conv1d_backward_weight");
+  const ConvGeometry g = geometry(x.size(0), x.size(1), grad_y.size(1), kernel, x.size(2), options);
+  if (grad_y.size(0) != g.batch || grad_y.size(2) != g.out_length) {
+    throw std::invalid_argument("conv1d_backward_weight: grad_y of shape " + shape_to_string(grad_y.shape()) +
+                                " does not match the input " + shape_to_string(x.shape()));
+  }
+  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+  im2col(x.data(), g, cols.data());
+  Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
+  batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
+  Tensor<T> gw = Tensor<T>::empty({g.out_channels, g.in_channels, g.kernel});
+  gemm<T>(g2.data(), g.out_channels, g.columns(), false, cols.data(), g.patch(), g.columns(), true, gw.data(), false);
+  const int64_t in_length = g.in_length;
+  return record(gw, "conv1d_backward_weight", {x, grad_y},
+                [x, grad_y, in_length, options](const Tensor<T>& G, const std::vector<bool>& needs) {
+                  std::vector<Tensor<T>> out(2);
+                  if (needs[0]) out[0] = conv1d_backward_input(grad_y, G, in_length, options);
+                  if (needs[1]) out[1] = conv1d(x, G, options);
+                  return out;
+                });
+}
+
+template TensorF conv1d(const TensorF&, const TensorF&, const Conv1dOptions&);
+template TensorD conv1d(const TensorD&, const TensorD&, const Conv1dOptions&);
+template TensorF conv1d_backward_input(const TensorF&, const TensorF&, int64_t, const Conv1dOptions&);
+template TensorD conv1d_backward_input(const TensorD&, const TensorD&, int64_t, const Conv1dOptions&);
+template TensorF conv1d_backward_weight(const TensorF&, const TensorF&, int64_t, const Conv1dOptions&);
+template TensorD conv1d_backward_weight(const TensorD&, const TensorD&, int64_t, const Conv1dOptions&);
+
+}  // namespace motion

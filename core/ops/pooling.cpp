@@ -1,0 +1,57 @@
+#include "core/ops/pooling.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/ops/shape_ops.h"
+
+namespace motion {
+
+template <typename T>
+Tensor<T> max_pool1d(const Tensor<T>& x, int64_t kernel, int64_t stride) {
+  if (x.dim() != 3) throw std::invalid_argument("max_pool1d needs (B, C, T), got " + shape_to_string(x.shape()));
+  if (kernel < 1 || stride < 1) throw std::invalid_argument("max_pool1d: kernel and stride must be >= 1");
+  const int64_t rows = x.size(0) * x.size(1), length = x.size(2);
+  if (length < kernel) {
+    throw std::invalid_argument("max_pool1d: length " + std::to_string(length) + " shorter than kernel " +
+                                std::to_string(kernel));
+  }
+  const int64_t out_length = (length - kernel) / stride + 1;
+  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
+  const T* px = x.data();
+  for (int64_t r = 0; r < rows; ++r) {
+    for (int64_t t = 0; t < out_length; ++t) {
+      const int64_t start = r * length + t * stride;
+      int64_t best = start;
+      for (int64_t i = start + 1; i < start + kernel; ++i) {
+        if (px[i] > px[best] || std::isnan(px[i])) best = i;
+      }
+      (*index)[static_cast<std::size_t>(r * out_length + t)] = best;
+    }
+  }
+  return gather(x, index, {x.size(0), x.size(1), out_length});
+}
+
+template <typename T>
+Tensor<T> upsample_nearest1d(const Tensor<T>& x, int64_t factor) {
+  if (x.dim() != 3) {
+    throw std::invalid_argument("upsample_nearest1d needs (B, C, T), got " + shape_to_string(x.shape()));
+  }
+  if (factor < 1) throw std::invalid_argument("upsample_nearest1d: factor must be >= 1");
+  const int64_t rows = x.size(0) * x.size(1), length = x.size(2), out_length = length * factor;
+  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
+  for (int64_t r = 0; r < rows; ++r) {
+    for (int64_t t = 0; t < out_length; ++t) {
+      (*index)[static_cast<std::size_t>(r * out_length + t)] = r * length + t / factor;
+    }
+  }
+  return gather(x, index, {x.size(0), x.size(1), out_length});
+}
+
+template TensorF max_pool1d(const TensorF&, int64_t, int64_t);
+template TensorD max_pool1d(const TensorD&, int64_t, int64_t);
+template TensorF upsample_nearest1d(const TensorF&, int64_t);
+template TensorD upsample_nearest1d(const TensorD&, int64_t);
+
+}  // namespace motion

@@ -1,0 +1,26 @@
+// The engine's worker threads.
+//
+// parallel_for splits [0, n) into at most num_threads() contiguous chunks of
+// nearly equal size and runs them concurrently; the split depends only on n
+// and the thread count, so results are deterministic for a given thread count
+// as long as each chunk writes its own outputs. Calls nested inside a chunk
+// run serially on the calling thread.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+namespace motion {
+
+// Number of threads used by parallel_for (default: hardware concurrency, or
+// the MOTION_THREADS environment variable).
+int num_threads();
+// Sets the thread count (>= 1); takes effect for the next parallel_for.
+void set_num_threads(int threads);
+
+// Calls body(begin, end) over disjoint chunks covering [0, n). A chunk is
+// never smaller than min_chunk items (except the last), so small loops stay
+// on one thread. Exceptions in a chunk are rethrown in the caller.
+void parallel_for(int64_t n, int64_t min_chunk, const std::function<void(int64_t begin, int64_t end)>& body);
+
+}  // namespace motion

@@ -1,0 +1,22 @@
+// Buffer allocation for tensors, with a size-keyed cache.
+//
+// Training repeats the same shapes every step, so freed buffers are kept per
+// element count and handed out again instead of going back to malloc (large
+// blocks would otherwise be mmap'ed and page-faulted on every step). The cache
+// is bounded; set MOTION_NO_BUFFER_CACHE=1 to disable it (sanitizer runs).
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+namespace motion {
+
+template <typename T>
+std::shared_ptr<T[]> allocate_storage(int64_t count);
+
+// Bytes currently held in the cache (not in use by any tensor).
+std::size_t storage_cache_bytes();
+// Drops every cached buffer.
+void storage_cache_clear();
+
+}  // namespace motion
