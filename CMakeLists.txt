@@ -17,9 +17,11 @@ option(MOTION_BUILD_BENCH "Build the Google Benchmark suites" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
-# Eigen kernels are inlined (a known false positive, GCC PR 105593).
+# Eigen kernels are inlined (a known false positive, GCC PR 105593), and
+# -Wrestrict inside libstdc++'s char_traits for `"literal" + std::string`
+# chains at -O3 (GCC PR 105651, fixed in GCC 13).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-maybe-uninitialized)
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
 endif()
 if(MOTION_WERROR)
   add_compile_options(-Werror)
@@ -51,7 +53,7 @@ function(motion_add_test name)
     return()
   endif()
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE motion_core motion_test_support GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE motion_core motion_test_support GTest::gmock GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MOTION_SHARED_DIR=${MOTION_SHARED_DIR}")
 endfunction()

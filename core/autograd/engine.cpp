@@ -1,6 +1,7 @@
 #include "core/autograd/engine.h"
 
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -65,6 +66,10 @@ std::unordered_map<Key<T>, Tensor<T>> run_backward(const std::vector<Tensor<T>>&
     if (need) needed.insert(t.impl());
   }
 
+  if (!grad_outputs.empty() && grad_outputs.size() != outputs.size()) {
+    throw std::invalid_argument(std::to_string(grad_outputs.size()) + " grad_outputs for " +
+                                std::to_string(outputs.size()) + " outputs");
+  }
   std::unordered_map<Key<T>, Tensor<T>> grads;
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Tensor<T>& out = outputs[i];

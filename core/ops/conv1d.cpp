@@ -94,7 +94,10 @@ void check_rank3(const Shape& s, const char* what, const char* op) {
 }  // namespace
 
 int64_t conv1d_output_length(int64_t input_length, int64_t kernel, const Conv1dOptions& o) {
-  return (input_length + 2 * o.padding - o.dilation * (kernel - 1) - 1) / o.stride + 1;
+  // Integer division truncates towards zero, so a kernel span longer than the padded input must be caught first.
+  const int64_t last_start = input_length + 2 * o.padding - o.dilation * (kernel - 1) - 1;
+  if (last_start < 0) return 0;
+  return last_start / o.stride + 1;
 }
 
 template <typename T>

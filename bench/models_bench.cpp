@@ -1,0 +1,131 @@
+// Speed of the reference networks (spec/architectures.md) on the engine.
+// bench/compare.py runs this next to bench/pytorch_reference.py and prints
+// the ratio; see docs/benchmarks.md for the measured numbers.
+//
+//   build/release/bench/motion_bench --benchmark_filter=Generator
+//
+// Arguments: {batch, threads}.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "core/autograd/engine.h"
+#include "core/autograd/grad_mode.h"
+#include "core/models/classifier.h"
+#include "core/models/critic.h"
+#include "core/models/generator.h"
+#include "core/ops/elementwise.h"
+#include "core/ops/reduction.h"
+#include "core/optim/optimizer.h"
+#include "core/parallel/thread_pool.h"
+
+namespace motion {
+namespace {
+
+TensorF normal_tensor(const Shape& shape, Rng& rng) {
+  TensorF t = TensorF::empty(shape);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = normal(rng);
+  return t;
+}
+
+TensorF one_hot_conditions(int64_t batch, Rng& rng) {
+  TensorF y = TensorF::zeros({batch, 5});
+  for (int64_t b = 0; b < batch; ++b) {
+    y.data()[b * 5 + static_cast<int64_t>(rng() % 3)] = 1.f;
+    y.data()[b * 5 + 3 + static_cast<int64_t>(rng() % 2)] = 1.f;
+  }
+  return y;
+}
+
+void set_threads(const benchmark::State& state) { set_num_threads(static_cast<int>(state.range(1))); }
+
+void BM_GeneratorForward(benchmark::State& state) {
+  set_threads(state);
+  const int64_t batch = state.range(0);
+  Rng rng(1);
+  Generator<float> generator({100, 5, false}, rng);
+  const TensorF z = normal_tensor({batch, 100}, rng);
+  const TensorF y = one_hot_conditions(batch, rng);
+  NoGradGuard no_grad;
+  for (auto _ : state) {
+    TensorF out = generator.forward(z, y);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+
+void BM_ClassifierForward(benchmark::State& state) {
+  set_threads(state);
+  const int64_t batch = state.range(0);
+  Rng rng(1);
+  Classifier<float> classifier(2, rng);
+  classifier.set_training(false);
+  const TensorF x = normal_tensor({batch, 32, 48}, rng);
+  NoGradGuard no_grad;
+  for (auto _ : state) {
+    TensorF logits = classifier.forward(x);
+    benchmark::DoNotOptimize(logits.data());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+
+// One WGAN-GP critic update: D(real), D(fake), gradient penalty (double
+// backward), backward into the critic, Adam step. Fake motions come from the
+// generator without a graph, as in training.
+void BM_CriticStep(benchmark::State& state) {
+  set_threads(state);
+  const int64_t batch = state.range(0);
+  Rng rng(1);
+  Generator<float> generator({100, 5, false}, rng);
+  Critic<float> critic({5, 32, 48, false}, rng);
+  Adam<float> adam(critic.parameters(), {1e-4, 0.5, 0.9, 1e-8});
+  const TensorF real = normal_tensor({batch, 32, 48}, rng);
+  const TensorF y = one_hot_conditions(batch, rng);
+  const TensorF z = normal_tensor({batch, 100}, rng);
+  std::uniform_real_distribution<float> uniform(0.f, 1.f);
+  for (auto _ : state) {
+    TensorF fake;
+    {
+      NoGradGuard no_grad;
+      fake = generator.forward(z, y);
+    }
+    TensorF eps = TensorF::empty({batch, 1, 1});
+    for (int64_t i = 0; i < batch; ++i) eps.data()[i] = uniform(rng);
+    adam.zero_grad();
+    const TensorF loss = add(sub(mean(critic.forward(fake, y)), mean(critic.forward(real, y))),
+                             mul_scalar(gradient_penalty(critic, real, fake, y, eps), 10.f));
+    backward(loss);
+    adam.step();
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+
+// One generator update: -mean(D(G(z))), backward into the generator, Adam step.
+void BM_GeneratorStep(benchmark::State& state) {
+  set_threads(state);
+  const int64_t batch = state.range(0);
+  Rng rng(1);
+  Generator<float> generator({100, 5, false}, rng);
+  Critic<float> critic({5, 32, 48, false}, rng);
+  Adam<float> adam(generator.parameters(), {1e-4, 0.5, 0.9, 1e-8});
+  const TensorF y = one_hot_conditions(batch, rng);
+  for (auto _ : state) {
+    const TensorF z = normal_tensor({batch, 100}, rng);
+    adam.zero_grad();
+    const TensorF loss = neg(mean(critic.forward(generator.forward(z, y), y)));
+    backward(loss);
+    adam.step();
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+
+BENCHMARK(BM_GeneratorForward)->ArgNames({"batch", "threads"})->ArgsProduct({{1, 64}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClassifierForward)->ArgNames({"batch", "threads"})->ArgsProduct({{1, 64}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CriticStep)->ArgNames({"batch", "threads"})->ArgsProduct({{64}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeneratorStep)->ArgNames({"batch", "threads"})->ArgsProduct({{64}, {1, 2}})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace motion
+
+BENCHMARK_MAIN();

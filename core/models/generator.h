@@ -1,0 +1,38 @@
+// The study's motion generator (chapter 6.1, spec/architectures.md).
+//
+//   [z (100) ++ y (c)] -> dense 1536 + LeakyReLU(0.2) -> reshape (384, 4)
+//   -> up x2, conv 192 k5 p2 + LeakyReLU -> up x2, conv 96 k5 p2 + LeakyReLU
+//   -> up x2, conv 48 k5 p2 (linear) -> transpose to (B, 32, 48)
+// Output in normalised units. Names: fc, c1, c2, c3 (and bn1, bn2 with batch
+// norm, the study's ablation). 639,312 parameters with c = 0, 646,992 with c = 5.
+#pragma once
+
+#include <memory>
+
+#include "core/nn/layers.h"
+
+namespace motion {
+
+struct GeneratorConfig {
+  int64_t z_dim = 100;
+  int64_t cond_dim = 0;
+  bool batch_norm = false;  // batch norm after c1 and c2 (ablation)
+};
+
+template <typename T>
+class Generator : public Module<T> {
+ public:
+  Generator(GeneratorConfig config, Rng& rng);
+  // z (B, z_dim), y (B, cond_dim) or undefined when cond_dim == 0 -> (B, 32, 48)
+  Tensor<T> forward(const Tensor<T>& z, const Tensor<T>& y);
+  const GeneratorConfig& config() const { return config_; }
+
+  std::shared_ptr<Linear<T>> fc;
+  std::shared_ptr<Conv1d<T>> c1, c2, c3;
+  std::shared_ptr<BatchNorm1d<T>> bn1, bn2;
+
+ private:
+  GeneratorConfig config_;
+};
+
+}  // namespace motion

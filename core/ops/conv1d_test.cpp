@@ -1,0 +1,87 @@
+// conv1d and its two gradient ops: shapes, a hand-computed value, and
+// first/second-order finite-difference checks over strides, paddings and
+// dilations (the gradient ops are ops of their own, differentiated again by
+// the WGAN-GP penalty).
+#include "core/ops/conv1d.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/support/gradcheck.h"
+
+namespace motion {
+namespace {
+
+using test::gradients_are_correct;
+using test::random_uniform;
+using Inputs = std::vector<TensorD>;
+
+TEST(Conv1dTest, OutputLength) {
+  EXPECT_EQ(conv1d_output_length(32, 3, {1, 1, 1}), 32);
+  EXPECT_EQ(conv1d_output_length(32, 3, {2, 1, 1}), 16);
+  EXPECT_EQ(conv1d_output_length(32, 3, {1, 2, 2}), 32);
+  EXPECT_EQ(conv1d_output_length(2, 5, {1, 0, 1}), 0);
+}
+
+TEST(Conv1dTest, HandComputedValue) {
+  // x = [1 2 3 4], w = [1 0 -1], padding 1: y[t] = x[t-1] - x[t+1].
+  const TensorD x = TensorD::from_vector({1, 1, 4}, {1, 2, 3, 4});
+  const TensorD w = TensorD::from_vector({1, 1, 3}, {1, 0, -1});
+  const TensorD y = conv1d(x, w, {1, 1, 1});
+  ASSERT_EQ(y.shape(), (Shape{1, 1, 4}));
+  EXPECT_EQ(test::to_vector(y), (std::vector<double>{-2, -2, -2, 3}));
+}
+
+TEST(Conv1dTest, RejectsMismatchedChannels) {
+  const TensorD x = TensorD::zeros({1, 2, 8});
+  const TensorD w = TensorD::zeros({4, 3, 3});
+  EXPECT_THROW(conv1d(x, w, {}), std::invalid_argument);
+}
+
+struct Conv1dCase {
+  int64_t stride, padding, dilation, length, kernel;
+};
+
+class Conv1dGradcheck : public ::testing::TestWithParam<Conv1dCase> {};
+
+TEST_P(Conv1dGradcheck, Conv1d) {
+  const Conv1dCase c = GetParam();
+  const Conv1dOptions o{c.stride, c.padding, c.dilation};
+  std::mt19937_64 rng(21);
+  const TensorD x = random_uniform({2, 3, c.length}, rng);
+  const TensorD w = random_uniform({4, 3, c.kernel}, rng);
+  EXPECT_TRUE(gradients_are_correct([o](const Inputs& in) { return conv1d(in[0], in[1], o); }, {x, w}));
+}
+
+TEST_P(Conv1dGradcheck, BackwardInput) {
+  const Conv1dCase c = GetParam();
+  const Conv1dOptions o{c.stride, c.padding, c.dilation};
+  std::mt19937_64 rng(22);
+  const int64_t out = conv1d_output_length(c.length, c.kernel, o);
+  const TensorD gy = random_uniform({2, 4, out}, rng);
+  const TensorD w = random_uniform({4, 3, c.kernel}, rng);
+  const int64_t length = c.length;
+  EXPECT_TRUE(gradients_are_correct(
+      [o, length](const Inputs& in) { return conv1d_backward_input(in[0], in[1], length, o); }, {gy, w}));
+}
+
+TEST_P(Conv1dGradcheck, BackwardWeight) {
+  const Conv1dCase c = GetParam();
+  const Conv1dOptions o{c.stride, c.padding, c.dilation};
+  std::mt19937_64 rng(23);
+  const int64_t out = conv1d_output_length(c.length, c.kernel, o);
+  const TensorD x = random_uniform({2, 3, c.length}, rng);
+  const TensorD gy = random_uniform({2, 4, out}, rng);
+  const int64_t kernel = c.kernel;
+  EXPECT_TRUE(gradients_are_correct(
+      [o, kernel](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], kernel, o); }, {x, gy}));
+}
+
+INSTANTIATE_TEST_SUITE_P(StridePaddingDilation, Conv1dGradcheck,
+                         ::testing::Values(Conv1dCase{1, 0, 1, 9, 3}, Conv1dCase{1, 1, 1, 8, 3},
+                                           Conv1dCase{2, 1, 1, 9, 3}, Conv1dCase{1, 2, 2, 10, 3},
+                                           Conv1dCase{2, 2, 2, 11, 3}, Conv1dCase{1, 0, 1, 6, 1}));
+
+}  // namespace
+}  // namespace motion

@@ -1,0 +1,62 @@
+// Shape ops: values and first/second-order finite-difference checks.
+#include "core/ops/shape_ops.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+
+#include "tests/support/gradcheck.h"
+
+namespace motion {
+namespace {
+
+using test::gradients_are_correct;
+using test::random_uniform;
+using test::to_vector;
+using Inputs = std::vector<TensorD>;
+
+TEST(ShapeOpsTest, TransposeSliceSelectConcatValues) {
+  const TensorD x = TensorD::from_vector({2, 3}, {1, 2, 3, 4, 5, 6});
+  EXPECT_EQ(to_vector(transpose(x, 0, 1)), (std::vector<double>{1, 4, 2, 5, 3, 6}));
+  EXPECT_EQ(to_vector(slice(x, 1, 1, 2)), (std::vector<double>{2, 3, 5, 6}));
+  EXPECT_EQ(to_vector(index_select(x, 1, {2, 0})), (std::vector<double>{3, 1, 6, 4}));
+  EXPECT_EQ(to_vector(concat<double>({x, x}, 0)), (std::vector<double>{1, 2, 3, 4, 5, 6, 1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(reshape(x, {3, -1}).shape(), (Shape{3, 2}));
+}
+
+TEST(ShapeOpsTest, RejectsBadArguments) {
+  const TensorD x = TensorD::zeros({2, 3});
+  EXPECT_THROW(reshape(x, {4, 2}), std::invalid_argument);
+  EXPECT_THROW(slice(x, 1, 2, 2), std::out_of_range);
+  EXPECT_THROW(index_select(x, 1, {3}), std::out_of_range);
+  EXPECT_THROW(concat<double>({x, TensorD::zeros({2, 2})}, 0), std::invalid_argument);
+}
+
+TEST(ShapeOpsGradcheck, GatherAndScatterAdd) {
+  std::mt19937_64 rng(51);
+  const auto index = std::make_shared<const std::vector<int64_t>>(std::vector<int64_t>{0, 3, 3, 5, 1});
+  const TensorD x = random_uniform({6}, rng);
+  const TensorD g = random_uniform({5}, rng);
+  EXPECT_TRUE(gradients_are_correct([index](const Inputs& in) { return gather(in[0], index, {5}); }, {x}));
+  EXPECT_TRUE(gradients_are_correct([index](const Inputs& in) { return scatter_add(in[0], index, {6}); }, {g}));
+}
+
+TEST(ShapeOpsGradcheck, ReshapeTransposeSlice) {
+  std::mt19937_64 rng(52);
+  const TensorD x = random_uniform({2, 3, 4}, rng);
+  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return reshape(in[0], {6, 4}); }, {x}));
+  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return transpose(in[0], 1, 2); }, {x}));
+  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return slice(in[0], 2, 1, 2); }, {x}));
+}
+
+TEST(ShapeOpsGradcheck, IndexSelectAndConcat) {
+  std::mt19937_64 rng(53);
+  const TensorD x = random_uniform({2, 5, 3}, rng);
+  const TensorD y = random_uniform({2, 2, 3}, rng);
+  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return index_select(in[0], 1, {4, 0, 0, 2}); }, {x}));
+  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return concat<double>({in[0], in[1]}, 1); }, {x, y}));
+}
+
+}  // namespace
+}  // namespace motion
