@@ -39,7 +39,13 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # Where the read-only reference material lives (goldens, spec, sample data).
-set(MOTION_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared reference folder")
+# Default: $MOTION_SHARED_DIR at configure time, else ../shared beside the checkout.
+if(DEFINED ENV{MOTION_SHARED_DIR})
+  set(MOTION_SHARED_DIR_DEFAULT "$ENV{MOTION_SHARED_DIR}")
+else()
+  set(MOTION_SHARED_DIR_DEFAULT "${CMAKE_SOURCE_DIR}/../shared")
+endif()
+set(MOTION_SHARED_DIR "${MOTION_SHARED_DIR_DEFAULT}" CACHE PATH "The shared reference folder")
 
 if(MOTION_BUILD_TESTS)
   find_package(GTest REQUIRED)

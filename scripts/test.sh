@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 preset="${1:-ci}"
+source scripts/find-shared.sh
 
 scripts/install-deps.sh
 cmake --preset "$preset"
