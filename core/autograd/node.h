@@ -29,6 +29,25 @@ class Node {
   Node(std::string name, Tensors inputs, BackwardFn backward)
       : name_(std::move(name)), inputs_(std::move(inputs)), backward_(std::move(backward)) {}
 
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // Tears the graph down iteratively: releasing a long chain (y = f(f(...f(x))))
+  // recursively, node -> input tensor -> its node -> ..., would overflow the
+  // stack. Nodes that only this chain owns are detached into a worklist and
+  // destroyed one by one with their inputs already taken away.
+  ~Node() {
+    backward_ = nullptr;  // captured tensors first; shared ones are still held by inputs_
+    std::vector<std::shared_ptr<Node>> pending;
+    take_private_inputs(pending);
+    while (!pending.empty()) {
+      std::shared_ptr<Node> node = std::move(pending.back());
+      pending.pop_back();
+      node->backward_ = nullptr;
+      node->take_private_inputs(pending);
+    }  // each node dies here with no inputs left to recurse into
+  }
+
   const std::string& name() const { return name_; }
   const Tensors& inputs() const { return inputs_; }
   Tensors backward(const Tensor<T>& grad_output, const std::vector<bool>& needs) const {
@@ -36,6 +55,15 @@ class Node {
   }
 
  private:
+  void take_private_inputs(std::vector<std::shared_ptr<Node>>& pending) {
+    for (Tensor<T>& t : inputs_) {
+      if (!t.defined() || t.use_count() != 1 || !t.grad_fn() || t.grad_fn().use_count() != 1) continue;
+      pending.push_back(t.grad_fn());
+      t.set_grad_fn(nullptr);
+    }
+    inputs_.clear();
+  }
+
   std::string name_;
   Tensors inputs_;
   BackwardFn backward_;

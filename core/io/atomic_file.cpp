@@ -84,7 +84,6 @@ int fsync_retrying(int fd) {
 }  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
-
   const std::filesystem::path target(path);
   const std::string file_name = target.filename().string();
   if (file_name.empty() || file_name == "." || file_name == "..") fail_save(path, "the path does not name a file");
@@ -141,7 +140,6 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
                         " failed (the rename may not survive a crash): " + errno_text(error));
   }
 }
-
 
 std::string read_file_bytes(const std::string& path) {
   FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));

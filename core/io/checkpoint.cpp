@@ -78,7 +78,6 @@ std::string quote_name(std::string_view name) {
   return out + "'";
 }
 
-
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
   throw CheckpointError("checkpoint " + quote_name(source) + ": " + what);
 }
@@ -176,8 +175,8 @@ std::size_t validate_for_writing(const Checkpoint& checkpoint, const std::string
     if (!tensor.defined()) fail_serialize(context, "tensor " + quote_name(name) + " is undefined");
     const Shape& shape = tensor.shape();
     if (shape.size() > kCheckpointMaxRank) {
-      fail_serialize(context, "tensor " + quote_name(name) + " has rank " + std::to_string(shape.size()) + " (maximum " +
-                                  std::to_string(kCheckpointMaxRank) + ")");
+      fail_serialize(context, "tensor " + quote_name(name) + " has rank " + std::to_string(shape.size()) +
+                                  " (maximum " + std::to_string(kCheckpointMaxRank) + ")");
     }
     for (int64_t d : shape) {
       if (d < 0 || d > kCheckpointMaxDimension) {

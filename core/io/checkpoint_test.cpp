@@ -33,9 +33,8 @@ Checkpoint sample_checkpoint() {
 class CheckpointFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("motion_checkpoint_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("motion_checkpoint_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -101,8 +100,8 @@ const Corruption kCorruptions[] = {
     {"truncated in the middle", [](std::string b) { return b.substr(0, b.size() / 2); }, "truncated"},
     {"truncated by one byte", [](std::string b) { return b.substr(0, b.size() - 1); }, "truncated"},
     {"trailing garbage", [](std::string b) { return b + "x"; }, "length"},
-    {"flipped payload bit", [](std::string b) { return set_byte(b, b.size() / 2, static_cast<char>(b[b.size() / 2] ^ 0x10)); },
-     "checksum"},
+    {"flipped payload bit",
+     [](std::string b) { return set_byte(b, b.size() / 2, static_cast<char>(b[b.size() / 2] ^ 0x10)); }, "checksum"},
     {"flipped checksum", [](std::string b) { return set_byte(b, b.size() - 1, static_cast<char>(b.back() ^ 1)); },
      "checksum"},
 };
@@ -167,7 +166,7 @@ TEST(CheckpointTest, AssignIsAllOrNothing) {
   } catch (const CheckpointError& e) {
     EXPECT_THAT(e.what(), HasSubstr("scalar"));
   }
-  EXPECT_EQ(weight.data()[0], 0.0f);  // nothing copied
+  EXPECT_EQ(weight.data()[0], 0.0f);                                                           // nothing copied
   EXPECT_THROW(assign_named_tensors(c, {{"branches.0.c1.weight", weight}}), CheckpointError);  // leftovers rejected
   assign_named_tensors(c, {{"branches.0.c1.weight", weight}}, UnexpectedTensors::kIgnore);
   EXPECT_EQ(weight.data()[2], 3.5f);

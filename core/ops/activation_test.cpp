@@ -37,8 +37,8 @@ TEST(ActivationTest, SigmoidIsStableForLargeInputs) {
 
 TEST(ActivationGradcheck, Relu) {
   std::mt19937_64 rng(11);
-  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return relu(in[0]); },
-                                    {random_away_from_zero({3, 4, 5}, rng)}));
+  EXPECT_TRUE(
+      gradients_are_correct([](const Inputs& in) { return relu(in[0]); }, {random_away_from_zero({3, 4, 5}, rng)}));
 }
 
 TEST(ActivationGradcheck, LeakyRelu) {

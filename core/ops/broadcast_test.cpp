@@ -23,10 +23,16 @@ TEST(BroadcastTest, Shapes) {
 
 TEST(BroadcastGradcheck, BroadcastToAndSumToShape) {
   std::mt19937_64 rng(101);
-  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return broadcast_to(in[0], {2, 3, 4}); },
-                                    {random_uniform({3, 1}, rng)}));
-  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return sum_to_shape(in[0], {1, 3, 1}); },
-                                    {random_uniform({2, 3, 4}, rng)}));
+  EXPECT_TRUE(gradients_are_correct(
+      [](const Inputs& in) {
+        return broadcast_to(in[0], {2, 3, 4});
+      },
+      {random_uniform({3, 1}, rng)}));
+  EXPECT_TRUE(gradients_are_correct(
+      [](const Inputs& in) {
+        return sum_to_shape(in[0], {1, 3, 1});
+      },
+      {random_uniform({2, 3, 4}, rng)}));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "core/ops/conv1d.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -35,7 +36,9 @@ ConvGeometry geometry(int64_t batch, int64_t in_channels, int64_t out_channels, 
 template <typename T>
 void im2col(const T* x, const ConvGeometry& g, T* cols) {
   const int64_t ncols = g.columns();
-  parallel_for(g.patch(), 8, [&](int64_t begin, int64_t end) {
+  // A thread wake-up costs a few microseconds: give each chunk >= ~16k copies.
+  const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
+  parallel_for(g.patch(), min_rows, [&](int64_t begin, int64_t end) {
     for (int64_t row = begin; row < end; ++row) {
       const int64_t c = row / g.kernel, k = row % g.kernel;
       T* out = cols + row * ncols;
@@ -54,7 +57,8 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
 template <typename T>
 void col2im(const T* cols, const ConvGeometry& g, T* x) {
   const int64_t ncols = g.columns();
-  parallel_for(g.in_channels, 1, [&](int64_t begin, int64_t end) {
+  const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
+  parallel_for(g.in_channels, min_channels, [&](int64_t begin, int64_t end) {
     for (int64_t c = begin; c < end; ++c) {
       for (int64_t b = 0; b < g.batch; ++b) {
         T* dst = x + (b * g.in_channels + c) * g.in_length;
@@ -138,8 +142,7 @@ Tensor<T> conv1d_backward_input(const Tensor<T>& grad_y, const Tensor<T>& w, int
   Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
   batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
   Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
-  gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(),
-          false);
+  gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(), false);
   Tensor<T> gx = Tensor<T>::empty({g.batch, g.in_channels, g.in_length});
   col2im(cols.data(), g, gx.data());
   const int64_t kernel = g.kernel;

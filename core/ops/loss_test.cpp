@@ -44,8 +44,11 @@ TEST(LossGradcheck, Softmax) {
 
 TEST(LossGradcheck, CrossEntropy) {
   std::mt19937_64 rng(72);
-  EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return cross_entropy(in[0], {2, 0, 3, 2}); },
-                                    {random_uniform({4, 5}, rng, -2, 2)}));
+  EXPECT_TRUE(gradients_are_correct(
+      [](const Inputs& in) {
+        return cross_entropy(in[0], {2, 0, 3, 2});
+      },
+      {random_uniform({4, 5}, rng, -2, 2)}));
 }
 
 TEST(LossGradcheck, BceWithLogitsInLogitsAndTargets) {

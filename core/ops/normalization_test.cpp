@@ -34,7 +34,7 @@ TEST(NormalizationTest, BatchNormTrainingNormalisesAndUpdatesRunningStatistics) 
   BatchNormState<double> s = fresh_state(1);
   const std::vector<double> y = to_vector(batch_norm1d(x, TensorD(), TensorD(), s, true));
   EXPECT_NEAR(y[0], -1.5 / std::sqrt(1.25 + 1e-5), 1e-12);
-  EXPECT_NEAR(s.running_mean.item(), 0.25, 1e-15);                     // 0.9 * 0 + 0.1 * 2.5
+  EXPECT_NEAR(s.running_mean.item(), 0.25, 1e-15);                    // 0.9 * 0 + 0.1 * 2.5
   EXPECT_NEAR(s.running_var.item(), 0.9 + 0.1 * (5.0 / 3.0), 1e-15);  // unbiased var 5/3
 }
 

@@ -63,16 +63,18 @@ class Tensor {
   bool is_leaf() const;
   const std::shared_ptr<Node<T>>& grad_fn() const;
   void set_grad_fn(std::shared_ptr<Node<T>> node);  // used by ops
-  Tensor grad() const;  // accumulated by backward(); undefined before
+  Tensor grad() const;                              // accumulated by backward(); undefined before
   void set_grad(const Tensor& g);
   void zero_grad();
 
-  Tensor detach() const;  // same storage, no graph
-  Tensor clone() const;   // new storage, no graph
+  Tensor detach() const;                          // same storage, no graph
+  Tensor clone() const;                           // new storage, no graph
   Tensor reshape_view(const Shape& shape) const;  // same storage, no graph
 
   // Identity of the underlying implementation (for graph bookkeeping).
   const TensorImpl<T>* impl() const { return impl_.get(); }
+  // How many handles share this tensor (1: this is the only one).
+  long use_count() const { return impl_.use_count(); }
   bool same(const Tensor& other) const { return impl_ == other.impl_; }
 
  private:

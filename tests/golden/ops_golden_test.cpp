@@ -111,8 +111,7 @@ class Conv1dGoldenTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(Conv1dGoldenTest, Float64) { check_conv1d<double>(GetParam()); }
 TEST_P(Conv1dGoldenTest, Float32) { check_conv1d<float>(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Cases, Conv1dGoldenTest,
-                         ::testing::Values("conv1d_0", "conv1d_1", "conv1d_2", "conv1d_3"),
+INSTANTIATE_TEST_SUITE_P(Cases, Conv1dGoldenTest, ::testing::Values("conv1d_0", "conv1d_1", "conv1d_2", "conv1d_3"),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 // ---------------------------------------------------------------------------
@@ -158,15 +157,14 @@ class SingleInputGoldenTest : public ::testing::TestWithParam<SingleInputCase> {
 TEST_P(SingleInputGoldenTest, Float64) { check_single_input<double>(GetParam()); }
 TEST_P(SingleInputGoldenTest, Float32) { check_single_input<float>(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Cases, SingleInputGoldenTest,
-                         ::testing::Values(SingleInputCase{"relu", "relu", SingleInputOp::kRelu},
-                                           SingleInputCase{"leaky_relu_0.2", "leaky_relu_0_2",
-                                                           SingleInputOp::kLeakyRelu02},
-                                           SingleInputCase{"tanh", "tanh", SingleInputOp::kTanh},
-                                           SingleInputCase{"max_pool1d_2", "max_pool1d_2", SingleInputOp::kMaxPool2},
-                                           SingleInputCase{"upsample_nearest_2", "upsample_nearest_2",
-                                                           SingleInputOp::kUpsampleNearest2}),
-                         [](const ::testing::TestParamInfo<SingleInputCase>& info) { return info.param.test_name; });
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SingleInputGoldenTest,
+    ::testing::Values(SingleInputCase{"relu", "relu", SingleInputOp::kRelu},
+                      SingleInputCase{"leaky_relu_0.2", "leaky_relu_0_2", SingleInputOp::kLeakyRelu02},
+                      SingleInputCase{"tanh", "tanh", SingleInputOp::kTanh},
+                      SingleInputCase{"max_pool1d_2", "max_pool1d_2", SingleInputOp::kMaxPool2},
+                      SingleInputCase{"upsample_nearest_2", "upsample_nearest_2", SingleInputOp::kUpsampleNearest2}),
+    [](const ::testing::TestParamInfo<SingleInputCase>& info) { return info.param.test_name; });
 
 // ---------------------------------------------------------------------------
 
@@ -362,9 +360,7 @@ TEST(GoldenLoaderTest, ScalarsAndIntegerTensors) {
   EXPECT_THROW(golden.int_vector("logits"), std::runtime_error);
 }
 
-TEST(GoldenLoaderTest, MissingFileThrows) {
-  EXPECT_THROW(Golden::load("no_such_golden"), std::runtime_error);
-}
+TEST(GoldenLoaderTest, MissingFileThrows) { EXPECT_THROW(Golden::load("no_such_golden"), std::runtime_error); }
 
 TEST(GoldenLoaderTest, LargeArchitectureFileLoads) {
   const Golden golden = Golden::load("arch_generator_cond");

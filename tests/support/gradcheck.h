@@ -29,9 +29,9 @@ namespace motion::test {
 using TensorFunction = std::function<TensorD(const std::vector<TensorD>&)>;
 
 struct GradcheckOptions {
-  double eps = 1e-6;   // finite-difference step
-  double atol = 1e-7;  // absolute tolerance
-  double rtol = 1e-5;  // relative tolerance (to |numeric|)
+  double eps = 1e-6;     // finite-difference step
+  double atol = 1e-7;    // absolute tolerance
+  double rtol = 1e-5;    // relative tolerance (to |numeric|)
   uint64_t seed = 1234;  // seed of the random grad_output (and u for second order)
 };
 

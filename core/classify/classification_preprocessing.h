@@ -1,0 +1,52 @@
+// From a raw trial (any marker names, length and rate) to the classifier's
+// 32 x 48 input, as the study prepared its data (chapter 5.2):
+//   1. map marker names onto the canonical 16 (subject prefixes, aliases);
+//   2. require every canonical marker to be present somewhere (RejectedTrial
+//      names the trial and the marker; the study dropped trials without C7);
+//   3. interpolate short gaps;
+//   4. find the motion window from the bowl's speed;
+//   5. sample 32 frames about 0.1 s apart centred on the window (in time, so
+//      any frame rate gives the same result; a window shorter than 3.2 s
+//      extends into the still phases, see sampling.h).
+// The settings are stored in the model's checkpoint so the server applies
+// exactly what the model was trained with.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "core/mocap/gap_filling.h"
+#include "core/mocap/marker_mapping.h"
+#include "core/mocap/motion_window.h"
+#include "core/mocap/sampling.h"
+#include "core/mocap/trial.h"
+
+namespace motion {
+
+struct ClassificationPreprocessing {
+  GapFillOptions gaps;
+  MotionWindowOptions window;
+  ClassificationSampling sampling;
+
+  void write_metadata(std::map<std::string, std::string>& metadata) const;  // keys "preprocessing.*"
+  // Missing keys keep their defaults; malformed values throw std::invalid_argument naming the key.
+  static ClassificationPreprocessing from_metadata(const std::map<std::string, std::string>& metadata);
+};
+
+struct PreparedSequence {
+  Trial canonical;         // the whole trial on the canonical markers, gaps filled
+  MotionWindow window;     // where the carry is
+  Trial sampled;           // the 32 sampled frames (canonical markers, metres)
+  FeatureMatrix features;  // sampled as 32 x 48
+};
+
+// Throws RejectedTrial (marker missing, or a gap left in the sampled frames),
+// NoMotionError (the bowl never moves) or std::invalid_argument.
+PreparedSequence prepare_for_classification(const Trial& raw, const ClassificationPreprocessing& preprocessing,
+                                            const MarkerAliases& aliases = {});
+
+// An already-sampled window (frames x canonical markers) as features; throws
+// std::invalid_argument unless it has exactly `frames` frames and no gaps.
+FeatureMatrix sampled_window_features(const Trial& window, int64_t frames);
+
+}  // namespace motion

@@ -1,0 +1,118 @@
+// The shipped classifier bundle: checkpoint round trip (weights, classes,
+// normalisation, preprocessing, provenance), classification of raw trials
+// at any rate and with lab marker names, and clear errors for bad input.
+#include "core/classify/classifier_model.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/io/model_repository.h"
+#include "core/mocap/synthetic_carry.h"
+
+namespace motion {
+namespace {
+
+using ::testing::HasSubstr;
+
+ClassifierModel fitted_model(Task task = Task::kBalance) {
+  ClassifierModel model(task, ClassifierArchitecture::kHierarchical, 3);
+  const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
+  model.normalization = FeatureNormalization::fit({p.features, p.features * 1.01f});
+  model.provenance["corpus"] = "test";
+  return model;
+}
+
+TEST(ClassifierModelTest, CheckpointRoundTripKeepsEverything) {
+  ClassifierModel model = fitted_model();
+  model.preprocessing.gaps.max_gap_s = 0.3;
+  const ClassifierModel loaded = ClassifierModel::from_checkpoint(model.to_checkpoint(), "memory");
+  EXPECT_EQ(loaded.task(), Task::kBalance);
+  EXPECT_EQ(loaded.classes(), (std::vector<std::string>{"balanced", "unbalanced"}));
+  EXPECT_EQ(loaded.normalization, model.normalization);
+  EXPECT_EQ(loaded.preprocessing.gaps.max_gap_s, 0.3);
+  EXPECT_EQ(loaded.provenance.at("corpus"), "test");
+  const Trial trial = make_synthetic_carry();
+  EXPECT_EQ(loaded.classify_trial(trial).probabilities, model.classify_trial(trial).probabilities);
+}
+
+TEST(ClassifierModelTest, ProbabilitiesSumToOneAndLabelIsTheArgmax) {
+  const ClassifierModel model = fitted_model(Task::kStrategy);
+  const Classification c = model.classify_trial(make_synthetic_carry());
+  ASSERT_EQ(c.probabilities.size(), 5u);
+  double sum = 0;
+  for (double p : c.probabilities) sum += p;
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  const auto best = std::max_element(c.probabilities.begin(), c.probabilities.end()) - c.probabilities.begin();
+  EXPECT_EQ(c.label, c.classes[static_cast<std::size_t>(best)]);
+}
+
+TEST(ClassifierModelTest, SameMotionAtAnotherRateGetsNearlyTheSameAnswer) {
+  const ClassifierModel model = fitted_model();
+  SyntheticCarryOptions slow_rate;
+  slow_rate.rate_hz = 100;
+  SyntheticCarryOptions fast_rate;
+  fast_rate.rate_hz = 240;
+  const double a = model.classify_trial(make_synthetic_carry(slow_rate)).probabilities[0];
+  const double b = model.classify_trial(make_synthetic_carry(fast_rate)).probabilities[0];
+  EXPECT_NEAR(a, b, 0.05);
+}
+
+TEST(ClassifierModelTest, LabMarkerNamesMapThroughAliases) {
+  const ClassifierModel model = fitted_model();
+  Trial lab = make_synthetic_carry();
+  for (auto& name : lab.marker_names) name = "P07:" + (name == "RHND" ? std::string("RFIN") : name);
+  EXPECT_THROW(model.classify_trial(lab), RejectedTrial);  // RHND missing without the alias
+  const Classification c = model.classify_trial(lab, {{"RFIN", "RHND"}});
+  EXPECT_EQ(c.probabilities, model.classify_trial(make_synthetic_carry()).probabilities);
+}
+
+TEST(ClassifierModelTest, TrialWithoutMotionIsRejectedClearly) {
+  const ClassifierModel model = fitted_model();
+  SyntheticCarryOptions still;
+  still.bowl_end = still.bowl_start;
+  still.lift_m = 0;
+  try {
+    model.classify_trial(make_synthetic_carry(still));
+    FAIL() << "classified a trial in which nothing moves";
+  } catch (const NoMotionError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("synthetic"));
+  }
+}
+
+TEST(ClassifierModelTest, WrongCheckpointsAreRejected) {
+  Checkpoint c = fitted_model().to_checkpoint();
+  Checkpoint other_kind = c;
+  other_kind.metadata["model.kind"] = "generator";
+  EXPECT_THROW(ClassifierModel::from_checkpoint(other_kind, "x"), CheckpointError);
+  Checkpoint bad_classes = c;
+  bad_classes.metadata["classifier.classes"] = "light,heavy";
+  EXPECT_THROW(ClassifierModel::from_checkpoint(bad_classes, "x"), CheckpointError);
+  Checkpoint missing_tensor = c;
+  missing_tensor.tensors.pop_back();
+  EXPECT_THROW(ClassifierModel::from_checkpoint(missing_tensor, "x"), CheckpointError);
+  Checkpoint bad_normalisation = c;
+  bad_normalisation.metadata.erase("normalization.mean");
+  EXPECT_THROW(ClassifierModel::from_checkpoint(bad_normalisation, "x"), std::exception);
+}
+
+TEST(ModelRepositoryTest, PublishesVersionsAndResolvesTheLatest) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("motion_repo_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Checkpoint c = fitted_model().to_checkpoint();
+  EXPECT_THROW(resolve_model_path(dir), std::runtime_error);
+  EXPECT_EQ(publish_model_version(dir, c, {{"training.log", "log"}}), 1);
+  EXPECT_EQ(publish_model_version(dir, c), 2);
+  EXPECT_EQ(model_versions(dir), (std::vector<int64_t>{1, 2}));
+  EXPECT_EQ(resolve_model_path(dir), dir + "/2/model.ckpt");
+  EXPECT_EQ(resolve_model_path(dir + "/1/model.ckpt"), dir + "/1/model.ckpt");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/1/training.log"));
+  EXPECT_NO_THROW(ClassifierModel::load(resolve_model_path(dir)));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace motion
