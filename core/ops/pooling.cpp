@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/autograd/node.h"
 #include "core/ops/shape_ops.h"
 
 namespace motion {
@@ -18,8 +19,23 @@ Tensor<T> max_pool1d(const Tensor<T>& x, int64_t kernel, int64_t stride) {
                                 std::to_string(kernel));
   }
   const int64_t out_length = (length - kernel) / stride + 1;
-  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
   const T* px = x.data();
+  if (!should_record<T>({x})) {  // inference: no index for a backward pass
+    Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), out_length});
+    T* py = y.data();
+    for (int64_t r = 0; r < rows; ++r) {
+      for (int64_t t = 0; t < out_length; ++t) {
+        const T* window = px + r * length + t * stride;
+        T best = window[0];
+        for (int64_t i = 1; i < kernel; ++i) {
+          if (window[i] > best || std::isnan(window[i])) best = window[i];
+        }
+        py[r * out_length + t] = best;
+      }
+    }
+    return y;
+  }
+  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
   for (int64_t r = 0; r < rows; ++r) {
     for (int64_t t = 0; t < out_length; ++t) {
       const int64_t start = r * length + t * stride;
@@ -40,6 +56,18 @@ Tensor<T> upsample_nearest1d(const Tensor<T>& x, int64_t factor) {
   }
   if (factor < 1) throw std::invalid_argument("upsample_nearest1d: factor must be >= 1");
   const int64_t rows = x.size(0) * x.size(1), length = x.size(2), out_length = length * factor;
+  if (!should_record<T>({x})) {  // inference: copy directly, no index
+    Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), out_length});
+    const T* px = x.data();
+    T* py = y.data();
+    for (int64_t r = 0; r < rows; ++r) {
+      for (int64_t t = 0; t < length; ++t) {
+        const T v = px[r * length + t];
+        for (int64_t f = 0; f < factor; ++f) py[(r * length + t) * factor + f] = v;
+      }
+    }
+    return y;
+  }
   auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
   for (int64_t r = 0; r < rows; ++r) {
     for (int64_t t = 0; t < out_length; ++t) {

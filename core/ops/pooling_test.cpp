@@ -46,6 +46,17 @@ TEST(PoolingTest, UpsampleRepeatsEachStep) {
   EXPECT_EQ(to_vector(upsample_nearest1d(x, 2)), (std::vector<double>{1, 1, 2, 2, 3, 3, 4, 4}));
 }
 
+// Inference (no input needs a gradient) takes a direct path without an index.
+TEST(PoolingTest, InferencePathMatchesTheRecordedPath) {
+  const TensorD x = distinct_values({2, 3, 9}, 34);
+  TensorD leaf = x.clone();
+  leaf.set_requires_grad(true);
+  EXPECT_EQ(to_vector(max_pool1d(x, 3, 2)), to_vector(max_pool1d(leaf, 3, 2)));
+  EXPECT_EQ(to_vector(upsample_nearest1d(x, 3)), to_vector(upsample_nearest1d(leaf, 3)));
+  EXPECT_FALSE(max_pool1d(x, 2, 2).requires_grad());
+  EXPECT_TRUE(upsample_nearest1d(leaf, 2).requires_grad());
+}
+
 TEST(PoolingGradcheck, MaxPool) {
   EXPECT_TRUE(gradients_are_correct([](const Inputs& in) { return max_pool1d(in[0], 2, 2); },
                                     {distinct_values({2, 3, 8}, 31)}));

@@ -129,11 +129,19 @@ Tensor<T> transpose(const Tensor<T>& x, int64_t dim0, int64_t dim1) {
     s *= in[i];
   }
   std::swap(in_strides[static_cast<std::size_t>(d0)], in_strides[static_cast<std::size_t>(d1)]);
-  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(x.numel()));
+  const bool recording = should_record<T>({x});
+  auto index = std::make_shared<std::vector<int64_t>>(recording ? static_cast<std::size_t>(x.numel()) : 0);
+  Tensor<T> direct = recording ? Tensor<T>() : Tensor<T>::empty(out);  // inference: no index
+  const T* px = x.data();
+  T* py = recording ? nullptr : direct.data();
   std::vector<int64_t> counter(out.size(), 0);
   int64_t src = 0;
   for (int64_t i = 0; i < x.numel(); ++i) {
-    (*index)[static_cast<std::size_t>(i)] = src;
+    if (recording) {
+      (*index)[static_cast<std::size_t>(i)] = src;
+    } else {
+      py[i] = px[src];
+    }
     for (std::size_t d = out.size(); d-- > 0;) {
       src += in_strides[d];
       if (++counter[d] < out[d]) break;
@@ -141,6 +149,7 @@ Tensor<T> transpose(const Tensor<T>& x, int64_t dim0, int64_t dim1) {
       counter[d] = 0;
     }
   }
+  if (!recording) return direct;
   return gather(x, index, out);
 }
 
@@ -202,12 +211,12 @@ Tensor<T> concat(const std::vector<Tensor<T>>& parts, int64_t dim) {
   return y;
 }
 
-#define MOTION_INSTANTIATE(T)                                                        \
-  template Tensor<T> gather(const Tensor<T>&, FlatIndex, const Shape&);              \
-  template Tensor<T> scatter_add(const Tensor<T>&, FlatIndex, const Shape&);         \
-  template Tensor<T> reshape(const Tensor<T>&, Shape);                               \
-  template Tensor<T> transpose(const Tensor<T>&, int64_t, int64_t);                  \
-  template Tensor<T> slice(const Tensor<T>&, int64_t, int64_t, int64_t);             \
+#define MOTION_INSTANTIATE(T)                                                              \
+  template Tensor<T> gather(const Tensor<T>&, FlatIndex, const Shape&);                    \
+  template Tensor<T> scatter_add(const Tensor<T>&, FlatIndex, const Shape&);               \
+  template Tensor<T> reshape(const Tensor<T>&, Shape);                                     \
+  template Tensor<T> transpose(const Tensor<T>&, int64_t, int64_t);                        \
+  template Tensor<T> slice(const Tensor<T>&, int64_t, int64_t, int64_t);                   \
   template Tensor<T> index_select(const Tensor<T>&, int64_t, const std::vector<int64_t>&); \
   template Tensor<T> concat(const std::vector<Tensor<T>>&, int64_t);
 MOTION_INSTANTIATE(float)

@@ -25,6 +25,15 @@ TEST(ShapeOpsTest, TransposeSliceSelectConcatValues) {
   EXPECT_EQ(reshape(x, {3, -1}).shape(), (Shape{3, 2}));
 }
 
+TEST(ShapeOpsTest, TransposeInferencePathMatchesTheRecordedPath) {
+  std::mt19937_64 rng(54);
+  const TensorD x = random_uniform({2, 3, 4}, rng);
+  TensorD leaf = x.clone();
+  leaf.set_requires_grad(true);
+  EXPECT_EQ(to_vector(transpose(x, 0, 2)), to_vector(transpose(leaf, 0, 2)));
+  EXPECT_EQ(transpose(x, 0, 2).shape(), (Shape{4, 3, 2}));
+}
+
 TEST(ShapeOpsTest, RejectsBadArguments) {
   const TensorD x = TensorD::zeros({2, 3});
   EXPECT_THROW(reshape(x, {4, 2}), std::invalid_argument);
