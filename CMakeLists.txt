@@ -72,3 +72,13 @@ if(MOTION_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(tools)
+
+# The gRPC service (issue 6): proto -> server -> core, and the CLI client.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(CLI11 REQUIRED)
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(client)

@@ -1,12 +1,53 @@
 #!/usr/bin/env bash
 # The main job, from a fresh Debian 12 machine: installs the dependencies,
-# builds the `release` preset and runs it. Until the gRPC service exists
-# (issue 6) the main job is the engine demo, a small training run that prints
-# a falling loss. Arguments go to the demo: --epochs N --threads N --seed N.
+# builds the `release` preset, starts motiond on the bundled models
+# (models/), and drives it with motionctl: health, the model list, and a
+# classification of simulated carries (written by `motion-lab synth`, read
+# back as a lab's Vicon CSV files). Generation runs too once a generator model
+# is bundled (models/generator-*). The server is stopped (SIGTERM, graceful)
+# at the end.
+#   scripts/run.sh [--port N] [--metrics-port N]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+port=50051
+metrics_port=9464
+while (($#)); do
+  case "$1" in
+    --port) port=$2; shift 2 ;;
+    --metrics-port) metrics_port=$2; shift 2 ;;
+    *) echo "usage: scripts/run.sh [--port N] [--metrics-port N]" >&2; exit 2 ;;
+  esac
+done
 
 scripts/install-deps.sh
 cmake --preset release
-cmake --build --preset release --target motion-demo
-exec build/release/tools/motion-demo "$@"
+cmake --build --preset release --target motiond motionctl motion-lab
+bin=build/release
+addr=127.0.0.1:$port
+mkdir -p build/run/data
+
+echo "== starting motiond on $addr (metrics on 127.0.0.1:$metrics_port), models from models/"
+"$bin/server/motiond" --listen "$addr" --metrics-listen "127.0.0.1:$metrics_port" --model-root models \
+  --data-root build/run/data &
+server=$!
+trap 'kill -TERM $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT
+
+for _ in $(seq 1 100); do
+  "$bin/client/motionctl" --addr "$addr" --deadline 1 health >/dev/null 2>&1 && break
+  kill -0 $server 2>/dev/null || { echo "motiond exited" >&2; exit 1; }
+  sleep 0.2
+done
+ctl() { echo "== motionctl $*"; "$bin/client/motionctl" --addr "$addr" "$@"; }
+ctl health
+ctl models
+
+# Three simulated carries of a participant the models never saw (another corpus seed).
+"$bin/tools/motion-lab" synth --out build/run/demo-corpus --participants 1 --seed 4242
+mapfile -t files < <(ls build/run/demo-corpus/*.csv | head -n 3)
+echo "== true labels:"; grep -E "$(basename -a "${files[@]}" | sed 's/\.csv$//' | paste -sd'|')" build/run/demo-corpus/manifest.csv
+ctl classify "${files[@]}" || echo "== (a rejected trial is reported above, e.g. one without C7 as the study dropped; the others were classified)"
+
+if ls -d models/generator-* >/dev/null 2>&1; then
+  ctl generate --weight heavy --balance balanced --seed 42 --count 2 --out build/run/generated --format csv
+fi
+echo "== done; stopping motiond"

@@ -1,0 +1,640 @@
+// motionctl: the command line of the motion service.
+//
+//   motionctl [--addr HOST:PORT] [--deadline S] [--token T | --token-file F] [--tls [--ca F]] COMMAND
+//     classify FILE...     Vicon CSV or C3D trials; prints label and probabilities per task
+//     generate             --weight W --balance B --seed N --count K [--rate HZ] [--bowl-x M --bowl-y M
+//                          --facing RAD] --out DIR --format csv|c3d|json; one file per motion,
+//                          DIR/motion_0000.<format> ...; JSON: {frame_rate_hz, frames, marker_names,
+//                          positions (frame-major x,y,z in metres, as the wire), duration_s, labels,
+//                          seed, index, model, version}
+//     train                streaming classifier training with a live progress bar (Ctrl-C cancels)
+//     models | reload      the served models; rescan the model root
+//     health               the standard gRPC health check
+//     bench                N concurrent workers for a duration: throughput, p50/p90/p99
+//
+// Exit codes: 0 success, 1 internal / unknown error, 2 local input error (a
+// file that cannot be read or written), 3 server unreachable or deadline
+// exceeded, 4 invalid argument, 5 failed precondition (e.g. no model), 6
+// unauthenticated or permission denied, 7 resource exhausted (busy), 8 not
+// found, 9 cancelled, 10 not serving (health); CLI usage errors use CLI11's
+// codes (>= 100).
+#include <grpcpp/grpcpp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "core/mocap/c3d.h"
+#include "core/mocap/markers.h"
+#include "core/mocap/subject_prefix.h"
+#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/trial_file.h"
+#include "core/mocap/vicon_csv.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "motion/v1/motion.grpc.pb.h"
+
+namespace {
+
+using json = nlohmann::json;
+namespace v1 = motion::v1;
+
+enum Exit {
+  kOk = 0,
+  kInternal = 1,
+  kLocalInput = 2,
+  kUnavailable = 3,
+  kInvalidArgument = 4,
+  kFailedPrecondition = 5,
+  kUnauthenticated = 6,
+  kResourceExhausted = 7,
+  kNotFound = 8,
+  kCancelled = 9,
+  kNotServing = 10,
+};
+
+int exit_code(const grpc::Status& s) {
+  switch (s.error_code()) {
+    case grpc::StatusCode::OK:
+      return kOk;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return kUnavailable;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return kInvalidArgument;
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return kFailedPrecondition;
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return kUnauthenticated;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return kResourceExhausted;
+    case grpc::StatusCode::NOT_FOUND:
+      return kNotFound;
+    case grpc::StatusCode::CANCELLED:
+      return kCancelled;
+    default:
+      return kInternal;
+  }
+}
+
+const char* code_text(grpc::StatusCode c) {
+  switch (c) {
+    case grpc::StatusCode::UNAVAILABLE:
+      return "server unavailable";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "deadline exceeded";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "invalid argument";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "failed precondition";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "unauthenticated";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "permission denied";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "resource exhausted";
+    case grpc::StatusCode::NOT_FOUND:
+      return "not found";
+    case grpc::StatusCode::CANCELLED:
+      return "cancelled";
+    default:
+      return "error";
+  }
+}
+
+int report(const grpc::Status& s) {
+  if (s.ok()) return kOk;
+  std::cerr << "motionctl: " << code_text(s.error_code()) << ": " << s.error_message() << "\n";
+  return exit_code(s);
+}
+
+struct Common {
+  std::string addr = "localhost:50051";
+  double deadline_s = 30;
+  std::string token, token_file;
+  bool tls = false;
+  std::string ca_file;
+
+  std::shared_ptr<grpc::Channel> channel() const {
+    std::shared_ptr<grpc::ChannelCredentials> creds;
+    if (tls || !ca_file.empty()) {
+      grpc::SslCredentialsOptions ssl;
+      if (!ca_file.empty()) {
+        std::ifstream in(ca_file);
+        if (!in) throw std::runtime_error("cannot read CA file '" + ca_file + "'");
+        std::ostringstream s;
+        s << in.rdbuf();
+        ssl.pem_root_certs = s.str();
+      }
+      creds = grpc::SslCredentials(ssl);
+    } else {
+      creds = grpc::InsecureChannelCredentials();
+    }
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(64 << 20);
+    args.SetMaxSendMessageSize(64 << 20);
+    return grpc::CreateCustomChannel(addr, creds, args);
+  }
+
+  std::string bearer() const {
+    if (!token.empty()) return token;
+    if (token_file.empty()) return "";
+    std::ifstream in(token_file);
+    if (!in) throw std::runtime_error("cannot read token file '" + token_file + "'");
+    std::string t;
+    std::getline(in, t);
+    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
+    return t;
+  }
+
+  // A deadline is always set (--deadline; train: --deadline or 24 h).
+  void prepare(grpc::ClientContext& ctx, double override_s = 0) const {
+    const double s = override_s > 0 ? override_s : deadline_s;
+    ctx.set_deadline(std::chrono::system_clock::now() +
+                     std::chrono::microseconds(static_cast<int64_t>(std::max(0.001, s) * 1e6)));
+    const std::string b = bearer();
+    if (!b.empty()) ctx.AddMetadata("authorization", "Bearer " + b);
+  }
+};
+
+// A trial as a wire Sequence: canonical markers only (others dropped, subject prefixes stripped).
+v1::Sequence to_sequence(const motion::Trial& t) {
+  v1::Sequence s;
+  s.set_id(t.id);
+  s.set_frame_rate_hz(t.frame_rate_hz);
+  s.set_frames(static_cast<uint32_t>(t.frames));
+  std::vector<int64_t> columns;
+  for (int64_t m = 0; m < t.markers(); ++m) {
+    const std::string name(motion::strip_subject_prefix(t.marker_names[static_cast<std::size_t>(m)]));
+    const bool canonical =
+        std::find(motion::kMarkerNames.begin(), motion::kMarkerNames.end(), name) != motion::kMarkerNames.end();
+    bool seen = false;
+    for (const auto& n : s.marker_names()) seen = seen || n == name;
+    if (canonical && !seen) {
+      columns.push_back(m);
+      s.add_marker_names(name);
+    }
+  }
+  if (columns.empty()) {
+    throw std::runtime_error("trial '" + t.id + "' has none of the canonical 16 markers (LFHD ... BOWL)");
+  }
+  for (int64_t f = 0; f < t.frames; ++f)
+    for (int64_t m : columns)
+      for (int a = 0; a < 3; ++a) s.add_positions(static_cast<float>(t.at(f, m, a)));
+  return s;
+}
+
+motion::Trial to_trial(const v1::Sequence& s) {
+  motion::Trial t;
+  t.id = s.id();
+  t.frame_rate_hz = s.frame_rate_hz();
+  t.frames = s.frames();
+  for (const auto& n : s.marker_names()) t.marker_names.push_back(n);
+  if (t.marker_names.empty()) t.marker_names.assign(motion::kMarkerNames.begin(), motion::kMarkerNames.end());
+  t.positions.assign(s.positions().begin(), s.positions().end());
+  return t;
+}
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+
+double percentile(std::vector<double>& v, double p) {
+  if (v.empty()) return 0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Common common;
+  CLI::App app{"motionctl: the command line of the motion service (motiond)"};
+  app.require_subcommand(1);
+  app.add_option("--addr", common.addr, "server HOST:PORT")->envname("MOTION_ADDR")->capture_default_str();
+  app.add_option("--deadline", common.deadline_s, "seconds per call (train: 24 h unless given)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--token", common.token, "bearer token for train and reload")->envname("MOTION_TOKEN");
+  app.add_option("--token-file", common.token_file, "file holding the bearer token");
+  app.add_flag("--tls", common.tls, "use TLS (system roots unless --ca)");
+  app.add_option("--ca", common.ca_file, "PEM root certificates (implies --tls)");
+
+  int result = kOk;
+
+  // ---- classify
+  std::vector<std::string> files;
+  std::vector<std::string> tasks;
+  bool as_json = false;
+  auto* classify = app.add_subcommand("classify", "classify recorded carries (Vicon CSV or C3D)");
+  classify->add_option("files", files, "trial files")->required();
+  classify->add_option("--task", tasks, "weight, balance, strategy (default: all served)");
+  classify->add_flag("--json", as_json, "one JSON object per file");
+  classify->callback([&] {
+    // One request per file, so one unusable trial (e.g. without C7) does not
+    // hide the answers for the others; the exit code is that of the last failure.
+    auto stub = v1::MotionService::NewStub(common.channel());
+    for (const auto& f : files) {
+      v1::ClassifyRequest request;
+      try {
+        *request.add_sequences() = to_sequence(motion::read_trial_file(f));
+      } catch (const std::exception& e) {
+        std::cerr << "motionctl: " << e.what() << "\n";
+        result = kLocalInput;
+        continue;
+      }
+      for (const auto& t : tasks) request.add_tasks(t);
+      grpc::ClientContext ctx;
+      common.prepare(ctx);
+      v1::ClassifyResponse response;
+      const grpc::Status s = stub->Classify(&ctx, request, &response);
+      if (!s.ok()) {
+        std::cerr << f << ": ";
+        result = report(s);
+        continue;
+      }
+      for (int i = 0; i < response.results_size(); ++i) {
+        const auto& r = response.results(i);
+        if (as_json) {
+          json j;
+          j["file"] = f;
+          for (const auto& t : r.results()) {
+            json p;
+            for (int c = 0; c < t.classes_size(); ++c) p[t.classes(c)] = t.probabilities(c);
+            j["results"][t.task()] = {
+                {"label", t.label()}, {"probabilities", p}, {"model", t.model_name()}, {"version", t.model_version()}};
+          }
+          std::cout << j.dump() << "\n";
+          continue;
+        }
+        std::cout << f << "\n";
+        for (const auto& t : r.results()) {
+          std::printf("  %-9s %-11s", t.task().c_str(), t.label().c_str());
+          for (int c = 0; c < t.classes_size(); ++c) std::printf(" %s=%.3f", t.classes(c).c_str(), t.probabilities(c));
+          std::printf("  (%s v%lld)\n", t.model_name().c_str(), static_cast<long long>(t.model_version()));
+        }
+      }
+    }
+  });
+
+  // ---- generate
+  std::string weight, balance, out_dir, format = "csv", gen_model;
+  uint64_t seed = 0;
+  uint32_t count = 1;
+  double rate = 0;
+  std::optional<double> bowl_x, bowl_y, facing;
+  auto* generate = app.add_subcommand("generate", "generate carries for a condition");
+  generate->add_option("--weight", weight, "heavy, heavier, heaviest");
+  generate->add_option("--balance", balance, "balanced, unbalanced");
+  generate->add_option("--seed", seed, "seed (same seed and model version: same motion)")->capture_default_str();
+  generate->add_option("--count", count, "motions")->check(CLI::Range(1u, 100000u))->capture_default_str();
+  generate->add_option("--rate", rate, "output frame rate for real-time playback (0: native 32 frames)");
+  generate->add_option("--model", gen_model, "generator model name");
+  generate->add_option("--bowl-x", bowl_x, "placement: lab x (m) of the bowl's first sample");
+  generate->add_option("--bowl-y", bowl_y, "placement: lab y (m) of the bowl's first sample");
+  generate->add_option("--facing", facing, "placement: rotation about z of the carry direction (rad)");
+  generate->add_option("--out", out_dir, "output folder")->required();
+  generate->add_option("--format", format, "csv, c3d or json")
+      ->check(CLI::IsMember({"csv", "c3d", "json"}))
+      ->capture_default_str();
+  generate->callback([&] {
+    v1::GenerateRequest request;
+    if (!weight.empty()) (*request.mutable_labels())["weight"] = weight;
+    if (!balance.empty()) (*request.mutable_labels())["balance"] = balance;
+    request.set_seed(seed);
+    request.set_count(count);
+    request.set_output_frame_rate_hz(rate);
+    request.set_model(gen_model);
+    if (bowl_x || bowl_y || facing) {
+      request.mutable_placement()->set_bowl_start_x_m(bowl_x.value_or(0));
+      request.mutable_placement()->set_bowl_start_y_m(bowl_y.value_or(0));
+      request.mutable_placement()->set_facing_rad(facing.value_or(0));
+    }
+    auto stub = v1::MotionService::NewStub(common.channel());
+    grpc::ClientContext ctx;
+    common.prepare(ctx);
+    v1::GenerateResponse response;
+    const grpc::Status s = stub->Generate(&ctx, request, &response);
+    if (!s.ok()) {
+      result = report(s);
+      return;
+    }
+    try {
+      std::filesystem::create_directories(out_dir);
+      for (int i = 0; i < response.sequences_size(); ++i) {
+        motion::Trial t = to_trial(response.sequences(i));
+        const double duration = i < response.durations_s_size() ? response.durations_s(i) : t.duration_s();
+        char stem[64];
+        std::snprintf(stem, sizeof stem, "motion_%04d", i);
+        const std::string path = (std::filesystem::path(out_dir) / stem).string() + "." + format;
+        if (format == "csv") {
+          motion::write_vicon_csv_file(path, t);
+        } else if (format == "c3d") {
+          motion::write_c3d_file(path, t);
+        } else {
+          json labels = json::object();
+          for (const auto& [k, v] : request.labels()) labels[k] = v;
+          json j = {{"frame_rate_hz", t.frame_rate_hz}, {"frames", t.frames},
+                    {"marker_names", t.marker_names},   {"positions", t.positions},
+                    {"duration_s", duration},           {"labels", labels},
+                    {"seed", request.seed()},           {"index", i},
+                    {"model", response.model_name()},   {"version", response.model_version()}};
+          const std::string tmp = path + ".tmp";
+          {
+            std::ofstream out(tmp);
+            out << j.dump() << "\n";
+            if (!out.flush()) throw std::runtime_error("cannot write '" + path + "'");
+          }
+          std::filesystem::rename(tmp, path);
+        }
+        std::printf("wrote %s (%lld frames x %lld markers at %.3f Hz, %.3f s)\n", path.c_str(),
+                    static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
+      }
+      std::printf("%d motion(s) from %s version %lld, seed %llu\n", response.sequences_size(),
+                  response.model_name().c_str(), static_cast<long long>(response.model_version()),
+                  static_cast<unsigned long long>(request.seed()));
+    } catch (const std::exception& e) {
+      std::cerr << "motionctl: " << e.what() << "\n";
+      result = kLocalInput;
+    }
+  });
+
+  // ---- train
+  std::string target = "weight", dataset, split, architecture;
+  uint32_t epochs = 0, batch = 0, augment = 0, participants = 0, held_out = 0, patience = 0;
+  uint64_t corpus_seed = 0, train_seed = 0;
+  double lr = 0, dropout = 0.5;
+  bool publish = false;
+  auto* train = app.add_subcommand("train", "train a classifier on the server (Ctrl-C cancels)");
+  train->add_option("--target", target, "weight, balance, strategy (or generator)")->capture_default_str();
+  train->add_option("--dataset", dataset, "dataset folder relative to the server's data root");
+  train->add_option("--corpus-seed", corpus_seed, "simulated corpus seed (without --dataset)");
+  train->add_option("--participants", participants, "simulated corpus participants (1-13)");
+  train->add_option("--epochs", epochs, "epochs (server default 100)");
+  train->add_option("--batch", batch, "mini-batch size");
+  train->add_option("--lr", lr, "learning rate");
+  train->add_option("--augment", augment, "augmentation copies per trial (0: none)");
+  train->add_option("--dropout", dropout, "dropout")->capture_default_str();
+  train->add_option("--seed", train_seed, "training seed");
+  train->add_option("--patience", patience, "early stopping patience");
+  train->add_option("--split", split, "study or participants");
+  train->add_option("--held-out", held_out, "participants held out (--split participants)");
+  train->add_option("--architecture", architecture, "hierarchical or lstm");
+  train->add_flag("--publish", publish, "publish the result as the model's next version");
+  train->callback([&] {
+    v1::TrainRequest request;
+    request.set_target(target);
+    if (!dataset.empty()) {
+      request.set_dataset(dataset);
+    } else {
+      request.mutable_simulated()->set_seed(corpus_seed);
+      request.mutable_simulated()->set_participants(participants);
+    }
+    auto* h = request.mutable_classifier();
+    h->set_epochs(epochs);
+    h->set_batch_size(batch);
+    h->set_learning_rate(lr);
+    h->set_augmentation_factor(augment);
+    h->set_dropout(dropout);
+    h->set_seed(train_seed);
+    h->set_patience(patience);
+    h->set_split(split);
+    h->set_held_out_participants(held_out);
+    h->set_architecture(architecture);
+    request.set_publish(publish);
+    auto stub = v1::MotionService::NewStub(common.channel());
+    grpc::ClientContext ctx;
+    const bool deadline_given = app.get_option("--deadline")->count() > 0;
+    common.prepare(ctx, deadline_given ? 0 : 24 * 3600.0);
+    std::signal(SIGINT, on_sigint);
+    std::atomic<bool> finished{false};
+    std::thread watcher([&] {
+      while (!finished) {
+        if (g_interrupted) {
+          ctx.TryCancel();
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+    auto reader = stub->Train(&ctx, request);
+    v1::TrainEvent event;
+    const bool tty = ::isatty(2);
+    while (reader->Read(&event)) {
+      if (event.has_progress()) {
+        const auto& p = event.progress();
+        const int width = 30;
+        const int filled = static_cast<int>(p.ratio() * width);
+        std::string bar(static_cast<std::size_t>(filled), '#');
+        bar.resize(width, '.');
+        char line[256];
+        if (p.phase() == "train") {
+          const auto m = [&](const char* k) { return p.metrics().count(k) ? p.metrics().at(k) : 0.0; };
+          std::snprintf(line, sizeof line, "train [%s] epoch %u/%u loss %.4f acc %.3f val %.3f eta %.0fs", bar.c_str(),
+                        p.epoch(), p.epochs(), m("train_loss"), m("train_accuracy"), m("val_accuracy"), p.eta_s());
+        } else {
+          std::snprintf(line, sizeof line, "data  [%s] %3.0f%%", bar.c_str(), p.ratio() * 100);
+        }
+        std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
+      } else if (event.has_started()) {
+        std::cerr << (tty ? "\n" : "") << "job " << event.started().job_id() << ": " << event.started().model_name()
+                  << ", " << event.started().trials() << " trials (" << event.started().rejected() << " rejected)\n";
+      } else if (event.has_finished()) {
+        const auto& f = event.finished();
+        std::cerr << (tty ? "\n" : "");
+        json j = {{"model", f.model_name()}, {"published", f.published()}, {"version", f.version()}};
+        for (const auto& [k, v] : f.metrics()) j["metrics"][k] = v;
+        std::cout << j.dump() << "\n";
+      } else if (event.has_failed()) {
+        std::cerr << (tty ? "\n" : "") << "training failed: " << event.failed().reason() << "\n";
+      }
+    }
+    const grpc::Status s = reader->Finish();
+    finished = true;
+    watcher.join();
+    if (g_interrupted && s.error_code() == grpc::StatusCode::CANCELLED) {
+      std::cerr << "\ntraining cancelled; the served model is unchanged\n";
+      result = kCancelled;
+      return;
+    }
+    result = report(s);
+  });
+
+  // ---- models / reload
+  auto* models = app.add_subcommand("models", "list the served models");
+  models->add_flag("--json", as_json, "as JSON");
+  models->callback([&] {
+    auto stub = v1::MotionService::NewStub(common.channel());
+    grpc::ClientContext ctx;
+    common.prepare(ctx);
+    v1::ListModelsResponse response;
+    const grpc::Status s = stub->ListModels(&ctx, v1::ListModelsRequest{}, &response);
+    if (!s.ok()) {
+      result = report(s);
+      return;
+    }
+    for (const auto& m : response.models()) {
+      if (as_json) {
+        json j = {
+            {"name", m.name()}, {"kind", m.kind()}, {"version", m.version()}, {"task", m.task()}, {"error", m.error()}};
+        j["versions"] = std::vector<int64_t>(m.versions().begin(), m.versions().end());
+        j["classes"] = std::vector<std::string>(m.classes().begin(), m.classes().end());
+        for (const auto& [k, v] : m.provenance()) j["provenance"][k] = v;
+        for (const auto& [k, v] : m.metrics()) j["metrics"][k] = v;
+        for (const auto& l : m.labels())
+          j["labels"][l.name()] = std::vector<std::string>(l.values().begin(), l.values().end());
+        std::cout << j.dump() << "\n";
+        continue;
+      }
+      std::printf("%-22s %-10s v%-4lld %-9s %s%s%s\n", m.name().c_str(), m.kind().c_str(),
+                  static_cast<long long>(m.version()), m.task().c_str(),
+                  m.state() == v1::MODEL_STATE_AVAILABLE ? "available" : "failed", m.error().empty() ? "" : ": ",
+                  m.error().c_str());
+    }
+  });
+  auto* reload = app.add_subcommand("reload", "rescan the server's model root (needs the token)");
+  reload->callback([&] {
+    auto stub = v1::MotionService::NewStub(common.channel());
+    grpc::ClientContext ctx;
+    common.prepare(ctx);
+    v1::ReloadModelsResponse response;
+    const grpc::Status s = stub->ReloadModels(&ctx, v1::ReloadModelsRequest{}, &response);
+    if (!s.ok()) {
+      result = report(s);
+      return;
+    }
+    bool all_ok = true;
+    for (const auto& m : response.models()) {
+      std::printf("%-22s v%lld -> v%lld %s%s\n", m.name().c_str(), static_cast<long long>(m.previous_version()),
+                  static_cast<long long>(m.version()), m.ok() ? "ok" : "FAILED: ", m.error().c_str());
+      all_ok = all_ok && m.ok();
+    }
+    if (!all_ok) result = kFailedPrecondition;
+  });
+
+  // ---- health
+  std::string health_service;
+  auto* health = app.add_subcommand("health", "gRPC health check (exit 10 unless SERVING)");
+  health->add_option("--service", health_service, "service name (default: the server as a whole)");
+  health->callback([&] {
+    auto stub = grpc::health::v1::Health::NewStub(common.channel());
+    grpc::ClientContext ctx;
+    common.prepare(ctx);
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(health_service);
+    grpc::health::v1::HealthCheckResponse response;
+    const grpc::Status s = stub->Check(&ctx, request, &response);
+    if (!s.ok()) {
+      result = report(s);
+      return;
+    }
+    std::cout << grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status()) << "\n";
+    result = response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kOk : kNotServing;
+  });
+
+  // ---- bench
+  int workers = 4;
+  double duration_s = 10;
+  std::string bench_method = "classify", bench_file;
+  auto* bench = app.add_subcommand("bench", "load test: N concurrent workers for a duration");
+  bench->add_option("--workers", workers, "concurrent workers")->check(CLI::Range(1, 1024))->capture_default_str();
+  bench->add_option("--duration", duration_s, "seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--method", bench_method, "classify or generate")
+      ->check(CLI::IsMember({"classify", "generate"}))
+      ->capture_default_str();
+  bench->add_option("--file", bench_file, "trial to classify (default: a synthetic 10 s carry at 119.88 Hz)");
+  bench->callback([&] {
+    v1::ClassifyRequest classify_request;
+    if (!bench_file.empty()) {
+      try {
+        *classify_request.add_sequences() = to_sequence(motion::read_trial_file(bench_file));
+      } catch (const std::exception& e) {
+        std::cerr << "motionctl: " << e.what() << "\n";
+        result = kLocalInput;
+        return;
+      }
+    } else {
+      motion::SyntheticCarryOptions o;
+      o.duration_s = 1200 / o.rate_hz;  // 1,200 frames
+      o.move_start_s = 2;
+      o.move_end_s = 6;
+      *classify_request.add_sequences() = to_sequence(motion::make_synthetic_carry(o));
+    }
+    v1::GenerateRequest generate_request;
+    (*generate_request.mutable_labels())["weight"] = "heavy";
+    (*generate_request.mutable_labels())["balance"] = "balanced";
+    generate_request.set_count(1);
+    auto channel = common.channel();
+    std::mutex mutex;
+    std::vector<double> latencies;
+    std::map<std::string, int> errors;
+    const auto end =
+        std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<int64_t>(duration_s * 1e6));
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        // One channel per worker (separate connections), as independent clients.
+        auto stub = v1::MotionService::NewStub(w == 0 ? channel : common.channel());
+        std::vector<double> mine;
+        std::map<std::string, int> my_errors;
+        while (std::chrono::steady_clock::now() < end) {
+          grpc::ClientContext ctx;
+          common.prepare(ctx);
+          const auto t0 = std::chrono::steady_clock::now();
+          grpc::Status s;
+          if (bench_method == "classify") {
+            v1::ClassifyResponse r;
+            s = stub->Classify(&ctx, classify_request, &r);
+          } else {
+            v1::GenerateResponse r;
+            s = stub->Generate(&ctx, generate_request, &r);
+          }
+          const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          if (s.ok()) {
+            mine.push_back(ms);
+          } else {
+            ++my_errors[code_text(s.error_code()) + std::string(": ") + s.error_message()];
+          }
+        }
+        std::lock_guard lock(mutex);
+        latencies.insert(latencies.end(), mine.begin(), mine.end());
+        for (const auto& [k, v] : my_errors) errors[k] += v;
+      });
+    }
+    for (auto& t : pool) t.join();
+    int failed = 0;
+    for (const auto& [k, v] : errors) failed += v;
+    std::printf("%s: %d workers, %.1f s: %zu ok, %d failed, %.1f req/s\n", bench_method.c_str(), workers, duration_s,
+                latencies.size(), failed, static_cast<double>(latencies.size()) / duration_s);
+    if (!latencies.empty()) {
+      std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(latencies, 0.5),
+                  percentile(latencies, 0.9), percentile(latencies, 0.99),
+                  *std::max_element(latencies.begin(), latencies.end()));
+    }
+    for (const auto& [k, v] : errors) std::printf("  %d x %s\n", v, k.c_str());
+    if (latencies.empty()) result = failed ? kUnavailable : kInternal;
+  });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "motionctl: " << e.what() << "\n";
+    return kLocalInput;
+  }
+  return result;
+}

@@ -1,0 +1,201 @@
+#include "core/generate/condition_schema.h"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/mocap/label_vocabulary.h"
+
+namespace motion {
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
+const std::vector<std::string>& vocabulary(const std::string& field) {
+  if (field == "size") return size_labels();
+  if (field == "weight") return weight_labels();
+  if (field == "balance") return balance_labels();
+  if (field == "orientation") return orientation_labels();
+  if (field == "strategy") return strategy_labels();
+  throw std::invalid_argument("condition field '" + field +
+                              "' is not a trial label (size, weight, balance, orientation, strategy)");
+}
+
+}  // namespace
+
+const std::string& trial_label(const TrialLabels& labels, const std::string& field) {
+  if (field == "participant") return labels.participant;
+  if (field == "size") return labels.size;
+  if (field == "weight") return labels.weight;
+  if (field == "balance") return labels.balance;
+  if (field == "orientation") return labels.orientation;
+  if (field == "strategy") return labels.strategy;
+  throw std::invalid_argument("'" + field + "' is not a trial label field");
+}
+
+std::string& trial_label(TrialLabels& labels, const std::string& field) {
+  return const_cast<std::string&>(trial_label(static_cast<const TrialLabels&>(labels), field));
+}
+
+ConditionSchema::ConditionSchema(std::vector<ConditionField> fields) : fields_(std::move(fields)) {
+  std::set<std::string> names;
+  for (const auto& f : fields_) {
+    if (f.name.empty()) throw std::invalid_argument("condition schema: empty field name");
+    vocabulary(f.name);  // a trial label field
+    if (!names.insert(f.name).second) throw std::invalid_argument("condition schema: field '" + f.name + "' twice");
+    if (f.values.empty()) throw std::invalid_argument("condition schema: field '" + f.name + "' has no values");
+    std::set<std::string> values;
+    for (const auto& v : f.values) {
+      if (v.empty()) throw std::invalid_argument("condition schema: field '" + f.name + "' has an empty value");
+      if (!values.insert(v).second) {
+        throw std::invalid_argument("condition schema: field '" + f.name + "' lists value '" + v + "' twice");
+      }
+    }
+  }
+}
+
+ConditionSchema ConditionSchema::study() { return from_field_names({"weight", "balance"}); }
+
+ConditionSchema ConditionSchema::from_field_names(const std::vector<std::string>& names) {
+  std::vector<ConditionField> fields;
+  for (const auto& n : names) fields.push_back({n, vocabulary(n)});
+  return ConditionSchema(std::move(fields));
+}
+
+int64_t ConditionSchema::dim() const {
+  int64_t n = 0;
+  for (const auto& f : fields_) n += static_cast<int64_t>(f.values.size());
+  return n;
+}
+
+namespace {
+
+// Index of the field's value in `labels`, with the errors of encode().
+std::size_t value_index(const ConditionField& f, const ConditionLabels& labels) {
+  const auto it = labels.find(f.name);
+  if (it == labels.end() || it->second.empty()) {
+    throw std::invalid_argument("condition label '" + f.name + "' is missing (allowed: " + join(f.values) + ")");
+  }
+  const auto v = std::find(f.values.begin(), f.values.end(), it->second);
+  if (v == f.values.end()) {
+    throw std::invalid_argument("condition label " + f.name + "='" + it->second +
+                                "' is not allowed (allowed: " + join(f.values) + ")");
+  }
+  return static_cast<std::size_t>(v - f.values.begin());
+}
+
+void reject_unknown(const std::vector<ConditionField>& fields, const ConditionLabels& labels) {
+  for (const auto& [key, value] : labels) {
+    const bool known =
+        std::any_of(fields.begin(), fields.end(), [&](const ConditionField& f) { return f.name == key; });
+    if (!known) {
+      std::vector<std::string> names;
+      for (const auto& f : fields) names.push_back(f.name);
+      throw std::invalid_argument("condition label '" + key + "' is not part of the model's schema (fields: " +
+                                  (names.empty() ? std::string("none, the model is unconditional") : join(names)) +
+                                  ")");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<float> ConditionSchema::encode(const ConditionLabels& labels) const {
+  reject_unknown(fields_, labels);
+  std::vector<float> y(static_cast<std::size_t>(dim()), 0.0f);
+  std::size_t offset = 0;
+  for (const auto& f : fields_) {
+    y[offset + value_index(f, labels)] = 1.0f;
+    offset += f.values.size();
+  }
+  return y;
+}
+
+ConditionLabels ConditionSchema::labels_of(const TrialLabels& labels) const {
+  ConditionLabels out;
+  for (const auto& f : fields_) out[f.name] = trial_label(labels, f.name);
+  for (const auto& f : fields_) value_index(f, out);
+  return out;
+}
+
+int64_t ConditionSchema::cell_count() const {
+  int64_t n = 1;
+  for (const auto& f : fields_) n *= static_cast<int64_t>(f.values.size());
+  return n;
+}
+
+int64_t ConditionSchema::cell_index(const ConditionLabels& labels) const {
+  reject_unknown(fields_, labels);
+  int64_t cell = 0;
+  for (const auto& f : fields_) {
+    cell = cell * static_cast<int64_t>(f.values.size()) + static_cast<int64_t>(value_index(f, labels));
+  }
+  return cell;
+}
+
+ConditionLabels ConditionSchema::cell_labels(int64_t cell) const {
+  if (cell < 0 || cell >= cell_count()) throw std::out_of_range("condition cell " + std::to_string(cell));
+  ConditionLabels out;
+  for (auto f = fields_.rbegin(); f != fields_.rend(); ++f) {
+    const auto n = static_cast<int64_t>(f->values.size());
+    out[f->name] = f->values[static_cast<std::size_t>(cell % n)];
+    cell /= n;
+  }
+  return out;
+}
+
+std::string ConditionSchema::cell_name(int64_t cell) const {
+  if (fields_.empty()) return "all";
+  const ConditionLabels labels = cell_labels(cell);
+  std::string s;
+  for (const auto& f : fields_) s += (s.empty() ? "" : "/") + labels.at(f.name);
+  return s;
+}
+
+std::string ConditionSchema::describe() const {
+  if (fields_.empty()) return "unconditional";
+  std::string s;
+  for (const auto& f : fields_) s += (s.empty() ? "" : " ") + f.name + "(" + join(f.values) + ")";
+  return s;
+}
+
+void ConditionSchema::write_metadata(std::map<std::string, std::string>& metadata) const {
+  std::vector<std::string> names;
+  for (const auto& f : fields_) {
+    names.push_back(f.name);
+    metadata["condition.values." + f.name] = join(f.values);
+  }
+  metadata["condition.fields"] = join(names);
+}
+
+ConditionSchema ConditionSchema::from_metadata(const std::map<std::string, std::string>& metadata) {
+  const auto it = metadata.find("condition.fields");
+  if (it == metadata.end() || it->second.empty()) return ConditionSchema();
+  std::vector<ConditionField> fields;
+  for (const auto& name : split_commas(it->second)) {
+    const std::string key = "condition.values." + name;
+    const auto v = metadata.find(key);
+    if (v == metadata.end()) throw std::invalid_argument("metadata '" + key + "' is missing");
+    fields.push_back({name, split_commas(v->second)});
+  }
+  try {
+    return ConditionSchema(std::move(fields));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("metadata 'condition.*': " + std::string(e.what()));
+  }
+}
+
+}  // namespace motion

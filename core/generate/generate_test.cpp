@@ -1,0 +1,297 @@
+// The generator pipeline: condition schema, the GeneratorModel bundle
+// (checkpoint round trip, deterministic generation, real-time resampling),
+// a tiny WGAN-GP / DCGAN run with a stop request, and the evaluation's
+// metrics (FID, diversity, the bowl-through-torso detector).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <stop_token>
+
+#include "core/generate/condition_schema.h"
+#include "core/generate/generator_metrics.h"
+#include "core/generate/generator_model.h"
+#include "core/generate/wgan_trainer.h"
+#include "core/mocap/markers.h"
+#include "core/mocap/synthetic_carry.h"
+
+namespace motion {
+namespace {
+
+using ::testing::HasSubstr;
+
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// ---- schema
+
+TEST(ConditionSchemaTest, StudySchemaIsFiveOneHotInTheSpecOrder) {
+  const ConditionSchema s = ConditionSchema::study();
+  EXPECT_EQ(s.dim(), 5);
+  EXPECT_EQ(s.cell_count(), 6);
+  EXPECT_EQ(s.encode({{"weight", "heaviest"}, {"balance", "unbalanced"}}), (std::vector<float>{0, 0, 1, 0, 1}));
+  EXPECT_EQ(s.encode({{"weight", "heavy"}, {"balance", "balanced"}}), (std::vector<float>{1, 0, 0, 1, 0}));
+  for (int64_t c = 0; c < s.cell_count(); ++c) EXPECT_EQ(s.cell_index(s.cell_labels(c)), c);
+  EXPECT_EQ(s.cell_name(s.cell_index({{"weight", "heavier"}, {"balance", "unbalanced"}})), "heavier/unbalanced");
+}
+
+TEST(ConditionSchemaTest, ErrorsNameTheFieldAndTheAllowedValues) {
+  const ConditionSchema s = ConditionSchema::study();
+  const std::string bad = error_of([&] { s.encode({{"weight", "light"}, {"balance", "balanced"}}); });
+  EXPECT_THAT(bad, HasSubstr("weight='light'"));
+  EXPECT_THAT(bad, HasSubstr("heavy,heavier,heaviest"));
+  EXPECT_THAT(error_of([&] { s.encode({{"weight", "heavy"}}); }), HasSubstr("'balance' is missing"));
+  EXPECT_THAT(error_of([&] {
+                s.encode({{"weight", "heavy"}, {"balance", "balanced"}, {"size", "S"}});
+              }),
+              HasSubstr("'size' is not part of the model's schema"));
+  EXPECT_THAT(error_of([] { ConditionSchema::from_field_names({"colour"}); }), HasSubstr("'colour'"));
+  EXPECT_THAT(error_of([] { ConditionSchema({{"weight", {"a", "a"}}}); }), HasSubstr("twice"));
+  EXPECT_THAT(error_of([] { ConditionSchema().encode({{"weight", "heavy"}}); }), HasSubstr("unconditional"));
+}
+
+TEST(ConditionSchemaTest, SizeCanBeAddedAndTheSchemaRoundTripsThroughMetadata) {
+  const ConditionSchema s = ConditionSchema::from_field_names({"weight", "balance", "size"});
+  EXPECT_EQ(s.dim(), 9);
+  EXPECT_EQ(s.cell_count(), 24);
+  std::map<std::string, std::string> m;
+  s.write_metadata(m);
+  EXPECT_EQ(m.at("condition.fields"), "weight,balance,size");
+  EXPECT_EQ(ConditionSchema::from_metadata(m), s);
+  EXPECT_TRUE(ConditionSchema::from_metadata({}).empty());
+  m["condition.values.size"] = "S,S";
+  EXPECT_THAT(error_of([&] { ConditionSchema::from_metadata(m); }), HasSubstr("twice"));
+}
+
+// ---- a handful of synthetic trials
+
+std::vector<Trial> tiny_trials() {
+  std::vector<Trial> out;
+  const char* weights[] = {"heavy", "heavier", "heaviest"};
+  const char* balances[] = {"balanced", "unbalanced"};
+  for (int i = 0; i < 6; ++i) {
+    SyntheticCarryOptions o;
+    o.id = "T" + std::to_string(i);
+    o.rate_hz = 60;
+    o.duration_s = 4.0;
+    o.move_end_s = 3.0 + 0.1 * i;
+    o.bowl_end = Eigen::Vector3d(1.8 + 0.05 * i, 0.3, 0.75);
+    o.seed = static_cast<uint64_t>(i + 1);
+    Trial t = make_synthetic_carry(o);
+    t.labels.participant = i < 4 ? "P01" : "P02";
+    t.labels.weight = weights[i % 3];
+    t.labels.balance = balances[i % 2];
+    t.labels.size = "M";
+    out.push_back(t);
+  }
+  return out;
+}
+
+struct Tiny {
+  SynthesisCorpus corpus;
+  std::vector<const SynthesisTrial*> train;
+};
+
+const Tiny& tiny() {
+  static const Tiny t = [] {
+    Tiny x;
+    x.corpus = prepare_synthesis_corpus(tiny_trials());
+    for (const auto& s : x.corpus.trials) x.train.push_back(&s);
+    return x;
+  }();
+  return t;
+}
+
+GeneratorModel fitted_model(GanVariant variant = GanVariant::kWganGp, uint64_t init_seed = 5) {
+  GeneratorModel model(ConditionSchema::study(), variant, init_seed);
+  AugmentationOptions a;
+  a.copies = 2;
+  build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  model.durations = fit_duration_model(tiny().train, model.schema());
+  model.provenance["corpus"] = "test";
+  return model;
+}
+
+const ConditionLabels kHeavyBalanced = {{"weight", "heavy"}, {"balance", "balanced"}};
+
+TEST(SynthesisDataTest, TrialsAreSampledWithTheirDuration) {
+  ASSERT_EQ(tiny().corpus.trials.size(), 6u) << (tiny().corpus.rejected.empty() ? "" : tiny().corpus.rejected[0]);
+  const SynthesisTrial& t = tiny().corpus.trials[0];
+  EXPECT_EQ(t.features.rows(), 32);
+  EXPECT_EQ(t.features.cols(), 48);
+  EXPECT_NEAR(t.duration_s, 2.0, 0.4);  // moves 1.0 .. 3.0 s
+  FeatureNormalization n;
+  AugmentationOptions a;
+  a.copies = 3;
+  const GanTrainingSet set = build_gan_training_set(tiny().train, ConditionSchema::study(), a, 1, n);
+  EXPECT_EQ(set.size(), 18);
+  EXPECT_EQ(set.y.shape(), (Shape{18, 5}));
+  EXPECT_EQ(n.features(), 48);
+}
+
+// ---- the model bundle
+
+TEST(GeneratorModelTest, CheckpointRoundTripKeepsEverything) {
+  const GeneratorModel model = fitted_model();
+  const std::string path = ::testing::TempDir() + "/gen_" + std::to_string(::getpid()) + ".ckpt";
+  model.save(path);
+  const GeneratorModel loaded = GeneratorModel::load(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded.schema(), model.schema());
+  EXPECT_EQ(loaded.variant(), GanVariant::kWganGp);
+  EXPECT_EQ(loaded.normalization, model.normalization);
+  EXPECT_EQ(loaded.durations, model.durations);
+  EXPECT_EQ(loaded.provenance.at("corpus"), "test");
+  const Checkpoint c = model.to_checkpoint();
+  EXPECT_EQ(c.metadata.at("model.kind"), "generator");
+  ASSERT_NE(c.find("generator.fc.weight"), nullptr);
+  ASSERT_NE(c.find("critic.fc.weight"), nullptr);
+  const auto a = model.generate(kHeavyBalanced, 3, 2);
+  const auto b = loaded.generate(kHeavyBalanced, 3, 2);
+  EXPECT_EQ(a[1].trial.positions, b[1].trial.positions);
+  Checkpoint wrong = c;
+  wrong.metadata["model.kind"] = "classifier";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(wrong, "x.ckpt"); }), HasSubstr("not a generator"));
+}
+
+TEST(GeneratorModelTest, GenerationIsDeterministicInMetresAndResamplesInRealTime) {
+  const GeneratorModel model = fitted_model();
+  const auto a = model.generate(kHeavyBalanced, 42, 3);
+  const auto b = model.generate(kHeavyBalanced, 42, 3);
+  const auto other = model.generate(kHeavyBalanced, 43, 3);
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[0].trial.frames, 32);
+  EXPECT_EQ(a[0].trial.markers(), kMarkerCount);
+  EXPECT_EQ(a[0].trial.labels.weight, "heavy");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(0, std::memcmp(a[i].trial.positions.data(), b[i].trial.positions.data(),
+                             a[i].trial.positions.size() * sizeof(double)));
+    EXPECT_EQ(a[i].duration_s, b[i].duration_s);
+    EXPECT_NE(a[i].trial.positions, other[i].trial.positions);
+  }
+  EXPECT_NE(a[0].trial.positions, a[1].trial.positions);
+  // Motion i's random draws do not depend on count (its bits may: the GEMM blocking follows the batch size).
+  const auto single = model.generate(kHeavyBalanced, 42, 1);
+  EXPECT_EQ(single[0].duration_s, a[0].duration_s);
+  for (std::size_t k = 0; k < single[0].trial.positions.size(); ++k) {
+    ASSERT_NEAR(single[0].trial.positions[k], a[0].trial.positions[k], 1e-4);
+  }
+  // Metres: the normalisation is undone, so values are near the data's scale (bowl height ~0.75 m).
+  const int64_t bowl = a[0].trial.marker_index("BOWL");
+  EXPECT_LT(std::abs(a[0].trial.at(0, bowl, 2)), 20.0);
+  EXPECT_GT(a[0].duration_s, 0.0);
+  const auto rt = model.generate(kHeavyBalanced, 42, 1, 100.0);
+  EXPECT_EQ(rt[0].trial.frames, static_cast<int64_t>(std::floor(a[0].duration_s * 100.0)) + 1);
+  EXPECT_DOUBLE_EQ(rt[0].trial.frame_rate_hz, 100.0);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_DOUBLE_EQ(rt[0].trial.at(0, 0, axis), single[0].trial.at(0, 0, axis));
+  EXPECT_THAT(error_of([&] {
+                model.generate({{"weight", "light"}, {"balance", "balanced"}}, 1, 1);
+              }),
+              HasSubstr("heavy,heavier,heaviest"));
+}
+
+TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {
+  const DurationModel m = DurationModel::fit({0, 0, 1}, {2.0, 8.0, 3.0}, 3);
+  EXPECT_NEAR(m.median_s(0), 4.0, 1e-12);  // exp(mean(log 2, log 8))
+  EXPECT_NEAR(m.median_s(1), std::exp((std::log(2.0) + std::log(8.0) + std::log(3.0)) / 3), 1e-12);
+  EXPECT_DOUBLE_EQ(m.sample(0, 100.0), 8.0);  // clamped to the observed range
+  std::map<std::string, std::string> meta;
+  m.write_metadata(meta);
+  EXPECT_EQ(DurationModel::from_metadata(meta), m);
+}
+
+// ---- training
+
+TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
+  for (GanVariant v : {GanVariant::kWganGp, GanVariant::kDcgan}) {
+    GeneratorModel model = fitted_model(v);
+    AugmentationOptions a;
+    a.copies = 2;
+    const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+    GanTrainingOptions o;
+    o.epochs = 2;
+    o.batch_size = 4;
+    o.n_critic = 2;
+    int reports = 0, checkpoints = 0;
+    const GanTrainingResult r = train_gan(
+        model, set, o, [&](const TrainingProgress&) { ++reports; }, {},
+        [&](const TrainingProgress&) { ++checkpoints; });
+    EXPECT_EQ(r.epochs_run, 2);
+    EXPECT_EQ(r.critic_steps, 6);  // 12 samples / 4 per batch, 2 epochs
+    EXPECT_EQ(r.generator_steps, 3);
+    EXPECT_EQ(reports, 2);
+    EXPECT_EQ(checkpoints, 2);
+    for (const char* k : {"critic_loss", "wasserstein", "gradient_penalty", "generator_loss"}) {
+      EXPECT_TRUE(std::isfinite(r.history.back().metrics.at(k))) << to_string(v) << " " << k;
+    }
+    EXPECT_FALSE(model.generator().training());
+    std::stop_source stop;
+    stop.request_stop();
+    const GanTrainingResult stopped = train_gan(model, set, o, {}, stop.get_token());
+    EXPECT_TRUE(stopped.stopped);
+    EXPECT_EQ(stopped.critic_steps, 0);
+  }
+}
+
+// ---- metrics
+
+TEST(GeneratorMetricsTest, FrechetDistance) {
+  Eigen::MatrixXd a(200, 3);
+  Rng rng(1);
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) a(i, j) = standard_normal(rng) * (j + 1);
+  EXPECT_NEAR(frechet_distance(a, a), 0.0, 1e-8);
+  Eigen::MatrixXd shifted = a;
+  shifted.col(0).array() += 2.0;
+  EXPECT_NEAR(frechet_distance(a, shifted), 4.0, 1e-6);  // covariance unchanged: |delta mu|^2
+  EXPECT_GT(frechet_distance(a, 1.5 * a), 0.1);
+  // 1-D by hand: (mu1 - mu2)^2 + v1 + v2 - 2 sqrt(v1 v2).
+  Eigen::MatrixXd x(4, 1), y(3, 1);
+  x << 1, 2, 3, 4;  // mean 2.5, unbiased variance 5/3
+  y << 0, 0, 3;     // mean 1, variance 3
+  const double v1 = 5.0 / 3.0, v2 = 3.0;
+  EXPECT_NEAR(frechet_distance(x, y), 1.5 * 1.5 + v1 + v2 - 2 * std::sqrt(v1 * v2), 1e-12);
+}
+
+TEST(GeneratorMetricsTest, DiversityAndMultimodality) {
+  Eigen::MatrixXd f(4, 1);
+  f << 0, 1, 10, 11;
+  EXPECT_NEAR(feature_multimodality(f, {0, 0, 1, 1}, 20, 1), 1.0, 1e-12);
+  const double d = feature_diversity(f, 200, 1);
+  EXPECT_GT(d, 1.0);
+  EXPECT_LT(d, 11.0);
+}
+
+TEST(GeneratorMetricsTest, BowlThroughTorsoIsImpossible) {
+  Trial t = make_synthetic_carry();
+  EXPECT_EQ(bowl_inside_torso_frame(t), -1);
+  PlausibilityStats ok = plausibility({t});
+  EXPECT_EQ(ok.impossible_rate, 0.0);
+  EXPECT_LT(ok.head_rigid_std_m, 0.01);
+  EXPECT_GT(ok.bowl_hand_distance_m, 0.0);
+  EXPECT_LT(ok.bowl_hand_distance_m, 0.3);
+  // Move the bowl into the middle of the torso for a few frames.
+  const int64_t bowl = t.marker_index("BOWL");
+  for (int64_t f = 200; f < 210; ++f) {
+    for (int axis = 0; axis < 3; ++axis) {
+      double centre = 0;
+      for (const char* m : {"LSHO", "RSHO", "LASI", "RASI", "LPSI", "RPSI"}) centre += t.at(f, t.marker_index(m), axis);
+      t.at(f, bowl, axis) = centre / 6;
+    }
+  }
+  EXPECT_EQ(bowl_inside_torso_frame(t), 200);
+  EXPECT_EQ(plausibility({t, make_synthetic_carry()}).impossible_rate, 0.5);
+}
+
+}  // namespace
+}  // namespace motion

@@ -1,0 +1,357 @@
+#include "core/generate/generator_model.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/autograd/grad_mode.h"
+#include "core/mocap/markers.h"
+#include "core/mocap/sampling.h"
+
+namespace motion {
+namespace {
+
+constexpr int64_t kGenerateChunk = 64;
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+double parse_double(const std::string& s, const std::string& key) {
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    throw std::invalid_argument("metadata '" + key + "': '" + s + "' is not a number");
+  }
+  return v;
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
+template <typename T>
+std::string join_numbers(const std::vector<T>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if constexpr (std::is_floating_point_v<T>) {
+      s += (i ? "," : "") + format_double(v[i]);
+    } else {
+      s += (i ? "," : "") + std::to_string(v[i]);
+    }
+  }
+  return s;
+}
+
+const std::string& required(const std::map<std::string, std::string>& m, const std::string& key) {
+  const auto it = m.find(key);
+  if (it == m.end()) throw std::invalid_argument("metadata '" + key + "' is missing");
+  return it->second;
+}
+
+std::vector<double> parse_list(const std::map<std::string, std::string>& m, const std::string& key, std::size_t n) {
+  std::vector<double> out;
+  for (const auto& item : split_commas(required(m, key))) out.push_back(parse_double(item, key));
+  if (out.size() != n) throw std::invalid_argument("metadata '" + key + "': expected " + std::to_string(n) + " values");
+  return out;
+}
+
+GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant variant) {
+  GeneratorConfig c;
+  c.cond_dim = schema.dim();
+  c.batch_norm = variant != GanVariant::kWganGp;
+  return c;
+}
+
+CriticConfig critic_config(const ConditionSchema& schema, GanVariant variant) {
+  CriticConfig c;
+  c.cond_dim = schema.dim();
+  c.batch_norm = variant == GanVariant::kDcgan;
+  return c;
+}
+
+void copy_state(const Module<float>& from, const Module<float>& to, const std::string& what) {
+  const auto a = from.state();
+  const auto b = to.state();
+  Checkpoint c;
+  for (const auto& [name, t] : a) c.tensors.emplace_back(name, t);
+  try {
+    assign_named_tensors(c, b);
+  } catch (const CheckpointError& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+std::string to_string(GanVariant v) {
+  switch (v) {
+    case GanVariant::kWganGp:
+      return "wgan-gp";
+    case GanVariant::kWganGpBn:
+      return "wgan-gp-bn";
+    case GanVariant::kDcgan:
+      return "dcgan";
+  }
+  return "?";
+}
+
+GanVariant parse_gan_variant(const std::string& name) {
+  if (name == "wgan-gp") return GanVariant::kWganGp;
+  if (name == "wgan-gp-bn") return GanVariant::kWganGpBn;
+  if (name == "dcgan") return GanVariant::kDcgan;
+  throw std::invalid_argument("unknown generator variant '" + name + "' (wgan-gp, wgan-gp-bn, dcgan)");
+}
+
+double standard_normal(Rng& rng) {
+  const double u1 = 1.0 - uniform01(rng);  // (0, 1]
+  const double u2 = uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+// ---- DurationModel
+
+DurationModel DurationModel::fit(const std::vector<int64_t>& cells, const std::vector<double>& durations_s,
+                                 int64_t cell_count) {
+  if (cells.size() != durations_s.size() || cells.empty() || cell_count < 1) {
+    throw std::invalid_argument("DurationModel::fit: need one cell per duration and at least one duration");
+  }
+  DurationModel m;
+  const auto n = static_cast<std::size_t>(cell_count);
+  std::vector<double> sum(n, 0), sum_sq(n, 0);
+  m.count_.assign(n, 0);
+  double all = 0, all_sq = 0;
+  m.min_s_ = durations_s.front();
+  m.max_s_ = durations_s.front();
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (!(durations_s[i] > 0) || !std::isfinite(durations_s[i])) {
+      throw std::invalid_argument("DurationModel::fit: durations must be positive");
+    }
+    if (cells[i] < 0 || cells[i] >= cell_count) throw std::invalid_argument("DurationModel::fit: cell out of range");
+    const double l = std::log(durations_s[i]);
+    const auto c = static_cast<std::size_t>(cells[i]);
+    sum[c] += l;
+    sum_sq[c] += l * l;
+    ++m.count_[c];
+    all += l;
+    all_sq += l * l;
+    m.min_s_ = std::min(m.min_s_, durations_s[i]);
+    m.max_s_ = std::max(m.max_s_, durations_s[i]);
+  }
+  const auto total = static_cast<double>(cells.size());
+  const double pooled_mean = all / total;
+  const double pooled_std = std::sqrt(std::max(0.0, all_sq / total - pooled_mean * pooled_mean));
+  for (std::size_t c = 0; c < n; ++c) {
+    if (m.count_[c] >= 2) {
+      const auto k = static_cast<double>(m.count_[c]);
+      const double mean = sum[c] / k;
+      m.mean_log_.push_back(mean);
+      m.std_log_.push_back(std::sqrt(std::max(0.0, sum_sq[c] / k - mean * mean)));
+    } else {
+      m.mean_log_.push_back(pooled_mean);
+      m.std_log_.push_back(pooled_std);
+    }
+  }
+  return m;
+}
+
+double DurationModel::sample(int64_t cell, double normal) const {
+  if (cell < 0 || cell >= cell_count()) throw std::out_of_range("DurationModel: cell out of range");
+  const auto c = static_cast<std::size_t>(cell);
+  return std::clamp(std::exp(mean_log_[c] + std_log_[c] * normal), min_s_, max_s_);
+}
+
+double DurationModel::median_s(int64_t cell) const { return sample(cell, 0.0); }
+
+void DurationModel::write_metadata(std::map<std::string, std::string>& metadata) const {
+  metadata["duration.model"] = "lognormal-per-cell";
+  metadata["duration.cells"] = std::to_string(cell_count());
+  metadata["duration.mean_log"] = join_numbers(mean_log_);
+  metadata["duration.std_log"] = join_numbers(std_log_);
+  metadata["duration.count"] = join_numbers(count_);
+  metadata["duration.min_s"] = format_double(min_s_);
+  metadata["duration.max_s"] = format_double(max_s_);
+}
+
+DurationModel DurationModel::from_metadata(const std::map<std::string, std::string>& metadata) {
+  if (required(metadata, "duration.model") != "lognormal-per-cell") {
+    throw std::invalid_argument("metadata 'duration.model': unknown model '" + metadata.at("duration.model") + "'");
+  }
+  const double cells = parse_double(required(metadata, "duration.cells"), "duration.cells");
+  if (!(cells >= 1 && cells <= 1e6)) throw std::invalid_argument("metadata 'duration.cells' out of range");
+  const auto n = static_cast<std::size_t>(cells);
+  DurationModel m;
+  m.mean_log_ = parse_list(metadata, "duration.mean_log", n);
+  m.std_log_ = parse_list(metadata, "duration.std_log", n);
+  for (double c : parse_list(metadata, "duration.count", n)) m.count_.push_back(static_cast<int64_t>(c));
+  m.min_s_ = parse_double(required(metadata, "duration.min_s"), "duration.min_s");
+  m.max_s_ = parse_double(required(metadata, "duration.max_s"), "duration.max_s");
+  if (!(m.min_s_ > 0 && m.max_s_ >= m.min_s_)) throw std::invalid_argument("metadata 'duration.min_s/max_s' invalid");
+  return m;
+}
+
+// ---- GeneratorModel
+
+GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed)
+    : schema_(std::move(schema)), variant_(variant) {
+  Rng rng(init_seed);
+  generator_ = std::make_shared<Generator<float>>(generator_config(schema_, variant_), rng);
+  critic_ = std::make_shared<Critic<float>>(critic_config(schema_, variant_), rng);
+  generator_->set_training(false);
+  critic_->set_training(false);
+}
+
+std::vector<GeneratedMotion> GeneratorModel::generate(const ConditionLabels& labels, uint64_t seed, int64_t count,
+                                                      double output_rate_hz) const {
+  if (count < 0) throw std::invalid_argument("generate: count must be >= 0");
+  schema_.encode(labels);  // validate before any work
+  std::vector<ConditionLabels> all(static_cast<std::size_t>(count), labels);
+  std::vector<uint64_t> seeds;
+  for (int64_t i = 0; i < count; ++i) seeds.push_back(derive_seed(seed, static_cast<uint64_t>(i)));
+  return generate_from(all, seeds, output_rate_hz);
+}
+
+std::vector<GeneratedMotion> GeneratorModel::generate_each(const std::vector<ConditionLabels>& labels,
+                                                           uint64_t seed) const {
+  std::vector<uint64_t> seeds;
+  for (std::size_t i = 0; i < labels.size(); ++i) seeds.push_back(derive_seed(seed, i));
+  return generate_from(labels, seeds, 0);
+}
+
+std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& labels,
+                                                           const std::vector<uint64_t>& seeds,
+                                                           double output_rate_hz) const {
+  if (normalization.features() != kFeatureCount) {
+    throw std::logic_error("generate: the model has no normalisation statistics (untrained)");
+  }
+  if (!durations.fitted()) throw std::logic_error("generate: the model has no duration model (untrained)");
+  if (generator_->training()) throw std::logic_error("generate: the generator is in training mode");
+  if (!(output_rate_hz >= 0) || output_rate_hz > 10000) {
+    throw std::invalid_argument("generate: output rate must be in (0, 10000] Hz, or 0 for the 32 frames");
+  }
+  NoGradGuard no_grad;
+  const int64_t n = static_cast<int64_t>(labels.size());
+  const int64_t zd = z_dim(), cd = schema_.dim();
+  std::vector<GeneratedMotion> out;
+  out.reserve(labels.size());
+  for (int64_t begin = 0; begin < n; begin += kGenerateChunk) {
+    const int64_t b = std::min(kGenerateChunk, n - begin);
+    TensorF z = TensorF::empty({b, zd});
+    TensorF y = cd > 0 ? TensorF::empty({b, cd}) : TensorF();
+    std::vector<double> duration(static_cast<std::size_t>(b));
+    for (int64_t i = 0; i < b; ++i) {
+      const auto k = static_cast<std::size_t>(begin + i);
+      Rng rng(seeds[k]);
+      for (int64_t j = 0; j < zd; ++j) z.data()[i * zd + j] = static_cast<float>(standard_normal(rng));
+      const double normal = standard_normal(rng);
+      if (cd > 0) {
+        const std::vector<float> c = schema_.encode(labels[k]);
+        std::copy(c.begin(), c.end(), y.data() + i * cd);
+      }
+      duration[static_cast<std::size_t>(i)] = durations.sample(schema_.cell_index(labels[k]), normal);
+    }
+    const TensorF x = generator_->forward(z, y);
+    const int64_t frames = x.shape()[1];
+    for (int64_t i = 0; i < b; ++i) {
+      FeatureMatrix f(frames, kFeatureCount);
+      std::copy_n(x.data() + i * frames * kFeatureCount, frames * kFeatureCount, f.data());
+      normalization.invert(f);
+      const double d = duration[static_cast<std::size_t>(i)];
+      const auto k = static_cast<std::size_t>(begin + i);
+      Trial t = from_feature_matrix(f, static_cast<double>(frames - 1) / d, "generated-" + std::to_string(k));
+      for (const auto& [field, value] : labels[k]) trial_label(t.labels, field) = value;
+      if (output_rate_hz > 0) {
+        std::vector<double> times;
+        const auto count = static_cast<int64_t>(std::floor(d * output_rate_hz)) + 1;
+        for (int64_t j = 0; j < count; ++j) times.push_back(static_cast<double>(j) / output_rate_hz);
+        Trial resampled = sample_at_times(t, times, output_rate_hz);
+        resampled.labels = t.labels;
+        resampled.id = t.id;
+        t = std::move(resampled);
+      }
+      out.push_back({std::move(t), d, labels[k]});
+    }
+  }
+  return out;
+}
+
+Checkpoint GeneratorModel::to_checkpoint() const {
+  Checkpoint c;
+  for (const auto& [name, t] : generator_->state()) c.tensors.emplace_back("generator." + name, t.clone());
+  for (const auto& [name, t] : critic_->state()) c.tensors.emplace_back("critic." + name, t.clone());
+  c.metadata["model.kind"] = "generator";
+  c.metadata["generator.variant"] = to_string(variant_);
+  c.metadata["generator.z_dim"] = std::to_string(z_dim());
+  c.metadata["generator.frames"] = std::to_string(kStudySequenceFrames);
+  schema_.write_metadata(c.metadata);
+  if (normalization.features() > 0) normalization.write_metadata(c.metadata);
+  if (durations.fitted()) durations.write_metadata(c.metadata);
+  for (const auto& [key, value] : provenance) c.metadata["provenance." + key] = value;
+  return c;
+}
+
+GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::string& source) {
+  const auto kind = c.metadata.find("model.kind");
+  if (kind == c.metadata.end()) throw CheckpointError("checkpoint '" + source + "': metadata 'model.kind' is missing");
+  if (kind->second != "generator") {
+    throw CheckpointError("checkpoint '" + source + "' holds a '" + kind->second + "' model, not a generator");
+  }
+  try {
+    const GanVariant variant = parse_gan_variant(required(c.metadata, "generator.variant"));
+    if (required(c.metadata, "generator.z_dim") != "100") {
+      throw std::invalid_argument("generator.z_dim must be 100 (the reference generator)");
+    }
+    GeneratorModel model(ConditionSchema::from_metadata(c.metadata), variant, 0);
+    if (c.metadata.count("normalization.features")) {
+      model.normalization = FeatureNormalization::from_metadata(c.metadata);
+      if (model.normalization.features() != kFeatureCount) {
+        throw std::invalid_argument("normalisation has " + std::to_string(model.normalization.features()) +
+                                    " features, expected 48");
+      }
+    }
+    if (c.metadata.count("duration.model")) {
+      model.durations = DurationModel::from_metadata(c.metadata);
+      if (model.durations.cell_count() != model.schema_.cell_count()) {
+        throw std::invalid_argument("duration model has " + std::to_string(model.durations.cell_count()) +
+                                    " cells, the schema " + std::to_string(model.schema_.cell_count()));
+      }
+    }
+    for (const auto& [key, value] : c.metadata) {
+      if (key.rfind("provenance.", 0) == 0) model.provenance[key.substr(11)] = value;
+    }
+    std::vector<std::pair<std::string, TensorF>> destinations;
+    for (const auto& [name, t] : model.generator_->state()) destinations.emplace_back("generator." + name, t);
+    for (const auto& [name, t] : model.critic_->state()) destinations.emplace_back("critic." + name, t);
+    assign_named_tensors(c, destinations);
+    return model;
+  } catch (const CheckpointError& e) {
+    throw CheckpointError("checkpoint '" + source + "': " + e.what());
+  } catch (const std::exception& e) {
+    throw CheckpointError("checkpoint '" + source + "': " + e.what());
+  }
+}
+
+void GeneratorModel::save(const std::string& path) const { save_checkpoint(path, to_checkpoint()); }
+
+GeneratorModel GeneratorModel::load(const std::string& path) { return from_checkpoint(load_checkpoint(path), path); }
+
+void GeneratorModel::load_weights(const GeneratorModel& other) {
+  if (!(other.schema_ == schema_) || other.variant_ != variant_) {
+    throw CheckpointError("cannot resume: the checkpoint is a " + to_string(other.variant_) + " model with schema " +
+                          other.schema_.describe() + ", this run is " + to_string(variant_) + " with " +
+                          schema_.describe());
+  }
+  copy_state(*other.generator_, *generator_, "generator");
+  copy_state(*other.critic_, *critic_, "critic");
+}
+
+}  // namespace motion

@@ -1,0 +1,142 @@
+// A trained motion generator as the product ships it (study chapter 6): the
+// generator and critic networks of spec/architectures.md (the critic is kept
+// so training can resume), the condition schema, the z-score statistics of
+// the training data, a duration model and the provenance, in one checkpoint:
+//   tensors   generator.<name>, critic.<name> (Module state names, batch-norm
+//             buffers included)
+//   metadata  model.kind = generator, generator.variant = wgan-gp |
+//             wgan-gp-bn | dcgan, generator.z_dim, condition.* (schema),
+//             normalization.*, duration.*, provenance.*
+//
+// Duration. The networks are the reference ones, unchanged (so their
+// weights stay loadable and comparable with the goldens). The duration of
+// the carry, which synthesis sampling otherwise loses (the study's
+// "pinching"), is modelled separately and simply: per condition cell (every
+// combination of the schema's values) a log-normal fitted to the durations of
+// the genuine training trials (mean and population standard deviation of
+// log(duration_s)); a cell with fewer than two trials uses the pooled fit.
+// A generated motion's duration is drawn from its cell's log-normal with the
+// same seeded generator as its z, clamped to the observed [min, max]. It is
+// therefore conditioned on the labels but independent of the particular
+// motion the generator produced for z: an honest first step, not a learned
+// joint model.
+//
+// Determinism. generate() draws every random number from its own
+// std::mt19937_64 seeded with the caller's seed, through the raw 64-bit
+// output (uniform01 of random_draws.h and Box-Muller), never from
+// implementation-defined std:: distributions: motion i of a call uses
+// mt19937_64(derive_seed(seed, i)), z_dim normals for z and then one normal
+// for the duration (so motion i's random numbers, and its duration, do not
+// depend on count; its positions agree only to float rounding, since the
+// GEMM's blocking follows the batch size). The network runs in fixed chunks
+// of 64 motions. Same model, labels, seed, count (and build and thread
+// count) -> bit-identical motions.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/generate/condition_schema.h"
+#include "core/io/checkpoint.h"
+#include "core/mocap/normalization.h"
+#include "core/mocap/random_draws.h"
+#include "core/models/critic.h"
+#include "core/models/generator.h"
+
+namespace motion {
+
+// The study's configurations (chapter 6):
+//   kWganGp    WGAN-GP, no batch norm anywhere (the study's choice);
+//   kWganGpBn  WGAN-GP with batch norm in the generator (ablation, 6.2.2);
+//   kDcgan     batch norm in generator and discriminator, BCE with a sigmoid
+//              output (on the logits) and real labels 0.9 (ablation, 6.1).
+enum class GanVariant { kWganGp, kWganGpBn, kDcgan };
+std::string to_string(GanVariant variant);
+GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_argument
+
+// One standard normal from two raw draws (Box-Muller, cosine branch; the
+// sine branch is discarded so every normal costs exactly two draws).
+double standard_normal(Rng& rng);
+
+// Per-cell log-normal of the motion duration (see the header comment).
+class DurationModel {
+ public:
+  DurationModel() = default;
+  // cells[i] in [0, cell_count), durations_s[i] > 0.
+  static DurationModel fit(const std::vector<int64_t>& cells, const std::vector<double>& durations_s,
+                           int64_t cell_count);
+  bool fitted() const { return !mean_log_.empty(); }
+  int64_t cell_count() const { return static_cast<int64_t>(mean_log_.size()); }
+  // exp(mean_log + std_log * normal), clamped to [min_s, max_s].
+  double sample(int64_t cell, double normal) const;
+  double median_s(int64_t cell) const;
+
+  void write_metadata(std::map<std::string, std::string>& metadata) const;                 // "duration.*"
+  static DurationModel from_metadata(const std::map<std::string, std::string>& metadata);  // std::invalid_argument
+  bool operator==(const DurationModel&) const = default;
+
+ private:
+  std::vector<double> mean_log_, std_log_;
+  std::vector<int64_t> count_;
+  double min_s_ = 0, max_s_ = 0;
+};
+
+struct GeneratedMotion {
+  Trial trial;        // canonical 16 markers in metres; 32 frames over the duration, or resampled
+  double duration_s;  // of the carry
+  ConditionLabels labels;
+};
+
+class GeneratorModel {
+ public:
+  // Fresh networks (PyTorch-default initialisation from init_seed), eval mode.
+  GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed);
+
+  const ConditionSchema& schema() const { return schema_; }
+  GanVariant variant() const { return variant_; }
+  int64_t z_dim() const { return generator_->config().z_dim; }
+  Generator<float>& generator() const { return *generator_; }
+  Critic<float>& critic() const { return *critic_; }
+
+  FeatureNormalization normalization;  // of the training data (48 features)
+  DurationModel durations;
+  std::map<std::string, std::string> provenance;  // provenance.<key>
+
+  // `count` motions for `labels` (empty for an unconditional model). With
+  // output_rate_hz > 0 the 32 frames are resampled over duration_s at that
+  // rate (linear interpolation, floor(duration * rate) + 1 frames), so the
+  // motion plays back in real time; otherwise the trial holds the 32 frames
+  // at rate 31 / duration_s (as sample_synthesis). Thread-safe (eval mode, no
+  // graph); throws std::invalid_argument for bad labels (condition_schema.h)
+  // and std::logic_error for a model without normalisation.
+  std::vector<GeneratedMotion> generate(const ConditionLabels& labels, uint64_t seed, int64_t count,
+                                        double output_rate_hz = 0) const;
+  // The same for a batch of (possibly different) labels, one motion each,
+  // motion i from derive_seed(seed, i); used by the evaluation.
+  std::vector<GeneratedMotion> generate_each(const std::vector<ConditionLabels>& labels, uint64_t seed) const;
+
+  Checkpoint to_checkpoint() const;
+  // Throws CheckpointError (naming `source`) for a checkpoint that is not a
+  // generator, has malformed settings, or whose tensors do not fit.
+  static GeneratorModel from_checkpoint(const Checkpoint& checkpoint, const std::string& source);
+  void save(const std::string& path) const;  // atomic
+  static GeneratorModel load(const std::string& path);
+
+  // Copies the weights (and buffers) of `other`, which must have the same
+  // schema and variant (for resuming); CheckpointError otherwise.
+  void load_weights(const GeneratorModel& other);
+
+ private:
+  std::vector<GeneratedMotion> generate_from(const std::vector<ConditionLabels>& labels,
+                                             const std::vector<uint64_t>& seeds, double output_rate_hz) const;
+
+  ConditionSchema schema_;
+  GanVariant variant_;
+  std::shared_ptr<Generator<float>> generator_;
+  std::shared_ptr<Critic<float>> critic_;
+};
+
+}  // namespace motion

@@ -1,0 +1,299 @@
+#include "core/generate/wgan_trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include "core/autograd/engine.h"
+#include "core/autograd/grad_mode.h"
+#include "core/classify/classification_preprocessing.h"
+#include "core/mocap/markers.h"
+#include "core/mocap/splits.h"
+#include "core/ops/ops.h"
+#include "core/optim/optimizer.h"
+#include "core/parallel/thread_pool.h"
+
+namespace motion {
+
+SynthesisCorpus prepare_synthesis_corpus(const std::vector<Trial>& trials,
+                                         const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<std::optional<SynthesisTrial>> prepared(trials.size());
+  std::vector<std::string> errors(trials.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  const ClassificationPreprocessing preprocessing;
+  parallel_for(static_cast<int64_t>(trials.size()), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Trial& t = trials[k];
+      try {
+        const PreparedSequence p = prepare_for_classification(t, preprocessing);
+        const SynthesisSample s = sample_synthesis(p.canonical, p.window);
+        FeatureMatrix f = to_feature_matrix(s.sequence);
+        if (!f.allFinite()) throw std::invalid_argument("gap left in the synthesis-sampled frames");
+        if (!(s.duration_s > 0)) throw std::invalid_argument("motion window of zero duration");
+        prepared[k] = SynthesisTrial{t.id, t.labels, std::move(f), s.duration_s, rotation_pivot(p.canonical)};
+      } catch (const std::exception& e) {
+        errors[k] = t.id + ": " + e.what();
+      }
+      if (progress) {
+        std::lock_guard lock(progress_mutex);
+        progress(++done, trials.size());
+      }
+    }
+  });
+  SynthesisCorpus corpus;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (prepared[i]) {
+      corpus.trials.push_back(std::move(*prepared[i]));
+    } else {
+      corpus.rejected.push_back(errors[i]);
+    }
+  }
+  return corpus;
+}
+
+SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, const std::vector<std::string>& held_out) {
+  SynthesisSplit split;
+  split.held_out = held_out;
+  const std::set<std::string> out(held_out.begin(), held_out.end());
+  for (const auto& t : corpus.trials) (out.count(t.labels.participant) ? split.test : split.train).push_back(&t);
+  return split;
+}
+
+SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, int held_out_participants, uint64_t seed) {
+  if (held_out_participants <= 0) return split_synthesis_corpus(corpus, std::vector<std::string>{});
+  std::vector<std::string> participants;
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < corpus.trials.size(); ++i) {
+    participants.push_back(corpus.trials[i].labels.participant);
+    indices.push_back(i);
+  }
+  std::vector<std::string> chosen;
+  leave_participants_out(participants, indices, static_cast<std::size_t>(held_out_participants), seed, &chosen);
+  return split_synthesis_corpus(corpus, chosen);
+}
+
+GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
+                                      const AugmentationOptions& augmentation, uint64_t seed,
+                                      FeatureNormalization& normalization) {
+  if (trials.empty()) throw std::invalid_argument("build_gan_training_set: no training trials");
+  std::vector<FeatureMatrix> features;
+  GanTrainingSet set;
+  std::vector<std::vector<float>> conditions;
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const SynthesisTrial& t = *trials[k];
+    ConditionLabels labels;
+    try {
+      labels = schema.labels_of(t.labels);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("trial '" + t.id + "': " + e.what());
+    }
+    const std::vector<float> y = schema.encode(labels);
+    const int64_t cell = schema.cell_index(labels);
+    const Trial window =
+        from_feature_matrix(t.features, static_cast<double>(t.features.rows() - 1) / t.duration_s, t.id);
+    Rng rng(derive_seed(seed, k));
+    const int copies = std::max(1, augmentation.copies);
+    for (int copy = 0; copy < copies; ++copy) {
+      const AugmentationParams params = draw_augmentation(rng, augmentation);
+      if (copy == 0 && (augmentation.keep_original || copies == 1)) {
+        features.push_back(t.features);
+      } else {
+        features.push_back(to_feature_matrix(apply_augmentation(window, params, t.rotation_pivot)));
+      }
+      conditions.push_back(y);
+      set.cells.push_back(cell);
+    }
+  }
+  if (normalization.features() == 0) normalization = FeatureNormalization::fit(features);
+  const auto n = static_cast<int64_t>(features.size());
+  const int64_t frames = features.front().rows();
+  set.x = TensorF::empty({n, frames, kFeatureCount});
+  for (int64_t i = 0; i < n; ++i) {
+    float* dst = set.x.data() + i * frames * kFeatureCount;
+    std::copy_n(features[static_cast<std::size_t>(i)].data(), frames * kFeatureCount, dst);
+    normalization.apply(dst, frames);
+  }
+  const int64_t c = schema.dim();
+  if (c > 0) {
+    set.y = TensorF::empty({n, c});
+    for (int64_t i = 0; i < n; ++i) {
+      std::copy_n(conditions[static_cast<std::size_t>(i)].data(), c, set.y.data() + i * c);
+    }
+  }
+  return set;
+}
+
+DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema) {
+  std::vector<int64_t> cells;
+  std::vector<double> durations;
+  for (const SynthesisTrial* t : trials) {
+    cells.push_back(schema.cell_index(schema.labels_of(t->labels)));
+    durations.push_back(t->duration_s);
+  }
+  return DurationModel::fit(cells, durations, schema.cell_count());
+}
+
+namespace {
+
+// Rows of x (and y) as a batch.
+TensorF rows_of(const TensorF& src, const std::vector<int64_t>& rows) {
+  Shape shape = src.shape();
+  int64_t row_size = 1;
+  for (std::size_t d = 1; d < shape.size(); ++d) row_size *= shape[d];
+  shape[0] = static_cast<int64_t>(rows.size());
+  TensorF out = TensorF::empty(shape);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::copy_n(src.data() + rows[i] * row_size, row_size, out.data() + static_cast<int64_t>(i) * row_size);
+  }
+  return out;
+}
+
+TensorF normal_tensor(const Shape& shape, Rng& rng) {
+  TensorF t = TensorF::empty(shape);
+  for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = static_cast<float>(standard_normal(rng));
+  return t;
+}
+
+// Puts both networks back into eval mode however train_gan exits.
+struct EvalModeOnExit {
+  GeneratorModel& model;
+  ~EvalModeOnExit() {
+    model.generator().set_training(false);
+    model.critic().set_training(false);
+  }
+};
+
+}  // namespace
+
+GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
+                            const TrainingCallback& progress, std::stop_token stop,
+                            const std::function<void(const TrainingProgress&)>& on_epoch) {
+  const int64_t n = data.size();
+  const int64_t c = model.schema().dim();
+  if (n == 0 || !data.x.defined() || data.x.shape().size() != 3 || data.x.shape()[0] != n) {
+    throw std::invalid_argument("train_gan: empty or malformed training set");
+  }
+  if ((c > 0) != data.y.defined() || (c > 0 && (data.y.shape()[0] != n || data.y.shape()[1] != c))) {
+    throw std::invalid_argument(
+        "train_gan: condition vectors do not match the model's schema (c = " + std::to_string(c) + ")");
+  }
+  if (options.batch_size < 1 || options.n_critic < 1 || options.epochs < 0) {
+    throw std::invalid_argument("train_gan: batch size and n_critic must be >= 1");
+  }
+  Generator<float>& g = model.generator();
+  Critic<float>& d = model.critic();
+  EvalModeOnExit eval_on_exit{model};
+  g.set_training(true);
+  d.set_training(true);
+  const AdamOptions adam{options.learning_rate, options.beta1, options.beta2, 1e-8};
+  Adam<float> g_opt(g.parameters(), adam);
+  Adam<float> d_opt(d.parameters(), adam);
+  const bool dcgan = model.variant() == GanVariant::kDcgan;
+  const float lambda = static_cast<float>(options.gp_lambda);
+
+  Rng rng(options.seed);
+  const int64_t batch = std::min(options.batch_size, n);
+  const int64_t batches_per_epoch = std::max<int64_t>(1, n / batch);
+  std::vector<int64_t> order(static_cast<std::size_t>(n));
+  for (int64_t i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+
+  GanTrainingResult result;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const int64_t zd = model.z_dim();
+  int since_generator = 0;
+  for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
+    portable_shuffle(order, rng);
+    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0;
+    int64_t critic_steps = 0, generator_steps = 0;
+    const double epoch_start = elapsed();
+    for (int64_t b = 0; b < batches_per_epoch; ++b) {
+      if (stop.stop_requested() || (options.max_critic_steps > 0 && result.critic_steps >= options.max_critic_steps)) {
+        result.stopped = true;
+        break;
+      }
+      const std::vector<int64_t> rows(order.begin() + b * batch, order.begin() + (b + 1) * batch);
+      const TensorF real = rows_of(data.x, rows);
+      const TensorF y = c > 0 ? rows_of(data.y, rows) : TensorF();
+      // ---- critic step
+      TensorF fake;
+      {
+        NoGradGuard no_grad;
+        fake = g.forward(normal_tensor({batch, zd}, rng), y);
+      }
+      const TensorF d_real = d.forward(real, y);
+      const TensorF d_fake = d.forward(fake, y);
+      TensorF loss, gp;
+      if (dcgan) {
+        loss = add(bce_with_logits(d_real, TensorF::full(d_real.shape(), static_cast<float>(options.real_label))),
+                   bce_with_logits(d_fake, TensorF::zeros(d_fake.shape())));
+      } else {
+        TensorF eps = TensorF::empty({batch, 1, 1});
+        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
+        gp = gradient_penalty(d, real, fake, y, eps);
+        loss = add(sub(mean(d_fake), mean(d_real)), mul_scalar(gp, lambda));
+      }
+      d_opt.zero_grad();
+      backward(loss);
+      d_opt.step();
+      ++critic_steps;
+      ++result.critic_steps;
+      sum_loss += static_cast<double>(loss.item());
+      sum_w += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_fake).item());
+      if (gp.defined()) sum_gp += static_cast<double>(gp.item());
+      // ---- generator step every n_critic critic steps
+      if (++since_generator < options.n_critic) continue;
+      since_generator = 0;
+      TensorF gy;
+      if (c > 0) {
+        std::vector<int64_t> label_rows;
+        for (int64_t i = 0; i < batch; ++i) label_rows.push_back(static_cast<int64_t>(uniform_index(rng, n)));
+        gy = rows_of(data.y, label_rows);
+      }
+      const TensorF score = d.forward(g.forward(normal_tensor({batch, zd}, rng), gy), gy);
+      const TensorF g_loss = dcgan ? bce_with_logits(score, TensorF::ones(score.shape())) : neg(mean(score));
+      g_opt.zero_grad();
+      backward(g_loss);
+      g_opt.step();
+      ++generator_steps;
+      ++result.generator_steps;
+      sum_g += static_cast<double>(g_loss.item());
+    }
+    if (critic_steps == 0) break;
+    if (result.stopped && critic_steps < batches_per_epoch) break;  // a partial epoch is not reported
+    result.epochs_run = epoch;
+    TrainingProgress p;
+    p.epoch = epoch;
+    p.epochs = options.epochs;
+    p.step = result.generator_steps;
+    p.elapsed_s = elapsed();
+    p.eta_s = estimate_remaining_s(p.elapsed_s, epoch, options.epochs);
+    const auto k = static_cast<double>(critic_steps);
+    p.metrics["critic_loss"] = sum_loss / k;
+    p.metrics["wasserstein"] = sum_w / k;
+    p.metrics["gradient_penalty"] = sum_gp / k;
+    p.metrics["generator_loss"] =
+        generator_steps > 0 ? sum_g / static_cast<double>(generator_steps) : std::numeric_limits<double>::quiet_NaN();
+    p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
+    p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start) / k;
+    result.history.push_back(p);
+    if (progress) progress(p);
+    if (on_epoch) {
+      g.set_training(false);
+      d.set_training(false);
+      on_epoch(p);
+      g.set_training(true);
+      d.set_training(true);
+    }
+  }
+  result.seconds = elapsed();
+  return result;
+}
+
+}  // namespace motion

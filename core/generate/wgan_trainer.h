@@ -1,0 +1,121 @@
+// Training the motion generator (study chapter 6, spec/architectures.md
+// "WGAN-GP training"), conditional or not, and the data it is trained on.
+//
+// Data: each corpus trial is prepared as for the classifier (canonical
+// markers, every marker required, short gaps filled, motion window from the
+// bowl's speed; classification_preprocessing.h, with its rejections), then
+// synthesis-sampled: 32 frames evenly over the window plus the window's
+// duration (sampling.h). The training split is augmented (x27 by default,
+// the original kept; rotation about the raw trial's bowl start) and the
+// z-score statistics are fitted on the augmented training set (or kept from
+// a resumed model).
+//
+// Loop: an epoch is one pass of the critic over the shuffled training set in
+// batches of batch_size (a last partial batch is dropped; a set smaller than
+// one batch is one batch). After every n_critic critic batches (counted
+// across epochs) the generator takes one step.
+//   WGAN-GP (kWganGp, kWganGpBn): critic loss mean(D(fake)) - mean(D(real))
+//     + lambda GP (core/models/critic.h), generator loss -mean(D(G(z, y))).
+//   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
+//     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
+//     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
+// The generator's condition vectors are those of randomly drawn training
+// samples, so the label mix is the data's. Randomness (shuffling, z, eps,
+// those draws) comes from mt19937_64(seed) through the portable draws.
+// Adam for both networks (1e-4, 0.5, 0.9). Resuming restores the weights of
+// both networks (train_gan trains whatever `model` holds); the Adam moments
+// are not stored in the checkpoint, so a resumed run restarts them.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "core/generate/generator_model.h"
+#include "core/mocap/augmentation.h"
+#include "core/mocap/sampling.h"
+#include "core/train/training_progress.h"
+
+namespace motion {
+
+// One corpus trial, synthesis-sampled.
+struct SynthesisTrial {
+  std::string id;
+  TrialLabels labels;
+  FeatureMatrix features;  // 32 x 48, metres, evenly over the motion window
+  double duration_s = 0;   // of the window
+  Eigen::Vector2d rotation_pivot;
+};
+
+struct SynthesisCorpus {
+  std::vector<SynthesisTrial> trials;
+  std::vector<std::string> rejected;  // "<id>: <reason>"
+};
+
+// In parallel over the worker threads; `progress(done, total)` one call at a time.
+SynthesisCorpus prepare_synthesis_corpus(const std::vector<Trial>& trials,
+                                         const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// Train / held-out trials by participant (leave_participants_out, seeded);
+// held_out_participants = 0 keeps every trial for training.
+struct SynthesisSplit {
+  std::vector<const SynthesisTrial*> train, test;
+  std::vector<std::string> held_out;  // participants
+};
+SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, int held_out_participants, uint64_t seed);
+// The split with the given held-out participants (as stored in a model's provenance).
+SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, const std::vector<std::string>& held_out);
+
+// Normalised model inputs.
+struct GanTrainingSet {
+  TensorF x;                   // (N, 32, 48), normalised
+  TensorF y;                   // (N, c), undefined for an unconditional schema
+  std::vector<int64_t> cells;  // schema cell of each sample
+  int64_t size() const { return static_cast<int64_t>(cells.size()); }
+};
+
+// Augments `trials` (options.copies per trial; copies = 1 for none), fits
+// `normalization` on the result when it has no statistics yet, normalises.
+// Throws std::invalid_argument for a trial whose labels the schema rejects.
+GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
+                                      const AugmentationOptions& augmentation, uint64_t seed,
+                                      FeatureNormalization& normalization);
+
+// The per-cell log-normal duration model of the (genuine) training trials.
+DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema);
+
+struct GanTrainingOptions {
+  int epochs = 200;
+  int64_t batch_size = 64;
+  int n_critic = 15;
+  double gp_lambda = 10;
+  double learning_rate = 1e-4;
+  double beta1 = 0.5, beta2 = 0.9;
+  double real_label = 0.9;       // DCGAN: label smoothing of the real targets
+  uint64_t seed = 1;             // shuffling, z, eps, generator labels
+  int64_t max_critic_steps = 0;  // stop after this many critic steps in total (0: no limit; smoke runs)
+};
+
+struct GanTrainingResult {
+  int epochs_run = 0;  // completed epochs
+  int64_t critic_steps = 0, generator_steps = 0;
+  bool stopped = false;  // a stop was requested (or max_critic_steps reached)
+  double seconds = 0;
+  std::vector<TrainingProgress> history;
+};
+
+// Trains model.generator() and model.critic() in place on `data` (normalised
+// with model.normalization). After every epoch: `progress` with metrics
+// critic_loss, wasserstein (mean D(real) - mean D(fake); for DCGAN the logit
+// gap), gradient_penalty, generator_loss (epoch means; generator_loss is NaN
+// in an epoch without a generator step), critic_steps, seconds_per_critic_step;
+// then `on_epoch` (e.g. an atomic checkpoint). `stop` is checked before every
+// critic step. Both networks are left in eval mode.
+GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
+                            const TrainingCallback& progress = {}, std::stop_token stop = {},
+                            const std::function<void(const TrainingProgress&)>& on_epoch = {});
+
+}  // namespace motion

@@ -1,0 +1,148 @@
+#include "core/sim/corpus.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "core/mocap/dataset.h"
+#include "core/mocap/vicon_csv.h"
+#include "core/parallel/thread_pool.h"
+#include "core/sim/random.h"
+#include "core/sim/trial_simulator.h"
+
+namespace motion::sim {
+namespace {
+
+constexpr uint64_t kTrialStream = 0x545249414cull;  // "TRIAL"
+constexpr uint64_t kC7Stream = 0x4337ull;           // "C7"
+
+// Runs body(i) for i in [0, n) on `threads` threads (items handed out in
+// order); progress after each item, serialised. The first exception stops the
+// remaining items and is rethrown.
+void run_parallel(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
+                  const CorpusProgress& progress) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex mutex;
+  std::size_t done = 0;
+  std::exception_ptr error;
+  auto worker = [&]() {
+    for (;;) {
+      if (failed.load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        failed.store(true);
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (progress) progress(done, n);
+    }
+  };
+  const int count = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(n, 1))));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < count; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+int thread_count(const SimulatorConfig& config) { return config.threads > 0 ? config.threads : num_threads(); }
+
+std::size_t trial_count(const CorpusPlan& plan) {
+  const std::size_t n = plan.trials.size(), limit = plan.config.trial_limit;
+  return limit > 0 ? std::min(limit, n) : n;
+}
+
+}  // namespace
+
+CorpusPlan plan_corpus(const SimulatorConfig& config) {
+  if (config.participants < 1) throw std::invalid_argument("SimulatorConfig: participants must be >= 1");
+  if (!(config.rate_hz > 0)) throw std::invalid_argument("SimulatorConfig: rate_hz must be positive");
+  CorpusPlan plan;
+  plan.config = config;
+  plan.participants = make_participants(config.seed, config.participants);
+  plan.trials = study_design(config.participants);
+  for (TrialCondition& c : plan.trials) {
+    const auto within = static_cast<uint64_t>(&c - plan.trials.data()) % kTrialsPerParticipant;
+    c.seed = derive_seed(config.seed, kTrialStream, static_cast<uint64_t>(c.participant), within);
+  }
+
+  // The trials without C7: the study lost 53 of 858.
+  const std::size_t n = plan.trials.size();
+  const auto missing = static_cast<std::size_t>(
+      config.missing_c7_trials >= 0 ? std::min<std::size_t>(static_cast<std::size_t>(config.missing_c7_trials), n)
+                                    : static_cast<std::size_t>(std::llround(53.0 * static_cast<double>(n) / 858.0)));
+  RandomStream rng(derive_seed(config.seed, kC7Stream));
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  for (std::size_t i = 0; i < missing; ++i) {
+    std::swap(order[i], order[i + rng.below(n - i)]);
+    plan.trials[order[i]].c7_missing = true;
+  }
+
+  StrategyAssignment options;
+  options.calibrate = config.match_study_strategy_counts;
+  options.match_counts = config.match_study_strategy_counts;
+  plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
+  return plan;
+}
+
+Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
+  const TrialCondition& c = plan.trials.at(i);
+  SimulationOptions options;
+  options.rate_hz = plan.config.rate_hz;
+  options.noise_m = plan.config.noise_m;
+  options.gap_trial_fraction = plan.config.gap_trial_fraction;
+  RandomStream rng(c.seed);
+  return simulate_trial(plan.participant_of(c), c, rng, options);
+}
+
+std::vector<SimulatedTrial> simulate_corpus(const SimulatorConfig& config, const CorpusProgress& progress) {
+  const CorpusPlan plan = plan_corpus(config);
+  std::vector<SimulatedTrial> out(trial_count(plan));
+  run_parallel(
+      out.size(), thread_count(config),
+      [&](std::size_t i) {
+        out[i].condition = plan.trials[i];
+        out[i].trial = simulate_corpus_trial(plan, i);
+      },
+      progress);
+  return out;
+}
+
+void write_corpus(const std::string& dir, const SimulatorConfig& config, const CorpusProgress& progress) {
+  const CorpusPlan plan = plan_corpus(config);
+  std::filesystem::create_directories(dir);
+  std::vector<DatasetEntry> entries(trial_count(plan));
+  run_parallel(
+      entries.size(), thread_count(config),
+      [&](std::size_t i) {
+        const TrialCondition& c = plan.trials[i];
+        const Participant& p = plan.participant_of(c);
+        const Trial trial = simulate_corpus_trial(plan, i);
+        DatasetEntry& e = entries[i];
+        e.trial_id = trial.id;
+        e.labels = trial.labels;
+        e.file = trial.id + ".csv";
+        ViconCsvWriteOptions options;
+        options.subject = p.id;
+        options.millimetres = true;
+        options.decimals = config.csv_decimals;
+        write_vicon_csv_file((std::filesystem::path(dir) / e.file).string(), trial, options);
+      },
+      progress);
+  write_manifest(dir, entries);
+}
+
+}  // namespace motion::sim

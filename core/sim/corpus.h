@@ -1,0 +1,76 @@
+// The simulated study corpus: 13 participants x 22 conditions x 3 start
+// orientations = 858 trials at 119.88 Hz (report chapter 4.1), with all
+// labels, the C7 marker missing entirely in 53 of them (chosen from the seed)
+// and the strategy counts of Table 4.1 over the 805 others.
+//
+//   SimulatorConfig config;                         // the study's design
+//   write_corpus("/data/sim", config, [](std::size_t done, std::size_t total) { ... });
+//
+// writes one Vicon CSV per trial (millimetres, subject = participant id,
+// e.g. P01_S_heavy_balanced_facing.csv; trials without C7 are written too,
+// with an empty C7 column) and manifest.csv (dataset.h). The same seed gives
+// a byte-identical folder whatever the thread count; another seed gives other
+// participants and other trials.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/mocap/trial.h"
+#include "core/sim/participant.h"
+#include "core/sim/strategy_model.h"
+#include "core/sim/study_design.h"
+
+namespace motion::sim {
+
+struct SimulatorConfig {
+  uint64_t seed = 20190901;
+  int participants = 13;
+  double rate_hz = 119.88;
+  double noise_m = 0.001;                   // Gaussian marker noise (sd per coordinate)
+  double gap_trial_fraction = 0.25;         // share of trials with a few short gaps
+  int missing_c7_trials = -1;               // -1: the study's 53 of 858, scaled to the corpus size
+  bool match_study_strategy_counts = true;  // see assign_strategies in strategy_model.h
+  StrategyModel strategy_model = default_strategy_model();
+  std::size_t trial_limit = 0;  // 0: every trial; else only the first ones of the design (previews, tests)
+  int threads = 0;              // 0: motion::num_threads()
+  int csv_decimals = 3;         // digits after the decimal point, in millimetres
+};
+
+// Everything about the corpus except the marker positions (cheap).
+struct CorpusPlan {
+  SimulatorConfig config;
+  std::vector<Participant> participants;
+  std::vector<TrialCondition> trials;  // design order, with strategy, c7_missing and seed set
+  StrategyAssignmentResult strategies;
+
+  const Participant& participant_of(const TrialCondition& c) const {
+    return participants.at(static_cast<std::size_t>(c.participant));
+  }
+  std::string trial_id(std::size_t i) const { return trial_stem(participant_of(trials.at(i)).id, trials.at(i)); }
+};
+
+CorpusPlan plan_corpus(const SimulatorConfig& config);
+
+// Trial i of a plan (deterministic: its own random stream).
+Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i);
+
+struct SimulatedTrial {
+  TrialCondition condition;
+  Trial trial;
+};
+
+// done / total, after each trial; called from worker threads, one call at a time.
+using CorpusProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+// All trials in memory (about 0.3 GB for the full corpus), or the first
+// config.trial_limit of them.
+std::vector<SimulatedTrial> simulate_corpus(const SimulatorConfig& config, const CorpusProgress& progress = {});
+
+// Creates `dir` if needed and writes the trial files and manifest.csv (of
+// the first config.trial_limit trials when set).
+void write_corpus(const std::string& dir, const SimulatorConfig& config, const CorpusProgress& progress = {});
+
+}  // namespace motion::sim

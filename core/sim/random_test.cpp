@@ -1,0 +1,89 @@
+// The simulator's portable random draws: fixed sequences for a seed, the
+// right moments, independent sub-streams.
+#include "core/sim/random.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+namespace motion::sim {
+namespace {
+
+TEST(SimRandomTest, SameSeedSameSequenceOtherSeedOtherSequence) {
+  RandomStream a(42), b(42), c(43);
+  bool any_difference = false;
+  for (int i = 0; i < 100; ++i) {
+    const uint64_t x = a.next();
+    EXPECT_EQ(x, b.next());
+    any_difference |= x != c.next();
+  }
+  EXPECT_TRUE(any_difference);
+}
+
+TEST(SimRandomTest, RawEngineOutputIsTheStandardsMt19937_64) {
+  // The 10000th output of a default-seeded std::mt19937_64 is fixed by the standard.
+  RandomStream r(5489u);
+  for (int i = 0; i < 9999; ++i) r.next();
+  EXPECT_EQ(r.next(), 9981545732273789042ull);
+}
+
+TEST(SimRandomTest, UniformAndNormalMoments) {
+  RandomStream r(7);
+  const int n = 200000;
+  double su = 0, sn = 0, sn2 = 0;
+  double lo = 1, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = r.uniform();
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    su += u;
+    const double z = r.normal();
+    sn += z;
+    sn2 += z * z;
+  }
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LT(hi, 1.0);
+  EXPECT_NEAR(su / n, 0.5, 0.003);
+  EXPECT_NEAR(sn / n, 0.0, 0.01);
+  EXPECT_NEAR(std::sqrt(sn2 / n), 1.0, 0.01);
+}
+
+TEST(SimRandomTest, BelowIsUnbiasedAndInRange) {
+  RandomStream r(11);
+  std::vector<int> counts(7, 0);
+  for (int i = 0; i < 70000; ++i) {
+    const uint64_t k = r.below(7);
+    ASSERT_LT(k, 7u);
+    ++counts[k];
+  }
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+  EXPECT_THROW(r.below(0), std::invalid_argument);
+}
+
+TEST(SimRandomTest, TruncatedNormalAndCategorical) {
+  RandomStream r(3);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = r.truncated_normal(1.72, 0.09, 1.55, 1.90);
+    EXPECT_GE(x, 1.55);
+    EXPECT_LE(x, 1.90);
+  }
+  std::vector<int> counts(3, 0);
+  for (int i = 0; i < 30000; ++i) ++counts[r.categorical({1.0, 0.0, 2.0})];
+  EXPECT_EQ(counts[1], 0);
+  EXPECT_NEAR(counts[2] / 30000.0, 2.0 / 3.0, 0.01);
+  EXPECT_THROW(r.categorical({0.0, 0.0}), std::invalid_argument);
+}
+
+TEST(SimRandomTest, DerivedSeedsAreDistinct) {
+  std::set<uint64_t> seeds;
+  for (uint64_t a = 0; a < 4; ++a)
+    for (uint64_t b = 0; b < 100; ++b) seeds.insert(derive_seed(20190901, a, b));
+  EXPECT_EQ(seeds.size(), 400u);
+  EXPECT_NE(derive_seed(1, 2, 3), derive_seed(1, 3, 2));
+  EXPECT_EQ(derive_seed(1, 2, 3), derive_seed(1, 2, 3));
+}
+
+}  // namespace
+}  // namespace motion::sim

@@ -1,0 +1,30 @@
+// One simulated trial: plan it (trial_plan.h), evaluate the body model at
+// every frame (body_kinematics.h), add marker noise and gaps.
+#pragma once
+
+#include "core/mocap/trial.h"
+#include "core/sim/participant.h"
+#include "core/sim/random.h"
+#include "core/sim/study_design.h"
+#include "core/sim/trial_plan.h"
+
+namespace motion::sim {
+
+struct SimulationOptions {
+  double rate_hz = 119.88;
+  double noise_m = 0.001;            // sd of the Gaussian noise on every coordinate
+  double gap_trial_fraction = 0.25;  // share of trials with 1-3 short gaps (< 0.1 s each)
+};
+
+// The markers of a plan at frames t = f / rate (canonical order, metres), with
+// Gaussian noise of sd noise_m from the plan's noise stream, NaN in the
+// plan's gaps and, when condition.c7_missing, in the whole C7 column. Id,
+// labels and marker names are set.
+Trial render_trial(const Participant& participant, const TrialCondition& condition, const TrialPlan& plan,
+                   double noise_m);
+
+// plan_trial + render_trial. The trial's randomness comes from `rng` only.
+Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
+                     const SimulationOptions& options = {});
+
+}  // namespace motion::sim

@@ -1,0 +1,107 @@
+#include "server/convert.h"
+
+#include <cmath>
+#include <set>
+
+#include "core/mocap/markers.h"
+#include "core/mocap/subject_prefix.h"
+#include "server/request_error.h"
+
+namespace motion::server {
+namespace {
+
+bool is_canonical(const std::string& name) {
+  for (const auto& m : kMarkerNames)
+    if (m == name) return true;
+  return false;
+}
+
+std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
+
+}  // namespace
+
+Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& limits) {
+  if (!std::isfinite(s.frame_rate_hz()) || s.frame_rate_hz() <= 0) {
+    throw invalid_argument(field + ".frame_rate_hz: must be finite and > 0 (got " + std::to_string(s.frame_rate_hz()) +
+                           ")");
+  }
+  if (s.frames() == 0) throw invalid_argument(field + ".frames: must be >= 1");
+  if (s.frames() > limits.max_frames) {
+    throw invalid_argument(field + ".frames: " + std::to_string(s.frames()) + " frames exceed the limit of " +
+                           std::to_string(limits.max_frames));
+  }
+  if (static_cast<uint32_t>(s.marker_names_size()) > limits.max_markers) {
+    throw invalid_argument(field + ".marker_names: " + std::to_string(s.marker_names_size()) +
+                           " markers exceed the limit of " + std::to_string(limits.max_markers));
+  }
+  Trial t;
+  t.id = s.id().empty() ? field : s.id();
+  t.frame_rate_hz = s.frame_rate_hz();
+  t.frames = s.frames();
+  if (s.marker_names_size() == 0) {
+    t.marker_names = canonical_names();
+  } else {
+    std::set<std::string> seen;
+    for (int i = 0; i < s.marker_names_size(); ++i) {
+      const std::string name(strip_subject_prefix(s.marker_names(i)));
+      const std::string where = field + ".marker_names[" + std::to_string(i) + "]";
+      if (!is_canonical(name)) {
+        throw invalid_argument(where + ": unknown marker '" + s.marker_names(i) +
+                               "' (expected one of the canonical 16: LFHD ... BOWL)");
+      }
+      if (!seen.insert(name).second) throw invalid_argument(where + ": marker '" + name + "' is listed twice");
+      t.marker_names.push_back(name);
+    }
+  }
+  const uint64_t expected = static_cast<uint64_t>(t.frames) * static_cast<uint64_t>(t.markers()) * 3u;
+  if (static_cast<uint64_t>(s.positions_size()) != expected) {
+    throw invalid_argument(field + ".positions: " + std::to_string(s.positions_size()) + " values, expected frames x " +
+                           "markers x 3 = " + std::to_string(t.frames) + " x " + std::to_string(t.markers()) +
+                           " x 3 = " + std::to_string(expected));
+  }
+  t.positions.resize(expected);
+  for (std::size_t i = 0; i < expected; ++i) {
+    const float v = s.positions(static_cast<int>(i));
+    if (std::isinf(v)) {
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: infinite value (NaN marks a gap)");
+    }
+    t.positions[i] = v;
+  }
+  return t;
+}
+
+Trial to_sampled_window(const v1::Sequence& s, const std::string& field, const Limits& limits, int64_t frames) {
+  if (s.frames() != static_cast<uint64_t>(frames)) {
+    throw invalid_argument(field + ".frames: a sampled window has exactly " + std::to_string(frames) + " frames (got " +
+                           std::to_string(s.frames()) + ")");
+  }
+  if (s.marker_names_size() != 0) {
+    const std::vector<std::string> names = canonical_names();
+    bool same = s.marker_names_size() == kMarkerCount;
+    for (int i = 0; same && i < kMarkerCount; ++i) same = s.marker_names(i) == names[static_cast<std::size_t>(i)];
+    if (!same) {
+      throw invalid_argument(field +
+                             ".marker_names: a sampled window has the canonical 16 markers in order (or none named)");
+    }
+  }
+  Trial t = to_trial(s, field, limits);
+  for (std::size_t i = 0; i < t.positions.size(); ++i) {
+    if (std::isnan(t.positions[i])) {
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: a sampled window may not have gaps (NaN)");
+    }
+  }
+  return t;
+}
+
+v1::Sequence to_sequence(const Trial& t) {
+  v1::Sequence s;
+  s.set_id(t.id);
+  s.set_frame_rate_hz(t.frame_rate_hz);
+  s.set_frames(static_cast<uint32_t>(t.frames));
+  for (const auto& name : t.marker_names) s.add_marker_names(name);
+  s.mutable_positions()->Reserve(static_cast<int>(t.positions.size()));
+  for (double v : t.positions) s.add_positions(static_cast<float>(v));
+  return s;
+}
+
+}  // namespace motion::server

@@ -1,0 +1,25 @@
+// Between the wire format (motion.v1.Sequence) and the engine's Trial, with
+// the validation of every field. Errors are RequestError INVALID_ARGUMENT
+// naming the field (`field` is its path, e.g. "sequences[3]") and the limit.
+#pragma once
+
+#include <string>
+
+#include "core/mocap/trial.h"
+#include "motion/v1/motion.pb.h"
+#include "server/limits.h"
+
+namespace motion::server {
+
+// A raw trial: any canonical markers in any order (subject prefixes
+// stripped), NaN gaps allowed.
+Trial to_trial(const v1::Sequence& sequence, const std::string& field, const Limits& limits);
+
+// An already-sampled window: exactly `frames` frames on the canonical
+// markers in order (marker_names empty or canonical), no gaps.
+Trial to_sampled_window(const v1::Sequence& sequence, const std::string& field, const Limits& limits, int64_t frames);
+
+// A trial as the wire format (positions as float).
+v1::Sequence to_sequence(const Trial& trial);
+
+}  // namespace motion::server

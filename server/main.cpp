@@ -1,0 +1,140 @@
+// motiond: the motion gRPC server. See --help, proto/motion/v1/motion.proto
+// and server/README.md.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "core/parallel/thread_pool.h"
+#include "server/server.h"
+
+namespace {
+
+std::string read_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(std::string("cannot read ") + what + " '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  std::size_t i = 0;
+  while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+  return s.substr(i);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using motion::server::ServerOptions;
+  ServerOptions options;
+  options.metrics_listen = "0.0.0.0:9090";
+  int threads = 0;
+  double grace_s = 10;
+  std::string token_file, cert_file, key_file;
+  bool log_json = false;
+  std::string log_level = "info";
+
+  CLI::App app{"motiond: classifies, generates and trains object-transport motions over gRPC"};
+  app.add_option("--listen", options.listen, "gRPC address HOST:PORT")
+      ->envname("MOTIOND_LISTEN")
+      ->capture_default_str();
+  app.add_option("--metrics-listen", options.metrics_listen, "Prometheus metrics HOST:PORT (empty: off)")
+      ->envname("MOTIOND_METRICS_LISTEN")
+      ->capture_default_str();
+  app.add_option("--model-root", options.service.model_root, "model repository: <root>/<model>/<version>/model.ckpt")
+      ->envname("MOTIOND_MODEL_ROOT")
+      ->required();
+  app.add_option("--data-root", options.service.data_root, "Train datasets must be folders under this one")
+      ->envname("MOTIOND_DATA_ROOT");
+  app.add_option("--threads", threads, "engine worker threads (0: all cores)")
+      ->envname("MOTIOND_THREADS")
+      ->check(CLI::Range(0, 256));
+  app.add_option("--max-message-bytes", options.max_message_bytes, "largest gRPC message")
+      ->envname("MOTIOND_MAX_MESSAGE_BYTES")
+      ->check(CLI::Range(1024, 1 << 30))
+      ->capture_default_str();
+  app.add_option("--max-frames", options.service.limits.max_frames, "frames per sequence")
+      ->check(CLI::Range(1u, 10000000u))
+      ->capture_default_str();
+  app.add_option("--max-sequences", options.service.limits.max_sequences, "sequences per Classify request")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
+  app.add_option("--max-count", options.service.limits.max_count, "motions per Generate request")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
+  app.add_option("--max-in-flight", options.service.max_in_flight,
+                 "requests handled at once; more get RESOURCE_EXHAUSTED")
+      ->check(CLI::Range(1u, 10000u))
+      ->capture_default_str();
+  app.add_option("--auth-token-file", token_file, "bearer token required for Train and ReloadModels")
+      ->envname("MOTIOND_AUTH_TOKEN_FILE")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-cert", cert_file, "PEM certificate chain (with --tls-key: serve TLS)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", key_file, "PEM private key")->check(CLI::ExistingFile);
+  app.add_option("--grace", grace_s, "seconds to drain in-flight requests on SIGTERM")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_flag("--log-json", log_json, "log one JSON object per line")->envname("MOTIOND_LOG_JSON");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  // Signals are taken synchronously by the main thread (sigwait below);
+  // block them before any other thread exists so every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto logger = spdlog::stderr_color_mt("motiond");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  if (log_json) {
+    spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%fZ","level":"%l","logger":"%n","msg":"%v"})",
+                        spdlog::pattern_time_type::utc);
+  } else {
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  }
+
+  try {
+    if (threads > 0) motion::set_num_threads(threads);
+    if (!token_file.empty()) {
+      options.service.auth_token = trim(read_file(token_file, "token file"));
+      if (options.service.auth_token.empty()) throw std::runtime_error("token file '" + token_file + "' is empty");
+    }
+    if (!cert_file.empty() || !key_file.empty()) {
+      if (cert_file.empty() || key_file.empty()) throw std::runtime_error("--tls-cert and --tls-key go together");
+      options.tls_cert_pem = read_file(cert_file, "TLS certificate");
+      options.tls_key_pem = read_file(key_file, "TLS key");
+    }
+    motion::server::MotionServer server(options);
+    server.start();
+    spdlog::info("engine threads {}, auth {}", motion::num_threads(),
+                 options.service.auth_token.empty() ? "off" : "bearer token");
+    for (;;) {
+      int sig = 0;
+      if (sigwait(&signals, &sig) != 0) continue;
+      if (sig == SIGHUP) {
+        spdlog::info("SIGHUP: reloading models");
+        server.reload();
+        continue;
+      }
+      spdlog::info("{}: shutting down", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      server.shutdown(std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000)));
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}

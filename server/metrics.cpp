@@ -1,0 +1,83 @@
+#include "server/metrics.h"
+
+#include <prometheus/text_serializer.h>
+
+#include <sstream>
+
+namespace motion::server {
+namespace {
+
+constexpr const char* kService = "motion.v1.MotionService";
+
+}  // namespace
+
+ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  using namespace prometheus;
+  started_family_ =
+      &BuildCounter().Name("grpc_server_started_total").Help("RPCs started on the server.").Register(*registry_);
+  handled_family_ = &BuildCounter()
+                         .Name("grpc_server_handled_total")
+                         .Help("RPCs completed on the server, by status code.")
+                         .Register(*registry_);
+  handling_family_ = &BuildHistogram()
+                          .Name("grpc_server_handling_seconds")
+                          .Help("Latency of RPCs handled by the server, in seconds.")
+                          .Register(*registry_);
+  model_info_family_ =
+      &BuildGauge().Name("motion_model_info").Help("The model versions being served (value 1).").Register(*registry_);
+  train_jobs_family_ =
+      &BuildCounter().Name("motion_train_jobs_total").Help("Training jobs, by result.").Register(*registry_);
+  in_flight_ = &BuildGauge()
+                    .Name("motion_requests_in_flight")
+                    .Help("RPCs being handled right now.")
+                    .Register(*registry_)
+                    .Add({});
+  classified_ = &BuildCounter()
+                     .Name("motion_classified_sequences_total")
+                     .Help("Sequences classified.")
+                     .Register(*registry_)
+                     .Add({});
+  generated_ = &BuildCounter()
+                    .Name("motion_generated_sequences_total")
+                    .Help("Sequences generated.")
+                    .Register(*registry_)
+                    .Add({});
+  train_progress_ = &BuildGauge()
+                         .Name("motion_train_progress_ratio")
+                         .Help("Progress of the running training job, 0..1 (0 when none runs).")
+                         .Register(*registry_)
+                         .Add({});
+  for (const char* result : {"succeeded", "failed", "cancelled"}) train_jobs_family_->Add({{"result", result}});
+}
+
+std::string ServerMetrics::serialize() const {
+  std::ostringstream out;
+  prometheus::TextSerializer().Serialize(out, registry_->Collect());
+  return out.str();
+}
+
+void ServerMetrics::started(const std::string& method, const std::string& type) {
+  started_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}}).Increment();
+}
+
+void ServerMetrics::handled(const std::string& method, const std::string& type, const std::string& code,
+                            double seconds) {
+  handled_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}, {"grpc_code", code}})
+      .Increment();
+  static const prometheus::Histogram::BucketBoundaries buckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
+                                                                  0.1,    0.25,  0.5,    1,     2.5,  5,     10};
+  handling_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}}, buckets)
+      .Observe(seconds);
+}
+
+void ServerMetrics::model_version(const std::string& model, int64_t from, int64_t to) {
+  if (from > 0) {
+    auto& old = model_info_family_->Add({{"model", model}, {"version", std::to_string(from)}});
+    model_info_family_->Remove(&old);
+  }
+  if (to > 0) model_info_family_->Add({{"model", model}, {"version", std::to_string(to)}}).Set(1);
+}
+
+void ServerMetrics::train_job(const std::string& result) { train_jobs_family_->Add({{"result", result}}).Increment(); }
+
+}  // namespace motion::server

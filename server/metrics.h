@@ -1,0 +1,49 @@
+// The server's Prometheus metrics (prometheus-cpp), served on their own
+// HTTP port by motiond (--metrics-listen). Names follow the Prometheus
+// conventions and go-grpc-prometheus for the grpc_server_* series.
+#pragma once
+
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace motion::server {
+
+class ServerMetrics {
+ public:
+  ServerMetrics();
+
+  std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
+  // The current values in the Prometheus text format.
+  std::string serialize() const;
+
+  void started(const std::string& method, const std::string& type);
+  void handled(const std::string& method, const std::string& type, const std::string& code, double seconds);
+  prometheus::Gauge& in_flight() { return *in_flight_; }
+  void classified(double sequences) { classified_->Increment(sequences); }
+  void generated(double sequences) { generated_->Increment(sequences); }
+  // motion_model_info{model, version} = 1 for the served version (0: none).
+  void model_version(const std::string& model, int64_t from, int64_t to);
+  void train_job(const std::string& result);  // succeeded | failed | cancelled
+  prometheus::Gauge& train_progress() { return *train_progress_; }
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>* started_family_;
+  prometheus::Family<prometheus::Counter>* handled_family_;
+  prometheus::Family<prometheus::Histogram>* handling_family_;
+  prometheus::Family<prometheus::Gauge>* model_info_family_;
+  prometheus::Family<prometheus::Counter>* train_jobs_family_;
+  prometheus::Gauge* in_flight_;
+  prometheus::Counter* classified_;
+  prometheus::Counter* generated_;
+  prometheus::Gauge* train_progress_;
+};
+
+}  // namespace motion::server

@@ -1,0 +1,492 @@
+#include "server/motion_service.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "core/mocap/gap_filling.h"
+#include "core/mocap/label_vocabulary.h"
+#include "core/mocap/motion_window.h"
+#include "server/convert.h"
+#include "server/request_error.h"
+#include "server/train_job.h"
+
+namespace motion::server {
+namespace {
+
+const char* code_name(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return "OK";
+    case grpc::StatusCode::CANCELLED:
+      return "Canceled";
+    case grpc::StatusCode::UNKNOWN:
+      return "Unknown";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "InvalidArgument";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DeadlineExceeded";
+    case grpc::StatusCode::NOT_FOUND:
+      return "NotFound";
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return "AlreadyExists";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "PermissionDenied";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "ResourceExhausted";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "FailedPrecondition";
+    case grpc::StatusCode::ABORTED:
+      return "Aborted";
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return "OutOfRange";
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return "Unimplemented";
+    case grpc::StatusCode::INTERNAL:
+      return "Internal";
+    case grpc::StatusCode::UNAVAILABLE:
+      return "Unavailable";
+    case grpc::StatusCode::DATA_LOSS:
+      return "DataLoss";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "Unauthenticated";
+    default:
+      return "Unknown";
+  }
+}
+
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+// The study's label vocabulary (what a generator condition can name).
+const std::vector<std::string>* vocabulary(const std::string& key) {
+  if (key == "weight") return &weight_labels();
+  if (key == "balance") return &balance_labels();
+  if (key == "size") return &size_labels();
+  if (key == "orientation") return &orientation_labels();
+  if (key == "strategy") return &strategy_labels();
+  return nullptr;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+grpc::Status interrupted(grpc::ServerContext* context) {
+  if (context->deadline() <= std::chrono::system_clock::now()) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded");
+  }
+  return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+}
+
+std::map<std::string, std::string> preprocessing_key(const ClassificationPreprocessing& p) {
+  std::map<std::string, std::string> m;
+  p.write_metadata(m);
+  return m;
+}
+
+}  // namespace
+
+MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<ModelRegistry> models,
+                                     std::shared_ptr<ServerMetrics> metrics)
+    : options_(std::move(options)), models_(std::move(models)), metrics_(std::move(metrics)) {}
+
+MotionServiceImpl::~MotionServiceImpl() = default;
+
+template <class Body>
+grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grpc::ServerContext* context,
+                                       Body&& body) {
+  const uint64_t id = next_request_id_++;
+  const auto t0 = std::chrono::steady_clock::now();
+  metrics_->started(method, type);
+  metrics_->in_flight().Increment();
+  grpc::Status status;
+  const uint32_t now_in_flight = ++in_flight_;
+  try {
+    if (now_in_flight > options_.max_in_flight) {
+      status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                            "server saturated: " + std::to_string(options_.max_in_flight) +
+                                " requests in flight (the limit); retry later");
+    } else if (context->IsCancelled()) {
+      status = interrupted(context);
+    } else {
+      status = body();
+    }
+  } catch (const RequestError& e) {
+    status = e.status();
+  } catch (const std::bad_alloc&) {
+    status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "out of memory");
+  } catch (const std::exception& e) {
+    status = grpc::Status(grpc::StatusCode::INTERNAL, e.what());
+  }
+  --in_flight_;
+  metrics_->in_flight().Decrement();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  metrics_->handled(method, type, code_name(status.error_code()), seconds);
+  std::string request_id;
+  const auto meta = context->client_metadata().find("x-request-id");
+  if (meta != context->client_metadata().end()) request_id = std::string(meta->second.data(), meta->second.size());
+  if (status.ok()) {
+    spdlog::info("rpc id={} method={} status={} latency_ms={:.3f} peer={}{}", id, method,
+                 code_name(status.error_code()), seconds * 1e3, context->peer(),
+                 request_id.empty() ? "" : " request_id=" + request_id);
+  } else {
+    spdlog::warn("rpc id={} method={} status={} latency_ms={:.3f} peer={}{} error='{}'", id, method,
+                 code_name(status.error_code()), seconds * 1e3, context->peer(),
+                 request_id.empty() ? "" : " request_id=" + request_id, status.error_message());
+  }
+  return status;
+}
+
+void MotionServiceImpl::require_token(grpc::ServerContext* context) const {
+  if (options_.auth_token.empty()) return;
+  const auto it = context->client_metadata().find("authorization");
+  if (it == context->client_metadata().end()) {
+    throw RequestError(grpc::StatusCode::UNAUTHENTICATED, "this method needs 'authorization: Bearer <token>' metadata");
+  }
+  const std::string value(it->second.data(), it->second.size());
+  const std::string prefix = "Bearer ";
+  if (value.rfind(prefix, 0) != 0 || !constant_time_equal(value.substr(prefix.size()), options_.auth_token)) {
+    throw RequestError(grpc::StatusCode::UNAUTHENTICATED, "invalid bearer token");
+  }
+}
+
+// ------------------------------------------------------------------ Classify
+
+grpc::Status MotionServiceImpl::Classify(grpc::ServerContext* context, const v1::ClassifyRequest* request,
+                                         v1::ClassifyResponse* response) {
+  return handle("Classify", "unary", context, [&] { return classify(context, *request, *response); });
+}
+
+grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1::ClassifyRequest& request,
+                                         v1::ClassifyResponse& response) {
+  const Limits& limits = options_.limits;
+  if (request.sequences_size() == 0) throw invalid_argument("sequences: at least one sequence is required");
+  if (static_cast<uint32_t>(request.sequences_size()) > limits.max_sequences) {
+    throw invalid_argument("sequences: " + std::to_string(request.sequences_size()) +
+                           " sequences exceed the limit of " + std::to_string(limits.max_sequences) + " per request");
+  }
+  if (request.input_kind() != v1::INPUT_KIND_RAW_TRIAL && request.input_kind() != v1::INPUT_KIND_SAMPLED_WINDOW) {
+    throw invalid_argument("input_kind: unknown value " + std::to_string(request.input_kind()));
+  }
+  // One snapshot of the served models for the whole request.
+  std::vector<std::shared_ptr<const ServedClassifier>> served;
+  if (request.tasks_size() == 0) {
+    for (Task task : {Task::kWeight, Task::kBalance, Task::kStrategy})
+      if (auto c = models_->classifier(task)) served.push_back(std::move(c));
+    if (served.empty()) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
+    }
+  } else {
+    for (int i = 0; i < request.tasks_size(); ++i) {
+      Task task;
+      try {
+        task = parse_task(request.tasks(i));
+      } catch (const std::invalid_argument&) {
+        throw invalid_argument("tasks[" + std::to_string(i) + "]: unknown task '" + request.tasks(i) +
+                               "' (weight, balance, strategy)");
+      }
+      auto c = models_->classifier(task);
+      if (!c) {
+        throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
+                           "no classifier model is loaded for task " + request.tasks(i));
+      }
+      served.push_back(std::move(c));
+    }
+  }
+  const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
+  for (int i = 0; i < request.sequences_size(); ++i) {
+    if (context->IsCancelled()) return interrupted(context);
+    const std::string field = "sequences[" + std::to_string(i) + "]";
+    const v1::Sequence& s = request.sequences(i);
+    v1::SequenceResult* out = response.add_results();
+    out->set_id(s.id());
+    try {
+      std::optional<FeatureMatrix> window_features;
+      std::map<std::string, std::string> last_key;
+      std::optional<FeatureMatrix> raw_features;
+      Trial trial;
+      if (windows) {
+        const int64_t frames = served.front()->model->preprocessing.sampling.frames;
+        window_features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
+      } else {
+        trial = to_trial(s, field, limits);
+      }
+      for (const auto& c : served) {
+        Classification result;
+        if (windows) {
+          result = c->model->classify_features(*window_features);
+        } else {
+          // Models trained with the same preprocessing share the prepared features.
+          auto key = preprocessing_key(c->model->preprocessing);
+          if (!raw_features || key != last_key) {
+            raw_features = prepare_for_classification(trial, c->model->preprocessing).features;
+            last_key = std::move(key);
+          }
+          result = c->model->classify_features(*raw_features);
+        }
+        v1::TaskResult* r = out->add_results();
+        r->set_task(to_string(c->model->task()));
+        r->set_label(result.label);
+        for (const auto& name : result.classes) r->add_classes(name);
+        for (double p : result.probabilities) r->add_probabilities(p);
+        r->set_model_name(c->name);
+        r->set_model_version(c->version);
+      }
+    } catch (const RequestError&) {
+      throw;
+    } catch (const RejectedTrial& e) {
+      throw invalid_argument(field + ": " + e.what());
+    } catch (const NoMotionError& e) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, field + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(field + ": " + e.what());
+    }
+  }
+  metrics_->classified(request.sequences_size());
+  return grpc::Status::OK;
+}
+
+// ------------------------------------------------------------------ Generate
+
+grpc::Status MotionServiceImpl::Generate(grpc::ServerContext* context, const v1::GenerateRequest* request,
+                                         v1::GenerateResponse* response) {
+  return handle("Generate", "unary", context, [&] { return generate(*request, *response); });
+}
+
+grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {
+  const Limits& limits = options_.limits;
+  if (request.count() == 0) throw invalid_argument("count: must be >= 1");
+  if (request.count() > limits.max_count) {
+    throw invalid_argument("count: " + std::to_string(request.count()) + " exceeds the limit of " +
+                           std::to_string(limits.max_count) + " per request");
+  }
+  const double rate = request.output_frame_rate_hz();
+  if (!std::isfinite(rate) || rate < 0 || rate > limits.max_output_rate_hz) {
+    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in (0, " +
+                           std::to_string(static_cast<int>(limits.max_output_rate_hz)) + "] Hz (got " +
+                           std::to_string(rate) + ")");
+  }
+  const v1::Placement& p = request.placement();
+  if (!std::isfinite(p.bowl_start_x_m()) || !std::isfinite(p.bowl_start_y_m()) || !std::isfinite(p.facing_rad())) {
+    throw invalid_argument("placement: every field must be finite");
+  }
+  for (const auto& [key, value] : request.labels()) {
+    const std::vector<std::string>* allowed = vocabulary(key);
+    if (!allowed) {
+      throw invalid_argument("labels: unknown label '" + key + "' (weight, balance, size, orientation, strategy)");
+    }
+    if (!is_one_of(value, *allowed)) {
+      throw invalid_argument("labels[" + key + "]: unknown value '" + value + "' (" + join(*allowed) + ")");
+    }
+  }
+  // One snapshot of the generator for the whole request.
+  const std::shared_ptr<const GeneratorBackend> generator = models_->generator(request.model());
+  if (!generator) {
+    if (request.model().empty() || !models_->generator()) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no generator model is loaded");
+    }
+    throw RequestError(grpc::StatusCode::NOT_FOUND, "model: no generator named '" + request.model() + "' (serving '" +
+                                                        models_->generator()->name() + "')");
+  }
+  GenerationRequest g;
+  const std::vector<LabelSchemaEntry> schema = generator->label_schema();
+  for (const auto& entry : schema) {
+    const auto it = request.labels().find(entry.name);
+    if (it == request.labels().end()) {
+      throw invalid_argument("labels: '" + entry.name + "' is required by generator " + generator->name() + " (" +
+                             join(entry.values) + ")");
+    }
+    if (!is_one_of(it->second, entry.values)) {
+      throw invalid_argument("labels[" + entry.name + "]: generator " + generator->name() + " does not know '" +
+                             it->second + "' (" + join(entry.values) + ")");
+    }
+    g.labels[entry.name] = it->second;
+  }
+  for (const auto& [key, value] : request.labels()) {
+    if (!g.labels.count(key)) {
+      throw invalid_argument("labels: generator " + generator->name() + " is not conditioned on '" + key + "'");
+    }
+  }
+  g.seed = request.seed();
+  g.count = request.count();
+  g.output_rate_hz = rate;
+  g.place = request.has_placement();
+  g.bowl_start_x_m = p.bowl_start_x_m();
+  g.bowl_start_y_m = p.bowl_start_y_m();
+  g.facing_rad = p.facing_rad();
+  std::vector<GeneratedSequence> generated;
+  try {
+    generated = generator->generate(g);
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(std::string("labels: ") + e.what());
+  }
+  for (const GeneratedSequence& m : generated) {
+    *response.add_sequences() = to_sequence(m.trial);
+    response.add_durations_s(m.duration_s);
+  }
+  response.set_model_name(generator->name());
+  response.set_model_version(generator->version());
+  metrics_->generated(static_cast<double>(generated.size()));
+  return grpc::Status::OK;
+}
+
+// ------------------------------------------------------------------ Train
+
+grpc::Status MotionServiceImpl::Train(grpc::ServerContext* context, const v1::TrainRequest* request,
+                                      grpc::ServerWriter<v1::TrainEvent>* writer) {
+  return handle("Train", "server_stream", context, [&] { return train(context, *request, *writer); });
+}
+
+grpc::Status MotionServiceImpl::train(grpc::ServerContext* context, const v1::TrainRequest& request,
+                                      grpc::ServerWriter<v1::TrainEvent>& writer) {
+  require_token(context);
+  if (shutting_down_) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down");
+  const TrainPlan plan = plan_training(request, options_.data_root);
+  if (plan.publish && options_.model_root.empty()) {
+    throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "publish: the server has no --model-root");
+  }
+  bool expected = false;
+  if (!training_busy_.compare_exchange_strong(expected, true)) {
+    throw RequestError(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                       "a training job is already running (one at a time); retry when it has finished");
+  }
+  struct BusyReset {
+    std::atomic<bool>& flag;
+    ServerMetrics& metrics;
+    ~BusyReset() {
+      metrics.train_progress().Set(0);
+      flag = false;
+    }
+  } busy_reset{training_busy_, *metrics_};
+
+  const std::string job_id = "train-" + std::to_string(next_job_id_++);
+  spdlog::info("train job={} model={} data='{}' epochs={} publish={}", job_id, plan.model_name, plan.describe,
+               plan.run.training.epochs, plan.publish);
+
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<v1::TrainEvent> queue;
+  bool done = false;
+  TrainJobResult result;
+  auto emit = [&](v1::TrainEvent event) {
+    std::lock_guard lock(mutex);
+    queue.push_back(std::move(event));
+    ready.notify_one();
+  };
+  auto ratio = [this](double r) { metrics_->train_progress().Set(r); };
+  std::jthread worker([&](std::stop_token stop) {
+    TrainJobResult r = run_training(plan, job_id, options_.model_root, *models_, emit, ratio, stop);
+    std::lock_guard lock(mutex);
+    result = std::move(r);
+    done = true;
+    ready.notify_one();
+  });
+
+  bool client_gone = false;
+  for (;;) {
+    std::deque<v1::TrainEvent> batch;
+    bool finished = false;
+    {
+      std::unique_lock lock(mutex);
+      ready.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue.empty() || done; });
+      batch.swap(queue);
+      finished = done;
+    }
+    for (auto& event : batch) {
+      if (!client_gone && !writer.Write(event)) client_gone = true;
+    }
+    if (!client_gone && (context->IsCancelled() || shutting_down_)) client_gone = true;
+    if (client_gone) worker.request_stop();
+    if (finished) break;
+  }
+  worker.join();
+
+  switch (result.outcome) {
+    case TrainOutcome::kFinished:
+      metrics_->train_job("succeeded");
+      spdlog::info("train job={} finished", job_id);
+      return grpc::Status::OK;
+    case TrainOutcome::kCancelled:
+      metrics_->train_job("cancelled");
+      spdlog::info("train job={} cancelled; served models untouched", job_id);
+      if (shutting_down_)
+        return grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down; training cancelled");
+      return interrupted(context);
+    case TrainOutcome::kFailed:
+      break;
+  }
+  metrics_->train_job("failed");
+  spdlog::warn("train job={} failed: {}", job_id, result.reason);
+  return grpc::Status(result.precondition ? grpc::StatusCode::FAILED_PRECONDITION : grpc::StatusCode::INTERNAL,
+                      "training failed: " + result.reason);
+}
+
+// ------------------------------------------------------------------ Models
+
+grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest*,
+                                           v1::ListModelsResponse* response) {
+  return handle("ListModels", "unary", context, [&] {
+    for (const ModelStatus& s : models_->list()) {
+      v1::ModelInfo* m = response->add_models();
+      m->set_name(s.name);
+      m->set_kind(s.kind);
+      m->set_version(s.version);
+      for (int64_t v : s.versions) m->add_versions(v);
+      m->set_state(s.version > 0 ? v1::MODEL_STATE_AVAILABLE : v1::MODEL_STATE_FAILED);
+      m->set_error(s.error);
+      if (s.classifier) {
+        const ClassifierModel& c = *s.classifier->model;
+        m->set_task(to_string(c.task()));
+        for (const auto& name : c.classes()) m->add_classes(name);
+        for (const auto& [k, v] : c.provenance) {
+          (*m->mutable_provenance())[k] = v;
+          if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") {
+            try {
+              (*m->mutable_metrics())[k] = std::stod(v);
+            } catch (const std::exception&) {
+            }
+          }
+        }
+      }
+      if (s.generator) {
+        for (const auto& entry : s.generator->label_schema()) {
+          v1::LabelSchema* l = m->add_labels();
+          l->set_name(entry.name);
+          for (const auto& v : entry.values) l->add_values(v);
+        }
+        for (const auto& [k, v] : s.generator->provenance()) (*m->mutable_provenance())[k] = v;
+      }
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status MotionServiceImpl::ReloadModels(grpc::ServerContext* context, const v1::ReloadModelsRequest*,
+                                             v1::ReloadModelsResponse* response) {
+  return handle("ReloadModels", "unary", context, [&] {
+    require_token(context);
+    for (const ReloadOutcome& o : models_->reload()) {
+      v1::ModelReload* r = response->add_models();
+      r->set_name(o.name);
+      r->set_previous_version(o.previous_version);
+      r->set_version(o.version);
+      r->set_ok(o.ok);
+      r->set_error(o.error);
+      if (!o.ok) spdlog::warn("model {}: {} (still serving version {})", o.name, o.error, o.version);
+    }
+    return grpc::Status::OK;
+  });
+}
+
+}  // namespace motion::server

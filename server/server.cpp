@@ -1,0 +1,115 @@
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <prometheus/exposer.h>
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace motion::server {
+
+MotionServer::MotionServer(ServerOptions options)
+    : options_(std::move(options)),
+      metrics_(std::make_shared<ServerMetrics>()),
+      models_(std::make_shared<ModelRegistry>(options_.service.model_root)) {
+  models_->on_version_change = [this](const std::string& name, int64_t from, int64_t to) {
+    metrics_->model_version(name, from, to);
+    spdlog::info("model {}: now serving version {} (was {})", name, to, from);
+    update_health();
+  };
+  reload();
+  service_ = std::make_unique<MotionServiceImpl>(options_.service, models_, metrics_);
+}
+
+MotionServer::~MotionServer() {
+  if (server_) shutdown(std::chrono::milliseconds(0));
+}
+
+std::vector<ReloadOutcome> MotionServer::reload() {
+  std::vector<ReloadOutcome> outcomes = models_->reload();
+  for (const auto& o : outcomes) {
+    if (!o.ok) spdlog::error("model {}: {} (serving version {})", o.name, o.error, o.version);
+  }
+  if (!models_->ready()) spdlog::warn("no model loaded from '{}': health is NOT_SERVING", options_.service.model_root);
+  update_health();
+  return outcomes;
+}
+
+void MotionServer::update_health() {
+  if (!server_) return;
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  if (!health) return;
+  const bool ready = models_->ready();
+  health->SetServingStatus(ready);
+  health->SetServingStatus(v1::MotionService::service_full_name(), ready);
+}
+
+void MotionServer::start() {
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (!options_.tls_cert_pem.empty() || !options_.tls_key_pem.empty()) {
+    if (options_.tls_cert_pem.empty() || options_.tls_key_pem.empty()) {
+      throw std::runtime_error("TLS needs both a certificate and a key");
+    }
+    grpc::SslServerCredentialsOptions ssl;
+    ssl.pem_key_cert_pairs.push_back({options_.tls_key_pem, options_.tls_cert_pem});
+    credentials = grpc::SslServerCredentials(ssl);
+  } else {
+    credentials = grpc::InsecureServerCredentials();
+  }
+  if (!options_.listen.empty()) builder.AddListeningPort(options_.listen, credentials, &port_);
+  builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  builder.SetMaxSendMessageSize(options_.max_message_bytes);
+  // Bounded threads: the sync server refuses calls beyond this with RESOURCE_EXHAUSTED.
+  grpc::ResourceQuota quota("motiond");
+  quota.SetMaxThreads(static_cast<int>(options_.service.max_in_flight) + 8);
+  builder.SetResourceQuota(quota);
+  builder.RegisterService(service_.get());
+  server_ = builder.BuildAndStart();
+  if (!server_ || (!options_.listen.empty() && port_ == 0)) {
+    server_.reset();
+    throw std::runtime_error("cannot listen on '" + options_.listen + "'");
+  }
+  update_health();
+  if (!options_.metrics_listen.empty()) {
+    try {
+      exposer_ = std::make_unique<prometheus::Exposer>(options_.metrics_listen);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
+    }
+    exposer_->RegisterCollectable(metrics_->registry());
+    const auto ports = exposer_->GetListeningPorts();
+    metrics_port_ = ports.empty() ? 0 : ports.front();
+  }
+  spdlog::info("motiond listening on {} (port {}){}, metrics {}, model root '{}'", options_.listen, port_,
+               options_.tls_cert_pem.empty() ? "" : " with TLS",
+               options_.metrics_listen.empty()
+                   ? "off"
+                   : options_.metrics_listen + " (port " + std::to_string(metrics_port_) + ")",
+               options_.service.model_root);
+}
+
+std::shared_ptr<grpc::Channel> MotionServer::in_process_channel() {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  args.SetMaxSendMessageSize(options_.max_message_bytes);
+  return server_->InProcessChannel(args);
+}
+
+void MotionServer::shutdown(std::chrono::milliseconds grace) {
+  if (!server_) return;
+  spdlog::info("shutting down: draining in-flight requests for up to {} ms", grace.count());
+  if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) health->Shutdown();
+  service_->begin_shutdown();
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  server_->Wait();
+  server_.reset();
+  exposer_.reset();
+  spdlog::info("motiond stopped");
+}
+
+}  // namespace motion::server

@@ -1,0 +1,65 @@
+// motiond's server: the gRPC server with MotionService, the standard health
+// service (SERVING once a model is loaded) and reflection, the Prometheus
+// exposer, model loading and reload, and graceful shutdown.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "server/metrics.h"
+#include "server/model_registry.h"
+#include "server/motion_service.h"
+
+namespace prometheus {
+class Exposer;
+}
+
+namespace motion::server {
+
+struct ServerOptions {
+  std::string listen = "0.0.0.0:50051";  // HOST:PORT; port 0 picks a free one
+  std::string metrics_listen;            // HOST:PORT; empty: no metrics endpoint
+  ServiceOptions service;                // limits, roots, token
+  int max_message_bytes = 16 << 20;
+  std::string tls_cert_pem, tls_key_pem;  // both set: TLS
+};
+
+class MotionServer {
+ public:
+  // Loads the models (failures are logged and kept in ListModels).
+  explicit MotionServer(ServerOptions options);
+  ~MotionServer();
+
+  // Binds and starts serving; throws std::runtime_error when it cannot bind.
+  void start();
+  int port() const { return port_; }                  // the bound gRPC port
+  int metrics_port() const { return metrics_port_; }  // 0 without metrics
+  std::shared_ptr<grpc::Channel> in_process_channel();
+
+  // Reloads the model root (SIGHUP); returns the per-model outcomes.
+  std::vector<ReloadOutcome> reload();
+  // Stops accepting, cancels training, waits up to `grace` for in-flight
+  // calls (then cancels them), and returns when the server has stopped.
+  void shutdown(std::chrono::milliseconds grace);
+
+  ModelRegistry& models() { return *models_; }
+  ServerMetrics& metrics() { return *metrics_; }
+  MotionServiceImpl& service() { return *service_; }
+
+ private:
+  void update_health();
+
+  ServerOptions options_;
+  std::shared_ptr<ServerMetrics> metrics_;
+  std::shared_ptr<ModelRegistry> models_;
+  std::unique_ptr<MotionServiceImpl> service_;
+  std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  int port_ = 0;
+  int metrics_port_ = 0;
+};
+
+}  // namespace motion::server

@@ -1,0 +1,742 @@
+// In-process tests of motiond's service: every RPC's success path and bad
+// inputs, auth, Train cancellation and the one-job limit, hot reload and a
+// failed reload, health, saturation and a metrics scrape.
+#include <arpa/inet.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "core/generate/generator_model.h"
+#include "core/generate/wgan_trainer.h"
+#include "core/io/model_repository.h"
+#include "core/mocap/markers.h"
+#include "core/mocap/synthetic_carry.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "server/convert.h"
+#include "server/server.h"
+
+namespace motion::server {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+ClassifierModel fitted_model(Task task = Task::kBalance, uint64_t seed = 3) {
+  ClassifierModel model(task, ClassifierArchitecture::kHierarchical, seed);
+  const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
+  model.normalization = FeatureNormalization::fit({p.features, p.features * 1.01f});
+  model.provenance["corpus"] = "test";
+  model.provenance["validation_accuracy"] = "0.5";
+  return model;
+}
+
+v1::Sequence carry_sequence(const SyntheticCarryOptions& o = {}) { return to_sequence(make_synthetic_carry(o)); }
+
+// A small real generator bundle: untrained (seeded) networks, with the
+// normalisation and duration model fitted to a few synthetic carries so its
+// output is finite and in metres. Built once.
+const GeneratorModel& test_generator_model() {
+  static const GeneratorModel model = [] {
+    std::vector<Trial> trials;
+    const char* weights[] = {"heavy", "heavier", "heaviest"};
+    const char* balances[] = {"balanced", "unbalanced"};
+    for (int i = 0; i < 6; ++i) {
+      SyntheticCarryOptions o;
+      o.id = "T" + std::to_string(i);
+      o.rate_hz = 60;
+      o.duration_s = 4.0;
+      o.move_end_s = 3.0 + 0.1 * i;
+      o.bowl_end = Eigen::Vector3d(1.8 + 0.05 * i, 0.3, 0.75);
+      o.seed = static_cast<uint64_t>(i + 1);
+      Trial t = make_synthetic_carry(o);
+      t.labels.participant = "P01";
+      t.labels.weight = weights[i % 3];
+      t.labels.balance = balances[i % 2];
+      t.labels.size = "M";
+      trials.push_back(t);
+    }
+    const SynthesisCorpus corpus = prepare_synthesis_corpus(trials);
+    std::vector<const SynthesisTrial*> train;
+    for (const auto& t : corpus.trials) train.push_back(&t);
+    GeneratorModel m(ConditionSchema::study(), GanVariant::kWganGp, 5);
+    AugmentationOptions a;
+    a.copies = 1;
+    build_gan_training_set(train, m.schema(), a, 1, m.normalization);
+    m.durations = fit_duration_model(train, m.schema());
+    m.provenance["corpus"] = "test";
+    return m;
+  }();
+  return model;
+}
+
+// A deterministic stand-in generator for the plumbing (validation against a schema of its own).
+class TestGenerator : public GeneratorBackend {
+ public:
+  std::string name() const override { return "generator"; }
+  int64_t version() const override { return 7; }
+  std::vector<LabelSchemaEntry> label_schema() const override {
+    return {{"weight", {"heavy", "heaviest"}}, {"balance", {"balanced", "unbalanced"}}};
+  }
+  std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
+    std::vector<GeneratedSequence> out;
+    for (uint32_t i = 0; i < r.count; ++i) {
+      SyntheticCarryOptions o;
+      o.seed = r.seed + i;
+      o.duration_s = 1;
+      out.push_back({make_synthetic_carry(o), 1.0});
+    }
+    return out;
+  }
+};
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    spdlog::set_level(spdlog::level::err);
+    root_ = fs::temp_directory_path() / ("motion_server_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "models");
+    fs::create_directories(root_ / "data" / "empty");
+    publish_model_version(model_dir(), fitted_model().to_checkpoint());
+  }
+  void TearDown() override {
+    server_.reset();
+    fs::remove_all(root_);
+  }
+
+  std::string model_dir() const { return (root_ / "models" / "classifier-balance").string(); }
+  std::string generator_dir() const { return (root_ / "models" / "generator-cond").string(); }
+
+  ServerOptions options() const {
+    ServerOptions o;
+    o.listen = "";  // in-process only
+    o.service.model_root = (root_ / "models").string();
+    o.service.data_root = (root_ / "data").string();
+    o.service.limits.max_frames = 2000;
+    o.service.limits.max_sequences = 4;
+    o.service.limits.max_count = 8;
+    return o;
+  }
+
+  void start(ServerOptions o) {
+    server_ = std::make_unique<MotionServer>(std::move(o));
+    server_->start();
+    channel_ = server_->in_process_channel();
+    stub_ = v1::MotionService::NewStub(channel_);
+  }
+  void start() { start(options()); }
+
+  static void deadline(grpc::ClientContext& ctx, double s = 20) {
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(s * 1000)));
+  }
+
+  grpc::Status classify(const v1::ClassifyRequest& request, v1::ClassifyResponse* response = nullptr) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ClassifyResponse unused;
+    return stub_->Classify(&ctx, request, response ? response : &unused);
+  }
+  grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse* response = nullptr) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::GenerateResponse unused;
+    return stub_->Generate(&ctx, request, response ? response : &unused);
+  }
+  v1::ListModelsResponse list() {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ListModelsResponse r;
+    EXPECT_TRUE(stub_->ListModels(&ctx, {}, &r).ok());
+    return r;
+  }
+  grpc::Status reload(v1::ReloadModelsResponse* response, const std::string& token = "") {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+    return stub_->ReloadModels(&ctx, {}, response);
+  }
+  // Runs a Train call to the end; returns its status and events.
+  grpc::Status train(const v1::TrainRequest& request, std::vector<v1::TrainEvent>* events = nullptr,
+                     const std::string& token = "") {
+    grpc::ClientContext ctx;
+    deadline(ctx, 120);
+    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+    auto reader = stub_->Train(&ctx, request);
+    v1::TrainEvent e;
+    while (reader->Read(&e))
+      if (events) events->push_back(e);
+    return reader->Finish();
+  }
+  grpc::health::v1::HealthCheckResponse::ServingStatus health(const std::string& service = "") {
+    auto stub = grpc::health::v1::Health::NewStub(channel_);
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    grpc::health::v1::HealthCheckRequest req;
+    req.set_service(service);
+    grpc::health::v1::HealthCheckResponse resp;
+    EXPECT_TRUE(stub->Check(&ctx, req, &resp).ok());
+    return resp.status();
+  }
+
+  static v1::TrainRequest tiny_train(uint32_t epochs = 1) {
+    v1::TrainRequest r;
+    r.set_target("balance");
+    r.mutable_simulated()->set_seed(5);
+    r.mutable_simulated()->set_participants(2);
+    r.mutable_classifier()->set_epochs(epochs);
+    r.mutable_classifier()->set_split("participants");
+    r.mutable_classifier()->set_held_out_participants(1);
+    r.mutable_classifier()->set_batch_size(32);
+    return r;
+  }
+
+  static void expect_status(const grpc::Status& s, grpc::StatusCode code, const std::string& text) {
+    EXPECT_EQ(s.error_code(), code) << s.error_message();
+    EXPECT_THAT(s.error_message(), HasSubstr(text));
+  }
+
+  fs::path root_;
+  std::unique_ptr<MotionServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::MotionService::Stub> stub_;
+};
+
+// ---------------------------------------------------------------- Classify
+
+TEST_F(ServerTest, ClassifiesRawTrialsAndWindowsWithTheServedModel) {
+  start();
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  request.mutable_sequences(0)->set_id("carry-1");
+  v1::ClassifyResponse response;
+  ASSERT_TRUE(classify(request, &response).ok());
+  ASSERT_EQ(response.results_size(), 1);
+  EXPECT_EQ(response.results(0).id(), "carry-1");
+  ASSERT_EQ(response.results(0).results_size(), 1);
+  const v1::TaskResult& r = response.results(0).results(0);
+  EXPECT_EQ(r.task(), "balance");
+  EXPECT_EQ(r.model_name(), "classifier-balance");
+  EXPECT_EQ(r.model_version(), 1);
+  ASSERT_EQ(r.classes_size(), 2);
+  EXPECT_NEAR(r.probabilities(0) + r.probabilities(1), 1.0, 1e-6);
+  const Classification expected = fitted_model().classify_trial(make_synthetic_carry());
+  EXPECT_EQ(r.label(), expected.label);
+  EXPECT_NEAR(r.probabilities(0), expected.probabilities[0], 1e-5);
+
+  // The same carry as an already-sampled 32-frame window.
+  const ClassifierModel model = fitted_model();
+  const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
+  v1::ClassifyRequest windows;
+  windows.set_input_kind(v1::INPUT_KIND_SAMPLED_WINDOW);
+  windows.add_tasks("balance");
+  *windows.add_sequences() = to_sequence(p.sampled);
+  v1::ClassifyResponse wr;
+  ASSERT_TRUE(classify(windows, &wr).ok());
+  EXPECT_NEAR(wr.results(0).results(0).probabilities(0), expected.probabilities[0], 1e-5);
+}
+
+TEST_F(ServerTest, ClassifyRejectsBadInputNamingTheFieldAndLimit) {
+  start();
+  const auto with = [](const std::function<void(v1::Sequence&)>& change) {
+    v1::ClassifyRequest r;
+    *r.add_sequences() = carry_sequence();
+    change(*r.mutable_sequences(0));
+    return r;
+  };
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  expect_status(classify(with([](v1::Sequence& s) { s.mutable_positions()->RemoveLast(); })), invalid,
+                "sequences[0].positions");
+  expect_status(classify(with([](v1::Sequence& s) { s.set_frame_rate_hz(0); })), invalid, "sequences[0].frame_rate_hz");
+  expect_status(classify(with([](v1::Sequence& s) { s.set_frame_rate_hz(NAN); })), invalid, "frame_rate_hz");
+  SyntheticCarryOptions longer;
+  longer.duration_s = 2001 / longer.rate_hz;
+  v1::ClassifyRequest too_long;
+  *too_long.add_sequences() = carry_sequence(longer);
+  expect_status(classify(too_long), invalid, "limit of 2000");
+  expect_status(classify(with([](v1::Sequence& s) { s.set_marker_names(3, "NOSE"); })), invalid,
+                "sequences[0].marker_names[3]: unknown marker 'NOSE'");
+  expect_status(classify(with([](v1::Sequence& s) {
+                  for (const auto& n : kMarkerNames) s.add_marker_names(std::string(n));
+                  s.set_marker_names(1, "LFHD");
+                })),
+                invalid, "listed twice");
+  expect_status(classify(with([](v1::Sequence& s) { s.set_positions(5, INFINITY); })), invalid, "positions[5]");
+  v1::ClassifyRequest unknown_task = with([](v1::Sequence&) {});
+  unknown_task.add_tasks("colour");
+  expect_status(classify(unknown_task), invalid, "tasks[0]: unknown task 'colour'");
+  v1::ClassifyRequest no_model = with([](v1::Sequence&) {});
+  no_model.add_tasks("weight");
+  expect_status(classify(no_model), grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded for task");
+  expect_status(classify(v1::ClassifyRequest{}), invalid, "at least one sequence");
+  v1::ClassifyRequest many;
+  for (int i = 0; i < 5; ++i) *many.add_sequences() = carry_sequence();
+  expect_status(classify(many), invalid, "limit of 4");
+
+  // Content the preprocessing rejects.
+  SyntheticCarryOptions still;
+  still.bowl_end = still.bowl_start;
+  still.lift_m = 0;
+  v1::ClassifyRequest no_motion;
+  *no_motion.add_sequences() = carry_sequence(still);
+  expect_status(classify(no_motion), grpc::StatusCode::FAILED_PRECONDITION, "no motion window");
+  Trial without_bowl = make_synthetic_carry();
+  Trial cut =
+      Trial::empty({kMarkerNames.begin(), kMarkerNames.end() - 1}, without_bowl.frames, without_bowl.frame_rate_hz);
+  for (int64_t f = 0; f < cut.frames; ++f)
+    for (int64_t m = 0; m < cut.markers(); ++m)
+      for (int a = 0; a < 3; ++a) cut.at(f, m, a) = without_bowl.at(f, m, a);
+  v1::ClassifyRequest missing;
+  *missing.add_sequences() = to_sequence(cut);
+  expect_status(classify(missing), invalid, "BOWL");
+
+  v1::ClassifyRequest bad_window = with([](v1::Sequence&) {});
+  bad_window.set_input_kind(v1::INPUT_KIND_SAMPLED_WINDOW);
+  expect_status(classify(bad_window), invalid, "exactly 32 frames");
+}
+
+// ---------------------------------------------------------------- Generate
+
+TEST_F(ServerTest, GenerateValidatesAndNeedsAGenerator) {
+  start();
+  v1::GenerateRequest r;
+  (*r.mutable_labels())["weight"] = "heavy";
+  (*r.mutable_labels())["balance"] = "balanced";
+  r.set_seed(42);
+  r.set_count(2);
+  expect_status(generate(r), grpc::StatusCode::FAILED_PRECONDITION, "no generator model is loaded");
+
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  v1::GenerateRequest bad = r;
+  bad.set_count(0);
+  expect_status(generate(bad), invalid, "count");
+  bad.set_count(9);
+  expect_status(generate(bad), invalid, "limit of 8");
+  bad = r;
+  (*bad.mutable_labels())["colour"] = "red";
+  expect_status(generate(bad), invalid, "unknown label 'colour'");
+  bad = r;
+  (*bad.mutable_labels())["weight"] = "light";
+  expect_status(generate(bad), invalid, "labels[weight]: unknown value 'light'");
+  bad = r;
+  bad.set_output_frame_rate_hz(-1);
+  expect_status(generate(bad), invalid, "output_frame_rate_hz");
+  bad = r;
+  bad.mutable_placement()->set_facing_rad(INFINITY);
+  expect_status(generate(bad), invalid, "placement");
+
+  // With a generator plugged in: validated against its schema, deterministic.
+  server_->models().set_generator(std::make_shared<TestGenerator>());
+  v1::GenerateResponse a, b;
+  ASSERT_TRUE(generate(r, &a).ok());
+  ASSERT_TRUE(generate(r, &b).ok());
+  EXPECT_EQ(a.sequences_size(), 2);
+  EXPECT_EQ(a.model_version(), 7);
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  bad = r;
+  (*bad.mutable_labels())["weight"] = "heavier";  // in the vocabulary, not in this generator's schema
+  expect_status(generate(bad), invalid, "does not know 'heavier'");
+  bad = r;
+  bad.mutable_labels()->erase("balance");
+  expect_status(generate(bad), invalid, "'balance' is required");
+  const v1::ListModelsResponse models = list();
+  ASSERT_EQ(models.models_size(), 2);
+  EXPECT_EQ(models.models(1).kind(), "generator");
+  EXPECT_EQ(models.models(1).labels_size(), 2);
+}
+
+TEST_F(ServerTest, GeneratesWithTheGeneratorModelFromTheModelRoot) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  start();
+  // Listed with its schema.
+  const v1::ListModelsResponse models = list();
+  const v1::ModelInfo* info = nullptr;
+  for (const auto& m : models.models())
+    if (m.name() == "generator-cond") info = &m;
+  ASSERT_NE(info, nullptr);
+  EXPECT_EQ(info->kind(), "generator");
+  EXPECT_EQ(info->version(), 1);
+  EXPECT_EQ(info->state(), v1::MODEL_STATE_AVAILABLE);
+  ASSERT_EQ(info->labels_size(), 2);
+  EXPECT_EQ(info->labels(0).name(), "weight");
+  EXPECT_THAT(std::vector<std::string>(info->labels(0).values().begin(), info->labels(0).values().end()),
+              ::testing::ElementsAre("heavy", "heavier", "heaviest"));
+  EXPECT_EQ(info->labels(1).name(), "balance");
+  EXPECT_EQ(info->provenance().at("corpus"), "test");
+
+  v1::GenerateRequest r;
+  (*r.mutable_labels())["weight"] = "heavier";
+  (*r.mutable_labels())["balance"] = "unbalanced";
+  r.set_seed(42);
+  r.set_count(2);
+  v1::GenerateResponse a, b;
+  ASSERT_TRUE(generate(r, &a).ok());
+  ASSERT_TRUE(generate(r, &b).ok());
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());  // same request, same version: same bytes
+  EXPECT_EQ(a.model_name(), "generator-cond");
+  EXPECT_EQ(a.model_version(), 1);
+  ASSERT_EQ(a.sequences_size(), 2);
+  ASSERT_EQ(a.durations_s_size(), 2);
+  EXPECT_NE(a.sequences(0).positions(0), a.sequences(1).positions(0));
+  const v1::Sequence& native = a.sequences(0);
+  const double duration = a.durations_s(0);
+  EXPECT_GT(duration, 0);
+  EXPECT_EQ(native.frames(), 32u);
+  EXPECT_EQ(native.marker_names_size(), kMarkerCount);
+  EXPECT_NEAR(native.frame_rate_hz(), 31.0 / duration, 1e-9);
+  ASSERT_EQ(native.positions_size(), 32 * kMarkerCount * 3);
+  for (float v : native.positions()) ASSERT_TRUE(std::isfinite(v));
+  const int bowl = kMarkerCount - 1;  // BOWL is the last canonical marker
+  ASSERT_EQ(native.marker_names(bowl), "BOWL");
+  EXPECT_LT(std::abs(native.positions(bowl * 3 + 2)), 20.0f);  // metres, not millimetres
+
+  // Real-time playback at the requested rate over the generated duration.
+  v1::GenerateRequest rt = r;
+  rt.set_output_frame_rate_hz(100);
+  v1::GenerateResponse played;
+  ASSERT_TRUE(generate(rt, &played).ok());
+  EXPECT_DOUBLE_EQ(played.sequences(0).frame_rate_hz(), 100.0);
+  EXPECT_DOUBLE_EQ(played.durations_s(0), duration);
+  EXPECT_EQ(played.sequences(0).frames(), static_cast<uint32_t>(std::floor(duration * 100)) + 1);
+
+  // Placement: the bowl's first sample at (x, y), turned by facing about it, heights unchanged.
+  v1::GenerateRequest placed = r;
+  placed.mutable_placement()->set_bowl_start_x_m(1.5);
+  placed.mutable_placement()->set_bowl_start_y_m(-2.0);
+  placed.mutable_placement()->set_facing_rad(M_PI / 2);
+  v1::GenerateResponse p;
+  ASSERT_TRUE(generate(placed, &p).ok());
+  const v1::Sequence& moved = p.sequences(0);
+  EXPECT_NEAR(moved.positions(bowl * 3 + 0), 1.5, 1e-5);
+  EXPECT_NEAR(moved.positions(bowl * 3 + 1), -2.0, 1e-5);
+  const double bx = native.positions(bowl * 3 + 0), by = native.positions(bowl * 3 + 1);
+  for (int i = 0; i < native.positions_size(); i += 3) {
+    const double dx = native.positions(i) - bx, dy = native.positions(i + 1) - by;
+    ASSERT_NEAR(moved.positions(i), 1.5 - dy, 1e-4) << i;  // R(90 deg): (dx, dy) -> (-dy, dx)
+    ASSERT_NEAR(moved.positions(i + 1), -2.0 + dx, 1e-4) << i;
+    ASSERT_EQ(moved.positions(i + 2), native.positions(i + 2)) << i;
+  }
+
+  // Labels validated against the model's schema.
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  v1::GenerateRequest bad = r;
+  (*bad.mutable_labels())["weight"] = "light";
+  expect_status(generate(bad), invalid, "labels[weight]: unknown value 'light' (heavy, heavier, heaviest)");
+  bad = r;
+  (*bad.mutable_labels())["size"] = "M";
+  expect_status(generate(bad), invalid, "not conditioned on 'size'");
+  bad = r;
+  bad.mutable_labels()->erase("balance");
+  expect_status(generate(bad), invalid, "'balance' is required by generator generator-cond (balanced, unbalanced)");
+  bad = r;
+  bad.set_model("generator-other");
+  expect_status(generate(bad), grpc::StatusCode::NOT_FOUND, "no generator named 'generator-other'");
+  bad = r;
+  bad.set_model("generator-cond");
+  EXPECT_TRUE(generate(bad).ok());
+  EXPECT_THAT(server_->metrics().serialize(), HasSubstr("motion_generated_sequences_total 10"));
+
+  // A corrupt new version keeps version 1 serving.
+  fs::create_directories(fs::path(generator_dir()) / "2");
+  std::ofstream(fs::path(generator_dir()) / "2" / "model.ckpt") << "MOTNCKPT but not really a checkpoint";
+  v1::ReloadModelsResponse reloaded;
+  ASSERT_TRUE(reload(&reloaded).ok());
+  bool reported = false;
+  for (const auto& m : reloaded.models()) {
+    if (m.name() != "generator-cond") continue;
+    reported = true;
+    EXPECT_FALSE(m.ok());
+    EXPECT_EQ(m.version(), 1);
+    EXPECT_THAT(m.error(), HasSubstr("version 2 failed to load"));
+  }
+  EXPECT_TRUE(reported);
+  v1::GenerateResponse again;
+  ASSERT_TRUE(generate(r, &again).ok());
+  EXPECT_EQ(again.SerializeAsString(), a.SerializeAsString());
+}
+
+// ---------------------------------------------------------------- Models, health, reload
+
+TEST_F(ServerTest, ListModelsHealthAndReloadKeepingTheOldVersionOnFailure) {
+  start();
+  EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_EQ(health("motion.v1.MotionService"), grpc::health::v1::HealthCheckResponse::SERVING);
+  v1::ListModelsResponse models = list();
+  ASSERT_EQ(models.models_size(), 1);
+  EXPECT_EQ(models.models(0).name(), "classifier-balance");
+  EXPECT_EQ(models.models(0).version(), 1);
+  EXPECT_EQ(models.models(0).task(), "balance");
+  EXPECT_EQ(models.models(0).state(), v1::MODEL_STATE_AVAILABLE);
+  EXPECT_EQ(models.models(0).provenance().at("corpus"), "test");
+  EXPECT_DOUBLE_EQ(models.models(0).metrics().at("validation_accuracy"), 0.5);
+
+  // An in-flight request's snapshot survives a swap.
+  const auto snapshot = server_->models().classifier(Task::kBalance);
+
+  publish_model_version(model_dir(), fitted_model(Task::kBalance, 9).to_checkpoint());
+  v1::ReloadModelsResponse reloaded;
+  ASSERT_TRUE(reload(&reloaded).ok());
+  ASSERT_EQ(reloaded.models_size(), 1);
+  EXPECT_TRUE(reloaded.models(0).ok());
+  EXPECT_EQ(reloaded.models(0).previous_version(), 1);
+  EXPECT_EQ(reloaded.models(0).version(), 2);
+  EXPECT_EQ(snapshot->version, 1);
+  EXPECT_NO_THROW(snapshot->model->classify_trial(make_synthetic_carry()));
+
+  // A corrupt version 3: the reload reports why and version 2 keeps serving.
+  fs::create_directories(fs::path(model_dir()) / "3");
+  std::ofstream(fs::path(model_dir()) / "3" / "model.ckpt") << "MOTNCKPT but not really a checkpoint";
+  ASSERT_TRUE(reload(&reloaded).ok());
+  ASSERT_EQ(reloaded.models_size(), 1);
+  EXPECT_FALSE(reloaded.models(0).ok());
+  EXPECT_EQ(reloaded.models(0).version(), 2);
+  EXPECT_THAT(reloaded.models(0).error(), HasSubstr("version 3 failed to load"));
+  models = list();
+  EXPECT_EQ(models.models(0).version(), 2);
+  EXPECT_THAT(models.models(0).error(), HasSubstr("version 3"));
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  v1::ClassifyResponse response;
+  ASSERT_TRUE(classify(request, &response).ok());
+  EXPECT_EQ(response.results(0).results(0).model_version(), 2);
+  EXPECT_EQ(server_->reload().front().ok, false);  // SIGHUP path
+}
+
+TEST_F(ServerTest, HealthIsNotServingWithoutModels) {
+  fs::remove_all(model_dir());
+  start();
+  EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  expect_status(classify(request), grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
+  publish_model_version(model_dir(), fitted_model().to_checkpoint());
+  server_->reload();
+  EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+// ---------------------------------------------------------------- Auth
+
+TEST_F(ServerTest, TrainAndReloadNeedTheBearerToken) {
+  ServerOptions o = options();
+  o.service.auth_token = "s3cret";
+  start(o);
+  v1::ReloadModelsResponse r;
+  expect_status(reload(&r), grpc::StatusCode::UNAUTHENTICATED, "authorization");
+  expect_status(reload(&r, "wrong"), grpc::StatusCode::UNAUTHENTICATED, "invalid bearer token");
+  EXPECT_TRUE(reload(&r, "s3cret").ok());
+  expect_status(train(tiny_train()), grpc::StatusCode::UNAUTHENTICATED, "authorization");
+  v1::TrainRequest bad = tiny_train();
+  bad.set_target("colour");  // authenticated first, then validated
+  expect_status(train(bad, nullptr, "s3cret"), grpc::StatusCode::INVALID_ARGUMENT, "target");
+  v1::ClassifyRequest request;  // other methods need no token
+  *request.add_sequences() = carry_sequence();
+  EXPECT_TRUE(classify(request).ok());
+}
+
+// ---------------------------------------------------------------- Train
+
+TEST_F(ServerTest, TrainRejectsBadRequests) {
+  start();
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  v1::TrainRequest r = tiny_train();
+  r.set_target("colour");
+  expect_status(train(r), invalid, "unknown target 'colour'");
+  r = tiny_train();
+  r.set_target("generator");
+  expect_status(train(r), grpc::StatusCode::FAILED_PRECONDITION, "generator training");
+  r = tiny_train();
+  r.mutable_classifier()->set_epochs(20000);
+  expect_status(train(r), invalid, "classifier.epochs");
+  r = tiny_train();
+  r.mutable_classifier()->set_learning_rate(-1);
+  expect_status(train(r), invalid, "classifier.learning_rate");
+  r = tiny_train();
+  r.mutable_classifier()->set_augmentation_factor(100);
+  expect_status(train(r), invalid, "classifier.augmentation_factor");
+  r = tiny_train();
+  r.mutable_classifier()->set_dropout(2);
+  expect_status(train(r), invalid, "classifier.dropout");
+  r = tiny_train();
+  r.mutable_classifier()->set_split("random");
+  expect_status(train(r), invalid, "classifier.split");
+  r = tiny_train();
+  r.mutable_classifier()->set_held_out_participants(2);
+  expect_status(train(r), invalid, "held_out_participants");
+  r = tiny_train();
+  r.set_dataset("/etc");
+  expect_status(train(r), grpc::StatusCode::PERMISSION_DENIED, "absolute");
+  r.set_dataset("../models");
+  expect_status(train(r), grpc::StatusCode::PERMISSION_DENIED, "outside the data root");
+  r.set_dataset("nope");
+  expect_status(train(r), grpc::StatusCode::NOT_FOUND, "not a folder");
+  r.set_dataset("empty");  // no manifest.csv
+  std::vector<v1::TrainEvent> events;
+  expect_status(train(r, &events), grpc::StatusCode::FAILED_PRECONDITION, "manifest");
+  ASSERT_FALSE(events.empty());
+  EXPECT_TRUE(events.back().has_failed());
+}
+
+TEST_F(ServerTest, TrainStreamsProgressAndPublishesANewVersion) {
+  start();
+  v1::TrainRequest r = tiny_train();
+  r.set_publish(true);
+  std::vector<v1::TrainEvent> events;
+  const grpc::Status s = train(r, &events);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  bool data = false, started = false, epoch = false;
+  for (const auto& e : events) {
+    data = data || (e.has_progress() && e.progress().phase() == "data");
+    started = started || e.has_started();
+    epoch = epoch || (e.has_progress() && e.progress().phase() == "train" && e.progress().epoch() == 1);
+  }
+  EXPECT_TRUE(data && started && epoch);
+  ASSERT_TRUE(events.back().has_finished());
+  EXPECT_TRUE(events.back().finished().published());
+  EXPECT_EQ(events.back().finished().version(), 2);
+  EXPECT_TRUE(fs::exists(fs::path(model_dir()) / "2" / "model.ckpt"));
+  EXPECT_TRUE(fs::exists(fs::path(model_dir()) / "2" / "training.log"));
+  EXPECT_EQ(list().models(0).version(), 2);
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  v1::ClassifyResponse response;
+  ASSERT_TRUE(classify(request, &response).ok());
+  EXPECT_EQ(response.results(0).results(0).model_version(), 2);
+  const std::string metrics = server_->metrics().serialize();
+  EXPECT_THAT(metrics, HasSubstr("motion_train_jobs_total{result=\"succeeded\"} 1"));
+  EXPECT_THAT(metrics, HasSubstr("motion_model_info{model=\"classifier-balance\",version=\"2\"} 1"));
+  EXPECT_THAT(metrics, ::testing::Not(HasSubstr("version=\"1\"")));
+}
+
+TEST_F(ServerTest, CancelledTrainStopsQuicklyOneJobAtATimeAndTheModelIsUntouched) {
+  ServerOptions o = options();
+  o.service.max_in_flight = 2;
+  start(o);
+  v1::TrainRequest r = tiny_train(10000);
+  r.set_publish(true);
+  grpc::ClientContext ctx;
+  deadline(ctx, 120);
+  auto reader = stub_->Train(&ctx, r);
+  v1::TrainEvent e;
+  ASSERT_TRUE(reader->Read(&e));  // the job is running
+  EXPECT_TRUE(server_->service().training());
+  expect_status(train(tiny_train()), grpc::StatusCode::RESOURCE_EXHAUSTED, "already running");
+  // Skip ahead to training proper so the cancel lands inside run_classifier.
+  while (!(e.has_progress() && e.progress().phase() == "train") && reader->Read(&e)) {
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  for (int i = 0; i < 40 && server_->service().training(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(server_->service().training());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_EQ(model_versions(model_dir()), (std::vector<int64_t>{1}));
+  EXPECT_EQ(list().models(0).version(), 1);
+  EXPECT_THAT(server_->metrics().serialize(), HasSubstr("motion_train_jobs_total{result=\"cancelled\"} 1"));
+}
+
+TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {
+  ServerOptions o = options();
+  o.service.max_in_flight = 1;
+  start(o);
+  grpc::ClientContext ctx;
+  deadline(ctx, 120);
+  auto reader = stub_->Train(&ctx, tiny_train(10000));
+  v1::TrainEvent e;
+  ASSERT_TRUE(reader->Read(&e));
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  expect_status(classify(request), grpc::StatusCode::RESOURCE_EXHAUSTED, "saturated");
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  reader->Finish();
+}
+
+// ---------------------------------------------------------------- Metrics
+
+std::string http_get(int port, const std::string& path) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return "";
+  }
+  const std::string request = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
+  if (::send(fd, request.data(), request.size(), 0) < 0) {
+    ::close(fd);
+    return "";
+  }
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  return out;
+}
+
+// The value of the sample line that starts with `series` (name{labels}), or NaN.
+double sample(const std::string& text, const std::string& series) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(series + " ", 0) == 0) return std::stod(line.substr(series.size() + 1));
+  }
+  return NAN;
+}
+
+TEST_F(ServerTest, MetricsAreScrapedOverHttp) {
+  ServerOptions o = options();
+  o.listen = "127.0.0.1:0";
+  o.metrics_listen = "127.0.0.1:0";
+  start(o);
+  ASSERT_GT(server_->port(), 0);
+  ASSERT_GT(server_->metrics_port(), 0);
+  // A real loopback client this time.
+  auto stub = v1::MotionService::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  *request.add_sequences() = carry_sequence();
+  for (int i = 0; i < 3; ++i) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ClassifyResponse response;
+    ASSERT_TRUE(stub->Classify(&ctx, request, &response).ok());
+  }
+  {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ClassifyResponse response;
+    EXPECT_EQ(stub->Classify(&ctx, v1::ClassifyRequest{}, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  const std::string reply = http_get(server_->metrics_port(), "/metrics");
+  ASSERT_THAT(reply, HasSubstr("200 OK"));
+  const std::string body = reply.substr(reply.find("\r\n\r\n") + 4);
+  const std::string labels = "grpc_method=\"Classify\",grpc_service=\"motion.v1.MotionService\",grpc_type=\"unary\"";
+  EXPECT_EQ(sample(body, "grpc_server_started_total{" + labels + "}"), 4);
+  EXPECT_EQ(sample(body, "grpc_server_handled_total{grpc_code=\"OK\"," + labels + "}"), 3);
+  EXPECT_EQ(sample(body, "grpc_server_handled_total{grpc_code=\"InvalidArgument\"," + labels + "}"), 1);
+  EXPECT_EQ(sample(body, "grpc_server_handling_seconds_count{" + labels + "}"), 4);
+  EXPECT_EQ(sample(body, "motion_classified_sequences_total"), 6);
+  EXPECT_EQ(sample(body, "motion_generated_sequences_total"), 0);
+  EXPECT_EQ(sample(body, "motion_requests_in_flight"), 0);
+  EXPECT_EQ(sample(body, "motion_train_progress_ratio"), 0);
+  EXPECT_EQ(sample(body, "motion_model_info{model=\"classifier-balance\",version=\"1\"}"), 1);
+  EXPECT_EQ(sample(body, "motion_train_jobs_total{result=\"failed\"}"), 0);
+}
+
+}  // namespace
+}  // namespace motion::server

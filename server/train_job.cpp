@@ -1,0 +1,286 @@
+#include "server/train_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include "core/io/model_repository.h"
+#include "core/mocap/dataset.h"
+#include "core/mocap/format_error.h"
+#include "core/parallel/thread_pool.h"
+#include "server/request_error.h"
+
+namespace motion::server {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kChunk = 16;  // trials between stop checks in the data phase
+
+RequestError permission_denied(const std::string& m) { return RequestError(grpc::StatusCode::PERMISSION_DENIED, m); }
+
+std::string resolve_dataset(const std::string& relative, const std::string& data_root) {
+  if (data_root.empty()) {
+    throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
+                       "dataset: the server has no --data-root; only the simulated corpus can be used");
+  }
+  if (relative.empty()) throw invalid_argument("dataset: empty path (a folder relative to the data root)");
+  const fs::path rel(relative);
+  if (rel.is_absolute()) {
+    throw permission_denied("dataset: '" + relative + "' is absolute; give a folder relative to the data root");
+  }
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(data_root, ec);
+  const fs::path target = fs::weakly_canonical(root / rel, ec);
+  auto r = root.begin();
+  auto t = target.begin();
+  for (; r != root.end() && t != target.end(); ++r, ++t)
+    if (*r != *t) break;
+  if (r != root.end() || ec) throw permission_denied("dataset: '" + relative + "' is outside the data root");
+  if (!fs::is_directory(target, ec)) {
+    throw RequestError(grpc::StatusCode::NOT_FOUND, "dataset: '" + relative + "' is not a folder under the data root");
+  }
+  return target.string();
+}
+
+void put_metrics(google::protobuf::Map<std::string, double>& out, const std::map<std::string, double>& in) {
+  for (const auto& [k, v] : in) out[k] = v;
+}
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data_root) {
+  TrainPlan plan;
+  if (request.target() == "generator") {
+    throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
+                       "target: generator training is not available in this server yet (no generator trainer)");
+  }
+  try {
+    plan.task = parse_task(request.target());
+  } catch (const std::invalid_argument&) {
+    throw invalid_argument("target: unknown target '" + request.target() +
+                           "' (weight, balance, strategy or generator)");
+  }
+  plan.model_name = "classifier-" + to_string(plan.task);
+  plan.run.task = plan.task;
+
+  const v1::ClassifierHyperparameters& h = request.classifier();
+  const uint32_t epochs = h.epochs() == 0 ? 100 : h.epochs();
+  if (epochs > 10000) throw invalid_argument("classifier.epochs: " + std::to_string(epochs) + " exceeds 10000");
+  const uint32_t batch = h.batch_size() == 0 ? 64 : h.batch_size();
+  if (batch > 4096) throw invalid_argument("classifier.batch_size: " + std::to_string(batch) + " exceeds 4096");
+  const double lr = h.learning_rate() == 0 ? 1e-3 : h.learning_rate();
+  if (!std::isfinite(lr) || lr <= 0 || lr > 1) {
+    throw invalid_argument("classifier.learning_rate: must be in (0, 1] (got " + std::to_string(lr) + ")");
+  }
+  if (h.augmentation_factor() > 64) {
+    throw invalid_argument("classifier.augmentation_factor: " + std::to_string(h.augmentation_factor()) +
+                           " exceeds 64");
+  }
+  if (!std::isfinite(h.dropout()) || h.dropout() < 0 || h.dropout() > 0.95) {
+    throw invalid_argument("classifier.dropout: must be in [0, 0.95] (got " + std::to_string(h.dropout()) + ")");
+  }
+  if (h.patience() > 10000) throw invalid_argument("classifier.patience: exceeds 10000");
+  const uint64_t seed = h.seed() == 0 ? 1 : h.seed();
+  plan.run.split_seed = seed;
+  plan.run.augmentation_seed = seed + 1;
+  plan.run.init_seed = seed + 2;
+  plan.run.training.seed = seed + 3;
+  plan.run.training.epochs = static_cast<int>(epochs);
+  plan.run.training.batch_size = batch;
+  plan.run.training.learning_rate = lr;
+  plan.run.training.patience = static_cast<int>(h.patience());
+  plan.run.dropout = static_cast<float>(h.dropout());
+  plan.run.augment = h.augmentation_factor() > 0;
+  if (plan.run.augment) plan.run.augmentation.copies = static_cast<int>(h.augmentation_factor());
+  try {
+    plan.run.architecture = parse_classifier_architecture(h.architecture().empty() ? "hierarchical" : h.architecture());
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(std::string("classifier.architecture: ") + e.what());
+  }
+  if (h.split().empty() || h.split() == "study") {
+    plan.run.split = SplitKind::kStudyRandom;
+  } else if (h.split() == "participants") {
+    plan.run.split = SplitKind::kLeaveParticipantsOut;
+    plan.run.held_out_participants = h.held_out_participants() == 0 ? 3 : static_cast<int>(h.held_out_participants());
+  } else {
+    throw invalid_argument("classifier.split: unknown split '" + h.split() + "' (study, participants)");
+  }
+
+  if (request.data_case() == v1::TrainRequest::kDataset) {
+    plan.simulated = false;
+    plan.dataset_dir = resolve_dataset(request.dataset(), data_root);
+    plan.describe = "dataset " + request.dataset();
+  } else {
+    const v1::SimulatedCorpus& s = request.simulated();
+    if (s.participants() > 13) {
+      throw invalid_argument("simulated.participants: " + std::to_string(s.participants()) + " exceeds 13");
+    }
+    plan.corpus.seed = s.seed() == 0 ? plan.corpus.seed : s.seed();
+    plan.corpus.participants = s.participants() == 0 ? 13 : static_cast<int>(s.participants());
+    if (plan.run.split == SplitKind::kLeaveParticipantsOut &&
+        plan.run.held_out_participants >= plan.corpus.participants) {
+      throw invalid_argument("classifier.held_out_participants: " + std::to_string(plan.run.held_out_participants) +
+                             " must be fewer than the corpus's " + std::to_string(plan.corpus.participants) +
+                             " participants");
+    }
+    plan.describe = "simulated corpus seed " + std::to_string(plan.corpus.seed) + " (" +
+                    std::to_string(plan.corpus.participants) + " participants)";
+  }
+  plan.publish = request.publish();
+  return plan;
+}
+
+TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, const std::string& model_root,
+                            ModelRegistry& models, const std::function<void(v1::TrainEvent)>& emit,
+                            const std::function<void(double)>& progress_ratio, std::stop_token stop) {
+  TrainJobResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const auto data_progress = [&](std::size_t done, std::size_t total) {
+    v1::TrainEvent e;
+    auto* p = e.mutable_progress();
+    p->set_phase("data");
+    p->set_ratio(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+    p->set_elapsed_s(elapsed());
+    emit(std::move(e));
+    progress_ratio(0.2 * p->ratio());
+  };
+  const auto cancelled = [&] {
+    result.outcome = TrainOutcome::kCancelled;
+    return result;
+  };
+  try {
+    // Data phase: 0 .. 0.5 loading / simulating, 0.5 .. 1 preprocessing.
+    std::vector<Trial> trials;
+    if (plan.simulated) {
+      const sim::CorpusPlan corpus = sim::plan_corpus(plan.corpus);
+      const std::size_t n = corpus.trials.size();
+      trials.resize(n);
+      for (std::size_t begin = 0; begin < n; begin += kChunk) {
+        if (stop.stop_requested()) return cancelled();
+        const std::size_t end = std::min(n, begin + kChunk);
+        parallel_for(static_cast<int64_t>(end - begin), 1, [&](int64_t b, int64_t e) {
+          for (int64_t i = b; i < e; ++i) {
+            const std::size_t k = begin + static_cast<std::size_t>(i);
+            trials[k] = sim::simulate_corpus_trial(corpus, k);
+          }
+        });
+        data_progress(end, 2 * n);
+      }
+    } else {
+      const Dataset dataset = Dataset::open(plan.dataset_dir);
+      for (std::size_t i = 0; i < dataset.size(); ++i) {
+        if (stop.stop_requested()) return cancelled();
+        trials.push_back(dataset.load(i));
+        if ((i + 1) % kChunk == 0 || i + 1 == dataset.size()) data_progress(i + 1, 2 * dataset.size());
+      }
+    }
+    PreparedCorpus corpus;
+    const ClassificationPreprocessing preprocessing;
+    for (std::size_t begin = 0; begin < trials.size(); begin += 4 * kChunk) {
+      if (stop.stop_requested()) return cancelled();
+      const std::size_t end = std::min(trials.size(), begin + 4 * kChunk);
+      const std::vector<Trial> chunk(trials.begin() + static_cast<std::ptrdiff_t>(begin),
+                                     trials.begin() + static_cast<std::ptrdiff_t>(end));
+      PreparedCorpus part = prepare_corpus(chunk, preprocessing);
+      for (auto& t : part.trials) corpus.trials.push_back(std::move(t));
+      for (auto& r : part.rejected) corpus.rejected.push_back(std::move(r));
+      data_progress(trials.size() + end, 2 * trials.size());
+    }
+    trials.clear();
+    trials.shrink_to_fit();
+
+    {
+      v1::TrainEvent e;
+      auto* s = e.mutable_started();
+      s->set_job_id(job_id);
+      s->set_model_name(plan.model_name);
+      s->set_trials(static_cast<uint32_t>(corpus.trials.size()));
+      s->set_rejected(static_cast<uint32_t>(corpus.rejected.size()));
+      emit(std::move(e));
+    }
+    if (stop.stop_requested()) return cancelled();
+
+    std::ostringstream log;
+    log << "# motiond Train job " << job_id << ", " << now_utc() << "\n# corpus: " << plan.describe << ", "
+        << corpus.trials.size() << " usable trials, " << corpus.rejected.size() << " rejected\n";
+    log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
+    const TrainingCallback on_epoch = [&](const TrainingProgress& p) {
+      v1::TrainEvent e;
+      auto* out = e.mutable_progress();
+      out->set_phase("train");
+      out->set_epoch(static_cast<uint32_t>(p.epoch));
+      out->set_epochs(static_cast<uint32_t>(p.epochs));
+      out->set_step(p.step);
+      out->set_elapsed_s(p.elapsed_s);
+      out->set_eta_s(p.eta_s);
+      out->set_ratio(p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0);
+      put_metrics(*out->mutable_metrics(), p.metrics);
+      emit(std::move(e));
+      progress_ratio(0.2 + 0.8 * out->ratio());
+      const auto metric = [&](const char* k) { return p.metrics.count(k) ? p.metrics.at(k) : 0.0; };
+      log << p.epoch << "," << metric("train_loss") << "," << metric("train_accuracy") << "," << metric("val_loss")
+          << "," << metric("val_accuracy") << "," << p.elapsed_s << "\n";
+      if (p.improved) {
+        v1::TrainEvent c;
+        c.mutable_checkpoint()->set_epoch(static_cast<uint32_t>(p.epoch));
+        put_metrics(*c.mutable_checkpoint()->mutable_metrics(), p.metrics);
+        emit(std::move(c));
+      }
+    };
+    ClassifierRunResult r = run_classifier(corpus, plan.run, on_epoch, stop);
+    if (stop.stop_requested() || r.training.stopped) return cancelled();
+
+    r.model.provenance["corpus"] = plan.describe;
+    r.model.provenance["trained_at"] = now_utc();
+    r.model.provenance["trained_by"] = "motiond Train " + job_id;
+    r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
+    v1::TrainEvent e;
+    auto* f = e.mutable_finished();
+    f->set_model_name(plan.model_name);
+    (*f->mutable_metrics())["validation_accuracy"] = r.validation.accuracy;
+    (*f->mutable_metrics())["best_epoch"] = r.training.best_epoch;
+    (*f->mutable_metrics())["epochs_run"] = r.training.epochs_run;
+    (*f->mutable_metrics())["train_trials"] = static_cast<double>(r.train_trials);
+    (*f->mutable_metrics())["validation_trials"] = static_cast<double>(r.validation_trials);
+    if (plan.publish) {
+      const std::string dir = (fs::path(model_root) / plan.model_name).string();
+      const int64_t version = publish_model_version(dir, r.model.to_checkpoint(), {{"training.log", log.str()}});
+      const std::string path = (fs::path(dir) / std::to_string(version) / kModelFileName).string();
+      models.install(plan.model_name, version, path, std::make_shared<const ClassifierModel>(std::move(r.model)));
+      f->set_version(version);
+      f->set_published(true);
+    }
+    emit(std::move(e));
+    result.outcome = TrainOutcome::kFinished;
+    progress_ratio(1.0);
+    return result;
+  } catch (const MocapFormatError& e) {
+    result.reason = e.what();
+    result.precondition = true;
+  } catch (const std::invalid_argument& e) {
+    result.reason = e.what();
+    result.precondition = true;
+  } catch (const std::exception& e) {
+    result.reason = e.what();
+  }
+  result.outcome = TrainOutcome::kFailed;
+  v1::TrainEvent e;
+  e.mutable_failed()->set_reason(result.reason);
+  emit(std::move(e));
+  return result;
+}
+
+}  // namespace motion::server

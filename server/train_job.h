@@ -1,0 +1,48 @@
+// A Train request turned into a classifier run: validation of the request
+// (target, data source, hyperparameters), the data phase (simulated corpus
+// or a dataset under the data root, preprocessing) and the training itself,
+// all interruptible through a stop token. Events go to `emit`; the caller
+// (the streaming handler) forwards them to the client.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stop_token>
+#include <string>
+
+#include "core/classify/classifier_run.h"
+#include "core/sim/corpus.h"
+#include "motion/v1/motion.pb.h"
+#include "server/model_registry.h"
+
+namespace motion::server {
+
+struct TrainPlan {
+  Task task = Task::kWeight;
+  std::string model_name;  // classifier-<task>
+  ClassifierRunOptions run;
+  bool simulated = true;
+  sim::SimulatorConfig corpus;
+  std::string dataset_dir;  // absolute, under the data root
+  bool publish = false;
+  std::string describe;
+};
+
+// Throws RequestError (INVALID_ARGUMENT, PERMISSION_DENIED, FAILED_PRECONDITION).
+TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data_root);
+
+enum class TrainOutcome { kFinished, kCancelled, kFailed };
+
+struct TrainJobResult {
+  TrainOutcome outcome = TrainOutcome::kFailed;
+  std::string reason;         // for kFailed
+  bool precondition = false;  // kFailed by the data (FAILED_PRECONDITION) rather than internally
+};
+
+// Runs the plan; publishes into `model_root` and installs into `models` when
+// asked and not stopped. `progress_ratio` receives the overall progress 0..1.
+TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, const std::string& model_root,
+                            ModelRegistry& models, const std::function<void(v1::TrainEvent)>& emit,
+                            const std::function<void(double)>& progress_ratio, std::stop_token stop);
+
+}  // namespace motion::server

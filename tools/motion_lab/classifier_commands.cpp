@@ -1,0 +1,286 @@
+// motion-lab train classifier / eval classifier.
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/classify/classifier_run.h"
+#include "core/io/model_repository.h"
+#include "core/parallel/thread_pool.h"
+#include "tools/motion_lab/commands.h"
+#include "tools/motion_lab/corpus_source.h"
+#include "tools/motion_lab/progress_bar.h"
+
+namespace motion::lab {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+struct ClassifierCommandOptions {
+  CorpusSource source;
+  std::string task = "weight";
+  std::string architecture = "hierarchical";
+  std::string split = "study";
+  int held_out = 3;
+  std::string augment = "all";  // none | rotation | translation | scaling | all
+  int augment_factor = 10;
+  int epochs = 400;
+  int64_t batch = 64;
+  double learning_rate = 1e-3;
+  float dropout = 0.5f;
+  uint64_t seed = 1;
+  int patience = 0;
+  int threads = 0;
+
+  void add_options(CLI::App& cmd) {
+    source.add_options(cmd);
+    cmd.add_option("--task", task, "weight | balance | strategy")
+        ->check(CLI::IsMember({"weight", "balance", "strategy"}))
+        ->capture_default_str();
+    cmd.add_option("--arch", architecture, "hierarchical (the study's CNN) | lstm (the baseline)")
+        ->check(CLI::IsMember({"hierarchical", "lstm"}))
+        ->capture_default_str();
+    cmd.add_option("--split", split, "study (random validation split 50/100/100) | lpo (leave participants out)")
+        ->check(CLI::IsMember({"study", "lpo"}))
+        ->capture_default_str();
+    cmd.add_option("--held-out", held_out, "participants held out with --split lpo")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
+    cmd.add_option("--augment", augment, "none | rotation | translation | scaling | all")
+        ->check(CLI::IsMember({"none", "rotation", "translation", "scaling", "all"}))
+        ->capture_default_str();
+    cmd.add_option("--augment-factor", augment_factor, "copies per training trial (the original is one)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd.add_option("--epochs", epochs, "maximum epochs (the best validation epoch is kept)")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd.add_option("--batch", batch, "mini-batch size")->check(CLI::Range(1, 65536))->capture_default_str();
+    cmd.add_option("--lr", learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
+    cmd.add_option("--dropout", dropout, "dropout before the last dense layer")
+        ->check(CLI::Range(0.0, 0.95))
+        ->capture_default_str();
+    cmd.add_option("--seed", seed, "seed of the split, augmentation, initialisation and shuffling")
+        ->capture_default_str();
+    cmd.add_option("--patience", patience, "stop after N epochs without improvement (0: never)")
+        ->check(CLI::Range(0, 100000));
+    cmd.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  }
+
+  ClassifierRunOptions run_options(uint64_t run_seed) const {
+    ClassifierRunOptions o;
+    o.task = parse_task(task);
+    o.architecture = parse_classifier_architecture(architecture);
+    o.split = split == "lpo" ? SplitKind::kLeaveParticipantsOut : SplitKind::kStudyRandom;
+    o.held_out_participants = held_out;
+    o.split_seed = run_seed;
+    o.augmentation_seed = run_seed + 1;
+    o.init_seed = run_seed + 2;
+    o.training.seed = run_seed + 3;
+    o.augment = augment != "none";
+    o.augmentation.copies = augment_factor;
+    o.augmentation.rotate = augment == "all" || augment == "rotation";
+    o.augmentation.translate = augment == "all" || augment == "translation";
+    o.augmentation.scale = augment == "all" || augment == "scaling";
+    o.dropout = dropout;
+    o.training.epochs = epochs;
+    o.training.batch_size = batch;
+    o.training.learning_rate = learning_rate;
+    o.training.patience = patience;
+    return o;
+  }
+};
+
+PreparedCorpus prepare(const std::vector<Trial>& trials, const ClassificationPreprocessing& preprocessing) {
+  ProgressBar bar("preprocess");
+  PreparedCorpus corpus =
+      prepare_corpus(trials, preprocessing, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+  bar.finish(std::to_string(corpus.trials.size()) + " usable, " + std::to_string(corpus.rejected.size()) + " rejected");
+  return corpus;
+}
+
+json metrics_json(const ClassificationMetrics& m, const std::vector<std::string>& classes) {
+  json out;
+  out["classes"] = classes;
+  out["n"] = m.n;
+  out["accuracy"] = m.accuracy;
+  json recall = json::object();
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    recall[classes[c]] = std::isnan(m.recall[c]) ? json(nullptr) : json(m.recall[c]);
+  }
+  out["recall"] = recall;
+  out["confusion"] = m.confusion;
+  return out;
+}
+
+TrainingCallback epoch_progress(ProgressBar& bar) {
+  return [&bar](const TrainingProgress& p) {
+    char extra[160];
+    std::snprintf(extra, sizeof extra, "loss %.4f  acc %.3f  val %.3f%s", p.metrics.at("train_loss"),
+                  p.metrics.at("train_accuracy"), p.metrics.count("val_accuracy") ? p.metrics.at("val_accuracy") : 0.0,
+                  p.improved ? " *" : "");
+    bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs), extra);
+  };
+}
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+void add_classifier_commands(CLI::App& train, CLI::App& eval) {
+  // ---- motion-lab train classifier
+  auto options = std::make_shared<ClassifierCommandOptions>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* train_cmd = train.add_subcommand("classifier", "train a weight, balance or strategy classifier");
+  options->add_options(*train_cmd);
+  train_cmd->add_option("--out", *out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
+      ->required();
+  train_cmd->callback([options, out, train_cmd] {
+    if (options->threads > 0) set_num_threads(options->threads);
+    const std::vector<Trial> trials = options->source.load();
+    const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
+    ProgressBar bar("train " + options->task);
+    ClassifierRunResult r = run_classifier(corpus, options->run_options(options->seed), epoch_progress(bar));
+    bar.finish("best epoch " + std::to_string(r.training.best_epoch) + ", validation accuracy " +
+               std::to_string(r.validation.accuracy));
+    r.model.provenance["corpus"] = options->source.describe();
+    r.model.provenance["seed"] = std::to_string(options->seed);
+    r.model.provenance["epochs"] = std::to_string(options->epochs);
+    r.model.provenance["trained_at"] = now_utc();
+    r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
+    std::ostringstream log;
+    log << "# motion-lab train classifier\n# " << now_utc() << ", " << num_threads() << " threads\n";
+    log << "# options:";
+    for (const auto* opt : train_cmd->get_options()) {
+      if (opt->count() > 0 && opt->get_name() != "--help")
+        log << " " << opt->get_name() << "=" << opt->as<std::string>();
+    }
+    log << "\n# corpus: " << options->source.describe() << ", " << corpus.trials.size() << " usable trials, "
+        << corpus.rejected.size() << " rejected\n";
+    log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
+    for (const auto& p : r.training.history) {
+      log << p.epoch << "," << p.metrics.at("train_loss") << "," << p.metrics.at("train_accuracy") << ","
+          << (p.metrics.count("val_loss") ? p.metrics.at("val_loss") : 0.0) << ","
+          << (p.metrics.count("val_accuracy") ? p.metrics.at("val_accuracy") : 0.0) << "," << p.elapsed_s << "\n";
+    }
+    json summary = metrics_json(r.validation, r.model.classes());
+    summary["best_epoch"] = r.training.best_epoch;
+    summary["train_trials"] = r.train_trials;
+    summary["train_samples"] = r.train_samples;
+    log << "# validation: " << summary.dump() << "\n";
+    std::string where;
+    if (out->size() > 5 && out->substr(out->size() - 5) == ".ckpt") {
+      r.model.save(*out);
+      where = *out;
+    } else {
+      const int64_t version = publish_model_version(*out, r.model.to_checkpoint(), {{"training.log", log.str()}});
+      where = *out + "/" + std::to_string(version) + "/" + kModelFileName;
+    }
+    summary["model"] = where;
+    std::cout << summary.dump() << "\n";
+  });
+
+  // ---- motion-lab eval classifier
+  auto eval_options = std::make_shared<ClassifierCommandOptions>();
+  auto model_path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  auto seeds = std::make_shared<int>(3);
+  CLI::App* eval_cmd = eval.add_subcommand(
+      "classifier",
+      "with --model: accuracy, recall and confusion of a trained model on --data; without: train --seeds runs of "
+      "the configured experiment and report the validation metrics' mean and spread");
+  eval_options->add_options(*eval_cmd);
+  eval_cmd->add_option("--model", *model_path, "a checkpoint file or a model folder (its latest version)");
+  eval_cmd->add_option("--seeds", *seeds, "training runs (experiment mode)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  eval_cmd->add_flag("--json", *as_json, "print one JSON object");
+  eval_cmd->callback([eval_options, model_path, as_json, seeds] {
+    if (eval_options->threads > 0) set_num_threads(eval_options->threads);
+    const std::vector<Trial> trials = eval_options->source.load();
+    if (!model_path->empty()) {
+      const std::string path = resolve_model_path(*model_path);
+      const ClassifierModel model = ClassifierModel::load(path);
+      const PreparedCorpus corpus = prepare(trials, model.preprocessing);
+      std::vector<const PreparedTrial*> subset;
+      for (const auto& t : corpus.trials)
+        if (task_class_index(model.task(), t.labels) >= 0) subset.push_back(&t);
+      const LabelledSequences data = labelled_sequences(subset, model.task(), model.normalization);
+      std::vector<int64_t> predicted;
+      if (data.size() > 0) {
+        for (const auto& p : model.probabilities_normalized(data.x)) {
+          predicted.push_back(std::max_element(p.begin(), p.end()) - p.begin());
+        }
+      }
+      const ClassificationMetrics m =
+          classification_metrics(data.labels, predicted, static_cast<int64_t>(model.classes().size()));
+      json out;
+      out["task"] = to_string(model.task());
+      out["model"] = path;
+      out["data"] = eval_options->source.describe();
+      for (auto& [k, v] : metrics_json(m, model.classes()).items()) out[k] = v;
+      out["rejected_trials"] = corpus.rejected.size();
+      if (*as_json) {
+        std::cout << out.dump() << "\n";
+      } else {
+        std::cout << out.dump(2) << "\n";
+      }
+      return;
+    }
+    // Experiment mode.
+    const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
+    std::vector<double> accuracies;
+    json runs = json::array();
+    std::vector<std::string> classes;
+    std::vector<std::vector<int64_t>> confusion_sum;
+    for (int s = 0; s < *seeds; ++s) {
+      const uint64_t run_seed = eval_options->seed + static_cast<uint64_t>(s) * 1000;
+      ProgressBar bar("run " + std::to_string(s + 1) + "/" + std::to_string(*seeds));
+      const ClassifierRunResult r = run_classifier(corpus, eval_options->run_options(run_seed), epoch_progress(bar));
+      bar.finish("validation accuracy " + std::to_string(r.validation.accuracy));
+      accuracies.push_back(r.validation.accuracy);
+      classes = r.model.classes();
+      if (confusion_sum.empty())
+        confusion_sum = r.validation.confusion;
+      else
+        for (std::size_t i = 0; i < confusion_sum.size(); ++i)
+          for (std::size_t j = 0; j < confusion_sum.size(); ++j) confusion_sum[i][j] += r.validation.confusion[i][j];
+      json run = metrics_json(r.validation, classes);
+      run["seed"] = run_seed;
+      run["best_epoch"] = r.training.best_epoch;
+      run["train_samples"] = r.train_samples;
+      if (!r.held_out.empty()) run["held_out"] = r.held_out;
+      runs.push_back(run);
+    }
+    const MeanAndSpread a = mean_and_spread(accuracies);
+    json out;
+    out["task"] = eval_options->task;
+    out["arch"] = eval_options->architecture;
+    out["split"] = eval_options->split;
+    out["augment"] = eval_options->augment == "none"
+                         ? "none"
+                         : eval_options->augment + " x" + std::to_string(eval_options->augment_factor);
+    out["epochs"] = eval_options->epochs;
+    out["data"] = eval_options->source.describe();
+    out["usable_trials"] = corpus.trials.size();
+    out["classes"] = classes;
+    out["accuracy_mean"] = a.mean;
+    out["accuracy_std"] = a.stddev;
+    out["accuracy_min"] = a.min;
+    out["accuracy_max"] = a.max;
+    out["confusion_sum"] = confusion_sum;
+    out["runs"] = runs;
+    std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
+  });
+}
+
+}  // namespace motion::lab

@@ -1,0 +1,13 @@
+// motion-lab's subcommands; each file registers one group on the CLI11 app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace motion::lab {
+
+void add_synth_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
+void add_classifier_commands(CLI::App& train, CLI::App& eval);
+void add_generator_commands(CLI::App& train, CLI::App& eval);
+
+}  // namespace motion::lab

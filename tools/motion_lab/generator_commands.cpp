@@ -1,0 +1,306 @@
+// motion-lab train generator / eval generator (study chapter 6; issue 5).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/generate/generator_metrics.h"
+#include "core/generate/wgan_trainer.h"
+#include "core/io/model_repository.h"
+#include "core/parallel/thread_pool.h"
+#include "tools/motion_lab/commands.h"
+#include "tools/motion_lab/corpus_source.h"
+#include "tools/motion_lab/progress_bar.h"
+
+namespace motion::lab {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+SynthesisCorpus prepare(const std::vector<Trial>& trials) {
+  ProgressBar bar("preprocess");
+  SynthesisCorpus corpus =
+      prepare_synthesis_corpus(trials, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+  bar.finish(std::to_string(corpus.trials.size()) + " usable, " + std::to_string(corpus.rejected.size()) + " rejected");
+  return corpus;
+}
+
+bool is_checkpoint_file(const std::string& path) { return path.size() > 5 && path.substr(path.size() - 5) == ".ckpt"; }
+
+json set_json(const MotionSetMetrics& m) {
+  json o;
+  o["n"] = m.n;
+  o["fid_train"] = number(m.fid_train);
+  o["fid_test"] = number(m.fid_test);
+  o["accuracy"] = number(m.accuracy);
+  o["diversity"] = number(m.diversity);
+  o["multimodality"] = number(m.multimodality);
+  o["impossible_rate"] = number(m.plausibility.impossible_rate);
+  o["head_rigid_std_m"] = number(m.plausibility.head_rigid_std_m);
+  o["shoulder_rigid_std_m"] = number(m.plausibility.shoulder_rigid_std_m);
+  o["waist_rigid_std_m"] = number(m.plausibility.waist_rigid_std_m);
+  o["bowl_hand_distance_m"] = number(m.plausibility.bowl_hand_distance_m);
+  o["foot_sliding_mps"] = number(m.plausibility.foot_sliding_mps);
+  return o;
+}
+
+struct TrainOptions {
+  CorpusSource source;
+  int epochs = 200;
+  int n_critic = 15;
+  double lambda = 10;
+  int64_t batch = 64;
+  int augment_factor = 27;
+  double learning_rate = 1e-4;
+  std::string variant = "wgan-gp";
+  bool unconditional = false;
+  std::string condition = "weight,balance";
+  int held_out = 3;
+  uint64_t seed = 1;
+  int threads = 0;
+  int64_t max_critic_steps = 0;
+  std::string resume;
+  std::string out;
+};
+
+}  // namespace
+
+void add_generator_commands(CLI::App& train, CLI::App& eval) {
+  // ---- motion-lab train generator
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* cmd = train.add_subcommand("generator", "train the (conditional) WGAN-GP motion generator");
+  o->source.add_options(*cmd);
+  cmd->add_option("--epochs", o->epochs, "epochs (passes of the critic over the augmented set)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--n-critic", o->n_critic, "critic batches per generator step")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--lambda", o->lambda, "gradient-penalty weight")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--batch", o->batch, "mini-batch size")->check(CLI::Range(1, 65536))->capture_default_str();
+  cmd->add_option("--augment-factor", o->augment_factor, "copies per training trial (the original is one)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--lr", o->learning_rate, "Adam learning rate (betas 0.5, 0.9)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--variant", o->variant, "wgan-gp | wgan-gp-bn (batch norm in the generator) | dcgan")
+      ->check(CLI::IsMember({"wgan-gp", "wgan-gp-bn", "dcgan"}))
+      ->capture_default_str();
+  cmd->add_flag("--unconditional", o->unconditional, "no condition vector");
+  cmd->add_option("--condition", o->condition, "condition fields in order, e.g. weight,balance,size")
+      ->capture_default_str();
+  cmd->add_option("--held-out", o->held_out, "participants held out for evaluation (0: none)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the split, augmentation, initialisation and training")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--max-critic-steps", o->max_critic_steps, "stop after this many critic steps (smoke runs)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  cmd->add_option("--resume", o->resume, "continue from a generator checkpoint or model folder (weights only)");
+  cmd->add_option("--out", o->out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
+      ->required();
+  cmd->callback([o, cmd] {
+    if (o->threads > 0) set_num_threads(o->threads);
+    const std::vector<Trial> trials = o->source.load();
+    const SynthesisCorpus corpus = prepare(trials);
+    const SynthesisSplit split = split_synthesis_corpus(corpus, o->held_out, o->seed);
+    const ConditionSchema schema =
+        o->unconditional ? ConditionSchema() : ConditionSchema::from_field_names(split_commas(o->condition));
+    GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2));
+    std::string resumed_from;
+    if (!o->resume.empty()) {
+      resumed_from = resolve_model_path(o->resume);
+      const GeneratorModel previous = GeneratorModel::load(resumed_from);
+      model.load_weights(previous);
+      model.normalization = previous.normalization;
+    }
+    AugmentationOptions augmentation = AugmentationOptions::synthesis();
+    augmentation.copies = o->augment_factor;
+    const GanTrainingSet data =
+        build_gan_training_set(split.train, schema, augmentation, derive_seed(o->seed, 1), model.normalization);
+    model.durations = fit_duration_model(split.train, schema);
+
+    GanTrainingOptions t;
+    t.epochs = o->epochs;
+    t.batch_size = o->batch;
+    t.n_critic = o->n_critic;
+    t.gp_lambda = o->lambda;
+    t.learning_rate = o->learning_rate;
+    t.seed = derive_seed(o->seed, 3);
+    t.max_critic_steps = o->max_critic_steps;
+
+    auto& p = model.provenance;
+    p["corpus"] = o->source.describe();
+    p["seed"] = std::to_string(o->seed);
+    p["variant"] = o->variant;
+    p["condition"] = schema.describe();
+    p["held_out_participants"] = join(split.held_out);
+    p["train_trials"] = std::to_string(split.train.size());
+    p["test_trials"] = std::to_string(split.test.size());
+    p["train_samples"] = std::to_string(data.size());
+    p["augmentation"] = std::to_string(o->augment_factor) + "x";
+    p["n_critic"] = std::to_string(o->n_critic);
+    p["lambda"] = std::to_string(o->lambda);
+    p["batch"] = std::to_string(o->batch);
+    p["lr"] = std::to_string(o->learning_rate);
+    p["rejected_trials"] = std::to_string(corpus.rejected.size());
+    p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
+    if (!resumed_from.empty()) p["resumed_from"] = resumed_from + " (weights; Adam restarted)";
+
+    std::ostringstream log;
+    log << "# motion-lab train generator\n# " << now_utc() << ", " << num_threads() << " threads\n# options:";
+    for (const auto* opt : cmd->get_options()) {
+      if (opt->count() > 0 && opt->get_name() != "--help")
+        log << " " << opt->get_name() << "=" << opt->as<std::string>();
+    }
+    log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
+        << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
+        << split.test.size() << " held out (" << join(split.held_out) << ")\n";
+    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,critic_steps,elapsed_s\n";
+
+    // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
+    const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
+    if (!is_checkpoint_file(o->out)) std::filesystem::create_directories(o->out);
+    ProgressBar bar("train generator");
+    const GanTrainingResult r = train_gan(
+        model, data, t,
+        [&bar](const TrainingProgress& e) {
+          char extra[200];
+          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f", e.metrics.at("critic_loss"),
+                        e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"), e.metrics.at("generator_loss"));
+          bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
+        },
+        {},
+        [&](const TrainingProgress& e) {
+          model.provenance["epochs_run"] = std::to_string(e.epoch);
+          model.save(epoch_path);
+        });
+    bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
+    for (const auto& e : r.history) {
+      log << e.epoch << "," << e.metrics.at("critic_loss") << "," << e.metrics.at("wasserstein") << ","
+          << e.metrics.at("gradient_penalty") << "," << e.metrics.at("generator_loss") << ","
+          << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
+    }
+    const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
+    p["epochs_run"] = std::to_string(r.epochs_run);
+    p["critic_steps"] = std::to_string(r.critic_steps);
+    p["generator_steps"] = std::to_string(r.generator_steps);
+    p["training_seconds"] = std::to_string(r.seconds);
+    p["seconds_per_critic_step"] = std::to_string(per_step);
+    p["trained_at"] = now_utc();
+    json summary;
+    summary["variant"] = o->variant;
+    summary["condition"] = schema.describe();
+    summary["train_trials"] = split.train.size();
+    summary["train_samples"] = data.size();
+    summary["held_out"] = split.held_out;
+    summary["epochs_run"] = r.epochs_run;
+    summary["critic_steps"] = r.critic_steps;
+    summary["generator_steps"] = r.generator_steps;
+    summary["seconds"] = r.seconds;
+    summary["seconds_per_critic_step"] = per_step;
+    summary["seconds_per_epoch"] = r.epochs_run > 0 ? r.seconds / r.epochs_run : 0.0;
+    if (!r.history.empty()) {
+      json last;
+      for (const auto& [k, v] : r.history.back().metrics) last[k] = number(v);
+      summary["last_epoch"] = last;
+    }
+    log << "# summary: " << summary.dump() << "\n";
+    std::string where;
+    if (is_checkpoint_file(o->out)) {
+      model.save(o->out);
+      where = o->out;
+    } else {
+      const int64_t version = publish_model_version(o->out, model.to_checkpoint(), {{"training.log", log.str()}});
+      where = o->out + "/" + std::to_string(version) + "/" + kModelFileName;
+    }
+    summary["model"] = where;
+    std::cout << summary.dump() << "\n";
+  });
+
+  // ---- motion-lab eval generator
+  auto source = std::make_shared<CorpusSource>();
+  auto model_path = std::make_shared<std::string>();
+  auto e = std::make_shared<GeneratorEvaluationOptions>();
+  auto as_json = std::make_shared<bool>(false);
+  auto threads = std::make_shared<int>(0);
+  CLI::App* ev = eval.add_subcommand(
+      "generator",
+      "FID (vs training and held-out motions), recognition accuracy, diversity, multimodality and plausibility of "
+      "generated motions, beside the same numbers for real held-out motions");
+  source->add_options(*ev);
+  ev->add_option("--model", *model_path, "a checkpoint file or a model folder (its latest version)")->required();
+  ev->add_option("--count", e->count, "generated motions")->check(CLI::Range(2, 1000000))->capture_default_str();
+  ev->add_option("--seed", e->seed, "seed of generation and pair sampling")->capture_default_str();
+  ev->add_option("--recognizer-epochs", e->recognizer.epochs, "training epochs of the recognizer")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  ev->add_option("--recognizer-augment", e->recognizer.augment_copies, "augmentation copies for the recognizer")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  ev->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  ev->add_flag("--json", *as_json, "print one JSON object on one line");
+  ev->callback([source, model_path, e, as_json, threads] {
+    if (*threads > 0) set_num_threads(*threads);
+    const std::string path = resolve_model_path(*model_path);
+    const GeneratorModel model = GeneratorModel::load(path);
+    const std::vector<Trial> trials = source->load();
+    const SynthesisCorpus corpus = prepare(trials);
+    const auto held = model.provenance.find("held_out_participants");
+    const SynthesisSplit split = split_synthesis_corpus(
+        corpus, held == model.provenance.end() ? std::vector<std::string>{} : split_commas(held->second));
+    ProgressBar bar("train recognizer");
+    const GeneratorEvaluation r = evaluate_generator(model, split, *e, [&bar](const TrainingProgress& p) {
+      bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));
+    });
+    bar.finish("recognizer training accuracy " + std::to_string(r.recognizer_train_accuracy));
+    json out = set_json(r.generated);
+    out["real"] = set_json(r.real);
+    out["model"] = path;
+    out["variant"] = to_string(model.variant());
+    out["condition"] = model.schema().describe();
+    out["data"] = source->describe();
+    out["held_out"] = split.held_out;
+    out["train_trials"] = r.train_trials;
+    out["test_trials"] = r.test_trials;
+    out["recognizer_classes"] = r.recognizer_classes;
+    out["recognizer_train_accuracy"] = number(r.recognizer_train_accuracy);
+    out["rejected_trials"] = corpus.rejected.size();
+    std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
+  });
+}
+
+}  // namespace motion::lab
