@@ -120,8 +120,14 @@ void BM_GeneratorStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * batch);
 }
 
-BENCHMARK(BM_GeneratorForward)->ArgNames({"batch", "threads"})->ArgsProduct({{1, 64}, {1, 2}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ClassifierForward)->ArgNames({"batch", "threads"})->ArgsProduct({{1, 64}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeneratorForward)
+    ->ArgNames({"batch", "threads"})
+    ->ArgsProduct({{1, 64}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClassifierForward)
+    ->ArgNames({"batch", "threads"})
+    ->ArgsProduct({{1, 64}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CriticStep)->ArgNames({"batch", "threads"})->ArgsProduct({{64}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeneratorStep)->ArgNames({"batch", "threads"})->ArgsProduct({{64}, {1, 2}})->Unit(benchmark::kMillisecond);
 

@@ -46,8 +46,7 @@ std::vector<Tensor<T>> topological_order(const std::vector<Tensor<T>>& outputs) 
 // Runs the backward pass. `is_target(t)` says whether t's gradient is wanted.
 template <typename T, typename IsTarget>
 std::unordered_map<Key<T>, Tensor<T>> run_backward(const std::vector<Tensor<T>>& outputs,
-                                                   const std::vector<Tensor<T>>& grad_outputs,
-                                                   IsTarget is_target) {
+                                                   const std::vector<Tensor<T>>& grad_outputs, IsTarget is_target) {
   const std::vector<Tensor<T>> order = topological_order(outputs);
 
   // A tensor is needed when it is a target or leads to one.

@@ -104,10 +104,9 @@ TEST(GradcheckTest, FailsWhenTheBackwardIgnoresTheUpstreamGradient) {
   // y = 2x whose backward returns 2 * ones for any g: right only for g == 1.
   const auto f = [](const std::vector<TensorD>& in) {
     const TensorD& v = in[0];
-    return record<double>(mul_scalar(v.detach(), 2.0), "broken_double", {v},
-                          [v](const TensorD&, const std::vector<bool>&) {
-                            return std::vector<TensorD>{TensorD::full(v.shape(), 2.0)};
-                          });
+    return record<double>(
+        mul_scalar(v.detach(), 2.0), "broken_double", {v},
+        [v](const TensorD&, const std::vector<bool>&) { return std::vector<TensorD>{TensorD::full(v.shape(), 2.0)}; });
   };
   EXPECT_FALSE(check_gradients(f, {x}).ok);
 }

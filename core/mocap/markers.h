@@ -14,7 +14,7 @@ inline constexpr int kMarkerCount = 16;
 inline constexpr int kFeatureCount = 3 * kMarkerCount;  // 48
 
 inline constexpr std::array<std::string_view, kMarkerCount> kMarkerNames = {
-    "LFHD", "RFHD", "LBHD", "RBHD", "C7", "LSHO", "RSHO", "LASI",
+    "LFHD", "RFHD", "LBHD", "RBHD", "C7",   "LSHO", "RSHO", "LASI",
     "RASI", "LPSI", "RPSI", "LHND", "RHND", "LTOE", "RTOE", "BOWL"};
 
 enum class MarkerCluster { kUpper = 0, kCentre = 1, kLower = 2 };

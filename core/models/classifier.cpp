@@ -48,7 +48,8 @@ Tensor<T> Classifier<T>::features(const Tensor<T>& x) const {
   const MarkerCluster clusters[] = {MarkerCluster::kUpper, MarkerCluster::kCentre, MarkerCluster::kLower};
   std::vector<Tensor<T>> parts;
   for (int i = 0; i < 3; ++i) {
-    parts.push_back(branches[static_cast<std::size_t>(i)]->forward(index_select(channels, 1, cluster_features(clusters[i]))));
+    parts.push_back(
+        branches[static_cast<std::size_t>(i)]->forward(index_select(channels, 1, cluster_features(clusters[i]))));
   }
   return concat(parts, 1);
 }

@@ -41,7 +41,8 @@ Tensor<T> Critic<T>::forward(const Tensor<T>& x, const Tensor<T>& y) {
     if (!y.defined() || y.dim() != 2 || y.size(0) != batch || y.size(1) != config_.cond_dim) {
       throw std::invalid_argument("Critic: condition must be (B, " + std::to_string(config_.cond_dim) + ")");
     }
-    const Tensor<T> y_time = broadcast_to(reshape(y, {batch, config_.cond_dim, 1}), {batch, config_.cond_dim, config_.frames});
+    const Tensor<T> y_time =
+        broadcast_to(reshape(y, {batch, config_.cond_dim, 1}), {batch, config_.cond_dim, config_.frames});
     h = concat<T>({h, y_time}, 1);
   }
   const T slope = T(0.2);

@@ -78,8 +78,7 @@ typename Lstm<T>::Output Lstm<T>::forward(const Tensor<T>& x) const {
   std::vector<Tensor<T>> outputs;
   outputs.reserve(static_cast<std::size_t>(steps));
   for (int64_t t = 0; t < steps; ++t) {
-    const Tensor<T> gates =
-        add(reshape(slice(projected, 1, t, 1), {batch, 4 * hidden}), linear(h, weight_hh, bias_hh));
+    const Tensor<T> gates = add(reshape(slice(projected, 1, t, 1), {batch, 4 * hidden}), linear(h, weight_hh, bias_hh));
     const Tensor<T> i = sigmoid(slice(gates, 1, 0, hidden));
     const Tensor<T> f = sigmoid(slice(gates, 1, hidden, hidden));
     const Tensor<T> g = tanh(slice(gates, 1, 2 * hidden, hidden));

@@ -9,7 +9,8 @@ namespace motion {
 
 template <typename T>
 Tensor<T> dropout(const Tensor<T>& x, T p, bool training, std::mt19937_64& rng) {
-  if (!(p >= T(0) && p < T(1))) throw std::invalid_argument("dropout probability must be in [0, 1), got " + std::to_string(p));
+  if (!(p >= T(0) && p < T(1)))
+    throw std::invalid_argument("dropout probability must be in [0, 1), got " + std::to_string(p));
   if (!training || p == T(0)) return x;
   Tensor<T> mask = Tensor<T>::empty(x.shape());
   const T keep_scale = T(1) / (T(1) - p);

@@ -122,9 +122,8 @@ Tensor<T> neg(const Tensor<T>& x) {
 template <typename T>
 Tensor<T> square(const Tensor<T>& x) {
   Tensor<T> y = unary(x, [](T v) { return v * v; });
-  return record(y, "square", {x}, [x](const Tensor<T>& g, const std::vector<bool>&) {
-    return Grads<T>{mul(g, mul_scalar(x, T(2)))};
-  });
+  return record(y, "square", {x},
+                [x](const Tensor<T>& g, const std::vector<bool>&) { return Grads<T>{mul(g, mul_scalar(x, T(2)))}; });
 }
 
 template <typename T>
@@ -161,18 +160,18 @@ Tensor<T> mul_constant(const Tensor<T>& x, const Tensor<T>& mask) {
   });
 }
 
-#define MOTION_INSTANTIATE(T)                                  \
-  template Tensor<T> add(const Tensor<T>&, const Tensor<T>&);  \
-  template Tensor<T> sub(const Tensor<T>&, const Tensor<T>&);  \
-  template Tensor<T> mul(const Tensor<T>&, const Tensor<T>&);  \
-  template Tensor<T> div(const Tensor<T>&, const Tensor<T>&);  \
-  template Tensor<T> add_scalar(const Tensor<T>&, T);          \
-  template Tensor<T> mul_scalar(const Tensor<T>&, T);          \
-  template Tensor<T> neg(const Tensor<T>&);                    \
-  template Tensor<T> square(const Tensor<T>&);                 \
-  template Tensor<T> sqrt(const Tensor<T>&);                   \
-  template Tensor<T> exp(const Tensor<T>&);                    \
-  template Tensor<T> log(const Tensor<T>&);                    \
+#define MOTION_INSTANTIATE(T)                                 \
+  template Tensor<T> add(const Tensor<T>&, const Tensor<T>&); \
+  template Tensor<T> sub(const Tensor<T>&, const Tensor<T>&); \
+  template Tensor<T> mul(const Tensor<T>&, const Tensor<T>&); \
+  template Tensor<T> div(const Tensor<T>&, const Tensor<T>&); \
+  template Tensor<T> add_scalar(const Tensor<T>&, T);         \
+  template Tensor<T> mul_scalar(const Tensor<T>&, T);         \
+  template Tensor<T> neg(const Tensor<T>&);                   \
+  template Tensor<T> square(const Tensor<T>&);                \
+  template Tensor<T> sqrt(const Tensor<T>&);                  \
+  template Tensor<T> exp(const Tensor<T>&);                   \
+  template Tensor<T> log(const Tensor<T>&);                   \
   template Tensor<T> mul_constant(const Tensor<T>&, const Tensor<T>&);
 MOTION_INSTANTIATE(float)
 MOTION_INSTANTIATE(double)

@@ -38,23 +38,30 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
     auto c_rows = C.middleRows(begin, rows);
     // op(A).middleRows(begin, rows)
     if (!transpose_a && !transpose_b) {
-      if (accumulate) c_rows.noalias() += A.middleRows(begin, rows) * B;
-      else c_rows.noalias() = A.middleRows(begin, rows) * B;
+      if (accumulate)
+        c_rows.noalias() += A.middleRows(begin, rows) * B;
+      else
+        c_rows.noalias() = A.middleRows(begin, rows) * B;
     } else if (!transpose_a && transpose_b) {
-      if (accumulate) c_rows.noalias() += A.middleRows(begin, rows) * B.transpose();
-      else c_rows.noalias() = A.middleRows(begin, rows) * B.transpose();
+      if (accumulate)
+        c_rows.noalias() += A.middleRows(begin, rows) * B.transpose();
+      else
+        c_rows.noalias() = A.middleRows(begin, rows) * B.transpose();
     } else if (transpose_a && !transpose_b) {
-      if (accumulate) c_rows.noalias() += A.middleCols(begin, rows).transpose() * B;
-      else c_rows.noalias() = A.middleCols(begin, rows).transpose() * B;
+      if (accumulate)
+        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B;
+      else
+        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B;
     } else {
-      if (accumulate) c_rows.noalias() += A.middleCols(begin, rows).transpose() * B.transpose();
-      else c_rows.noalias() = A.middleCols(begin, rows).transpose() * B.transpose();
+      if (accumulate)
+        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B.transpose();
+      else
+        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B.transpose();
     }
   });
 }
 
 template void gemm<float>(const float*, int64_t, int64_t, bool, const float*, int64_t, int64_t, bool, float*, bool);
-template void gemm<double>(const double*, int64_t, int64_t, bool, const double*, int64_t, int64_t, bool, double*,
-                           bool);
+template void gemm<double>(const double*, int64_t, int64_t, bool, const double*, int64_t, int64_t, bool, double*, bool);
 
 }  // namespace motion

@@ -40,8 +40,8 @@ Tensor<T> cross_entropy(const Tensor<T>& logits, const std::vector<int64_t>& lab
   }
   const int64_t n = logits.size(0), k = logits.size(1);
   if (static_cast<int64_t>(labels.size()) != n) {
-    throw std::invalid_argument("cross_entropy: " + std::to_string(labels.size()) + " labels for " +
-                                std::to_string(n) + " rows");
+    throw std::invalid_argument("cross_entropy: " + std::to_string(labels.size()) + " labels for " + std::to_string(n) +
+                                " rows");
   }
   if (n == 0) throw std::invalid_argument("cross_entropy of an empty batch");
   Tensor<T> onehot = Tensor<T>::zeros({n, k});
@@ -50,8 +50,8 @@ Tensor<T> cross_entropy(const Tensor<T>& logits, const std::vector<int64_t>& lab
   for (int64_t i = 0; i < n; ++i) {
     const int64_t label = labels[static_cast<std::size_t>(i)];
     if (label < 0 || label >= k) {
-      throw std::out_of_range("cross_entropy: label " + std::to_string(label) + " outside [0, " +
-                              std::to_string(k) + ")");
+      throw std::out_of_range("cross_entropy: label " + std::to_string(label) + " outside [0, " + std::to_string(k) +
+                              ")");
     }
     const T* z = pz + i * k;
     const T m = *std::max_element(z, z + k);

@@ -29,8 +29,10 @@ Tensor<T> matmul(const Tensor<T>& a, const Tensor<T>& b, bool transpose_a, bool 
   return record(c, "matmul", {a, b},
                 [a, b, transpose_a, transpose_b](const Tensor<T>& g, const std::vector<bool>& needs) {
                   std::vector<Tensor<T>> out(2);
-                  if (needs[0]) out[0] = transpose_a ? matmul(b, g, transpose_b, true) : matmul(g, b, false, !transpose_b);
-                  if (needs[1]) out[1] = transpose_b ? matmul(g, a, true, transpose_a) : matmul(a, g, !transpose_a, false);
+                  if (needs[0])
+                    out[0] = transpose_a ? matmul(b, g, transpose_b, true) : matmul(g, b, false, !transpose_b);
+                  if (needs[1])
+                    out[1] = transpose_b ? matmul(g, a, true, transpose_a) : matmul(a, g, !transpose_a, false);
                   return out;
                 });
 }

@@ -39,8 +39,7 @@ Tensor<T> batch_norm1d(const Tensor<T>& x, const Tensor<T>& gamma, const Tensor<
     NoGradGuard no_grad;
     const T unbias = static_cast<T>(count) / static_cast<T>(count - 1);
     state.running_mean.vec() = (T(1) - state.momentum) * state.running_mean.vec() + state.momentum * mean_t.vec();
-    state.running_var.vec() =
-        (T(1) - state.momentum) * state.running_var.vec() + state.momentum * unbias * var_t.vec();
+    state.running_var.vec() = (T(1) - state.momentum) * state.running_var.vec() + state.momentum * unbias * var_t.vec();
   } else {
     mean_t = state.running_mean.detach().reshape_view(stat_shape);
     var_t = state.running_var.detach().reshape_view(stat_shape);

@@ -160,9 +160,9 @@ CloseStats close_stats(const Tensor<T>& actual, const Tensor<T>& expected, doubl
     const double bound = atol + rtol * std::abs(ev);
     // NaN anywhere is never close, and counts as infinitely far.
     const double ratio = std::isnan(error) ? std::numeric_limits<double>::infinity()
-                         : bound > 0      ? error / bound
-                         : error > 0      ? std::numeric_limits<double>::infinity()
-                                          : 0.0;
+                         : bound > 0       ? error / bound
+                         : error > 0       ? std::numeric_limits<double>::infinity()
+                                           : 0.0;
     if (std::isnan(error) || error > bound) ++stats.mismatches;
     if (stats.worst_index < 0 || ratio > stats.worst_ratio) {
       stats.worst_index = i;
@@ -192,17 +192,17 @@ template <typename T>
   std::ostringstream summary;
   summary.precision(17);
   summary << "shape " << shape_to_string(actual.shape()) << ", max |a - e| = " << stats.max_abs_error
-          << ", max |a - e| / |e| = " << stats.max_rel_error << ", max |e| = " << stats.max_abs_expected
-          << " (rtol " << rtol << ", atol " << atol << ")";
+          << ", max |a - e| / |e| = " << stats.max_rel_error << ", max |e| = " << stats.max_abs_expected << " (rtol "
+          << rtol << ", atol " << atol << ")";
   if (stats.nan_count > 0) summary << ", " << stats.nan_count << " NaN";
   if (stats.mismatches == 0) return ::testing::AssertionSuccess() << summary.str();
   const int64_t i = stats.worst_index;
   std::ostringstream worst;
   worst.precision(17);
   worst << stats.mismatches << " of " << actual.numel() << " elements differ; worst at flat index " << i << " "
-        << index_to_string(i, actual.shape()) << ": actual " << static_cast<double>(actual.data()[i])
-        << ", expected " << static_cast<double>(expected.data()[i]) << ", |a - e| = "
-        << std::abs(static_cast<double>(actual.data()[i]) - static_cast<double>(expected.data()[i]))
+        << index_to_string(i, actual.shape()) << ": actual " << static_cast<double>(actual.data()[i]) << ", expected "
+        << static_cast<double>(expected.data()[i])
+        << ", |a - e| = " << std::abs(static_cast<double>(actual.data()[i]) - static_cast<double>(expected.data()[i]))
         << " > tolerance " << atol + rtol * std::abs(static_cast<double>(expected.data()[i])) << "; ";
   return ::testing::AssertionFailure() << worst.str() << summary.str();
 }

@@ -130,7 +130,8 @@ GradcheckResult check_gradients(const TensorFunction& f, const std::vector<Tenso
       values[j] = original;
       const double numeric = (plus - minus) / (2 * options.eps);
       const double error = std::abs(analytic_values[j] - numeric);
-      result.max_abs_error = std::max(result.max_abs_error, std::isfinite(error) ? error : std::numeric_limits<double>::infinity());
+      result.max_abs_error =
+          std::max(result.max_abs_error, std::isfinite(error) ? error : std::numeric_limits<double>::infinity());
       ++result.checked_elements;
       if (!within_tolerance(analytic_values[j], numeric, options)) {
         if (failures++ == 0) {
@@ -147,8 +148,8 @@ GradcheckResult check_gradients(const TensorFunction& f, const std::vector<Tenso
   }
   if (failures > 0) {
     result.ok = false;
-    result.message += " (" + std::to_string(failures) + " of " + std::to_string(result.checked_elements) +
-                      " elements failed)";
+    result.message +=
+        " (" + std::to_string(failures) + " of " + std::to_string(result.checked_elements) + " elements failed)";
   } else {
     std::ostringstream message;
     message << "ok: " << result.checked_elements << " elements, max |error| " << result.max_abs_error;
@@ -197,8 +198,8 @@ GradcheckResult check_second_order(const TensorFunction& f, const std::vector<Te
   return result;
 }
 
-GradcheckResult check_second_order(const TensorFunction& f, const std::vector<TensorD>& inputs, double eps,
-                                   double atol, double rtol) {
+GradcheckResult check_second_order(const TensorFunction& f, const std::vector<TensorD>& inputs, double eps, double atol,
+                                   double rtol) {
   GradcheckOptions options;
   options.eps = eps;
   options.atol = atol;
