@@ -43,8 +43,13 @@ ctl models
 
 # Three simulated carries of a participant the models never saw (another corpus seed).
 "$bin/tools/motion-lab" synth --out build/run/demo-corpus --participants 1 --seed 4242
-mapfile -t files < <(ls build/run/demo-corpus/*.csv | head -n 3)
-echo "== true labels:"; grep -E "$(basename -a "${files[@]}" | sed 's/\.csv$//' | paste -sd'|')" build/run/demo-corpus/manifest.csv
+# Three varied trials whose weight is one the weight model knows (heavy or heaviest).
+mapfile -t rows < <(awk -F, 'NR > 1 && ($4 == "heavy" || $4 == "heaviest")' build/run/demo-corpus/manifest.csv |
+  awk 'NR % 9 == 1' | head -n 3)
+files=()
+for row in "${rows[@]}"; do files+=("build/run/demo-corpus/${row##*,}"); done
+echo "== true labels (trial_id,participant,size,weight,balance,orientation,strategy,file):"
+printf '   %s\n' "${rows[@]}"
 ctl classify "${files[@]}" || echo "== (a rejected trial is reported above, e.g. one without C7 as the study dropped; the others were classified)"
 
 if ls -d models/generator-* >/dev/null 2>&1; then
