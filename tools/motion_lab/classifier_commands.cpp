@@ -227,7 +227,8 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
       out["task"] = to_string(model.task());
       out["model"] = path;
       out["data"] = eval_options->source.describe();
-      for (auto& [k, v] : metrics_json(m, model.classes()).items()) out[k] = v;
+      const json metrics = metrics_json(m, model.classes());  // a named object: items() must not outlive it
+      for (const auto& [k, v] : metrics.items()) out[k] = v;
       out["rejected_trials"] = corpus.rejected.size();
       if (*as_json) {
         std::cout << out.dump() << "\n";
