@@ -152,10 +152,11 @@ TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, co
     v1::TrainEvent e;
     auto* p = e.mutable_progress();
     p->set_phase("data");
-    p->set_ratio(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+    const double ratio = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    p->set_ratio(ratio);
     p->set_elapsed_s(elapsed());
-    emit(std::move(e));
-    progress_ratio(0.2 * p->ratio());
+    emit(std::move(e));  // p points into e: not used after the move
+    progress_ratio(0.2 * ratio);
   };
   const auto cancelled = [&] {
     result.outcome = TrainOutcome::kCancelled;
@@ -226,10 +227,11 @@ TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, co
       out->set_step(p.step);
       out->set_elapsed_s(p.elapsed_s);
       out->set_eta_s(p.eta_s);
-      out->set_ratio(p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0);
+      const double ratio = p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0;
+      out->set_ratio(ratio);
       put_metrics(*out->mutable_metrics(), p.metrics);
-      emit(std::move(e));
-      progress_ratio(0.2 + 0.8 * out->ratio());
+      emit(std::move(e));  // out points into e: not used after the move
+      progress_ratio(0.2 + 0.8 * ratio);
       const auto metric = [&](const char* k) { return p.metrics.count(k) ? p.metrics.at(k) : 0.0; };
       log << p.epoch << "," << metric("train_loss") << "," << metric("train_accuracy") << "," << metric("val_loss")
           << "," << metric("val_accuracy") << "," << p.elapsed_s << "\n";
