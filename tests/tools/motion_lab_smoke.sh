@@ -8,8 +8,10 @@ lab=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$lab" synth --out "$dir/corpus" --participants 2 --seed 3 2>/dev/null
-test "$(ls "$dir"/corpus/P*.csv | wc -l)" -eq 132
-first=$(ls "$dir"/corpus/P*.csv | head -n 1)
+# A glob, not `ls | head`: under pipefail, ls killed by SIGPIPE would fail the test at random.
+trials=("$dir"/corpus/P*.csv)
+test "${#trials[@]}" -eq 132
+first=${trials[0]}
 inspect=$("$lab" inspect "$first" --json)
 for key in rate_hz frames markers gaps window; do
   grep -q "\"$key\"" <<<"$inspect" || { echo "inspect --json lacks $key: $inspect" >&2; exit 1; }
