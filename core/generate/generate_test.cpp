@@ -243,6 +243,54 @@ TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
   }
 }
 
+TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {
+  GeneratorModel model = fitted_model();
+  AugmentationOptions a;
+  a.copies = 2;
+  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  GanTrainingOptions o;
+  o.batch_size = 4;
+  o.n_critic = 1000;  // the critic alone learns
+  o.learning_rate = 1e-3;
+  o.epochs = 1;
+  const GanTrainingResult plain = train_gan(model, set, o);
+  EXPECT_EQ(plain.history.back().metrics.at("mismatch_gap"), 0.0);  // w = 0: no extra pass
+
+  o.mismatch_weight = 0.5;
+  o.epochs = 40;
+  const GanTrainingResult r = train_gan(model, set, o);
+  const double first = r.history.front().metrics.at("mismatch_gap");
+  const double last = r.history.back().metrics.at("mismatch_gap");
+  EXPECT_TRUE(std::isfinite(first));
+  // Real motions score higher with their own condition than with a wrong one.
+  EXPECT_GT(last, 0.0);
+  EXPECT_GT(last, first);
+}
+
+TEST(WganTrainerTest, MismatchWeightIsValidated) {
+  GeneratorModel model = fitted_model();
+  AugmentationOptions a;
+  a.copies = 1;
+  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  GanTrainingOptions o;
+  o.epochs = 1;
+  o.batch_size = 4;
+  for (double w : {-0.1, 1.0, 2.0}) {
+    o.mismatch_weight = w;
+    EXPECT_THROW(train_gan(model, set, o), std::invalid_argument) << w;
+  }
+  GeneratorModel unconditional(ConditionSchema(), GanVariant::kWganGp, 5);
+  const GanTrainingSet plain =
+      build_gan_training_set(tiny().train, unconditional.schema(), a, 1, unconditional.normalization);
+  o.mismatch_weight = 0.5;
+  try {
+    train_gan(unconditional, plain, o);
+    FAIL() << "an unconditional model was trained with a mismatch term";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("conditional"));
+  }
+}
+
 // ---- metrics
 
 TEST(GeneratorMetricsTest, FrechetDistance) {

@@ -186,6 +186,16 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   if (options.batch_size < 1 || options.n_critic < 1 || options.epochs < 0) {
     throw std::invalid_argument("train_gan: batch size and n_critic must be >= 1");
   }
+  if (!(options.mismatch_weight >= 0 && options.mismatch_weight < 1)) {
+    throw std::invalid_argument("train_gan: mismatch_weight must be in [0, 1)");
+  }
+  const bool mismatch = options.mismatch_weight > 0;
+  if (mismatch) {
+    if (c == 0) throw std::invalid_argument("train_gan: mismatch_weight needs a conditional model");
+    const std::set<int64_t> distinct(data.cells.begin(), data.cells.end());
+    if (distinct.size() < 2) throw std::invalid_argument("train_gan: mismatch_weight needs at least two label cells");
+  }
+  const float w_mismatch = static_cast<float>(options.mismatch_weight);
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
   EvalModeOnExit eval_on_exit{model};
@@ -210,7 +220,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   int since_generator = 0;
   for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
     portable_shuffle(order, rng);
-    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0;
+    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0;
     int64_t critic_steps = 0, generator_steps = 0;
     const double epoch_start = elapsed();
     for (int64_t b = 0; b < batches_per_epoch; ++b) {
@@ -229,15 +239,37 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
       }
       const TensorF d_real = d.forward(real, y);
       const TensorF d_fake = d.forward(fake, y);
+      TensorF d_mismatch;
+      if (mismatch) {
+        // Each row's wrong condition: that of a random sample from another cell.
+        std::vector<int64_t> wrong_rows;
+        for (const int64_t row : rows) {
+          int64_t other = 0;
+          do {
+            other = static_cast<int64_t>(uniform_index(rng, static_cast<uint64_t>(n)));
+          } while (data.cells[static_cast<std::size_t>(other)] == data.cells[static_cast<std::size_t>(row)]);
+          wrong_rows.push_back(other);
+        }
+        d_mismatch = d.forward(real, rows_of(data.y, wrong_rows));
+      }
       TensorF loss, gp;
       if (dcgan) {
+        TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
+        if (mismatch) {
+          fake_term = add(mul_scalar(fake_term, 1 - w_mismatch),
+                          mul_scalar(bce_with_logits(d_mismatch, TensorF::zeros(d_mismatch.shape())), w_mismatch));
+        }
         loss = add(bce_with_logits(d_real, TensorF::full(d_real.shape(), static_cast<float>(options.real_label))),
-                   bce_with_logits(d_fake, TensorF::zeros(d_fake.shape())));
+                   fake_term);
       } else {
         TensorF eps = TensorF::empty({batch, 1, 1});
         for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
         gp = gradient_penalty(d, real, fake, y, eps);
-        loss = add(sub(mean(d_fake), mean(d_real)), mul_scalar(gp, lambda));
+        TensorF fake_term = mean(d_fake);
+        if (mismatch) {
+          fake_term = add(mul_scalar(fake_term, 1 - w_mismatch), mul_scalar(mean(d_mismatch), w_mismatch));
+        }
+        loss = add(sub(fake_term, mean(d_real)), mul_scalar(gp, lambda));
       }
       d_opt.zero_grad();
       backward(loss);
@@ -247,6 +279,9 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
       sum_loss += static_cast<double>(loss.item());
       sum_w += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_fake).item());
       if (gp.defined()) sum_gp += static_cast<double>(gp.item());
+      if (mismatch) {
+        sum_mismatch += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_mismatch).item());
+      }
       // ---- generator step every n_critic critic steps
       if (++since_generator < options.n_critic) continue;
       since_generator = 0;
@@ -278,6 +313,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     p.metrics["critic_loss"] = sum_loss / k;
     p.metrics["wasserstein"] = sum_w / k;
     p.metrics["gradient_penalty"] = sum_gp / k;
+    p.metrics["mismatch_gap"] = sum_mismatch / k;
     p.metrics["generator_loss"] =
         generator_steps > 0 ? sum_g / static_cast<double>(generator_steps) : std::numeric_limits<double>::quiet_NaN();
     p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);

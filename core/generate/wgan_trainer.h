@@ -16,6 +16,14 @@
 // across epochs) the generator takes one step.
 //   WGAN-GP (kWganGp, kWganGpBn): critic loss mean(D(fake)) - mean(D(real))
 //     + lambda GP (core/models/critic.h), generator loss -mean(D(G(z, y))).
+//   Matching-aware critic (mismatch_weight w > 0; Reed et al. 2016,
+//     "Generative Adversarial Text to Image Synthesis", GAN-CLS): real motions
+//     paired with a wrong condition count as fakes, so the critic must read
+//     the condition. WGAN-GP critic loss (1 - w) mean(D(fake, y))
+//     + w mean(D(real, y')) - mean(D(real, y)) + lambda GP, y' the condition of
+//     a random training sample of another schema cell; DCGAN likewise with
+//     BCE(D(real, y'), 0) weighted w. The GP term is unchanged. w = 0 (the
+//     default, the study's loss) skips the extra critic pass.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -97,6 +105,7 @@ struct GanTrainingOptions {
   double real_label = 0.9;       // DCGAN: label smoothing of the real targets
   uint64_t seed = 1;             // shuffling, z, eps, generator labels
   int64_t max_critic_steps = 0;  // stop after this many critic steps in total (0: no limit; smoke runs)
+  double mismatch_weight = 0;    // matching-aware critic (see above), in [0, 1); needs a condition
 };
 
 struct GanTrainingResult {
@@ -110,7 +119,8 @@ struct GanTrainingResult {
 // Trains model.generator() and model.critic() in place on `data` (normalised
 // with model.normalization). After every epoch: `progress` with metrics
 // critic_loss, wasserstein (mean D(real) - mean D(fake); for DCGAN the logit
-// gap), gradient_penalty, generator_loss (epoch means; generator_loss is NaN
+// gap), gradient_penalty, generator_loss, mismatch_gap (mean D(real, y) -
+// mean D(real, y'); 0 when mismatch_weight is 0) (epoch means; generator_loss is NaN
 // in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` (e.g. an atomic checkpoint). `stop` is checked before every
 // critic step. Both networks are left in eval mode.

@@ -88,6 +88,7 @@ struct TrainOptions {
   uint64_t seed = 1;
   int threads = 0;
   int64_t max_critic_steps = 0;
+  double mismatch_weight = 0;
   std::string resume;
   std::string out;
 };
@@ -129,6 +130,11 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   cmd->add_option("--max-critic-steps", o->max_critic_steps, "stop after this many critic steps (smoke runs)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  cmd->add_option("--mismatch-weight", o->mismatch_weight,
+                  "matching-aware critic: weight of real motions with a wrong condition among the fakes "
+                  "(0: the study's loss)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
   cmd->add_option("--resume", o->resume, "continue from a generator checkpoint or model folder (weights only)");
   cmd->add_option("--out", o->out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
       ->required();
@@ -161,6 +167,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     t.learning_rate = o->learning_rate;
     t.seed = derive_seed(o->seed, 3);
     t.max_critic_steps = o->max_critic_steps;
+    t.mismatch_weight = o->mismatch_weight;
 
     auto& p = model.provenance;
     p["corpus"] = o->source.describe();
@@ -176,6 +183,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["lambda"] = std::to_string(o->lambda);
     p["batch"] = std::to_string(o->batch);
     p["lr"] = std::to_string(o->learning_rate);
+    p["mismatch_weight"] = std::to_string(o->mismatch_weight);
     p["rejected_trials"] = std::to_string(corpus.rejected.size());
     p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
     if (!resumed_from.empty()) p["resumed_from"] = resumed_from + " (weights; Adam restarted)";
@@ -189,7 +197,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
         << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
         << split.test.size() << " held out (" << join(split.held_out) << ")\n";
-    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,critic_steps,elapsed_s\n";
+    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,critic_steps,elapsed_s\n";
 
     // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
     const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
@@ -199,8 +207,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
         model, data, t,
         [&bar](const TrainingProgress& e) {
           char extra[200];
-          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f", e.metrics.at("critic_loss"),
-                        e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"), e.metrics.at("generator_loss"));
+          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f", e.metrics.at("critic_loss"),
+                        e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"), e.metrics.at("generator_loss"),
+                        e.metrics.at("mismatch_gap"));
           bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
         },
         {},
@@ -212,7 +221,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     for (const auto& e : r.history) {
       log << e.epoch << "," << e.metrics.at("critic_loss") << "," << e.metrics.at("wasserstein") << ","
           << e.metrics.at("gradient_penalty") << "," << e.metrics.at("generator_loss") << ","
-          << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
+          << e.metrics.at("mismatch_gap") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
     }
     const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
     p["epochs_run"] = std::to_string(r.epochs_run);
