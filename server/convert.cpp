@@ -10,12 +10,6 @@
 namespace motion::server {
 namespace {
 
-bool is_canonical(const std::string& name) {
-  for (const auto& m : kMarkerNames)
-    if (m == name) return true;
-  return false;
-}
-
 std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
 
 }  // namespace
@@ -45,10 +39,7 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
     for (int i = 0; i < s.marker_names_size(); ++i) {
       const std::string name(strip_subject_prefix(s.marker_names(i)));
       const std::string where = field + ".marker_names[" + std::to_string(i) + "]";
-      if (!is_canonical(name)) {
-        throw invalid_argument(where + ": unknown marker '" + s.marker_names(i) +
-                               "' (expected one of the canonical 16: LFHD ... BOWL)");
-      }
+      if (name.empty()) throw invalid_argument(where + ": empty marker name");
       if (!seen.insert(name).second) throw invalid_argument(where + ": marker '" + name + "' is listed twice");
       t.marker_names.push_back(name);
     }

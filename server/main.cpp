@@ -10,7 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/mocap/marker_mapping.h"
 #include "core/parallel/thread_pool.h"
+#include "server/json_log_format.h"
 #include "server/server.h"
 
 namespace {
@@ -77,6 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--auth-token-file", token_file, "bearer token required for Train and ReloadModels")
       ->envname("MOTIOND_AUTH_TOKEN_FILE")
       ->check(CLI::ExistingFile);
+  std::string aliases_file;
+  app.add_option("--marker-aliases", aliases_file,
+                 "Classify: lab marker names -> canonical (lines 'lab_name,canonical_name')")
+      ->check(CLI::ExistingFile)
+      ->envname("MOTIOND_MARKER_ALIASES");
   app.add_option("--tls-cert", cert_file, "PEM certificate chain (with --tls-key: serve TLS)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", key_file, "PEM private key")->check(CLI::ExistingFile);
@@ -100,8 +107,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(log_level));
   if (log_json) {
-    spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%fZ","level":"%l","logger":"%n","msg":"%v"})",
-                        spdlog::pattern_time_type::utc);
+    spdlog::set_formatter(motion::server::make_json_log_formatter());
   } else {
     spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   }
@@ -112,6 +118,7 @@ int main(int argc, char** argv) {
       options.service.auth_token = trim(read_file(token_file, "token file"));
       if (options.service.auth_token.empty()) throw std::runtime_error("token file '" + token_file + "' is empty");
     }
+    if (!aliases_file.empty()) options.service.marker_aliases = motion::read_marker_aliases_file(aliases_file);
     if (!cert_file.empty() || !key_file.empty()) {
       if (cert_file.empty() || key_file.empty()) throw std::runtime_error("--tls-cert and --tls-key go together");
       options.tls_cert_pem = read_file(cert_file, "TLS certificate");

@@ -2,15 +2,19 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
 #include <thread>
 
+#include "core/io/comma_list.h"
 #include "core/mocap/gap_filling.h"
 #include "core/mocap/label_vocabulary.h"
+#include "core/mocap/markers.h"
 #include "core/mocap/motion_window.h"
+#include "core/mocap/subject_prefix.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 #include "server/train_job.h"
@@ -74,12 +78,6 @@ const std::vector<std::string>* vocabulary(const std::string& key) {
   if (key == "orientation") return &orientation_labels();
   if (key == "strategy") return &strategy_labels();
   return nullptr;
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-  return s;
 }
 
 grpc::Status interrupted(grpc::ServerContext* context) {
@@ -168,6 +166,25 @@ grpc::Status MotionServiceImpl::Classify(grpc::ServerContext* context, const v1:
   return handle("Classify", "unary", context, [&] { return classify(context, *request, *response); });
 }
 
+// The server's alias table overlaid with the request's (which wins).
+MarkerAliases MotionServiceImpl::request_marker_aliases(const v1::ClassifyRequest& request) const {
+  constexpr int kMaxAliases = 64;
+  if (request.marker_aliases_size() > kMaxAliases) {
+    throw invalid_argument("marker_aliases: " + std::to_string(request.marker_aliases_size()) +
+                           " entries exceed the limit of " + std::to_string(kMaxAliases));
+  }
+  MarkerAliases aliases = options_.marker_aliases;
+  for (const auto& [lab, canonical] : request.marker_aliases()) {
+    const std::string where = "marker_aliases['" + lab + "']";
+    if (lab.empty()) throw invalid_argument("marker_aliases: an empty lab marker name");
+    if (std::find(kMarkerNames.begin(), kMarkerNames.end(), canonical) == kMarkerNames.end()) {
+      throw invalid_argument(where + ": '" + canonical + "' is not one of the canonical 16 markers (LFHD ... BOWL)");
+    }
+    aliases[std::string(strip_subject_prefix(lab))] = canonical;
+  }
+  return aliases;
+}
+
 grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1::ClassifyRequest& request,
                                          v1::ClassifyResponse& response) {
   const Limits& limits = options_.limits;
@@ -205,6 +222,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1:
     }
   }
   const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
+  const MarkerAliases aliases = request_marker_aliases(request);
   for (int i = 0; i < request.sequences_size(); ++i) {
     if (context->IsCancelled()) return interrupted(context);
     const std::string field = "sequences[" + std::to_string(i) + "]";
@@ -230,7 +248,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1:
           // Models trained with the same preprocessing share the prepared features.
           auto key = preprocessing_key(c->model->preprocessing);
           if (!raw_features || key != last_key) {
-            raw_features = prepare_for_classification(trial, c->model->preprocessing).features;
+            raw_features = prepare_for_classification(trial, c->model->preprocessing, aliases).features;
             last_key = std::move(key);
           }
           result = c->model->classify_features(*raw_features);
@@ -287,7 +305,7 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
       throw invalid_argument("labels: unknown label '" + key + "' (weight, balance, size, orientation, strategy)");
     }
     if (!is_one_of(value, *allowed)) {
-      throw invalid_argument("labels[" + key + "]: unknown value '" + value + "' (" + join(*allowed) + ")");
+      throw invalid_argument("labels[" + key + "]: unknown value '" + value + "' (" + join_list(*allowed, ", ") + ")");
     }
   }
   // One snapshot of the generator for the whole request.
@@ -305,11 +323,11 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
     const auto it = request.labels().find(entry.name);
     if (it == request.labels().end()) {
       throw invalid_argument("labels: '" + entry.name + "' is required by generator " + generator->name() + " (" +
-                             join(entry.values) + ")");
+                             join_list(entry.values, ", ") + ")");
     }
     if (!is_one_of(it->second, entry.values)) {
       throw invalid_argument("labels[" + entry.name + "]: generator " + generator->name() + " does not know '" +
-                             it->second + "' (" + join(entry.values) + ")");
+                             it->second + "' (" + join_list(entry.values, ", ") + ")");
     }
     g.labels[entry.name] = it->second;
   }

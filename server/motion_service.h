@@ -11,6 +11,8 @@
 #include <memory>
 #include <string>
 
+#include "core/mocap/marker_mapping.h"
+
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/limits.h"
 #include "server/metrics.h"
@@ -24,6 +26,7 @@ struct ServiceOptions {
   std::string data_root;   // Train datasets live under it; empty: datasets refused
   std::string auth_token;  // required for Train and ReloadModels when not empty
   uint32_t max_in_flight = 64;
+  MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
 };
 
 class MotionServiceImpl final : public v1::MotionService::Service {
@@ -52,6 +55,7 @@ class MotionServiceImpl final : public v1::MotionService::Service {
   grpc::Status handle(const char* method, const char* type, grpc::ServerContext* context, Body&& body);
   void require_token(grpc::ServerContext* context) const;
 
+  MarkerAliases request_marker_aliases(const v1::ClassifyRequest& request) const;
   grpc::Status classify(grpc::ServerContext* context, const v1::ClassifyRequest& request,
                         v1::ClassifyResponse& response);
   grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse& response);

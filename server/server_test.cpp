@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/convert.h"
 #include "server/server.h"
+#include "tests/support/generator_fixtures.h"
 
 namespace motion::server {
 namespace {
@@ -41,40 +43,9 @@ ClassifierModel fitted_model(Task task = Task::kBalance, uint64_t seed = 3) {
 
 v1::Sequence carry_sequence(const SyntheticCarryOptions& o = {}) { return to_sequence(make_synthetic_carry(o)); }
 
-// A small real generator bundle: untrained (seeded) networks, with the
-// normalisation and duration model fitted to a few synthetic carries so its
-// output is finite and in metres. Built once.
+// A small real generator bundle (tests/support/generator_fixtures.h), built once.
 const GeneratorModel& test_generator_model() {
-  static const GeneratorModel model = [] {
-    std::vector<Trial> trials;
-    const char* weights[] = {"heavy", "heavier", "heaviest"};
-    const char* balances[] = {"balanced", "unbalanced"};
-    for (int i = 0; i < 6; ++i) {
-      SyntheticCarryOptions o;
-      o.id = "T" + std::to_string(i);
-      o.rate_hz = 60;
-      o.duration_s = 4.0;
-      o.move_end_s = 3.0 + 0.1 * i;
-      o.bowl_end = Eigen::Vector3d(1.8 + 0.05 * i, 0.3, 0.75);
-      o.seed = static_cast<uint64_t>(i + 1);
-      Trial t = make_synthetic_carry(o);
-      t.labels.participant = "P01";
-      t.labels.weight = weights[i % 3];
-      t.labels.balance = balances[i % 2];
-      t.labels.size = "M";
-      trials.push_back(t);
-    }
-    const SynthesisCorpus corpus = prepare_synthesis_corpus(trials);
-    std::vector<const SynthesisTrial*> train;
-    for (const auto& t : corpus.trials) train.push_back(&t);
-    GeneratorModel m(ConditionSchema::study(), GanVariant::kWganGp, 5);
-    AugmentationOptions a;
-    a.copies = 1;
-    build_gan_training_set(train, m.schema(), a, 1, m.normalization);
-    m.durations = fit_duration_model(train, m.schema());
-    m.provenance["corpus"] = "test";
-    return m;
-  }();
+  static const GeneratorModel model = testing_support::untrained_generator_model(GanVariant::kWganGp, 5, 1);
   return model;
 }
 
@@ -245,6 +216,33 @@ TEST_F(ServerTest, ClassifiesRawTrialsAndWindowsWithTheServedModel) {
   EXPECT_NEAR(wr.results(0).results(0).probabilities(0), expected.probabilities[0], 1e-5);
 }
 
+TEST_F(ServerTest, ClassifyMapsLabMarkerNamesThroughTheRequestsAliases) {
+  start();
+  v1::ClassifyRequest canonical;
+  *canonical.add_sequences() = carry_sequence();
+  v1::ClassifyResponse expected;
+  ASSERT_TRUE(classify(canonical, &expected).ok());
+
+  // The lab calls the right hand "RFIN" and prefixes the subject.
+  v1::ClassifyRequest lab = canonical;
+  v1::Sequence& s = *lab.mutable_sequences(0);
+  ASSERT_EQ(s.marker_names_size(), kMarkerCount);
+  for (int i = 0; i < kMarkerCount; ++i) s.set_marker_names(i, "P07:" + s.marker_names(i));
+  const auto rhnd = std::find(kMarkerNames.begin(), kMarkerNames.end(), "RHND") - kMarkerNames.begin();
+  s.set_marker_names(static_cast<int>(rhnd), "P07:RFIN");
+  expect_status(classify(lab), grpc::StatusCode::INVALID_ARGUMENT, "RHND");
+
+  (*lab.mutable_marker_aliases())["RFIN"] = "RHND";
+  v1::ClassifyResponse mapped;
+  ASSERT_TRUE(classify(lab, &mapped).ok());
+  EXPECT_EQ(mapped.results(0).results(0).label(), expected.results(0).results(0).label());
+  EXPECT_NEAR(mapped.results(0).results(0).probabilities(0), expected.results(0).results(0).probabilities(0), 1e-6);
+
+  (*lab.mutable_marker_aliases())["RFIN"] = "FINGER";
+  expect_status(classify(lab), grpc::StatusCode::INVALID_ARGUMENT,
+                "marker_aliases['RFIN']: 'FINGER' is not one of the canonical 16");
+}
+
 TEST_F(ServerTest, ClassifyRejectsBadInputNamingTheFieldAndLimit) {
   start();
   const auto with = [](const std::function<void(v1::Sequence&)>& change) {
@@ -263,8 +261,11 @@ TEST_F(ServerTest, ClassifyRejectsBadInputNamingTheFieldAndLimit) {
   v1::ClassifyRequest too_long;
   *too_long.add_sequences() = carry_sequence(longer);
   expect_status(classify(too_long), invalid, "limit of 2000");
+  // A name that maps nowhere is ignored; the canonical marker it replaced is then missing.
   expect_status(classify(with([](v1::Sequence& s) { s.set_marker_names(3, "NOSE"); })), invalid,
-                "sequences[0].marker_names[3]: unknown marker 'NOSE'");
+                std::string(kMarkerNames[3]));
+  expect_status(classify(with([](v1::Sequence& s) { s.set_marker_names(3, ""); })), invalid,
+                "sequences[0].marker_names[3]: empty marker name");
   expect_status(classify(with([](v1::Sequence& s) {
                   for (const auto& n : kMarkerNames) s.add_marker_names(std::string(n));
                   s.set_marker_names(1, "LFHD");

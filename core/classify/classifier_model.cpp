@@ -1,4 +1,5 @@
 #include "core/classify/classifier_model.h"
+#include "core/io/comma_list.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,20 +12,6 @@
 
 namespace motion {
 namespace {
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
-  return s;
-}
-
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
-}
 
 const std::string& required(const Checkpoint& c, const std::string& key, const std::string& source) {
   const auto it = c.metadata.find(key);
@@ -129,7 +116,7 @@ Checkpoint ClassifierModel::to_checkpoint() const {
   c.metadata["model.kind"] = "classifier";
   c.metadata["classifier.architecture"] = to_string(architecture_);
   c.metadata["classifier.task"] = to_string(task_);
-  c.metadata["classifier.classes"] = join(classes_);
+  c.metadata["classifier.classes"] = join_list(classes_);
   normalization.write_metadata(c.metadata);
   preprocessing.write_metadata(c.metadata);
   for (const auto& [key, value] : provenance) c.metadata["provenance." + key] = value;

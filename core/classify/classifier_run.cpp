@@ -1,42 +1,21 @@
 #include "core/classify/classifier_run.h"
 
-#include <mutex>
 #include <stdexcept>
 
-#include "core/parallel/thread_pool.h"
+#include "core/parallel/map_keeping_rejections.h"
 
 namespace motion {
 
 PreparedCorpus prepare_corpus(const std::vector<Trial>& trials, const ClassificationPreprocessing& preprocessing,
                               const std::function<void(std::size_t, std::size_t)>& progress) {
-  std::vector<std::optional<PreparedTrial>> prepared(trials.size());
-  std::vector<std::string> errors(trials.size());
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  parallel_for(static_cast<int64_t>(trials.size()), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      const Trial& t = trials[static_cast<std::size_t>(i)];
-      try {
+  auto r = map_keeping_rejections<PreparedTrial>(
+      trials,
+      [&preprocessing](const Trial& t) {
         const PreparedSequence p = prepare_for_classification(t, preprocessing);
-        prepared[static_cast<std::size_t>(i)] = PreparedTrial{t.id, t.labels, p.features, rotation_pivot(p.canonical)};
-      } catch (const std::exception& e) {
-        errors[static_cast<std::size_t>(i)] = t.id + ": " + e.what();
-      }
-      if (progress) {
-        std::lock_guard lock(progress_mutex);
-        progress(++done, trials.size());
-      }
-    }
-  });
-  PreparedCorpus corpus;
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    if (prepared[i]) {
-      corpus.trials.push_back(std::move(*prepared[i]));
-    } else {
-      corpus.rejected.push_back(errors[i]);
-    }
-  }
-  return corpus;
+        return PreparedTrial{t.id, t.labels, p.features, rotation_pivot(p.canonical)};
+      },
+      progress);
+  return PreparedCorpus{std::move(r.kept), std::move(r.rejected)};
 }
 
 LabelledSequences labelled_sequences(const std::vector<const PreparedTrial*>& trials, Task task,

@@ -1,4 +1,5 @@
 #include "core/generate/condition_schema.h"
+#include "core/io/comma_list.h"
 
 #include <algorithm>
 #include <set>
@@ -9,20 +10,6 @@
 
 namespace motion {
 namespace {
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
-  return s;
-}
-
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
-}
 
 const std::vector<std::string>& vocabulary(const std::string& field) {
   if (field == "size") return size_labels();
@@ -87,12 +74,12 @@ namespace {
 std::size_t value_index(const ConditionField& f, const ConditionLabels& labels) {
   const auto it = labels.find(f.name);
   if (it == labels.end() || it->second.empty()) {
-    throw std::invalid_argument("condition label '" + f.name + "' is missing (allowed: " + join(f.values) + ")");
+    throw std::invalid_argument("condition label '" + f.name + "' is missing (allowed: " + join_list(f.values) + ")");
   }
   const auto v = std::find(f.values.begin(), f.values.end(), it->second);
   if (v == f.values.end()) {
     throw std::invalid_argument("condition label " + f.name + "='" + it->second +
-                                "' is not allowed (allowed: " + join(f.values) + ")");
+                                "' is not allowed (allowed: " + join_list(f.values) + ")");
   }
   return static_cast<std::size_t>(v - f.values.begin());
 }
@@ -105,7 +92,7 @@ void reject_unknown(const std::vector<ConditionField>& fields, const ConditionLa
       std::vector<std::string> names;
       for (const auto& f : fields) names.push_back(f.name);
       throw std::invalid_argument("condition label '" + key + "' is not part of the model's schema (fields: " +
-                                  (names.empty() ? std::string("none, the model is unconditional") : join(names)) +
+                                  (names.empty() ? std::string("none, the model is unconditional") : join_list(names)) +
                                   ")");
     }
   }
@@ -168,7 +155,7 @@ std::string ConditionSchema::cell_name(int64_t cell) const {
 std::string ConditionSchema::describe() const {
   if (fields_.empty()) return "unconditional";
   std::string s;
-  for (const auto& f : fields_) s += (s.empty() ? "" : " ") + f.name + "(" + join(f.values) + ")";
+  for (const auto& f : fields_) s += (s.empty() ? "" : " ") + f.name + "(" + join_list(f.values) + ")";
   return s;
 }
 
@@ -176,9 +163,9 @@ void ConditionSchema::write_metadata(std::map<std::string, std::string>& metadat
   std::vector<std::string> names;
   for (const auto& f : fields_) {
     names.push_back(f.name);
-    metadata["condition.values." + f.name] = join(f.values);
+    metadata["condition.values." + f.name] = join_list(f.values);
   }
-  metadata["condition.fields"] = join(names);
+  metadata["condition.fields"] = join_list(names);
 }
 
 ConditionSchema ConditionSchema::from_metadata(const std::map<std::string, std::string>& metadata) {

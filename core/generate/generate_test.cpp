@@ -17,6 +17,7 @@
 #include "core/generate/wgan_trainer.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/synthetic_carry.h"
+#include "tests/support/generator_fixtures.h"
 
 namespace motion {
 namespace {
@@ -75,28 +76,6 @@ TEST(ConditionSchemaTest, SizeCanBeAddedAndTheSchemaRoundTripsThroughMetadata) {
 
 // ---- a handful of synthetic trials
 
-std::vector<Trial> tiny_trials() {
-  std::vector<Trial> out;
-  const char* weights[] = {"heavy", "heavier", "heaviest"};
-  const char* balances[] = {"balanced", "unbalanced"};
-  for (int i = 0; i < 6; ++i) {
-    SyntheticCarryOptions o;
-    o.id = "T" + std::to_string(i);
-    o.rate_hz = 60;
-    o.duration_s = 4.0;
-    o.move_end_s = 3.0 + 0.1 * i;
-    o.bowl_end = Eigen::Vector3d(1.8 + 0.05 * i, 0.3, 0.75);
-    o.seed = static_cast<uint64_t>(i + 1);
-    Trial t = make_synthetic_carry(o);
-    t.labels.participant = i < 4 ? "P01" : "P02";
-    t.labels.weight = weights[i % 3];
-    t.labels.balance = balances[i % 2];
-    t.labels.size = "M";
-    out.push_back(t);
-  }
-  return out;
-}
-
 struct Tiny {
   SynthesisCorpus corpus;
   std::vector<const SynthesisTrial*> train;
@@ -105,7 +84,7 @@ struct Tiny {
 const Tiny& tiny() {
   static const Tiny t = [] {
     Tiny x;
-    x.corpus = prepare_synthesis_corpus(tiny_trials());
+    x.corpus = prepare_synthesis_corpus(testing_support::labelled_synthetic_carries());
     for (const auto& s : x.corpus.trials) x.train.push_back(&s);
     return x;
   }();
@@ -113,13 +92,7 @@ const Tiny& tiny() {
 }
 
 GeneratorModel fitted_model(GanVariant variant = GanVariant::kWganGp, uint64_t init_seed = 5) {
-  GeneratorModel model(ConditionSchema::study(), variant, init_seed);
-  AugmentationOptions a;
-  a.copies = 2;
-  build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
-  model.durations = fit_duration_model(tiny().train, model.schema());
-  model.provenance["corpus"] = "test";
-  return model;
+  return testing_support::untrained_generator_model(variant, init_seed, 2);
 }
 
 const ConditionLabels kHeavyBalanced = {{"weight", "heavy"}, {"balance", "balanced"}};

@@ -15,46 +15,26 @@
 #include "core/mocap/splits.h"
 #include "core/ops/ops.h"
 #include "core/optim/optimizer.h"
+#include "core/parallel/map_keeping_rejections.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {
 
 SynthesisCorpus prepare_synthesis_corpus(const std::vector<Trial>& trials,
                                          const std::function<void(std::size_t, std::size_t)>& progress) {
-  std::vector<std::optional<SynthesisTrial>> prepared(trials.size());
-  std::vector<std::string> errors(trials.size());
-  std::mutex progress_mutex;
-  std::size_t done = 0;
   const ClassificationPreprocessing preprocessing;
-  parallel_for(static_cast<int64_t>(trials.size()), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Trial& t = trials[k];
-      try {
+  auto r = map_keeping_rejections<SynthesisTrial>(
+      trials,
+      [&preprocessing](const Trial& t) {
         const PreparedSequence p = prepare_for_classification(t, preprocessing);
         const SynthesisSample s = sample_synthesis(p.canonical, p.window);
         FeatureMatrix f = to_feature_matrix(s.sequence);
         if (!f.allFinite()) throw std::invalid_argument("gap left in the synthesis-sampled frames");
         if (!(s.duration_s > 0)) throw std::invalid_argument("motion window of zero duration");
-        prepared[k] = SynthesisTrial{t.id, t.labels, std::move(f), s.duration_s, rotation_pivot(p.canonical)};
-      } catch (const std::exception& e) {
-        errors[k] = t.id + ": " + e.what();
-      }
-      if (progress) {
-        std::lock_guard lock(progress_mutex);
-        progress(++done, trials.size());
-      }
-    }
-  });
-  SynthesisCorpus corpus;
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    if (prepared[i]) {
-      corpus.trials.push_back(std::move(*prepared[i]));
-    } else {
-      corpus.rejected.push_back(errors[i]);
-    }
-  }
-  return corpus;
+        return SynthesisTrial{t.id, t.labels, std::move(f), s.duration_s, rotation_pivot(p.canonical)};
+      },
+      progress);
+  return SynthesisCorpus{std::move(r.kept), std::move(r.rejected)};
 }
 
 SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, const std::vector<std::string>& held_out) {

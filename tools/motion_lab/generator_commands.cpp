@@ -11,6 +11,7 @@
 
 #include "core/generate/generator_metrics.h"
 #include "core/generate/wgan_trainer.h"
+#include "core/io/comma_list.h"
 #include "core/io/model_repository.h"
 #include "core/parallel/thread_pool.h"
 #include "tools/motion_lab/commands.h"
@@ -29,21 +30,6 @@ std::string now_utc() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
-  return s;
-}
-
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
 }
 
 SynthesisCorpus prepare(const std::vector<Trial>& trials) {
@@ -144,7 +130,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const SynthesisCorpus corpus = prepare(trials);
     const SynthesisSplit split = split_synthesis_corpus(corpus, o->held_out, o->seed);
     const ConditionSchema schema =
-        o->unconditional ? ConditionSchema() : ConditionSchema::from_field_names(split_commas(o->condition));
+        o->unconditional ? ConditionSchema()
+                         : ConditionSchema::from_field_names(split_commas(o->condition, EmptyItems::kSkip));
     GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2));
     std::string resumed_from;
     if (!o->resume.empty()) {
@@ -174,7 +161,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["seed"] = std::to_string(o->seed);
     p["variant"] = o->variant;
     p["condition"] = schema.describe();
-    p["held_out_participants"] = join(split.held_out);
+    p["held_out_participants"] = join_list(split.held_out);
     p["train_trials"] = std::to_string(split.train.size());
     p["test_trials"] = std::to_string(split.test.size());
     p["train_samples"] = std::to_string(data.size());
@@ -196,7 +183,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     }
     log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
         << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
-        << split.test.size() << " held out (" << join(split.held_out) << ")\n";
+        << split.test.size() << " held out (" << join_list(split.held_out) << ")\n";
     log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,critic_steps,elapsed_s\n";
 
     // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
@@ -289,8 +276,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const std::vector<Trial> trials = source->load();
     const SynthesisCorpus corpus = prepare(trials);
     const auto held = model.provenance.find("held_out_participants");
-    const SynthesisSplit split = split_synthesis_corpus(
-        corpus, held == model.provenance.end() ? std::vector<std::string>{} : split_commas(held->second));
+    const SynthesisSplit split =
+        split_synthesis_corpus(corpus, held == model.provenance.end() ? std::vector<std::string>{}
+                                                                      : split_commas(held->second, EmptyItems::kSkip));
     ProgressBar bar("train recognizer");
     const GeneratorEvaluation r = evaluate_generator(model, split, *e, [&bar](const TrainingProgress& p) {
       bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));

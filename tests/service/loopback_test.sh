@@ -1,0 +1,168 @@
+#!/usr/bin/env bash
+# The real binaries over loopback, as users run them: motiond on the bundled
+# model repository (a copy), driven by motionctl. Checks health, models,
+# generate in every format (and that the same request gives the same bytes),
+# classify of a recorded trial, errors and their exit codes, the bearer token,
+# a cancelled train (served model untouched), the metrics endpoint, JSON logs,
+# TLS, and a clean SIGTERM.
+#   tests/service/loopback_test.sh MOTIOND MOTIONCTL MOTION_LAB MODELS_DIR
+set -euo pipefail
+motiond=$1 motionctl=$2 lab=$3 models=$4
+dir=$(mktemp -d)
+pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do { kill -9 "$p" && wait "$p"; } 2>/dev/null || true; done
+  rm -rf "$dir"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$dir"/*.log; do [[ -f $f ]] && { echo "--- $f" >&2; tail -n 30 "$f" >&2; }; done
+  exit 1
+}
+
+# A port nothing listens on (bash's /dev/tcp connects when something does).
+free_port() {
+  local p
+  for _ in $(seq 1 200); do
+    p=$((20000 + RANDOM % 40000))
+    (echo >/dev/tcp/127.0.0.1/$p) 2>/dev/null || { echo "$p"; return; }
+  done
+  fail "no free port"
+}
+
+# expect_exit CODE CMD...: runs CMD, fails unless it exits with CODE.
+expect_exit() {
+  local want=$1 rc=0
+  shift
+  "$@" >"$dir/out" 2>"$dir/err" || rc=$?
+  ((rc == want)) || fail "expected exit $want, got $rc from: $* (stderr: $(cat "$dir/err"))"
+}
+
+wait_healthy() {  # ADDR [motionctl flags...]
+  local addr=$1
+  shift
+  for _ in $(seq 1 240); do
+    "$motionctl" --addr "$addr" --deadline 2 "$@" health >/dev/null 2>&1 && return 0
+    sleep 0.25
+  done
+  fail "motiond at $addr never became SERVING"
+}
+
+# ---- a copy of the bundled models, so Train and reload touch nothing in the checkout
+mkdir -p "$dir/models"
+cp -r "$models"/. "$dir/models/"
+rm -f "$dir"/models/*/training.ckpt
+echo "s3cret-token" >"$dir/token"
+
+port=$(free_port)
+mport=$(free_port)
+addr="127.0.0.1:$port"
+"$motiond" --listen "$addr" --metrics-listen "127.0.0.1:$mport" --model-root "$dir/models" \
+  --auth-token-file "$dir/token" --threads 2 --log-json --grace 5 >"$dir/motiond.log" 2>&1 &
+pids+=($!)
+server=$!
+wait_healthy "$addr"
+ctl=("$motionctl" --addr "$addr" --deadline 60)
+
+# ---- models
+"${ctl[@]}" models >"$dir/models.txt" || fail "models"
+for m in classifier-weight classifier-balance classifier-strategy generator-cond; do
+  grep -q "$m" "$dir/models.txt" || fail "models lacks $m: $(cat "$dir/models.txt")"
+done
+
+# ---- generate: every format, the same request gives the same bytes
+for format in csv c3d json; do
+  "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-$format" \
+    --format "$format" >/dev/null 2>"$dir/err" || fail "generate --format $format: $(cat "$dir/err")"
+  files=("$dir/gen-$format"/*)
+  ((${#files[@]} == 2)) || fail "generate --format $format wrote ${#files[@]} files, expected 2"
+  [[ -s ${files[0]} ]] || fail "empty ${files[0]}"
+done
+"${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-again" --format csv \
+  >/dev/null 2>&1 || fail "second generate"
+diff -r "$dir/gen-csv" "$dir/gen-again" >/dev/null || fail "the same Generate request gave different motions"
+"${ctl[@]}" generate --weight heavy --balance balanced --seed 43 --count 1 --out "$dir/gen-other" --format csv \
+  >/dev/null 2>&1 || fail "generate seed 43"
+first_csv=("$dir/gen-csv"/*)
+other_csv=("$dir/gen-other"/*)
+! cmp -s "${first_csv[0]}" "${other_csv[0]}" || fail "seeds 42 and 43 gave the same motion"
+
+# ---- classify a recorded trial (a simulated Vicon CSV) and a generated one
+"$lab" synth --out "$dir/corpus" --participants 1 --seed 5 >/dev/null 2>&1 || fail "motion-lab synth"
+trials=("$dir"/corpus/P*.csv)
+"${ctl[@]}" classify "${trials[0]}" "${first_csv[0]}" >"$dir/classify.txt" 2>"$dir/err" ||
+  fail "classify: $(cat "$dir/err")"
+for task in weight balance strategy; do
+  grep -q "$task" "$dir/classify.txt" || fail "classify output lacks $task: $(cat "$dir/classify.txt")"
+done
+
+# ---- errors: distinct exit codes, messages naming the field
+expect_exit 4 "${ctl[@]}" generate --weight feather --balance balanced --out "$dir/bad"
+grep -q "weight" "$dir/err" || fail "the invalid-label message does not name the field: $(cat "$dir/err")"
+echo "not a trial" >"$dir/garbage.csv"
+expect_exit 2 "${ctl[@]}" classify "$dir/garbage.csv"
+expect_exit 6 "${ctl[@]}" reload
+expect_exit 6 "${ctl[@]}" --token wrong reload
+expect_exit 0 "${ctl[@]}" --token-file "$dir/token" reload
+expect_exit 3 "$motionctl" --addr "127.0.0.1:$(free_port)" --deadline 2 health
+
+# ---- train, cancelled with Ctrl-C: exits as cancelled, nothing published
+versions_before=$(find "$dir/models" -name model.ckpt | sort)
+"$motionctl" --addr "$addr" --token-file "$dir/token" train --target balance --participants 2 --epochs 10000 \
+  --publish >"$dir/train.log" 2>&1 &
+train=$!
+for _ in $(seq 1 120); do
+  grep -q "epoch [0-9]" "$dir/train.log" 2>/dev/null && break
+  sleep 0.25
+done
+kill -INT "$train" 2>/dev/null || fail "motionctl train ended before it could be cancelled: $(tail -n 5 "$dir/train.log")"
+rc=0
+timeout 20 tail --pid="$train" -f /dev/null || fail "motionctl train did not exit after Ctrl-C"
+wait "$train" || rc=$?
+((rc == 9 || rc == 130)) || fail "cancelled train exited with $rc (train.log: $(tail -n 5 "$dir/train.log"))"
+versions_after=$(find "$dir/models" -name model.ckpt | sort)
+[[ $versions_before == "$versions_after" ]] || fail "a cancelled train changed the model repository: $(diff <(echo "$versions_before") <(echo "$versions_after"))"
+wait_healthy "$addr"
+
+# ---- metrics
+metrics=$(exec 3<>"/dev/tcp/127.0.0.1/$mport" && printf 'GET /metrics HTTP/1.0\r\nHost: x\r\n\r\n' >&3 && cat <&3)
+for series in 'grpc_server_handled_total{grpc_code="OK",grpc_method="Generate"' \
+  'grpc_server_handled_total{grpc_code="InvalidArgument",grpc_method="Generate"' \
+  'grpc_server_handling_seconds_bucket' 'motion_generated_sequences_total' 'motion_classified_sequences_total' \
+  'motion_model_info{model="generator-cond"'; do
+  grep -qF "$series" <<<"$metrics" || fail "metrics lack $series: $(grep grpc_server_handled_total <<<"$metrics")"
+done
+generated=$(grep '^motion_generated_sequences_total' <<<"$metrics" | awk '{print $2}')
+[[ ${generated%.*} -ge 9 ]] || fail "motion_generated_sequences_total is $generated, expected >= 9"
+
+# ---- JSON logs: one object per line, request lines carry method and status
+grep -q '"msg":"rpc id=[0-9]* method=Generate status=OK' "$dir/motiond.log" || fail "no JSON request line"
+while IFS= read -r line; do
+  [[ $line == '{"time":"'*'","level":"'*'","msg":"'*'"}' ]] || fail "not a JSON log line: $line"
+done <"$dir/motiond.log"
+
+# ---- SIGTERM: drains and exits 0
+kill -TERM "$server"
+rc=0
+timeout 30 tail --pid="$server" -f /dev/null || fail "motiond did not stop within 30 s of SIGTERM"
+wait "$server" || rc=$?
+((rc == 0)) || fail "motiond exited with $rc on SIGTERM"
+
+# ---- TLS: a self-signed certificate for localhost
+if command -v openssl >/dev/null; then
+  openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj "/CN=localhost" -addext "subjectAltName=DNS:localhost" \
+    -keyout "$dir/key.pem" -out "$dir/cert.pem" >/dev/null 2>&1 || fail "openssl req"
+  tport=$(free_port)
+  "$motiond" --listen "127.0.0.1:$tport" --metrics-listen "" --model-root "$dir/models" --threads 1 \
+    --tls-cert "$dir/cert.pem" --tls-key "$dir/key.pem" >"$dir/motiond-tls.log" 2>&1 &
+  pids+=($!)
+  wait_healthy "localhost:$tport" --ca "$dir/cert.pem"
+  expect_exit 0 "$motionctl" --addr "localhost:$tport" --ca "$dir/cert.pem" generate --weight heaviest \
+    --balance unbalanced --seed 1 --out "$dir/gen-tls"
+  expect_exit 3 "$motionctl" --addr "localhost:$tport" --deadline 3 health  # plaintext to a TLS port
+else
+  fail "openssl is needed for the TLS check (scripts/install-deps.sh installs it)"
+fi
+echo "loopback test passed"
