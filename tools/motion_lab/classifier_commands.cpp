@@ -13,6 +13,7 @@
 #include "core/parallel/thread_pool.h"
 #include "tools/motion_lab/commands.h"
 #include "tools/motion_lab/corpus_source.h"
+#include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
 
 namespace motion::lab {
@@ -149,7 +150,9 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
     const std::vector<Trial> trials = options->source.load();
     const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
     ProgressBar bar("train " + options->task);
-    ClassifierRunResult r = run_classifier(corpus, options->run_options(options->seed), epoch_progress(bar));
+    const StopOnInterrupt interrupt;  // Ctrl-C: stop after this step, keep the best epoch so far
+    ClassifierRunResult r =
+        run_classifier(corpus, options->run_options(options->seed), epoch_progress(bar), interrupt.token());
     bar.finish("best epoch " + std::to_string(r.training.best_epoch) + ", validation accuracy " +
                std::to_string(r.validation.accuracy));
     r.model.provenance["corpus"] = options->source.describe();
@@ -157,6 +160,10 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
     r.model.provenance["epochs"] = std::to_string(options->epochs);
     r.model.provenance["trained_at"] = now_utc();
     r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
+    if (interrupt.interrupted()) {
+      r.model.provenance["stopped"] = "interrupted after " + std::to_string(r.training.history.size()) + " of " +
+                                      std::to_string(options->epochs) + " epochs";
+    }
     std::ostringstream log;
     log << "# motion-lab train classifier\n# " << now_utc() << ", " << num_threads() << " threads\n";
     log << "# options:";

@@ -16,6 +16,7 @@
 #include "core/parallel/thread_pool.h"
 #include "tools/motion_lab/commands.h"
 #include "tools/motion_lab/corpus_source.h"
+#include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
 
 namespace motion::lab {
@@ -190,6 +191,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
     if (!is_checkpoint_file(o->out)) std::filesystem::create_directories(o->out);
     ProgressBar bar("train generator");
+    const StopOnInterrupt interrupt;  // Ctrl-C: stop at the next step, publish what is trained
     const GanTrainingResult r = train_gan(
         model, data, t,
         [&bar](const TrainingProgress& e) {
@@ -199,7 +201,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                         e.metrics.at("mismatch_gap"));
           bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
         },
-        {},
+        interrupt.token(),
         [&](const TrainingProgress& e) {
           model.provenance["epochs_run"] = std::to_string(e.epoch);
           model.save(epoch_path);
@@ -212,6 +214,11 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     }
     const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
     p["epochs_run"] = std::to_string(r.epochs_run);
+    if (interrupt.interrupted()) {
+      p["stopped"] = "interrupted after " + std::to_string(r.epochs_run) + " of " + std::to_string(o->epochs) +
+                     " epochs (" + std::to_string(r.critic_steps) + " critic steps)";
+      log << "# interrupted: " << p["stopped"] << "\n";
+    }
     p["critic_steps"] = std::to_string(r.critic_steps);
     p["generator_steps"] = std::to_string(r.generator_steps);
     p["training_seconds"] = std::to_string(r.seconds);
