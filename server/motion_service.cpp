@@ -15,6 +15,7 @@
 #include "core/mocap/markers.h"
 #include "core/mocap/motion_window.h"
 #include "core/mocap/subject_prefix.h"
+#include "core/parallel/thread_pool.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 #include "server/train_job.h"
@@ -118,6 +119,9 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
     } else if (context->IsCancelled()) {
       status = interrupted(context);
     } else {
+      // One request's engine work stays on its gRPC thread: requests run in
+      // parallel with each other instead of queueing for the shared workers.
+      const SerialRegion serial;
       status = body();
     }
   } catch (const RequestError& e) {

@@ -119,6 +119,10 @@ class WorkerPool {
 }  // namespace
 
 int num_threads() { return WorkerPool::instance().threads(); }
+
+SerialRegion::SerialRegion() : previous_(inside_parallel_region) { inside_parallel_region = true; }
+
+SerialRegion::~SerialRegion() { inside_parallel_region = previous_; }
 void set_num_threads(int threads) { WorkerPool::instance().set_threads(threads); }
 
 void parallel_for(int64_t n, int64_t min_chunk, const std::function<void(int64_t, int64_t)>& body) {

@@ -23,4 +23,20 @@ void set_num_threads(int threads);
 // on one thread. Exceptions in a chunk are rethrown in the caller.
 void parallel_for(int64_t n, int64_t min_chunk, const std::function<void(int64_t begin, int64_t end)>& body);
 
+// While one is alive, parallel_for calls made on this thread run serially on
+// it, as if nested inside a chunk. For servers, which parallelise across
+// requests (one request per thread) rather than within one: the workers run
+// one batch at a time, so concurrent requests sharing them would queue behind
+// each other's every op. Nests; other threads are unaffected.
+class SerialRegion {
+ public:
+  SerialRegion();
+  ~SerialRegion();
+  SerialRegion(const SerialRegion&) = delete;
+  SerialRegion& operator=(const SerialRegion&) = delete;
+
+ private:
+  bool previous_;
+};
+
 }  // namespace motion
