@@ -1,11 +1,13 @@
 # syntax=docker/dockerfile:1
-# motion: build in Debian 12 with the project's one dependency script, ship
-# only the binary. Until the service exists (issue 6) the image runs the
-# engine demo:   docker build -t motion . && docker run --rm motion --epochs 5
+# motion: the service image (motiond + motionctl + the bundled models).
+#   docker build -t motion/motiond:0.1.0 .
+#   docker run --rm -p 50051:50051 -p 9090:9090 motion/motiond:0.1.0
+#   docker exec <container> motionctl health
+# deploy/compose.yaml and deploy/k8s/ run this image; docs/operations.md.
 #
-# The build uses MOTION_NATIVE=OFF so the binary runs on any x86-64 CPU, not
-# only the build machine's.
-
+# Build stage: Debian 12 with the project's one dependency script (the same
+# command as the README). MOTION_NATIVE=OFF so the binaries run on any x86-64
+# CPU, not only the build machine's.
 FROM debian:bookworm AS build
 WORKDIR /src
 # Dependencies first, so this layer is reused while only the sources change.
@@ -13,13 +15,44 @@ COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake --preset release -DMOTION_NATIVE=OFF -DMOTION_BUILD_TESTS=OFF -DMOTION_BUILD_BENCH=OFF \
- && cmake --build --preset release --target motion-demo \
- && install -D -m 0755 build/release/tools/motion-demo /out/motion-demo
+ && cmake --build --preset release --target motiond motionctl \
+ && install -D -m 0755 build/release/server/motiond /out/bin/motiond \
+ && install -D -m 0755 build/release/client/motionctl /out/bin/motionctl \
+ && strip --strip-unneeded /out/bin/motiond /out/bin/motionctl
 
+# Runtime stage: only the shared libraries the two binaries load. The list is
+# `ldd` of the built binaries mapped to packages with `dpkg -S` (libc6,
+# libgcc-s1, libstdc++6 and zlib1g are already in bookworm-slim);
+# ctest DeployDockerfileLibs (tests/deploy/dockerfile_libs.sh) fails when it
+# drifts from what the binaries need. ca-certificates: motionctl --tls uses
+# the system roots.
 FROM debian:bookworm-slim AS runtime
-# The demo links the engine statically; it needs only libstdc++, which the
-# base image already has (apt depends on it).
-COPY --from=build /out/motion-demo /usr/local/bin/motion-demo
-RUN groupadd --system motion && useradd --system --gid motion --no-create-home --shell /usr/sbin/nologin motion
-USER motion:motion
-ENTRYPOINT ["/usr/local/bin/motion-demo"]
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libre2-9 libc-ares2 libssl3 \
+      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libcivetweb1 \
+      libspdlog1.10 libfmt9 \
+      libstdc++6 libgcc-s1 zlib1g \
+      ca-certificates \
+ && rm -rf /var/lib/apt/lists/*
+# A fixed numeric uid/gid so Kubernetes' runAsNonRoot can verify it (deploy/k8s uses 10001).
+RUN groupadd --system --gid 10001 motion \
+ && useradd --system --uid 10001 --gid motion --home-dir /nonexistent --no-create-home \
+      --shell /usr/sbin/nologin motion
+COPY --from=build /out/bin/ /usr/local/bin/
+# The bundled model repository <model>/<version>/model.ckpt, read-only (owned
+# by root). Mount a volume over MOTIOND_MODEL_ROOT to serve other models.
+COPY models/ /opt/motion/models/
+ENV MOTIOND_LISTEN=0.0.0.0:50051 \
+    MOTIOND_METRICS_LISTEN=0.0.0.0:9090 \
+    MOTIOND_MODEL_ROOT=/opt/motion/models
+USER 10001:10001
+# gRPC (motion.v1.MotionService, grpc.health.v1.Health, reflection) and Prometheus /metrics.
+EXPOSE 50051 9090
+# SERVING once a model is loaded; NOT_SERVING (exit 10) while none is or while draining.
+HEALTHCHECK --interval=15s --timeout=5s --start-period=30s --retries=3 \
+  CMD ["/usr/local/bin/motionctl", "--addr", "127.0.0.1:50051", "--deadline", "3", "health"]
+# motiond runs as PID 1: it takes SIGTERM (drain for --grace s, then exit 0)
+# and SIGHUP (reload the models) itself.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["/usr/local/bin/motiond"]

@@ -8,3 +8,6 @@ target_compile_definitions(motion_test_support PUBLIC MOTION_DEFAULT_SHARED_DIR=
 # Golden tests: the engine against tensors computed by PyTorch (../shared/golden).
 file(GLOB MOTION_GOLDEN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*_test.cpp)
 motion_add_test(motion_golden_tests ${MOTION_GOLDEN_TESTS})
+
+# Deployment checks (issue 7): deploy/, the Dockerfile, a live motiond and Prometheus.
+add_subdirectory(deploy)
