@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The one list of what motion needs, as Debian 12 packages.
-# Used by the README, .ci/run and the Dockerfile's build stage.
+# Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
+# server), curl and python3-yaml are for the deployment tests in tests/deploy/.
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
 set -euo pipefail
@@ -12,8 +13,11 @@ packages=(
   libspdlog-dev libfmt-dev
   prometheus-cpp-dev
   nlohmann-json3-dev libcli11-dev
+  libcairo2-dev libgif-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  prometheus curl python3 python3-yaml
+  openssl
 )
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(python3 python3-torch)
