@@ -198,7 +198,11 @@ TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
     int reports = 0, checkpoints = 0;
     const GanTrainingResult r = train_gan(
         model, set, o, [&](const TrainingProgress&) { ++reports; }, {},
-        [&](const TrainingProgress&) { ++checkpoints; });
+        [&](const TrainingProgress&, const GanOptimizerState& state) {
+          ++checkpoints;
+          EXPECT_EQ(state.critic.steps, 3 * checkpoints);
+          EXPECT_FALSE(state.empty());
+        });
     EXPECT_EQ(r.epochs_run, 2);
     EXPECT_EQ(r.critic_steps, 6);  // 12 samples / 4 per batch, 2 epochs
     EXPECT_EQ(r.generator_steps, 3);
@@ -214,6 +218,66 @@ TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
     EXPECT_TRUE(stopped.stopped);
     EXPECT_EQ(stopped.critic_steps, 0);
   }
+}
+
+TEST(WganTrainerTest, TrainingCheckpointResumesTheAdamState) {
+  GeneratorModel model = fitted_model();
+  AugmentationOptions a;
+  a.copies = 2;
+  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  GanTrainingOptions o;
+  o.epochs = 1;
+  o.batch_size = 4;
+  o.n_critic = 1;
+  GanOptimizerState saved;
+  train_gan(model, set, o, {}, {}, [&](const TrainingProgress&, const GanOptimizerState& s) { saved = s; });
+  ASSERT_EQ(saved.critic.steps, 3);
+  ASSERT_EQ(saved.generator.steps, 3);
+
+  // Through a checkpoint file's bytes, beside the model.
+  Checkpoint c = model.to_checkpoint();
+  saved.append_to(c);
+  const Checkpoint parsed = parse_checkpoint(serialize_checkpoint(c), "training.ckpt");
+  EXPECT_NO_THROW(GeneratorModel::from_checkpoint(parsed, "training.ckpt"));  // the model ignores the optimizer
+  const GanOptimizerState loaded = GanOptimizerState::from_checkpoint(parsed);
+  EXPECT_EQ(loaded.critic.steps, 3);
+  ASSERT_EQ(loaded.critic.first_moments.size(), saved.critic.first_moments.size());
+  for (std::size_t i = 0; i < loaded.critic.second_moments.size(); ++i) {
+    EXPECT_EQ(loaded.critic.second_moments[i].first, saved.critic.second_moments[i].first);
+    EXPECT_TRUE((loaded.critic.second_moments[i].second.vec() == saved.critic.second_moments[i].second.vec()).all());
+  }
+  EXPECT_TRUE(GanOptimizerState::from_checkpoint(model.to_checkpoint()).empty());
+
+  // Restored into a fresh optimizer: the same moments and step count.
+  Adam<float> adam(model.critic().parameters(), {});
+  restore_adam_state(loaded.critic, model.critic(), adam);
+  EXPECT_EQ(adam.steps(), 3);
+  EXPECT_TRUE((adam.second_moments().front().vec() == saved.critic.second_moments.front().second.vec()).all());
+  EXPECT_GT(adam.second_moments().front().vec().abs().maxCoeff(), 0.f);  // (the output bias has no WGAN gradient)
+
+  // A resumed run with the state differs from one that restarts Adam.
+  GeneratorModel with_state = fitted_model(), without_state = fitted_model();
+  with_state.load_weights(model);
+  without_state.load_weights(model);
+  GanTrainingOptions resumed = o;
+  resumed.initial_optimizer = loaded;
+  train_gan(with_state, set, resumed);
+  train_gan(without_state, set, o);
+  EXPECT_FALSE(
+      (with_state.critic().parameters().front().vec() == without_state.critic().parameters().front().vec()).all());
+
+  // Malformed states are refused, naming what is wrong.
+  Checkpoint partial = model.to_checkpoint();
+  GanOptimizerState half = saved;
+  half.critic = AdamState{};
+  half.append_to(partial);
+  EXPECT_THROW(GanOptimizerState::from_checkpoint(partial), CheckpointError);
+  Checkpoint bad_steps = c;
+  bad_steps.metadata["optimizer.critic.steps"] = "three";
+  EXPECT_THROW(GanOptimizerState::from_checkpoint(bad_steps), CheckpointError);
+  AdamState wrong = loaded.critic;
+  wrong.first_moments.pop_back();
+  EXPECT_THROW(restore_adam_state(wrong, model.critic(), adam), CheckpointError);
 }
 
 TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {

@@ -153,7 +153,7 @@ struct EvalModeOnExit {
 
 GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
                             const TrainingCallback& progress, std::stop_token stop,
-                            const std::function<void(const TrainingProgress&)>& on_epoch) {
+                            const std::function<void(const TrainingProgress&, const GanOptimizerState&)>& on_epoch) {
   const int64_t n = data.size();
   const int64_t c = model.schema().dim();
   if (n == 0 || !data.x.defined() || data.x.shape().size() != 3 || data.x.shape()[0] != n) {
@@ -184,6 +184,10 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   const AdamOptions adam{options.learning_rate, options.beta1, options.beta2, 1e-8};
   Adam<float> g_opt(g.parameters(), adam);
   Adam<float> d_opt(d.parameters(), adam);
+  if (!options.initial_optimizer.empty()) {
+    restore_adam_state(options.initial_optimizer.generator, g, g_opt);
+    restore_adam_state(options.initial_optimizer.critic, d, d_opt);
+  }
   const bool dcgan = model.variant() == GanVariant::kDcgan;
   const float lambda = static_cast<float>(options.gp_lambda);
 
@@ -303,7 +307,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     if (on_epoch) {
       g.set_training(false);
       d.set_training(false);
-      on_epoch(p);
+      on_epoch(p, GanOptimizerState{capture_adam_state(g_opt, g), capture_adam_state(d_opt, d)});
       g.set_training(true);
       d.set_training(true);
     }

@@ -31,8 +31,9 @@
 // samples, so the label mix is the data's. Randomness (shuffling, z, eps,
 // those draws) comes from mt19937_64(seed) through the portable draws.
 // Adam for both networks (1e-4, 0.5, 0.9). Resuming restores the weights of
-// both networks (train_gan trains whatever `model` holds); the Adam moments
-// are not stored in the checkpoint, so a resumed run restarts them.
+// both networks (train_gan trains whatever `model` holds) and, from a
+// training checkpoint, both optimizers' moments and step counts
+// (gan_optimizer_state.h; options.initial_optimizer).
 #pragma once
 
 #include <Eigen/Core>
@@ -42,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "core/generate/gan_optimizer_state.h"
 #include "core/generate/generator_model.h"
 #include "core/mocap/augmentation.h"
 #include "core/mocap/sampling.h"
@@ -106,6 +108,9 @@ struct GanTrainingOptions {
   uint64_t seed = 1;             // shuffling, z, eps, generator labels
   int64_t max_critic_steps = 0;  // stop after this many critic steps in total (0: no limit; smoke runs)
   double mismatch_weight = 0;    // matching-aware critic (see above), in [0, 1); needs a condition
+  // Adam state to continue from (a run resumed from its training checkpoint);
+  // empty: both optimizers start fresh.
+  GanOptimizerState initial_optimizer;
 };
 
 struct GanTrainingResult {
@@ -122,10 +127,12 @@ struct GanTrainingResult {
 // gap), gradient_penalty, generator_loss, mismatch_gap (mean D(real, y) -
 // mean D(real, y'); 0 when mismatch_weight is 0) (epoch means; generator_loss is NaN
 // in an epoch without a generator step), critic_steps, seconds_per_critic_step;
-// then `on_epoch` (e.g. an atomic checkpoint). `stop` is checked before every
+// then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
+// can resume). `stop` is checked before every
 // critic step. Both networks are left in eval mode.
-GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
-                            const TrainingCallback& progress = {}, std::stop_token stop = {},
-                            const std::function<void(const TrainingProgress&)>& on_epoch = {});
+GanTrainingResult train_gan(
+    GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
+    const TrainingCallback& progress = {}, std::stop_token stop = {},
+    const std::function<void(const TrainingProgress&, const GanOptimizerState&)>& on_epoch = {});
 
 }  // namespace motion

@@ -46,6 +46,8 @@ class Adam : public Optimizer<T> {
   // Moment estimates, one per parameter (for checkpoints that resume training).
   std::vector<Tensor<T>>& first_moments() { return m_; }
   std::vector<Tensor<T>>& second_moments() { return v_; }
+  const std::vector<Tensor<T>>& first_moments() const { return m_; }
+  const std::vector<Tensor<T>>& second_moments() const { return v_; }
   void set_steps(int64_t steps) { steps_ = steps; }
 
  private:

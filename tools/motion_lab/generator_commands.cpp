@@ -122,7 +122,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "(0: the study's loss)")
       ->check(CLI::Range(0.0, 0.99))
       ->capture_default_str();
-  cmd->add_option("--resume", o->resume, "continue from a generator checkpoint or model folder (weights only)");
+  cmd->add_option("--resume", o->resume,
+                  "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
+                  "folder/.ckpt (weights; Adam restarts)");
   cmd->add_option("--out", o->out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
       ->required();
   cmd->callback([o, cmd] {
@@ -135,11 +137,14 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                          : ConditionSchema::from_field_names(split_commas(o->condition, EmptyItems::kSkip));
     GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2));
     std::string resumed_from;
+    GanOptimizerState resumed_optimizer;
     if (!o->resume.empty()) {
       resumed_from = resolve_model_path(o->resume);
-      const GeneratorModel previous = GeneratorModel::load(resumed_from);
+      const Checkpoint checkpoint = load_checkpoint(resumed_from);
+      const GeneratorModel previous = GeneratorModel::from_checkpoint(checkpoint, resumed_from);
       model.load_weights(previous);
       model.normalization = previous.normalization;
+      resumed_optimizer = GanOptimizerState::from_checkpoint(checkpoint);
     }
     AugmentationOptions augmentation = AugmentationOptions::synthesis();
     augmentation.copies = o->augment_factor;
@@ -156,6 +161,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     t.seed = derive_seed(o->seed, 3);
     t.max_critic_steps = o->max_critic_steps;
     t.mismatch_weight = o->mismatch_weight;
+    t.initial_optimizer = resumed_optimizer;
 
     auto& p = model.provenance;
     p["corpus"] = o->source.describe();
@@ -174,7 +180,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["mismatch_weight"] = std::to_string(o->mismatch_weight);
     p["rejected_trials"] = std::to_string(corpus.rejected.size());
     p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
-    if (!resumed_from.empty()) p["resumed_from"] = resumed_from + " (weights; Adam restarted)";
+    if (!resumed_from.empty()) {
+      p["resumed_from"] =
+          resumed_from + (resumed_optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");
+    }
 
     std::ostringstream log;
     log << "# motion-lab train generator\n# " << now_utc() << ", " << num_threads() << " threads\n# options:";
@@ -202,9 +211,12 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
           bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
         },
         interrupt.token(),
-        [&](const TrainingProgress& e) {
+        [&](const TrainingProgress& e, const GanOptimizerState& optimizer) {
+          // The per-epoch checkpoint resumes exactly: weights and both optimizers.
           model.provenance["epochs_run"] = std::to_string(e.epoch);
-          model.save(epoch_path);
+          Checkpoint checkpoint = model.to_checkpoint();
+          optimizer.append_to(checkpoint);
+          save_checkpoint(epoch_path, checkpoint);
         });
     bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
     for (const auto& e : r.history) {
