@@ -71,6 +71,7 @@ endif()
 if(MOTION_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(render)
 add_subdirectory(tools)
 
 # The gRPC service (issue 6): proto -> server -> core, and the CLI client.

@@ -1,6 +1,6 @@
 # motionctl: the command-line client of motiond.
 add_executable(motionctl motionctl.cpp)
-target_link_libraries(motionctl PRIVATE motion_core motion_proto gRPC::grpc++ CLI11::CLI11
+target_link_libraries(motionctl PRIVATE motion_core motion_render motion_proto gRPC::grpc++ CLI11::CLI11
                                         nlohmann_json::nlohmann_json)
 
 # The real binaries over loopback (tests/service/loopback_test.sh).

@@ -41,9 +41,11 @@
 #include "core/mocap/subject_prefix.h"
 #include "core/mocap/synthetic_carry.h"
 #include "core/mocap/trial_file.h"
+#include "core/mocap/trial_json.h"
 #include "core/mocap/vicon_csv.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
+#include "render/trial_render.h"
 
 namespace {
 
@@ -310,6 +312,12 @@ int main(int argc, char** argv) {
   generate->add_option("--format", format, "csv, c3d or json")
       ->check(CLI::IsMember({"csv", "c3d", "json"}))
       ->capture_default_str();
+  std::string render_format, render_view = "three-quarter";
+  generate->add_option("--render", render_format, "also draw each motion as a stick figure: png, svg or gif")
+      ->check(CLI::IsMember({"png", "svg", "gif"}));
+  generate->add_option("--view", render_view, "--render view: front, side, top, three-quarter")
+      ->check(CLI::IsMember({"front", "side", "top", "three-quarter"}))
+      ->capture_default_str();
   generate->callback([&] {
     v1::GenerateRequest request;
     if (!weight.empty()) (*request.mutable_labels())["weight"] = weight;
@@ -345,23 +353,23 @@ int main(int argc, char** argv) {
         } else if (format == "c3d") {
           motion::write_c3d_file(path, t);
         } else {
-          json labels = json::object();
-          for (const auto& [k, v] : request.labels()) labels[k] = v;
-          json j = {{"frame_rate_hz", t.frame_rate_hz}, {"frames", t.frames},
-                    {"marker_names", t.marker_names},   {"positions", t.positions},
-                    {"duration_s", duration},           {"labels", labels},
-                    {"seed", request.seed()},           {"index", i},
-                    {"model", response.model_name()},   {"version", response.model_version()}};
-          const std::string tmp = path + ".tmp";
-          {
-            std::ofstream out(tmp);
-            out << j.dump() << "\n";
-            if (!out.flush()) throw std::runtime_error("cannot write '" + path + "'");
-          }
-          std::filesystem::rename(tmp, path);
+          for (const auto& [k, v] : request.labels()) motion::set_trial_label(t.labels, k, v);
+          motion::write_trial_json_file(path, t,
+                                        {duration, request.seed(), i, response.model_name(), response.model_version()});
         }
         std::printf("wrote %s (%lld frames x %lld markers at %.3f Hz, %.3f s)\n", path.c_str(),
                     static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
+        if (!render_format.empty()) {
+          motion::render::RenderOptions picture;
+          picture.view = motion::render::parse_view(render_view);
+          if (render_format == "gif") {
+            picture.width = 360;
+            picture.height = 270;
+          }
+          const std::string picture_path = (std::filesystem::path(out_dir) / stem).string() + "." + render_format;
+          const motion::render::RenderResult r = motion::render::render_trial_file(picture_path, t, picture);
+          std::printf("drew %s (%zu frames)\n", picture_path.c_str(), r.frames.size());
+        }
       }
       std::printf("%d motion(s) from %s version %lld, seed %llu\n", response.sequences_size(),
                   response.model_name().c_str(), static_cast<long long>(response.model_version()),

@@ -43,8 +43,8 @@ mapfile -t listed < <(awk '/^FROM .*bookworm-slim/ {rt=1; next} /^FROM / {rt=0} 
 ((${#listed[@]} > 0)) || fail "no apt-get install found in the runtime stage of $dockerfile"
 
 missing=$(comm -23 <(printf '%s\n' "${needed[@]}") <(printf '%s\n' "${listed[@]}"))
-extra=$(comm -13 <(printf '%s\n' "${needed[@]}") <(printf '%s\n' "${listed[@]}") | grep -vx ca-certificates || true)
+extra=$(comm -13 <(printf '%s\n' "${needed[@]}") <(printf '%s\n' "${listed[@]}") | grep -vx -e ca-certificates -e fonts-dejavu-core || true)
 [[ -z $missing ]] || fail "the runtime stage of $dockerfile lacks packages the binaries load: ${missing//$'\n'/ }"
 [[ -z $extra ]] || fail "the runtime stage of $dockerfile installs packages the binaries do not load: ${extra//$'\n'/ }"
-say "runtime stage installs the ${#needed[@]} library packages the binaries load (+ ca-certificates)"
+say "runtime stage installs the ${#needed[@]} library packages the binaries load (+ ca-certificates, fonts-dejavu-core)"
 say "passed"

@@ -89,6 +89,13 @@ first_csv=("$dir/gen-csv"/*)
 other_csv=("$dir/gen-other"/*)
 ! cmp -s "${first_csv[0]}" "${other_csv[0]}" || fail "seeds 42 and 43 gave the same motion"
 
+# ---- generate --render: a stick-figure filmstrip beside each motion
+"${ctl[@]}" generate --weight heaviest --balance unbalanced --seed 3 --count 1 --out "$dir/gen-render" \
+  --format json --render png --view side >/dev/null 2>"$dir/err" || fail "generate --render: $(cat "$dir/err")"
+[[ -s $dir/gen-render/motion_0000.json ]] || fail "generate --render wrote no motion"
+[[ $(head -c 8 "$dir/gen-render/motion_0000.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
+  fail "generate --render png wrote no PNG"
+
 # ---- classify a recorded trial (a simulated Vicon CSV) and a generated one
 "$lab" synth --out "$dir/corpus" --participants 1 --seed 5 >/dev/null 2>&1 || fail "motion-lab synth"
 trials=("$dir"/corpus/P*.csv)

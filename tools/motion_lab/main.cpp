@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   motion::lab::add_synth_command(app);
   motion::lab::add_inspect_command(app);
+  motion::lab::add_render_command(app);
+  motion::lab::add_plot_command(app);
   CLI::App* train = app.add_subcommand("train", "train a model");
   CLI::App* eval = app.add_subcommand("eval", "evaluate models");
   train->require_subcommand(1);
