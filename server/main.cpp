@@ -12,6 +12,7 @@
 
 #include "core/mocap/marker_mapping.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 #include "server/json_log_format.h"
 #include "server/server.h"
 
@@ -72,6 +73,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-count", options.service.limits.max_count, "motions per Generate request")
       ->check(CLI::Range(1u, 100000u))
       ->capture_default_str();
+  uint32_t buffer_cache_mib = 256;
+  app.add_option("--buffer-cache-mib", buffer_cache_mib,
+                 "MiB of freed tensor buffers kept for reuse (bounds memory with many trial sizes)")
+      ->check(CLI::Range(0u, 65536u))
+      ->capture_default_str()
+      ->envname("MOTIOND_BUFFER_CACHE_MIB");
   app.add_option("--max-in-flight", options.service.max_in_flight,
                  "requests handled at once; more get RESOURCE_EXHAUSTED")
       ->check(CLI::Range(1u, 10000u))
@@ -114,6 +121,7 @@ int main(int argc, char** argv) {
 
   try {
     if (threads > 0) motion::set_num_threads(threads);
+    motion::storage_cache_set_limit(std::size_t{buffer_cache_mib} << 20);
     if (!token_file.empty()) {
       options.service.auth_token = trim(read_file(token_file, "token file"));
       if (options.service.auth_token.empty()) throw std::runtime_error("token file '" + token_file + "' is empty");

@@ -47,6 +47,12 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
                          .Help("Progress of the running training job, 0..1 (0 when none runs).")
                          .Register(*registry_)
                          .Add({});
+  buffer_cache_bytes_ =
+      &BuildGauge()
+           .Name("motion_buffer_cache_bytes")
+           .Help("Bytes of freed tensor buffers the engine keeps for reuse (--buffer-cache-mib caps it).")
+           .Register(*registry_)
+           .Add({});
   for (const char* result : {"succeeded", "failed", "cancelled"}) train_jobs_family_->Add({{"result", result}});
 }
 

@@ -32,6 +32,7 @@ class ServerMetrics {
   void model_version(const std::string& model, int64_t from, int64_t to);
   void train_job(const std::string& result);  // succeeded | failed | cancelled
   prometheus::Gauge& train_progress() { return *train_progress_; }
+  prometheus::Gauge& buffer_cache_bytes() { return *buffer_cache_bytes_; }
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
@@ -44,6 +45,7 @@ class ServerMetrics {
   prometheus::Counter* classified_;
   prometheus::Counter* generated_;
   prometheus::Gauge* train_progress_;
+  prometheus::Gauge* buffer_cache_bytes_;
 };
 
 }  // namespace motion::server

@@ -16,6 +16,7 @@
 #include "core/mocap/motion_window.h"
 #include "core/mocap/subject_prefix.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 #include "server/train_job.h"
@@ -133,6 +134,7 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   }
   --in_flight_;
   metrics_->in_flight().Decrement();
+  metrics_->buffer_cache_bytes().Set(static_cast<double>(storage_cache_bytes()));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   metrics_->handled(method, type, code_name(status.error_code()), seconds);
   std::string request_id;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <iterator>
 #include <mutex>
 #include <new>
 #include <unordered_map>
@@ -11,7 +12,7 @@ namespace motion {
 namespace {
 
 constexpr std::size_t kAlignment = 64;
-constexpr std::size_t kMaxCachedBytes = std::size_t{1} << 30;  // 1 GiB
+constexpr std::size_t kDefaultCacheLimitBytes = std::size_t{1} << 30;  // 1 GiB
 
 class BufferCache {
  public:
@@ -39,7 +40,7 @@ class BufferCache {
   void give_back(void* p, std::size_t bytes) {
     if (enabled_) {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (cached_bytes_ + bytes <= kMaxCachedBytes) {
+      if (cached_bytes_ + bytes <= limit_bytes_) {
         free_[bytes].push_back(p);
         cached_bytes_ += bytes;
         return;
@@ -51,6 +52,21 @@ class BufferCache {
   std::size_t cached_bytes() {
     std::lock_guard<std::mutex> lock(mutex_);
     return cached_bytes_;
+  }
+
+  // Lowers or raises the cap; buffers over a lower cap are freed at once.
+  void set_limit(std::size_t bytes) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    limit_bytes_ = bytes;
+    for (auto it = free_.begin(); it != free_.end() && cached_bytes_ > limit_bytes_;) {
+      auto& list = it->second;
+      while (!list.empty() && cached_bytes_ > limit_bytes_) {
+        std::free(list.back());
+        list.pop_back();
+        cached_bytes_ -= it->first;
+      }
+      it = list.empty() ? free_.erase(it) : std::next(it);
+    }
   }
 
   void clear() {
@@ -76,6 +92,7 @@ class BufferCache {
   std::mutex mutex_;
   std::unordered_map<std::size_t, std::vector<void*>> free_;
   std::size_t cached_bytes_ = 0;
+  std::size_t limit_bytes_ = kDefaultCacheLimitBytes;
 };
 
 }  // namespace
@@ -89,6 +106,7 @@ std::shared_ptr<T[]> allocate_storage(int64_t count) {
 
 std::size_t storage_cache_bytes() { return BufferCache::instance().cached_bytes(); }
 void storage_cache_clear() { BufferCache::instance().clear(); }
+void storage_cache_set_limit(std::size_t bytes) { BufferCache::instance().set_limit(bytes); }
 
 template std::shared_ptr<float[]> allocate_storage<float>(int64_t);
 template std::shared_ptr<double[]> allocate_storage<double>(int64_t);

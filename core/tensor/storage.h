@@ -18,5 +18,10 @@ std::shared_ptr<T[]> allocate_storage(int64_t count);
 std::size_t storage_cache_bytes();
 // Drops every cached buffer.
 void storage_cache_clear();
+// Caps the bytes the cache keeps (default 1 GiB); buffers freed beyond it go
+// back to the allocator, and a lower cap frees the excess at once. A server
+// that sees many distinct tensor sizes (raw trials of any length) sets a
+// small cap so its memory stays bounded.
+void storage_cache_set_limit(std::size_t bytes);
 
 }  // namespace motion

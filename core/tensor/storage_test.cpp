@@ -1,0 +1,47 @@
+#include "core/tensor/storage.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+namespace motion {
+namespace {
+
+bool cache_disabled() {
+  const char* off = std::getenv("MOTION_NO_BUFFER_CACHE");
+  return off != nullptr && off[0] == '1';
+}
+
+TEST(StorageCacheTest, FreedBuffersAreReusedUpToTheLimit) {
+  if (cache_disabled()) GTEST_SKIP() << "MOTION_NO_BUFFER_CACHE=1";
+  storage_cache_clear();
+  storage_cache_set_limit(std::size_t{1} << 30);
+  float* first = nullptr;
+  {
+    auto a = allocate_storage<float>(1000);
+    first = a.get();
+  }
+  EXPECT_EQ(storage_cache_bytes(), 4000u);
+  {
+    auto b = allocate_storage<float>(1000);  // the same size: the cached buffer
+    EXPECT_EQ(b.get(), first);
+    EXPECT_EQ(storage_cache_bytes(), 0u);
+  }
+
+  // A lower limit frees the excess now and keeps later frees under it.
+  { auto c = allocate_storage<float>(3000), d = allocate_storage<float>(5000); }
+  EXPECT_EQ(storage_cache_bytes(), 4000u + 12000u + 20000u);
+  storage_cache_set_limit(20000);
+  EXPECT_LE(storage_cache_bytes(), 20000u);
+  storage_cache_clear();
+  { auto e = allocate_storage<float>(4000), f = allocate_storage<float>(4000); }
+  EXPECT_EQ(storage_cache_bytes(), 16000u);  // the second would exceed 20000
+  storage_cache_set_limit(0);
+  EXPECT_EQ(storage_cache_bytes(), 0u);
+  { auto g = allocate_storage<float>(10); }
+  EXPECT_EQ(storage_cache_bytes(), 0u);
+  storage_cache_set_limit(std::size_t{1} << 30);
+}
+
+}  // namespace
+}  // namespace motion
