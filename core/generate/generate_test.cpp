@@ -302,6 +302,14 @@ TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {
   // Real motions score higher with their own condition than with a wrong one.
   EXPECT_GT(last, 0.0);
   EXPECT_GT(last, first);
+
+  // The hinge form learns the same ordering but stops widening it near the margin.
+  GeneratorModel hinged = fitted_model();
+  o.mismatch_margin = 0.05;
+  const GanTrainingResult h = train_gan(hinged, set, o);
+  const double hinge_last = h.history.back().metrics.at("mismatch_gap");
+  EXPECT_GT(hinge_last, 0.0);
+  EXPECT_LT(hinge_last, last);
 }
 
 TEST(WganTrainerTest, MismatchWeightIsValidated) {

@@ -140,6 +140,8 @@ TensorF normal_tensor(const Shape& shape, Rng& rng) {
   return t;
 }
 
+bool dcgan_variant(const GeneratorModel& model) { return model.variant() == GanVariant::kDcgan; }
+
 // Puts both networks back into eval mode however train_gan exits.
 struct EvalModeOnExit {
   GeneratorModel& model;
@@ -176,6 +178,10 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     if (distinct.size() < 2) throw std::invalid_argument("train_gan: mismatch_weight needs at least two label cells");
   }
   const float w_mismatch = static_cast<float>(options.mismatch_weight);
+  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && dcgan_variant(model))) {
+    throw std::invalid_argument("train_gan: mismatch_margin must be >= 0 (and is for the WGAN-GP variants)");
+  }
+  const float margin = static_cast<float>(options.mismatch_margin);
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
   EvalModeOnExit eval_on_exit{model};
@@ -250,7 +256,11 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
         gp = gradient_penalty(d, real, fake, y, eps);
         TensorF fake_term = mean(d_fake);
-        if (mismatch) {
+        if (mismatch && margin > 0) {
+          // Hinge: push D(real, y) above D(real, y') by the margin, no further.
+          const TensorF short_of_margin = relu(add_scalar(sub(d_mismatch, d_real), margin));
+          fake_term = add(fake_term, mul_scalar(mean(short_of_margin), w_mismatch));
+        } else if (mismatch) {
           fake_term = add(mul_scalar(fake_term, 1 - w_mismatch), mul_scalar(mean(d_mismatch), w_mismatch));
         }
         loss = add(sub(fake_term, mean(d_real)), mul_scalar(gp, lambda));

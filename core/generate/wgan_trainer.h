@@ -23,7 +23,13 @@
 //     + w mean(D(real, y')) - mean(D(real, y)) + lambda GP, y' the condition of
 //     a random training sample of another schema cell; DCGAN likewise with
 //     BCE(D(real, y'), 0) weighted w. The GP term is unchanged. w = 0 (the
-//     default, the study's loss) skips the extra critic pass.
+//     default, the study's loss) skips the extra critic pass. The linear
+//     WGAN form is unbounded: the gradient penalty constrains the critic's
+//     slope in x, not in y, so the critic can widen the gap without limit
+//     (measured: it diverged after ~55 epochs, docs/results.md). With
+//     mismatch_margin m > 0 the term is a hinge instead, added to the WGAN-GP
+//     loss: + w mean(relu(m - (D(real, y) - D(real, y')))), which stops
+//     pushing once right labels score m above wrong ones.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -108,6 +114,7 @@ struct GanTrainingOptions {
   uint64_t seed = 1;             // shuffling, z, eps, generator labels
   int64_t max_critic_steps = 0;  // stop after this many critic steps in total (0: no limit; smoke runs)
   double mismatch_weight = 0;    // matching-aware critic (see above), in [0, 1); needs a condition
+  double mismatch_margin = 0;    // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;

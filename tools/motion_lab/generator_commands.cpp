@@ -76,6 +76,7 @@ struct TrainOptions {
   int threads = 0;
   int64_t max_critic_steps = 0;
   double mismatch_weight = 0;
+  double mismatch_margin = 0;
   std::string resume;
   std::string out;
 };
@@ -122,6 +123,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "(0: the study's loss)")
       ->check(CLI::Range(0.0, 0.99))
       ->capture_default_str();
+  cmd->add_option("--mismatch-margin", o->mismatch_margin,
+                  "WGAN-GP: make the mismatch term a hinge with this margin (0: linear, unbounded)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--resume", o->resume,
                   "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
                   "folder/.ckpt (weights; Adam restarts)");
@@ -161,6 +166,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     t.seed = derive_seed(o->seed, 3);
     t.max_critic_steps = o->max_critic_steps;
     t.mismatch_weight = o->mismatch_weight;
+    t.mismatch_margin = o->mismatch_margin;
     t.initial_optimizer = resumed_optimizer;
 
     auto& p = model.provenance;
@@ -178,6 +184,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["batch"] = std::to_string(o->batch);
     p["lr"] = std::to_string(o->learning_rate);
     p["mismatch_weight"] = std::to_string(o->mismatch_weight);
+    p["mismatch_margin"] = std::to_string(o->mismatch_margin);
     p["rejected_trials"] = std::to_string(corpus.rejected.size());
     p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
     if (!resumed_from.empty()) {
