@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Retrains the bundled conditional generator (models/generator-cond) on the
+# default simulated corpus as shipped (docs/results.md, "Generator"):
+#   v1: WGAN-GP with the study's loss, 40 epochs, n_critic 5;
+#   v2: v1 plus 40 epochs with the hinged matching-aware critic
+#       (--mismatch-weight 0.5 --mismatch-margin 1).
+# Each stage publishes the next version of models/generator-cond (about 16 and
+# 28 minutes on 2 cores under load), then v2 is evaluated (--json to stdout).
+# Ctrl-C stops a stage cleanly and publishes what it has trained.
+#   scripts/train-generator.sh [--threads N] [--build DIR]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+threads=0
+build=build/release
+while (($#)); do
+  case "$1" in
+    --threads) threads=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+if [[ ! -x "$build/tools/motion-lab" ]]; then
+  cmake --preset release
+  cmake --build --preset release --target motion-lab
+fi
+lab="$build/tools/motion-lab"
+out=models/generator-cond
+"$lab" train generator --epochs 40 --n-critic 5 --seed 1 --threads "$threads" --out "$out"
+"$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --resume "$out" \
+  --seed 1 --threads "$threads" --out "$out"
+"$lab" eval generator --model "$out" --count 600 --threads "$threads" --json
