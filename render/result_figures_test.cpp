@@ -84,8 +84,9 @@ TEST(ResultFiguresTest, MalformedConfusionsAreClearErrors) {
   EXPECT_THROW(read_confusions_file("/nonexistent.json"), std::runtime_error);
 }
 
+// The first shipped generator's evaluation (frozen; docs/results/generator-eval.json moves with each new version).
 TEST(ResultFiguresTest, GeneratorMetricsAreBarPairs) {
-  const PlotFigure f = generator_metrics_figure_from_file(source_file("docs/results/generator-eval.json"));
+  const PlotFigure f = generator_metrics_figure_from_file(source_file("docs/results/generator-eval-v1.json"));
   ASSERT_EQ(f.charts.size(), 11u);
   EXPECT_EQ(chart_titles(f)[0], "FID vs training");
   const auto& bars = std::get<BarChart>(f.charts[0]);
