@@ -140,8 +140,6 @@ TensorF normal_tensor(const Shape& shape, Rng& rng) {
   return t;
 }
 
-bool dcgan_variant(const GeneratorModel& model) { return model.variant() == GanVariant::kDcgan; }
-
 // Puts both networks back into eval mode however train_gan exits.
 struct EvalModeOnExit {
   GeneratorModel& model;
@@ -178,7 +176,8 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     if (distinct.size() < 2) throw std::invalid_argument("train_gan: mismatch_weight needs at least two label cells");
   }
   const float w_mismatch = static_cast<float>(options.mismatch_weight);
-  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && dcgan_variant(model))) {
+  const bool dcgan = model.variant() == GanVariant::kDcgan;
+  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && dcgan)) {
     throw std::invalid_argument("train_gan: mismatch_margin must be >= 0 (and is for the WGAN-GP variants)");
   }
   const float margin = static_cast<float>(options.mismatch_margin);
@@ -194,7 +193,6 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     restore_adam_state(options.initial_optimizer.generator, g, g_opt);
     restore_adam_state(options.initial_optimizer.critic, d, d_opt);
   }
-  const bool dcgan = model.variant() == GanVariant::kDcgan;
   const float lambda = static_cast<float>(options.gp_lambda);
 
   Rng rng(options.seed);

@@ -12,15 +12,14 @@
 #include <vector>
 
 #include "core/generate/generator_model.h"
-#include "core/generate/wgan_trainer.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/markers.h"
-#include "core/mocap/synthetic_carry.h"
 #include "core/mocap/trial_file.h"
 #include "core/mocap/trial_json.h"
 #include "core/mocap/trial_test_support.h"
 #include "core/mocap/vicon_csv.h"
 #include "core/sim/corpus.h"
+#include "tests/support/generator_fixtures.h"
 
 namespace motion {
 namespace {
@@ -36,38 +35,11 @@ Trial simulated_trial() {
   return t;
 }
 
-// Motions of a real generator bundle: seeded (untrained) networks with the
-// normalisation and duration model fitted to a few synthetic carries, so the
-// output is in metres, as the shipped model's is.
+// Motions of a real generator bundle (tests/support/generator_fixtures.h):
+// seeded, untrained networks fitted to a few synthetic carries, so the output
+// is in metres, as the shipped model's is.
 const GeneratorModel& generator() {
-  static const GeneratorModel model = [] {
-    std::vector<Trial> trials;
-    const char* weights[] = {"heavy", "heavier", "heaviest"};
-    const char* balances[] = {"balanced", "unbalanced"};
-    for (int i = 0; i < 6; ++i) {
-      SyntheticCarryOptions o;
-      o.id = "T" + std::to_string(i);
-      o.rate_hz = 60;
-      o.duration_s = 4.0;
-      o.move_end_s = 3.0 + 0.1 * i;
-      o.seed = static_cast<uint64_t>(i + 1);
-      Trial t = make_synthetic_carry(o);
-      t.labels.participant = "P01";
-      t.labels.weight = weights[i % 3];
-      t.labels.balance = balances[i % 2];
-      t.labels.size = "M";
-      trials.push_back(t);
-    }
-    const SynthesisCorpus corpus = prepare_synthesis_corpus(trials);
-    std::vector<const SynthesisTrial*> train;
-    for (const auto& t : corpus.trials) train.push_back(&t);
-    GeneratorModel m(ConditionSchema::study(), GanVariant::kWganGp, 5);
-    AugmentationOptions a;
-    a.copies = 1;
-    build_gan_training_set(train, m.schema(), a, 1, m.normalization);
-    m.durations = fit_duration_model(train, m.schema());
-    return m;
-  }();
+  static const GeneratorModel model = testing_support::untrained_generator_model(GanVariant::kWganGp, 5, 1);
   return model;
 }
 
