@@ -68,6 +68,14 @@ void MotionServer::start() {
   grpc::ResourceQuota quota("motiond");
   quota.SetMaxThreads(static_cast<int>(options_.service.max_in_flight) + 8);
   builder.SetResourceQuota(quota);
+  // The sync server's thread manager ends a worker that finds more than MAX_POLLERS
+  // threads polling and starts one when fewer than MIN_POLLERS are left, so with the
+  // defaults (1, 2) a steady load of a few concurrent calls creates and ends a thread
+  // per call (clone, a fresh stack and malloc arena, page faults). Keep enough polling
+  // workers alive for the expected concurrency instead.
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS,
+                              static_cast<int>(options_.service.max_in_flight) + 8);
   builder.RegisterService(service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || (!options_.listen.empty() && port_ == 0)) {
