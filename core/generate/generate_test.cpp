@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <set>
 #include <stop_token>
 
 #include "core/generate/condition_schema.h"
@@ -310,6 +312,65 @@ TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {
   const double hinge_last = h.history.back().metrics.at("mismatch_gap");
   EXPECT_GT(hinge_last, 0.0);
   EXPECT_LT(hinge_last, last);
+}
+
+TEST(WganTrainerTest, AuxiliaryClassifierLearnsTheCellsAndSteersTheGenerator) {
+  AugmentationOptions a;
+  a.copies = 2;
+  GanTrainingOptions o;
+  o.batch_size = 12;  // the whole tiny set (6 trials, one per cell, x2)
+  o.n_critic = 1;
+  o.learning_rate = 1e-3;
+  o.epochs = 120;
+  GeneratorModel plain_model = fitted_model();
+  const GanTrainingSet set =
+      build_gan_training_set(tiny().train, plain_model.schema(), a, 1, plain_model.normalization);
+  ASSERT_GE(std::set<int64_t>(set.cells.begin(), set.cells.end()).size(), 2u);
+  o.epochs = 1;
+  const GanTrainingResult plain = train_gan(plain_model, set, o);
+  EXPECT_EQ(plain.history.back().metrics.at("aux_loss_real"), 0.0);  // a = 0: no classifier
+  EXPECT_EQ(plain.history.back().metrics.at("aux_accuracy_fake"), 0.0);
+
+  // One step from the same start: the classifier's term changes the generator's update.
+  GeneratorModel one_step = fitted_model();
+  o.aux_classifier_weight = 50;
+  train_gan(one_step, set, o);
+  EXPECT_FALSE(
+      (one_step.generator().parameters().front().vec() == plain_model.generator().parameters().front().vec()).all());
+
+  GeneratorModel model = fitted_model();
+  o.epochs = 120;
+  const GanTrainingResult r = train_gan(model, set, o);
+  ASSERT_EQ(r.history.size(), 120u);
+  auto mean_of = [&r](const char* metric, std::size_t from, std::size_t to) {
+    double sum = 0;
+    for (std::size_t i = from; i < to; ++i) sum += r.history[i].metrics.at(metric);
+    return sum / static_cast<double>(to - from);
+  };
+  // The classifier learns the real cells (cross-entropy from about ln 6) ...
+  EXPECT_LT(mean_of("aux_loss_real", 80, 120), 0.5 * mean_of("aux_loss_real", 0, 10));
+  // ... and the generator learns to make motions it names as the asked cell
+  // (measured: 0.22 over the first 40 epochs, 0.55 over the last 40; chance 1/6).
+  EXPECT_GT(mean_of("aux_accuracy_fake", 80, 120), mean_of("aux_accuracy_fake", 0, 40) + 0.15);
+}
+
+TEST(WganTrainerTest, AuxiliaryClassifierWeightIsValidated) {
+  GeneratorModel model = fitted_model();
+  AugmentationOptions a;
+  a.copies = 1;
+  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  GanTrainingOptions o;
+  o.epochs = 1;
+  o.batch_size = 4;
+  for (double w : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o.aux_classifier_weight = w;
+    EXPECT_THROW(train_gan(model, set, o), std::invalid_argument) << w;
+  }
+  GeneratorModel unconditional(ConditionSchema(), GanVariant::kWganGp, 5);
+  const GanTrainingSet plain =
+      build_gan_training_set(tiny().train, unconditional.schema(), a, 1, unconditional.normalization);
+  o.aux_classifier_weight = 1;
+  EXPECT_THROW(train_gan(unconditional, plain, o), std::invalid_argument);
 }
 
 TEST(WganTrainerTest, MismatchWeightIsValidated) {

@@ -122,6 +122,28 @@ DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trial
 namespace {
 
 // Rows of x (and y) as a batch.
+std::vector<int64_t> cells_of(const GanTrainingSet& data, const std::vector<int64_t>& rows) {
+  std::vector<int64_t> cells;
+  cells.reserve(rows.size());
+  for (const int64_t row : rows) cells.push_back(data.cells[static_cast<std::size_t>(row)]);
+  return cells;
+}
+
+// Share of rows whose largest logit is their cell's.
+double argmax_accuracy(const TensorF& logits, const std::vector<int64_t>& cells) {
+  const int64_t k = logits.size(1);
+  int64_t right = 0;
+  for (int64_t i = 0; i < logits.size(0); ++i) {
+    const float* row = logits.data() + i * k;
+    int64_t best = 0;
+    for (int64_t j = 1; j < k; ++j) {
+      if (row[j] > row[best]) best = j;
+    }
+    right += best == cells[static_cast<std::size_t>(i)] ? 1 : 0;
+  }
+  return static_cast<double>(right) / static_cast<double>(logits.size(0));
+}
+
 TensorF rows_of(const TensorF& src, const std::vector<int64_t>& rows) {
   Shape shape = src.shape();
   int64_t row_size = 1;
@@ -181,6 +203,12 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     throw std::invalid_argument("train_gan: mismatch_margin must be >= 0 (and is for the WGAN-GP variants)");
   }
   const float margin = static_cast<float>(options.mismatch_margin);
+  if (!(options.aux_classifier_weight >= 0) || !std::isfinite(options.aux_classifier_weight)) {
+    throw std::invalid_argument("train_gan: aux_classifier_weight must be a finite number >= 0");
+  }
+  const bool auxiliary = options.aux_classifier_weight > 0;
+  if (auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
+  const float w_aux = static_cast<float>(options.aux_classifier_weight);
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
   EvalModeOnExit eval_on_exit{model};
@@ -196,6 +224,19 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   const float lambda = static_cast<float>(options.gp_lambda);
 
   Rng rng(options.seed);
+  // The auxiliary classifier: the critic's shape, no condition input, one logit per cell.
+  std::optional<Critic<float>> aux;
+  std::optional<Adam<float>> aux_opt;
+  if (auxiliary) {
+    CriticConfig config = d.config();
+    config.cond_dim = 0;
+    config.batch_norm = false;
+    config.outputs = model.schema().cell_count();
+    Rng aux_init(options.seed ^ 0x61757863u);  // "auxc": its own stream, the GAN's draws are unchanged
+    aux.emplace(config, aux_init);
+    aux->set_training(true);
+    aux_opt.emplace(aux->parameters(), adam);
+  }
   const int64_t batch = std::min(options.batch_size, n);
   const int64_t batches_per_epoch = std::max<int64_t>(1, n / batch);
   std::vector<int64_t> order(static_cast<std::size_t>(n));
@@ -208,7 +249,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   int since_generator = 0;
   for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
     portable_shuffle(order, rng);
-    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0;
+    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0, sum_aux_real = 0, sum_aux_fake = 0;
     int64_t critic_steps = 0, generator_steps = 0;
     const double epoch_start = elapsed();
     for (int64_t b = 0; b < batches_per_epoch; ++b) {
@@ -274,17 +315,31 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
       if (mismatch) {
         sum_mismatch += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_mismatch).item());
       }
+      if (auxiliary) {
+        const TensorF aux_loss = cross_entropy(aux->forward(real, TensorF()), cells_of(data, rows));
+        aux_opt->zero_grad();
+        backward(aux_loss);
+        aux_opt->step();
+        sum_aux_real += static_cast<double>(aux_loss.item());
+      }
       // ---- generator step every n_critic critic steps
       if (++since_generator < options.n_critic) continue;
       since_generator = 0;
       TensorF gy;
+      std::vector<int64_t> label_rows;
       if (c > 0) {
-        std::vector<int64_t> label_rows;
         for (int64_t i = 0; i < batch; ++i) label_rows.push_back(static_cast<int64_t>(uniform_index(rng, n)));
         gy = rows_of(data.y, label_rows);
       }
-      const TensorF score = d.forward(g.forward(normal_tensor({batch, zd}, rng), gy), gy);
-      const TensorF g_loss = dcgan ? bce_with_logits(score, TensorF::ones(score.shape())) : neg(mean(score));
+      const TensorF generated = g.forward(normal_tensor({batch, zd}, rng), gy);
+      const TensorF score = d.forward(generated, gy);
+      TensorF g_loss = dcgan ? bce_with_logits(score, TensorF::ones(score.shape())) : neg(mean(score));
+      if (auxiliary) {
+        const std::vector<int64_t> asked = cells_of(data, label_rows);
+        const TensorF logits = aux->forward(generated, TensorF());
+        g_loss = add(g_loss, mul_scalar(cross_entropy(logits, asked), w_aux));
+        sum_aux_fake += argmax_accuracy(logits, asked);
+      }
       g_opt.zero_grad();
       backward(g_loss);
       g_opt.step();
@@ -306,6 +361,10 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     p.metrics["wasserstein"] = sum_w / k;
     p.metrics["gradient_penalty"] = sum_gp / k;
     p.metrics["mismatch_gap"] = sum_mismatch / k;
+    p.metrics["aux_loss_real"] = sum_aux_real / k;
+    p.metrics["aux_accuracy_fake"] = !auxiliary            ? 0.0
+                                     : generator_steps > 0 ? sum_aux_fake / static_cast<double>(generator_steps)
+                                                           : std::numeric_limits<double>::quiet_NaN();
     p.metrics["generator_loss"] =
         generator_steps > 0 ? sum_g / static_cast<double>(generator_steps) : std::numeric_limits<double>::quiet_NaN();
     p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);

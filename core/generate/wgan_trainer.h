@@ -30,6 +30,18 @@
 //     mismatch_margin m > 0 the term is a hinge instead, added to the WGAN-GP
 //     loss: + w mean(relu(m - (D(real, y) - D(real, y')))), which stops
 //     pushing once right labels score m above wrong ones.
+//   Auxiliary classifier (aux_classifier_weight a > 0; after Odena et al.
+//     2017, "Conditional Image Synthesis with Auxiliary Classifier GANs"): a
+//     second network of the critic's shape without the condition input and
+//     with one logit per schema cell learns, on the real batch of every critic
+//     step, to tell the cell of a real motion (cross-entropy, its own Adam with
+//     the same settings). The generator's loss gains a * CE(A(G(z, y)), cell(y)):
+//     motions must be recognisable as the cell they were asked for, not only
+//     realistic with the condition beside them. The classifier is trained on
+//     real motions only, so it cannot be pulled toward what the generator
+//     makes. It exists only during training: it is not part of the model or
+//     of the training checkpoint, so a resumed run trains it afresh. a = 0
+//     (the default, the study's loss) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -110,11 +122,12 @@ struct GanTrainingOptions {
   double gp_lambda = 10;
   double learning_rate = 1e-4;
   double beta1 = 0.5, beta2 = 0.9;
-  double real_label = 0.9;       // DCGAN: label smoothing of the real targets
-  uint64_t seed = 1;             // shuffling, z, eps, generator labels
-  int64_t max_critic_steps = 0;  // stop after this many critic steps in total (0: no limit; smoke runs)
-  double mismatch_weight = 0;    // matching-aware critic (see above), in [0, 1); needs a condition
-  double mismatch_margin = 0;    // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
+  double real_label = 0.9;           // DCGAN: label smoothing of the real targets
+  uint64_t seed = 1;                 // shuffling, z, eps, generator labels
+  int64_t max_critic_steps = 0;      // stop after this many critic steps in total (0: no limit; smoke runs)
+  double mismatch_weight = 0;        // matching-aware critic (see above), in [0, 1); needs a condition
+  double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
+  double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -132,8 +145,11 @@ struct GanTrainingResult {
 // with model.normalization). After every epoch: `progress` with metrics
 // critic_loss, wasserstein (mean D(real) - mean D(fake); for DCGAN the logit
 // gap), gradient_penalty, generator_loss, mismatch_gap (mean D(real, y) -
-// mean D(real, y'); 0 when mismatch_weight is 0) (epoch means; generator_loss is NaN
-// in an epoch without a generator step), critic_steps, seconds_per_critic_step;
+// mean D(real, y'); 0 when mismatch_weight is 0), aux_loss_real (the auxiliary
+// classifier's cross-entropy on real batches) and aux_accuracy_fake (how often it
+// names the requested cell of the generator's batches; both 0 when
+// aux_classifier_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
+// are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
 // can resume). `stop` is checked before every
 // critic step. Both networks are left in eval mode.

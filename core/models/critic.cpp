@@ -15,14 +15,14 @@ namespace motion {
 
 template <typename T>
 Critic<T>::Critic(CriticConfig config, Rng& rng) : config_(config) {
-  if (config.cond_dim < 0 || config.frames % 8 != 0 || config.frames < 8) {
-    throw std::invalid_argument("Critic: cond_dim >= 0 and frames a multiple of 8 are required");
+  if (config.cond_dim < 0 || config.frames % 8 != 0 || config.frames < 8 || config.outputs < 1) {
+    throw std::invalid_argument("Critic: cond_dim >= 0, outputs >= 1 and frames a multiple of 8 are required");
   }
   const Conv1dOptions half{2, 2, 1};
   c1 = this->register_module("c1", std::make_shared<Conv1d<T>>(config.features + config.cond_dim, 96, 5, half, rng));
   c2 = this->register_module("c2", std::make_shared<Conv1d<T>>(96, 192, 5, half, rng));
   c3 = this->register_module("c3", std::make_shared<Conv1d<T>>(192, 384, 5, half, rng));
-  fc = this->register_module("fc", std::make_shared<Linear<T>>(384 * (config.frames / 8), 1, rng));
+  fc = this->register_module("fc", std::make_shared<Linear<T>>(384 * (config.frames / 8), config.outputs, rng));
   if (config.batch_norm) {
     bn2 = this->register_module("bn2", std::make_shared<BatchNorm1d<T>>(192));
     bn3 = this->register_module("bn3", std::make_shared<BatchNorm1d<T>>(384));

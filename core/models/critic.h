@@ -17,13 +17,14 @@ struct CriticConfig {
   int64_t frames = 32;
   int64_t features = 48;
   bool batch_norm = false;  // batch norm after c2 and c3 (DCGAN discriminator)
+  int64_t outputs = 1;      // width of fc: 1 for a critic's score, K for K-class logits (an auxiliary classifier)
 };
 
 template <typename T>
 class Critic : public Module<T> {
  public:
   Critic(CriticConfig config, Rng& rng);
-  // x (B, frames, features), y (B, cond_dim) or undefined -> score (B, 1)
+  // x (B, frames, features), y (B, cond_dim) or undefined -> score (B, outputs)
   Tensor<T> forward(const Tensor<T>& x, const Tensor<T>& y);
   const CriticConfig& config() const { return config_; }
 

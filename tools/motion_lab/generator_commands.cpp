@@ -77,6 +77,7 @@ struct TrainOptions {
   int64_t max_critic_steps = 0;
   double mismatch_weight = 0;
   double mismatch_margin = 0;
+  double aux_weight = 0;
   std::string resume;
   std::string out;
 };
@@ -127,6 +128,11 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "WGAN-GP: make the mismatch term a hinge with this margin (0: linear, unbounded)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--aux-classifier-weight", o->aux_weight,
+                  "weight of an auxiliary classifier's cross-entropy on generated motions against the cell "
+                  "they were asked for (trained on real motions; 0: the study's loss)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--resume", o->resume,
                   "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
                   "folder/.ckpt (weights; Adam restarts)");
@@ -167,6 +173,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     t.max_critic_steps = o->max_critic_steps;
     t.mismatch_weight = o->mismatch_weight;
     t.mismatch_margin = o->mismatch_margin;
+    t.aux_classifier_weight = o->aux_weight;
     t.initial_optimizer = resumed_optimizer;
 
     auto& p = model.provenance;
@@ -185,6 +192,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["lr"] = std::to_string(o->learning_rate);
     p["mismatch_weight"] = std::to_string(o->mismatch_weight);
     p["mismatch_margin"] = std::to_string(o->mismatch_margin);
+    p["aux_classifier_weight"] = std::to_string(o->aux_weight);
     p["rejected_trials"] = std::to_string(corpus.rejected.size());
     p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
     if (!resumed_from.empty()) {
@@ -201,7 +209,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
         << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
         << split.test.size() << " held out (" << join_list(split.held_out) << ")\n";
-    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,critic_steps,elapsed_s\n";
+    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
+           "aux_accuracy_fake,critic_steps,elapsed_s\n";
 
     // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
     const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
@@ -211,10 +220,11 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const GanTrainingResult r = train_gan(
         model, data, t,
         [&bar](const TrainingProgress& e) {
-          char extra[200];
-          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f", e.metrics.at("critic_loss"),
-                        e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"), e.metrics.at("generator_loss"),
-                        e.metrics.at("mismatch_gap"));
+          char extra[240];
+          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f  A %.3f",
+                        e.metrics.at("critic_loss"), e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"),
+                        e.metrics.at("generator_loss"), e.metrics.at("mismatch_gap"),
+                        e.metrics.at("aux_accuracy_fake"));
           bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
         },
         interrupt.token(),
@@ -229,7 +239,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     for (const auto& e : r.history) {
       log << e.epoch << "," << e.metrics.at("critic_loss") << "," << e.metrics.at("wasserstein") << ","
           << e.metrics.at("gradient_penalty") << "," << e.metrics.at("generator_loss") << ","
-          << e.metrics.at("mismatch_gap") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
+          << e.metrics.at("mismatch_gap") << "," << e.metrics.at("aux_loss_real") << ","
+          << e.metrics.at("aux_accuracy_fake") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
     }
     const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
     p["epochs_run"] = std::to_string(r.epochs_run);
