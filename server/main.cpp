@@ -94,6 +94,13 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", cert_file, "PEM certificate chain (with --tls-key: serve TLS)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", key_file, "PEM private key")->check(CLI::ExistingFile);
+  double max_connection_age_s = 0;
+  app.add_option("--max-connection-age", max_connection_age_s,
+                 "seconds before a client connection is asked to reconnect (GOAWAY; in-flight calls finish), "
+                 "so load balancing finds new replicas (0: never)")
+      ->envname("MOTIOND_MAX_CONNECTION_AGE")
+      ->check(CLI::Range(0.0, 2000000.0))
+      ->capture_default_str();
   app.add_option("--grace", grace_s, "seconds to drain in-flight requests on SIGTERM")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
@@ -132,6 +139,7 @@ int main(int argc, char** argv) {
       options.tls_cert_pem = read_file(cert_file, "TLS certificate");
       options.tls_key_pem = read_file(key_file, "TLS key");
     }
+    options.max_connection_age_ms = static_cast<int64_t>(max_connection_age_s * 1000);
     motion::server::MotionServer server(options);
     server.start();
     spdlog::info("engine threads {}, auth {}", motion::num_threads(),

@@ -6,6 +6,8 @@
 #include <prometheus/exposer.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 namespace motion::server {
@@ -68,6 +70,10 @@ void MotionServer::start() {
   grpc::ResourceQuota quota("motiond");
   quota.SetMaxThreads(static_cast<int>(options_.service.max_in_flight) + 8);
   builder.SetResourceQuota(quota);
+  if (options_.max_connection_age_ms > 0) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS,
+                               static_cast<int>(std::min<int64_t>(options_.max_connection_age_ms, INT32_MAX)));
+  }
   // The sync server's thread manager ends a worker that finds more than MAX_POLLERS
   // threads polling and starts one when fewer than MIN_POLLERS are left, so with the
   // defaults (1, 2) a steady load of a few concurrent calls creates and ends a thread

@@ -25,6 +25,10 @@ struct ServerOptions {
   ServiceOptions service;                // limits, roots, token
   int max_message_bytes = 16 << 20;
   std::string tls_cert_pem, tls_key_pem;  // both set: TLS
+  // > 0: a connection gets GOAWAY after this long (gRPC adds +-10 % jitter), so
+  // clients that balance over several replicas reconnect and find new ones.
+  // Calls in flight on the old connection run to their end (no grace limit).
+  int64_t max_connection_age_ms = 0;
 };
 
 class MotionServer {

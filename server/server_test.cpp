@@ -701,6 +701,33 @@ double sample(const std::string& text, const std::string& series) {
   return NAN;
 }
 
+TEST_F(ServerTest, MaxConnectionAgeSendsClientsAwayToReconnect) {
+  ServerOptions o = options();
+  o.listen = "127.0.0.1:0";
+  o.max_connection_age_ms = 300;
+  start(o);
+  const auto tcp =
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials());
+  const auto stub = v1::MotionService::NewStub(tcp);
+  auto call = [&stub] {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ListModelsResponse r;
+    return stub->ListModels(&ctx, {}, &r);
+  };
+  ASSERT_TRUE(call().ok());
+  EXPECT_EQ(tcp->GetState(false), GRPC_CHANNEL_READY);
+  // After the age (+-10 % jitter) the server sends GOAWAY and the connection
+  // goes; without the option it would stay READY (the client's idle timeout is 30 min).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (tcp->GetState(false) == GRPC_CHANNEL_READY && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(tcp->GetState(false), GRPC_CHANNEL_READY);
+  // The next call connects again by itself.
+  EXPECT_TRUE(call().ok());
+}
+
 TEST_F(ServerTest, MetricsAreScrapedOverHttp) {
   ServerOptions o = options();
   o.listen = "127.0.0.1:0";

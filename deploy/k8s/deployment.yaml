@@ -58,6 +58,9 @@ spec:
           args:
             - --max-in-flight=64
             - --grace=20
+            # GOAWAY after 5 minutes: clients balancing over the headless Service
+            # reconnect and so reach replicas an HPA scale-up added.
+            - --max-connection-age=300
             - --log-level=info
           ports:
             - name: grpc
