@@ -5,6 +5,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <fstream>
@@ -94,6 +96,13 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", cert_file, "PEM certificate chain (with --tls-key: serve TLS)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", key_file, "PEM private key")->check(CLI::ExistingFile);
+  int malloc_arenas = 2;
+  app.add_option("--malloc-arenas", malloc_arenas,
+                 "glibc malloc arenas (M_ARENA_MAX; 0: glibc's default of 8 per core). Few arenas keep "
+                 "resident memory flat under many concurrent calls; MALLOC_ARENA_MAX in the environment wins")
+      ->envname("MOTIOND_MALLOC_ARENAS")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   double max_connection_age_s = 0;
   app.add_option("--max-connection-age", max_connection_age_s,
                  "seconds before a client connection is asked to reconnect (GOAWAY; in-flight calls finish), "
@@ -126,6 +135,12 @@ int main(int argc, char** argv) {
     spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   }
 
+  // Before the engine's and gRPC's threads exist. Measured (docs/benchmarks.md):
+  // with glibc's default each of some 30 server threads can end up with its own
+  // arena, and RSS rose 21 % over 3 minutes of load; with 2 it rose 3 %, at the
+  // same throughput.
+  if (malloc_arenas > 0 && std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, malloc_arenas);
+
   try {
     if (threads > 0) motion::set_num_threads(threads);
     motion::storage_cache_set_limit(std::size_t{buffer_cache_mib} << 20);
@@ -142,8 +157,12 @@ int main(int argc, char** argv) {
     options.max_connection_age_ms = static_cast<int64_t>(max_connection_age_s * 1000);
     motion::server::MotionServer server(options);
     server.start();
-    spdlog::info("engine threads {}, auth {}", motion::num_threads(),
-                 options.service.auth_token.empty() ? "off" : "bearer token");
+    const char* arena_env = std::getenv("MALLOC_ARENA_MAX");
+    spdlog::info("engine threads {}, auth {}, malloc arenas {}", motion::num_threads(),
+                 options.service.auth_token.empty() ? "off" : "bearer token",
+                 arena_env != nullptr ? std::string(arena_env) + " (MALLOC_ARENA_MAX)"
+                 : malloc_arenas > 0  ? std::to_string(malloc_arenas)
+                                      : std::string("glibc default"));
     for (;;) {
       int sig = 0;
       if (sigwait(&signals, &sig) != 0) continue;

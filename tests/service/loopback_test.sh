@@ -114,6 +114,10 @@ expect_exit 6 "${ctl[@]}" reload
 expect_exit 6 "${ctl[@]}" --token wrong reload
 expect_exit 0 "${ctl[@]}" --token-file "$dir/token" reload
 expect_exit 3 "$motionctl" --addr "127.0.0.1:$(free_port)" --deadline 2 health
+# motiond's own flags: a value out of range is refused naming the flag; the default arenas are logged.
+expect_exit 105 "$motiond" --model-root "$dir/models" --malloc-arenas -1
+grep -q -- "--malloc-arenas" "$dir/err" || fail "the flag error does not name --malloc-arenas: $(cat "$dir/err")"
+grep -q 'malloc arenas 2' "$dir/motiond.log" || fail "motiond did not log its malloc arenas"
 
 # ---- train, cancelled with Ctrl-C: exits as cancelled, nothing published
 versions_before=$(find "$dir/models" -name model.ckpt | sort)
