@@ -239,17 +239,10 @@ Eigen::MatrixXd MotionRecognizer::features(const std::vector<FeatureMatrix>& mot
 }
 
 std::vector<int64_t> MotionRecognizer::predict(const std::vector<FeatureMatrix>& motions) const {
-  std::vector<int64_t> out;
-  if (motions.empty()) return out;
+  if (motions.empty()) return {};
   NoGradGuard no_grad;
   const TensorF x = normalized_batch(motions, normalization_);
-  const TensorF logits = net_->forward(x);
-  const int64_t k = logits.shape()[1];
-  for (int64_t i = 0; i < logits.shape()[0]; ++i) {
-    const float* row = logits.data() + i * k;
-    out.push_back(std::max_element(row, row + k) - row);
-  }
-  return out;
+  return predicted_classes(net_->forward(x));
 }
 
 // ---- evaluation

@@ -121,7 +121,6 @@ DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trial
 
 namespace {
 
-// Rows of x (and y) as a batch.
 std::vector<int64_t> cells_of(const GanTrainingSet& data, const std::vector<int64_t>& rows) {
   std::vector<int64_t> cells;
   cells.reserve(rows.size());
@@ -129,21 +128,15 @@ std::vector<int64_t> cells_of(const GanTrainingSet& data, const std::vector<int6
   return cells;
 }
 
-// Share of rows whose largest logit is their cell's.
-double argmax_accuracy(const TensorF& logits, const std::vector<int64_t>& cells) {
-  const int64_t k = logits.size(1);
+// Share of rows whose predicted class is their cell.
+double accuracy_against(const TensorF& logits, const std::vector<int64_t>& cells) {
+  const std::vector<int64_t> predicted = predicted_classes(logits);
   int64_t right = 0;
-  for (int64_t i = 0; i < logits.size(0); ++i) {
-    const float* row = logits.data() + i * k;
-    int64_t best = 0;
-    for (int64_t j = 1; j < k; ++j) {
-      if (row[j] > row[best]) best = j;
-    }
-    right += best == cells[static_cast<std::size_t>(i)] ? 1 : 0;
-  }
-  return static_cast<double>(right) / static_cast<double>(logits.size(0));
+  for (std::size_t i = 0; i < predicted.size(); ++i) right += predicted[i] == cells[i] ? 1 : 0;
+  return static_cast<double>(right) / static_cast<double>(predicted.size());
 }
 
+// Rows of x (and y) as a batch.
 TensorF rows_of(const TensorF& src, const std::vector<int64_t>& rows) {
   Shape shape = src.shape();
   int64_t row_size = 1;
@@ -338,7 +331,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         const std::vector<int64_t> asked = cells_of(data, label_rows);
         const TensorF logits = aux->forward(generated, TensorF());
         g_loss = add(g_loss, mul_scalar(cross_entropy(logits, asked), w_aux));
-        sum_aux_fake += argmax_accuracy(logits, asked);
+        sum_aux_fake += accuracy_against(logits, asked);
       }
       g_opt.zero_grad();
       backward(g_loss);

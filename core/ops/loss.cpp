@@ -92,11 +92,29 @@ Tensor<T> bce_with_logits(const Tensor<T>& logits, const Tensor<T>& targets) {
                 });
 }
 
+template <typename T>
+std::vector<int64_t> predicted_classes(const Tensor<T>& logits) {
+  if (logits.dim() != 2) {
+    throw std::invalid_argument("predicted_classes needs logits (N, K), got " + shape_to_string(logits.shape()));
+  }
+  const int64_t n = logits.size(0), k = logits.size(1);
+  if (k == 0) throw std::invalid_argument("predicted_classes of logits with no classes");
+  std::vector<int64_t> classes;
+  classes.reserve(static_cast<std::size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    const T* row = logits.data() + i * k;
+    classes.push_back(std::max_element(row, row + k) - row);
+  }
+  return classes;
+}
+
 template TensorF softmax(const TensorF&);
 template TensorD softmax(const TensorD&);
 template TensorF cross_entropy(const TensorF&, const std::vector<int64_t>&);
 template TensorD cross_entropy(const TensorD&, const std::vector<int64_t>&);
 template TensorF bce_with_logits(const TensorF&, const TensorF&);
 template TensorD bce_with_logits(const TensorD&, const TensorD&);
+template std::vector<int64_t> predicted_classes(const TensorF&);
+template std::vector<int64_t> predicted_classes(const TensorD&);
 
 }  // namespace motion

@@ -7,6 +7,9 @@
 //       backward: dz = g * (sigmoid(z) - y) / n,  dy = g * (-z) / n
 // Each backward uses differentiable ops (softmax, sigmoid), so the losses
 // have exact second derivatives.
+//   predicted_classes(logits (N, K)): the index of each row's largest logit
+//       (the first on ties), the class a cross_entropy model predicts; an
+//       index, not a tensor, so it has no gradient.
 #pragma once
 
 #include <vector>
@@ -23,5 +26,8 @@ Tensor<T> cross_entropy(const Tensor<T>& logits, const std::vector<int64_t>& lab
 
 template <typename T>
 Tensor<T> bce_with_logits(const Tensor<T>& logits, const Tensor<T>& targets);
+
+template <typename T>
+std::vector<int64_t> predicted_classes(const Tensor<T>& logits);
 
 }  // namespace motion

@@ -31,6 +31,13 @@ TEST(LossTest, CrossEntropyValue) {
   EXPECT_THROW(cross_entropy(z, {0, 1}), std::invalid_argument);
 }
 
+TEST(LossTest, PredictedClassesAreEachRowsLargestLogitFirstOnTies) {
+  const TensorF z = TensorF::from_vector({3, 3}, {0.1f, 2.f, -1.f, 5.f, 5.f, 0.f, -3.f, -2.f, -1.f});
+  EXPECT_EQ(predicted_classes(z), (std::vector<int64_t>{1, 0, 2}));
+  EXPECT_THROW(predicted_classes(TensorF::zeros({3})), std::invalid_argument);
+  EXPECT_THROW(predicted_classes(TensorF::zeros({2, 0})), std::invalid_argument);
+}
+
 TEST(LossTest, BceWithLogitsIsStable) {
   const TensorD z = TensorD::from_vector({2}, {-1000, 1000});
   const TensorD y = TensorD::from_vector({2}, {0, 1});

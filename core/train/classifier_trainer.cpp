@@ -74,12 +74,10 @@ ClassifierScore score_classifier(const TrainableClassifier& model, const Labelle
     const LabelledSequences batch = select_rows(data, rows);
     const TensorF logits = model.forward(batch.x, unused, false);
     loss_sum += static_cast<double>(cross_entropy(logits, batch.labels).item()) * static_cast<double>(end - begin);
-    const int64_t k = logits.shape()[1];
-    for (int64_t i = 0; i < end - begin; ++i) {
-      const float* row = logits.data() + i * k;
-      const int64_t predicted = std::max_element(row, row + k) - row;
-      score.predictions.push_back(predicted);
-      if (predicted == batch.labels[static_cast<std::size_t>(i)]) ++correct;
+    const std::vector<int64_t> predicted = predicted_classes(logits);
+    for (std::size_t i = 0; i < predicted.size(); ++i) {
+      score.predictions.push_back(predicted[i]);
+      if (predicted[i] == batch.labels[i]) ++correct;
     }
   }
   score.loss = loss_sum / static_cast<double>(data.size());
@@ -129,10 +127,9 @@ ClassifierTrainingResult train_classifier(TrainableClassifier model, const Label
       backward(loss);
       adam.step();
       ++steps;
-      const int64_t k = logits.shape()[1];
-      for (int64_t i = 0; i < end - begin; ++i) {
-        const float* row = logits.data() + i * k;
-        if (std::max_element(row, row + k) - row == batch.labels[static_cast<std::size_t>(i)]) ++correct;
+      const std::vector<int64_t> predicted = predicted_classes(logits);
+      for (std::size_t i = 0; i < predicted.size(); ++i) {
+        if (predicted[i] == batch.labels[i]) ++correct;
       }
       loss_sum += static_cast<double>(loss.item()) * static_cast<double>(end - begin);
       seen += end - begin;
