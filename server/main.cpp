@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "core/mocap/marker_mapping.h"
 #include "core/parallel/thread_pool.h"
@@ -139,7 +140,13 @@ int main(int argc, char** argv) {
   // with glibc's default each of some 30 server threads can end up with its own
   // arena, and RSS rose 21 % over 3 minutes of load; with 2 it rose 3 %, at the
   // same throughput.
-  if (malloc_arenas > 0 && std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, malloc_arenas);
+  std::string arenas = "glibc default";
+  if (const char* env = std::getenv("MALLOC_ARENA_MAX")) {
+    arenas = std::string(env) + " (MALLOC_ARENA_MAX)";
+  } else if (malloc_arenas > 0) {
+    mallopt(M_ARENA_MAX, malloc_arenas);
+    arenas = std::to_string(malloc_arenas);
+  }
 
   try {
     if (threads > 0) motion::set_num_threads(threads);
@@ -157,12 +164,8 @@ int main(int argc, char** argv) {
     options.max_connection_age_ms = static_cast<int64_t>(max_connection_age_s * 1000);
     motion::server::MotionServer server(options);
     server.start();
-    const char* arena_env = std::getenv("MALLOC_ARENA_MAX");
     spdlog::info("engine threads {}, auth {}, malloc arenas {}", motion::num_threads(),
-                 options.service.auth_token.empty() ? "off" : "bearer token",
-                 arena_env != nullptr ? std::string(arena_env) + " (MALLOC_ARENA_MAX)"
-                 : malloc_arenas > 0  ? std::to_string(malloc_arenas)
-                                      : std::string("glibc default"));
+                 options.service.auth_token.empty() ? "off" : "bearer token", arenas);
     for (;;) {
       int sig = 0;
       if (sigwait(&signals, &sig) != 0) continue;

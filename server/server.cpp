@@ -67,8 +67,9 @@ void MotionServer::start() {
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
   builder.SetMaxSendMessageSize(options_.max_message_bytes);
   // Bounded threads: the sync server refuses calls beyond this with RESOURCE_EXHAUSTED.
+  const int max_threads = static_cast<int>(options_.service.max_in_flight) + 8;
   grpc::ResourceQuota quota("motiond");
-  quota.SetMaxThreads(static_cast<int>(options_.service.max_in_flight) + 8);
+  quota.SetMaxThreads(max_threads);
   builder.SetResourceQuota(quota);
   if (options_.max_connection_age_ms > 0) {
     builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS,
@@ -77,11 +78,9 @@ void MotionServer::start() {
   // The sync server's thread manager ends a worker that finds more than MAX_POLLERS
   // threads polling and starts one when fewer than MIN_POLLERS are left, so with the
   // defaults (1, 2) a steady load of a few concurrent calls creates and ends a thread
-  // per call (clone, a fresh stack and malloc arena, page faults). Keep enough polling
-  // workers alive for the expected concurrency instead.
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS,
-                              static_cast<int>(options_.service.max_in_flight) + 8);
+  // per call (clone, a fresh stack and malloc arena, page faults). Let every thread the
+  // quota allows stay polling instead (MIN_POLLERS keeps its default of 1).
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, max_threads);
   builder.RegisterService(service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || (!options_.listen.empty() && port_ == 0)) {
