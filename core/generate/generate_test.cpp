@@ -97,6 +97,14 @@ GeneratorModel fitted_model(GanVariant variant = GanVariant::kWganGp, uint64_t i
   return testing_support::untrained_generator_model(variant, init_seed, 2);
 }
 
+// The tiny corpus as `model`'s training set, augmented x`copies` (seed 1),
+// with the model's schema and normalisation.
+GanTrainingSet tiny_set(GeneratorModel& model, int copies) {
+  AugmentationOptions a;
+  a.copies = copies;
+  return build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+}
+
 const ConditionLabels kHeavyBalanced = {{"weight", "heavy"}, {"balance", "balanced"}};
 
 TEST(SynthesisDataTest, TrialsAreSampledWithTheirDuration) {
@@ -190,9 +198,7 @@ TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {
 TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
   for (GanVariant v : {GanVariant::kWganGp, GanVariant::kDcgan}) {
     GeneratorModel model = fitted_model(v);
-    AugmentationOptions a;
-    a.copies = 2;
-    const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+    const GanTrainingSet set = tiny_set(model, 2);
     GanTrainingOptions o;
     o.epochs = 2;
     o.batch_size = 4;
@@ -224,9 +230,7 @@ TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
 
 TEST(WganTrainerTest, TrainingCheckpointResumesTheAdamState) {
   GeneratorModel model = fitted_model();
-  AugmentationOptions a;
-  a.copies = 2;
-  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  const GanTrainingSet set = tiny_set(model, 2);
   GanTrainingOptions o;
   o.epochs = 1;
   o.batch_size = 4;
@@ -284,9 +288,7 @@ TEST(WganTrainerTest, TrainingCheckpointResumesTheAdamState) {
 
 TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {
   GeneratorModel model = fitted_model();
-  AugmentationOptions a;
-  a.copies = 2;
-  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  const GanTrainingSet set = tiny_set(model, 2);
   GanTrainingOptions o;
   o.batch_size = 4;
   o.n_critic = 1000;  // the critic alone learns
@@ -315,16 +317,12 @@ TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {
 }
 
 TEST(WganTrainerTest, AuxiliaryClassifierLearnsTheCellsAndSteersTheGenerator) {
-  AugmentationOptions a;
-  a.copies = 2;
   GanTrainingOptions o;
   o.batch_size = 12;  // the whole tiny set (6 trials, one per cell, x2)
   o.n_critic = 1;
   o.learning_rate = 1e-3;
-  o.epochs = 120;
   GeneratorModel plain_model = fitted_model();
-  const GanTrainingSet set =
-      build_gan_training_set(tiny().train, plain_model.schema(), a, 1, plain_model.normalization);
+  const GanTrainingSet set = tiny_set(plain_model, 2);
   ASSERT_GE(std::set<int64_t>(set.cells.begin(), set.cells.end()).size(), 2u);
   o.epochs = 1;
   const GanTrainingResult plain = train_gan(plain_model, set, o);
@@ -356,9 +354,7 @@ TEST(WganTrainerTest, AuxiliaryClassifierLearnsTheCellsAndSteersTheGenerator) {
 
 TEST(WganTrainerTest, AuxiliaryClassifierWeightIsValidated) {
   GeneratorModel model = fitted_model();
-  AugmentationOptions a;
-  a.copies = 1;
-  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  const GanTrainingSet set = tiny_set(model, 1);
   GanTrainingOptions o;
   o.epochs = 1;
   o.batch_size = 4;
@@ -367,17 +363,14 @@ TEST(WganTrainerTest, AuxiliaryClassifierWeightIsValidated) {
     EXPECT_THROW(train_gan(model, set, o), std::invalid_argument) << w;
   }
   GeneratorModel unconditional(ConditionSchema(), GanVariant::kWganGp, 5);
-  const GanTrainingSet plain =
-      build_gan_training_set(tiny().train, unconditional.schema(), a, 1, unconditional.normalization);
+  const GanTrainingSet plain = tiny_set(unconditional, 1);
   o.aux_classifier_weight = 1;
   EXPECT_THROW(train_gan(unconditional, plain, o), std::invalid_argument);
 }
 
 TEST(WganTrainerTest, MismatchWeightIsValidated) {
   GeneratorModel model = fitted_model();
-  AugmentationOptions a;
-  a.copies = 1;
-  const GanTrainingSet set = build_gan_training_set(tiny().train, model.schema(), a, 1, model.normalization);
+  const GanTrainingSet set = tiny_set(model, 1);
   GanTrainingOptions o;
   o.epochs = 1;
   o.batch_size = 4;
@@ -386,8 +379,7 @@ TEST(WganTrainerTest, MismatchWeightIsValidated) {
     EXPECT_THROW(train_gan(model, set, o), std::invalid_argument) << w;
   }
   GeneratorModel unconditional(ConditionSchema(), GanVariant::kWganGp, 5);
-  const GanTrainingSet plain =
-      build_gan_training_set(tiny().train, unconditional.schema(), a, 1, unconditional.normalization);
+  const GanTrainingSet plain = tiny_set(unconditional, 1);
   o.mismatch_weight = 0.5;
   try {
     train_gan(unconditional, plain, o);
