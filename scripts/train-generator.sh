@@ -14,20 +14,7 @@
 #   scripts/train-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-threads=0
-build=build/release
-while (($#)); do
-  case "$1" in
-    --threads) threads=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    *) echo "unknown option $1" >&2; exit 2 ;;
-  esac
-done
-if [[ ! -x "$build/tools/motion-lab" ]]; then
-  cmake --preset release
-  cmake --build --preset release --target motion-lab
-fi
-lab="$build/tools/motion-lab"
+source scripts/lab-options.sh
 out=models/generator-cond
 "$lab" train generator --epochs 40 --n-critic 5 --seed 1 --threads "$threads" --out "$out"
 "$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --resume "$out" \
