@@ -2,8 +2,8 @@
 //
 //   motionctl [--addr HOST:PORT] [--deadline S] [--token T | --token-file F] [--tls [--ca F]] COMMAND
 //     classify FILE...     Vicon CSV or C3D trials; prints label and probabilities per task
-//     generate             --weight W --balance B --seed N --count K [--rate HZ] [--bowl-x M --bowl-y M
-//                          --facing RAD] --out DIR --format csv|c3d|json; one file per motion,
+//     generate             --weight W --balance B --seed N --count K [--rate HZ] [--truncation T]
+//                          [--bowl-x M --bowl-y M --facing RAD] --out DIR --format csv|c3d|json; one file per motion,
 //                          DIR/motion_0000.<format> ...; JSON: {frame_rate_hz, frames, marker_names,
 //                          positions (frame-major x,y,z in metres, as the wire), duration_s, labels,
 //                          seed, index, model, version}
@@ -297,7 +297,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 0;
   uint32_t count = 1;
   double rate = 0;
-  std::optional<double> bowl_x, bowl_y, facing;
+  std::optional<double> bowl_x, bowl_y, facing, truncation;
   auto* generate = app.add_subcommand("generate", "generate carries for a condition");
   generate->add_option("--weight", weight, "heavy, heavier, heaviest");
   generate->add_option("--balance", balance, "balanced, unbalanced");
@@ -305,6 +305,9 @@ int main(int argc, char** argv) {
   generate->add_option("--count", count, "motions")->check(CLI::Range(1u, 100000u))->capture_default_str();
   generate->add_option("--rate", rate, "output frame rate for real-time playback (0: native 32 frames)");
   generate->add_option("--model", gen_model, "generator model name");
+  generate->add_option("--truncation", truncation,
+                       "latent truncation: 0 (none) or 0.1-10; smaller is more typical, less varied (default: the "
+                       "model's, see `models`)");
   generate->add_option("--bowl-x", bowl_x, "placement: lab x (m) of the bowl's first sample");
   generate->add_option("--bowl-y", bowl_y, "placement: lab y (m) of the bowl's first sample");
   generate->add_option("--facing", facing, "placement: rotation about z of the carry direction (rad)");
@@ -326,6 +329,7 @@ int main(int argc, char** argv) {
     request.set_count(count);
     request.set_output_frame_rate_hz(rate);
     request.set_model(gen_model);
+    if (truncation) request.set_truncation(*truncation);
     if (bowl_x || bowl_y || facing) {
       request.mutable_placement()->set_bowl_start_x_m(bowl_x.value_or(0));
       request.mutable_placement()->set_bowl_start_y_m(bowl_y.value_or(0));

@@ -1,6 +1,7 @@
 #include "server/generator_backend.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace motion::server {
@@ -36,12 +37,15 @@ class ModelGeneratorBackend final : public GeneratorBackend {
     std::map<std::string, std::string> p = model_->provenance;
     p["variant"] = to_string(model_->variant());
     p["condition"] = model_->schema().describe();
+    std::ostringstream truncation;
+    truncation << model_->default_truncation;
+    p["truncation"] = truncation.str();
     return p;
   }
 
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
     std::vector<GeneratedMotion> motions =
-        model_->generate(r.labels, r.seed, static_cast<int64_t>(r.count), r.output_rate_hz);
+        model_->generate(r.labels, r.seed, static_cast<int64_t>(r.count), r.output_rate_hz, r.truncation);
     std::vector<GeneratedSequence> out;
     out.reserve(motions.size());
     for (GeneratedMotion& m : motions) {

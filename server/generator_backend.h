@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct GenerationRequest {
   uint64_t seed = 0;
   uint32_t count = 1;
   double output_rate_hz = 0;  // 0: native frames
+  // Latent truncation (generator_model.h); unset: the model's default.
+  std::optional<double> truncation;
   // Placement (see apply_placement); ignored unless `place`.
   bool place = false;
   double bowl_start_x_m = 0, bowl_start_y_m = 0, facing_rad = 0;

@@ -301,6 +301,13 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
                            std::to_string(static_cast<int>(limits.max_output_rate_hz)) + "] Hz (got " +
                            std::to_string(rate) + ")");
   }
+  if (request.has_truncation()) {
+    try {
+      check_truncation(request.truncation(), "truncation");
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(e.what());
+    }
+  }
   const v1::Placement& p = request.placement();
   if (!std::isfinite(p.bowl_start_x_m()) || !std::isfinite(p.bowl_start_y_m()) || !std::isfinite(p.facing_rad())) {
     throw invalid_argument("placement: every field must be finite");
@@ -345,6 +352,7 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   g.seed = request.seed();
   g.count = request.count();
   g.output_rate_hz = rate;
+  if (request.has_truncation()) g.truncation = request.truncation();
   g.place = request.has_placement();
   g.bowl_start_x_m = p.bowl_start_x_m();
   g.bowl_start_y_m = p.bowl_start_y_m();

@@ -334,6 +334,11 @@ TEST_F(ServerTest, GenerateValidatesAndNeedsAGenerator) {
   bad = r;
   bad.mutable_placement()->set_facing_rad(INFINITY);
   expect_status(generate(bad), invalid, "placement");
+  for (const double t : {-1.0, 0.05, 11.0, static_cast<double>(NAN)}) {
+    bad = r;
+    bad.set_truncation(t);
+    expect_status(generate(bad), invalid, "truncation: must be 0 (no truncation) or in [0.1, 10]");
+  }
 
   // With a generator plugged in: validated against its schema, deterministic.
   server_->models().set_generator(std::make_shared<TestGenerator>());
@@ -353,6 +358,32 @@ TEST_F(ServerTest, GenerateValidatesAndNeedsAGenerator) {
   ASSERT_EQ(models.models_size(), 2);
   EXPECT_EQ(models.models(1).kind(), "generator");
   EXPECT_EQ(models.models(1).labels_size(), 2);
+}
+
+TEST_F(ServerTest, GeneratorServesWithItsDefaultTruncationUnlessTheRequestSetsOne) {
+  GeneratorModel model = test_generator_model();
+  model.default_truncation = 0.5;
+  publish_model_version(generator_dir(), model.to_checkpoint());
+  start();
+  const v1::ListModelsResponse models = list();
+  bool listed = false;
+  for (const auto& m : models.models()) {
+    if (m.name() == "generator-cond") listed = m.provenance().at("truncation") == "0.5";
+  }
+  EXPECT_TRUE(listed);
+  v1::GenerateRequest r;
+  (*r.mutable_labels())["weight"] = "heavy";
+  (*r.mutable_labels())["balance"] = "balanced";
+  r.set_seed(42);
+  r.set_count(2);
+  v1::GenerateResponse by_default, explicit_half, none;
+  ASSERT_TRUE(generate(r, &by_default).ok());
+  r.set_truncation(0.5);
+  ASSERT_TRUE(generate(r, &explicit_half).ok());
+  r.set_truncation(0);
+  ASSERT_TRUE(generate(r, &none).ok());
+  EXPECT_EQ(by_default.SerializeAsString(), explicit_half.SerializeAsString());
+  EXPECT_NE(none.sequences(0).positions(0), by_default.sequences(0).positions(0));
 }
 
 TEST_F(ServerTest, GeneratesWithTheGeneratorModelFromTheModelRoot) {
@@ -445,6 +476,19 @@ TEST_F(ServerTest, GeneratesWithTheGeneratorModelFromTheModelRoot) {
   bad.set_model("generator-cond");
   EXPECT_TRUE(generate(bad).ok());
   EXPECT_THAT(server_->metrics().serialize(), HasSubstr("motion_generated_sequences_total 10"));
+
+  // Latent truncation: the model's default (listed) unless the request sets one; deterministic too.
+  EXPECT_EQ(info->provenance().at("truncation"), "0");
+  v1::GenerateRequest truncated = r;
+  truncated.set_truncation(0.5);
+  v1::GenerateResponse t1, t2, none;
+  ASSERT_TRUE(generate(truncated, &t1).ok());
+  ASSERT_TRUE(generate(truncated, &t2).ok());
+  EXPECT_EQ(t1.SerializeAsString(), t2.SerializeAsString());
+  EXPECT_NE(t1.sequences(0).positions(0), a.sequences(0).positions(0));
+  truncated.set_truncation(0);  // explicitly none: this model's default
+  ASSERT_TRUE(generate(truncated, &none).ok());
+  EXPECT_EQ(none.SerializeAsString(), a.SerializeAsString());
 
   // A corrupt new version keeps version 1 serving.
   fs::create_directories(fs::path(generator_dir()) / "2");

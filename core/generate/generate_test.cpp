@@ -24,6 +24,7 @@
 namespace motion {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 template <typename F>
@@ -181,6 +182,69 @@ TEST(GeneratorModelTest, GenerationIsDeterministicInMetresAndResamplesInRealTime
                 model.generate({{"weight", "light"}, {"balance", "balanced"}}, 1, 1);
               }),
               HasSubstr("heavy,heavier,heaviest"));
+}
+
+TEST(GeneratorModelTest, TruncatedLatentRedrawsEveryComponentOutsideTheThreshold) {
+  for (const double t : {0.1, 0.5, 2.0}) {
+    Rng rng(11), reference(11);
+    const std::vector<float> z = draw_latent(rng, 1000, t);
+    ASSERT_EQ(z.size(), 1000u);
+    for (std::size_t j = 0; j < z.size(); ++j) {
+      double v = standard_normal(reference);
+      while (std::abs(v) > t) v = standard_normal(reference);  // the same stream, redrawn
+      ASSERT_EQ(z[j], static_cast<float>(v)) << "t " << t << " component " << j;
+      ASSERT_LE(std::abs(z[j]), t);
+    }
+    EXPECT_EQ(rng(), reference()) << "both streams consumed the same draws";
+  }
+  // 0: the plain normal, some components far outside 0.5.
+  Rng rng(11), reference(11);
+  const std::vector<float> plain = draw_latent(rng, 1000, 0);
+  float largest = 0;
+  for (const float v : plain) {
+    EXPECT_EQ(v, static_cast<float>(standard_normal(reference)));
+    largest = std::max(largest, std::abs(v));
+  }
+  EXPECT_GT(largest, 2.0f);
+}
+
+TEST(GeneratorModelTest, TruncationIsZeroOrWithinItsBounds) {
+  for (const double ok : {0.0, kMinTruncation, 0.5, kMaxTruncation}) {
+    EXPECT_NO_THROW(check_truncation(ok, "truncation")) << ok;
+  }
+  for (const double bad :
+       {-0.5, 0.05, 10.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THAT(error_of([&] { check_truncation(bad, "request.truncation"); }),
+                HasSubstr("request.truncation: must be 0 (no truncation) or in [0.1, 10]"))
+        << bad;
+  }
+  const GeneratorModel model = fitted_model();
+  EXPECT_THAT(error_of([&] { model.generate(kHeavyBalanced, 1, 1, 0, 0.01); }), HasSubstr("truncation"));
+}
+
+TEST(GeneratorModelTest, DefaultTruncationIsStoredServedAndOverridable) {
+  GeneratorModel model = fitted_model();
+  const auto plain = model.generate(kHeavyBalanced, 42, 2);
+  const auto truncated = model.generate(kHeavyBalanced, 42, 2, 0, 0.5);
+  EXPECT_NE(plain[0].trial.positions, truncated[0].trial.positions);
+  model.default_truncation = 0.5;
+  EXPECT_EQ(model.generate(kHeavyBalanced, 42, 2)[1].trial.positions, truncated[1].trial.positions);
+  EXPECT_EQ(model.generate(kHeavyBalanced, 42, 2, 0, 0.0)[1].trial.positions, plain[1].trial.positions)
+      << "an explicit 0 turns the model's default off";
+  EXPECT_EQ(model.generate_each({kHeavyBalanced, kHeavyBalanced}, 42)[1].trial.positions, truncated[1].trial.positions);
+
+  Checkpoint c = model.to_checkpoint();
+  EXPECT_EQ(c.metadata.at("generator.truncation"), "0.5");
+  EXPECT_EQ(GeneratorModel::from_checkpoint(c, "t.ckpt").default_truncation, 0.5);
+  c.metadata.erase("generator.truncation");  // a checkpoint from before truncation existed
+  EXPECT_EQ(GeneratorModel::from_checkpoint(c, "t.ckpt").default_truncation, 0.0);
+  c.metadata["generator.truncation"] = "0.01";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(c, "t.ckpt"); }),
+              AllOf(HasSubstr("t.ckpt"), HasSubstr("generator.truncation")));
+  c.metadata["generator.truncation"] = "half";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(c, "t.ckpt"); }), HasSubstr("not a number"));
+  model.default_truncation = -1;
+  EXPECT_THAT(error_of([&] { model.to_checkpoint(); }), HasSubstr("generator.truncation"));
 }
 
 TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {

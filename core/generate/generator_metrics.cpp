@@ -299,7 +299,7 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
     labels.push_back(model.schema().labels_of(t->labels));
     true_cells.push_back(rec_schema.cell_index(rec_schema.labels_of(t->labels)));
   }
-  const std::vector<GeneratedMotion> generated = model.generate_each(labels, options.seed);
+  const std::vector<GeneratedMotion> generated = model.generate_each(labels, options.seed, options.truncation);
   std::vector<FeatureMatrix> gen_matrices;
   std::vector<Trial> gen_trials;
   for (const auto& g : generated) {

@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string>
 #include <vector>
@@ -117,6 +118,9 @@ struct MotionSetMetrics {
 struct GeneratorEvaluationOptions {
   int64_t count = 1000;  // generated motions
   uint64_t seed = 1;     // generation, pairs
+  // Latent truncation of the generated motions (generator_model.h); unset:
+  // the model's default, the one it serves with.
+  std::optional<double> truncation;
   int diversity_pairs = 200;
   int multimodality_pairs = 20;
   RecognizerOptions recognizer;

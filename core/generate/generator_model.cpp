@@ -118,6 +118,28 @@ double standard_normal(Rng& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+void check_truncation(double t, const std::string& what) {
+  if (t == 0 || (t >= kMinTruncation && t <= kMaxTruncation)) return;
+  std::ostringstream message;
+  message << what << ": must be 0 (no truncation) or in [" << kMinTruncation << ", " << kMaxTruncation << "] (got " << t
+          << ")";
+  throw std::invalid_argument(message.str());
+}
+
+std::vector<float> draw_latent(Rng& rng, int64_t z_dim, double truncation) {
+  check_truncation(truncation, "truncation");
+  std::vector<float> z(static_cast<std::size_t>(z_dim));
+  for (float& component : z) {
+    double v = standard_normal(rng);
+    // At t = 0.1 a draw is kept with probability 0.08, so this ends quickly.
+    if (truncation > 0) {
+      while (std::abs(v) > truncation) v = standard_normal(rng);
+    }
+    component = static_cast<float>(v);
+  }
+  return z;
+}
+
 // ---- DurationModel
 
 DurationModel DurationModel::fit(const std::vector<int64_t>& cells, const std::vector<double>& durations_s,
@@ -211,25 +233,27 @@ GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint6
 }
 
 std::vector<GeneratedMotion> GeneratorModel::generate(const ConditionLabels& labels, uint64_t seed, int64_t count,
-                                                      double output_rate_hz) const {
+                                                      double output_rate_hz, std::optional<double> truncation) const {
   if (count < 0) throw std::invalid_argument("generate: count must be >= 0");
   schema_.encode(labels);  // validate before any work
   std::vector<ConditionLabels> all(static_cast<std::size_t>(count), labels);
   std::vector<uint64_t> seeds;
   for (int64_t i = 0; i < count; ++i) seeds.push_back(derive_seed(seed, static_cast<uint64_t>(i)));
-  return generate_from(all, seeds, output_rate_hz);
+  return generate_from(all, seeds, output_rate_hz, truncation);
 }
 
-std::vector<GeneratedMotion> GeneratorModel::generate_each(const std::vector<ConditionLabels>& labels,
-                                                           uint64_t seed) const {
+std::vector<GeneratedMotion> GeneratorModel::generate_each(const std::vector<ConditionLabels>& labels, uint64_t seed,
+                                                           std::optional<double> truncation) const {
   std::vector<uint64_t> seeds;
   for (std::size_t i = 0; i < labels.size(); ++i) seeds.push_back(derive_seed(seed, i));
-  return generate_from(labels, seeds, 0);
+  return generate_from(labels, seeds, 0, truncation);
 }
 
 std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& labels,
-                                                           const std::vector<uint64_t>& seeds,
-                                                           double output_rate_hz) const {
+                                                           const std::vector<uint64_t>& seeds, double output_rate_hz,
+                                                           std::optional<double> truncation) const {
+  const double t = truncation.value_or(default_truncation);
+  check_truncation(t, "generate: truncation");
   if (normalization.features() != kFeatureCount) {
     throw std::logic_error("generate: the model has no normalisation statistics (untrained)");
   }
@@ -251,7 +275,8 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     for (int64_t i = 0; i < b; ++i) {
       const auto k = static_cast<std::size_t>(begin + i);
       Rng rng(seeds[k]);
-      for (int64_t j = 0; j < zd; ++j) z.data()[i * zd + j] = static_cast<float>(standard_normal(rng));
+      const std::vector<float> latent = draw_latent(rng, zd, t);
+      std::copy(latent.begin(), latent.end(), z.data() + i * zd);
       const double normal = standard_normal(rng);
       if (cd > 0) {
         const std::vector<float> c = schema_.encode(labels[k]);
@@ -292,6 +317,8 @@ Checkpoint GeneratorModel::to_checkpoint() const {
   c.metadata["generator.variant"] = to_string(variant_);
   c.metadata["generator.z_dim"] = std::to_string(z_dim());
   c.metadata["generator.frames"] = std::to_string(kStudySequenceFrames);
+  check_truncation(default_truncation, "generator.truncation");
+  c.metadata["generator.truncation"] = format_double(default_truncation);
   schema_.write_metadata(c.metadata);
   if (normalization.features() > 0) normalization.write_metadata(c.metadata);
   if (durations.fitted()) durations.write_metadata(c.metadata);
@@ -311,6 +338,10 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
       throw std::invalid_argument("generator.z_dim must be 100 (the reference generator)");
     }
     GeneratorModel model(ConditionSchema::from_metadata(c.metadata), variant, 0);
+    if (const auto t = c.metadata.find("generator.truncation"); t != c.metadata.end()) {
+      model.default_truncation = parse_double(t->second, "generator.truncation");
+      check_truncation(model.default_truncation, "generator.truncation");
+    }
     if (c.metadata.count("normalization.features")) {
       model.normalization = FeatureNormalization::from_metadata(c.metadata);
       if (model.normalization.features() != kFeatureCount) {

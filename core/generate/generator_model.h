@@ -29,13 +29,23 @@
 // for the duration (so motion i's random numbers, and its duration, do not
 // depend on count; its positions agree only to float rounding, since the
 // GEMM's blocking follows the batch size). The network runs in fixed chunks
-// of 64 motions. Same model, labels, seed, count (and build and thread
-// count) -> bit-identical motions.
+// of 64 motions. Same model, labels, seed, count, truncation (and build and
+// thread count) -> bit-identical motions.
+//
+// Truncation (the "truncation trick" of BigGAN, Brock et al. 2019). With a
+// threshold t > 0 every z component is a standard normal truncated to
+// [-t, t]: a draw outside is discarded and drawn again from the same stream
+// (so the number of raw draws, and the duration's normal after them, depend
+// on t). Smaller t trades variety within a label for motions closer to the
+// label's typical one; t = 0 samples the plain normal. The model stores a
+// default (metadata generator.truncation, chosen when the model is
+// published, 0 when absent); a caller may override it per call.
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +70,19 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 // One standard normal from two raw draws (Box-Muller, cosine branch; the
 // sine branch is discarded so every normal costs exactly two draws).
 double standard_normal(Rng& rng);
+
+// Truncation thresholds a caller may ask for: 0 (none) or within these bounds
+// (below 0.1 almost every draw would be discarded; above 10 no normal this
+// generator can produce is cut).
+inline constexpr double kMinTruncation = 0.1;
+inline constexpr double kMaxTruncation = 10.0;
+// Throws std::invalid_argument naming `what` unless t is 0 or in
+// [kMinTruncation, kMaxTruncation].
+void check_truncation(double t, const std::string& what);
+
+// `z_dim` latent components from `rng`: standard normals, each truncated to
+// [-t, t] by redrawing when truncation t > 0 (see the header comment).
+std::vector<float> draw_latent(Rng& rng, int64_t z_dim, double truncation);
 
 // Per-cell log-normal of the motion duration (see the header comment).
 class DurationModel {
@@ -104,6 +127,9 @@ class GeneratorModel {
   FeatureNormalization normalization;  // of the training data (48 features)
   DurationModel durations;
   std::map<std::string, std::string> provenance;  // provenance.<key>
+  // The truncation generate() uses when the caller gives none (0 or within
+  // [kMinTruncation, kMaxTruncation]; checked by to_checkpoint/from_checkpoint).
+  double default_truncation = 0;
 
   // `count` motions for `labels` (empty for an unconditional model). With
   // output_rate_hz > 0 the 32 frames are resampled over duration_s at that
@@ -111,12 +137,15 @@ class GeneratorModel {
   // motion plays back in real time; otherwise the trial holds the 32 frames
   // at rate 31 / duration_s (as sample_synthesis). Thread-safe (eval mode, no
   // graph); throws std::invalid_argument for bad labels (condition_schema.h)
-  // and std::logic_error for a model without normalisation.
+  // and for a bad truncation, and std::logic_error for a model without
+  // normalisation. `truncation` unset: default_truncation.
   std::vector<GeneratedMotion> generate(const ConditionLabels& labels, uint64_t seed, int64_t count,
-                                        double output_rate_hz = 0) const;
+                                        double output_rate_hz = 0,
+                                        std::optional<double> truncation = std::nullopt) const;
   // The same for a batch of (possibly different) labels, one motion each,
   // motion i from derive_seed(seed, i); used by the evaluation.
-  std::vector<GeneratedMotion> generate_each(const std::vector<ConditionLabels>& labels, uint64_t seed) const;
+  std::vector<GeneratedMotion> generate_each(const std::vector<ConditionLabels>& labels, uint64_t seed,
+                                             std::optional<double> truncation = std::nullopt) const;
 
   Checkpoint to_checkpoint() const;
   // Throws CheckpointError (naming `source`) for a checkpoint that is not a
@@ -131,7 +160,8 @@ class GeneratorModel {
 
  private:
   std::vector<GeneratedMotion> generate_from(const std::vector<ConditionLabels>& labels,
-                                             const std::vector<uint64_t>& seeds, double output_rate_hz) const;
+                                             const std::vector<uint64_t>& seeds, double output_rate_hz,
+                                             std::optional<double> truncation) const;
 
   ConditionSchema schema_;
   GanVariant variant_;

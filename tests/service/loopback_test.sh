@@ -88,6 +88,14 @@ diff -r "$dir/gen-csv" "$dir/gen-again" >/dev/null || fail "the same Generate re
 first_csv=("$dir/gen-csv"/*)
 other_csv=("$dir/gen-other"/*)
 ! cmp -s "${first_csv[0]}" "${other_csv[0]}" || fail "seeds 42 and 43 gave the same motion"
+# A latent truncation other than the model's default changes the motion, the same way every time.
+for run in 1 2; do
+  "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 1 --truncation 0.3 \
+    --out "$dir/gen-trunc-$run" --format csv >/dev/null 2>"$dir/err" || fail "generate --truncation: $(cat "$dir/err")"
+done
+diff -r "$dir/gen-trunc-1" "$dir/gen-trunc-2" >/dev/null || fail "the same truncated request gave different motions"
+trunc_csv=("$dir/gen-trunc-1"/*)
+! cmp -s "${first_csv[0]}" "${trunc_csv[0]}" || fail "--truncation 0.3 gave the default motion"
 
 # ---- generate --render: a stick-figure filmstrip beside each motion
 "${ctl[@]}" generate --weight heaviest --balance unbalanced --seed 3 --count 1 --out "$dir/gen-render" \
@@ -108,6 +116,9 @@ done
 # ---- errors: distinct exit codes, messages naming the field
 expect_exit 4 "${ctl[@]}" generate --weight feather --balance balanced --out "$dir/bad"
 grep -q "weight" "$dir/err" || fail "the invalid-label message does not name the field: $(cat "$dir/err")"
+expect_exit 4 "${ctl[@]}" generate --weight heavy --balance balanced --truncation 0.01 --out "$dir/bad"
+grep -q "truncation: must be 0 (no truncation) or in \[0.1, 10\]" "$dir/err" ||
+  fail "the bad-truncation message does not name the field and limits: $(cat "$dir/err")"
 echo "not a trial" >"$dir/garbage.csv"
 expect_exit 2 "${ctl[@]}" classify "$dir/garbage.csv"
 expect_exit 6 "${ctl[@]}" reload

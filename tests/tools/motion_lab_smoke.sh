@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end check of motion-lab as users run it: synthesise a small corpus,
-# inspect a trial, train a classifier for one epoch, evaluate it with --json.
+# inspect a trial, train a classifier for one epoch, evaluate it with --json;
+# train a generator for two critic steps, evaluate it, publish it with a new
+# default truncation.
 # Fails on any non-zero exit or missing JSON key.
 #   tests/tools/motion_lab_smoke.sh MOTION_LAB_BINARY
 set -euo pipefail
@@ -23,4 +25,30 @@ for key in task classes n accuracy confusion; do
   grep -q "\"$key\"" <<<"$eval_json" || { echo "eval --json lacks $key: $eval_json" >&2; exit 1; }
 done
 grep -q '"task":"balance"' <<<"$eval_json"
+
+# The generator: a few critic steps, the evaluation at a chosen truncation, and
+# publish with a new default truncation (a new version carrying its numbers).
+"$lab" train generator --data "$dir/corpus" --held-out 1 --epochs 1 --n-critic 1 --augment-factor 1 \
+  --max-critic-steps 2 --out "$dir/gen" >/dev/null 2>&1
+test -s "$dir/gen/1/model.ckpt"
+gen_json=$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 --recognizer-epochs 1 \
+  --recognizer-augment 1 --truncation 0.5 --json 2>/dev/null)
+for key in fid_train fid_test accuracy diversity multimodality impossible_rate real; do
+  grep -q "\"$key\"" <<<"$gen_json" || { echo "eval generator --json lacks $key: $gen_json" >&2; exit 1; }
+done
+grep -q '"truncation":0.5' <<<"$gen_json" || { echo "eval generator ignored --truncation: $gen_json" >&2; exit 1; }
+if "$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --truncation 0.01 >/dev/null 2>"$dir/err"; then
+  echo "eval generator accepted --truncation 0.01" >&2
+  exit 1
+fi
+grep -q -- "--truncation: must be 0 (no truncation) or in \[0.1, 10\]" "$dir/err"
+"$lab" publish generator --model "$dir/gen" --out "$dir/gen" --truncation 0.5 --data "$dir/corpus" --count 12 \
+  --recognizer-epochs 1 --recognizer-augment 1 >/dev/null 2>&1
+test -s "$dir/gen/2/model.ckpt"
+grep -q '"truncation": 0.5' "$dir/gen/2/evaluation.json"
+grep -q "default truncation 0 (none) -> 0.5" "$dir/gen/2/training.log"
+grep -q "the training log of" "$dir/gen/2/training.log"
+# The new default is what eval uses without --truncation.
+grep -q '"truncation":0.5' <<<"$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 \
+  --recognizer-epochs 1 --recognizer-augment 1 --json 2>/dev/null)"
 echo "motion-lab smoke test passed"

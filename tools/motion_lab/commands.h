@@ -9,6 +9,7 @@ void add_synth_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_classifier_commands(CLI::App& train, CLI::App& eval);
 void add_generator_commands(CLI::App& train, CLI::App& eval);
+void add_publish_generator_command(CLI::App& publish);
 void add_render_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 

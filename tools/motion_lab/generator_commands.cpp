@@ -1,12 +1,14 @@
-// motion-lab train generator / eval generator (study chapter 6; issue 5).
+// motion-lab train generator / eval generator / publish generator (study chapter 6; issue 5).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "core/generate/generator_metrics.h"
@@ -60,6 +62,58 @@ json set_json(const MotionSetMetrics& m) {
   return o;
 }
 
+// Provenance keys of the numbers `publish generator` measured (ListModels
+// shows them as metrics).
+constexpr const char* kEvaluationProvenancePrefix = "eval_";
+
+std::string format_truncation(double t) {
+  std::ostringstream out;
+  out << t;
+  return t == 0 ? "0 (none)" : out.str();
+}
+
+void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
+  cmd.add_option("--count", e.count, "generated motions")->check(CLI::Range(2, 1000000))->capture_default_str();
+  cmd.add_option("--seed", e.seed, "seed of generation and pair sampling")->capture_default_str();
+  cmd.add_option("--recognizer-epochs", e.recognizer.epochs, "training epochs of the recognizer")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd.add_option("--recognizer-augment", e.recognizer.augment_copies, "augmentation copies for the recognizer")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+}
+
+// The generator evaluation on `source`'s corpus, split as the model was
+// trained (its held-out participants), as one JSON object.
+json evaluation_json(const GeneratorModel& model, const std::string& path, const CorpusSource& source,
+                     const GeneratorEvaluationOptions& e) {
+  const std::vector<Trial> trials = source.load();
+  const SynthesisCorpus corpus = prepare(trials);
+  const auto held = model.provenance.find("held_out_participants");
+  const SynthesisSplit split =
+      split_synthesis_corpus(corpus, held == model.provenance.end() ? std::vector<std::string>{}
+                                                                    : split_commas(held->second, EmptyItems::kSkip));
+  ProgressBar bar("train recognizer");
+  const GeneratorEvaluation r = evaluate_generator(model, split, e, [&bar](const TrainingProgress& p) {
+    bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));
+  });
+  bar.finish("recognizer training accuracy " + std::to_string(r.recognizer_train_accuracy));
+  json out = set_json(r.generated);
+  out["real"] = set_json(r.real);
+  out["model"] = path;
+  out["variant"] = to_string(model.variant());
+  out["truncation"] = e.truncation.value_or(model.default_truncation);
+  out["condition"] = model.schema().describe();
+  out["data"] = source.describe();
+  out["held_out"] = split.held_out;
+  out["train_trials"] = r.train_trials;
+  out["test_trials"] = r.test_trials;
+  out["recognizer_classes"] = r.recognizer_classes;
+  out["recognizer_train_accuracy"] = number(r.recognizer_train_accuracy);
+  out["rejected_trials"] = corpus.rejected.size();
+  return out;
+}
+
 struct TrainOptions {
   CorpusSource source;
   int epochs = 200;
@@ -78,6 +132,7 @@ struct TrainOptions {
   double mismatch_weight = 0;
   double mismatch_margin = 0;
   double aux_weight = 0;
+  std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
   std::string out;
 };
@@ -133,6 +188,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "they were asked for (trained on real motions; 0: the study's loss)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
+  cmd->add_option("--truncation", o->truncation,
+                  "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
+                  "resumed model's, else 0)")
+      ->check(CLI::Number);
   cmd->add_option("--resume", o->resume,
                   "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
                   "folder/.ckpt (weights; Adam restarts)");
@@ -140,6 +199,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       ->required();
   cmd->callback([o, cmd] {
     if (o->threads > 0) set_num_threads(o->threads);
+    if (o->truncation) check_truncation(*o->truncation, "--truncation");
     const std::vector<Trial> trials = o->source.load();
     const SynthesisCorpus corpus = prepare(trials);
     const SynthesisSplit split = split_synthesis_corpus(corpus, o->held_out, o->seed);
@@ -155,8 +215,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       const GeneratorModel previous = GeneratorModel::from_checkpoint(checkpoint, resumed_from);
       model.load_weights(previous);
       model.normalization = previous.normalization;
+      model.default_truncation = previous.default_truncation;
       resumed_optimizer = GanOptimizerState::from_checkpoint(checkpoint);
     }
+    if (o->truncation) model.default_truncation = *o->truncation;
     AugmentationOptions augmentation = AugmentationOptions::synthesis();
     augmentation.copies = o->augment_factor;
     const GanTrainingSet data =
@@ -296,44 +358,103 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       "generated motions, beside the same numbers for real held-out motions");
   source->add_options(*ev);
   ev->add_option("--model", *model_path, "a checkpoint file or a model folder (its latest version)")->required();
-  ev->add_option("--count", e->count, "generated motions")->check(CLI::Range(2, 1000000))->capture_default_str();
-  ev->add_option("--seed", e->seed, "seed of generation and pair sampling")->capture_default_str();
-  ev->add_option("--recognizer-epochs", e->recognizer.epochs, "training epochs of the recognizer")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  ev->add_option("--recognizer-augment", e->recognizer.augment_copies, "augmentation copies for the recognizer")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_evaluation_options(*ev, *e);
+  ev->add_option("--truncation", e->truncation,
+                 "latent truncation of the generated motions: 0 (none) or 0.1-10; default: the model's own")
+      ->check(CLI::Number);
   ev->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   ev->add_flag("--json", *as_json, "print one JSON object on one line");
   ev->callback([source, model_path, e, as_json, threads] {
     if (*threads > 0) set_num_threads(*threads);
     const std::string path = resolve_model_path(*model_path);
     const GeneratorModel model = GeneratorModel::load(path);
-    const std::vector<Trial> trials = source->load();
-    const SynthesisCorpus corpus = prepare(trials);
-    const auto held = model.provenance.find("held_out_participants");
-    const SynthesisSplit split =
-        split_synthesis_corpus(corpus, held == model.provenance.end() ? std::vector<std::string>{}
-                                                                      : split_commas(held->second, EmptyItems::kSkip));
-    ProgressBar bar("train recognizer");
-    const GeneratorEvaluation r = evaluate_generator(model, split, *e, [&bar](const TrainingProgress& p) {
-      bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));
-    });
-    bar.finish("recognizer training accuracy " + std::to_string(r.recognizer_train_accuracy));
-    json out = set_json(r.generated);
-    out["real"] = set_json(r.real);
-    out["model"] = path;
-    out["variant"] = to_string(model.variant());
-    out["condition"] = model.schema().describe();
-    out["data"] = source->describe();
-    out["held_out"] = split.held_out;
-    out["train_trials"] = r.train_trials;
-    out["test_trials"] = r.test_trials;
-    out["recognizer_classes"] = r.recognizer_classes;
-    out["recognizer_train_accuracy"] = number(r.recognizer_train_accuracy);
-    out["rejected_trials"] = corpus.rejected.size();
+    check_truncation(e->truncation.value_or(model.default_truncation), "--truncation");
+    const json out = evaluation_json(model, path, *source, *e);
     std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
+  });
+}
+
+void add_publish_generator_command(CLI::App& publish) {
+  // ---- motion-lab publish generator
+  struct PublishOptions {
+    CorpusSource source;
+    std::string model;
+    std::string out;
+    double truncation = 0;
+    bool evaluate = true;
+    GeneratorEvaluationOptions evaluation;
+    int threads = 0;
+  };
+  auto o = std::make_shared<PublishOptions>();
+  CLI::App* cmd = publish.add_subcommand(
+      "generator",
+      "publish a trained generator as the next version of a model folder with a new default latent truncation "
+      "(no retraining), measured by the generator evaluation and carrying its numbers");
+  o->source.add_options(*cmd);
+  cmd->add_option("--model", o->model, "the trained generator: a checkpoint file or a model folder (its latest)")
+      ->required();
+  cmd->add_option("--out", o->out, "the model folder that gets the next version")->required();
+  cmd->add_option("--truncation", o->truncation,
+                  "the default latent truncation the new version serves with: 0 (none) or 0.1-10")
+      ->required()
+      ->check(CLI::Number);
+  cmd->add_flag("!--no-eval", o->evaluate, "skip the evaluation (the version then carries no measured numbers)");
+  add_evaluation_options(*cmd, o->evaluation);
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->callback([o, cmd] {
+    if (o->threads > 0) set_num_threads(o->threads);
+    check_truncation(o->truncation, "--truncation");
+    const std::string path = resolve_model_path(o->model);
+    GeneratorModel model = GeneratorModel::load(path);
+    const double previous = model.default_truncation;
+    model.default_truncation = o->truncation;
+    for (auto it = model.provenance.begin(); it != model.provenance.end();) {
+      it = it->first.rfind(kEvaluationProvenancePrefix, 0) == 0 ? model.provenance.erase(it) : std::next(it);
+    }
+    model.provenance["derived_from"] = path;
+    model.provenance["derived_change"] =
+        "default truncation " + format_truncation(previous) + " -> " + format_truncation(o->truncation);
+    model.provenance["published_at"] = now_utc();
+
+    std::vector<std::pair<std::string, std::string>> files;
+    std::ostringstream log;
+    log << "# motion-lab publish generator\n# " << now_utc() << ", " << num_threads() << " threads\n# options:";
+    for (const auto* opt : cmd->get_options()) {
+      if (opt->count() > 0 && opt->get_name() != "--help")
+        log << " " << opt->get_name() << "=" << opt->as<std::string>();
+    }
+    log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema, normalisation and duration "
+        << "model unchanged)\n";
+    if (o->evaluate) {
+      o->evaluation.truncation = std::nullopt;  // the new default
+      const json evaluation = evaluation_json(model, path, o->source, o->evaluation);
+      for (const char* key : {"fid_train", "fid_test", "accuracy", "diversity", "multimodality", "impossible_rate"}) {
+        if (!evaluation[key].is_null()) {
+          model.provenance[std::string(kEvaluationProvenancePrefix) + key] = evaluation[key].dump();
+        }
+        if (!evaluation["real"][key].is_null()) {
+          model.provenance[std::string(kEvaluationProvenancePrefix) + "real_" + key] = evaluation["real"][key].dump();
+        }
+      }
+      model.provenance[std::string(kEvaluationProvenancePrefix) + "count"] = std::to_string(o->evaluation.count);
+      model.provenance[std::string(kEvaluationProvenancePrefix) + "seed"] = std::to_string(o->evaluation.seed);
+      files.emplace_back("evaluation.json", evaluation.dump(2) + "\n");
+      log << "# evaluation: " << evaluation.dump() << "\n";
+    }
+    const std::filesystem::path source_log = std::filesystem::path(path).parent_path() / "training.log";
+    if (std::filesystem::exists(source_log)) {
+      std::ifstream in(source_log);
+      std::ostringstream trained;
+      trained << in.rdbuf();
+      log << "# the training log of " << path << ":\n" << trained.str();
+    }
+    files.emplace_back("training.log", log.str());
+    const int64_t version = publish_model_version(o->out, model.to_checkpoint(), files);
+    json summary;
+    summary["model"] = o->out + "/" + std::to_string(version) + "/" + kModelFileName;
+    summary["derived_from"] = path;
+    summary["truncation"] = o->truncation;
+    std::cout << summary.dump() << "\n";
   });
 }
 

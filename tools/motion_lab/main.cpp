@@ -3,6 +3,8 @@
 //   motion-lab inspect FILE [--json]
 //   motion-lab train classifier --task weight|balance|strategy --out PATH ...
 //   motion-lab eval classifier --model PATH --data DIR [--json]
+//   motion-lab train generator --out DIR ... / eval generator --model PATH [--json]
+//   motion-lab publish generator --model PATH --truncation T --out DIR
 // `motion-lab COMMAND --help` lists every option.
 #include <cstdio>
 #include <exception>
@@ -18,10 +20,13 @@ int main(int argc, char** argv) {
   motion::lab::add_plot_command(app);
   CLI::App* train = app.add_subcommand("train", "train a model");
   CLI::App* eval = app.add_subcommand("eval", "evaluate models");
+  CLI::App* publish = app.add_subcommand("publish", "publish a model as a new version with changed settings");
   train->require_subcommand(1);
   eval->require_subcommand(1);
+  publish->require_subcommand(1);
   motion::lab::add_classifier_commands(*train, *eval);
   motion::lab::add_generator_commands(*train, *eval);
+  motion::lab::add_publish_generator_command(*publish);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
