@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
   generate->add_option("--model", gen_model, "generator model name");
   generate->add_option("--truncation", truncation,
                        "latent truncation: 0 (none) or 0.1-10; smaller is more typical, less varied (default: the "
-                       "model's, see `models`)");
+                       "model's, see `models --json`)");
   generate->add_option("--bowl-x", bowl_x, "placement: lab x (m) of the bowl's first sample");
   generate->add_option("--bowl-y", bowl_y, "placement: lab y (m) of the bowl's first sample");
   generate->add_option("--facing", facing, "placement: rotation about z of the carry direction (rad)");

@@ -6,19 +6,28 @@
 #       (--mismatch-weight 0.5 --mismatch-margin 1);
 #   v3: v2 plus 40 epochs with the auxiliary cell classifier as well
 #       (--aux-classifier-weight 1), resumed from v2's training checkpoint
-#       (weights and both Adam states).
-# Each stage publishes the next version of models/generator-cond (about 16,
-# 28 and 13 minutes on 2 cores; the first two under load), then v3 is
-# evaluated (--json to stdout).
+#       (weights and both Adam states);
+#   v4: v2 plus 8,125 critic steps with auxiliary weight 3 (trained in
+#       build/generator-aux3, from a copy of v2's training checkpoint),
+#       published with latent truncation 0.75 and evaluated
+#       (motion-lab publish generator).
+# Each training stage takes about 13-28 minutes on 2 cores (v4's 45 under
+# load); then the served version is evaluated (--json to stdout).
 # Ctrl-C stops a stage cleanly and publishes what it has trained.
 #   scripts/train-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/lab-options.sh
 out=models/generator-cond
+aux3=build/generator-aux3
 "$lab" train generator --epochs 40 --n-critic 5 --seed 1 --threads "$threads" --out "$out"
 "$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --resume "$out" \
   --seed 1 --threads "$threads" --out "$out"
+mkdir -p "$aux3"
+cp "$out/training.ckpt" "$aux3/v2-training.ckpt"
 "$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 1 \
   --resume "$out/training.ckpt" --seed 1 --threads "$threads" --out "$out"
+"$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 3 \
+  --max-critic-steps 8125 --resume "$aux3/v2-training.ckpt" --seed 1 --threads "$threads" --out "$aux3"
+"$lab" publish generator --model "$aux3" --truncation 0.75 --count 600 --threads "$threads" --out "$out"
 "$lab" eval generator --model "$out" --count 600 --threads "$threads" --json

@@ -497,7 +497,16 @@ grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v
           l->set_name(entry.name);
           for (const auto& v : entry.values) l->add_values(v);
         }
-        for (const auto& [k, v] : s.generator->provenance()) (*m->mutable_provenance())[k] = v;
+        for (const auto& [k, v] : s.generator->provenance()) {
+          (*m->mutable_provenance())[k] = v;
+          // The evaluation `motion-lab publish generator` stored (eval_fid_test, eval_real_accuracy, ...).
+          if (k.rfind("eval_", 0) == 0) {
+            try {
+              (*m->mutable_metrics())[k.substr(5)] = std::stod(v);
+            } catch (const std::exception&) {
+            }
+          }
+        }
       }
     }
     return grpc::Status::OK;

@@ -360,17 +360,25 @@ TEST_F(ServerTest, GenerateValidatesAndNeedsAGenerator) {
   EXPECT_EQ(models.models(1).labels_size(), 2);
 }
 
-TEST_F(ServerTest, GeneratorServesWithItsDefaultTruncationUnlessTheRequestSetsOne) {
+TEST_F(ServerTest, GeneratorServesWithItsDefaultTruncationAndListsItsPublishedEvaluation) {
   GeneratorModel model = test_generator_model();
   model.default_truncation = 0.5;
+  model.provenance["eval_fid_test"] = "12.5";
+  model.provenance["eval_real_accuracy"] = "0.577";
+  model.provenance["eval_broken"] = "n/a";
   publish_model_version(generator_dir(), model.to_checkpoint());
   start();
   const v1::ListModelsResponse models = list();
-  bool listed = false;
+  const v1::ModelInfo* info = nullptr;
   for (const auto& m : models.models()) {
-    if (m.name() == "generator-cond") listed = m.provenance().at("truncation") == "0.5";
+    if (m.name() == "generator-cond") info = &m;
   }
-  EXPECT_TRUE(listed);
+  ASSERT_NE(info, nullptr);
+  EXPECT_EQ(info->provenance().at("truncation"), "0.5");
+  // Its published evaluation, as metrics (a value that is no number stays provenance only).
+  EXPECT_EQ(info->metrics().at("fid_test"), 12.5);
+  EXPECT_EQ(info->metrics().at("real_accuracy"), 0.577);
+  EXPECT_EQ(info->metrics().count("broken"), 0u);
   v1::GenerateRequest r;
   (*r.mutable_labels())["weight"] = "heavy";
   (*r.mutable_labels())["balance"] = "balanced";
