@@ -9,8 +9,8 @@
 #       (weights and both Adam states);
 #   v4: v2 plus 8,125 critic steps with auxiliary weight 3 (trained in
 #       build/generator-aux3, from a copy of v2's training checkpoint),
-#       published with latent truncation 0.75 and evaluated
-#       (motion-lab publish generator).
+#       published with latent truncation 0.75 and the duration model's motion
+#       term, and evaluated (motion-lab publish generator).
 # Each training stage takes about 13-28 minutes on 2 cores (v4's 45 under
 # load); then the served version is evaluated (--json to stdout).
 # Ctrl-C stops a stage cleanly and publishes what it has trained.
@@ -29,5 +29,6 @@ cp "$out/training.ckpt" "$aux3/v2-training.ckpt"
   --resume "$out/training.ckpt" --seed 1 --threads "$threads" --out "$out"
 "$lab" train generator --epochs 40 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 3 \
   --max-critic-steps 8125 --resume "$aux3/v2-training.ckpt" --seed 1 --threads "$threads" --out "$aux3"
-"$lab" publish generator --model "$aux3" --truncation 0.75 --count 600 --threads "$threads" --out "$out"
+"$lab" publish generator --model "$aux3" --truncation 0.75 --refit-durations --count 600 --threads "$threads" \
+  --out "$out"
 "$lab" eval generator --model "$out" --count 600 --threads "$threads" --json

@@ -247,6 +247,78 @@ TEST(GeneratorModelTest, DefaultTruncationIsStoredServedAndOverridable) {
   EXPECT_THAT(error_of([&] { model.to_checkpoint(); }), HasSubstr("generator.truncation"));
 }
 
+// A motion term on the tiny fixture: small weights on every bowl feature.
+DurationRegression small_motion_term() {
+  DurationRegression r;
+  r.weights.assign(static_cast<std::size_t>(kDurationFeatures), 0.002);
+  r.feature_mean.assign(static_cast<std::size_t>(kDurationFeatures), 0.0);
+  r.lambda = 1;
+  r.residual_std_log = 0;  // so a duration is exactly its motion's prediction
+  r.cv_rmse_log = 0.1;
+  r.cv_rmse_log_cell_only = 0.2;
+  r.folds = 2;
+  return r;
+}
+
+TEST(GeneratorModelTest, DurationMotionTermFollowsTheMotionCentredOnTheGenerator) {
+  GeneratorModel model = fitted_model();
+  model.durations.set_motion_term(small_motion_term());
+  model.calibrate_duration_motion_term(7, 64);
+  const DurationRegression& term = model.durations.motion_term();
+  ASSERT_EQ(term.generated_offset_log.size(), 6u);
+  const int64_t cell = model.schema().cell_index(kHeavyBalanced);
+  // calibrate used motion i of cell c from derive_seed(derive_seed(7, c), i), as generate(seed = derive_seed(7, c)).
+  const auto motions = model.generate(kHeavyBalanced, derive_seed(7, static_cast<uint64_t>(cell)), 64);
+  double mean_offset = 0;
+  bool differ = false;
+  for (const auto& m : motions) {
+    FeatureMatrix f = to_feature_matrix(m.trial);
+    model.normalization.apply(f);
+    const double offset = term.offset_log(f.data());
+    mean_offset += offset / 64;
+    // With no residual spread the duration is the cell mean plus the centred offset (unless clamped).
+    const double expected = std::exp(model.durations.mean_log(cell) + offset - term.generated_offset_log[cell]);
+    if (m.duration_s > expected * 0.999 && m.duration_s < expected * 1.001) continue;
+    EXPECT_TRUE(m.duration_s == model.durations.sample(cell, -100) || m.duration_s == model.durations.sample(cell, 100))
+        << m.duration_s << " vs " << expected << " (only a clamped duration may differ)";
+  }
+  for (std::size_t i = 1; i < motions.size(); ++i) differ = differ || motions[i].duration_s != motions[0].duration_s;
+  EXPECT_TRUE(differ) << "durations follow the motions";
+  EXPECT_NEAR(mean_offset, term.generated_offset_log[cell], 1e-4) << "centred on the generator's own motions";
+
+  // Round trip through the checkpoint, and malformed metadata.
+  Checkpoint c = model.to_checkpoint();
+  EXPECT_EQ(c.metadata.at("duration.motion.model"), "ridge-on-normalised-features");
+  EXPECT_EQ(GeneratorModel::from_checkpoint(c, "d.ckpt").durations, model.durations);
+  Checkpoint bad = c;
+  bad.metadata["duration.motion.weights"] = "1,2,3";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(bad, "d.ckpt"); }),
+              AllOf(HasSubstr("d.ckpt"), HasSubstr("duration.motion.weights")));
+  bad = c;
+  bad.metadata["duration.motion.model"] = "oracle";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(bad, "d.ckpt"); }), HasSubstr("unknown model 'oracle'"));
+  bad = c;
+  bad.metadata["duration.motion.generated_offset_log"] = "0.1";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(bad, "d.ckpt"); }),
+              HasSubstr("duration.motion.generated_offset_log"));
+  // Without the motion term keys, the cell model alone (older checkpoints).
+  for (auto it = c.metadata.begin(); it != c.metadata.end();) {
+    it = it->first.rfind("duration.motion.", 0) == 0 ? c.metadata.erase(it) : std::next(it);
+  }
+  EXPECT_FALSE(GeneratorModel::from_checkpoint(c, "d.ckpt").durations.motion_term().active());
+}
+
+TEST(GeneratorModelTest, FittedDurationModelLearnsItsMotionTermFromTwoParticipants) {
+  GeneratorModel model = fitted_model();
+  const DurationModel cell_only = fit_duration_model(tiny().train, model.schema());
+  EXPECT_FALSE(cell_only.motion_term().active());
+  const DurationModel with_term = fit_duration_model(tiny().train, model.schema(), &model.normalization);
+  // Two participants: two folds ran (the term is active only if it beat the cell means on them).
+  EXPECT_EQ(with_term.motion_term().folds, 2);
+  EXPECT_GT(with_term.motion_term().cv_rmse_log_cell_only, 0.0);
+  EXPECT_LE(with_term.motion_term().cv_rmse_log, with_term.motion_term().cv_rmse_log_cell_only);
+}
+
 TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {
   const DurationModel m = DurationModel::fit({0, 0, 1}, {2.0, 8.0, 3.0}, 3);
   EXPECT_NEAR(m.median_s(0), 4.0, 1e-12);  // exp(mean(log 2, log 8))

@@ -272,6 +272,24 @@ double accuracy_of(const std::vector<int64_t>& predicted, const std::vector<int6
 
 }  // namespace
 
+namespace {
+
+// Mean (of exp(v) when `of_exp`, i.e. of the durations themselves) and the
+// population standard deviation of v.
+std::pair<double, double> mean_and_std(const std::vector<double>& v, bool of_exp) {
+  double sum = 0, sum_exp = 0, sum_sq = 0;
+  for (double x : v) {
+    sum += x;
+    sum_exp += std::exp(x);
+    sum_sq += x * x;
+  }
+  const auto n = static_cast<double>(v.size());
+  const double mean = sum / n;
+  return {of_exp ? sum_exp / n : mean, std::sqrt(std::max(0.0, sum_sq / n - mean * mean))};
+}
+
+}  // namespace
+
 GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,
                                        const GeneratorEvaluationOptions& options,
                                        const TrainingCallback& recognizer_progress) {
@@ -340,6 +358,32 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
     r.plausibility = plausibility(trajectories(split.test));
   } else {
     r.fid_train = r.fid_test = r.accuracy = r.diversity = r.multimodality = kNaN;
+  }
+
+  DurationMetrics& d = e.durations;
+  d.motion_term = model.durations.motion_term().active();
+  std::vector<double> generated_log;
+  for (const auto& g : generated) generated_log.push_back(std::log(g.duration_s));
+  d.generated_mean_s = mean_and_std(generated_log, true).first;
+  d.generated_std_log = mean_and_std(generated_log, false).second;
+  if (have_test) {
+    std::vector<double> real_log;
+    double squared = 0, squared_cell_only = 0;
+    for (const SynthesisTrial* t : split.test) {
+      const double truth = std::log(t->duration_s);
+      real_log.push_back(truth);
+      const int64_t cell = model.schema().cell_index(model.schema().labels_of(t->labels));
+      const FeatureMatrix normalised = model.normalization.applied(t->features);
+      squared += std::pow(truth - model.durations.predicted_log(cell, normalised.data()), 2);
+      squared_cell_only += std::pow(truth - model.durations.mean_log(cell), 2);
+    }
+    const auto n = static_cast<double>(split.test.size());
+    d.rmse_log = std::sqrt(squared / n);
+    d.rmse_log_cell_only = std::sqrt(squared_cell_only / n);
+    d.real_mean_s = mean_and_std(real_log, true).first;
+    d.real_std_log = mean_and_std(real_log, false).second;
+  } else {
+    d.rmse_log = d.rmse_log_cell_only = d.real_mean_s = d.real_std_log = kNaN;
   }
   return e;
 }

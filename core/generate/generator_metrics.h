@@ -133,8 +133,20 @@ struct GeneratorEvaluationOptions {
 // fid_train is FID(held-out, train) and its fid_test the FID between two
 // halves of the held-out set (a noise floor; NaN under 4 motions).
 // Unconditional models get NaN accuracy and multimodality for `generated`.
+// Durations. On the held-out real trials: the RMSE of the model's expected
+// log-duration against the true one, with its motion term (when it has one)
+// and with its cell means alone. For both sets: the mean duration (s) and the
+// standard deviation of log-duration. NaN without held-out trials.
+struct DurationMetrics {
+  double rmse_log = 0, rmse_log_cell_only = 0;
+  double generated_mean_s = 0, generated_std_log = 0;
+  double real_mean_s = 0, real_std_log = 0;
+  bool motion_term = false;
+};
+
 struct GeneratorEvaluation {
   MotionSetMetrics generated, real;
+  DurationMetrics durations;
   double recognizer_train_accuracy = 0;
   std::vector<std::string> recognizer_classes;
   int64_t train_trials = 0, test_trials = 0;

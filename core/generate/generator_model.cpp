@@ -186,10 +186,38 @@ DurationModel DurationModel::fit(const std::vector<int64_t>& cells, const std::v
   return m;
 }
 
-double DurationModel::sample(int64_t cell, double normal) const {
+double DurationModel::mean_log(int64_t cell) const {
   if (cell < 0 || cell >= cell_count()) throw std::out_of_range("DurationModel: cell out of range");
+  return mean_log_[static_cast<std::size_t>(cell)];
+}
+
+double DurationModel::predicted_log(int64_t cell, const float* motion) const {
+  const double m = mean_log(cell);
+  return motion_.active() && motion ? m + motion_.offset_log(motion) : m;
+}
+
+double DurationModel::sample(int64_t cell, double normal, const float* generated_motion) const {
+  const double m = mean_log(cell);  // checks the cell
   const auto c = static_cast<std::size_t>(cell);
-  return std::clamp(std::exp(mean_log_[c] + std_log_[c] * normal), min_s_, max_s_);
+  if (motion_.active() && generated_motion) {
+    return std::clamp(
+        std::exp(m + motion_.generated_offset(generated_motion, cell) + motion_.residual_std_log * normal), min_s_,
+        max_s_);
+  }
+  return std::clamp(std::exp(m + std_log_[c] * normal), min_s_, max_s_);
+}
+
+void DurationModel::set_motion_term(DurationRegression term) {
+  if (term.active() && (term.weights.size() != static_cast<std::size_t>(kDurationFeatures) ||
+                        term.feature_mean.size() != static_cast<std::size_t>(kDurationFeatures) ||
+                        !(term.residual_std_log >= 0) || !std::isfinite(term.intercept_log) ||
+                        (!term.generated_offset_log.empty() &&
+                         term.generated_offset_log.size() != static_cast<std::size_t>(cell_count())))) {
+    throw std::invalid_argument("duration motion term: needs " + std::to_string(kDurationFeatures) +
+                                " weights and means, a finite, non-negative spread and one generated offset per "
+                                "cell (or none)");
+  }
+  motion_ = std::move(term);
 }
 
 double DurationModel::median_s(int64_t cell) const { return sample(cell, 0.0); }
@@ -202,6 +230,20 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
   metadata["duration.count"] = join_numbers(count_);
   metadata["duration.min_s"] = format_double(min_s_);
   metadata["duration.max_s"] = format_double(max_s_);
+  if (motion_.active()) {
+    metadata["duration.motion.model"] = "ridge-on-normalised-features";
+    metadata["duration.motion.weights"] = join_numbers(motion_.weights);
+    metadata["duration.motion.feature_mean"] = join_numbers(motion_.feature_mean);
+    metadata["duration.motion.intercept_log"] = format_double(motion_.intercept_log);
+    metadata["duration.motion.lambda"] = format_double(motion_.lambda);
+    metadata["duration.motion.residual_std_log"] = format_double(motion_.residual_std_log);
+    metadata["duration.motion.cv_rmse_log"] = format_double(motion_.cv_rmse_log);
+    metadata["duration.motion.cv_rmse_log_cell_only"] = format_double(motion_.cv_rmse_log_cell_only);
+    metadata["duration.motion.folds"] = std::to_string(motion_.folds);
+    if (!motion_.generated_offset_log.empty()) {
+      metadata["duration.motion.generated_offset_log"] = join_numbers(motion_.generated_offset_log);
+    }
+  }
 }
 
 DurationModel DurationModel::from_metadata(const std::map<std::string, std::string>& metadata) {
@@ -218,6 +260,29 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
   m.min_s_ = parse_double(required(metadata, "duration.min_s"), "duration.min_s");
   m.max_s_ = parse_double(required(metadata, "duration.max_s"), "duration.max_s");
   if (!(m.min_s_ > 0 && m.max_s_ >= m.min_s_)) throw std::invalid_argument("metadata 'duration.min_s/max_s' invalid");
+  if (metadata.count("duration.motion.model")) {
+    if (metadata.at("duration.motion.model") != "ridge-on-normalised-features") {
+      throw std::invalid_argument("metadata 'duration.motion.model': unknown model '" +
+                                  metadata.at("duration.motion.model") + "'");
+    }
+    DurationRegression r;
+    const auto features = static_cast<std::size_t>(kDurationFeatures);
+    r.weights = parse_list(metadata, "duration.motion.weights", features);
+    r.feature_mean = parse_list(metadata, "duration.motion.feature_mean", features);
+    r.intercept_log =
+        parse_double(required(metadata, "duration.motion.intercept_log"), "duration.motion.intercept_log");
+    r.lambda = parse_double(required(metadata, "duration.motion.lambda"), "duration.motion.lambda");
+    r.residual_std_log =
+        parse_double(required(metadata, "duration.motion.residual_std_log"), "duration.motion.residual_std_log");
+    r.cv_rmse_log = parse_double(required(metadata, "duration.motion.cv_rmse_log"), "duration.motion.cv_rmse_log");
+    r.cv_rmse_log_cell_only = parse_double(required(metadata, "duration.motion.cv_rmse_log_cell_only"),
+                                           "duration.motion.cv_rmse_log_cell_only");
+    r.folds = static_cast<int>(parse_double(required(metadata, "duration.motion.folds"), "duration.motion.folds"));
+    if (metadata.count("duration.motion.generated_offset_log")) {
+      r.generated_offset_log = parse_list(metadata, "duration.motion.generated_offset_log", n);
+    }
+    m.set_motion_term(std::move(r));
+  }
   return m;
 }
 
@@ -271,7 +336,8 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     const int64_t b = std::min(kGenerateChunk, n - begin);
     TensorF z = TensorF::empty({b, zd});
     TensorF y = cd > 0 ? TensorF::empty({b, cd}) : TensorF();
-    std::vector<double> duration(static_cast<std::size_t>(b));
+    std::vector<double> duration(static_cast<std::size_t>(b)), normals(static_cast<std::size_t>(b));
+    std::vector<int64_t> cells(static_cast<std::size_t>(b));
     for (int64_t i = 0; i < b; ++i) {
       const auto k = static_cast<std::size_t>(begin + i);
       Rng rng(seeds[k]);
@@ -282,10 +348,18 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
         const std::vector<float> c = schema_.encode(labels[k]);
         std::copy(c.begin(), c.end(), y.data() + i * cd);
       }
-      duration[static_cast<std::size_t>(i)] = durations.sample(schema_.cell_index(labels[k]), normal);
+      cells[static_cast<std::size_t>(i)] = schema_.cell_index(labels[k]);
+      normals[static_cast<std::size_t>(i)] = normal;
     }
     const TensorF x = generator_->forward(z, y);
     const int64_t frames = x.shape()[1];
+    for (int64_t i = 0; i < b; ++i) {
+      // The duration follows the motion (normalised, before it is undone) when the model has a motion term.
+      const auto u = static_cast<std::size_t>(i);
+      duration[u] = durations.sample(
+          cells[u], normals[u],
+          frames * kFeatureCount == kDurationMotionValues ? x.data() + i * frames * kFeatureCount : nullptr);
+    }
     for (int64_t i = 0; i < b; ++i) {
       FeatureMatrix f(frames, kFeatureCount);
       std::copy_n(x.data() + i * frames * kFeatureCount, frames * kFeatureCount, f.data());
@@ -307,6 +381,37 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     }
   }
   return out;
+}
+
+void GeneratorModel::calibrate_duration_motion_term(uint64_t seed, int64_t per_cell) {
+  DurationRegression term = durations.motion_term();
+  if (!term.active()) return;
+  if (per_cell < 1) throw std::invalid_argument("calibrate_duration_motion_term: per_cell must be >= 1");
+  check_truncation(default_truncation, "generator.truncation");
+  NoGradGuard no_grad;
+  const int64_t zd = z_dim(), cd = schema_.dim();
+  term.generated_offset_log.assign(static_cast<std::size_t>(schema_.cell_count()), 0.0);
+  for (int64_t cell = 0; cell < schema_.cell_count(); ++cell) {
+    const std::vector<float> condition = cd > 0 ? schema_.encode(schema_.cell_labels(cell)) : std::vector<float>{};
+    double sum = 0;
+    for (int64_t begin = 0; begin < per_cell; begin += kGenerateChunk) {
+      const int64_t b = std::min(kGenerateChunk, per_cell - begin);
+      TensorF z = TensorF::empty({b, zd});
+      TensorF y = cd > 0 ? TensorF::empty({b, cd}) : TensorF();
+      for (int64_t i = 0; i < b; ++i) {
+        Rng rng(derive_seed(derive_seed(seed, static_cast<uint64_t>(cell)), static_cast<uint64_t>(begin + i)));
+        const std::vector<float> latent = draw_latent(rng, zd, default_truncation);
+        std::copy(latent.begin(), latent.end(), z.data() + i * zd);
+        if (cd > 0) std::copy(condition.begin(), condition.end(), y.data() + i * cd);
+      }
+      const TensorF x = generator_->forward(z, y);
+      const int64_t values = x.shape()[1] * x.shape()[2];
+      if (values != kDurationMotionValues) throw std::logic_error("calibrate: the generator's motions are not 32 x 48");
+      for (int64_t i = 0; i < b; ++i) sum += term.offset_log(x.data() + i * values);
+    }
+    term.generated_offset_log[static_cast<std::size_t>(cell)] = sum / static_cast<double>(per_cell);
+  }
+  durations.set_motion_term(std::move(term));
 }
 
 Checkpoint GeneratorModel::to_checkpoint() const {

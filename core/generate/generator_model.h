@@ -16,30 +16,15 @@
 // the genuine training trials (mean and population standard deviation of
 // log(duration_s)); a cell with fewer than two trials uses the pooled fit.
 // A generated motion's duration is drawn from its cell's log-normal with the
-// same seeded generator as its z, clamped to the observed [min, max]. It is
-// therefore conditioned on the labels but independent of the particular
-// motion the generator produced for z: an honest first step, not a learned
-// joint model.
-//
-// Determinism. generate() draws every random number from its own
-// std::mt19937_64 seeded with the caller's seed, through the raw 64-bit
-// output (uniform01 of random_draws.h and Box-Muller), never from
-// implementation-defined std:: distributions: motion i of a call uses
-// mt19937_64(derive_seed(seed, i)), z_dim normals for z and then one normal
-// for the duration (so motion i's random numbers, and its duration, do not
-// depend on count; its positions agree only to float rounding, since the
-// GEMM's blocking follows the batch size). The network runs in fixed chunks
-// of 64 motions. Same model, labels, seed, count, truncation (and build and
-// thread count) -> bit-identical motions.
-//
-// Truncation (the "truncation trick" of BigGAN, Brock et al. 2019). With a
-// threshold t > 0 every z component is a standard normal truncated to
-// [-t, t]: a draw outside is discarded and drawn again from the same stream
-// (so the number of raw draws, and the duration's normal after them, depend
-// on t). Smaller t trades variety within a label for motions closer to the
-// label's typical one; t = 0 samples the plain normal. The model stores a
-// default (metadata generator.truncation, chosen when the model is
-// published, 0 when absent); a caller may override it per call.
+// same seeded generator as its z, clamped to the observed [min, max].
+// Models trained or published since the motion term exists also carry one
+// (duration_regression.h): a ridge regression, fitted on the real training
+// trials, of how much longer or shorter than its cell's mean a carry with
+// this bowl path lasts, centred per cell on the generator's own motions. With
+// it a generated duration follows the generated motion (its normal's spread
+// is the regression's out-of-fold residual) while each cell's mean stays the
+// real one. Metadata duration.motion.* (absent: the cell model alone, as in
+// older checkpoints).
 #pragma once
 
 #include <cstdint>
@@ -50,6 +35,7 @@
 #include <vector>
 
 #include "core/generate/condition_schema.h"
+#include "core/generate/duration_regression.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/normalization.h"
 #include "core/mocap/random_draws.h"
@@ -93,9 +79,22 @@ class DurationModel {
                            int64_t cell_count);
   bool fitted() const { return !mean_log_.empty(); }
   int64_t cell_count() const { return static_cast<int64_t>(mean_log_.size()); }
-  // exp(mean_log + std_log * normal), clamped to [min_s, max_s].
-  double sample(int64_t cell, double normal) const;
+  // exp(mean_log + std_log * normal), clamped to [min_s, max_s]. With an
+  // active motion term and a generated motion (kDurationMotionValues
+  // normalised values): exp(mean_log + generated_offset + residual_std_log *
+  // normal).
+  double sample(int64_t cell, double normal, const float* generated_motion = nullptr) const;
   double median_s(int64_t cell) const;
+  // The cell's mean log-duration (the fit's; the pooled one for a sparse cell).
+  double mean_log(int64_t cell) const;
+  // The expected log-duration of a real, normalised motion: the cell mean plus
+  // the motion term's offset_log (when active and a motion is given).
+  double predicted_log(int64_t cell, const float* motion) const;
+
+  // The motion term (duration_regression.h); an inactive one leaves the
+  // cell model as it is.
+  void set_motion_term(DurationRegression term);
+  const DurationRegression& motion_term() const { return motion_; }
 
   void write_metadata(std::map<std::string, std::string>& metadata) const;                 // "duration.*"
   static DurationModel from_metadata(const std::map<std::string, std::string>& metadata);  // std::invalid_argument
@@ -105,6 +104,7 @@ class DurationModel {
   std::vector<double> mean_log_, std_log_;
   std::vector<int64_t> count_;
   double min_s_ = 0, max_s_ = 0;
+  DurationRegression motion_;
 };
 
 struct GeneratedMotion {
@@ -153,6 +153,11 @@ class GeneratorModel {
   static GeneratorModel from_checkpoint(const Checkpoint& checkpoint, const std::string& source);
   void save(const std::string& path) const;  // atomic
   static GeneratorModel load(const std::string& path);
+
+  // Centres the duration model's motion term on this generator's motions:
+  // per cell, the mean offset over `per_cell` motions (seeded, at the default
+  // truncation). No-op without an active term.
+  void calibrate_duration_motion_term(uint64_t seed, int64_t per_cell = 256);
 
   // Copies the weights (and buffers) of `other`, which must have the same
   // schema and variant (for resuming); CheckpointError otherwise.

@@ -109,14 +109,32 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
   return set;
 }
 
-DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema) {
+DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
+                                 const FeatureNormalization* normalization) {
   std::vector<int64_t> cells;
   std::vector<double> durations;
+  std::set<std::string> participants;
   for (const SynthesisTrial* t : trials) {
     cells.push_back(schema.cell_index(schema.labels_of(t->labels)));
     durations.push_back(t->duration_s);
+    participants.insert(t->labels.participant);
   }
-  return DurationModel::fit(cells, durations, schema.cell_count());
+  DurationModel model = DurationModel::fit(cells, durations, schema.cell_count());
+  if (!normalization || participants.size() < 2) return model;
+  std::vector<FeatureMatrix> normalised;
+  normalised.reserve(trials.size());
+  for (const SynthesisTrial* t : trials) {
+    normalised.push_back(normalization->applied(t->features));
+    if (normalised.back().size() != kDurationMotionValues) {
+      throw std::invalid_argument("fit_duration_model: trial features are not 32 x 48");
+    }
+  }
+  std::vector<DurationRegressionSample> samples;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    samples.push_back({normalised[i].data(), cells[i], durations[i], trials[i]->labels.participant});
+  }
+  model.set_motion_term(fit_duration_regression(samples, schema.cell_count()));
+  return model;
 }
 
 namespace {

@@ -113,7 +113,11 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
                                       FeatureNormalization& normalization);
 
 // The per-cell log-normal duration model of the (genuine) training trials.
-DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema);
+// With `normalization` (the model's), also its motion term
+// (duration_regression.h), cross-validated over the trials' participants
+// (left inactive with fewer than two participants).
+DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
+                                 const FeatureNormalization* normalization = nullptr);
 
 struct GanTrainingOptions {
   int epochs = 200;

@@ -2,7 +2,7 @@
 # End-to-end check of motion-lab as users run it: synthesise a small corpus,
 # inspect a trial, train a classifier for one epoch, evaluate it with --json;
 # train a generator for two critic steps, evaluate it, publish it with a new
-# default truncation.
+# default truncation and refitted durations.
 # Fails on any non-zero exit or missing JSON key.
 #   tests/tools/motion_lab_smoke.sh MOTION_LAB_BINARY
 set -euo pipefail
@@ -33,7 +33,7 @@ grep -q '"task":"balance"' <<<"$eval_json"
 test -s "$dir/gen/1/model.ckpt"
 gen_json=$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 --recognizer-epochs 1 \
   --recognizer-augment 1 --truncation 0.5 --json 2>/dev/null)
-for key in fid_train fid_test accuracy diversity multimodality impossible_rate real; do
+for key in fid_train fid_test accuracy diversity multimodality impossible_rate real durations heldout_rmse_log; do
   grep -q "\"$key\"" <<<"$gen_json" || { echo "eval generator --json lacks $key: $gen_json" >&2; exit 1; }
 done
 grep -q '"truncation":0.5' <<<"$gen_json" || { echo "eval generator ignored --truncation: $gen_json" >&2; exit 1; }
@@ -42,8 +42,14 @@ if "$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --truncation 0.
   exit 1
 fi
 grep -q -- "--truncation: must be 0 (no truncation) or in \[0.1, 10\]" "$dir/err"
-"$lab" publish generator --model "$dir/gen" --out "$dir/gen" --truncation 0.5 --data "$dir/corpus" --count 12 \
-  --recognizer-epochs 1 --recognizer-augment 1 >/dev/null 2>&1
+if "$lab" publish generator --model "$dir/gen" --out "$dir/gen" --data "$dir/corpus" >/dev/null 2>"$dir/err"; then
+  echo "publish generator without a change succeeded" >&2
+  exit 1
+fi
+grep -q "nothing to change" "$dir/err"
+"$lab" publish generator --model "$dir/gen" --out "$dir/gen" --truncation 0.5 --refit-durations --data "$dir/corpus" \
+  --count 12 --recognizer-epochs 1 --recognizer-augment 1 >/dev/null 2>&1
+grep -q "durations refitted on" "$dir/gen/2/training.log"
 test -s "$dir/gen/2/model.ckpt"
 grep -q '"truncation": 0.5' "$dir/gen/2/evaluation.json"
 grep -q "default truncation 0 (none) -> 0.5" "$dir/gen/2/training.log"

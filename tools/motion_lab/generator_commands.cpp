@@ -65,6 +65,8 @@ json set_json(const MotionSetMetrics& m) {
 // Provenance keys of the numbers `publish generator` measured (ListModels
 // shows them as metrics).
 constexpr const char* kEvaluationProvenancePrefix = "eval_";
+// Seed of the generated motions the duration motion term is centred on.
+constexpr uint64_t kDurationCalibrationSeed = 20261214;
 
 std::string format_truncation(double t) {
   std::ostringstream out;
@@ -83,16 +85,26 @@ void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
       ->capture_default_str();
 }
 
-// The generator evaluation on `source`'s corpus, split as the model was
-// trained (its held-out participants), as one JSON object.
-json evaluation_json(const GeneratorModel& model, const std::string& path, const CorpusSource& source,
-                     const GeneratorEvaluationOptions& e) {
-  const std::vector<Trial> trials = source.load();
-  const SynthesisCorpus corpus = prepare(trials);
+// `source`'s corpus, split as `model` was trained (its held-out participants).
+struct ModelCorpus {
+  SynthesisCorpus corpus;
+  SynthesisSplit split;  // points into corpus: keep the ModelCorpus alive while it is used
+};
+std::unique_ptr<ModelCorpus> corpus_of(const GeneratorModel& model, const CorpusSource& source) {
+  auto c = std::make_unique<ModelCorpus>();
+  c->corpus = prepare(source.load());
   const auto held = model.provenance.find("held_out_participants");
-  const SynthesisSplit split =
-      split_synthesis_corpus(corpus, held == model.provenance.end() ? std::vector<std::string>{}
-                                                                    : split_commas(held->second, EmptyItems::kSkip));
+  c->split =
+      split_synthesis_corpus(c->corpus, held == model.provenance.end() ? std::vector<std::string>{}
+                                                                       : split_commas(held->second, EmptyItems::kSkip));
+  return c;
+}
+
+// The generator evaluation on that split, as one JSON object.
+json evaluation_json(const GeneratorModel& model, const std::string& path, const CorpusSource& source,
+                     const ModelCorpus& data, const GeneratorEvaluationOptions& e) {
+  const SynthesisCorpus& corpus = data.corpus;
+  const SynthesisSplit& split = data.split;
   ProgressBar bar("train recognizer");
   const GeneratorEvaluation r = evaluate_generator(model, split, e, [&bar](const TrainingProgress& p) {
     bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));
@@ -111,6 +123,22 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   out["recognizer_classes"] = r.recognizer_classes;
   out["recognizer_train_accuracy"] = number(r.recognizer_train_accuracy);
   out["rejected_trials"] = corpus.rejected.size();
+  const DurationMetrics& d = r.durations;
+  json durations;
+  durations["model"] = d.motion_term ? "cell log-normal + motion term" : "cell log-normal";
+  durations["heldout_rmse_log"] = number(d.rmse_log);
+  durations["heldout_rmse_log_cell_only"] = number(d.rmse_log_cell_only);
+  durations["generated_mean_s"] = number(d.generated_mean_s);
+  durations["generated_std_log"] = number(d.generated_std_log);
+  durations["real_mean_s"] = number(d.real_mean_s);
+  durations["real_std_log"] = number(d.real_std_log);
+  const DurationRegression& term = model.durations.motion_term();
+  if (term.active()) {
+    durations["cv_rmse_log"] = term.cv_rmse_log;
+    durations["cv_rmse_log_cell_only"] = term.cv_rmse_log_cell_only;
+    durations["lambda"] = term.lambda;
+  }
+  out["durations"] = durations;
   return out;
 }
 
@@ -223,7 +251,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     augmentation.copies = o->augment_factor;
     const GanTrainingSet data =
         build_gan_training_set(split.train, schema, augmentation, derive_seed(o->seed, 1), model.normalization);
-    model.durations = fit_duration_model(split.train, schema);
+    model.durations = fit_duration_model(split.train, schema, &model.normalization);
 
     GanTrainingOptions t;
     t.epochs = o->epochs;
@@ -304,6 +332,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
           << e.metrics.at("mismatch_gap") << "," << e.metrics.at("aux_loss_real") << ","
           << e.metrics.at("aux_accuracy_fake") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
     }
+    model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // on the trained generator
     const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
     p["epochs_run"] = std::to_string(r.epochs_run);
     if (interrupt.interrupted()) {
@@ -369,7 +398,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const std::string path = resolve_model_path(*model_path);
     const GeneratorModel model = GeneratorModel::load(path);
     check_truncation(e->truncation.value_or(model.default_truncation), "--truncation");
-    const json out = evaluation_json(model, path, *source, *e);
+    const json out = evaluation_json(model, path, *source, *corpus_of(model, *source), *e);
     std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
   });
 }
@@ -380,7 +409,8 @@ void add_publish_generator_command(CLI::App& publish) {
     CorpusSource source;
     std::string model;
     std::string out;
-    double truncation = 0;
+    std::optional<double> truncation;  // unset: keep the model's
+    bool refit_durations = false;
     bool evaluate = true;
     GeneratorEvaluationOptions evaluation;
     int threads = 0;
@@ -389,31 +419,61 @@ void add_publish_generator_command(CLI::App& publish) {
   CLI::App* cmd = publish.add_subcommand(
       "generator",
       "publish a trained generator as the next version of a model folder with a new default latent truncation "
-      "(no retraining), measured by the generator evaluation and carrying its numbers");
+      "and/or a refitted duration model (no retraining of the networks), measured by the generator evaluation "
+      "and carrying its numbers");
   o->source.add_options(*cmd);
   cmd->add_option("--model", o->model, "the trained generator: a checkpoint file or a model folder (its latest)")
       ->required();
   cmd->add_option("--out", o->out, "the model folder that gets the next version")->required();
   cmd->add_option("--truncation", o->truncation,
-                  "the default latent truncation the new version serves with: 0 (none) or 0.1-10")
-      ->required()
+                  "the default latent truncation the new version serves with: 0 (none) or 0.1-10 (default: "
+                  "the model's)")
       ->check(CLI::Number);
+  cmd->add_flag("--refit-durations", o->refit_durations,
+                "refit the duration model on the model's training split, with its motion term "
+                "(duration_regression.h)");
   cmd->add_flag("!--no-eval", o->evaluate, "skip the evaluation (the version then carries no measured numbers)");
   add_evaluation_options(*cmd, o->evaluation);
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   cmd->callback([o, cmd] {
     if (o->threads > 0) set_num_threads(o->threads);
-    check_truncation(o->truncation, "--truncation");
+    if (o->truncation) check_truncation(*o->truncation, "--truncation");
+    if (!o->truncation && !o->refit_durations) {
+      throw CLI::ValidationError("publish generator", "nothing to change: give --truncation and/or --refit-durations");
+    }
     const std::string path = resolve_model_path(o->model);
     GeneratorModel model = GeneratorModel::load(path);
     const double previous = model.default_truncation;
-    model.default_truncation = o->truncation;
+    model.default_truncation = o->truncation.value_or(previous);
     for (auto it = model.provenance.begin(); it != model.provenance.end();) {
       it = it->first.rfind(kEvaluationProvenancePrefix, 0) == 0 ? model.provenance.erase(it) : std::next(it);
     }
+    std::vector<std::string> changes;
+    if (o->truncation) {
+      changes.push_back("default truncation " + format_truncation(previous) + " -> " +
+                        format_truncation(*o->truncation));
+    }
+    std::unique_ptr<ModelCorpus> data;
+    if (o->refit_durations || o->evaluate) data = corpus_of(model, o->source);
+    if (o->refit_durations) {
+      model.durations = fit_duration_model(data->split.train, model.schema(), &model.normalization);
+      model.calibrate_duration_motion_term(kDurationCalibrationSeed);
+      const DurationRegression& term = model.durations.motion_term();
+      std::ostringstream change;
+      change << "durations refitted on " << data->split.train.size() << " training trials: motion term "
+             << (term.active() ? "active" : "inactive") << " (cross-validated log-duration RMSE " << term.cv_rmse_log
+             << " against " << term.cv_rmse_log_cell_only << " for the cell means alone, " << term.folds
+             << " participant folds)";
+      changes.push_back(change.str());
+      model.provenance["duration_model"] =
+          term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
+                        : "lognormal per condition cell, fitted on the training trials";
+    }
+    if (o->truncation && !o->refit_durations) {
+      model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // it depends on the truncation
+    }
     model.provenance["derived_from"] = path;
-    model.provenance["derived_change"] =
-        "default truncation " + format_truncation(previous) + " -> " + format_truncation(o->truncation);
+    model.provenance["derived_change"] = join_list(changes, "; ");
     model.provenance["published_at"] = now_utc();
 
     std::vector<std::pair<std::string, std::string>> files;
@@ -423,11 +483,11 @@ void add_publish_generator_command(CLI::App& publish) {
       if (opt->count() > 0 && opt->get_name() != "--help")
         log << " " << opt->get_name() << "=" << opt->as<std::string>();
     }
-    log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema, normalisation and duration "
-        << "model unchanged)\n";
+    log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema and normalisation unchanged"
+        << (o->refit_durations ? "" : ", and the duration model") << ")\n";
     if (o->evaluate) {
       o->evaluation.truncation = std::nullopt;  // the new default
-      const json evaluation = evaluation_json(model, path, o->source, o->evaluation);
+      const json evaluation = evaluation_json(model, path, o->source, *data, o->evaluation);
       for (const char* key : {"fid_train", "fid_test", "accuracy", "diversity", "multimodality", "impossible_rate"}) {
         if (!evaluation[key].is_null()) {
           model.provenance[std::string(kEvaluationProvenancePrefix) + key] = evaluation[key].dump();
@@ -453,7 +513,8 @@ void add_publish_generator_command(CLI::App& publish) {
     json summary;
     summary["model"] = o->out + "/" + std::to_string(version) + "/" + kModelFileName;
     summary["derived_from"] = path;
-    summary["truncation"] = o->truncation;
+    summary["truncation"] = model.default_truncation;
+    summary["changes"] = changes;
     std::cout << summary.dump() << "\n";
   });
 }
