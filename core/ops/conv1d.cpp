@@ -53,6 +53,38 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
   });
 }
 
+// The transpose of im2col, one contiguous patch per output position:
+// rows[b*T_out + t, (c*K + k)] = x[b, c, t*s + k*d - p]  (for gemm_nt_narrow).
+template <typename T>
+void im2row(const T* x, const ConvGeometry& g, T* rows) {
+  const int64_t patch = g.patch(), kernel = g.kernel, dilation = g.options.dilation;
+  for (int64_t b = 0; b < g.batch; ++b) {
+    for (int64_t t = 0; t < g.out_length; ++t) {
+      T* out = rows + (b * g.out_length + t) * patch;
+      const int64_t first = t * g.options.stride - g.options.padding;  // input index of k = 0
+      const bool inside = first >= 0 && first + (kernel - 1) * dilation < g.in_length;
+      const T* src = x + b * g.in_channels * g.in_length + first;
+      for (int64_t c = 0; c < g.in_channels; ++c, src += g.in_length, out += kernel) {
+        if (inside) {  // most positions: no bounds to check
+          for (int64_t k = 0; k < kernel; ++k) out[k] = src[k * dilation];
+        } else {
+          for (int64_t k = 0; k < kernel; ++k) {
+            const int64_t i = first + k * dilation;
+            out[k] = (i >= 0 && i < g.in_length) ? src[k * dilation] : T(0);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Up to this many output columns (batch x output length), with patches of at
+// least kNarrowConvPatch values, the forward pass uses im2row +
+// gemm_nt_narrow instead of im2col + gemm (measured: the generator's three
+// convolutions at batch 1; the classifier's short patches stay faster with gemm).
+constexpr int64_t kNarrowConvColumns = 32;
+constexpr int64_t kNarrowConvPatch = 256;
+
 // gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
 template <typename T>
 void col2im(const T* cols, const ConvGeometry& g, T* x) {
@@ -113,10 +145,16 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
                                 std::to_string(w.size(1)));
   }
   const ConvGeometry g = geometry(x.size(0), x.size(1), w.size(0), w.size(2), x.size(2), options);
-  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
-  im2col(x.data(), g, cols.data());
   Tensor<T> y2 = Tensor<T>::empty({g.out_channels, g.columns()});
-  gemm<T>(w.data(), g.out_channels, g.patch(), false, cols.data(), g.patch(), g.columns(), false, y2.data(), false);
+  if (g.columns() <= kNarrowConvColumns && g.patch() >= kNarrowConvPatch) {
+    Tensor<T> rows = Tensor<T>::empty({g.columns(), g.patch()});
+    im2row(x.data(), g, rows.data());
+    gemm_nt_narrow<T>(w.data(), g.out_channels, g.patch(), rows.data(), g.columns(), y2.data());
+  } else {
+    Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+    im2col(x.data(), g, cols.data());
+    gemm<T>(w.data(), g.out_channels, g.patch(), false, cols.data(), g.patch(), g.columns(), false, y2.data(), false);
+  }
   Tensor<T> y = Tensor<T>::empty({g.batch, g.out_channels, g.out_length});
   channel_major_to_batch_major(y2.data(), g.batch, g.out_channels, g.out_length, y.data());
   const int64_t in_length = g.in_length, kernel = g.kernel;

@@ -83,5 +83,32 @@ INSTANTIATE_TEST_SUITE_P(StridePaddingDilation, Conv1dGradcheck,
                                            Conv1dCase{2, 1, 1, 9, 3}, Conv1dCase{1, 2, 2, 10, 3},
                                            Conv1dCase{2, 2, 2, 11, 3}, Conv1dCase{1, 0, 1, 6, 1}));
 
+// Short outputs with long patches take im2row + gemm_nt_narrow (the
+// generator's convolutions at batch 1); the rest im2col + gemm. The two must
+// agree, and the narrow one must differentiate like the other.
+TEST(Conv1dTest, NarrowPathAgreesWithTheWidePathAndPassesGradcheck) {
+  for (const Conv1dOptions o : {Conv1dOptions{1, 2, 1}, Conv1dOptions{2, 1, 1}, Conv1dOptions{1, 4, 2}}) {
+    std::mt19937_64 rng(31);
+    const TensorD x = random_uniform({1, 64, 8}, rng);  // patch 64 x 5 = 320, <= 8 output columns: narrow
+    const TensorD w = random_uniform({6, 64, 5}, rng);
+    const TensorD narrow = conv1d(x, w, o);
+    // The same input five times over: 5 x out_length columns, the wide path.
+    std::vector<double> stacked;
+    for (int copy = 0; copy < 5; ++copy) stacked.insert(stacked.end(), x.data(), x.data() + x.numel());
+    const TensorD wide = conv1d(TensorD::from_vector({5, 64, 8}, stacked), w, o);
+    ASSERT_EQ(narrow.shape(), (Shape{1, 6, conv1d_output_length(8, 5, o)}));
+    for (int64_t copy = 0; copy < 5; ++copy) {
+      for (int64_t i = 0; i < narrow.numel(); ++i) {
+        ASSERT_NEAR(narrow.data()[i], wide.data()[copy * narrow.numel() + i], 1e-12) << "copy " << copy << " i " << i;
+      }
+    }
+  }
+  std::mt19937_64 rng(32);
+  const TensorD x = random_uniform({1, 52, 6}, rng);  // patch 260
+  const TensorD w = random_uniform({3, 52, 5}, rng);
+  const Conv1dOptions o{1, 2, 1};
+  EXPECT_TRUE(gradients_are_correct([o](const Inputs& in) { return conv1d(in[0], in[1], o); }, {x, w}));
+}
+
 }  // namespace
 }  // namespace motion

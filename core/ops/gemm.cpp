@@ -17,7 +17,72 @@ int64_t min_rows_per_chunk(int64_t k, int64_t n) {
   return std::max<int64_t>(1, kMinFlops / std::max<int64_t>(1, flops_per_row));
 }
 
+// One R x C block of C = A Bt^T: lanes of one SIMD register accumulate
+// along k, then a horizontal sum and the scalar tail. Every instantiation does
+// the same operations per output, in the same order.
+template <typename T, int R, int C>
+void narrow_block(const T* a, int64_t k, const T* bt, int64_t n, T* c) {
+  constexpr int kLanes = 64 / static_cast<int>(sizeof(T));  // one AVX-512 register
+  using Lanes = Eigen::Array<T, kLanes, 1>;
+  using LanesMap = Eigen::Map<const Lanes>;
+  Lanes acc[R][C];
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) acc[i][j].setZero();
+  int64_t p = 0;
+  for (; p + kLanes <= k; p += kLanes) {
+    Lanes x[C];
+    for (int j = 0; j < C; ++j) x[j] = LanesMap(bt + j * k + p);
+    for (int i = 0; i < R; ++i) {
+      const Lanes w = LanesMap(a + i * k + p);
+      for (int j = 0; j < C; ++j) acc[i][j] += w * x[j];
+    }
+  }
+  for (int i = 0; i < R; ++i) {
+    for (int j = 0; j < C; ++j) {
+      // The lanes summed in index order (a plain loop: GCC 12 warns about its own AVX-512 reduction of doubles).
+      alignas(64) T lanes[kLanes];
+      Eigen::Map<Lanes, Eigen::Aligned64> view(lanes);
+      view = acc[i][j];
+      T s = 0;
+      for (int lane = 0; lane < kLanes; ++lane) s += lanes[lane];
+      for (int64_t q = p; q < k; ++q) s += a[i * k + q] * bt[j * k + q];
+      c[i * n + j] = s;
+    }
+  }
+}
+
+constexpr int kNarrowRows = 4, kNarrowColumns = 8;
+
+// Rows [row, row + R) of C: whole column blocks, then the remaining columns one by one.
+template <typename T, int R>
+void narrow_rows(const T* a, int64_t k, const T* bt, int64_t n, T* c) {
+  int64_t j = 0;
+  for (; j + kNarrowColumns <= n; j += kNarrowColumns) narrow_block<T, R, kNarrowColumns>(a, k, bt + j * k, n, c + j);
+  for (; j < n; ++j) narrow_block<T, R, 1>(a, k, bt + j * k, n, c + j);
+}
+
 }  // namespace
+
+template <typename T>
+void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T* c) {
+  const int64_t blocks = (m + kNarrowRows - 1) / kNarrowRows;
+  // A narrow product is a few MFLOP: splitting it costs more in wake-ups than it saves (measured at batch 1).
+  constexpr int64_t kMinFlopsPerChunk = 16'000'000;
+  const int64_t min_blocks = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n * kNarrowRows));
+  parallel_for(blocks, min_blocks, [&](int64_t begin, int64_t end) {
+    for (int64_t block = begin; block < end; ++block) {
+      const int64_t row = block * kNarrowRows;
+      if (row + kNarrowRows <= m) {
+        narrow_rows<T, kNarrowRows>(a + row * k, k, bt, n, c + row * n);
+      } else {
+        for (int64_t r = row; r < m; ++r) narrow_rows<T, 1>(a + r * k, k, bt, n, c + r * n);
+      }
+    }
+  });
+}
+
+template void gemm_nt_narrow<float>(const float*, int64_t, int64_t, const float*, int64_t, float*);
+template void gemm_nt_narrow<double>(const double*, int64_t, int64_t, const double*, int64_t, double*);
 
 template <typename T>
 void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T* b, int64_t b_rows, int64_t b_cols,

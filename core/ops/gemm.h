@@ -13,4 +13,15 @@ template <typename T>
 void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T* b, int64_t b_rows, int64_t b_cols,
           bool transpose_b, T* c, bool accumulate);
 
+// C (m x n, row-major) = A Bt^T with A (m x k) and Bt (n x k) both row-major:
+// every output is a dot product of two contiguous rows along k. For narrow
+// products (n up to a few dozen: a convolution over one short sequence, with
+// Bt its im2row patches), where it is about twice as fast as gemm() on this
+// machine's AVX-512: A (the weights, up to megabytes) is streamed once and
+// never packed, and each step of 16 lanes does 32 FMAs for 12 loads.
+// Register blocks of 4 rows x 8 columns, fixed by m and n alone (threads
+// take whole blocks), so every value is the same whatever the thread count.
+template <typename T>
+void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T* c);
+
 }  // namespace motion
