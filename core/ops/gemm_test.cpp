@@ -31,7 +31,8 @@ void expect_matches_reference(int64_t m, int64_t k, int64_t n, double tolerance)
   for (int64_t i = 0; i < m; ++i) {
     for (int64_t j = 0; j < n; ++j) {
       double reference = 0;
-      for (int64_t p = 0; p < k; ++p) reference += static_cast<double>(a[i * k + p]) * static_cast<double>(bt[j * k + p]);
+      for (int64_t p = 0; p < k; ++p)
+        reference += static_cast<double>(a[i * k + p]) * static_cast<double>(bt[j * k + p]);
       ASSERT_NEAR(c[i * n + j], reference, tolerance * (1 + std::abs(reference)))
           << "m " << m << " k " << k << " n " << n << " at (" << i << ", " << j << ")";
     }
