@@ -360,6 +360,16 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
     r.fid_train = r.fid_test = r.accuracy = r.diversity = r.multimodality = kNaN;
   }
 
+  {
+    std::vector<int64_t> cells;
+    for (const SynthesisTrial* t : split.train) {
+      cells.push_back(rec_schema.cell_index(rec_schema.labels_of(t->labels)));
+    }
+    e.real_train_diversity = feature_diversity(train_features, options.diversity_pairs, derive_seed(options.seed, 8));
+    e.real_train_multimodality =
+        feature_multimodality(train_features, cells, options.multimodality_pairs, derive_seed(options.seed, 9));
+  }
+
   DurationMetrics& d = e.durations;
   d.motion_term = model.durations.motion_term().active();
   std::vector<double> generated_log;

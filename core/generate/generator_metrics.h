@@ -146,6 +146,9 @@ struct DurationMetrics {
 
 struct GeneratorEvaluation {
   MotionSetMetrics generated, real;
+  // Diversity and multimodality of the real training motions (the set the
+  // generator learned; many more people than the held-out set), the same way.
+  double real_train_diversity = 0, real_train_multimodality = 0;
   DurationMetrics durations;
   double recognizer_train_accuracy = 0;
   std::vector<std::string> recognizer_classes;

@@ -33,7 +33,7 @@ grep -q '"task":"balance"' <<<"$eval_json"
 test -s "$dir/gen/1/model.ckpt"
 gen_json=$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 --recognizer-epochs 1 \
   --recognizer-augment 1 --truncation 0.5 --json 2>/dev/null)
-for key in fid_train fid_test accuracy diversity multimodality impossible_rate real durations heldout_rmse_log; do
+for key in fid_train fid_test accuracy diversity multimodality impossible_rate real real_train durations heldout_rmse_log; do
   grep -q "\"$key\"" <<<"$gen_json" || { echo "eval generator --json lacks $key: $gen_json" >&2; exit 1; }
 done
 grep -q '"truncation":0.5' <<<"$gen_json" || { echo "eval generator ignored --truncation: $gen_json" >&2; exit 1; }

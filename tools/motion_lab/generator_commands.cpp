@@ -112,6 +112,9 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   bar.finish("recognizer training accuracy " + std::to_string(r.recognizer_train_accuracy));
   json out = set_json(r.generated);
   out["real"] = set_json(r.real);
+  out["real_train"] = {{"n", r.train_trials},
+                       {"diversity", number(r.real_train_diversity)},
+                       {"multimodality", number(r.real_train_multimodality)}};
   out["model"] = path;
   out["variant"] = to_string(model.variant());
   out["truncation"] = e.truncation.value_or(model.default_truncation);
