@@ -25,6 +25,27 @@
 // is the regression's out-of-fold residual) while each cell's mean stays the
 // real one. Metadata duration.motion.* (absent: the cell model alone, as in
 // older checkpoints).
+//
+// Determinism. generate() draws every random number from its own
+// std::mt19937_64 seeded with the caller's seed, through the raw 64-bit
+// output (uniform01 of random_draws.h and Box-Muller), never from
+// implementation-defined std:: distributions: motion i of a call uses
+// mt19937_64(derive_seed(seed, i)), z_dim normals for z and then one normal
+// for the duration (so motion i's random numbers do not depend on count; its
+// positions agree only to float rounding, since the GEMM's blocking follows
+// the batch size, and so does its duration when a motion term reads those
+// positions; without one the duration is exact). The network runs in fixed
+// chunks of 64 motions. Same model, labels, seed, count, truncation (and
+// build and thread count) -> bit-identical motions.
+//
+// Truncation (the "truncation trick" of BigGAN, Brock et al. 2019). With a
+// threshold t > 0 every z component is a standard normal truncated to
+// [-t, t]: a draw outside is discarded and drawn again from the same stream
+// (so the number of raw draws, and the duration's normal after them, depend
+// on t). Smaller t trades variety within a label for motions closer to the
+// label's typical one; t = 0 samples the plain normal. The model stores a
+// default (metadata generator.truncation, chosen when the model is
+// published, 0 when absent); a caller may override it per call.
 #pragma once
 
 #include <cstdint>
