@@ -317,8 +317,8 @@ std::vector<GeneratedMotion> GeneratorModel::generate_each(const std::vector<Con
 std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& labels,
                                                            const std::vector<uint64_t>& seeds, double output_rate_hz,
                                                            std::optional<double> truncation) const {
-  const double t = truncation.value_or(default_truncation);
-  check_truncation(t, "generate: truncation");
+  const double threshold = truncation.value_or(default_truncation);
+  check_truncation(threshold, "generate: truncation");
   if (normalization.features() != kFeatureCount) {
     throw std::logic_error("generate: the model has no normalisation statistics (untrained)");
   }
@@ -329,43 +329,22 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
   }
   NoGradGuard no_grad;
   const int64_t n = static_cast<int64_t>(labels.size());
-  const int64_t zd = z_dim(), cd = schema_.dim();
   std::vector<GeneratedMotion> out;
   out.reserve(labels.size());
   for (int64_t begin = 0; begin < n; begin += kGenerateChunk) {
     const int64_t b = std::min(kGenerateChunk, n - begin);
-    TensorF z = TensorF::empty({b, zd});
-    TensorF y = cd > 0 ? TensorF::empty({b, cd}) : TensorF();
-    std::vector<double> duration(static_cast<std::size_t>(b)), normals(static_cast<std::size_t>(b));
-    std::vector<int64_t> cells(static_cast<std::size_t>(b));
-    for (int64_t i = 0; i < b; ++i) {
-      const auto k = static_cast<std::size_t>(begin + i);
-      Rng rng(seeds[k]);
-      const std::vector<float> latent = draw_latent(rng, zd, t);
-      std::copy(latent.begin(), latent.end(), z.data() + i * zd);
-      const double normal = standard_normal(rng);
-      if (cd > 0) {
-        const std::vector<float> c = schema_.encode(labels[k]);
-        std::copy(c.begin(), c.end(), y.data() + i * cd);
-      }
-      cells[static_cast<std::size_t>(i)] = schema_.cell_index(labels[k]);
-      normals[static_cast<std::size_t>(i)] = normal;
-    }
-    const TensorF x = generator_->forward(z, y);
+    std::vector<double> normals;
+    const TensorF x = forward_chunk(labels, seeds, begin, b, threshold, normals);
     const int64_t frames = x.shape()[1];
     for (int64_t i = 0; i < b; ++i) {
-      // The duration follows the motion (normalised, before it is undone) when the model has a motion term.
-      const auto u = static_cast<std::size_t>(i);
-      duration[u] = durations.sample(
-          cells[u], normals[u],
-          frames * kFeatureCount == kDurationMotionValues ? x.data() + i * frames * kFeatureCount : nullptr);
-    }
-    for (int64_t i = 0; i < b; ++i) {
-      FeatureMatrix f(frames, kFeatureCount);
-      std::copy_n(x.data() + i * frames * kFeatureCount, frames * kFeatureCount, f.data());
-      normalization.invert(f);
-      const double d = duration[static_cast<std::size_t>(i)];
       const auto k = static_cast<std::size_t>(begin + i);
+      const float* motion = x.data() + i * frames * kFeatureCount;
+      // The duration follows the motion (normalised, before it is undone) when the model has a motion term.
+      const double d = durations.sample(schema_.cell_index(labels[k]), normals[static_cast<std::size_t>(i)],
+                                        frames * kFeatureCount == kDurationMotionValues ? motion : nullptr);
+      FeatureMatrix f(frames, kFeatureCount);
+      std::copy_n(motion, frames * kFeatureCount, f.data());
+      normalization.invert(f);
       Trial t = from_feature_matrix(f, static_cast<double>(frames - 1) / d, "generated-" + std::to_string(k));
       for (const auto& [field, value] : labels[k]) trial_label(t.labels, field) = value;
       if (output_rate_hz > 0) {
@@ -383,28 +362,46 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
   return out;
 }
 
+TensorF GeneratorModel::forward_chunk(const std::vector<ConditionLabels>& labels, const std::vector<uint64_t>& seeds,
+                                      int64_t begin, int64_t count, double truncation,
+                                      std::vector<double>& duration_normals) const {
+  const int64_t zd = z_dim(), cd = schema_.dim();
+  TensorF z = TensorF::empty({count, zd});
+  TensorF y = cd > 0 ? TensorF::empty({count, cd}) : TensorF();
+  duration_normals.assign(static_cast<std::size_t>(count), 0.0);
+  for (int64_t i = 0; i < count; ++i) {
+    const auto k = static_cast<std::size_t>(begin + i);
+    Rng rng(seeds[k]);
+    const std::vector<float> latent = draw_latent(rng, zd, truncation);
+    std::copy(latent.begin(), latent.end(), z.data() + i * zd);
+    duration_normals[static_cast<std::size_t>(i)] = standard_normal(rng);
+    if (cd > 0) {
+      const std::vector<float> c = schema_.encode(labels[k]);
+      std::copy(c.begin(), c.end(), y.data() + i * cd);
+    }
+  }
+  return generator_->forward(z, y);
+}
+
 void GeneratorModel::calibrate_duration_motion_term(uint64_t seed, int64_t per_cell) {
   DurationRegression term = durations.motion_term();
   if (!term.active()) return;
   if (per_cell < 1) throw std::invalid_argument("calibrate_duration_motion_term: per_cell must be >= 1");
   check_truncation(default_truncation, "generator.truncation");
   NoGradGuard no_grad;
-  const int64_t zd = z_dim(), cd = schema_.dim();
   term.generated_offset_log.assign(static_cast<std::size_t>(schema_.cell_count()), 0.0);
   for (int64_t cell = 0; cell < schema_.cell_count(); ++cell) {
-    const std::vector<float> condition = cd > 0 ? schema_.encode(schema_.cell_labels(cell)) : std::vector<float>{};
+    // The motions generate(cell's labels, derive_seed(seed, cell), per_cell) would make.
+    const std::vector<ConditionLabels> labels(static_cast<std::size_t>(per_cell), schema_.cell_labels(cell));
+    std::vector<uint64_t> seeds;
+    for (int64_t i = 0; i < per_cell; ++i) {
+      seeds.push_back(derive_seed(derive_seed(seed, static_cast<uint64_t>(cell)), static_cast<uint64_t>(i)));
+    }
     double sum = 0;
     for (int64_t begin = 0; begin < per_cell; begin += kGenerateChunk) {
       const int64_t b = std::min(kGenerateChunk, per_cell - begin);
-      TensorF z = TensorF::empty({b, zd});
-      TensorF y = cd > 0 ? TensorF::empty({b, cd}) : TensorF();
-      for (int64_t i = 0; i < b; ++i) {
-        Rng rng(derive_seed(derive_seed(seed, static_cast<uint64_t>(cell)), static_cast<uint64_t>(begin + i)));
-        const std::vector<float> latent = draw_latent(rng, zd, default_truncation);
-        std::copy(latent.begin(), latent.end(), z.data() + i * zd);
-        if (cd > 0) std::copy(condition.begin(), condition.end(), y.data() + i * cd);
-      }
-      const TensorF x = generator_->forward(z, y);
+      std::vector<double> unused_normals;
+      const TensorF x = forward_chunk(labels, seeds, begin, b, default_truncation, unused_normals);
       const int64_t values = x.shape()[1] * x.shape()[2];
       if (values != kDurationMotionValues) throw std::logic_error("calibrate: the generator's motions are not 32 x 48");
       for (int64_t i = 0; i < b; ++i) sum += term.offset_log(x.data() + i * values);

@@ -185,6 +185,11 @@ class GeneratorModel {
   void load_weights(const GeneratorModel& other);
 
  private:
+  // The generator's normalised output (count, 32, 48) for motions [begin,
+  // begin + count) of labels/seeds: z from draw_latent on each motion's Rng,
+  // then that Rng's next normal into duration_normals.
+  TensorF forward_chunk(const std::vector<ConditionLabels>& labels, const std::vector<uint64_t>& seeds, int64_t begin,
+                        int64_t count, double truncation, std::vector<double>& duration_normals) const;
   std::vector<GeneratedMotion> generate_from(const std::vector<ConditionLabels>& labels,
                                              const std::vector<uint64_t>& seeds, double output_rate_hz,
                                              std::optional<double> truncation) const;
