@@ -1,7 +1,6 @@
 // motion-lab train classifier / eval classifier.
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -15,6 +14,7 @@
 #include "tools/motion_lab/corpus_source.h"
 #include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/run_log.h"
 
 namespace motion::lab {
 namespace {
@@ -128,13 +128,6 @@ TrainingCallback epoch_progress(ProgressBar& bar) {
   };
 }
 
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
 }  // namespace
 
 void add_classifier_commands(CLI::App& train, CLI::App& eval) {
@@ -165,12 +158,7 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
                                       std::to_string(options->epochs) + " epochs";
     }
     std::ostringstream log;
-    log << "# motion-lab train classifier\n# " << now_utc() << ", " << num_threads() << " threads\n";
-    log << "# options:";
-    for (const auto* opt : train_cmd->get_options()) {
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        log << " " << opt->get_name() << "=" << opt->as<std::string>();
-    }
+    log << run_log_header("train classifier", *train_cmd);
     log << "\n# corpus: " << options->source.describe() << ", " << corpus.trials.size() << " usable trials, "
         << corpus.rejected.size() << " rejected\n";
     log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";

@@ -2,7 +2,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,6 +19,7 @@
 #include "tools/motion_lab/corpus_source.h"
 #include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/run_log.h"
 
 namespace motion::lab {
 namespace {
@@ -27,13 +27,6 @@ namespace {
 using json = nlohmann::ordered_json;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 SynthesisCorpus prepare(const std::vector<Trial>& trials) {
   ProgressBar bar("preprocess");
@@ -294,11 +287,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     }
 
     std::ostringstream log;
-    log << "# motion-lab train generator\n# " << now_utc() << ", " << num_threads() << " threads\n# options:";
-    for (const auto* opt : cmd->get_options()) {
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        log << " " << opt->get_name() << "=" << opt->as<std::string>();
-    }
+    log << run_log_header("train generator", *cmd);
     log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
         << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
         << split.test.size() << " held out (" << join_list(split.held_out) << ")\n";
@@ -460,7 +449,6 @@ void add_publish_generator_command(CLI::App& publish) {
     if (o->refit_durations || o->evaluate) data = corpus_of(model, o->source);
     if (o->refit_durations) {
       model.durations = fit_duration_model(data->split.train, model.schema(), &model.normalization);
-      model.calibrate_duration_motion_term(kDurationCalibrationSeed);
       const DurationRegression& term = model.durations.motion_term();
       std::ostringstream change;
       change << "durations refitted on " << data->split.train.size() << " training trials: motion term "
@@ -472,20 +460,15 @@ void add_publish_generator_command(CLI::App& publish) {
           term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
                         : "lognormal per condition cell, fitted on the training trials";
     }
-    if (o->truncation && !o->refit_durations) {
-      model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // it depends on the truncation
-    }
+    // Centre a (new or kept) motion term on the generator's motions at the new default truncation.
+    model.calibrate_duration_motion_term(kDurationCalibrationSeed);
     model.provenance["derived_from"] = path;
     model.provenance["derived_change"] = join_list(changes, "; ");
     model.provenance["published_at"] = now_utc();
 
     std::vector<std::pair<std::string, std::string>> files;
     std::ostringstream log;
-    log << "# motion-lab publish generator\n# " << now_utc() << ", " << num_threads() << " threads\n# options:";
-    for (const auto* opt : cmd->get_options()) {
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        log << " " << opt->get_name() << "=" << opt->as<std::string>();
-    }
+    log << run_log_header("publish generator", *cmd);
     log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema and normalisation unchanged"
         << (o->refit_durations ? "" : ", and the duration model") << ")\n";
     if (o->evaluate) {
