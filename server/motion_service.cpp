@@ -466,6 +466,18 @@ grpc::Status MotionServiceImpl::train(grpc::ServerContext* context, const v1::Tr
 
 // ------------------------------------------------------------------ Models
 
+namespace {
+
+// A provenance value that is a number, as a metric; anything else is left out.
+void add_metric(v1::ModelInfo& info, const std::string& name, const std::string& value) {
+  try {
+    (*info.mutable_metrics())[name] = std::stod(value);
+  } catch (const std::exception&) {
+  }
+}
+
+}  // namespace
+
 grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest*,
                                            v1::ListModelsResponse* response) {
   return handle("ListModels", "unary", context, [&] {
@@ -483,12 +495,7 @@ grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v
         for (const auto& name : c.classes()) m->add_classes(name);
         for (const auto& [k, v] : c.provenance) {
           (*m->mutable_provenance())[k] = v;
-          if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") {
-            try {
-              (*m->mutable_metrics())[k] = std::stod(v);
-            } catch (const std::exception&) {
-            }
-          }
+          if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") add_metric(*m, k, v);
         }
       }
       if (s.generator) {
@@ -500,12 +507,7 @@ grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v
         for (const auto& [k, v] : s.generator->provenance()) {
           (*m->mutable_provenance())[k] = v;
           // The evaluation `motion-lab publish generator` stored (eval_fid_test, eval_real_accuracy, ...).
-          if (k.rfind("eval_", 0) == 0) {
-            try {
-              (*m->mutable_metrics())[k.substr(5)] = std::stod(v);
-            } catch (const std::exception&) {
-            }
-          }
+          if (k.rfind("eval_", 0) == 0) add_metric(*m, k.substr(5), v);
         }
       }
     }

@@ -21,10 +21,11 @@ struct Rows {
   std::vector<double> durations;
 };
 
-Rows rows_where(const std::vector<DurationRegressionSample>& samples, const std::string& group, bool in_group) {
+template <typename Keep>
+Rows rows_where(const std::vector<DurationRegressionSample>& samples, Keep keep) {
   Rows r;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if ((samples[i].group == group) != in_group) continue;
+    if (!keep(samples[i])) continue;
     r.index.push_back(i);
     r.cells.push_back(samples[i].cell);
     r.durations.push_back(samples[i].duration_s);
@@ -108,7 +109,8 @@ DurationRegression fit_duration_regression(const std::vector<DurationRegressionS
   VectorXd error_cell_only(n);
   Eigen::Index at = 0;
   for (const std::string& group : groups) {
-    const Rows train = rows_where(samples, group, false), test = rows_where(samples, group, true);
+    const Rows train = rows_where(samples, [&](const DurationRegressionSample& s) { return s.group != group; });
+    const Rows test = rows_where(samples, [&](const DurationRegressionSample& s) { return s.group == group; });
     const DurationModel cells = DurationModel::fit(train.cells, train.durations, cell_count);
     const VectorXd r = cell_residuals(train, cells);
     const double r_mean = r.mean();
@@ -150,12 +152,7 @@ DurationRegression fit_duration_regression(const std::vector<DurationRegressionS
   // Refit on every sample at the chosen lambda.
   fit.lambda = lambdas[static_cast<std::size_t>(best)];
   fit.residual_std_log = fit.cv_rmse_log;
-  Rows all;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    all.index.push_back(i);
-    all.cells.push_back(samples[i].cell);
-    all.durations.push_back(samples[i].duration_s);
-  }
+  const Rows all = rows_where(samples, [](const DurationRegressionSample&) { return true; });
   const DurationModel cells = DurationModel::fit(all.cells, all.durations, cell_count);
   const VectorXd r = cell_residuals(all, cells);
   const MatrixXd x = features_of(samples, all.index);

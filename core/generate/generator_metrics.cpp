@@ -274,9 +274,12 @@ double accuracy_of(const std::vector<int64_t>& predicted, const std::vector<int6
 
 namespace {
 
-// Mean (of exp(v) when `of_exp`, i.e. of the durations themselves) and the
-// population standard deviation of v.
-std::pair<double, double> mean_and_std(const std::vector<double>& v, bool of_exp) {
+// Of log-durations: the mean duration (of exp(v)) and the population
+// standard deviation of v.
+struct LogDurationStats {
+  double mean_s, std_log;
+};
+LogDurationStats log_duration_stats(const std::vector<double>& v) {
   double sum = 0, sum_exp = 0, sum_sq = 0;
   for (double x : v) {
     sum += x;
@@ -285,7 +288,7 @@ std::pair<double, double> mean_and_std(const std::vector<double>& v, bool of_exp
   }
   const auto n = static_cast<double>(v.size());
   const double mean = sum / n;
-  return {of_exp ? sum_exp / n : mean, std::sqrt(std::max(0.0, sum_sq / n - mean * mean))};
+  return {sum_exp / n, std::sqrt(std::max(0.0, sum_sq / n - mean * mean))};
 }
 
 }  // namespace
@@ -374,8 +377,9 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   d.motion_term = model.durations.motion_term().active();
   std::vector<double> generated_log;
   for (const auto& g : generated) generated_log.push_back(std::log(g.duration_s));
-  d.generated_mean_s = mean_and_std(generated_log, true).first;
-  d.generated_std_log = mean_and_std(generated_log, false).second;
+  const LogDurationStats generated_stats = log_duration_stats(generated_log);
+  d.generated_mean_s = generated_stats.mean_s;
+  d.generated_std_log = generated_stats.std_log;
   if (have_test) {
     std::vector<double> real_log;
     double squared = 0, squared_cell_only = 0;
@@ -390,8 +394,9 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
     const auto n = static_cast<double>(split.test.size());
     d.rmse_log = std::sqrt(squared / n);
     d.rmse_log_cell_only = std::sqrt(squared_cell_only / n);
-    d.real_mean_s = mean_and_std(real_log, true).first;
-    d.real_std_log = mean_and_std(real_log, false).second;
+    const LogDurationStats real_stats = log_duration_stats(real_log);
+    d.real_mean_s = real_stats.mean_s;
+    d.real_std_log = real_stats.std_log;
   } else {
     d.rmse_log = d.rmse_log_cell_only = d.real_mean_s = d.real_std_log = kNaN;
   }
