@@ -122,7 +122,7 @@ void BM_GeneratorStep(benchmark::State& state) {
 
 BENCHMARK(BM_GeneratorForward)
     ->ArgNames({"batch", "threads"})
-    ->ArgsProduct({{1, 64}, {1, 2}})
+    ->ArgsProduct({{1, 2, 4, 8, 64}, {1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClassifierForward)
     ->ArgNames({"batch", "threads"})

@@ -10,7 +10,8 @@
 //     train                streaming classifier training with a live progress bar (Ctrl-C cancels)
 //     models | reload      the served models; rescan the model root
 //     health               the standard gRPC health check
-//     bench                N concurrent workers for a duration: throughput, p50/p90/p99
+//     bench                N concurrent workers for a duration (closed loop, or open loop at --rate
+//                          calls/s) on classify, generate or health: throughput, p50/p90/p99
 //
 // Exit codes: 0 success, 1 internal / unknown error, 2 local input error (a
 // file that cannot be read or written), 3 server unreachable or deadline
@@ -36,6 +37,7 @@
 #include <sstream>
 #include <thread>
 
+#include "client/load_test.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
@@ -212,13 +214,6 @@ motion::Trial to_trial(const v1::Sequence& s) {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
-
-double percentile(std::vector<double>& v, double p) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 }  // namespace
 
@@ -560,12 +555,22 @@ int main(int argc, char** argv) {
   // ---- bench
   int workers = 4;
   double duration_s = 10;
+  double bench_rate = 0;
   std::string bench_method = "classify", bench_file;
   auto* bench = app.add_subcommand("bench", "load test: N concurrent workers for a duration");
   bench->add_option("--workers", workers, "concurrent workers")->check(CLI::Range(1, 1024))->capture_default_str();
   bench->add_option("--duration", duration_s, "seconds")->check(CLI::PositiveNumber)->capture_default_str();
-  bench->add_option("--method", bench_method, "classify or generate")
-      ->check(CLI::IsMember({"classify", "generate"}))
+  bench
+      ->add_option("--method", bench_method,
+                   "classify, generate, or health (the standard health check: the transport's own cost)")
+      ->check(CLI::IsMember({"classify", "generate", "health"}))
+      ->capture_default_str();
+  bench
+      ->add_option("--rate", bench_rate,
+                   "open loop: offer this many calls per second in all, spread over the workers, and time each "
+                   "call from its scheduled start when the server falls behind (0: closed loop, each worker "
+                   "sends as soon as its last call returns)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   bench->add_option("--file", bench_file, "trial to classify (default: a synthetic 10 s carry at 119.88 Hz)");
   bench->callback([&] {
@@ -589,54 +594,55 @@ int main(int argc, char** argv) {
     (*generate_request.mutable_labels())["weight"] = "heavy";
     (*generate_request.mutable_labels())["balance"] = "balanced";
     generate_request.set_count(1);
+    grpc::health::v1::HealthCheckRequest health_request;
+    motion::client::LoadTestOptions load;
+    load.workers = workers;
+    load.duration_s = duration_s;
+    load.rate_per_s = bench_rate;
     auto channel = common.channel();
-    std::mutex mutex;
-    std::vector<double> latencies;
-    std::map<std::string, int> errors;
-    const auto end =
-        std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<int64_t>(duration_s * 1e6));
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        // One channel per worker (separate connections), as independent clients.
-        auto stub = v1::MotionService::NewStub(w == 0 ? channel : common.channel());
-        std::vector<double> mine;
-        std::map<std::string, int> my_errors;
-        while (std::chrono::steady_clock::now() < end) {
-          grpc::ClientContext ctx;
-          common.prepare(ctx);
-          const auto t0 = std::chrono::steady_clock::now();
-          grpc::Status s;
-          if (bench_method == "classify") {
-            v1::ClassifyResponse r;
-            s = stub->Classify(&ctx, classify_request, &r);
-          } else {
-            v1::GenerateResponse r;
-            s = stub->Generate(&ctx, generate_request, &r);
-          }
-          const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-          if (s.ok()) {
-            mine.push_back(ms);
-          } else {
-            ++my_errors[code_text(s.error_code()) + std::string(": ") + s.error_message()];
-          }
-        }
-        std::lock_guard lock(mutex);
-        latencies.insert(latencies.end(), mine.begin(), mine.end());
-        for (const auto& [k, v] : my_errors) errors[k] += v;
-      });
-    }
-    for (auto& t : pool) t.join();
-    int failed = 0;
-    for (const auto& [k, v] : errors) failed += v;
-    std::printf("%s: %d workers, %.1f s: %zu ok, %d failed, %.1f req/s\n", bench_method.c_str(), workers, duration_s,
-                latencies.size(), failed, static_cast<double>(latencies.size()) / duration_s);
+    auto make_call = [&](int w) -> motion::client::LoadTestCall {
+      // One channel per worker (separate connections), as independent clients.
+      std::shared_ptr<grpc::Channel> mine = w == 0 ? channel : common.channel();
+      auto call = [&common](auto& stub, auto method, const auto& request, auto response) {
+        grpc::ClientContext ctx;
+        common.prepare(ctx);
+        const grpc::Status s = ((*stub).*method)(&ctx, request, &response);
+        return s.ok() ? std::string() : std::string(code_text(s.error_code())) + ": " + s.error_message();
+      };
+      if (bench_method == "health") {
+        auto stub = std::shared_ptr(grpc::health::v1::Health::NewStub(mine));
+        return [=, &health_request] {
+          return call(stub, &grpc::health::v1::Health::Stub::Check, health_request,
+                      grpc::health::v1::HealthCheckResponse());
+        };
+      }
+      auto stub = std::shared_ptr(v1::MotionService::NewStub(mine));
+      if (bench_method == "classify") {
+        return [=, &classify_request] {
+          return call(stub, &v1::MotionService::Stub::Classify, classify_request, v1::ClassifyResponse());
+        };
+      }
+      return [=, &generate_request] {
+        return call(stub, &v1::MotionService::Stub::Generate, generate_request, v1::GenerateResponse());
+      };
+    };
+    motion::client::LoadTestResult r = motion::client::run_load_test(load, make_call);
+    const int failed = r.failed();
+    std::vector<double>& latencies = r.latencies_ms;
+    std::printf("%s: %d workers, %s, %.1f s: %zu ok, %d failed, %.1f req/s\n", bench_method.c_str(), workers,
+                bench_rate > 0 ? ("open loop at " + std::to_string(static_cast<int64_t>(bench_rate)) + " /s").c_str()
+                               : "closed loop",
+                r.elapsed_s, latencies.size(), failed, static_cast<double>(latencies.size()) / r.elapsed_s);
     if (!latencies.empty()) {
-      std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(latencies, 0.5),
-                  percentile(latencies, 0.9), percentile(latencies, 0.99),
+      std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", motion::client::percentile(latencies, 0.5),
+                  motion::client::percentile(latencies, 0.9), motion::client::percentile(latencies, 0.99),
                   *std::max_element(latencies.begin(), latencies.end()));
     }
-    for (const auto& [k, v] : errors) std::printf("  %d x %s\n", v, k.c_str());
+    if (bench_rate > 0 && r.behind_schedule > 0) {
+      std::printf("  %lld calls sent more than 0.1 ms behind schedule (the server could not keep up)\n",
+                  static_cast<long long>(r.behind_schedule));
+    }
+    for (const auto& [k, v] : r.errors) std::printf("  %d x %s\n", v, k.c_str());
     if (latencies.empty()) result = failed ? kUnavailable : kInternal;
   });
 

@@ -82,6 +82,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0u, 65536u))
       ->capture_default_str()
       ->envname("MOTIOND_BUFFER_CACHE_MIB");
+  app.add_option("--request-workers", options.service.request_workers,
+                 "threads that run Classify and Generate from a bounded queue of --max-in-flight requests "
+                 "(0: as many as engine threads)")
+      ->envname("MOTIOND_REQUEST_WORKERS")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  app.add_flag("--inline-requests", options.service.inline_requests,
+               "run Classify and Generate on gRPC's own callback threads instead of the queue: no hand-off "
+               "(lower latency), but requests waiting for a thread are not bounded by --max-in-flight and "
+               "health checks wait behind the engine")
+      ->envname("MOTIOND_INLINE_REQUESTS");
   app.add_option("--max-in-flight", options.service.max_in_flight,
                  "requests handled at once; more get RESOURCE_EXHAUSTED")
       ->check(CLI::Range(1u, 10000u))

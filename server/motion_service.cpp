@@ -82,7 +82,7 @@ const std::vector<std::string>* vocabulary(const std::string& key) {
   return nullptr;
 }
 
-grpc::Status interrupted(grpc::ServerContext* context) {
+grpc::Status interrupted(grpc::ServerContextBase* context) {
   if (context->deadline() <= std::chrono::system_clock::now()) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded");
   }
@@ -99,12 +99,18 @@ std::map<std::string, std::string> preprocessing_key(const ClassificationPreproc
 
 MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<ModelRegistry> models,
                                      std::shared_ptr<ServerMetrics> metrics)
-    : options_(std::move(options)), models_(std::move(models)), metrics_(std::move(metrics)) {}
+    : options_(std::move(options)),
+      models_(std::move(models)),
+      metrics_(std::move(metrics)),
+      queue_(options_.inline_requests ? nullptr
+                                      : std::make_unique<RequestQueue>(
+                                            options_.request_workers > 0 ? options_.request_workers : num_threads(),
+                                            std::max<std::size_t>(1, options_.max_in_flight))) {}
 
 MotionServiceImpl::~MotionServiceImpl() = default;
 
 template <class Body>
-grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grpc::ServerContext* context,
+grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grpc::ServerContextBase* context,
                                        Body&& body) {
   const uint64_t id = next_request_id_++;
   const auto t0 = std::chrono::steady_clock::now();
@@ -152,7 +158,28 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   return status;
 }
 
-void MotionServiceImpl::require_token(grpc::ServerContext* context) const {
+template <class Body>
+grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::CallbackServerContext* context,
+                                                     Body&& body) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (!queue_) {
+    reactor->Finish(handle(method, "unary", context, body));
+    return reactor;
+  }
+  const bool queued = queue_->submit([this, method, context, reactor, body = std::forward<Body>(body)]() mutable {
+    reactor->Finish(handle(method, "unary", context, body));
+  });
+  if (!queued) {
+    reactor->Finish(handle(method, "unary", context, [this] {
+      return grpc::Status(
+          grpc::StatusCode::RESOURCE_EXHAUSTED,
+          "server saturated: " + std::to_string(queue_->capacity()) + " requests waiting (the limit); retry later");
+    }));
+  }
+  return reactor;
+}
+
+void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
   if (options_.auth_token.empty()) return;
   const auto it = context->client_metadata().find("authorization");
   if (it == context->client_metadata().end()) {
@@ -167,9 +194,11 @@ void MotionServiceImpl::require_token(grpc::ServerContext* context) const {
 
 // ------------------------------------------------------------------ Classify
 
-grpc::Status MotionServiceImpl::Classify(grpc::ServerContext* context, const v1::ClassifyRequest* request,
-                                         v1::ClassifyResponse* response) {
-  return handle("Classify", "unary", context, [&] { return classify(context, *request, *response); });
+grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContext* context,
+                                                      const v1::ClassifyRequest* request,
+                                                      v1::ClassifyResponse* response) {
+  return enqueue("Classify", context,
+                 [this, context, request, response] { return classify(context, *request, *response); });
 }
 
 // The server's alias table overlaid with the request's (which wins).
@@ -191,7 +220,7 @@ MarkerAliases MotionServiceImpl::request_marker_aliases(const v1::ClassifyReques
   return aliases;
 }
 
-grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1::ClassifyRequest& request,
+grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                                          v1::ClassifyResponse& response) {
   const Limits& limits = options_.limits;
   if (request.sequences_size() == 0) throw invalid_argument("sequences: at least one sequence is required");
@@ -283,9 +312,10 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContext* context, const v1:
 
 // ------------------------------------------------------------------ Generate
 
-grpc::Status MotionServiceImpl::Generate(grpc::ServerContext* context, const v1::GenerateRequest* request,
-                                         v1::GenerateResponse* response) {
-  return handle("Generate", "unary", context, [&] { return generate(*request, *response); });
+grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContext* context,
+                                                      const v1::GenerateRequest* request,
+                                                      v1::GenerateResponse* response) {
+  return enqueue("Generate", context, [this, request, response] { return generate(*request, *response); });
 }
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {

@@ -17,28 +17,36 @@
 #include "server/limits.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
+#include "server/request_queue.h"
 
 namespace motion::server {
 
 struct ServiceOptions {
   Limits limits;
-  std::string model_root;  // where Train publishes (the registry's root)
-  std::string data_root;   // Train datasets live under it; empty: datasets refused
-  std::string auth_token;  // required for Train and ReloadModels when not empty
-  uint32_t max_in_flight = 64;
+  std::string model_root;        // where Train publishes (the registry's root)
+  std::string data_root;         // Train datasets live under it; empty: datasets refused
+  std::string auth_token;        // required for Train and ReloadModels when not empty
+  uint32_t max_in_flight = 64;   // requests being handled at once (sync methods and queued work)
+  int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
+  bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
   MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
 };
 
-class MotionServiceImpl final : public v1::MotionService::Service {
+// Classify and Generate use gRPC's callback API: their handlers put the work
+// on a bounded RequestQueue and return, and the queue's workers run the
+// engine and finish the call (measured against the sync server in
+// docs/benchmarks.md). The rest are sync methods.
+class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Classify<
+                                    v1::MotionService::WithCallbackMethod_Generate<v1::MotionService::Service>> {
  public:
   MotionServiceImpl(ServiceOptions options, std::shared_ptr<ModelRegistry> models,
                     std::shared_ptr<ServerMetrics> metrics);
   ~MotionServiceImpl() override;
 
-  grpc::Status Classify(grpc::ServerContext* context, const v1::ClassifyRequest* request,
-                        v1::ClassifyResponse* response) override;
-  grpc::Status Generate(grpc::ServerContext* context, const v1::GenerateRequest* request,
-                        v1::GenerateResponse* response) override;
+  grpc::ServerUnaryReactor* Classify(grpc::CallbackServerContext* context, const v1::ClassifyRequest* request,
+                                     v1::ClassifyResponse* response) override;
+  grpc::ServerUnaryReactor* Generate(grpc::CallbackServerContext* context, const v1::GenerateRequest* request,
+                                     v1::GenerateResponse* response) override;
   grpc::Status Train(grpc::ServerContext* context, const v1::TrainRequest* request,
                      grpc::ServerWriter<v1::TrainEvent>* writer) override;
   grpc::Status ListModels(grpc::ServerContext* context, const v1::ListModelsRequest* request,
@@ -49,14 +57,20 @@ class MotionServiceImpl final : public v1::MotionService::Service {
   // Cancels a running training job and refuses new ones (SIGTERM).
   void begin_shutdown() { shutting_down_ = true; }
   bool training() const { return training_busy_; }
+  // The queue Classify and Generate wait in (null with inline_requests).
+  RequestQueue* request_queue() { return queue_.get(); }
 
  private:
   template <class Body>
-  grpc::Status handle(const char* method, const char* type, grpc::ServerContext* context, Body&& body);
-  void require_token(grpc::ServerContext* context) const;
+  grpc::Status handle(const char* method, const char* type, grpc::ServerContextBase* context, Body&& body);
+  // Queues body for the request workers (RESOURCE_EXHAUSTED when the queue is full); the
+  // reactor finishes with its status.
+  template <class Body>
+  grpc::ServerUnaryReactor* enqueue(const char* method, grpc::CallbackServerContext* context, Body&& body);
+  void require_token(grpc::ServerContextBase* context) const;
 
   MarkerAliases request_marker_aliases(const v1::ClassifyRequest& request) const;
-  grpc::Status classify(grpc::ServerContext* context, const v1::ClassifyRequest& request,
+  grpc::Status classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                         v1::ClassifyResponse& response);
   grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse& response);
   grpc::Status train(grpc::ServerContext* context, const v1::TrainRequest& request,
@@ -70,6 +84,8 @@ class MotionServiceImpl final : public v1::MotionService::Service {
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
+  std::unique_ptr<RequestQueue>
+      queue_;  // null with inline_requests; last: its workers use the members above until it is destroyed
 };
 
 }  // namespace motion::server

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <thread>
 
 #include "core/generate/generator_model.h"
@@ -751,6 +752,125 @@ double sample(const std::string& text, const std::string& series) {
     if (line.rfind(series + " ", 0) == 0) return std::stod(line.substr(series.size() + 1));
   }
   return NAN;
+}
+
+// ---------------------------------------------------------------- Request queue
+
+// Occupies every request worker of the server's queue until release().
+class QueueBlocker {
+ public:
+  explicit QueueBlocker(RequestQueue& queue) {
+    for (int w = 0; w < queue.workers(); ++w) {
+      std::promise<void> started;
+      std::future<void> running = started.get_future();
+      EXPECT_TRUE(queue.submit([this, &started] {
+        started.set_value();
+        released_.wait();
+      }));
+      running.wait();
+    }
+  }
+  ~QueueBlocker() { release(); }
+  void release() {
+    if (!done_) release_.set_value();
+    done_ = true;
+  }
+
+ private:
+  std::promise<void> release_;
+  std::shared_future<void> released_ = release_.get_future().share();
+  bool done_ = false;
+};
+
+v1::GenerateRequest heavy_balanced() {
+  v1::GenerateRequest r;
+  (*r.mutable_labels())["weight"] = "heavy";
+  (*r.mutable_labels())["balance"] = "balanced";
+  r.set_seed(3);
+  r.set_count(1);
+  return r;
+}
+
+// An asynchronous Generate (the client's callback API); wait() returns its status.
+struct PendingGenerate {
+  grpc::ClientContext ctx;
+  v1::GenerateRequest request;
+  v1::GenerateResponse response;
+  std::promise<grpc::Status> promise;
+  std::future<grpc::Status> done = promise.get_future();
+  PendingGenerate(v1::MotionService::Stub& stub, v1::GenerateRequest r) : request(std::move(r)) {
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+    stub.async()->Generate(&ctx, &request, &response, [this](grpc::Status s) { promise.set_value(std::move(s)); });
+  }
+  grpc::Status wait() { return done.get(); }
+};
+
+TEST_F(ServerTest, QueuedGenerateAndClassifyAreRefusedWhenTheQueueIsFull) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  ServerOptions o = options();
+  o.service.max_in_flight = 1;  // one request may wait
+  o.service.request_workers = 1;
+  start(o);
+  ASSERT_NE(server_->service().request_queue(), nullptr);
+  QueueBlocker blocker(*server_->service().request_queue());
+  PendingGenerate waiting(*stub_, heavy_balanced());
+  while (server_->service().request_queue()->waiting() < 1) std::this_thread::yield();
+  expect_status(generate(heavy_balanced()), grpc::StatusCode::RESOURCE_EXHAUSTED, "1 requests waiting (the limit)");
+  v1::ClassifyRequest classify_request;
+  *classify_request.add_sequences() = carry_sequence();
+  expect_status(classify(classify_request), grpc::StatusCode::RESOURCE_EXHAUSTED, "requests waiting");
+  // Health and ListModels do not wait behind the engine.
+  EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_GE(list().models_size(), 1);
+  blocker.release();
+  const grpc::Status s = waiting.wait();
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(waiting.response.sequences_size(), 1);
+  EXPECT_THAT(server_->metrics().serialize(),
+              HasSubstr("grpc_server_handled_total{grpc_code=\"ResourceExhausted\",grpc_method=\"Generate\""));
+}
+
+TEST_F(ServerTest, GenerateCancelledOrPastItsDeadlineWhileQueuedIsNotRun) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  ServerOptions o = options();
+  o.service.request_workers = 1;
+  start(o);
+  QueueBlocker blocker(*server_->service().request_queue());
+  auto cancelled = std::make_unique<PendingGenerate>(*stub_, heavy_balanced());
+  while (server_->service().request_queue()->waiting() < 1) std::this_thread::yield();
+  cancelled->ctx.TryCancel();
+  EXPECT_EQ(cancelled->wait().error_code(), grpc::StatusCode::CANCELLED);
+  // A deadline that passes while the call waits.
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
+  v1::GenerateRequest request = heavy_balanced();
+  v1::GenerateResponse response;
+  std::promise<grpc::Status> late;
+  stub_->async()->Generate(&ctx, &request, &response, [&late](grpc::Status s) { late.set_value(std::move(s)); });
+  EXPECT_EQ(late.get_future().get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  blocker.release();
+  // The server answered both without generating: no motion counted, and the queue is empty again.
+  while (server_->service().request_queue()->waiting() > 0) std::this_thread::yield();
+  EXPECT_TRUE(generate(heavy_balanced()).ok());
+  const std::string metrics = server_->metrics().serialize();
+  EXPECT_EQ(sample(metrics, "motion_generated_sequences_total"), 1);
+  EXPECT_THAT(metrics, HasSubstr("grpc_server_handled_total{grpc_code=\"Canceled\",grpc_method=\"Generate\""));
+  EXPECT_THAT(metrics, HasSubstr("grpc_server_handled_total{grpc_code=\"DeadlineExceeded\",grpc_method=\"Generate\""));
+}
+
+TEST_F(ServerTest, InlineRequestsRunWithoutTheQueue) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  ServerOptions o = options();
+  o.service.inline_requests = true;
+  start(o);
+  EXPECT_EQ(server_->service().request_queue(), nullptr);
+  v1::GenerateResponse a, b;
+  ASSERT_TRUE(generate(heavy_balanced(), &a).ok());
+  ASSERT_TRUE(generate(heavy_balanced(), &b).ok());
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  v1::ClassifyRequest classify_request;
+  *classify_request.add_sequences() = carry_sequence();
+  EXPECT_TRUE(classify(classify_request).ok());
 }
 
 TEST_F(ServerTest, MaxConnectionAgeSendsClientsAwayToReconnect) {

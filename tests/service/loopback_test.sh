@@ -113,6 +113,17 @@ for task in weight balance strategy; do
   grep -q "$task" "$dir/classify.txt" || fail "classify output lacks $task: $(cat "$dir/classify.txt")"
 done
 
+# ---- bench: closed loop, open loop at a fixed rate (exactly the schedule), the transport alone
+for method in generate classify health; do
+  "${ctl[@]}" bench --method "$method" --workers 2 --duration 0.5 >"$dir/bench.txt" 2>"$dir/err" ||
+    fail "bench --method $method: $(cat "$dir/err")"
+  grep -q "closed loop, .* ok, 0 failed" "$dir/bench.txt" || fail "bench --method $method: $(cat "$dir/bench.txt")"
+  grep -q "latency ms: p50 .* p99 " "$dir/bench.txt" || fail "bench prints no percentiles: $(cat "$dir/bench.txt")"
+done
+"${ctl[@]}" bench --method generate --workers 2 --duration 1 --rate 40 >"$dir/bench.txt" 2>"$dir/err" ||
+  fail "bench --rate: $(cat "$dir/err")"
+grep -q "open loop at 40 /s, .*: 40 ok, 0 failed" "$dir/bench.txt" || fail "bench --rate 40: $(cat "$dir/bench.txt")"
+
 # ---- errors: distinct exit codes, messages naming the field
 expect_exit 4 "${ctl[@]}" generate --weight feather --balance balanced --out "$dir/bad"
 grep -q "weight" "$dir/err" || fail "the invalid-label message does not name the field: $(cat "$dir/err")"

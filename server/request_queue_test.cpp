@@ -1,0 +1,76 @@
+#include "server/request_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace motion::server {
+namespace {
+
+TEST(RequestQueue, RunsEverySubmittedWorkOnItsWorkers) {
+  std::atomic<int> ran{0};
+  std::mutex mutex;
+  std::vector<std::thread::id> threads;
+  {
+    RequestQueue queue(2, 1000);
+    EXPECT_EQ(queue.workers(), 2);
+    EXPECT_EQ(queue.capacity(), 1000u);
+    for (int i = 0; i < 200; ++i) {
+      ASSERT_TRUE(queue.submit([&] {
+        ++ran;
+        std::lock_guard lock(mutex);
+        threads.push_back(std::this_thread::get_id());
+      }));
+    }
+  }  // the destructor runs what is still queued
+  EXPECT_EQ(ran.load(), 200);
+  for (const auto& id : threads) EXPECT_NE(id, std::this_thread::get_id());
+}
+
+TEST(RequestQueue, RefusesWhenCapacityRequestsAreWaiting) {
+  RequestQueue queue(1, 2);
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::promise<void> started;
+  // The worker takes the first one and blocks in it: it no longer waits.
+  ASSERT_TRUE(queue.submit([&] {
+    started.set_value();
+    released.wait();
+  }));
+  started.get_future().wait();
+  std::atomic<int> ran{0};
+  EXPECT_TRUE(queue.submit([&] { ++ran; }));
+  EXPECT_TRUE(queue.submit([&] { ++ran; }));
+  EXPECT_EQ(queue.waiting(), 2u);
+  EXPECT_FALSE(queue.submit([&] { ran += 100; }));  // full: dropped, never run
+  EXPECT_EQ(queue.waiting(), 2u);
+  release.set_value();
+  while (ran.load() < 2) std::this_thread::yield();
+  EXPECT_EQ(queue.waiting(), 0u);
+  EXPECT_TRUE(queue.submit([&] { ++ran; }));  // room again
+  while (ran.load() < 3) std::this_thread::yield();
+  EXPECT_EQ(ran.load(), 3);
+}
+
+TEST(RequestQueue, RunsInArrivalOrderOnOneWorker) {
+  std::vector<int> order;
+  {
+    RequestQueue queue(1, 100);
+    for (int i = 0; i < 50; ++i) ASSERT_TRUE(queue.submit([&order, i] { order.push_back(i); }));
+  }
+  ASSERT_EQ(order.size(), 50u);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(order[static_cast<std::size_t>(i)], i);
+}
+
+TEST(RequestQueue, RefusesBadSizes) {
+  EXPECT_THROW(RequestQueue(0, 1), std::invalid_argument);
+  EXPECT_THROW(RequestQueue(1, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace motion::server
