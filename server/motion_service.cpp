@@ -111,13 +111,15 @@ MotionServiceImpl::~MotionServiceImpl() = default;
 
 template <class Body>
 grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grpc::ServerContextBase* context,
-                                       Body&& body) {
+                                       Body&& body, Arrival arrival) {
   const uint64_t id = next_request_id_++;
-  const auto t0 = std::chrono::steady_clock::now();
-  metrics_->started(method, type);
-  metrics_->in_flight().Increment();
+  uint32_t now_in_flight = 0;
+  if (!arrival.queued) {
+    metrics_->started(method, type);
+    metrics_->in_flight().Increment();
+    now_in_flight = ++in_flight_;
+  }
   grpc::Status status;
-  const uint32_t now_in_flight = ++in_flight_;
   try {
     if (now_in_flight > options_.max_in_flight) {
       status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -126,8 +128,8 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
     } else if (context->IsCancelled()) {
       status = interrupted(context);
     } else {
-      // One request's engine work stays on its gRPC thread: requests run in
-      // parallel with each other instead of queueing for the shared workers.
+      // One request's engine work stays on its thread (a request worker, or gRPC's):
+      // requests run in parallel with each other instead of queueing for the shared workers.
       const SerialRegion serial;
       status = body();
     }
@@ -138,10 +140,12 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   } catch (const std::exception& e) {
     status = grpc::Status(grpc::StatusCode::INTERNAL, e.what());
   }
-  --in_flight_;
-  metrics_->in_flight().Decrement();
+  if (!arrival.queued) {
+    --in_flight_;
+    metrics_->in_flight().Decrement();
+  }
   metrics_->buffer_cache_bytes().Set(static_cast<double>(storage_cache_bytes()));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - arrival.at).count();
   metrics_->handled(method, type, code_name(status.error_code()), seconds);
   std::string request_id;
   const auto meta = context->client_metadata().find("x-request-id");
@@ -166,15 +170,25 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
     reactor->Finish(handle(method, "unary", context, body));
     return reactor;
   }
-  const bool queued = queue_->submit([this, method, context, reactor, body = std::forward<Body>(body)]() mutable {
-    reactor->Finish(handle(method, "unary", context, body));
-  });
+  // Counted from arrival: the latency histogram and the in-flight gauge include the wait.
+  const Arrival arrival{std::chrono::steady_clock::now(), true};
+  metrics_->started(method, "unary");
+  metrics_->in_flight().Increment();
+  const bool queued =
+      queue_->submit([this, method, context, reactor, arrival, body = std::forward<Body>(body)]() mutable {
+        reactor->Finish(handle(method, "unary", context, body, arrival));
+        metrics_->in_flight().Decrement();
+      });
   if (!queued) {
-    reactor->Finish(handle(method, "unary", context, [this] {
-      return grpc::Status(
-          grpc::StatusCode::RESOURCE_EXHAUSTED,
-          "server saturated: " + std::to_string(queue_->capacity()) + " requests waiting (the limit); retry later");
-    }));
+    reactor->Finish(handle(
+        method, "unary", context,
+        [this] {
+          return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                              "server saturated: " + std::to_string(queue_->capacity()) +
+                                  " requests waiting (the limit, --max-in-flight); retry later");
+        },
+        arrival));
+    metrics_->in_flight().Decrement();
   }
   return reactor;
 }

@@ -61,8 +61,16 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
   RequestQueue* request_queue() { return queue_.get(); }
 
  private:
+  // When and how a call reached its handler: on a sync-server thread (started, counted
+  // against --max-in-flight and the in-flight gauge by handle) or through the request
+  // queue (by enqueue, at arrival).
+  struct Arrival {
+    std::chrono::steady_clock::time_point at = std::chrono::steady_clock::now();
+    bool queued = false;
+  };
   template <class Body>
-  grpc::Status handle(const char* method, const char* type, grpc::ServerContextBase* context, Body&& body);
+  grpc::Status handle(const char* method, const char* type, grpc::ServerContextBase* context, Body&& body,
+                      Arrival arrival = {});
   // Queues body for the request workers (RESOURCE_EXHAUSTED when the queue is full); the
   // reactor finishes with its status.
   template <class Body>

@@ -712,9 +712,15 @@ TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {
   auto reader = stub_->Train(&ctx, tiny_train(10000));
   v1::TrainEvent e;
   ASSERT_TRUE(reader->Read(&e));
+  // The running Train holds the one sync slot; Classify and Generate have their own queue.
+  grpc::ClientContext list_ctx;
+  deadline(list_ctx);
+  v1::ListModelsResponse models;
+  expect_status(stub_->ListModels(&list_ctx, {}, &models), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "1 requests in flight (the limit)");
   v1::ClassifyRequest request;
   *request.add_sequences() = carry_sequence();
-  expect_status(classify(request), grpc::StatusCode::RESOURCE_EXHAUSTED, "saturated");
+  EXPECT_TRUE(classify(request).ok());
   ctx.TryCancel();
   while (reader->Read(&e)) {
   }
@@ -815,17 +821,21 @@ TEST_F(ServerTest, QueuedGenerateAndClassifyAreRefusedWhenTheQueueIsFull) {
   QueueBlocker blocker(*server_->service().request_queue());
   PendingGenerate waiting(*stub_, heavy_balanced());
   while (server_->service().request_queue()->waiting() < 1) std::this_thread::yield();
-  expect_status(generate(heavy_balanced()), grpc::StatusCode::RESOURCE_EXHAUSTED, "1 requests waiting (the limit)");
+  expect_status(generate(heavy_balanced()), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "1 requests waiting (the limit, --max-in-flight)");
   v1::ClassifyRequest classify_request;
   *classify_request.add_sequences() = carry_sequence();
   expect_status(classify(classify_request), grpc::StatusCode::RESOURCE_EXHAUSTED, "requests waiting");
   // Health and ListModels do not wait behind the engine.
   EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::SERVING);
   EXPECT_GE(list().models_size(), 1);
+  // The waiting call is in flight from its arrival.
+  EXPECT_EQ(sample(server_->metrics().serialize(), "motion_requests_in_flight"), 1);
   blocker.release();
   const grpc::Status s = waiting.wait();
   EXPECT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(waiting.response.sequences_size(), 1);
+  while (sample(server_->metrics().serialize(), "motion_requests_in_flight") != 0) std::this_thread::yield();
   EXPECT_THAT(server_->metrics().serialize(),
               HasSubstr("grpc_server_handled_total{grpc_code=\"ResourceExhausted\",grpc_method=\"Generate\""));
 }
