@@ -149,8 +149,9 @@ def make_cases():
         return run
 
     for threads in (1, 2):
-        for batch in (1, 64):
+        for batch in (1, 2, 4, 8, 64):
             cases[f"BM_GeneratorForward/batch:{batch}/threads:{threads}"] = (threads, lambda b=batch: generator_forward(b))
+        for batch in (1, 64):
             cases[f"BM_ClassifierForward/batch:{batch}/threads:{threads}"] = (threads, lambda b=batch: classifier_forward(b))
         cases[f"BM_CriticStep/batch:64/threads:{threads}"] = (threads, lambda: critic_step(64))
         cases[f"BM_GeneratorStep/batch:64/threads:{threads}"] = (threads, lambda: generator_step(64))

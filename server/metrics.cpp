@@ -29,7 +29,7 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
       &BuildCounter().Name("motion_train_jobs_total").Help("Training jobs, by result.").Register(*registry_);
   in_flight_ = &BuildGauge()
                     .Name("motion_requests_in_flight")
-                    .Help("RPCs being handled right now.")
+                    .Help("RPCs being handled right now, queued Classify and Generate calls included.")
                     .Register(*registry_)
                     .Add({});
   classified_ = &BuildCounter()
