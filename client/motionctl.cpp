@@ -153,16 +153,22 @@ struct Common {
     return grpc::CreateCustomChannel(addr, creds, args);
   }
 
+  // The token, the file read once (bench calls this from every worker for every call).
   std::string bearer() const {
     if (!token.empty()) return token;
     if (token_file.empty()) return "";
-    std::ifstream in(token_file);
-    if (!in) throw std::runtime_error("cannot read token file '" + token_file + "'");
-    std::string t;
-    std::getline(in, t);
-    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
-    return t;
+    std::call_once(token_file_read_, [this] {
+      std::ifstream in(token_file);
+      if (!in) throw std::runtime_error("cannot read token file '" + token_file + "'");
+      std::getline(in, token_from_file_);
+      while (!token_from_file_.empty() && (token_from_file_.back() == '\r' || token_from_file_.back() == ' ')) {
+        token_from_file_.pop_back();
+      }
+    });
+    return token_from_file_;
   }
+  mutable std::once_flag token_file_read_;
+  mutable std::string token_from_file_;
 
   // A deadline is always set (--deadline; train: --deadline or 24 h).
   void prepare(grpc::ClientContext& ctx, double override_s = 0) const {
