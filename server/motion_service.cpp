@@ -176,19 +176,21 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
   metrics_->in_flight().Increment();
   const bool queued =
       queue_->submit([this, method, context, reactor, arrival, body = std::forward<Body>(body)]() mutable {
-        reactor->Finish(handle(method, "unary", context, body, arrival));
-        metrics_->in_flight().Decrement();
+        const grpc::Status status = handle(method, "unary", context, body, arrival);
+        metrics_->in_flight().Decrement();  // before the client can see the answer
+        reactor->Finish(status);
       });
   if (!queued) {
-    reactor->Finish(handle(
+    const grpc::Status status = handle(
         method, "unary", context,
         [this] {
           return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                               "server saturated: " + std::to_string(queue_->capacity()) +
                                   " requests waiting (the limit, --max-in-flight); retry later");
         },
-        arrival));
+        arrival);
     metrics_->in_flight().Decrement();
+    reactor->Finish(status);
   }
   return reactor;
 }
