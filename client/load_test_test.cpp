@@ -89,7 +89,8 @@ TEST(LoadTest, OpenLoopChargesAnOverrunningServerForTheWait) {
     };
   });
   ASSERT_EQ(r.latencies_ms.size(), 20u);
-  EXPECT_EQ(r.behind_schedule, 19);
+  // Every call after the first is behind; the first too when the worker started late (a loaded machine).
+  EXPECT_GE(r.behind_schedule, 19);
   // The 20th call was due at 19 ms and started after 19 calls of >= 5 ms: >= 95 - 19 ms late.
   EXPECT_GE(r.latencies_ms.back(), 19 * 5 - 19 + 5);
 }
