@@ -33,6 +33,9 @@ double read_number(const std::map<std::string, std::string>& m, const std::strin
 }  // namespace
 
 void ClassificationPreprocessing::write_metadata(std::map<std::string, std::string>& m) const {
+  m["preprocessing.spikes"] = spikes.enabled ? "1" : "0";
+  m["preprocessing.spike_max_speed_mps"] = number(spikes.max_speed_mps);
+  m["preprocessing.spike_max_s"] = number(spikes.max_spike_s);
   m["preprocessing.gap_max_s"] = number(gaps.max_gap_s);
   m["preprocessing.gap_method"] = gaps.method == GapMethod::kCubic ? "cubic" : "linear";
   m["preprocessing.gap_fill_edges"] = gaps.fill_edges ? "1" : "0";
@@ -49,6 +52,11 @@ void ClassificationPreprocessing::write_metadata(std::map<std::string, std::stri
 
 ClassificationPreprocessing ClassificationPreprocessing::from_metadata(const std::map<std::string, std::string>& m) {
   ClassificationPreprocessing p;
+  p.spikes.enabled = read_number(m, "preprocessing.spikes", p.spikes.enabled ? 1 : 0) != 0;
+  p.spikes.max_speed_mps = read_number(m, "preprocessing.spike_max_speed_mps", p.spikes.max_speed_mps);
+  p.spikes.max_spike_s = read_number(m, "preprocessing.spike_max_s", p.spikes.max_spike_s);
+  if (!(p.spikes.max_speed_mps > 0) || !(p.spikes.max_spike_s > 0))
+    throw std::invalid_argument("metadata 'preprocessing.spike_max_speed_mps' and 'preprocessing.spike_max_s' must be > 0");
   p.gaps.max_gap_s = read_number(m, "preprocessing.gap_max_s", p.gaps.max_gap_s);
   if (auto it = m.find("preprocessing.gap_method"); it != m.end()) {
     if (it->second == "cubic") {
@@ -87,6 +95,7 @@ PreparedSequence prepare_for_classification(const Trial& raw, const Classificati
   PreparedSequence p;
   p.canonical = map_to_canonical_markers(raw, aliases).trial;
   require_markers(p.canonical);
+  remove_spikes(p.canonical, preprocessing.spikes);
   fill_gaps(p.canonical, preprocessing.gaps);
   p.window = motion_window(p.canonical, preprocessing.window);
   p.sampled = sample_classification(p.canonical, p.window, preprocessing.sampling);

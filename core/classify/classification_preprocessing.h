@@ -3,7 +3,8 @@
 //   1. map marker names onto the canonical 16 (subject prefixes, aliases);
 //   2. require every canonical marker to be present somewhere (RejectedTrial
 //      names the trial and the marker; the study dropped trials without C7);
-//   3. interpolate short gaps;
+//   3. remove marker spikes (swaps, ghost samples: sample_spikes.h), then
+//      interpolate short gaps;
 //   4. find the motion window from the bowl's speed;
 //   5. sample 32 frames about 0.1 s apart centred on the window (in time, so
 //      any frame rate gives the same result; a window shorter than 3.2 s
@@ -18,12 +19,14 @@
 #include "core/mocap/gap_filling.h"
 #include "core/mocap/marker_mapping.h"
 #include "core/mocap/motion_window.h"
+#include "core/mocap/sample_spikes.h"
 #include "core/mocap/sampling.h"
 #include "core/mocap/trial.h"
 
 namespace motion {
 
 struct ClassificationPreprocessing {
+  SpikeOptions spikes;
   GapFillOptions gaps;
   MotionWindowOptions window;
   ClassificationSampling sampling;

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/mocap/random_draws.h"
+#include "core/random/random.h"
 
 namespace motion {
 namespace {
@@ -30,10 +30,7 @@ struct SyntheticSet {
 SyntheticSet synthetic_set(double slope, double noise, int groups = 6, int per_group = 40, uint64_t seed = 3) {
   SyntheticSet s;
   Rng rng(seed);
-  auto normal = [&rng] {
-    const double u1 = 1.0 - uniform01(rng), u2 = uniform01(rng);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
-  };
+  auto normal = [&rng] { return standard_normal(rng); };
   for (int g = 0; g < groups; ++g) {
     for (int i = 0; i < per_group; ++i) {
       std::vector<float> m(kDurationMotionValues);

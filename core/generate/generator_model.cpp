@@ -112,12 +112,6 @@ GanVariant parse_gan_variant(const std::string& name) {
   throw std::invalid_argument("unknown generator variant '" + name + "' (wgan-gp, wgan-gp-bn, dcgan)");
 }
 
-double standard_normal(Rng& rng) {
-  const double u1 = 1.0 - uniform01(rng);  // (0, 1]
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-
 void check_truncation(double t, const std::string& what) {
   if (t == 0 || (t >= kMinTruncation && t <= kMaxTruncation)) return;
   std::ostringstream message;

@@ -59,7 +59,7 @@
 #include "core/generate/duration_regression.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/normalization.h"
-#include "core/mocap/random_draws.h"
+#include "core/random/random.h"
 #include "core/models/critic.h"
 #include "core/models/generator.h"
 

@@ -45,7 +45,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/mocap/random_draws.h"
+#include "core/random/random.h"
 #include "core/mocap/trial.h"
 
 namespace motion {

@@ -7,7 +7,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/mocap/random_draws.h"
+#include "core/random/random.h"
 
 namespace motion {
 namespace {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "core/mocap/markers.h"
-#include "core/mocap/random_draws.h"
+#include "core/random/random.h"
 
 namespace motion {
 namespace {
@@ -37,12 +37,6 @@ constexpr std::array<std::array<double, 3>, kMarkerCount> kPosture = {{
 }};
 constexpr double kPelvisHeight = 1.0;
 constexpr double kHandOffset = 0.12;  // hands at bowl +/- y
-
-double gaussian(Rng& rng) {
-  const double u1 = 1.0 - uniform01(rng);  // (0, 1]
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
 
 }  // namespace
 
@@ -76,7 +70,7 @@ Trial make_synthetic_carry(const SyntheticCarryOptions& o) {
         const auto& d = kPosture[static_cast<std::size_t>(m)];
         p = pelvis + Eigen::Vector3d(d[0], d[1], d[2]);
       }
-      for (int a = 0; a < 3; ++a) t.at(f, m, a) = p[a] + (o.noise_m > 0 ? o.noise_m * gaussian(rng) : 0.0);
+      for (int a = 0; a < 3; ++a) t.at(f, m, a) = p[a] + (o.noise_m > 0 ? o.noise_m * standard_normal(rng) : 0.0);
     }
   }
   return t;

@@ -171,7 +171,16 @@ Vector3d BodyKinematics::shoulder(Hand h, double t, double flex) const {
 Vector3d BodyKinematics::rest_hand(Hand h, double t) const {
   const Anthropometry& b = p_.body;
   const double yaw = trunk_yaw(t);
-  const Vector2d offset(0.02 * b.stature, hand_side(h) * 0.022 * b.stature);
+  // Arm swing with the steps: the hand opposite the stepping foot swings
+  // forward, the other one a little back.
+  double swing = 0;
+  const double swing_m = plan_.hands[static_cast<std::size_t>(hand_index(h))].swing_m;
+  for (const FootStep& s : plan_.steps) {
+    if (t <= s.start || t >= s.end) continue;
+    const bool opposite = (s.foot == 0) == (h == Hand::kRight);
+    swing += (opposite ? 1.0 : -0.5) * swing_m * bump((t - s.start) / (s.end - s.start));
+  }
+  const Vector2d offset(0.02 * b.stature + swing, hand_side(h) * 0.022 * b.stature);
   return shoulder(h, t) + Vector3d(std::cos(yaw) * offset.x() - std::sin(yaw) * offset.y(),
                                    std::sin(yaw) * offset.x() + std::cos(yaw) * offset.y(), -b.hand_drop);
 }
@@ -243,6 +252,16 @@ MarkerFrame BodyKinematics::markers(double t) const {
 
   m[11] = hand(Hand::kLeft, t);   // LHND
   m[12] = hand(Hand::kRight, t);  // RHND
+  // Soft tissue: the acromion markers ride up and inwards on the skin as the
+  // arm is raised, by up to soft_tissue_m at full elevation.
+  const Vector3d across = (m[6] - m[5]).normalized();  // left to right shoulder
+  for (int side = 0; side < 2; ++side) {
+    Vector3d& marker = m[static_cast<std::size_t>(5 + side)];
+    const Vector3d to_hand = m[static_cast<std::size_t>(11 + side)] - marker;
+    const double elevation = 0.5 * (1.0 + to_hand.z() / std::max(1e-9, to_hand.norm()));  // 0 hanging, 1 overhead
+    const Vector3d inwards = side == 0 ? across : Vector3d(-across);
+    marker += plan_.soft_tissue_m * elevation * (Vector3d::UnitZ() + 0.4 * inwards);
+  }
   m[13] = toe(0, t);              // LTOE
   m[14] = toe(1, t);              // RTOE
 

@@ -9,11 +9,13 @@
 //    Markers LASI RASI LPSI RPSI.
 //  - trunk: rotates about the lumbar joint with yaw trunk_yaw(t), flexion
 //    flexion(t) and a lateral lean away from a one-handed load.
-//    Markers LSHO RSHO C7.
+//    Markers LSHO RSHO C7. The acromion markers shift on the skin (soft
+//    tissue): up and inwards by up to soft_tissue_m as the arm is raised.
 //  - head: on the neck joint at the top of the trunk, yaw leading the trunk
 //    towards where the person looks next, pitch looking down at the bowl.
 //    Markers LFHD RFHD LBHD RBHD.
-//  - hands: at rest they hang beside the thighs (following the shoulders);
+//  - hands: at rest they hang beside the thighs (following the shoulders,
+//    swinging a little with the steps);
 //    when holding they are fixed points of the bowl frame (on the rim, the
 //    back of the hand above it); in between they move with a beta-bell
 //    profile from one to the other (both may be moving) along a path bowed

@@ -12,7 +12,7 @@
 #include "core/mocap/dataset.h"
 #include "core/mocap/vicon_csv.h"
 #include "core/parallel/thread_pool.h"
-#include "core/sim/random.h"
+#include "core/random/random.h"
 #include "core/sim/trial_simulator.h"
 
 namespace motion::sim {
@@ -20,6 +20,7 @@ namespace {
 
 constexpr uint64_t kTrialStream = 0x545249414cull;  // "TRIAL"
 constexpr uint64_t kC7Stream = 0x4337ull;           // "C7"
+constexpr uint64_t kLabelNoiseStream = 0x414e4eull;  // "ANN"
 
 // Runs body(i) for i in [0, n) on `threads` threads (items handed out in
 // order); progress after each item, serialised. The first exception stops the
@@ -57,6 +58,20 @@ void run_parallel(std::size_t n, int threads, const std::function<void(std::size
   if (error) std::rethrow_exception(error);
 }
 
+// Human annotation: a share `rate` of the trials get the label of a
+// neighbouring strategy (one grip different), drawn from its own stream.
+void annotate_strategies(std::vector<TrialCondition>& trials, double rate, uint64_t seed) {
+  if (!(rate > 0)) return;
+  RandomStream rng(derive_stream_seed(seed, kLabelNoiseStream));
+  for (TrialCondition& c : trials) {
+    const bool wrong = rng.bernoulli(rate);
+    const uint64_t pick = rng.next();
+    if (!wrong) continue;
+    const std::vector<Strategy> near = neighbouring_strategies(c.strategy);
+    if (!near.empty()) c.annotated_strategy = near[pick % near.size()];
+  }
+}
+
 int thread_count(const SimulatorConfig& config) { return config.threads > 0 ? config.threads : num_threads(); }
 
 std::size_t trial_count(const CorpusPlan& plan) {
@@ -66,16 +81,24 @@ std::size_t trial_count(const CorpusPlan& plan) {
 
 }  // namespace
 
+uint64_t named_corpus_seed(const std::string& name) {
+  if (name == "default") return kDefaultCorpusSeed;
+  if (name == "test") return kTestCorpusSeed;
+  throw std::invalid_argument("unknown corpus '" + name + "' (default, test)");
+}
+
 CorpusPlan plan_corpus(const SimulatorConfig& config) {
   if (config.participants < 1) throw std::invalid_argument("SimulatorConfig: participants must be >= 1");
   if (!(config.rate_hz > 0)) throw std::invalid_argument("SimulatorConfig: rate_hz must be positive");
+  if (!(config.label_noise >= 0 && config.label_noise <= 1))
+    throw std::invalid_argument("SimulatorConfig: label_noise must be in [0, 1]");
   CorpusPlan plan;
   plan.config = config;
   plan.participants = make_participants(config.seed, config.participants);
   plan.trials = study_design(config.participants);
   for (TrialCondition& c : plan.trials) {
     const auto within = static_cast<uint64_t>(&c - plan.trials.data()) % kTrialsPerParticipant;
-    c.seed = derive_seed(config.seed, kTrialStream, static_cast<uint64_t>(c.participant), within);
+    c.seed = derive_stream_seed(config.seed, kTrialStream, static_cast<uint64_t>(c.participant), within);
   }
 
   // The trials without C7: the study lost 53 of 858.
@@ -83,7 +106,7 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
   const auto missing = static_cast<std::size_t>(
       config.missing_c7_trials >= 0 ? std::min<std::size_t>(static_cast<std::size_t>(config.missing_c7_trials), n)
                                     : static_cast<std::size_t>(std::llround(53.0 * static_cast<double>(n) / 858.0)));
-  RandomStream rng(derive_seed(config.seed, kC7Stream));
+  RandomStream rng(derive_stream_seed(config.seed, kC7Stream));
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   for (std::size_t i = 0; i < missing; ++i) {
@@ -95,6 +118,7 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
   options.calibrate = config.match_study_strategy_counts;
   options.match_counts = config.match_study_strategy_counts;
   plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
+  annotate_strategies(plan.trials, config.label_noise, config.seed);
   return plan;
 }
 
@@ -104,6 +128,9 @@ Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
   options.rate_hz = plan.config.rate_hz;
   options.noise_m = plan.config.noise_m;
   options.gap_trial_fraction = plan.config.gap_trial_fraction;
+  options.long_gap_trial_fraction = plan.config.long_gap_trial_fraction;
+  options.glitch_trial_fraction = plan.config.glitch_trial_fraction;
+  options.cues = plan.config.cues;
   RandomStream rng(c.seed);
   return simulate_trial(plan.participant_of(c), c, rng, options);
 }

@@ -25,12 +25,25 @@
 
 namespace motion::sim {
 
+// The named corpora. "default" is the project's training corpus; "test" has
+// its own seed and so 13 other participants, and is used only for final
+// reporting (docs/results.md): never to choose epochs, settings, versions or
+// truncations.
+inline constexpr uint64_t kDefaultCorpusSeed = 20190901;
+inline constexpr uint64_t kTestCorpusSeed = 27182818;
+// The seed of a named corpus; throws std::invalid_argument naming the known ones.
+uint64_t named_corpus_seed(const std::string& name);
+
 struct SimulatorConfig {
-  uint64_t seed = 20190901;
+  uint64_t seed = kDefaultCorpusSeed;
   int participants = 13;
   double rate_hz = 119.88;
   double noise_m = 0.001;                   // Gaussian marker noise (sd per coordinate)
-  double gap_trial_fraction = 0.25;         // share of trials with a few short gaps
+  double gap_trial_fraction = 0.35;         // share of trials with a few short gaps anywhere
+  double long_gap_trial_fraction = 0.05;    // share with a 0.2-0.5 s gap at a grasp or release
+  double glitch_trial_fraction = 0.04;      // share with a marker swap or ghost sample
+  double label_noise = 0.05;                // share of strategy labels annotated as a neighbouring strategy
+  CueSwitches cues;                         // which label effects are simulated (label_effects.h)
   int missing_c7_trials = -1;               // -1: the study's 53 of 858, scaled to the corpus size
   bool match_study_strategy_counts = true;  // see assign_strategies in strategy_model.h
   StrategyModel strategy_model = default_strategy_model();

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
-#include "core/sim/random.h"
+#include "core/random/random.h"
 
 namespace motion::sim {
 namespace {
@@ -45,7 +45,7 @@ Anthropometry mean_anthropometry(double stature) {
 }
 
 Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
-  RandomStream rng(derive_seed(seed, kParticipantStream, static_cast<uint64_t>(index)));
+  RandomStream rng(derive_stream_seed(seed, kParticipantStream, static_cast<uint64_t>(index)));
   Participant p;
   p.index = index;
   char id[16];
@@ -98,17 +98,26 @@ Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
   s.sway_m = rng.truncated_normal(0.002, 0.0007, 0.0005, 0.004);
   s.hand_arc_m = rng.truncated_normal(0.04, 0.01, 0.015, 0.07);
 
+  s.arm_swing_m = rng.truncated_normal(0.02, 0.01, 0.0, 0.05);
+  s.bowl_watch = rng.normal(0.0, 0.8);
+  s.steadying_rate = rng.uniform(0.0, 0.5);
+  s.handoff_to_dominant = rng.truncated_normal(0.35, 0.12, 0.15, 0.65);
+  s.handoff_to_other = rng.truncated_normal(0.70, 0.10, 0.45, 0.88);
+  s.soft_tissue_m = rng.truncated_normal(0.025, 0.008, 0.01, 0.045);
+  s.joint_hold_s = rng.uniform(0.0, 0.9);
+  s.partial_bimanual_rate = rng.uniform(0.0, 0.5);
   // Strategy random effects (strategy_model.h).
   p.preference.bimanual = rng.normal(0.0, 0.9);
   p.preference.handoff = rng.normal(0.0, 0.7);
   p.preference.dominance = rng.normal(0.0, 0.5);
+  p.cues = draw_cue_expression(rng);
   return p;
 }
 
 std::vector<Participant> make_participants(uint64_t seed, int count) {
   std::vector<Participant> out;
   if (count <= 0) return out;
-  RandomStream rng(derive_seed(seed, kHandednessStream));
+  RandomStream rng(derive_stream_seed(seed, kHandednessStream));
   const int lefties = std::min(count, static_cast<int>(std::floor(0.10 * count + rng.uniform())));
   std::vector<int> order(static_cast<std::size_t>(count));
   std::iota(order.begin(), order.end(), 0);

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "core/sim/label_effects.h"
+
 namespace motion::sim {
 
 enum class Hand { kLeft = 0, kRight = 1 };
@@ -76,6 +78,14 @@ struct MotorStyle {
   double head_pitch_down_deg = 25;       // looking down at the bowl when reaching and placing
   double sway_m = 0.002;                 // postural sway amplitude in quiet standing
   double hand_arc_m = 0.04;              // how far reach paths bow upwards
+  double arm_swing_m = 0.02;             // free hand's forward swing during a step
+  double bowl_watch = 0.0;               // logit of watching the bowl (not the target) during a carry
+  double steadying_rate = 0.15;          // chance the free hand steadies a one-handed carry
+  double handoff_to_dominant = 0.35;     // where in the carry a hand-off into the dominant hand happens
+  double handoff_to_other = 0.70;        // and one into the other hand (people keep it in the dominant one)
+  double soft_tissue_m = 0.025;          // shoulder marker shift at full arm elevation
+  double joint_hold_s = 0.3;             // extra time both hands may hold the bowl in a hand-off (x tempo)
+  double partial_bimanual_rate = 0.2;    // chance a bimanual carry's helping hand holds only mid-carry
 };
 
 // Personal random effects of the strategy model (logit units).
@@ -92,6 +102,7 @@ struct Participant {
   Anthropometry body;
   MotorStyle style;
   StrategyPreference preference;
+  CueExpression cues;  // how strongly this person shows each label effect (label_effects.h)
 };
 
 // Participant `index` (0-based, id "P%02d" of index + 1) of the corpus with

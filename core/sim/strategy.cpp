@@ -45,4 +45,15 @@ const std::array<Strategy, kStrategyCount>& all_strategies() {
   return v;
 }
 
+std::vector<Strategy> neighbouring_strategies(Strategy s) {
+  const GripPlan g = grip_plan(s);
+  std::vector<Strategy> out;
+  for (Strategy other : all_strategies()) {
+    const GripPlan o = grip_plan(other);
+    const int differences = (o.first == g.first ? 0 : 1) + (o.second == g.second ? 0 : 1);
+    if (differences == 1) out.push_back(other);
+  }
+  return out;
+}
+
 }  // namespace motion::sim

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 namespace motion::sim {
 
@@ -36,5 +37,9 @@ char strategy_letter(Strategy s);  // 'A' ... 'I'
 std::string strategy_label(Strategy s);
 Strategy strategy_from_label(const std::string& label);  // throws std::invalid_argument
 const std::array<Strategy, kStrategyCount>& all_strategies();
+
+// The strategies that differ from s in one grip (the lifting or the placing
+// one): what an annotator may record instead of s. A: C, E, I; G: E, F, H, I; ...
+std::vector<Strategy> neighbouring_strategies(Strategy s);
 
 }  // namespace motion::sim

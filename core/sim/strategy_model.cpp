@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/sim/random.h"
+#include "core/random/random.h"
 
 namespace motion::sim {
 namespace {
@@ -169,7 +169,7 @@ StrategyAssignmentResult assign_strategies(std::vector<TrialCondition>& trials,
   double best_error = std::numeric_limits<double>::infinity();
   const int attempts = options.match_counts ? std::max(1, options.max_attempts) : 1;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    RandomStream rng(derive_seed(seed, kStrategyStream, static_cast<uint64_t>(attempt)));
+    RandomStream rng(derive_stream_seed(seed, kStrategyStream, static_cast<uint64_t>(attempt)));
     for (std::size_t i = 0; i < trials.size(); ++i) {
       // Inverse CDF of the trial's probabilities (they sum to 1).
       const StrategyVector& p = probabilities[i];

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,10 @@ struct TrialCondition {
   int weight = 0;       // index into weight_labels(): heavy heavier heaviest
   bool balanced = false;
   Orientation orientation = Orientation::kFacing;
-  Strategy strategy = Strategy::kG;
+  Strategy strategy = Strategy::kG;  // the strategy performed
+  // The strategy an annotator recorded, when it is a neighbouring one
+  // (SimulatorConfig::label_noise); labels() reports it.
+  std::optional<Strategy> annotated_strategy;
   bool c7_missing = false;  // the C7 marker is absent for the whole trial
   uint64_t seed = 0;        // the trial's own random stream
 

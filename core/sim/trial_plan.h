@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "core/sim/participant.h"
-#include "core/sim/random.h"
+#include "core/random/random.h"
 #include "core/sim/speed_profile.h"
 #include "core/sim/study_design.h"
 
@@ -54,7 +54,9 @@ struct HandPlan {
   // retreat over [release, retreat_end]: a primary sub-movement, often with a
   // small corrective one in its deceleration phase.
   MovementProfile approach, retreat;
-  double arc_m = 0;  // upward bow of the free hand's path
+  double arc_m = 0;       // upward bow of the free hand's path
+  double swing_m = 0;     // forward swing of the hand at rest while a foot steps
+  bool steadying = false;  // a free hand's brief touch on a one-handed carry, not a grip of the strategy
 };
 
 struct FootStep {
@@ -69,6 +71,18 @@ struct MarkerGap {
   int marker = 0;
   int64_t first_frame = 0;
   int64_t frames = 0;
+};
+
+// A labelling fault of the capture system: two markers' samples exchanged
+// (kSwap, `other` the second marker), or a ghost sample of `marker` displaced
+// by `offset` (kGhost), over [first_frame, first_frame + frames).
+struct MarkerGlitch {
+  enum class Kind { kSwap, kGhost } kind = Kind::kGhost;
+  int marker = 0;
+  int other = 0;
+  int64_t first_frame = 0;
+  int64_t frames = 0;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
 };
 
 struct TrialPlan {
@@ -114,15 +128,20 @@ struct TrialPlan {
   std::vector<FootStep> steps;  // in time order, never two at once
   double sway_m = 0;
   std::array<double, 4> sway_phase{};  // frequencies (Hz) and phases of the two sway axes
+  double soft_tissue_m = 0;            // shoulder marker shift at full arm elevation
 
   // Recording.
   uint64_t noise_seed = 0;
   std::vector<MarkerGap> gaps;
+  std::vector<MarkerGlitch> glitches;
 };
 
 struct PlanOptions {
   double rate_hz = 119.88;
-  double gap_trial_fraction = 0.25;  // share of trials with short gaps
+  double gap_trial_fraction = 0.35;        // share of trials with occlusion gaps
+  double long_gap_trial_fraction = 0.05;   // share of trials with a long (0.2-0.5 s) gap at grasp or release
+  double glitch_trial_fraction = 0.04;     // share of trials with a marker swap or ghost sample
+  CueSwitches cues;                        // which label effects are simulated
 };
 
 TrialPlan plan_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,

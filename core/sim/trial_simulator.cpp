@@ -1,6 +1,7 @@
 #include "core/sim/trial_simulator.h"
 
 #include <limits>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,16 @@ Trial render_trial(const Participant& participant, const TrialCondition& conditi
       for (int a = 0; a < 3; ++a)
         trial.at(f, k, a) = m[static_cast<std::size_t>(k)][a] + (noise_m > 0 ? noise_m * noise.normal() : 0.0);
   }
+  for (const MarkerGlitch& g : plan.glitches) {
+    for (int64_t f = g.first_frame; f < g.first_frame + g.frames && f < plan.frames; ++f) {
+      for (int a = 0; a < 3; ++a) {
+        if (g.kind == MarkerGlitch::Kind::kSwap)
+          std::swap(trial.at(f, g.marker, a), trial.at(f, g.other, a));
+        else
+          trial.at(f, g.marker, a) += g.offset[a];
+      }
+    }
+  }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const MarkerGap& g : plan.gaps)
     for (int64_t f = g.first_frame; f < g.first_frame + g.frames && f < plan.frames; ++f)
@@ -41,6 +52,9 @@ Trial simulate_trial(const Participant& participant, const TrialCondition& condi
   PlanOptions plan_options;
   plan_options.rate_hz = options.rate_hz;
   plan_options.gap_trial_fraction = options.gap_trial_fraction;
+  plan_options.long_gap_trial_fraction = options.long_gap_trial_fraction;
+  plan_options.glitch_trial_fraction = options.glitch_trial_fraction;
+  plan_options.cues = options.cues;
   const TrialPlan plan = plan_trial(participant, condition, rng, plan_options);
   return render_trial(participant, condition, plan, options.noise_m);
 }

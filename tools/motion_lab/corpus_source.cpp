@@ -3,22 +3,19 @@
 #include "core/mocap/dataset.h"
 #include "core/sim/corpus.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/simulator_options.h"
 
 namespace motion::lab {
 
 void CorpusSource::add_options(CLI::App& cmd) {
   cmd.add_option("--data", data_dir, "dataset folder (manifest.csv + trial files); default: the simulated corpus")
       ->check(CLI::ExistingDirectory);
-  cmd.add_option("--corpus-seed", corpus_seed, "seed of the simulated corpus (without --data)")->capture_default_str();
-  cmd.add_option("--participants", participants, "participants of the simulated corpus")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_simulator_options(cmd, simulation, "--corpus-seed");
 }
 
 std::string CorpusSource::describe() const {
   if (!data_dir.empty()) return "dataset " + data_dir;
-  return "simulated corpus seed " + std::to_string(corpus_seed) + " (" + std::to_string(participants) +
-         " participants)";
+  return "simulated corpus " + describe_simulation(simulation);
 }
 
 std::vector<Trial> CorpusSource::load() const {
@@ -30,9 +27,7 @@ std::vector<Trial> CorpusSource::load() const {
     bar.finish();
     return trials;
   }
-  sim::SimulatorConfig config;
-  config.seed = corpus_seed;
-  config.participants = participants;
+  const sim::SimulatorConfig& config = simulation;
   ProgressBar bar("simulate corpus");
   for (auto& s :
        sim::simulate_corpus(config, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); })) {

@@ -1,6 +1,6 @@
 // Where a command's trials come from: a dataset folder (--data DIR, real or
 // simulated captures with a manifest) or the built-in simulated corpus
-// generated in memory (--corpus-seed N).
+// generated in memory (--corpus NAME or --corpus-seed N, simulator_options.h).
 #pragma once
 
 #include <cstdint>
@@ -10,13 +10,13 @@
 #include <CLI/CLI.hpp>
 
 #include "core/mocap/trial.h"
+#include "core/sim/corpus.h"
 
 namespace motion::lab {
 
 struct CorpusSource {
-  std::string data_dir;  // empty: simulate
-  uint64_t corpus_seed = 20190901;
-  int participants = 13;
+  std::string data_dir;            // empty: simulate
+  sim::SimulatorConfig simulation;  // without --data
 
   void add_options(CLI::App& cmd);
   std::string describe() const;     // "dataset DIR" or "simulated corpus seed N (13 participants)"

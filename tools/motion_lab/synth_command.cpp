@@ -6,6 +6,7 @@
 #include "core/sim/corpus.h"
 #include "tools/motion_lab/commands.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/simulator_options.h"
 
 namespace motion::lab {
 
@@ -14,11 +15,7 @@ void add_synth_command(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("synth", "write the simulated corpus (the study's design) as a dataset folder");
   cmd->add_option("--out", *out, "dataset folder to create (manifest.csv + one Vicon CSV per trial)")->required();
-  cmd->add_option("--seed", config->seed, "corpus seed: the same seed gives a byte-identical corpus")
-      ->capture_default_str();
-  cmd->add_option("--participants", config->participants, "number of simulated participants")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_simulator_options(*cmd, *config, "--seed");
   cmd->add_option("--threads", config->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   cmd->callback([config, out] {
     if (config->threads > 0) set_num_threads(config->threads);

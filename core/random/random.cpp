@@ -1,11 +1,26 @@
-#include "core/sim/random.h"
+#include "core/random/random.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-namespace motion::sim {
+namespace motion {
+
+uint64_t uniform_index(Rng& rng, uint64_t n) {
+  if (n == 0) throw std::invalid_argument("uniform_index: n must be positive");
+  const uint64_t limit = ~uint64_t{0} - (~uint64_t{0} % n);  // largest multiple of n, exclusive
+  for (;;) {
+    const uint64_t x = rng();
+    if (x < limit) return x % n;
+  }
+}
+
+double standard_normal(Rng& rng) {
+  const double u1 = 1.0 - uniform01(rng);  // (0, 1]
+  const double u2 = uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
 
 uint64_t splitmix64(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -14,26 +29,13 @@ uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-uint64_t derive_seed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {
+uint64_t derive_seed(uint64_t seed, uint64_t stream) { return splitmix64(seed + stream * 0x9E3779B97F4A7C15ull); }
+
+uint64_t derive_stream_seed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {
   uint64_t z = splitmix64(seed);
   z = splitmix64(z ^ (a * 0xD1B54A32D192ED03ull));
   z = splitmix64(z ^ (b * 0xABC98388FB8FAC03ull));
   return splitmix64(z ^ (c * 0x8CB92BA72F3D8DD7ull));
-}
-
-uint64_t RandomStream::below(uint64_t n) {
-  if (n == 0) throw std::invalid_argument("RandomStream::below: n must be positive");
-  const uint64_t limit = ~uint64_t{0} - (~uint64_t{0} % n);
-  for (;;) {
-    const uint64_t x = engine_();
-    if (x < limit) return x % n;
-  }
-}
-
-double RandomStream::normal() {
-  const double u1 = 1.0 - uniform();  // (0, 1]
-  const double u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 double RandomStream::truncated_normal(double mean, double sd, double lo, double hi) {
@@ -62,4 +64,4 @@ std::size_t RandomStream::categorical(const std::vector<double>& weights) {
   return 0;
 }
 
-}  // namespace motion::sim
+}  // namespace motion

@@ -1,0 +1,54 @@
+#include "tools/motion_lab/simulator_options.h"
+
+#include <sstream>
+
+#include "core/sim/label_effects.h"
+
+namespace motion::lab {
+
+void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const std::string& seed_option) {
+  CLI::Option* seed =
+      cmd.add_option(seed_option, config.seed, "corpus seed: the same seed gives a byte-identical corpus")
+          ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--corpus",
+         [&config](const std::string& name) {
+           try {
+             config.seed = sim::named_corpus_seed(name);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--corpus", e.what());
+           }
+         },
+         "a named corpus instead of a seed: default, or test (its own participants; for final reporting only)")
+      ->excludes(seed);
+  cmd.add_option("--participants", config.participants, "participants of the simulated corpus")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd.add_option_function<std::vector<std::string>>(
+      "--without-cue",
+      [&config](const std::vector<std::string>& names) {
+        for (const std::string& n : names) {
+          try {
+            config.cues.disable(sim::cue_from_name(n));
+          } catch (const std::invalid_argument& e) {
+            throw CLI::ValidationError("--without-cue", e.what());
+          }
+        }
+      },
+      "simulate without this label effect (repeatable; the cue ablation of docs/results.md)");
+  cmd.add_option("--label-noise", config.label_noise, "share of strategy labels annotated as a neighbouring strategy")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+}
+
+std::string describe_simulation(const sim::SimulatorConfig& config) {
+  std::ostringstream s;
+  s << "seed " << config.seed << " (" << config.participants << " participants)";
+  if (config.seed == sim::kTestCorpusSeed) s << ", the test corpus";
+  const std::string off = config.cues.disabled_names();
+  if (!off.empty()) s << ", without " << off;
+  if (config.label_noise != sim::SimulatorConfig{}.label_noise) s << ", label noise " << config.label_noise;
+  return s.str();
+}
+
+}  // namespace motion::lab
