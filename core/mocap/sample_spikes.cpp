@@ -32,18 +32,20 @@ SpikeReport remove_marker_spikes(Trial& trial, int64_t marker, const SpikeOption
   const double dt = 1.0 / trial.frame_rate_hz;
   const auto max_run = std::max<int64_t>(1, std::llround(options.max_spike_s * trial.frame_rate_hz));
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto limit = [&](int64_t frames) { return options.max_speed_mps * dt * static_cast<double>(frames); };
   int64_t last = -1;  // last trusted present sample
   for (int64_t f = 0; f < trial.frames; ++f) {
     if (!trial.present(f, marker)) continue;
-    if (last < 0 || distance(trial, f, last, marker) <= options.max_speed_mps * dt * static_cast<double>(f - last)) {
+    if (last < 0 || distance(trial, f, last, marker) <= limit(f - last)) {
       last = f;
       continue;
     }
-    // A jump at f: look for the return within max_run frames.
+    // A jump at f: look for the jump back, to near `last`, within max_run frames.
     int64_t back = -1;
-    for (int64_t g = next_present(trial, marker, f, max_run); g >= 0 && g - f <= max_run;
-         g = next_present(trial, marker, g, max_run)) {
-      if (distance(trial, g, last, marker) <= options.max_speed_mps * dt * static_cast<double>(g - last)) {
+    for (int64_t prev = f, g = next_present(trial, marker, f, max_run); g >= 0 && g - f <= max_run;
+         prev = g, g = next_present(trial, marker, g, max_run)) {
+      const bool jumps = distance(trial, g, prev, marker) > limit(g - prev);
+      if (jumps && distance(trial, g, last, marker) <= limit(g - last)) {
         back = g;
         break;
       }

@@ -8,7 +8,7 @@
 // does this step:
 //   a spike is a run of at most max_spike_s of present samples that the
 //   marker enters with a jump faster than max_speed_mps from the last sample
-//   before it, and after which the next sample is again within
+//   before it and leaves with another such jump, back to within
 //   max_speed_mps of that last sample (over the time between them).
 // Its samples become gaps (NaN), which gap filling then fills like any
 // occlusion. A jump with no return within max_spike_s (the marker really is

@@ -56,7 +56,7 @@ TEST(SampleSpikesTest, SwappedMarkersAreBothRemoved) {
 }
 
 TEST(SampleSpikesTest, FastHumanMotionAndGapsAreKept) {
-  Trial t = two_markers(120, 4.0);  // faster than a hand in transport
+  Trial t = two_markers(120, 4.0);                         // faster than a hand in transport
   for (int64_t f = 30; f < 40; ++f) t.at(f, 0, 0) = kNaN;  // an occlusion across which it moved 33 cm
   const SpikeReport r = remove_spikes(t);
   EXPECT_EQ(r.spikes, 0);

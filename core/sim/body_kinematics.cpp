@@ -262,8 +262,8 @@ MarkerFrame BodyKinematics::markers(double t) const {
     const Vector3d inwards = side == 0 ? across : Vector3d(-across);
     marker += plan_.soft_tissue_m * elevation * (Vector3d::UnitZ() + 0.4 * inwards);
   }
-  m[13] = toe(0, t);              // LTOE
-  m[14] = toe(1, t);              // RTOE
+  m[13] = toe(0, t);  // LTOE
+  m[14] = toe(1, t);  // RTOE
 
   const double a = plan_.marker_angle;
   m[15] = bowl(t).apply(

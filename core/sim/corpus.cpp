@@ -20,7 +20,6 @@ namespace {
 
 constexpr uint64_t kTrialStream = 0x545249414cull;  // "TRIAL"
 constexpr uint64_t kC7Stream = 0x4337ull;           // "C7"
-constexpr uint64_t kLabelNoiseStream = 0x414e4eull;  // "ANN"
 
 // Runs body(i) for i in [0, n) on `threads` threads (items handed out in
 // order); progress after each item, serialised. The first exception stops the
@@ -58,20 +57,6 @@ void run_parallel(std::size_t n, int threads, const std::function<void(std::size
   if (error) std::rethrow_exception(error);
 }
 
-// Human annotation: a share `rate` of the trials get the label of a
-// neighbouring strategy (one grip different), drawn from its own stream.
-void annotate_strategies(std::vector<TrialCondition>& trials, double rate, uint64_t seed) {
-  if (!(rate > 0)) return;
-  RandomStream rng(derive_stream_seed(seed, kLabelNoiseStream));
-  for (TrialCondition& c : trials) {
-    const bool wrong = rng.bernoulli(rate);
-    const uint64_t pick = rng.next();
-    if (!wrong) continue;
-    const std::vector<Strategy> near = neighbouring_strategies(c.strategy);
-    if (!near.empty()) c.annotated_strategy = near[pick % near.size()];
-  }
-}
-
 int thread_count(const SimulatorConfig& config) { return config.threads > 0 ? config.threads : num_threads(); }
 
 std::size_t trial_count(const CorpusPlan& plan) {
@@ -90,8 +75,9 @@ uint64_t named_corpus_seed(const std::string& name) {
 CorpusPlan plan_corpus(const SimulatorConfig& config) {
   if (config.participants < 1) throw std::invalid_argument("SimulatorConfig: participants must be >= 1");
   if (!(config.rate_hz > 0)) throw std::invalid_argument("SimulatorConfig: rate_hz must be positive");
-  if (!(config.label_noise >= 0 && config.label_noise <= 1))
-    throw std::invalid_argument("SimulatorConfig: label_noise must be in [0, 1]");
+  if (!(config.label_noise >= 0 && config.label_noise <= 1) ||
+      !(config.ambiguous_label_rate >= 0 && config.ambiguous_label_rate <= 1))
+    throw std::invalid_argument("SimulatorConfig: label_noise and ambiguous_label_rate must be in [0, 1]");
   CorpusPlan plan;
   plan.config = config;
   plan.participants = make_participants(config.seed, config.participants);
@@ -118,7 +104,6 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
   options.calibrate = config.match_study_strategy_counts;
   options.match_counts = config.match_study_strategy_counts;
   plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
-  annotate_strategies(plan.trials, config.label_noise, config.seed);
   return plan;
 }
 
@@ -131,6 +116,8 @@ Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
   options.long_gap_trial_fraction = plan.config.long_gap_trial_fraction;
   options.glitch_trial_fraction = plan.config.glitch_trial_fraction;
   options.cues = plan.config.cues;
+  options.label_noise = plan.config.label_noise;
+  options.ambiguous_label_rate = plan.config.ambiguous_label_rate;
   RandomStream rng(c.seed);
   return simulate_trial(plan.participant_of(c), c, rng, options);
 }

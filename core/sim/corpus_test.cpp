@@ -202,10 +202,13 @@ TEST(SimCorpusTest, WritesADatasetFolder) {
     const DatasetEntry& e = data.entries()[i];
     EXPECT_EQ(e.trial_id, plan.trial_id(i));
     EXPECT_EQ(e.file, e.trial_id + ".csv");
-    EXPECT_EQ(e.labels, plan.trials[i].labels("P01"));
     // Round trip of the file: millimetres with 3 decimals.
     const Trial back = data.load(i);
     const Trial original = simulate_corpus_trial(plan, i);
+    EXPECT_EQ(e.labels, original.labels);  // the annotated strategy (annotation.h)
+    TrialLabels performed = original.labels;
+    performed.strategy = plan.trials[i].labels("P01").strategy;
+    EXPECT_EQ(performed, plan.trials[i].labels("P01"));
     ASSERT_EQ(back.frames, original.frames);
     ASSERT_EQ(back.markers(), 16);
     EXPECT_DOUBLE_EQ(back.frame_rate_hz, 10.0);

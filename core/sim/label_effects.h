@@ -52,7 +52,7 @@ enum class Cue {
 inline constexpr int kCueCount = 9;
 
 const std::string& cue_name(Cue cue);
-const std::string& cue_label(Cue cue);  // the label it speaks for: "weight", "balance" or "strategy"
+const std::string& cue_label(Cue cue);       // the label it speaks for: "weight", "balance" or "strategy"
 Cue cue_from_name(const std::string& name);  // throws std::invalid_argument listing the names
 const std::array<Cue, kCueCount>& all_cues();
 

@@ -38,7 +38,7 @@ TEST(SimLabelEffectsTest, SwitchesTurnCuesOffAndNameThem) {
   EXPECT_EQ(off[Cue::kBalanceTilt], 0.0);
   EXPECT_EQ(off[Cue::kWeightTempo], 0.0);
   EXPECT_EQ(off[Cue::kBalanceGaze], on[Cue::kBalanceGaze]);  // the other cues are unchanged
-  EXPECT_EQ(ra.next(), rb.next());                            // and so is the stream
+  EXPECT_EQ(ra.next(), rb.next());                           // and so is the stream
 }
 
 TEST(SimLabelEffectsTest, PeopleDifferSomeBarelyAFewReversed) {

@@ -33,7 +33,8 @@ void add_scattered_gaps(TrialPlan& plan, bool c7_missing, RandomStream& rng) {
       marker = static_cast<int>(rng.below(kMarkerCount));
     } while (c7_missing && marker == kC7);
     const int64_t frames = min_len + static_cast<int64_t>(rng.below(static_cast<uint64_t>(max_len - min_len + 1)));
-    const auto first = static_cast<int64_t>(rng.below(static_cast<uint64_t>(std::max<int64_t>(1, plan.frames - frames))));
+    const auto first =
+        static_cast<int64_t>(rng.below(static_cast<uint64_t>(std::max<int64_t>(1, plan.frames - frames))));
     add_gap(plan, marker, first, frames);
   }
 }
@@ -80,7 +81,8 @@ void add_glitch(TrialPlan& plan, bool c7_missing, RandomStream& rng) {
     Eigen::Vector3d direction(rng.normal(), rng.normal(), rng.normal());
     g.offset = rng.uniform(0.08, 0.30) * direction.normalized();
   }
-  g.first_frame = 1 + static_cast<int64_t>(rng.below(static_cast<uint64_t>(std::max<int64_t>(1, plan.frames - g.frames - 2))));
+  g.first_frame =
+      1 + static_cast<int64_t>(rng.below(static_cast<uint64_t>(std::max<int64_t>(1, plan.frames - g.frames - 2))));
   plan.glitches.push_back(g);
 }
 

@@ -21,7 +21,7 @@ TrialLabels TrialCondition::labels(const std::string& participant_id) const {
   l.weight = weight_label();
   l.balance = balance_label();
   l.orientation = orientation_label();
-  l.strategy = strategy_label(annotated_strategy.value_or(strategy));
+  l.strategy = strategy_label(strategy);
   return l;
 }
 

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,11 +28,8 @@ struct TrialCondition {
   bool balanced = false;
   Orientation orientation = Orientation::kFacing;
   Strategy strategy = Strategy::kG;  // the strategy performed
-  // The strategy an annotator recorded, when it is a neighbouring one
-  // (SimulatorConfig::label_noise); labels() reports it.
-  std::optional<Strategy> annotated_strategy;
-  bool c7_missing = false;  // the C7 marker is absent for the whole trial
-  uint64_t seed = 0;        // the trial's own random stream
+  bool c7_missing = false;           // the C7 marker is absent for the whole trial
+  uint64_t seed = 0;                 // the trial's own random stream
 
   const std::string& size_label() const;
   const std::string& weight_label() const;

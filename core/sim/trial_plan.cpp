@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/sim/annotation.h"
 #include "core/sim/body_kinematics.h"
 #include "core/sim/recording_faults.h"
 
@@ -22,12 +23,12 @@
 //    (weight-posture) +2 deg trunk flexion per kg, held 2 cm per kg closer,
 //    1.5 deg per kg lateral lean: modelling assumptions. The effects follow
 //    the weight as the person feels it: the true weight plus a trial's
-//    misjudgement (sd 0.35 kg), so neighbouring weights overlap.
+//    misjudgement (sd 0.2 kg), so neighbouring weights overlap.
 //  - Balance. Carrying an object with internal dynamics (a cup of coffee, a
 //    ball in a cup) makes people move more slowly and more smoothly, keeping
 //    the object level (Nagengast, Braun & Wolpert 2009, PLoS Comput Biol
 //    5(6):e1000419; Hasson, Shen & Sternad 2012, J Neurophysiol
-//    108(5):1349-1365). Here: (balance-tempo) lift, carry and place 15 %
+//    108(5):1349-1365). Here: (balance-tempo) lift, carry and place 18 %
 //    slower, their speed profiles more symmetric and less peaked;
 //    (balance-lift) a lower lift, a longer placing and release;
 //    (balance-tilt) the bowl's tilt reduced by up to 75 %; (balance-gaze)
@@ -91,6 +92,7 @@ struct PlanContext {
   double carry_time = 0, place_start = 0, release = 0;
   double last_retreat = 0, return_time = 0;
   double carry_mid = 0;
+  bool partial_bimanual = false;  // a G carry whose helping hand held only mid-carry
 
   PlanContext(const Participant& p, const TrialCondition& c, const PlanOptions& o, RandomStream& r, TrialPlan& tp)
       : participant(p), condition(c), options(o), rng(r), plan(tp), st(p.style), body(p.body) {}
@@ -136,7 +138,7 @@ MovementProfile hand_movement(PlanContext& cx, double start, double end, double 
 // object's effects on everything done while holding it.
 void plan_tempo(PlanContext& cx) {
   cx.kg = cx.condition.weight_kg();
-  cx.felt_kg = cx.kg + cx.rng.normal(0.0, 0.35);
+  cx.felt_kg = cx.kg + cx.rng.normal(0.0, 0.2);
   cx.balanced = cx.condition.balanced;
   cx.diameter = cx.condition.bowl_diameter_m();
   cx.grip = grip_plan(cx.condition.strategy);
@@ -146,7 +148,7 @@ void plan_tempo(PlanContext& cx) {
   cx.balance_tempo = cx.balanced_cue(Cue::kBalanceTempo);
   cx.tempo = cx.st.tempo * cx.rng.log_normal_factor(0.06);
   const double weight_factor = std::max(0.8, 1.0 + 0.07 * cx.cue(Cue::kWeightTempo) * (cx.felt_kg - 0.64));
-  const double balance_factor = std::max(0.85, 1.0 + 0.15 * cx.balance_tempo);
+  const double balance_factor = std::max(0.85, 1.0 + 0.18 * cx.balance_tempo);
   cx.transport = cx.tempo * weight_factor * balance_factor;
 }
 
@@ -156,8 +158,8 @@ void plan_scene(PlanContext& cx) {
   sc.table_height = 0.75;
   sc.bowl_start = Eigen::Vector2d(-0.5 + rng.normal(0.0, 0.01), rng.normal(0.0, 0.01));
   sc.bowl_end = Eigen::Vector2d(0.5 + rng.normal(0.0, 0.01), rng.normal(0.0, 0.01));
-  const double rho = std::clamp(
-      cx.st.stand_distance * cx.body.stature + 0.125 * cx.diameter + rng.normal(0.0, 0.015), 0.56, 0.80);
+  const double rho =
+      std::clamp(cx.st.stand_distance * cx.body.stature + 0.125 * cx.diameter + rng.normal(0.0, 0.015), 0.56, 0.80);
   sc.pivot = Eigen::Vector2d(rng.normal(0.0, 0.02), -std::sqrt(rho * rho - 0.25));
   const Eigen::Vector2d to_start = sc.bowl_start - sc.pivot, to_end = sc.bowl_end - sc.pivot;
   sc.alpha_start = std::atan2(to_start.y(), to_start.x());
@@ -183,8 +185,7 @@ void plan_bowl(PlanContext& cx) {
   plan.lift_height = cx.st.lift_height_m * lower * cx.rng.log_normal_factor(0.15);
   const double carry_radius = cx.st.carry_radius * cx.body.stature + 0.5 * plan.bowl_radius -
                               0.02 * cx.cue(Cue::kWeightPosture) * (cx.felt_kg - 1.14);
-  plan.closeness =
-      std::clamp(0.5 * (sc.rho_start + sc.rho_end) - carry_radius + cx.rng.normal(0.0, 0.01), 0.0, 0.35);
+  plan.closeness = std::clamp(0.5 * (sc.rho_start + sc.rho_end) - carry_radius + cx.rng.normal(0.0, 0.01), 0.0, 0.35);
 }
 
 // The reach of the hands that lift the bowl, from the first movement to contact.
@@ -218,9 +219,10 @@ double handoff_fraction(PlanContext& cx) {
   const bool right_receives = cx.grip.second.right && !cx.grip.first.right;
   const bool left_receives = cx.grip.second.left && !cx.grip.first.left;
   const Hand dominant = cx.participant.dominant_hand;
-  const bool dominant_receives = (dominant == Hand::kRight && right_receives) || (dominant == Hand::kLeft && left_receives);
+  const bool dominant_receives =
+      (dominant == Hand::kRight && right_receives) || (dominant == Hand::kLeft && left_receives);
   const double mean = dominant_receives ? cx.st.handoff_to_dominant : cx.st.handoff_to_other;
-  return std::clamp(mean + cx.rng.normal(0.0, 0.10), 0.12, 0.85);
+  return std::clamp(mean + cx.rng.normal(0.0, 0.06), 0.12, 0.95);
 }
 
 // Lift, carry (one movement, or two overlapping ones around a hand-off, or
@@ -232,7 +234,7 @@ void plan_transport(PlanContext& cx) {
   plan.lift.add(plan.lift_start, lift_time, 1.0, bell(cx, 0.05, 0.0, true));
   plan.carry_start = plan.lift_start + 0.30 * lift_time;
   // Now and then a person slows down mid-carry (re-adjusting the grip, checking the target).
-  const double hesitation = cx.rng.bernoulli(0.15) ? cx.rng.uniform(0.3, 0.9) * cx.tempo : 0.0;
+  const double hesitation = cx.rng.bernoulli(0.25) ? cx.rng.uniform(0.3, 1.2) * cx.tempo : 0.0;
   cx.carry_time = cx.transport * (1.0 + 0.6 * std::abs(plan.scene.turn)) * cx.rng.log_normal_factor(0.08) +
                   (cx.grip.changes() ? 0.25 * cx.tempo : 0.0) + hesitation;
   const double T = cx.carry_time;
@@ -256,8 +258,8 @@ void plan_transport(PlanContext& cx) {
   cx.place_start = plan.carry_end - 0.80 * place_time;
   plan.place.add(cx.place_start, place_time, 1.0, bell(cx, -0.06, 0.0, true));
   plan.place_end = cx.place_start + place_time;
-  cx.release = plan.place_end + 0.12 + std::max(0.0, 0.08 * cx.balanced_cue(Cue::kBalanceLift)) +
-               cx.rng.uniform(0.0, 0.10);
+  cx.release =
+      plan.place_end + 0.12 + std::max(0.0, 0.08 * cx.balanced_cue(Cue::kBalanceLift)) + cx.rng.uniform(0.0, 0.10);
   cx.carry_mid = plan.carry.time_at_fraction(0.5);
 }
 
@@ -302,52 +304,55 @@ void plan_hands(PlanContext& cx) {
   cx.return_time = cx.last_retreat - cx.release;
 }
 
-// A bimanual carry (G) in which the non-dominant hand only helps: it takes
-// hold after the lift and lets go before the placing.
-void plan_partial_bimanual(PlanContext& cx) {
+// A hand that holds the bowl only for a moment mid-carry: its approach,
+// hold and retreat. Steadying touches and the helping hand of a partly
+// bimanual carry are drawn alike: from the markers the two look the same
+// (the difference, a touch or a grip, shows in the fingers), so neither
+// the annotator's label nor a classifier can rest on the timing.
+void plan_mid_carry_hold(PlanContext& cx, std::size_t hand, bool steadying) {
   TrialPlan& plan = cx.plan;
-  if (cx.grip.changes() || !cx.grip.first.bimanual()) return;
-  if (!cx.rng.bernoulli(cx.st.partial_bimanual_rate)) return;
-  const std::size_t helper = cx.participant.dominant_hand == Hand::kRight ? 0 : 1;
-  HandPlan& hp = plan.hands[helper];
-  const double T = cx.carry_time;
-  const double joins = plan.carry_start + cx.rng.uniform(0.0, 0.35) * T;
-  const double leaves = std::max(joins + 0.3 * T, plan.carry_start + cx.rng.uniform(0.65, 1.0) * T);
-  if (leaves >= hp.release) return;
-  const double approach = std::max(0.3, joins - hp.approach_start) * cx.rng.uniform(0.5, 0.9);
-  hp.approach_start = joins - approach;
-  hp.contact = joins;
-  hp.approach = hand_movement(cx, hp.approach_start, hp.contact, 0.0);
-  hp.release = leaves;
-  hp.retreat_end = hp.release + 1.0 * cx.tempo * cx.rng.log_normal_factor(0.08);
-  hp.retreat = hand_movement(cx, hp.release, hp.retreat_end, 0.0);
-}
-
-// A one-handed carry (A, B): now and then the free hand comes over and
-// steadies the bowl for a moment, more often when it is balanced.
-void plan_steadying_touch(PlanContext& cx) {
-  TrialPlan& plan = cx.plan;
-  if (cx.grip.changes() || cx.grip.first.bimanual()) return;
-  const std::size_t free_hand = cx.grip.first.right ? 0 : 1;
-  const double rate = cx.st.steadying_rate * std::exp(0.6 * cx.balanced_cue(Cue::kBalanceSteadying) - 0.3);
-  if (!cx.rng.bernoulli(std::min(0.9, rate))) return;
-  const double window_start = plan.carry_start + 0.1 * cx.carry_time, window_end = plan.carry_end - 0.3;
-  const double hold = cx.rng.uniform(0.3, 1.2) * cx.tempo;
+  const double window_start = plan.carry_start + 0.05 * cx.carry_time, window_end = plan.carry_end - 0.3;
+  const double hold = cx.rng.uniform(0.3, 1.3) * cx.tempo;
   const double approach = 0.7 * cx.tempo * cx.rng.log_normal_factor(0.1);
   if (window_end - window_start < hold + approach) return;
-  HandPlan& hp = plan.hands[free_hand];
+  HandPlan& hp = plan.hands[hand];
   hp.used = true;
-  hp.steadying = true;
+  hp.steadying = steadying;
   hp.approach_start = cx.rng.uniform(window_start - approach, window_end - hold - approach);
   hp.contact = hp.approach_start + approach;
   hp.release = hp.contact + hold;
   hp.retreat_end = hp.release + 0.9 * cx.tempo * cx.rng.log_normal_factor(0.1);
   hp.approach = hand_movement(cx, hp.approach_start, hp.contact, 0.0);
   hp.retreat = hand_movement(cx, hp.release, hp.retreat_end, 0.0);
-  hp.grasp_angle = (free_hand == 0 ? 1.0 : -1.0) * cx.rng.uniform(80.0, 130.0) * kDeg;
+  hp.grasp_angle = (hand == 0 ? 1.0 : -1.0) * cx.rng.uniform(80.0, 130.0) * kDeg;
   hp.arc_m = cx.st.hand_arc_m * cx.rng.log_normal_factor(0.2);
-  cx.last_retreat = std::max(cx.last_retreat, hp.retreat_end);
+  cx.last_retreat = cx.release;
+  for (const HandPlan& h : plan.hands)
+    if (h.used) cx.last_retreat = std::max(cx.last_retreat, h.retreat_end);
   cx.return_time = cx.last_retreat - cx.release;
+}
+
+// A one-handed carry (A, B): now and then the free hand comes over and
+// steadies the bowl for a moment, more often when it is balanced.
+void plan_steadying_touch(PlanContext& cx) {
+  if (cx.grip.changes() || cx.grip.first.bimanual()) return;
+  const double rate = cx.st.steadying_rate * std::exp(0.6 * cx.balanced_cue(Cue::kBalanceSteadying) - 0.3);
+  if (!cx.rng.bernoulli(std::min(0.9, rate))) return;
+  plan_mid_carry_hold(cx, cx.grip.first.right ? 0 : 1, true);
+}
+
+// A bimanual carry (G) in which the non-dominant hand only helps: it takes
+// hold after the lift and lets go before the placing.
+void plan_partial_bimanual(PlanContext& cx) {
+  if (cx.grip.changes() || !cx.grip.first.bimanual()) return;
+  if (!cx.rng.bernoulli(cx.st.partial_bimanual_rate)) return;
+  const std::size_t helper = cx.participant.dominant_hand == Hand::kRight ? 0 : 1;
+  cx.partial_bimanual = true;
+  // The dominant hand carries alone most of the time and grips as in a one-handed carry.
+  cx.plan.hands[1 - helper].grasp_angle = (helper == 0 ? -1.0 : 1.0) * (135.0 + cx.rng.normal(0.0, 6.0)) * kDeg;
+  cx.plan.hands[helper] = HandPlan{};
+  cx.plan.hands[helper].swing_m = cx.st.arm_swing_m;
+  plan_mid_carry_hold(cx, helper, false);
 }
 
 // Grip state (trunk yaw towards, and lean away from, a one-handed load), and
@@ -356,7 +361,10 @@ void plan_trunk(PlanContext& cx) {
   TrialPlan& plan = cx.plan;
   const Scene& sc = plan.scene;
   const BetaBell minimum_jerk;
-  auto grip_value = [](const Grip& g) { return g.bimanual() ? 0.0 : (g.right ? 1.0 : -1.0); };
+  auto grip_value = [&cx](const Grip& g) {
+    if (cx.partial_bimanual) return cx.participant.dominant_hand == Hand::kRight ? 1.0 : -1.0;
+    return g.bimanual() ? 0.0 : (g.right ? 1.0 : -1.0);
+  };
   const double g1 = grip_value(cx.grip.first), g2 = grip_value(cx.grip.second);
   if (g1 != 0.0) plan.grip_state.add(plan.reach_start, cx.first_contact - plan.reach_start, g1, minimum_jerk);
   if (g2 != g1) {
@@ -365,8 +373,8 @@ void plan_trunk(PlanContext& cx) {
   }
   if (g2 != 0.0) plan.grip_state.add(cx.release, cx.return_time, -g2, minimum_jerk);
   const double posture = cx.cue(Cue::kStrategyPosture);
-  plan.grip_yaw = posture * 0.7 *
-                  std::atan(std::max(0.0, 0.5 * cx.body.shoulder_width - 0.7 * plan.bowl_radius) / sc.rho_start);
+  plan.grip_yaw =
+      posture * 0.7 * std::atan(std::max(0.0, 0.5 * cx.body.shoulder_width - 0.7 * plan.bowl_radius) / sc.rho_start);
   plan.grip_lean = 0.75 * kDeg * (posture + cx.cue(Cue::kWeightPosture) * std::max(0.0, cx.felt_kg));
 
   plan.trunk_turn.add(plan.reach_start, 0.95 * cx.reach_time, 1.0, bell(cx, 0.0, 0.0, false));
@@ -402,8 +410,8 @@ void plan_feet(PlanContext& cx, const BodyKinematics& kin) {
     s.end = start + step_time;
     s.from = foot_now[fi];
     s.yaw_from = yaw_now[fi];
-    s.to = foot_nominal(sc, cx.body, f, pelvis_heading) +
-           Eigen::Vector2d(rng.normal(0.0, 0.006), rng.normal(0.0, 0.006));
+    s.to =
+        foot_nominal(sc, cx.body, f, pelvis_heading) + Eigen::Vector2d(rng.normal(0.0, 0.006), rng.normal(0.0, 0.006));
     s.yaw_to = foot_yaw(f, pelvis_heading) + rng.normal(0.0, 2.0 * kDeg);
     s.height = rng.uniform(0.025, 0.05);
     foot_now[fi] = s.to;
@@ -517,7 +525,7 @@ void plan_head(PlanContext& cx) {
   plan.head_pitch0 = rng.normal(2.0, 2.0) * kDeg;
   const double down = cx.st.head_pitch_down_deg * kDeg;
   const double up = rng.uniform(0.45, 0.75) * down;  // how far up a look at the target goes
-  const double watch_logit = cx.st.bowl_watch - 0.6 + 1.4 * cx.balanced_cue(Cue::kBalanceGaze);
+  const double watch_logit = cx.st.bowl_watch - 0.8 + 1.8 * cx.balanced_cue(Cue::kBalanceGaze);
   const double p_watch = 1.0 / (1.0 + std::exp(-watch_logit));
   plan.head_pitch.add(plan.reach_start, 0.6 * cx.reach_time, down, minimum_jerk);
   double level = 0.0;  // 0: on the bowl, 1: on the target
@@ -539,13 +547,15 @@ void plan_head(PlanContext& cx) {
 // kept more level.
 void plan_tilt(PlanContext& cx) {
   TrialPlan& plan = cx.plan;
-  const bool one_handed = !cx.grip.first.bimanual() || !cx.grip.second.bimanual();
+  const bool one_handed = !cx.grip.first.bimanual() || !cx.grip.second.bimanual() || cx.partial_bimanual;
   const double free_tilt = one_handed ? 3.0 : 1.5;
   const double kept_level = std::clamp(0.75 * cx.balanced_cue(Cue::kBalanceTilt), -0.5, 0.92);
   plan.tilt = free_tilt * (1.0 - kept_level) * kDeg * cx.rng.log_normal_factor(0.45);
   if (one_handed) {
-    const int holder =
-        !cx.grip.first.bimanual() ? (cx.grip.first.right ? 1 : 0) : (cx.grip.second.right ? 1 : 0);
+    const Hand dominant = cx.participant.dominant_hand;
+    const int holder = cx.partial_bimanual         ? (dominant == Hand::kRight ? 1 : 0)
+                       : !cx.grip.first.bimanual() ? (cx.grip.first.right ? 1 : 0)
+                                                   : (cx.grip.second.right ? 1 : 0);
     plan.tilt_axis_angle = plan.hands[static_cast<std::size_t>(holder)].grasp_angle + 0.5 * std::numbers::pi;
     plan.tilt = -plan.tilt;  // the side away from the hand goes down
   } else {
@@ -600,6 +610,7 @@ TrialPlan plan_trial(const Participant& participant, const TrialCondition& condi
   plan_sway(cx);
   plan_duration(cx);
   plan_recording_faults(plan, condition.c7_missing, options, rng);
+  plan.annotated_strategy = annotate_strategy(plan, condition.strategy, options, rng);
   return plan;
 }
 

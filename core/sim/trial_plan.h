@@ -25,8 +25,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/sim/participant.h"
 #include "core/random/random.h"
+#include "core/sim/participant.h"
 #include "core/sim/speed_profile.h"
 #include "core/sim/study_design.h"
 
@@ -54,8 +54,8 @@ struct HandPlan {
   // retreat over [release, retreat_end]: a primary sub-movement, often with a
   // small corrective one in its deceleration phase.
   MovementProfile approach, retreat;
-  double arc_m = 0;       // upward bow of the free hand's path
-  double swing_m = 0;     // forward swing of the hand at rest while a foot steps
+  double arc_m = 0;        // upward bow of the free hand's path
+  double swing_m = 0;      // forward swing of the hand at rest while a foot steps
   bool steadying = false;  // a free hand's brief touch on a one-handed carry, not a grip of the strategy
 };
 
@@ -130,6 +130,10 @@ struct TrialPlan {
   std::array<double, 4> sway_phase{};  // frequencies (Hz) and phases of the two sway axes
   double soft_tissue_m = 0;            // shoulder marker shift at full arm elevation
 
+  // The strategy as an annotator recorded it (annotation.h); the condition's
+  // strategy is the one performed.
+  Strategy annotated_strategy = Strategy::kG;
+
   // Recording.
   uint64_t noise_seed = 0;
   std::vector<MarkerGap> gaps;
@@ -138,10 +142,12 @@ struct TrialPlan {
 
 struct PlanOptions {
   double rate_hz = 119.88;
-  double gap_trial_fraction = 0.35;        // share of trials with occlusion gaps
-  double long_gap_trial_fraction = 0.05;   // share of trials with a long (0.2-0.5 s) gap at grasp or release
-  double glitch_trial_fraction = 0.04;     // share of trials with a marker swap or ghost sample
-  CueSwitches cues;                        // which label effects are simulated
+  double gap_trial_fraction = 0.35;       // share of trials with occlusion gaps
+  double long_gap_trial_fraction = 0.05;  // share of trials with a long (0.2-0.5 s) gap at grasp or release
+  double glitch_trial_fraction = 0.04;    // share of trials with a marker swap or ghost sample
+  CueSwitches cues;                       // which label effects are simulated
+  double label_noise = 0.05;              // annotation.h: random neighbouring labels
+  double ambiguous_label_rate = 0.55;     // annotation.h: ambiguous trials annotated as they look
 };
 
 TrialPlan plan_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,

@@ -1,8 +1,8 @@
 #include "core/sim/trial_simulator.h"
 
 #include <limits>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/mocap/markers.h"
@@ -18,6 +18,7 @@ Trial render_trial(const Participant& participant, const TrialCondition& conditi
   Trial trial = Trial::empty(std::move(names), plan.frames, plan.rate_hz);
   trial.id = trial_stem(participant.id, condition);
   trial.labels = condition.labels(participant.id);
+  trial.labels.strategy = strategy_label(plan.annotated_strategy);
 
   const BodyKinematics kin(participant, plan);
   RandomStream noise(plan.noise_seed);
@@ -55,6 +56,8 @@ Trial simulate_trial(const Participant& participant, const TrialCondition& condi
   plan_options.long_gap_trial_fraction = options.long_gap_trial_fraction;
   plan_options.glitch_trial_fraction = options.glitch_trial_fraction;
   plan_options.cues = options.cues;
+  plan_options.label_noise = options.label_noise;
+  plan_options.ambiguous_label_rate = options.ambiguous_label_rate;
   const TrialPlan plan = plan_trial(participant, condition, rng, plan_options);
   return render_trial(participant, condition, plan, options.noise_m);
 }

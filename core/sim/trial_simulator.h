@@ -3,8 +3,8 @@
 #pragma once
 
 #include "core/mocap/trial.h"
-#include "core/sim/participant.h"
 #include "core/random/random.h"
+#include "core/sim/participant.h"
 #include "core/sim/study_design.h"
 #include "core/sim/trial_plan.h"
 
@@ -12,11 +12,13 @@ namespace motion::sim {
 
 struct SimulationOptions {
   double rate_hz = 119.88;
-  double noise_m = 0.001;            // sd of the Gaussian noise on every coordinate
+  double noise_m = 0.001;                 // sd of the Gaussian noise on every coordinate
   double gap_trial_fraction = 0.35;       // share of trials with 1-3 short gaps (< 0.1 s each) anywhere
   double long_gap_trial_fraction = 0.05;  // share with a 0.2-0.5 s gap at a grasp or release
   double glitch_trial_fraction = 0.04;    // share with a marker swap or ghost sample
   CueSwitches cues;                       // which label effects are simulated (label_effects.h)
+  double label_noise = 0.05;              // annotation.h
+  double ambiguous_label_rate = 0.55;     // annotation.h
 };
 
 // The markers of a plan at frames t = f / rate (canonical order, metres), with

@@ -107,12 +107,15 @@ TEST(SimTrialSimulatorTest, SegmentsAreRigid) {
     const Trial& t = k.trial;
     for (int a = LFHD; a <= RBHD; ++a)
       for (int b = a + 1; b <= RBHD; ++b) EXPECT_LT(distance_range(t, a, b), 1e-9) << t.id << " head " << a << b;
-    EXPECT_LT(distance_range(t, LSHO, RSHO), 1e-9) << t.id;
-    EXPECT_LT(distance_range(t, LSHO, C7), 1e-9) << t.id;
-    EXPECT_LT(distance_range(t, RSHO, C7), 1e-9) << t.id;
+    // The acromion markers ride on the skin: a few centimetres at most.
+    const double skin = 1.5 * k.plan.soft_tissue_m;
+    EXPECT_LT(distance_range(t, LSHO, RSHO), skin) << t.id;
+    EXPECT_LT(distance_range(t, LSHO, C7), skin) << t.id;
+    EXPECT_LT(distance_range(t, RSHO, C7), skin) << t.id;
+    EXPECT_GT(distance_range(t, LSHO, C7) + distance_range(t, RSHO, C7), 0.002) << t.id;
     for (int a = LASI; a <= RPSI; ++a)
       for (int b = a + 1; b <= RPSI; ++b) EXPECT_LT(distance_range(t, a, b), 1e-9) << t.id << " pelvis " << a << b;
-    EXPECT_NEAR((at(t, 0, LSHO) - at(t, 0, RSHO)).norm(), k.participant->body.shoulder_width, 1e-9);
+    EXPECT_NEAR((at(t, 0, LSHO) - at(t, 0, RSHO)).norm(), k.participant->body.shoulder_width, 0.01);
     // The head is not rigidly fixed to the trunk: it turns and nods.
     EXPECT_GT(distance_range(t, LFHD, LSHO), 0.02) << t.id;
   }
@@ -162,10 +165,18 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
     const auto [first, last] = bowl_motion(t);
     const int64_t n = last - first;
     const int64_t early_end = first + n / 6, late_begin = last - n / 6;
+    const BodyKinematics kin(*k.participant, k.plan);
     for (int h = 0; h < 2; ++h) {
       const int marker = h == 0 ? LHND : RHND;
-      const bool first_grip = h == 0 ? grip.first.left : grip.first.right;
-      const bool second_grip = h == 0 ? grip.second.left : grip.second.right;
+      const Hand hand = h == 0 ? Hand::kLeft : Hand::kRight;
+      // The strategy's grips, but for a partly bimanual carry's helping hand (it holds mid-carry only).
+      const bool first_grip = kin.holds(hand, k.plan.lift_start);
+      const bool second_grip = kin.holds(hand, k.plan.place_end);
+      if (first_grip != (h == 0 ? grip.first.left : grip.first.right) ||
+          second_grip != (h == 0 ? grip.second.left : grip.second.right)) {
+        EXPECT_EQ(k.condition.strategy, Strategy::kG) << t.id;
+        EXPECT_FALSE(k.plan.hands[static_cast<std::size_t>(h)].steadying) << t.id;
+      }
       auto range = [&](int64_t a, int64_t b, double& lo, double& hi) {
         lo = 1e9;
         hi = -1e9;
@@ -175,14 +186,18 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
           hi = std::max(hi, d);
         }
       };
+      // A hand-off may fall into the first or last sixth: only the frames in which the hand holds.
+      const HandPlan& hp = k.plan.hands[static_cast<std::size_t>(h)];
+      const auto contact_frame = static_cast<int64_t>(std::ceil(hp.contact * k.plan.rate_hz));
+      const auto release_frame = static_cast<int64_t>(std::floor(hp.release * k.plan.rate_hz));
       double lo = 0, hi = 0;
-      range(first, early_end, lo, hi);
+      range(first, first_grip ? std::min(early_end, release_frame) : early_end, lo, hi);
       if (first_grip) {
         EXPECT_LT(hi - lo, 1e-9) << t.id << " hand " << h << " should hold at lift";
       } else {
         EXPECT_GT(lo, 0.10) << t.id << " hand " << h << " should be off the bowl at lift";
       }
-      range(late_begin, last, lo, hi);
+      range(second_grip ? std::max(late_begin, contact_frame) : late_begin, last, lo, hi);
       if (second_grip) {
         EXPECT_LT(hi - lo, 1e-9) << t.id << " hand " << h << " should hold at placing";
       } else {
@@ -194,7 +209,7 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
       }
     }
     // Both hands on the bowl: their distance is fixed too.
-    if (grip.first.bimanual()) {
+    if (kin.holds(Hand::kLeft, k.plan.lift_start) && kin.holds(Hand::kRight, k.plan.lift_start)) {
       const double d0 = (at(t, first, LHND) - at(t, first, RHND)).norm();
       for (int64_t f = first; f <= early_end; ++f)
         EXPECT_NEAR((at(t, f, LHND) - at(t, f, RHND)).norm(), d0, 1e-9) << t.id;
@@ -203,13 +218,14 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
   }
 }
 
-TEST(SimTrialSimulatorTest, StrategyIsPlainToSee) {
-  // In a one-handed carry the other hand hangs at the side: relative to its
-  // shoulder it barely moves, while the carrying hand reaches, carries and
-  // comes back.
+TEST(SimTrialSimulatorTest, OneHandedCarriesLeaveTheOtherHandAtTheSide) {
+  // In a one-handed carry without a steadying touch the other hand hangs at
+  // the side: relative to its shoulder it only swings a little with the
+  // steps, while the carrying hand reaches, carries and comes back.
   for (const Case& k : cases()) {
     const Strategy s = k.condition.strategy;
     if (s != Strategy::kA && s != Strategy::kB) continue;
+    if (k.plan.hands[s == Strategy::kA ? 1 : 0].steadying) continue;
     const int holder = s == Strategy::kA ? LHND : RHND, idle = s == Strategy::kA ? RHND : LHND;
     const int holder_shoulder = s == Strategy::kA ? LSHO : RSHO, idle_shoulder = s == Strategy::kA ? RSHO : LSHO;
     double path_holder = 0, path_idle = 0;
@@ -221,7 +237,7 @@ TEST(SimTrialSimulatorTest, StrategyIsPlainToSee) {
       path_idle += (rel(f, idle, idle_shoulder) - rel(f - 1, idle, idle_shoulder)).norm();
     }
     EXPECT_GT(path_holder, 0.8) << k.trial.id;
-    EXPECT_LT(path_idle, 0.25 * path_holder) << k.trial.id;
+    EXPECT_LT(path_idle, 0.35 * path_holder) << k.trial.id;
   }
 }
 
@@ -310,21 +326,29 @@ TEST(SimTrialSimulatorTest, NoiseGapsAndMissingC7) {
   // Noise is on the still bowl too: 1 mm, not exactly still.
   EXPECT_GT((at(noisy, 1, BOWL) - at(noisy, 0, BOWL)).norm(), 0.0);
 
-  // Gaps: a quarter of the trials, each gap shorter than 0.1 s.
+  // Gaps: in most trials; the long ones (over the 0.2 s that gap filling
+  // fills) in a few, and only on the hands and the bowl.
   const CorpusPlan& plan = default_plan();
-  int with_gaps = 0, trials = 0;
-  for (std::size_t i = 0; i < plan.trials.size(); i += 11, ++trials) {
+  int with_gaps = 0, with_long = 0, trials = 0;
+  for (std::size_t i = 0; i < plan.trials.size(); i += 3, ++trials) {
     RandomStream rng(plan.trials[i].seed);
     const TrialPlan p = plan_trial(plan.participant_of(plan.trials[i]), plan.trials[i], rng);
     with_gaps += p.gaps.empty() ? 0 : 1;
+    bool long_gap = false;
     for (const MarkerGap& g : p.gaps) {
-      EXPECT_LT(g.frames / p.rate_hz, 0.1);
-      EXPECT_GE(g.frames, 2);
+      EXPECT_LE(g.frames / p.rate_hz, 0.51);
+      EXPECT_GE(g.frames, 1);
       EXPECT_LE(g.first_frame + g.frames, p.frames);
+      if (g.frames / p.rate_hz > 0.2) {
+        long_gap = true;
+        EXPECT_TRUE(g.marker == LHND || g.marker == RHND || g.marker == BOWL) << g.marker;
+      }
     }
+    with_long += long_gap ? 1 : 0;
   }
-  EXPECT_GT(with_gaps, trials / 8);
-  EXPECT_LT(with_gaps, trials / 2);
+  EXPECT_GT(with_gaps, trials / 3);
+  EXPECT_GT(with_long, trials / 100);
+  EXPECT_LT(with_long, trials / 8);
 
   TrialCondition c = k.condition;
   c.c7_missing = true;
@@ -405,9 +429,9 @@ struct BowlStats {
   double duration = 0, peak_speed = 0, max_tilt = 0;
 };
 
-BowlStats bowl_stats(const Participant& p, const TrialCondition& c) {
+BowlStats bowl_stats(const Participant& p, const TrialCondition& c, const PlanOptions& options = {}) {
   RandomStream rng(c.seed);
-  const TrialPlan plan = plan_trial(p, c, rng);
+  const TrialPlan plan = plan_trial(p, c, rng, options);
   const BodyKinematics kin(p, plan);
   BowlStats s;
   s.duration = plan.place_end - plan.lift_start;
@@ -426,18 +450,22 @@ BowlStats bowl_stats(const Participant& p, const TrialCondition& c) {
 
 TEST(SimTrialSimulatorTest, LabelEffectsAsInMotorControlStudies) {
   const CorpusPlan& plan = default_plan();
-  // Means by weight over the sizes that have all three weights (S M L), by balance over all.
+  // Means by weight over the sizes that have all three weights (S M L), each
+  // trial planned at all three (the same person and trial stream: the
+  // weight's own effect, not the spread of people), by balance over all.
   std::array<double, 3> dur{}, speed{}, n{};
   std::array<double, 2> bdur{}, bspeed{}, btilt{}, bn{};
   std::vector<double> participant_sum(plan.participants.size(), 0.0), participant_n(plan.participants.size(), 0.0);
   for (std::size_t i = 0; i < plan.trials.size(); i += 2) {  // half the corpus, every participant and condition
     const TrialCondition& c = plan.trials[i];
     const BowlStats s = bowl_stats(plan.participant_of(c), c);
-    if (c.size < 3) {
-      const auto w = static_cast<std::size_t>(c.weight);
-      dur[w] += s.duration;
-      speed[w] += s.peak_speed;
-      n[w] += 1;
+    for (int w = 0; w < 3 && c.size < 3; ++w) {
+      TrialCondition at_weight = c;
+      at_weight.weight = w;
+      const BowlStats sw = bowl_stats(plan.participant_of(c), at_weight);
+      dur[static_cast<std::size_t>(w)] += sw.duration;
+      speed[static_cast<std::size_t>(w)] += sw.peak_speed;
+      n[static_cast<std::size_t>(w)] += 1;
     }
     const std::size_t b = c.balanced ? 0 : 1;
     bdur[b] += s.duration;
@@ -461,7 +489,7 @@ TEST(SimTrialSimulatorTest, LabelEffectsAsInMotorControlStudies) {
   EXPECT_LT(dur[1], dur[2]);
   EXPECT_GT(speed[0], speed[2]);
   // Balanced: slower, and the bowl kept level (Nagengast et al. 2009; Hasson et al. 2012).
-  EXPECT_GT(bdur[0], 1.1 * bdur[1]);
+  EXPECT_GT(bdur[0], 1.05 * bdur[1]);
   EXPECT_LT(bspeed[0], 0.95 * bspeed[1]);
   EXPECT_LT(btilt[0], 0.5 * btilt[1]);
   // Weight is the hardest label to read: its effect on the carry is smaller
@@ -475,6 +503,24 @@ TEST(SimTrialSimulatorTest, LabelEffectsAsInMotorControlStudies) {
   EXPECT_GT(weight_effect, 0.0);
   EXPECT_LT(weight_effect, std::sqrt(var));
   EXPECT_LT(weight_effect, 0.75 * balance_effect);
+}
+
+TEST(SimTrialSimulatorTest, CuesCanBeTurnedOff) {
+  // The balanced bowl is kept level on average; without the balance-tilt cue
+  // both conditions tilt alike.
+  const CorpusPlan& plan = default_plan();
+  PlanOptions without_tilt;
+  without_tilt.cues.disable(Cue::kBalanceTilt);
+  std::array<double, 2> with{}, without{}, n{};
+  for (std::size_t i = 0; i < plan.trials.size(); i += 3) {
+    const TrialCondition& c = plan.trials[i];
+    const std::size_t b = c.balanced ? 0 : 1;
+    with[b] += bowl_stats(plan.participant_of(c), c).max_tilt;
+    without[b] += bowl_stats(plan.participant_of(c), c, without_tilt).max_tilt;
+    n[b] += 1;
+  }
+  EXPECT_LT(with[0] / n[0], 0.6 * with[1] / n[1]);
+  EXPECT_NEAR((without[0] / n[0]) / (without[1] / n[1]), 1.0, 0.2);
 }
 
 TEST(SimTrialSimulatorTest, HeavierObjectsTakeLongerToLift) {

@@ -36,7 +36,12 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
         }
       },
       "simulate without this label effect (repeatable; the cue ablation of docs/results.md)");
-  cmd.add_option("--label-noise", config.label_noise, "share of strategy labels annotated as a neighbouring strategy")
+  cmd.add_option("--label-noise", config.label_noise,
+                 "share of strategy labels annotated as a random neighbouring strategy")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--ambiguous-label-rate", config.ambiguous_label_rate,
+                 "chance an ambiguous trial's strategy is annotated as it looks, not as performed")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
 }
@@ -47,7 +52,10 @@ std::string describe_simulation(const sim::SimulatorConfig& config) {
   if (config.seed == sim::kTestCorpusSeed) s << ", the test corpus";
   const std::string off = config.cues.disabled_names();
   if (!off.empty()) s << ", without " << off;
-  if (config.label_noise != sim::SimulatorConfig{}.label_noise) s << ", label noise " << config.label_noise;
+  const sim::SimulatorConfig defaults;
+  if (config.label_noise != defaults.label_noise) s << ", label noise " << config.label_noise;
+  if (config.ambiguous_label_rate != defaults.ambiguous_label_rate)
+    s << ", ambiguous label rate " << config.ambiguous_label_rate;
   return s.str();
 }
 
