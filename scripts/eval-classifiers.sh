@@ -7,9 +7,10 @@
 # choose epochs, so they are not test figures (the untouched test corpus is
 # scripts/test-classifiers.sh's).
 #   scripts/eval-classifiers.sh [--epochs N] [--seeds N] [--threads N] [--build DIR]
-#                               [--part calibration|baselines|ablation|all] [--out FILE]
+#                               [--part calibration|generalisation|baselines|ablation|all] [--out FILE]
 # Parts (each its own file under docs/results/ unless --out):
-#   calibration  study split and leave-participants-out on the default corpus, study split on two other seeds
+#   calibration     the study split on the default corpus
+#   generalisation  leave-participants-out on the default corpus, the study split on two other seeds
 #   baselines    the study's weight rows: no augmentation, rotation x4, the LSTM
 #   ablation     per cue, its label's accuracy without it, and with only it (the label's other cues off)
 set -euo pipefail
@@ -50,6 +51,10 @@ run() {
 calibration() {
   begin calibration
   for task in weight balance strategy; do run --seeds "$seeds" --task "$task" --split study; done
+}
+
+generalisation() {
+  begin generalisation
   for task in weight balance strategy; do run --seeds "$seeds" --task "$task" --split lpo --held-out 3; done
   for s in "${other_seeds[@]}"; do
     for task in weight balance strategy; do run --seeds "$seeds" --corpus-seed "$s" --task "$task" --split study; done
@@ -60,7 +65,7 @@ baselines() {
   begin baselines
   run --seeds "$seeds" --task weight --split study --augment none
   run --seeds "$seeds" --task weight --split study --augment rotation --augment-factor 4
-  for task in weight balance strategy; do run --seeds "$seeds" --task "$task" --split study --arch lstm; done
+  run --seeds "$seeds" --task weight --split study --arch lstm
 }
 
 # One seed per row: 17 rows.
@@ -81,9 +86,10 @@ ablation() {
 
 case "$part" in
   calibration) calibration ;;
+  generalisation) generalisation ;;
   baselines) baselines ;;
   ablation) ablation ;;
-  all) calibration; baselines; ablation ;;
+  all) calibration; generalisation; baselines; ablation ;;
   *) echo "unknown part $part" >&2; exit 2 ;;
 esac
 echo "wrote docs/results/classifier-*.jsonl" >&2

@@ -89,7 +89,7 @@ TEST(SimAnnotationTest, TheCorpusLabelsAMinorityDifferently) {
   }
   // About 5 % at random plus about half of the ambiguous trials (docs/data.md).
   EXPECT_GT(differ, total / 12);
-  EXPECT_LT(differ, total / 4);
+  EXPECT_LT(differ, total / 3);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "core/sim/corpus.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -57,6 +58,42 @@ void run_parallel(std::size_t n, int threads, const std::function<void(std::size
   if (error) std::rethrow_exception(error);
 }
 
+// Largest relative deviation of counts from targets, over targets >= min_count.
+double count_error(const std::array<int, kStrategyCount>& counts, const StrategyVector& targets, double min_count) {
+  double worst = 0;
+  for (std::size_t s = 0; s < counts.size(); ++s)
+    if (targets[s] >= min_count) worst = std::max(worst, std::abs(counts[s] - targets[s]) / targets[s]);
+  return worst;
+}
+
+// Performed counts x whose annotation gives `annotated`: with the plan's
+// annotation flows F (F[p][a], the share of trials performed as p that are
+// annotated as a), solves F^T x = annotated; at least 1 per strategy.
+StrategyVector performed_targets(const CorpusPlan& plan, const StrategyVector& annotated) {
+  using Matrix = Eigen::Matrix<double, kStrategyCount, kStrategyCount>;
+  Matrix flow = Matrix::Zero();
+  const PlanOptions options = plan_options(simulation_options(plan.config));
+  for (const TrialCondition& c : plan.trials) {
+    if (c.c7_missing) continue;
+    RandomStream rng(c.seed);
+    const Strategy a = plan_trial(plan.participant_of(c), c, rng, options).annotated_strategy;
+    flow(static_cast<int>(c.strategy), static_cast<int>(a)) += 1.0;
+  }
+  for (int p = 0; p < kStrategyCount; ++p) {
+    const double n = flow.row(p).sum();
+    if (n > 0)
+      flow.row(p) /= n;
+    else
+      flow(p, p) = 1.0;  // no trials yet: assume it is annotated as itself
+  }
+  Eigen::Matrix<double, kStrategyCount, 1> target;
+  for (int s = 0; s < kStrategyCount; ++s) target(s) = annotated[static_cast<std::size_t>(s)];
+  const Eigen::Matrix<double, kStrategyCount, 1> x = flow.transpose().colPivHouseholderQr().solve(target);
+  StrategyVector out{};
+  for (int s = 0; s < kStrategyCount; ++s) out[static_cast<std::size_t>(s)] = std::max(1.0, x(s));
+  return out;
+}
+
 int thread_count(const SimulatorConfig& config) { return config.threads > 0 ? config.threads : num_threads(); }
 
 std::size_t trial_count(const CorpusPlan& plan) {
@@ -104,22 +141,60 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
   options.calibrate = config.match_study_strategy_counts;
   options.match_counts = config.match_study_strategy_counts;
   plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
+  plan.annotated_counts = annotated_strategy_counts(plan);
+  // The study's counts are of annotated labels, and annotation moves
+  // ambiguous trials between strategies: draw the performed strategies so
+  // that the annotated ones land on the study's counts.
+  // Up to six rounds, each re-estimating the flows; the round whose
+  // annotated counts come nearest the study's is kept.
+  if (config.match_study_strategy_counts) {
+    const StrategyVector study = plan.strategies.targets;
+    CorpusPlan best = plan;
+    double best_error = count_error(plan.annotated_counts, study, options.min_count);
+    options.tolerance = 0.05;
+    for (int round = 0; round < 6 && best_error > 0.08; ++round) {
+      options.targets = performed_targets(plan, study);
+      plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
+      plan.annotated_counts = annotated_strategy_counts(plan);
+      const double error = count_error(plan.annotated_counts, study, options.min_count);
+      if (error < best_error) {
+        best_error = error;
+        best = plan;
+      }
+    }
+    plan = std::move(best);
+  }
   return plan;
+}
+
+SimulationOptions simulation_options(const SimulatorConfig& config) {
+  SimulationOptions options;
+  options.rate_hz = config.rate_hz;
+  options.noise_m = config.noise_m;
+  options.gap_trial_fraction = config.gap_trial_fraction;
+  options.long_gap_trial_fraction = config.long_gap_trial_fraction;
+  options.glitch_trial_fraction = config.glitch_trial_fraction;
+  options.cues = config.cues;
+  options.label_noise = config.label_noise;
+  options.ambiguous_label_rate = config.ambiguous_label_rate;
+  return options;
+}
+
+std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan) {
+  const PlanOptions options = plan_options(simulation_options(plan.config));
+  std::array<int, kStrategyCount> counts{};
+  for (const TrialCondition& c : plan.trials) {
+    if (c.c7_missing) continue;
+    RandomStream rng(c.seed);
+    ++counts[static_cast<std::size_t>(plan_trial(plan.participant_of(c), c, rng, options).annotated_strategy)];
+  }
+  return counts;
 }
 
 Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
   const TrialCondition& c = plan.trials.at(i);
-  SimulationOptions options;
-  options.rate_hz = plan.config.rate_hz;
-  options.noise_m = plan.config.noise_m;
-  options.gap_trial_fraction = plan.config.gap_trial_fraction;
-  options.long_gap_trial_fraction = plan.config.long_gap_trial_fraction;
-  options.glitch_trial_fraction = plan.config.glitch_trial_fraction;
-  options.cues = plan.config.cues;
-  options.label_noise = plan.config.label_noise;
-  options.ambiguous_label_rate = plan.config.ambiguous_label_rate;
   RandomStream rng(c.seed);
-  return simulate_trial(plan.participant_of(c), c, rng, options);
+  return simulate_trial(plan.participant_of(c), c, rng, simulation_options(plan.config));
 }
 
 std::vector<SimulatedTrial> simulate_corpus(const SimulatorConfig& config, const CorpusProgress& progress) {

@@ -22,6 +22,7 @@
 #include "core/sim/participant.h"
 #include "core/sim/strategy_model.h"
 #include "core/sim/study_design.h"
+#include "core/sim/trial_simulator.h"
 
 namespace motion::sim {
 
@@ -57,8 +58,11 @@ struct SimulatorConfig {
 struct CorpusPlan {
   SimulatorConfig config;
   std::vector<Participant> participants;
-  std::vector<TrialCondition> trials;  // design order, with strategy, c7_missing and seed set
-  StrategyAssignmentResult strategies;
+  std::vector<TrialCondition> trials;   // design order, with strategy, c7_missing and seed set
+  StrategyAssignmentResult strategies;  // the strategies performed
+  // The annotated strategies' counts over the trials with C7 (annotation.h):
+  // with match_study_strategy_counts these are the ones near the study's.
+  std::array<int, kStrategyCount> annotated_counts{};
 
   const Participant& participant_of(const TrialCondition& c) const {
     return participants.at(static_cast<std::size_t>(c.participant));
@@ -67,6 +71,12 @@ struct CorpusPlan {
 };
 
 CorpusPlan plan_corpus(const SimulatorConfig& config);
+
+// What simulate_trial is given for the trials of this configuration.
+SimulationOptions simulation_options(const SimulatorConfig& config);
+
+// The annotated strategies' counts of a plan over its trials with C7 (each trial planned once).
+std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan);
 
 // Trial i of a plan (deterministic: its own random stream).
 Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i);

@@ -102,7 +102,7 @@ Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
   s.bowl_watch = rng.normal(0.0, 0.8);
   s.steadying_rate = rng.uniform(0.05, 0.9);
   s.handoff_to_dominant = rng.truncated_normal(0.35, 0.12, 0.15, 0.65);
-  s.handoff_to_other = rng.truncated_normal(0.85, 0.06, 0.65, 0.93);
+  s.handoff_to_other = rng.truncated_normal(0.8, 0.05, 0.65, 0.85);
   s.soft_tissue_m = rng.truncated_normal(0.025, 0.008, 0.01, 0.045);
   s.joint_hold_s = rng.uniform(0.0, 0.9);
   s.partial_bimanual_rate = rng.uniform(0.05, 0.9);

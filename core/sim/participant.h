@@ -82,7 +82,7 @@ struct MotorStyle {
   double bowl_watch = 0.0;               // logit of watching the bowl (not the target) during a carry
   double steadying_rate = 0.15;          // chance the free hand steadies a one-handed carry
   double handoff_to_dominant = 0.35;     // where in the carry a hand-off into the dominant hand happens
-  double handoff_to_other = 0.85;        // and one into the other hand (people keep it in the dominant one)
+  double handoff_to_other = 0.8;         // and one into the other hand (people keep it in the dominant one)
   double soft_tissue_m = 0.025;          // shoulder marker shift at full arm elevation
   double joint_hold_s = 0.3;             // extra time both hands may hold the bowl in a hand-off (x tempo)
   double partial_bimanual_rate = 0.2;    // chance a bimanual carry's helping hand holds only mid-carry

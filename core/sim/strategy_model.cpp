@@ -143,7 +143,7 @@ StrategyAssignmentResult assign_strategies(std::vector<TrialCondition>& trials,
   result.model = model;
   std::size_t usable = 0;
   for (const TrialCondition& c : trials) usable += c.c7_missing ? 0 : 1;
-  result.targets = scaled_targets(usable);
+  result.targets = options.targets.value_or(scaled_targets(usable));
   if (options.calibrate && usable > 0) calibrate_intercepts(result.model, participants, trials, result.targets);
 
   std::vector<StrategyVector> probabilities;

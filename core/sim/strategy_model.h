@@ -46,6 +46,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/sim/participant.h"
@@ -98,6 +99,9 @@ struct StrategyAssignment {
   double tolerance = 0.10;   // relative, for strategies with scaled study count >= min_count
   double min_count = 30;
   int max_attempts = 20000;
+  // Counts to match instead of the study's scaled to the trials (corpus.cpp
+  // corrects them for what annotation changes).
+  std::optional<StrategyVector> targets;
 };
 
 struct StrategyAssignmentResult {

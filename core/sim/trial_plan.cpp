@@ -222,7 +222,7 @@ double handoff_fraction(PlanContext& cx) {
   const bool dominant_receives =
       (dominant == Hand::kRight && right_receives) || (dominant == Hand::kLeft && left_receives);
   const double mean = dominant_receives ? cx.st.handoff_to_dominant : cx.st.handoff_to_other;
-  return std::clamp(mean + cx.rng.normal(0.0, 0.06), 0.12, 0.95);
+  return std::clamp(mean + cx.rng.normal(0.0, 0.06), 0.12, 0.85);
 }
 
 // Lift, carry (one movement, or two overlapping ones around a hand-off, or

@@ -48,17 +48,21 @@ Trial render_trial(const Participant& participant, const TrialCondition& conditi
   return trial;
 }
 
+PlanOptions plan_options(const SimulationOptions& options) {
+  PlanOptions p;
+  p.rate_hz = options.rate_hz;
+  p.gap_trial_fraction = options.gap_trial_fraction;
+  p.long_gap_trial_fraction = options.long_gap_trial_fraction;
+  p.glitch_trial_fraction = options.glitch_trial_fraction;
+  p.cues = options.cues;
+  p.label_noise = options.label_noise;
+  p.ambiguous_label_rate = options.ambiguous_label_rate;
+  return p;
+}
+
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
                      const SimulationOptions& options) {
-  PlanOptions plan_options;
-  plan_options.rate_hz = options.rate_hz;
-  plan_options.gap_trial_fraction = options.gap_trial_fraction;
-  plan_options.long_gap_trial_fraction = options.long_gap_trial_fraction;
-  plan_options.glitch_trial_fraction = options.glitch_trial_fraction;
-  plan_options.cues = options.cues;
-  plan_options.label_noise = options.label_noise;
-  plan_options.ambiguous_label_rate = options.ambiguous_label_rate;
-  const TrialPlan plan = plan_trial(participant, condition, rng, plan_options);
+  const TrialPlan plan = plan_trial(participant, condition, rng, plan_options(options));
   return render_trial(participant, condition, plan, options.noise_m);
 }
 

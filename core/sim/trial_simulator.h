@@ -29,6 +29,9 @@ struct SimulationOptions {
 Trial render_trial(const Participant& participant, const TrialCondition& condition, const TrialPlan& plan,
                    double noise_m);
 
+// The planning part of the options.
+PlanOptions plan_options(const SimulationOptions& options);
+
 // plan_trial + render_trial. The trial's randomness comes from `rng` only.
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
                      const SimulationOptions& options = {});

@@ -49,9 +49,12 @@ const std::vector<Case>& cases() {
     const std::size_t n = plan.trials.size();
     for (Strategy s : all_strategies()) {
       const std::size_t from = (static_cast<std::size_t>(s) * 97) % n;
-      for (std::size_t j = 0; j < n; ++j) {
-        const TrialCondition& c = plan.trials[(from + j) % n];
+      for (std::size_t j = 0; j <= n; ++j) {
+        // A strategy no trial performs (the rarest may have none) is given to a trial.
+        TrialCondition c = plan.trials[(from + j) % n];
+        if (j == n) c.strategy = s;
         if (c.strategy != s) continue;
+        c.c7_missing = false;  // clean trials: every marker, no gaps
         Case k{&plan.participant_of(c), c, {}, {}};
         RandomStream rng(c.seed);
         k.plan = plan_trial(*k.participant, c, rng);
@@ -97,7 +100,7 @@ TEST(SimTrialSimulatorTest, CoversEveryStrategy) {
     // A few hundred to about 1,200 frames, like the study's raw trials.
     EXPECT_GT(k.trial.frames, 500);
     EXPECT_LT(k.trial.frames, 1300);
-    EXPECT_EQ(k.trial.labels.strategy, strategy_label(k.condition.strategy));
+    EXPECT_EQ(k.trial.labels.strategy, strategy_label(k.plan.annotated_strategy));
     EXPECT_EQ(k.trial.id, trial_stem(k.participant->id, k.condition));
   }
 }
@@ -190,18 +193,20 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
       const HandPlan& hp = k.plan.hands[static_cast<std::size_t>(h)];
       const auto contact_frame = static_cast<int64_t>(std::ceil(hp.contact * k.plan.rate_hz));
       const auto release_frame = static_cast<int64_t>(std::floor(hp.release * k.plan.rate_hz));
+      // A hand that touched or helped mid-carry may still be on its way back.
+      const double off_bowl = hp.used ? 0.05 : 0.10;
       double lo = 0, hi = 0;
       range(first, first_grip ? std::min(early_end, release_frame) : early_end, lo, hi);
       if (first_grip) {
         EXPECT_LT(hi - lo, 1e-9) << t.id << " hand " << h << " should hold at lift";
       } else {
-        EXPECT_GT(lo, 0.10) << t.id << " hand " << h << " should be off the bowl at lift";
+        EXPECT_GT(lo, off_bowl) << t.id << " hand " << h << " should be off the bowl at lift";
       }
       range(second_grip ? std::max(late_begin, contact_frame) : late_begin, last, lo, hi);
       if (second_grip) {
         EXPECT_LT(hi - lo, 1e-9) << t.id << " hand " << h << " should hold at placing";
       } else {
-        EXPECT_GT(lo, 0.10) << t.id << " hand " << h << " should be off the bowl at placing";
+        EXPECT_GT(lo, off_bowl) << t.id << " hand " << h << " should be off the bowl at placing";
       }
       if (first_grip && second_grip) {  // held throughout
         range(first, last, lo, hi);
