@@ -13,9 +13,11 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <typeinfo>
@@ -98,6 +100,14 @@ Trial example_trial(int64_t frames = 50) {
   Trial t = test::synthetic_trial(kNames, frames, 119.88, 11, 9, {5});
   t.id = "example";
   return t;
+}
+
+// The trial's first `frames` frames.
+Trial first_frames(const Trial& t, int64_t frames) {
+  Trial out = t;
+  out.frames = frames;
+  out.positions.resize(static_cast<std::size_t>(frames * t.markers() * 3));
+  return out;
 }
 
 // The value a float32 file holds for a coordinate (in mm), back in metres.
@@ -407,9 +417,145 @@ TEST(C3dHandMadeFileTest, RejectsAbsurdFrameCounts) {
     EXPECT_NE(std::string(e.what()).find("more than the 10000000"), std::string::npos) << e.what();
     EXPECT_GT(e.byte_offset(), 512);
   }
-  // Within the limit but beyond the file: truncated data.
+  // Within the limit but beyond the file: the 3 frames stored, with a warning.
   options.frame_count = 1000;
-  EXPECT_THROW(read_c3d(hand_made_c3d(options), "hand.c3d"), MocapFormatError);
+  const C3dRead read = read_c3d_with_warnings(hand_made_c3d(options), "hand.c3d");
+  expect_hand_made_trial(read.trial);
+  ASSERT_EQ(read.warnings.size(), 1u);
+  EXPECT_NE(read.warnings[0].find("1000 frames of 24 bytes"), std::string::npos) << read.warnings[0];
+}
+
+// ---------------------------------------------------------------------------
+// Quirks of real files, made in a valid one: each is read with a warning.
+
+struct ToleratedC3d {
+  const char* name;
+  std::function<void(std::string&)> mutate;
+  const char* warning;                      // must appear in one warning
+  std::function<void(const Trial&)> check;  // the trial read
+};
+
+std::vector<ToleratedC3d> tolerated_c3d_cases(const std::string& good, const Trial& written) {
+  const std::size_t labels = data_of(good, "POINT", "LABELS");
+  const std::size_t width = byte_at(good, labels - 2);
+  const auto same = [written](const Trial& t) { EXPECT_TRUE(trials_close(t, written, kFloatTolerance)); };
+  const auto same_data = [written](const Trial& t) {
+    Trial renamed = t;
+    renamed.marker_names = written.marker_names;
+    EXPECT_TRUE(trials_close(renamed, written, kFloatTolerance));
+  };
+  const auto named = [same_data](std::vector<std::string> names) {
+    return [same_data, names](const Trial& t) {
+      EXPECT_EQ(t.marker_names, names);
+      same_data(t);
+    };
+  };
+  const std::size_t point_group = find_item(good, "POINT", "").offset_word;
+  return {
+      {"next-item offset outside the section", [=](std::string& s) { set_u16(s, point_group, 0x7fff); },
+       "points outside the parameter section", same},
+      {"next-item offset too small", [=](std::string& s) { set_u16(s, point_group, 1); },
+       "points outside the parameter section", same},
+      {"next-item offset to the middle of an item",
+       [=](std::string& s) { set_u16(s, point_group, get_u16(good, point_group) + 3); }, "where no group or parameter",
+       same},
+      {"next-item offset byte-swapped (a MIPS writer's)",
+       [&good](std::string& s) {
+         const std::size_t at = find_item(good, "POINT", "LABELS").offset_word;
+         set_u16(s, at, ((get_u16(good, at) & 0xff) << 8) | (get_u16(good, at) >> 8));
+       },
+       "where the item's content ends", same},
+      {"unknown parameter type: the header's point count",
+       [&good](std::string& s) { s[find_item(good, "POINT", "USED").offset_word + 2] = 3; }, "data type 3", same},
+      {"too many dimensions", [&good](std::string& s) { s[find_item(good, "POINT", "USED").offset_word + 3] = 9; },
+       "9 dimensions", same},
+      {"parameter block count 0", [](std::string& s) { s[514] = 0; }, "gives 0 blocks", same},
+      {"frame count disagrees: the header wins",
+       [&good](std::string& s) { set_u16(s, data_of(good, "POINT", "FRAMES"), 5); },
+       "POINT:FRAMES is 5 frames but the header's frames 1 to 10 are 10", same},
+      {"duplicate labels", [=](std::string& s) { s.replace(labels + width, width, s.substr(labels, width)); },
+       "points 1 and 2 share the label 'LFHD'", named({"LFHD", "LFHD_2", "C7", "LHND", "RHND", "BOWL"})},
+      {"three equal labels",
+       [=](std::string& s) {
+         for (int k = 1; k < 3; ++k) s.replace(labels + k * width, width, s.substr(labels, width));
+       },
+       "point 3 is named 'LFHD_3'", named({"LFHD", "LFHD_2", "LFHD_3", "LHND", "RHND", "BOWL"})},
+      {"empty label", [=](std::string& s) { s.replace(labels + 2 * width, width, std::string(width, ' ')); },
+       "the label of point 3 is empty; it is named 'point3'",
+       named({"LFHD", "RFHD", "point3", "LHND", "RHND", "BOWL"})},
+      {"labels missing",
+       [&good](std::string& s) { s.replace(find_item(good, "POINT", "LABELS").offset + 2, 6, "LABELX"); },
+       "0 point labels for 6 points", named({"point1", "point2", "point3", "point4", "point5", "point6"})},
+      {"label data runs past its item", [=](std::string& s) { s[labels - 1] = static_cast<char>(250); },
+       "run past its item", named({"point1", "point2", "point3", "point4", "point5", "point6"})},
+      {"POINT group renamed: the header alone",
+       [&good](std::string& s) { s.replace(find_item(good, "POINT", "").offset + 2, 5, "POINX"); },
+       "are named by their index", named({"point1", "point2", "point3", "point4", "point5", "point6"})},
+      {"no parameters at all: the header alone", [](std::string& s) { s[516] = 0; }, "holds no parameters",
+       named({"point1", "point2", "point3", "point4", "point5", "point6"})},
+  };
+}
+
+TEST(C3dToleratedTest, EveryQuirkIsReadWithAWarning) {
+  const Trial written = example_trial(10);
+  const std::string good = write_c3d(written);
+  ASSERT_TRUE(read_c3d_with_warnings(good, "good.c3d").warnings.empty());
+  for (const ToleratedC3d& c : tolerated_c3d_cases(good, written)) {
+    SCOPED_TRACE(c.name);
+    std::string bytes = good;
+    c.mutate(bytes);
+    ASSERT_NE(bytes, good);
+    C3dRead read;
+    ASSERT_NO_THROW(read = read_c3d_with_warnings(bytes, "quirk.c3d"));
+    std::string all;
+    for (const std::string& w : read.warnings) all += w + "\n";
+    EXPECT_NE(all.find(c.warning), std::string::npos) << "'" << c.warning << "' not in:\n" << all;
+    EXPECT_EQ(all.rfind("byte ", 0) == 0 || all.rfind("the file has", 0) == 0, true) << all;
+    c.check(read.trial);
+  }
+}
+
+TEST(C3dToleratedTest, DataCutShortKeepsTheCompleteFrames) {
+  const Trial written = example_trial(10);
+  const std::string good = write_c3d(written);
+  const std::size_t data_start = (get_u16(good, 16) - 1) * 512u;
+  const std::string cut = good.substr(0, data_start + 6 * 16 * 3 + 20);  // 3 frames and part of a 4th
+  const C3dRead read = read_c3d_with_warnings(cut, "cut.c3d");
+  EXPECT_EQ(read.trial.frames, 3);
+  EXPECT_TRUE(trials_close(read.trial, first_frames(written, 3), kFloatTolerance));
+  ASSERT_EQ(read.warnings.size(), 1u);
+  EXPECT_NE(read.warnings[0].find("the 3 complete frames it stores are read"), std::string::npos) << read.warnings[0];
+}
+
+TEST(C3dToleratedTest, ASaturatedHeaderFrameRangeGivesWayToTheParameter) {
+  HandMadeOptions options;
+  options.header_last_frame = 65535;  // saturated: POINT:FRAMES (3) is read
+  options.frame_count = 3;
+  const C3dRead read = read_c3d_with_warnings(hand_made_c3d(options), "hand.c3d");
+  expect_hand_made_trial(read.trial);
+  EXPECT_TRUE(read.warnings.empty());
+  EXPECT_EQ(read.first_frame, 10);
+}
+
+TEST(C3dToleratedTest, AnEmptyHeaderFrameRangeGivesWayToTheParameter) {
+  HandMadeOptions options;
+  options.header_last_frame = 9;  // before the first frame, 10
+  const C3dRead read = read_c3d_with_warnings(hand_made_c3d(options), "hand.c3d");
+  expect_hand_made_trial(read.trial);
+  ASSERT_EQ(read.warnings.size(), 1u);
+  EXPECT_NE(read.warnings[0].find("the header's frames 10 to 9 are none"), std::string::npos) << read.warnings[0];
+}
+
+TEST(C3dToleratedTest, WarningsOfTheReadersWithoutAListGoToTheLog) {
+  std::string bytes = write_c3d(example_trial(4));
+  bytes[514] = 0;  // 0 blocks
+  std::ostringstream log;
+  std::streambuf* saved = std::clog.rdbuf(log.rdbuf());
+  const Trial t = read_c3d(bytes, "logged.c3d");
+  std::clog.rdbuf(saved);
+  EXPECT_EQ(t.frames, 4);
+  EXPECT_EQ(log.str().rfind("logged.c3d: warning: byte 514: the parameter section header gives 0 blocks", 0), 0u)
+      << log.str();
 }
 
 // ---------------------------------------------------------------------------
@@ -424,8 +570,6 @@ struct MalformedC3d {
 
 std::vector<MalformedC3d> malformed_c3d_cases(const std::string& good) {
   const std::size_t data_start = (get_u16(good, 16) - 1) * 512u;
-  const std::size_t labels = data_of(good, "POINT", "LABELS");
-  const std::size_t label_width = byte_at(good, labels - 2);
   const auto point_param = [&good](const char* name) { return data_of(good, "POINT", name); };
   const auto set_points = [point_param](std::string& s, int n) {
     set_u16(s, 2, n);
@@ -442,7 +586,6 @@ std::vector<MalformedC3d> malformed_c3d_cases(const std::string& good) {
       {"one byte short of a header", [](std::string& s) { s.resize(511); }, "512-byte header", 511},
       {"cut in the parameter header", [](std::string& s) { s.resize(514); }, "parameter section header", 514},
       {"cut in the parameters", [](std::string& s) { s.resize(700); }, "parameter section (", 700},
-      {"cut in the data", [=](std::string& s) { s.resize(data_start + 6 * 16 * 10 - 1); }, "truncated data", -2},
       {"cut before the data", [=](std::string& s) { s.resize(data_start); }, "truncated data", -2},
       {"bad magic", [](std::string& s) { s[1] = 0x51; }, "not a C3D file", 1},
       {"processor type 83", [](std::string& s) { s[515] = 83; }, "unknown processor type 83", 515},
@@ -451,11 +594,26 @@ std::vector<MalformedC3d> malformed_c3d_cases(const std::string& good) {
       {"parameter pointer 1", [](std::string& s) { s[0] = 1; }, "parameter section pointer", 0},
       {"parameter pointer past the end", [](std::string& s) { s[0] = static_cast<char>(200); },
        "parameter section header", -2},
-      {"parameter block count 0", [](std::string& s) { s[514] = 0; }, "0 blocks", 514},
       {"parameter block count past the end", [](std::string& s) { s[514] = static_cast<char>(200); },
        "parameter section (200 blocks", -2},
-      {"no points", [=](std::string& s) { set_points(s, 0); }, "no 3-D points", 2},
-      {"more points than labels", [=](std::string& s) { set_points(s, 7); }, "6 labels for 7 points", -2},
+      {"no points", [=](std::string& s) { set_points(s, 0); }, "no 3-D points (POINT:USED is 0)", 2},
+      {"analog only",
+       [=](std::string& s) {
+         set_points(s, 0);
+         set_u16(s, data_of(good, "ANALOG", "USED"), 3);
+       },
+       "no 3-D points; 3 analog channels", 2},
+      {"analog only, no parameters",
+       [=](std::string& s) {
+         set_points(s, 0);
+         set_u16(s, 4, 8);   // header word 3: 8 analog samples per frame
+         set_u16(s, 18, 2);  // word 10: 2 per channel
+         s.replace(find_item(good, "POINT", "").offset + 2, 5, "POINX");
+         s.replace(find_item(good, "ANALOG", "").offset + 2, 6, "ANALOX");
+       },
+       "no 3-D points; 4 analog channels", 2},
+      {"cut in the first frame", [=](std::string& s) { s.resize(data_start + 6 * 16 - 1); }, "frame 1 is incomplete",
+       -2},
       {"header point count disagrees", [](std::string& s) { set_u16(s, 2, 5); }, "POINT:USED is 6 but the header", -2},
       {"absurd point count", [=](std::string& s) { set_points(s, 20'000); }, "more than the 10000", 2},
       {"data start past the end", [=](std::string& s) { set_data_start(s, 200); }, "beyond the end of the file", -2},
@@ -482,38 +640,12 @@ std::vector<MalformedC3d> malformed_c3d_cases(const std::string& good) {
        "disagree", -2},
       {"unknown units", [=](std::string& s) { s.replace(point_param("UNITS"), 2, "in"); }, "unknown POINT:UNITS 'in'",
        -2},
-      {"next-item offset outside the section",
-       [&good](std::string& s) { set_u16(s, find_item(good, "POINT", "").offset_word, 0x7fff); },
-       "outside the parameter section", -2},
-      {"next-item offset too small",
-       [&good](std::string& s) { set_u16(s, find_item(good, "POINT", "").offset_word, 1); },
-       "outside the parameter section", -2},
-      {"unknown parameter type", [&good](std::string& s) { s[find_item(good, "POINT", "USED").offset_word + 2] = 3; },
-       "data type 3", -2},
-      {"too many dimensions", [&good](std::string& s) { s[find_item(good, "POINT", "USED").offset_word + 3] = 9; },
-       "9 dimensions", -2},
-      {"frame count disagrees", [=](std::string& s) { set_u16(s, point_param("FRAMES"), 5); }, "frames but the header",
-       -2},
       {"no frames",
        [=](std::string& s) {
          set_u16(s, 8, 0);
          set_u16(s, point_param("FRAMES"), 0);
        },
        "no frames", -2},
-      {"labels missing",
-       [&good](std::string& s) { s.replace(find_item(good, "POINT", "LABELS").offset + 2, 6, "LABELX"); },
-       "no POINT:LABELS", -2},
-      {"POINT group renamed",
-       [&good](std::string& s) { s.replace(find_item(good, "POINT", "").offset + 2, 5, "POINX"); }, "no POINT:LABELS",
-       -2},
-      {"duplicate labels",
-       [=](std::string& s) { s.replace(labels + label_width, label_width, s.substr(labels, label_width)); },
-       "is used by points 1 and 2", -2},
-      {"empty label",
-       [=](std::string& s) { s.replace(labels + 2 * label_width, label_width, std::string(label_width, ' ')); },
-       "label of point 3 is empty", -2},
-      {"label data runs past its item", [=](std::string& s) { s[labels - 1] = static_cast<char>(250); }, "runs past",
-       -2},
   };
 }
 
@@ -521,7 +653,7 @@ TEST(C3dMalformedTest, EveryMutationFailsNamingSourceAndByteOffset) {
   const std::string good = write_c3d(example_trial(10));
   ASSERT_NO_THROW(read_c3d(good, "good.c3d"));  // the cases are mutations of a valid file
   const std::vector<MalformedC3d> cases = malformed_c3d_cases(good);
-  EXPECT_GE(cases.size(), 35u);
+  EXPECT_GE(cases.size(), 28u);
   for (const MalformedC3d& c : cases) {
     SCOPED_TRACE(c.name);
     std::string bytes = good;
@@ -547,17 +679,28 @@ TEST(C3dMalformedTest, EveryMutationFailsNamingSourceAndByteOffset) {
   }
 }
 
-TEST(C3dMalformedTest, EveryTruncationFailsUnlessOnlyPaddingIsLost) {
+TEST(C3dMalformedTest, EveryTruncationFailsOrKeepsTheCompleteFrames) {
   const Trial t = example_trial(10);
   const std::string good = write_c3d(t);
-  const std::size_t data_end = (get_u16(good, 16) - 1) * 512u + 10 * 6 * 16;
+  const std::size_t data_start = (get_u16(good, 16) - 1) * 512u;
+  const std::size_t frame_bytes = 6 * 16;
   for (std::size_t size = 0; size < good.size(); ++size) {
     try {
-      const Trial back = read_c3d(std::string_view(good).substr(0, size), "cut.c3d");
-      ASSERT_GE(size, data_end) << "a file cut at " << size << " was read";
-      ASSERT_TRUE(trials_close(back, t, kFloatTolerance));
+      const C3dRead back = read_c3d_with_warnings(std::string_view(good).substr(0, size), "cut.c3d");
+      ASSERT_GE(size, data_start + frame_bytes) << "a file cut at " << size << " was read";
+      const auto complete = static_cast<int64_t>(std::min<std::size_t>(10, (size - data_start) / frame_bytes));
+      ASSERT_EQ(back.trial.frames, complete);
+      ASSERT_TRUE(trials_close(back.trial, first_frames(t, complete), kFloatTolerance));
+      if (complete < 10) {
+        ASSERT_EQ(back.warnings.size(), 1u);
+        ASSERT_NE(back.warnings[0].find("the " + std::to_string(complete) + " complete frames it stores are read"),
+                  std::string::npos)
+            << back.warnings[0];
+      } else {
+        ASSERT_TRUE(back.warnings.empty()) << back.warnings[0];
+      }
     } catch (const MocapFormatError& e) {
-      ASSERT_LT(size, data_end) << e.what();
+      ASSERT_LT(size, data_start + frame_bytes) << e.what();
       ASSERT_EQ(e.byte_offset(), static_cast<int64_t>(size)) << e.what();  // the first byte missing
     }
   }
@@ -576,7 +719,7 @@ TEST(C3dMalformedTest, RandomCorruptionGivesATrialOrAFormatErrorNeverAnythingEls
     for (int k = flips(rng); k > 0; --k)
       bytes[where(rng) % (trial % 2 == 0 ? 1024 : bytes.size())] = static_cast<char>(value(rng));
     try {
-      const Trial back = read_c3d(bytes, "fuzz.c3d");
+      const Trial back = read_c3d_with_warnings(bytes, "fuzz.c3d").trial;
       ASSERT_EQ(back.positions.size(), static_cast<std::size_t>(back.frames * back.markers() * 3));
     } catch (const MocapFormatError& e) {
       ASSERT_GE(e.byte_offset(), 0) << e.what();
