@@ -57,6 +57,7 @@ class C3dParser {
     out.trial.frames = frame_count();
     read_data(out.trial);
     out.first_frame = header_u16(kHeaderFirstFrame);
+    out.units = point_units();
     out.warnings = std::move(warnings_);
     return out;
   }
@@ -205,15 +206,20 @@ class C3dParser {
     return scale;
   }
 
-  double metres_per_unit() const {
+  // POINT:UNITS: "mm", "cm" or "m"; "mm" when absent or blank.
+  std::string point_units() const {
     const Parameter* p = find("POINT", "UNITS");
-    if (p == nullptr) return 1e-3;  // the C3D convention
+    if (p == nullptr) return "mm";  // the C3D convention
     const std::vector<std::string> values = parameters_->strings(*p);
     const std::string unit = values.empty() ? std::string() : trimmed(values[0]);
-    if (unit == "mm" || unit.empty()) return 1e-3;  // blank: as if absent
-    if (unit == "cm") return 1e-2;
-    if (unit == "m") return 1.0;
+    if (unit.empty()) return "mm";  // blank: as if absent
+    if (unit == "mm" || unit == "cm" || unit == "m") return unit;
     fail(p->data_offset, "unknown POINT:UNITS '" + unit + "' (expected mm, cm or m)");
+  }
+
+  double metres_per_unit() const {
+    const std::string unit = point_units();
+    return unit == "mm" ? 1e-3 : unit == "cm" ? 1e-2 : 1.0;
   }
 
   // The stored labels of POINT:LABELS, LABELS2, ... up to the point count.

@@ -62,6 +62,7 @@ namespace motion {
 struct C3dRead {
   Trial trial;
   int64_t first_frame = 1;            // the header's first frame number
+  std::string units = "mm";           // POINT:UNITS as read: "mm", "cm" or "m"
   std::vector<std::string> warnings;  // "byte N: what was tolerated and how it was read"
 };
 

@@ -121,14 +121,14 @@ class ViconCsvParser {
  public:
   ViconCsvParser(std::istream& in, const std::string& source) : source_(source), lines_(in, source) {}
 
-  Trial parse() {
+  ViconCsvRead parse() {
     read_title();
     read_rate();
     read_marker_names();
     read_axes();
     read_units();
     read_rows();
-    return std::move(trial_);
+    return {std::move(trial_), units_, first_frame_};
   }
 
  private:
@@ -259,6 +259,7 @@ class ViconCsvParser {
       if (factor == 0) fail("unknown unit " + shown(cells_[i]) + " in " + column_name(i) + " (expected mm, cm or m)");
       metres_per_unit_[i - 2] = factor;
     }
+    units_ = std::string(cells_[2]);
   }
 
   void read_rows() {
@@ -288,6 +289,7 @@ class ViconCsvParser {
         fail("frame " + std::to_string(frame) + " sub frame " + std::to_string(sub_frame) + " does not follow frame " +
              std::to_string(previous_frame) + " sub frame " + std::to_string(previous_sub_frame));
       }
+      if (trial_.frames == 0) first_frame_ = frame;
       previous_frame = frame;
       previous_sub_frame = sub_frame;
       for (std::size_t i = 2; i < columns_; ++i) {
@@ -312,6 +314,8 @@ class ViconCsvParser {
   std::vector<std::string_view> cells_;
   std::size_t columns_ = 0;              // 2 + 3 x markers
   std::vector<double> metres_per_unit_;  // per coordinate column
+  std::string units_;                    // of the first coordinate column
+  int64_t first_frame_ = 0;
   Trial trial_;
 };
 
@@ -324,14 +328,22 @@ void append_number(std::string& out, double value, int decimals) {
 
 }  // namespace
 
-Trial read_vicon_csv(std::istream& in, const std::string& source) { return ViconCsvParser(in, source).parse(); }
-
-Trial read_vicon_csv_file(const std::string& path) {
-  std::ifstream in = open_mocap_file(path);
-  Trial trial = read_vicon_csv(in, path);
-  trial.id = trial_id_from_path(path);
-  return trial;
+ViconCsvRead read_vicon_csv_with_details(std::istream& in, const std::string& source) {
+  return ViconCsvParser(in, source).parse();
 }
+
+ViconCsvRead read_vicon_csv_file_with_details(const std::string& path) {
+  std::ifstream in = open_mocap_file(path);
+  ViconCsvRead read = read_vicon_csv_with_details(in, path);
+  read.trial.id = trial_id_from_path(path);
+  return read;
+}
+
+Trial read_vicon_csv(std::istream& in, const std::string& source) {
+  return read_vicon_csv_with_details(in, source).trial;
+}
+
+Trial read_vicon_csv_file(const std::string& path) { return read_vicon_csv_file_with_details(path).trial; }
 
 void write_vicon_csv(std::ostream& out, const Trial& trial, const ViconCsvWriteOptions& options) {
   check_trial_for_writing(trial, "Vicon CSV");

@@ -41,6 +41,15 @@ namespace motion {
 Trial read_vicon_csv(std::istream& in, const std::string& source);
 Trial read_vicon_csv_file(const std::string& path);  // id = file stem
 
+// The trial and what the file stores beside it.
+struct ViconCsvRead {
+  Trial trial;
+  std::string units;        // of the first coordinate column: "mm", "cm" or "m"
+  int64_t first_frame = 0;  // the frame number of the first row
+};
+ViconCsvRead read_vicon_csv_with_details(std::istream& in, const std::string& source);
+ViconCsvRead read_vicon_csv_file_with_details(const std::string& path);  // id = file stem
+
 struct ViconCsvWriteOptions {
   std::string subject;          // written as "<subject>:<marker>" when not empty
   bool millimetres = true;      // unit row "mm" (Vicon's default) or "m"

@@ -1,4 +1,5 @@
-// motion-lab inspect: what is in a trial file (Vicon CSV or C3D).
+// motion-lab inspect: what is in a trial file (Vicon CSV, C3D or trial JSON),
+// with the warnings of the reader (on stderr, and in --json).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -17,11 +18,15 @@ void add_inspect_command(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto marker = std::make_shared<std::string>("BOWL");
   CLI::App* cmd = app.add_subcommand("inspect", "rate, frames, markers, gaps and the motion window of a trial file");
-  cmd->add_option("file", *path, "a Vicon Nexus Trajectories CSV or a C3D file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("file", *path, "a Vicon Nexus Trajectories CSV, a C3D or a trial JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->add_option("--window-marker", *marker, "marker whose speed defines the motion window")->capture_default_str();
   cmd->callback([path, json, marker] {
-    const Trial trial = read_trial_file(*path);
+    const TrialFileRead read = read_trial_file_with_details(*path);
+    const Trial& trial = read.trial;
+    for (const std::string& w : read.warnings) std::fprintf(stderr, "%s: warning: %s\n", path->c_str(), w.c_str());
     nlohmann::ordered_json gaps = nlohmann::ordered_json::object();
     for (int64_t m = 0; m < trial.markers(); ++m) {
       int64_t missing = 0;
@@ -50,6 +55,9 @@ void add_inspect_command(CLI::App& app) {
     if (*json) {
       nlohmann::ordered_json out;
       out["file"] = *path;
+      out["format"] = trial_format_name(read.format);
+      out["units"] = read.units;
+      out["first_frame"] = read.first_frame;
       out["rate_hz"] = trial.frame_rate_hz;
       out["frames"] = trial.frames;
       out["duration_s"] = trial.duration_s();
@@ -57,6 +65,7 @@ void add_inspect_command(CLI::App& app) {
       out["gaps"] = gaps;
       out["window"] = window;
       if (!window_note.empty()) out["window_note"] = window_note;
+      out["warnings"] = read.warnings;
       std::cout << out.dump(2) << "\n";
       return;
     }
