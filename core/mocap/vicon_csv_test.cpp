@@ -279,6 +279,22 @@ TEST(ViconCsvReaderTest, ReadsTheReferenceText) {
   EXPECT_TRUE(t.id.empty());
 }
 
+TEST(ViconCsvReaderTest, ReportsTheUnitsAndTheFirstFrameNumber) {
+  std::istringstream mm(kGood);
+  const ViconCsvRead read = read_vicon_csv_with_details(mm, "good.csv");
+  EXPECT_EQ(read.units, "mm");
+  EXPECT_EQ(read.first_frame, 1);
+  EXPECT_EQ(read.trial.frames, 3);
+  std::string metres = kGood;
+  metres.replace(metres.find(",,mm,mm,mm,mm,mm,mm"), 19, ",,m,m,m,m,m,m");
+  for (const char* row : {"1,0,", "2,0,", "3,0,"}) metres.replace(metres.find(row), 1, std::string(1, row[0] + 6));
+  std::istringstream m(metres);
+  const ViconCsvRead read_m = read_vicon_csv_with_details(m, "m.csv");
+  EXPECT_EQ(read_m.units, "m");
+  EXPECT_EQ(read_m.first_frame, 7);
+  EXPECT_DOUBLE_EQ(read_m.trial.at(0, 0, 0), 1.5);
+}
+
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
     s.replace(at, from.size(), to);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end check of motion-lab as users run it: synthesise a small corpus,
-# inspect a trial, train a classifier for one epoch, evaluate it with --json;
+# inspect a trial, convert it to C3D, JSON and back to CSV, train a classifier for one epoch, evaluate it with --json;
 # train a generator for two critic steps, evaluate it, publish it with a new
 # default truncation and refitted durations.
 # Fails on any non-zero exit or missing JSON key.
@@ -18,6 +18,24 @@ inspect=$("$lab" inspect "$first" --json)
 for key in rate_hz frames markers gaps window; do
   grep -q "\"$key\"" <<<"$inspect" || { echo "inspect --json lacks $key: $inspect" >&2; exit 1; }
 done
+# convert: CSV -> C3D -> JSON -> CSV keeps frames and rate; inspect --json reports warnings.
+"$lab" convert "$first" "$dir/t.c3d" >/dev/null
+"$lab" convert "$dir/t.c3d" "$dir/t.json" >/dev/null
+printf 'LFIN,LHND\n' >"$dir/aliases.txt"
+"$lab" convert "$dir/t.json" "$dir/t.csv" --markers "$dir/aliases.txt" --units mm >/dev/null
+c3d_json=$("$lab" inspect "$dir/t.c3d" --json)
+back_json=$("$lab" inspect "$dir/t.csv" --json)
+for key in frames rate_hz markers; do
+  a=$(python3 -c "import json,sys; print(json.load(sys.stdin)['$key'])" <<<"$inspect")
+  b=$(python3 -c "import json,sys; print(json.load(sys.stdin)['$key'])" <<<"$back_json")
+  test "$a" = "$b" || { echo "convert changed $key: $a -> $b" >&2; exit 1; }
+done
+grep -q '"warnings": \[\]' <<<"$c3d_json" || { echo "inspect --json lacks warnings: $c3d_json" >&2; exit 1; }
+if "$lab" convert "$first" "$dir/t.txt" 2>"$dir/err"; then
+  echo "convert wrote a .txt" >&2
+  exit 1
+fi
+grep -q "no known extension" "$dir/err"
 "$lab" train classifier --data "$dir/corpus" --task balance --split lpo --held-out 1 --epochs 1 \
   --augment-factor 2 --out "$dir/model.ckpt" >/dev/null 2>&1
 eval_json=$("$lab" eval classifier --model "$dir/model.ckpt" --data "$dir/corpus" --json 2>/dev/null)
