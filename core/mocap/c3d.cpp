@@ -35,13 +35,6 @@ constexpr std::size_t kHeaderDataStart = 16;         // word 9
 constexpr std::size_t kHeaderAnalogPerChannel = 18;  // word 10: analog samples per channel and frame
 constexpr std::size_t kHeaderRate = 20;              // words 11-12 (float)
 
-std::string trimmed(std::string_view s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\0' || c == '\t'; };
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return std::string(s);
-}
-
 class C3dParser {
  public:
   C3dParser(std::string_view bytes, const std::string& source)
@@ -211,7 +204,7 @@ class C3dParser {
     const Parameter* p = find("POINT", "UNITS");
     if (p == nullptr) return "mm";  // the C3D convention
     const std::vector<std::string> values = parameters_->strings(*p);
-    const std::string unit = values.empty() ? std::string() : trimmed(values[0]);
+    const std::string unit = values.empty() ? std::string() : c3d::trimmed_text(values[0]);
     if (unit.empty()) return "mm";  // blank: as if absent
     if (unit == "mm" || unit == "cm" || unit == "m") return unit;
     fail(p->data_offset, "unknown POINT:UNITS '" + unit + "' (expected mm, cm or m)");

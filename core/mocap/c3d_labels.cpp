@@ -6,14 +6,15 @@
 #include "core/mocap/subject_prefix.h"
 
 namespace motion::c3d {
-namespace {
 
-std::string trimmed(std::string_view s) {
+std::string trimmed_text(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\0' || c == '\t'; };
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   return std::string(s);
 }
+
+namespace {
 
 std::string index_name(int64_t i) { return "point" + std::to_string(i + 1); }
 
@@ -27,7 +28,7 @@ std::vector<std::string> base_names(const std::vector<StoredLabel>& labels, int6
       continue;
     }
     const StoredLabel& label = labels[static_cast<std::size_t>(i)];
-    std::string name = trimmed(strip_subject_prefix(trimmed(label.text)));
+    std::string name = trimmed_text(strip_subject_prefix(trimmed_text(label.text)));
     if (name.empty()) {
       name = index_name(i);
       warnings.push_back("byte " + std::to_string(label.offset) + ": the label of point " + std::to_string(i + 1) +

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace motion::c3d {
@@ -20,6 +21,9 @@ struct StoredLabel {
   std::string text;        // as stored, padding included
   std::size_t offset = 0;  // its byte offset in the file
 };
+
+// `s` without leading and trailing spaces, tabs and NULs (C3D's padding).
+std::string trimmed_text(std::string_view s);
 
 // One name per point, unique. `points` >= 0; labels beyond `points` are ignored.
 std::vector<std::string> point_names(const std::vector<StoredLabel>& labels, int64_t points,

@@ -142,14 +142,13 @@ std::string parameter_section(const Codec& codec, C3dProcessor processor, const 
 
 }  // namespace
 
-std::string write_c3d(const Trial& trial, const C3dWriteOptions& options) {
-  check_trial_for_writing(trial, "C3D");
-  if (options.first_frame < 1 || options.first_frame > 65535) {
-    throw std::invalid_argument("C3D writer: first_frame must be 1..65535, got " + std::to_string(options.first_frame));
-  }
-  if (options.processor != C3dProcessor::kIntel && options.processor != C3dProcessor::kDec &&
-      options.processor != C3dProcessor::kMips) {
-    throw std::invalid_argument("C3D writer: unknown processor type");
+namespace {
+
+// The point parameters of a trial, checked against what C3D can hold; the
+// scale is set by point_scale().
+PointParameters point_parameters(const Trial& trial, const C3dWriteOptions& options) {
+  if (!options.subject.empty() && options.subject.find(':') != std::string::npos) {
+    throw std::invalid_argument("C3D writer: subject '" + options.subject + "' contains a ':'");
   }
   PointParameters p;
   p.points = trial.markers();
@@ -163,49 +162,39 @@ std::string write_c3d(const Trial& trial, const C3dWriteOptions& options) {
     if (label.size() > 255) throw std::invalid_argument("C3D writer: label '" + label + "' is longer than 255 bytes");
     p.labels.push_back(label);
   }
-  if (!options.subject.empty() && options.subject.find(':') != std::string::npos) {
-    throw std::invalid_argument("C3D writer: subject '" + options.subject + "' contains a ':'");
-  }
   if (!std::isfinite(static_cast<float>(trial.frame_rate_hz))) {
     throw std::invalid_argument("C3D writer: frame rate " + std::to_string(trial.frame_rate_hz) +
                                 " exceeds float range");
   }
   p.rate = static_cast<float>(trial.frame_rate_hz);
+  return p;
+}
 
-  const double units_per_metre = options.millimetres ? 1000.0 : 1.0;
-  const auto markers = static_cast<std::size_t>(trial.markers());
-  const auto frames = static_cast<std::size_t>(trial.frames);
-  const auto present = [&](std::size_t f, std::size_t m) {
-    return trial.present(static_cast<int64_t>(f), static_cast<int64_t>(m));
-  };
+// max |coordinate| / 32000 in the file's units (1 when that is not a normal
+// float): the int16 step, and the magnitude of POINT:SCALE for floats.
+float point_scale(const Trial& trial, double units_per_metre) {
   double max_abs = 0;
-  for (std::size_t f = 0; f < frames; ++f) {
-    for (std::size_t m = 0; m < markers; ++m) {
-      if (!present(f, m)) continue;
-      for (int a = 0; a < 3; ++a)
-        max_abs = std::max(
-            max_abs, std::fabs(trial.positions[(f * markers + m) * 3 + static_cast<std::size_t>(a)] * units_per_metre));
+  for (int64_t f = 0; f < trial.frames; ++f) {
+    for (int64_t m = 0; m < trial.markers(); ++m) {
+      if (!trial.present(f, m)) continue;
+      for (int a = 0; a < 3; ++a) max_abs = std::max(max_abs, std::fabs(trial.at(f, m, a) * units_per_metre));
     }
   }
   if (max_abs > 1e37) throw std::invalid_argument("C3D writer: a coordinate exceeds the float range of C3D");
-  float scale = static_cast<float>(max_abs / 32000.0);
-  if (!std::isnormal(scale)) scale = 1.0f;
-  const bool floats = options.storage == C3dStorage::kFloat;
-  p.scale = floats ? -scale : scale;
+  const auto scale = static_cast<float>(max_abs / 32000.0);
+  return std::isnormal(scale) ? scale : 1.0f;
+}
 
-  const Codec codec(options.processor);
-  const std::size_t blocks = parameter_section(codec, options.processor, p, 0).size() / kBlockBytes;
-  const int data_start = static_cast<int>(2 + blocks);
-  const std::string parameters = parameter_section(codec, options.processor, p, data_start);
-
+// Block 1: the parameter pointer, the magic, words 2-12 and the event label key.
+std::string header_block(const Codec& codec, const PointParameters& p, int64_t first_frame, int data_start) {
   std::string out(kBlockBytes, '\0');
   out[0] = 2;
   out[1] = static_cast<char>(kMagic);
   std::string header;
-  codec.put_u16(header, static_cast<uint16_t>(p.points));             // word 2
-  codec.put_u16(header, 0);                                           // word 3: analog samples per frame
-  codec.put_u16(header, static_cast<uint16_t>(options.first_frame));  // word 4
-  const int64_t last = std::min<int64_t>(options.first_frame + trial.frames - 1, kLastFrameSaturated);
+  codec.put_u16(header, static_cast<uint16_t>(p.points));     // word 2
+  codec.put_u16(header, 0);                                   // word 3: analog samples per frame
+  codec.put_u16(header, static_cast<uint16_t>(first_frame));  // word 4
+  const int64_t last = std::min<int64_t>(first_frame + p.frames - 1, kLastFrameSaturated);
   codec.put_u16(header, static_cast<uint16_t>(last));        // word 5
   codec.put_u16(header, 0);                                  // word 6: max interpolation gap
   codec.put_f32(header, p.scale);                            // words 7-8
@@ -216,16 +205,19 @@ std::string write_c3d(const Trial& trial, const C3dWriteOptions& options) {
   std::string key;
   codec.put_u16(key, 12345);
   out.replace(kHeaderEventLabelKey, key.size(), key);
-  out += parameters;
+  return out;
+}
 
+// The point data, padded to whole blocks: a gap is residual -1 with zero
+// coordinates, a present point residual 0.
+std::string point_data(const Codec& codec, const Trial& trial, double units_per_metre, float scale, bool floats) {
   std::string data;
-  data.reserve(frames * markers * 4 * (floats ? 4 : 2));
-  for (std::size_t f = 0; f < frames; ++f) {
-    for (std::size_t m = 0; m < markers; ++m) {
-      const double* xyz = trial.positions.data() + (f * markers + m) * 3;
-      const bool valid = present(f, m);
+  data.reserve(static_cast<std::size_t>(trial.frames * trial.markers()) * 4 * (floats ? 4 : 2));
+  for (int64_t f = 0; f < trial.frames; ++f) {
+    for (int64_t m = 0; m < trial.markers(); ++m) {
+      const bool valid = trial.present(f, m);
       for (int a = 0; a < 3; ++a) {
-        const double v = valid ? xyz[a] * units_per_metre : 0.0;
+        const double v = valid ? trial.at(f, m, a) * units_per_metre : 0.0;
         if (floats) {
           codec.put_f32(data, static_cast<float>(v));
         } else {
@@ -241,8 +233,32 @@ std::string write_c3d(const Trial& trial, const C3dWriteOptions& options) {
     }
   }
   data.resize((data.size() + kBlockBytes - 1) / kBlockBytes * kBlockBytes, '\0');
-  out += data;
-  return out;
+  return data;
+}
+
+}  // namespace
+
+std::string write_c3d(const Trial& trial, const C3dWriteOptions& options) {
+  check_trial_for_writing(trial, "C3D");
+  if (options.first_frame < 1 || options.first_frame > 65535) {
+    throw std::invalid_argument("C3D writer: first_frame must be 1..65535, got " + std::to_string(options.first_frame));
+  }
+  if (options.processor != C3dProcessor::kIntel && options.processor != C3dProcessor::kDec &&
+      options.processor != C3dProcessor::kMips) {
+    throw std::invalid_argument("C3D writer: unknown processor type");
+  }
+  PointParameters p = point_parameters(trial, options);
+  const double units_per_metre = options.millimetres ? 1000.0 : 1.0;
+  const float scale = point_scale(trial, units_per_metre);
+  const bool floats = options.storage == C3dStorage::kFloat;
+  p.scale = floats ? -scale : scale;
+
+  const Codec codec(options.processor);
+  const std::size_t blocks = parameter_section(codec, options.processor, p, 0).size() / kBlockBytes;
+  const int data_start = static_cast<int>(2 + blocks);
+  return header_block(codec, p, options.first_frame, data_start) +
+         parameter_section(codec, options.processor, p, data_start) +
+         point_data(codec, trial, units_per_metre, scale, floats);
 }
 
 void write_c3d_file(const std::string& path, const Trial& trial, const C3dWriteOptions& options) {
