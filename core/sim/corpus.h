@@ -44,9 +44,9 @@ struct SimulatorConfig {
   double long_gap_trial_fraction = 0.05;  // share with a 0.2-0.5 s gap at a grasp or release
   double glitch_trial_fraction = 0.04;    // share with a marker swap or ghost sample
   double label_noise = 0.05;              // share of strategy labels annotated as a random neighbouring strategy
-  double ambiguous_label_rate = 0.55;  // chance an ambiguous trial's strategy is annotated as it looks (annotation.h)
-  CueSwitches cues;                    // which label effects are simulated (label_effects.h)
-  int missing_c7_trials = -1;          // -1: the study's 53 of 858, scaled to the corpus size
+  double ambiguous_label_rate = 0.4;  // chance an ambiguous trial's strategy is annotated as it looks (annotation.h)
+  CueSwitches cues;                   // which label effects are simulated (label_effects.h)
+  int missing_c7_trials = -1;         // -1: the study's 53 of 858, scaled to the corpus size
   bool match_study_strategy_counts = true;  // see assign_strategies in strategy_model.h
   StrategyModel strategy_model = default_strategy_model();
   std::size_t trial_limit = 0;  // 0: every trial; else only the first ones of the design (previews, tests)

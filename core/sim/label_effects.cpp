@@ -14,17 +14,21 @@ struct CueInfo {
   double trial_sd;   // trial-to-trial spread around it
 };
 
+// A tenth of the people barely show a given effect (Normal(0, 0.3): about
+// half of them reversed); the others Normal(1, person_sd).
+constexpr double kNonResponderShare = 0.1;
+
 const std::array<CueInfo, kCueCount>& cue_table() {
   static const std::array<CueInfo, kCueCount> table = {{
-      {"weight-tempo", "weight", 0.6, 0.5},
-      {"weight-load", "weight", 0.6, 0.5},
-      {"weight-posture", "weight", 0.7, 0.6},
-      {"balance-tempo", "balance", 0.6, 0.5},
-      {"balance-lift", "balance", 0.6, 0.5},
-      {"balance-tilt", "balance", 0.5, 0.4},
-      {"balance-gaze", "balance", 0.7, 0.5},
-      {"balance-steadying", "balance", 0.6, 0.4},
-      {"strategy-posture", "strategy", 0.5, 0.4},
+      {"weight-tempo", "weight", 0.3, 0.7},
+      {"weight-load", "weight", 0.3, 0.7},
+      {"weight-posture", "weight", 0.3, 0.7},
+      {"balance-tempo", "balance", 0.3, 0.7},
+      {"balance-lift", "balance", 0.3, 0.7},
+      {"balance-tilt", "balance", 0.3, 0.7},
+      {"balance-gaze", "balance", 0.3, 0.7},
+      {"balance-steadying", "balance", 0.3, 0.7},
+      {"strategy-posture", "strategy", 0.3, 0.7},
   }};
   return table;
 }
@@ -60,7 +64,11 @@ std::string CueSwitches::disabled_names() const {
 
 CueExpression draw_cue_expression(RandomStream& rng) {
   CueExpression e;
-  for (std::size_t k = 0; k < e.scale.size(); ++k) e.scale[k] = rng.normal(1.0, cue_table()[k].person_sd);
+  for (std::size_t k = 0; k < e.scale.size(); ++k) {
+    const bool responds = !rng.bernoulli(kNonResponderShare);
+    const double z = rng.normal();
+    e.scale[k] = responds ? 1.0 + cue_table()[k].person_sd * z : 0.3 * z;
+  }
   return e;
 }
 

@@ -2,11 +2,13 @@
 // between people and between trials.
 //
 // Every label effect of trial_plan.cpp (the cues) is scaled by a personal
-// expression drawn once per participant, Normal(1, sd) with sd 0.5-0.8: the
-// average person shows the effect as described there, some people barely at
-// all, a few (about 5-10 % per effect) the other way round. Each trial then
-// adds its own noise to that expression (Normal(0, trial_sd)), so even one
-// person's trials overlap. People who watch a moving object do not all do
+// expression drawn once per participant: Normal(1, 0.3) for nine people in
+// ten, who show the effect as described there give or take a third, and
+// Normal(0, 0.3) for the tenth, who barely shows it or (half of them) the
+// other way round. Each trial then adds its own noise to that expression
+// (Normal(0, 0.7)), so even one person's trials overlap: an effect varies
+// more from trial to trial than from person to person, and a classifier
+// cannot lean on knowing the person. People who watch a moving object do not all do
 // the same thing (Nagengast et al. 2009, Hasson et al. 2012, cited in
 // trial_plan.cpp, report large individual differences in how they trade
 // speed for stability), and a classifier that learned one fixed shortcut per

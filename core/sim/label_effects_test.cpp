@@ -54,10 +54,10 @@ TEST(SimLabelEffectsTest, PeopleDifferSomeBarelyAFewReversed) {
       ++total;
     }
   }
-  EXPECT_NEAR(sum / total, 1.0, 0.03);
-  EXPECT_GT(reversed, total / 50);   // a few reversed
-  EXPECT_LT(reversed, total / 6);    // but most show the effect
-  EXPECT_GT(near_zero, total / 30);  // some barely
+  EXPECT_NEAR(sum / total, 0.9, 0.03);  // nine in ten around 1, one near 0
+  EXPECT_GT(reversed, total / 50);      // a few reversed
+  EXPECT_LT(reversed, total / 6);       // but most show the effect
+  EXPECT_GT(near_zero, total / 30);     // some barely
 }
 
 }  // namespace

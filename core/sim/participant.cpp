@@ -81,7 +81,7 @@ Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
   MotorStyle& s = p.style;
   // Between-person differences in movement speed are large (sd ~15 %), larger
   // than the effect of the object's weight (see trial_plan.cpp).
-  s.tempo = std::clamp(rng.log_normal_factor(0.15), 0.72, 1.40);
+  s.tempo = std::clamp(rng.log_normal_factor(0.11), 0.78, 1.30);
   s.time_to_peak = rng.truncated_normal(0.40, 0.035, 0.30, 0.50);
   s.sharpness = rng.truncated_normal(4.6, 0.5, 3.4, 6.0);
   s.reach_flexion_deg = rng.truncated_normal(8.0, 4.0, 0.0, 18.0);
@@ -91,15 +91,15 @@ Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
   s.step_duration_s = rng.truncated_normal(0.45, 0.05, 0.35, 0.6);
   s.lead_with_turn_side_foot = rng.bernoulli(0.65);
   s.stand_distance = rng.truncated_normal(0.335, 0.015, 0.30, 0.37);
-  s.lift_height_m = rng.truncated_normal(0.12, 0.03, 0.06, 0.20);
+  s.lift_height_m = rng.truncated_normal(0.12, 0.015, 0.08, 0.16);
   s.carry_radius = rng.truncated_normal(0.18, 0.015, 0.15, 0.22);
   s.head_lead_s = rng.truncated_normal(0.20, 0.05, 0.10, 0.30);
-  s.head_pitch_down_deg = rng.truncated_normal(25.0, 5.0, 12.0, 38.0);
+  s.head_pitch_down_deg = rng.truncated_normal(25.0, 3.0, 16.0, 34.0);
   s.sway_m = rng.truncated_normal(0.002, 0.0007, 0.0005, 0.004);
   s.hand_arc_m = rng.truncated_normal(0.04, 0.01, 0.015, 0.07);
 
   s.arm_swing_m = rng.truncated_normal(0.02, 0.01, 0.0, 0.05);
-  s.bowl_watch = rng.normal(0.0, 0.8);
+  s.bowl_watch = rng.normal(0.0, 0.3);
   s.steadying_rate = rng.uniform(0.05, 0.9);
   s.handoff_to_dominant = rng.truncated_normal(0.35, 0.12, 0.15, 0.65);
   s.handoff_to_other = rng.truncated_normal(0.8, 0.05, 0.65, 0.85);

@@ -15,7 +15,7 @@
 //
 // The motor style (tempo, speed-profile shape, trunk flexion, stepping) and
 // the strategy preferences are the between-person differences of the model;
-// the tempo (sd ~15 %) is deliberately larger than any weight effect.
+// the tempo (sd ~11 %) is deliberately larger than any weight effect.
 //
 // Frames: every segment frame has x forward, y to the person's left, z up.
 #pragma once
@@ -62,7 +62,7 @@ struct Anthropometry {
 
 // How this person moves. Multipliers are 1 for the average person.
 struct MotorStyle {
-  double tempo = 1.0;            // duration multiplier of all movements (between-person sd ~15 %)
+  double tempo = 1.0;            // duration multiplier of all movements (between-person sd ~11 %)
   double time_to_peak = 0.40;    // mean time to peak speed / duration of a movement
   double sharpness = 4.5;        // mean beta-bell sharpness (4 = minimum jerk)
   double reach_flexion_deg = 8;  // trunk flexion added to what the reach needs, at grasp and place

@@ -28,10 +28,10 @@
 //    ball in a cup) makes people move more slowly and more smoothly, keeping
 //    the object level (Nagengast, Braun & Wolpert 2009, PLoS Comput Biol
 //    5(6):e1000419; Hasson, Shen & Sternad 2012, J Neurophysiol
-//    108(5):1349-1365). Here: (balance-tempo) lift, carry and place 18 %
+//    108(5):1349-1365). Here: (balance-tempo) lift, carry and place 25 %
 //    slower, their speed profiles more symmetric and less peaked;
-//    (balance-lift) a lower lift, a longer placing and release;
-//    (balance-tilt) the bowl's tilt reduced by up to 75 %; (balance-gaze)
+//    (balance-lift) a 30 % lower lift, a longer placing and release;
+//    (balance-tilt) the bowl's tilt reduced by 85 %; (balance-gaze)
 //    the eyes stay on the bowl more often during the carry (stochastic
 //    fixations, overlapping between the conditions); (balance-steadying) the
 //    free hand touches a one-handed balanced carry more often.
@@ -134,7 +134,7 @@ MovementProfile hand_movement(PlanContext& cx, double start, double end, double 
   return m;
 }
 
-// Durations: the person's tempo with a trial-to-trial spread of 6 %, and the
+// Durations: the person's tempo with a trial-to-trial spread of 10 %, and the
 // object's effects on everything done while holding it.
 void plan_tempo(PlanContext& cx) {
   cx.kg = cx.condition.weight_kg();
@@ -146,9 +146,9 @@ void plan_tempo(PlanContext& cx) {
   cx.in_second = {cx.grip.second.left, cx.grip.second.right};
   cx.cues = draw_trial_cues(cx.participant.cues, cx.options.cues, cx.rng);
   cx.balance_tempo = cx.balanced_cue(Cue::kBalanceTempo);
-  cx.tempo = cx.st.tempo * cx.rng.log_normal_factor(0.06);
+  cx.tempo = cx.st.tempo * cx.rng.log_normal_factor(0.10);
   const double weight_factor = std::max(0.8, 1.0 + 0.07 * cx.cue(Cue::kWeightTempo) * (cx.felt_kg - 0.64));
-  const double balance_factor = std::max(0.85, 1.0 + 0.18 * cx.balance_tempo);
+  const double balance_factor = std::max(0.85, 1.0 + 0.25 * cx.balance_tempo);
   cx.transport = cx.tempo * weight_factor * balance_factor;
 }
 
@@ -181,7 +181,7 @@ void plan_bowl(PlanContext& cx) {
   plan.bowl_height = cx.condition.bowl_height_m();
   plan.bowl_yaw0 = sc.alpha_start;
   plan.marker_angle = cx.rng.uniform(-70.0, 70.0) * kDeg;
-  const double lower = std::clamp(1.0 - 0.2 * cx.balanced_cue(Cue::kBalanceLift), 0.6, 1.3);
+  const double lower = std::clamp(1.0 - 0.3 * cx.balanced_cue(Cue::kBalanceLift), 0.5, 1.3);
   plan.lift_height = cx.st.lift_height_m * lower * cx.rng.log_normal_factor(0.15);
   const double carry_radius = cx.st.carry_radius * cx.body.stature + 0.5 * plan.bowl_radius -
                               0.02 * cx.cue(Cue::kWeightPosture) * (cx.felt_kg - 1.14);
@@ -525,7 +525,7 @@ void plan_head(PlanContext& cx) {
   plan.head_pitch0 = rng.normal(2.0, 2.0) * kDeg;
   const double down = cx.st.head_pitch_down_deg * kDeg;
   const double up = rng.uniform(0.45, 0.75) * down;  // how far up a look at the target goes
-  const double watch_logit = cx.st.bowl_watch - 0.8 + 1.8 * cx.balanced_cue(Cue::kBalanceGaze);
+  const double watch_logit = cx.st.bowl_watch - 1.0 + 2.5 * cx.balanced_cue(Cue::kBalanceGaze);
   const double p_watch = 1.0 / (1.0 + std::exp(-watch_logit));
   plan.head_pitch.add(plan.reach_start, 0.6 * cx.reach_time, down, minimum_jerk);
   double level = 0.0;  // 0: on the bowl, 1: on the target
@@ -549,7 +549,7 @@ void plan_tilt(PlanContext& cx) {
   TrialPlan& plan = cx.plan;
   const bool one_handed = !cx.grip.first.bimanual() || !cx.grip.second.bimanual() || cx.partial_bimanual;
   const double free_tilt = one_handed ? 3.0 : 1.5;
-  const double kept_level = std::clamp(0.75 * cx.balanced_cue(Cue::kBalanceTilt), -0.5, 0.92);
+  const double kept_level = std::clamp(0.85 * cx.balanced_cue(Cue::kBalanceTilt), -0.5, 0.95);
   plan.tilt = free_tilt * (1.0 - kept_level) * kDeg * cx.rng.log_normal_factor(0.45);
   if (one_handed) {
     const Hand dominant = cx.participant.dominant_hand;

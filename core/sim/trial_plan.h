@@ -147,7 +147,7 @@ struct PlanOptions {
   double glitch_trial_fraction = 0.04;    // share of trials with a marker swap or ghost sample
   CueSwitches cues;                       // which label effects are simulated
   double label_noise = 0.05;              // annotation.h: random neighbouring labels
-  double ambiguous_label_rate = 0.55;     // annotation.h: ambiguous trials annotated as they look
+  double ambiguous_label_rate = 0.4;      // annotation.h: ambiguous trials annotated as they look
 };
 
 TrialPlan plan_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,

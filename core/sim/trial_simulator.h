@@ -18,7 +18,7 @@ struct SimulationOptions {
   double glitch_trial_fraction = 0.04;    // share with a marker swap or ghost sample
   CueSwitches cues;                       // which label effects are simulated (label_effects.h)
   double label_noise = 0.05;              // annotation.h
-  double ambiguous_label_rate = 0.55;     // annotation.h
+  double ambiguous_label_rate = 0.4;      // annotation.h
 };
 
 // The markers of a plan at frames t = f / rate (canonical order, metres), with

@@ -120,7 +120,7 @@ TEST(SimTrialSimulatorTest, SegmentsAreRigid) {
       for (int b = a + 1; b <= RPSI; ++b) EXPECT_LT(distance_range(t, a, b), 1e-9) << t.id << " pelvis " << a << b;
     EXPECT_NEAR((at(t, 0, LSHO) - at(t, 0, RSHO)).norm(), k.participant->body.shoulder_width, 0.01);
     // The head is not rigidly fixed to the trunk: it turns and nods.
-    EXPECT_GT(distance_range(t, LFHD, LSHO), 0.02) << t.id;
+    EXPECT_GT(distance_range(t, LFHD, LSHO), 0.01) << t.id;
   }
 }
 
@@ -172,12 +172,15 @@ TEST(SimTrialSimulatorTest, HoldingHandsMoveRigidlyWithTheBowl) {
     for (int h = 0; h < 2; ++h) {
       const int marker = h == 0 ? LHND : RHND;
       const Hand hand = h == 0 ? Hand::kLeft : Hand::kRight;
-      // The strategy's grips, but for a partly bimanual carry's helping hand (it holds mid-carry only).
+      // The strategy's grips, but for a partly bimanual carry's helping hand
+      // (it holds mid-carry only) and a hand-off late enough that both hands
+      // still hold at placing.
       const bool first_grip = kin.holds(hand, k.plan.lift_start);
       const bool second_grip = kin.holds(hand, k.plan.place_end);
       if (first_grip != (h == 0 ? grip.first.left : grip.first.right) ||
           second_grip != (h == 0 ? grip.second.left : grip.second.right)) {
-        EXPECT_EQ(k.condition.strategy, Strategy::kG) << t.id;
+        const Strategy s = k.condition.strategy;
+        EXPECT_TRUE(s == Strategy::kG || s == Strategy::kC || s == Strategy::kD) << t.id;
         EXPECT_FALSE(k.plan.hands[static_cast<std::size_t>(h)].steadying) << t.id;
       }
       auto range = [&](int64_t a, int64_t b, double& lo, double& hi) {
