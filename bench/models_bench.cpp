@@ -9,10 +9,12 @@
 
 #include <random>
 
+#include "core/autograd/concurrent_backward.h"
 #include "core/autograd/engine.h"
 #include "core/autograd/grad_mode.h"
 #include "core/models/classifier.h"
 #include "core/models/critic.h"
+#include "core/models/critic_passes.h"
 #include "core/models/generator.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
@@ -71,8 +73,10 @@ void BM_ClassifierForward(benchmark::State& state) {
 }
 
 // One WGAN-GP critic update: D(real), D(fake), gradient penalty (double
-// backward), backward into the critic, Adam step. Fake motions come from the
-// generator without a graph, as in training.
+// backward), backward into the critic, Adam step, as wgan_trainer runs it (the
+// three passes concurrently, then the backward passes of the score terms and
+// of the penalty concurrently). Fake motions come from the generator without a
+// graph, as in training.
 void BM_CriticStep(benchmark::State& state) {
   set_threads(state);
   const int64_t batch = state.range(0);
@@ -93,15 +97,16 @@ void BM_CriticStep(benchmark::State& state) {
     TensorF eps = TensorF::empty({batch, 1, 1});
     for (int64_t i = 0; i < batch; ++i) eps.data()[i] = uniform(rng);
     adam.zero_grad();
-    const TensorF loss = add(sub(mean(critic.forward(fake, y)), mean(critic.forward(real, y))),
-                             mul_scalar(gradient_penalty(critic, real, fake, y, eps), 10.f));
-    backward(loss);
+    const CriticPassResults<float> passes = run_critic_passes<float>(critic, {{real, y}, {fake, y}}, {real, fake, y, eps});
+    const TensorF score_terms = sub(mean(passes.scores[1]), mean(passes.scores[0]));
+    backward_sum_concurrently<float>({score_terms, mul_scalar(passes.penalty, 10.f)}, critic.parameters());
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);
 }
 
-// One generator update: -mean(D(G(z))), backward into the generator, Adam step.
+// One generator update: -mean(D(G(z))), backward into the generator only (not
+// the critic's weights), Adam step.
 void BM_GeneratorStep(benchmark::State& state) {
   set_threads(state);
   const int64_t batch = state.range(0);
@@ -114,7 +119,7 @@ void BM_GeneratorStep(benchmark::State& state) {
     const TensorF z = normal_tensor({batch, 100}, rng);
     adam.zero_grad();
     const TensorF loss = neg(mean(critic.forward(generator.forward(z, y), y)));
-    backward(loss);
+    backward_into(loss, generator.parameters());
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);

@@ -7,7 +7,7 @@ Prints one JSON object {case: milliseconds per iteration}, with case names as
 Google Benchmark prints them, e.g. "BM_GeneratorForward/batch:64/threads:2".
 bench/compare.py runs this next to motion_bench and prints the ratio.
 
-    /usr/bin/python3 bench/pytorch_reference.py [--min-time 1.0] [--filter Generator]
+    /usr/bin/python3 bench/pytorch_reference.py [--min-time 1.0] [--filter Generator] [--repetitions N]
 """
 import argparse
 import json
@@ -144,7 +144,7 @@ def make_cases():
         def run():
             opt.zero_grad()
             loss = -d(g(torch.randn(batch, 100), y), y).mean()
-            loss.backward()
+            loss.backward(inputs=list(g.parameters()))  # the critic's weight gradients are not needed
             opt.step()
         return run
 
@@ -174,6 +174,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--min-time", type=float, default=1.0, help="seconds per case")
     parser.add_argument("--filter", default="", help="only cases whose name contains this")
+    parser.add_argument("--repetitions", type=int, default=1, help="timings per case; the fastest is printed")
     args = parser.parse_args()
     torch.manual_seed(1)
     results = {}
@@ -181,7 +182,8 @@ def main():
         if args.filter not in name:
             continue
         torch.set_num_threads(threads)
-        results[name] = time_case(make(), args.min_time)
+        run = make()
+        results[name] = min(time_case(run, args.min_time) for _ in range(max(1, args.repetitions)))
         print(f"pytorch {name}: {results[name]:.4f} ms", file=sys.stderr)
     results["_torch_version"] = torch.__version__
     print(json.dumps(results, indent=1))

@@ -139,15 +139,11 @@ std::vector<Tensor<T>> grad(const std::vector<Tensor<T>>& outputs, const std::ve
   return result;
 }
 
+namespace {
+
+// leaf.grad += grads[leaf] for each leaf that has a gradient.
 template <typename T>
-void backward(const Tensor<T>& loss, const Tensor<T>& grad_output) {
-  GradModeGuard mode(false);
-  std::vector<Tensor<T>> leaves;
-  auto grads = run_backward<T>({loss}, {grad_output}, [&](const Tensor<T>& t) {
-    const bool leaf = t.is_leaf() && t.requires_grad();
-    if (leaf) leaves.push_back(t);
-    return leaf;
-  });
+void accumulate_into(std::vector<Tensor<T>>& leaves, const std::unordered_map<Key<T>, Tensor<T>>& grads) {
   for (auto& leaf : leaves) {
     auto it = grads.find(leaf.impl());
     if (it == grads.end()) continue;
@@ -157,11 +153,41 @@ void backward(const Tensor<T>& loss, const Tensor<T>& grad_output) {
   }
 }
 
+}  // namespace
+
+template <typename T>
+void backward(const Tensor<T>& loss, const Tensor<T>& grad_output) {
+  GradModeGuard mode(false);
+  std::vector<Tensor<T>> leaves;
+  auto grads = run_backward<T>({loss}, {grad_output}, [&](const Tensor<T>& t) {
+    const bool leaf = t.is_leaf() && t.requires_grad();
+    if (leaf) leaves.push_back(t);
+    return leaf;
+  });
+  accumulate_into(leaves, grads);
+}
+
+template <typename T>
+void backward_into(const Tensor<T>& loss, std::vector<Tensor<T>> leaves) {
+  GradModeGuard mode(false);
+  std::unordered_set<Key<T>> targets;
+  for (const auto& leaf : leaves) {
+    if (!leaf.is_leaf() || !leaf.requires_grad()) {
+      throw std::invalid_argument("backward_into: every target must be a leaf that requires grad");
+    }
+    targets.insert(leaf.impl());
+  }
+  auto grads = run_backward<T>({loss}, {Tensor<T>()}, [&](const Tensor<T>& t) { return targets.count(t.impl()) > 0; });
+  accumulate_into(leaves, grads);
+}
+
 template std::vector<TensorF> grad(const std::vector<TensorF>&, const std::vector<TensorF>&,
                                    const std::vector<TensorF>&, bool);
 template std::vector<TensorD> grad(const std::vector<TensorD>&, const std::vector<TensorD>&,
                                    const std::vector<TensorD>&, bool);
 template void backward(const TensorF&, const TensorF&);
 template void backward(const TensorD&, const TensorD&);
+template void backward_into(const TensorF&, std::vector<TensorF>);
+template void backward_into(const TensorD&, std::vector<TensorD>);
 
 }  // namespace motion

@@ -22,4 +22,11 @@ std::vector<Tensor<T>> grad(const std::vector<Tensor<T>>& outputs, const std::ve
 template <typename T>
 void backward(const Tensor<T>& loss, const Tensor<T>& grad_output = Tensor<T>());
 
+// backward(loss) into these leaves only (each must require grad): parts of
+// the graph that lead to none of them are not differentiated, say the
+// critic's weights in a generator step. The leaves get the same gradients
+// backward(loss) would give them.
+template <typename T>
+void backward_into(const Tensor<T>& loss, std::vector<Tensor<T>> leaves);
+
 }  // namespace motion

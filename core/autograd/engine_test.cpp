@@ -60,6 +60,19 @@ TEST(EngineTest, BackwardAccumulatesIntoLeafGrads) {
   EXPECT_FALSE(x.grad().defined());
 }
 
+TEST(EngineTest, BackwardIntoChosenLeavesLeavesTheOthersAlone) {
+  const TensorD w = leaf({2}, {0.5, -2.0});
+  const TensorD v = leaf({2}, {3.0, 4.0});
+  const TensorD loss = sum(mul(mul(w, w), v));  // d/dw = 2 w v, d/dv = w^2
+  backward_into(loss, {w});
+  expect_values(w.grad(), {3.0, -16.0});
+  EXPECT_FALSE(v.grad().defined());
+  backward_into(loss, {w, v});  // accumulates, like backward
+  expect_values(w.grad(), {6.0, -32.0});
+  expect_values(v.grad(), {0.25, 4.0});
+  EXPECT_THROW(backward_into(loss, {mul_scalar(w, 2.0)}), std::invalid_argument);
+}
+
 TEST(EngineTest, BackwardGradIsNotAliasedWithTheGradOutput) {
   TensorD x = leaf({2}, {1.0, 2.0});
   const TensorD grad_output = TensorD::from_vector({2}, {5.0, 6.0});

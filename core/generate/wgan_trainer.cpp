@@ -8,11 +8,13 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/autograd/concurrent_backward.h"
 #include "core/autograd/engine.h"
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classification_preprocessing.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
+#include "core/models/critic_passes.h"
 #include "core/ops/ops.h"
 #include "core/optim/optimizer.h"
 #include "core/parallel/map_keeping_rejections.h"
@@ -173,6 +175,20 @@ TensorF normal_tensor(const Shape& shape, Rng& rng) {
   return t;
 }
 
+// Each row's wrong condition for the mismatch term: a random sample from another cell.
+std::vector<int64_t> wrong_rows_for(const GanTrainingSet& data, const std::vector<int64_t>& rows, Rng& rng) {
+  const auto n = static_cast<uint64_t>(data.size());
+  std::vector<int64_t> wrong_rows;
+  for (const int64_t row : rows) {
+    int64_t other = 0;
+    do {
+      other = static_cast<int64_t>(uniform_index(rng, n));
+    } while (data.cells[static_cast<std::size_t>(other)] == data.cells[static_cast<std::size_t>(row)]);
+    wrong_rows.push_back(other);
+  }
+  return wrong_rows;
+}
+
 // Puts both networks back into eval mode however train_gan exits.
 struct EvalModeOnExit {
   GeneratorModel& model;
@@ -277,22 +293,20 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         NoGradGuard no_grad;
         fake = g.forward(normal_tensor({batch, zd}, rng), y);
       }
-      const TensorF d_real = d.forward(real, y);
-      const TensorF d_fake = d.forward(fake, y);
-      TensorF d_mismatch;
-      if (mismatch) {
-        // Each row's wrong condition: that of a random sample from another cell.
-        std::vector<int64_t> wrong_rows;
-        for (const int64_t row : rows) {
-          int64_t other = 0;
-          do {
-            other = static_cast<int64_t>(uniform_index(rng, static_cast<uint64_t>(n)));
-          } while (data.cells[static_cast<std::size_t>(other)] == data.cells[static_cast<std::size_t>(row)]);
-          wrong_rows.push_back(other);
-        }
-        d_mismatch = d.forward(real, rows_of(data.y, wrong_rows));
+      std::vector<CriticPassInput<float>> inputs{{real, y}, {fake, y}};
+      if (mismatch) inputs.push_back({real, rows_of(data.y, wrong_rows_for(data, rows, rng))});
+      PenaltyInputs<float> penalty;
+      if (!dcgan) {
+        TensorF eps = TensorF::empty({batch, 1, 1});
+        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
+        penalty = {real, fake, y, eps};
       }
-      TensorF loss, gp;
+      CriticPassResults<float> passes = run_critic_passes(d, inputs, penalty);
+      const TensorF d_real = passes.scores[0];
+      const TensorF d_fake = passes.scores[1];
+      const TensorF d_mismatch = mismatch ? passes.scores[2] : TensorF();
+      TensorF loss, score_terms, penalty_term;
+      const TensorF gp = passes.penalty;
       if (dcgan) {
         TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
         if (mismatch) {
@@ -302,9 +316,6 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         loss = add(bce_with_logits(d_real, TensorF::full(d_real.shape(), static_cast<float>(options.real_label))),
                    fake_term);
       } else {
-        TensorF eps = TensorF::empty({batch, 1, 1});
-        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
-        gp = gradient_penalty(d, real, fake, y, eps);
         TensorF fake_term = mean(d_fake);
         if (mismatch && margin > 0) {
           // Hinge: push D(real, y) above D(real, y') by the margin, no further.
@@ -313,10 +324,16 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         } else if (mismatch) {
           fake_term = add(mul_scalar(fake_term, 1 - w_mismatch), mul_scalar(mean(d_mismatch), w_mismatch));
         }
-        loss = add(sub(fake_term, mean(d_real)), mul_scalar(gp, lambda));
+        score_terms = sub(fake_term, mean(d_real));
+        penalty_term = mul_scalar(gp, lambda);
+        loss = add(score_terms, penalty_term);
       }
       d_opt.zero_grad();
-      backward(loss);
+      if (penalty_term.defined()) {
+        backward_sum_concurrently<float>({score_terms, penalty_term}, d.parameters());  // the two graphs share weights only
+      } else {
+        backward(loss);
+      }
       d_opt.step();
       ++critic_steps;
       ++result.critic_steps;
@@ -352,7 +369,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         sum_aux_fake += accuracy_against(logits, asked);
       }
       g_opt.zero_grad();
-      backward(g_loss);
+      backward_into(g_loss, g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
       g_opt.step();
       ++generator_steps;
       ++result.generator_steps;

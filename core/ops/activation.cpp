@@ -16,7 +16,8 @@ Tensor<T> masked_linear(const Tensor<T>& x, T slope, const char* name) {
   const T* px = x.data();
   T* pm = mask.data();
   T* py = y.data();
-  for (int64_t i = 0; i < x.numel(); ++i) {
+  const int64_t n = x.numel();
+  for (int64_t i = 0; i < n; ++i) {
     pm[i] = px[i] > T(0) ? T(1) : slope;
     py[i] = px[i] * pm[i];
   }
@@ -52,7 +53,8 @@ Tensor<T> sigmoid(const Tensor<T>& x) {
   Tensor<T> y = Tensor<T>::empty(x.shape());
   const T* px = x.data();
   T* py = y.data();
-  for (int64_t i = 0; i < x.numel(); ++i) {
+  const int64_t n = x.numel();
+  for (int64_t i = 0; i < n; ++i) {
     // numerically stable in both tails
     py[i] = px[i] >= T(0) ? T(1) / (T(1) + std::exp(-px[i])) : std::exp(px[i]) / (T(1) + std::exp(px[i]));
   }

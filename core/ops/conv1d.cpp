@@ -6,6 +6,7 @@
 
 #include "core/autograd/node.h"
 #include "core/ops/gemm.h"
+#include "core/parallel/run_concurrently.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {
@@ -32,22 +33,35 @@ ConvGeometry geometry(int64_t batch, int64_t in_channels, int64_t out_channels, 
   return g;
 }
 
+// The output positions t in [first, last) whose input index t*stride + offset
+// lies inside [0, length).
+struct ValidSpan {
+  int64_t first, last;
+};
+ValidSpan valid_span(int64_t offset, int64_t stride, int64_t length, int64_t out_length) {
+  // smallest t with t*stride + offset >= 0, and one past the largest with t*stride + offset < length
+  const int64_t first = offset >= 0 ? 0 : (-offset + stride - 1) / stride;
+  const int64_t last = length - offset <= 0 ? 0 : (length - offset - 1) / stride + 1;
+  return {std::min(first, out_length), std::clamp(last, std::min(first, out_length), out_length)};
+}
+
 // cols[(c*K + k), b*T_out + t] = x[b, c, t*s + k*d - p]
 template <typename T>
 void im2col(const T* x, const ConvGeometry& g, T* cols) {
-  const int64_t ncols = g.columns();
+  const int64_t ncols = g.columns(), stride = g.options.stride;
   // A thread wake-up costs a few microseconds: give each chunk >= ~16k copies.
   const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
   parallel_for(g.patch(), min_rows, [&](int64_t begin, int64_t end) {
     for (int64_t row = begin; row < end; ++row) {
       const int64_t c = row / g.kernel, k = row % g.kernel;
+      const int64_t offset = k * g.options.dilation - g.options.padding;
+      const ValidSpan span = valid_span(offset, stride, g.in_length, g.out_length);
       T* out = cols + row * ncols;
-      for (int64_t b = 0; b < g.batch; ++b) {
+      for (int64_t b = 0; b < g.batch; ++b, out += g.out_length) {
         const T* src = x + (b * g.in_channels + c) * g.in_length;
-        for (int64_t t = 0; t < g.out_length; ++t) {
-          const int64_t i = t * g.options.stride + k * g.options.dilation - g.options.padding;
-          out[b * g.out_length + t] = (i >= 0 && i < g.in_length) ? src[i] : T(0);
-        }
+        std::fill(out, out + span.first, T(0));
+        for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t * stride + offset];
+        std::fill(out + span.last, out + g.out_length, T(0));
       }
     }
   });
@@ -88,19 +102,18 @@ constexpr int64_t kNarrowConvPatch = 256;
 // gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
 template <typename T>
 void col2im(const T* cols, const ConvGeometry& g, T* x) {
-  const int64_t ncols = g.columns();
+  const int64_t ncols = g.columns(), stride = g.options.stride;
   const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
   parallel_for(g.in_channels, min_channels, [&](int64_t begin, int64_t end) {
     for (int64_t c = begin; c < end; ++c) {
       for (int64_t b = 0; b < g.batch; ++b) {
         T* dst = x + (b * g.in_channels + c) * g.in_length;
-        for (int64_t i = 0; i < g.in_length; ++i) dst[i] = T(0);
+        std::fill(dst, dst + g.in_length, T(0));
         for (int64_t k = 0; k < g.kernel; ++k) {
+          const int64_t offset = k * g.options.dilation - g.options.padding;
+          const ValidSpan span = valid_span(offset, stride, g.in_length, g.out_length);
           const T* src = cols + (c * g.kernel + k) * ncols + b * g.out_length;
-          for (int64_t t = 0; t < g.out_length; ++t) {
-            const int64_t i = t * g.options.stride + k * g.options.dilation - g.options.padding;
-            if (i >= 0 && i < g.in_length) dst[i] += src[t];
-          }
+          for (int64_t t = span.first; t < span.last; ++t) dst[t * stride + offset] += src[t];
         }
       }
     }
@@ -125,6 +138,20 @@ void check_rank3(const Shape& s, const char* what, const char* op) {
   if (s.size() != 3) {
     throw std::invalid_argument(std::string(op) + ": " + what + " must be 3-D, got " + shape_to_string(s));
   }
+}
+
+// A node's two gradients (input and weight: independent products of the
+// same size), each as its own task (run_concurrently) when both are wanted.
+template <typename T, typename First, typename Second>
+std::vector<Tensor<T>> gradients(const std::vector<bool>& needs, First first, Second second) {
+  std::vector<Tensor<T>> out(2);
+  if (needs[0] && needs[1]) {
+    run_concurrently({[&] { out[0] = first(); }, [&] { out[1] = second(); }});
+    return out;
+  }
+  if (needs[0]) out[0] = first();
+  if (needs[1]) out[1] = second();
+  return out;
 }
 
 }  // namespace
@@ -160,10 +187,9 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
   const int64_t in_length = g.in_length, kernel = g.kernel;
   return record(y, "conv1d", {x, w},
                 [x, w, in_length, kernel, options](const Tensor<T>& gy, const std::vector<bool>& needs) {
-                  std::vector<Tensor<T>> out(2);
-                  if (needs[0]) out[0] = conv1d_backward_input(gy, w, in_length, options);
-                  if (needs[1]) out[1] = conv1d_backward_weight(x, gy, kernel, options);
-                  return out;
+                  return gradients<T>(
+                      needs, [&] { return conv1d_backward_input(gy, w, in_length, options); },
+                      [&] { return conv1d_backward_weight(x, gy, kernel, options); });
                 });
 }
 
@@ -186,10 +212,9 @@ Tensor<T> conv1d_backward_input(const Tensor<T>& grad_y, const Tensor<T>& w, int
   const int64_t kernel = g.kernel;
   return record(gx, "conv1d_backward_input", {grad_y, w},
                 [grad_y, w, kernel, options](const Tensor<T>& G, const std::vector<bool>& needs) {
-                  std::vector<Tensor<T>> out(2);
-                  if (needs[0]) out[0] = conv1d(G, w, options);
-                  if (needs[1]) out[1] = conv1d_backward_weight(G, grad_y, kernel, options);
-                  return out;
+                  return gradients<T>(
+                      needs, [&] { return conv1d(G, w, options); },
+                      [&] { return conv1d_backward_weight(G, grad_y, kernel, options); });
                 });
 }
 
@@ -212,10 +237,9 @@ Tensor<T> conv1d_backward_weight(const Tensor<T>& x, const Tensor<T>& grad_y, in
   const int64_t in_length = g.in_length;
   return record(gw, "conv1d_backward_weight", {x, grad_y},
                 [x, grad_y, in_length, options](const Tensor<T>& G, const std::vector<bool>& needs) {
-                  std::vector<Tensor<T>> out(2);
-                  if (needs[0]) out[0] = conv1d_backward_input(grad_y, G, in_length, options);
-                  if (needs[1]) out[1] = conv1d(x, G, options);
-                  return out;
+                  return gradients<T>(
+                      needs, [&] { return conv1d_backward_input(grad_y, G, in_length, options); },
+                      [&] { return conv1d(x, G, options); });
                 });
 }
 

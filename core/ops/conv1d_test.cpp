@@ -33,6 +33,41 @@ TEST(Conv1dTest, HandComputedValue) {
   EXPECT_EQ(test::to_vector(y), (std::vector<double>{-2, -2, -2, 3}));
 }
 
+// y[b, o, t] = sum over c, k of w[o, c, k] x[b, c, t*s + k*d - p] (zero outside x), by direct loops.
+std::vector<double> direct_conv1d(const TensorD& x, const TensorD& w, const Conv1dOptions& o) {
+  const int64_t batch = x.size(0), channels = x.size(1), length = x.size(2);
+  const int64_t outs = w.size(0), kernel = w.size(2), out_length = conv1d_output_length(length, kernel, o);
+  std::vector<double> y(static_cast<std::size_t>(batch * outs * out_length), 0.0);
+  for (int64_t b = 0; b < batch; ++b)
+    for (int64_t f = 0; f < outs; ++f)
+      for (int64_t t = 0; t < out_length; ++t)
+        for (int64_t c = 0; c < channels; ++c)
+          for (int64_t k = 0; k < kernel; ++k) {
+            const int64_t i = t * o.stride + k * o.dilation - o.padding;
+            if (i < 0 || i >= length) continue;
+            y[static_cast<std::size_t>((b * outs + f) * out_length + t)] +=
+                w.data()[(f * channels + c) * kernel + k] * x.data()[(b * channels + c) * length + i];
+          }
+  return y;
+}
+
+// Paddings wider than the kernel's reach, strides longer than the kernel: whole rows of patches fall outside x.
+TEST(Conv1dTest, MatchesDirectLoopsWherePatchesLeaveTheInput) {
+  for (const Conv1dOptions o : {Conv1dOptions{1, 4, 1}, Conv1dOptions{3, 5, 1}, Conv1dOptions{2, 3, 2},
+                                Conv1dOptions{4, 0, 1}, Conv1dOptions{1, 0, 3}}) {
+    std::mt19937_64 rng(static_cast<uint64_t>(o.stride * 100 + o.padding * 10 + o.dilation));
+    const TensorD x = random_uniform({3, 4, 7}, rng);
+    const TensorD w = random_uniform({5, 4, 3}, rng);
+    const TensorD y = conv1d(x, w, o);
+    const std::vector<double> expected = direct_conv1d(x, w, o);
+    ASSERT_EQ(static_cast<std::size_t>(y.numel()), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      ASSERT_NEAR(y.data()[i], expected[i], 1e-12) << "stride " << o.stride << " padding " << o.padding << " at " << i;
+    }
+    EXPECT_TRUE(gradients_are_correct([o](const Inputs& in) { return conv1d(in[0], in[1], o); }, {x, w}));
+  }
+}
+
 TEST(Conv1dTest, RejectsMismatchedChannels) {
   const TensorD x = TensorD::zeros({1, 2, 8});
   const TensorD w = TensorD::zeros({4, 3, 3});

@@ -27,13 +27,22 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
   T* po = out.data();
   const T* pa = a.data();
   const T* pb = b.data();
+  const int64_t n = out.numel();
   if (b.numel() == 1 && a.shape() == shape) {
     const T vb = pb[0];
-    for (int64_t i = 0; i < out.numel(); ++i) po[i] = f(pa[i], vb);
+    for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], vb);
+    return out;
+  }
+  if (a.shape() == shape) {  // only b broadcast (a bias): one pass
+    for_each_broadcast(shape, b.shape(), [&](int64_t o, int64_t i) { po[o] = f(pa[o], pb[i]); });
+    return out;
+  }
+  if (b.shape() == shape) {
+    for_each_broadcast(shape, a.shape(), [&](int64_t o, int64_t i) { po[o] = f(pa[i], pb[o]); });
     return out;
   }
   // Broadcast a and b into the output index space.
-  std::vector<int64_t> index_a(static_cast<std::size_t>(out.numel()));
+  std::vector<int64_t> index_a(static_cast<std::size_t>(n));
   for_each_broadcast(shape, a.shape(), [&](int64_t o, int64_t i) { index_a[static_cast<std::size_t>(o)] = i; });
   for_each_broadcast(shape, b.shape(),
                      [&](int64_t o, int64_t i) { po[o] = f(pa[index_a[static_cast<std::size_t>(o)]], pb[i]); });

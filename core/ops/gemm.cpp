@@ -10,11 +10,49 @@ namespace {
 template <typename T>
 using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Rows per thread chunk: enough work per chunk to be worth a wake-up.
-int64_t min_rows_per_chunk(int64_t k, int64_t n) {
-  const int64_t flops_per_row = 2 * k * n;
-  constexpr int64_t kMinFlops = 2'000'000;
-  return std::max<int64_t>(1, kMinFlops / std::max<int64_t>(1, flops_per_row));
+// Products of at least this many flops go to more than one thread.
+constexpr int64_t kMinFlopsPerChunk = 2'000'000;
+
+// Columns of C are handed to threads in whole groups of this many, so every
+// chunk but the last fills Eigen's register blocks.
+constexpr int64_t kColumnGroup = 16;
+
+// op(M): M itself or its transpose, as an Eigen expression.
+template <typename M, typename F>
+void with_op(const M& matrix, bool transpose, F&& f) {
+  if (transpose)
+    f(matrix.transpose());
+  else
+    f(matrix);
+}
+
+template <typename Dst, typename Lhs, typename Rhs>
+void assign_product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
+  if (accumulate)
+    dst.noalias() += lhs * rhs;
+  else
+    dst.noalias() = lhs * rhs;
+}
+
+// C = op(A) op(B) with the threads splitting the rows of C (each packs all of
+// op(B)) or its columns (each packs all of op(A)): whichever copies less.
+template <typename T, typename OpA, typename OpB>
+void split_product(const OpA& op_a, const OpB& op_b, Eigen::Map<RowMatrix<T>>& c, bool accumulate) {
+  const int64_t m = c.rows(), n = c.cols(), k = op_a.cols();
+  const int64_t flops_per_row = 2 * k * n, flops_per_column = 2 * k * m;
+  if (n > m) {
+    const int64_t groups = (n + kColumnGroup - 1) / kColumnGroup;
+    const int64_t min_groups = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, flops_per_column * kColumnGroup));
+    parallel_for(groups, min_groups, [&](int64_t begin, int64_t end) {
+      const int64_t first = begin * kColumnGroup, columns = std::min(n, end * kColumnGroup) - first;
+      assign_product(c.middleCols(first, columns), op_a, op_b.middleCols(first, columns), accumulate);
+    });
+  } else {
+    const int64_t min_rows = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, flops_per_row));
+    parallel_for(m, min_rows, [&](int64_t begin, int64_t end) {
+      assign_product(c.middleRows(begin, end - begin), op_a.middleRows(begin, end - begin), op_b, accumulate);
+    });
+  }
 }
 
 // One R x C block of C = A Bt^T: lanes of one SIMD register accumulate
@@ -98,31 +136,8 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
     if (!accumulate) C.setZero();
     return;
   }
-  parallel_for(m, min_rows_per_chunk(k, n), [&](int64_t begin, int64_t end) {
-    const int64_t rows = end - begin;
-    auto c_rows = C.middleRows(begin, rows);
-    // op(A).middleRows(begin, rows)
-    if (!transpose_a && !transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleRows(begin, rows) * B;
-      else
-        c_rows.noalias() = A.middleRows(begin, rows) * B;
-    } else if (!transpose_a && transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleRows(begin, rows) * B.transpose();
-      else
-        c_rows.noalias() = A.middleRows(begin, rows) * B.transpose();
-    } else if (transpose_a && !transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B;
-      else
-        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B;
-    } else {
-      if (accumulate)
-        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B.transpose();
-      else
-        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B.transpose();
-    }
+  with_op(A, transpose_a, [&](const auto& op_a) {
+    with_op(B, transpose_b, [&](const auto& op_b) { split_product<T>(op_a, op_b, C, accumulate); });
   });
 }
 

@@ -23,14 +23,17 @@ Tensor<T> max_pool1d(const Tensor<T>& x, int64_t kernel, int64_t stride) {
   if (!should_record<T>({x})) {  // inference: no index for a backward pass
     Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), out_length});
     T* py = y.data();
+    // Window element by element across the row (the same comparisons, in the same order, per output; the
+    // inner loops vectorise).
     for (int64_t r = 0; r < rows; ++r) {
-      for (int64_t t = 0; t < out_length; ++t) {
-        const T* window = px + r * length + t * stride;
-        T best = window[0];
-        for (int64_t i = 1; i < kernel; ++i) {
-          if (window[i] > best || std::isnan(window[i])) best = window[i];
+      const T* row = px + r * length;
+      T* best = py + r * out_length;
+      for (int64_t t = 0; t < out_length; ++t) best[t] = row[t * stride];
+      for (int64_t i = 1; i < kernel; ++i) {
+        for (int64_t t = 0; t < out_length; ++t) {
+          const T v = row[t * stride + i];
+          best[t] = (v > best[t] || std::isnan(v)) ? v : best[t];
         }
-        py[r * out_length + t] = best;
       }
     }
     return y;

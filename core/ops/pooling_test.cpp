@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -55,6 +57,17 @@ TEST(PoolingTest, InferencePathMatchesTheRecordedPath) {
   EXPECT_EQ(to_vector(upsample_nearest1d(x, 3)), to_vector(upsample_nearest1d(leaf, 3)));
   EXPECT_FALSE(max_pool1d(x, 2, 2).requires_grad());
   EXPECT_TRUE(upsample_nearest1d(leaf, 2).requires_grad());
+  // NaN wins a window on both paths, wherever it sits in the window.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const TensorD with_nan = TensorD::from_vector({1, 1, 8}, {1, nan, nan, 2, 2, 3, nan, nan});
+  TensorD nan_leaf = with_nan.clone();
+  nan_leaf.set_requires_grad(true);
+  for (const TensorD& pooled : {max_pool1d(with_nan, 2, 2), max_pool1d(nan_leaf, 2, 2)}) {
+    const std::vector<double> v = to_vector(pooled);
+    ASSERT_EQ(v.size(), 4u);
+    EXPECT_TRUE(std::isnan(v[0]) && std::isnan(v[1]) && std::isnan(v[3]));
+    EXPECT_EQ(v[2], 3);
+  }
 }
 
 TEST(PoolingGradcheck, MaxPool) {

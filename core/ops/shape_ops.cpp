@@ -1,5 +1,7 @@
 #include "core/ops/shape_ops.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 
@@ -43,6 +45,21 @@ FlatIndex select_index(const Around& a, const std::vector<int64_t>& picks) {
   return index;
 }
 
+// Inference transpose of the last two dimensions: one (rows x cols) matrix per leading index.
+template <typename T>
+Tensor<T> transpose_last_two(const Tensor<T>& x, const Shape& out) {
+  const int64_t rows = x.size(x.dim() - 2), cols = x.size(x.dim() - 1);
+  const int64_t matrices = rows * cols == 0 ? 0 : x.numel() / (rows * cols);
+  Tensor<T> y = Tensor<T>::empty(out);
+  for (int64_t m = 0; m < matrices; ++m) {
+    const T* src = x.data() + m * rows * cols;
+    T* dst = y.data() + m * rows * cols;
+    for (int64_t i = 0; i < rows; ++i)
+      for (int64_t j = 0; j < cols; ++j) dst[j * rows + i] = src[i * cols + j];
+  }
+  return y;
+}
+
 }  // namespace
 
 template <typename T>
@@ -56,7 +73,8 @@ Tensor<T> gather(const Tensor<T>& x, FlatIndex index, const Shape& shape) {
   T* py = y.data();
   const int64_t n = x.numel();
   const int64_t* idx = index->data();
-  for (int64_t i = 0; i < y.numel(); ++i) {
+  const int64_t count = y.numel();
+  for (int64_t i = 0; i < count; ++i) {
     if (idx[i] < 0 || idx[i] >= n) throw std::out_of_range("gather: index out of range");
     py[i] = px[idx[i]];
   }
@@ -77,7 +95,8 @@ Tensor<T> scatter_add(const Tensor<T>& g, FlatIndex index, const Shape& shape) {
   T* py = y.data();
   const int64_t n = y.numel();
   const int64_t* idx = index->data();
-  for (int64_t i = 0; i < g.numel(); ++i) {
+  const int64_t count = g.numel();
+  for (int64_t i = 0; i < count; ++i) {
     if (idx[i] < 0 || idx[i] >= n) throw std::out_of_range("scatter_add: index out of range");
     py[idx[i]] += pg[i];
   }
@@ -130,13 +149,15 @@ Tensor<T> transpose(const Tensor<T>& x, int64_t dim0, int64_t dim1) {
   }
   std::swap(in_strides[static_cast<std::size_t>(d0)], in_strides[static_cast<std::size_t>(d1)]);
   const bool recording = should_record<T>({x});
+  if (!recording && d0 + d1 == 2 * rank - 3 && std::abs(d0 - d1) == 1) return transpose_last_two(x, out);
   auto index = std::make_shared<std::vector<int64_t>>(recording ? static_cast<std::size_t>(x.numel()) : 0);
   Tensor<T> direct = recording ? Tensor<T>() : Tensor<T>::empty(out);  // inference: no index
   const T* px = x.data();
   T* py = recording ? nullptr : direct.data();
   std::vector<int64_t> counter(out.size(), 0);
   int64_t src = 0;
-  for (int64_t i = 0; i < x.numel(); ++i) {
+  const int64_t count = x.numel();
+  for (int64_t i = 0; i < count; ++i) {
     if (recording) {
       (*index)[static_cast<std::size_t>(i)] = src;
     } else {
@@ -177,7 +198,16 @@ Tensor<T> index_select(const Tensor<T>& x, int64_t dim, const std::vector<int64_
   }
   Shape out = x.shape();
   out[static_cast<std::size_t>(d)] = static_cast<int64_t>(indices.size());
-  return gather(x, select_index(around(x.shape(), d), indices), out);
+  const Around a = around(x.shape(), d);
+  if (!should_record<T>({x})) {  // inference: copy the picked blocks, no index
+    Tensor<T> y = Tensor<T>::empty(out);
+    T* py = y.data();
+    for (int64_t o = 0; o < a.outer; ++o) {
+      for (const int64_t pick : indices) py = std::copy_n(x.data() + (o * a.size + pick) * a.inner, a.inner, py);
+    }
+    return y;
+  }
+  return gather(x, select_index(a, indices), out);
 }
 
 template <typename T>

@@ -32,6 +32,30 @@ TEST(ShapeOpsTest, TransposeInferencePathMatchesTheRecordedPath) {
   leaf.set_requires_grad(true);
   EXPECT_EQ(to_vector(transpose(x, 0, 2)), to_vector(transpose(leaf, 0, 2)));
   EXPECT_EQ(transpose(x, 0, 2).shape(), (Shape{4, 3, 2}));
+  // The last two dimensions (their own inference loop), either way round, rank 2 to 4.
+  for (const Shape& shape : {Shape{3, 5}, Shape{2, 3, 5}, Shape{2, 1, 3, 5}}) {
+    const TensorD a = random_uniform(shape, rng);
+    TensorD recorded = a.clone();
+    recorded.set_requires_grad(true);
+    const auto r = static_cast<int64_t>(shape.size());
+    EXPECT_EQ(to_vector(transpose(a, r - 2, r - 1)), to_vector(transpose(recorded, r - 2, r - 1)));
+    EXPECT_EQ(to_vector(transpose(a, -1, -2)), to_vector(transpose(recorded, r - 1, r - 2)));
+    EXPECT_EQ(transpose(a, -1, -2).shape(), transpose(recorded, -1, -2).shape());
+  }
+}
+
+TEST(ShapeOpsTest, IndexSelectInferencePathMatchesTheRecordedPath) {
+  std::mt19937_64 rng(55);
+  const TensorD x = random_uniform({2, 6, 3}, rng);
+  TensorD leaf = x.clone();
+  leaf.set_requires_grad(true);
+  for (int64_t dim = 0; dim < 3; ++dim) {
+    const std::vector<int64_t> picks = dim == 0 ? std::vector<int64_t>{1, 0, 1} : std::vector<int64_t>{2, 0, 2, 1};
+    const TensorD direct = index_select(x, dim, picks);
+    const TensorD recorded = index_select(leaf, dim, picks);
+    EXPECT_EQ(direct.shape(), recorded.shape());
+    EXPECT_EQ(to_vector(direct), to_vector(recorded)) << "dim " << dim;
+  }
 }
 
 TEST(ShapeOpsTest, RejectsBadArguments) {
