@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include "core/ops/gemm_block.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {
@@ -16,6 +17,10 @@ constexpr int64_t kMinFlopsPerChunk = 2'000'000;
 // Columns of C are handed to threads in whole groups of this many, so every
 // chunk but the last fills Eigen's register blocks.
 constexpr int64_t kColumnGroup = 16;
+
+// Products with fewer rows or columns than this are matrix-vector-like:
+// Eigen's own product (which takes its GEMV kernels for them) splits by rows.
+constexpr int64_t kMinBlockedSide = 8;
 
 // op(M): M itself or its transpose, as an Eigen expression.
 template <typename M, typename F>
@@ -34,23 +39,51 @@ void assign_product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) 
     dst.noalias() = lhs * rhs;
 }
 
-// C = op(A) op(B) with the threads splitting the rows of C (each packs all of
-// op(B)) or its columns (each packs all of op(A)): whichever copies less.
-template <typename T, typename OpA, typename OpB>
-void split_product(const OpA& op_a, const OpB& op_b, Eigen::Map<RowMatrix<T>>& c, bool accumulate) {
-  const int64_t m = c.rows(), n = c.cols(), k = op_a.cols();
-  const int64_t flops_per_row = 2 * k * n, flops_per_column = 2 * k * m;
+template <typename T>
+void thin_product(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows, int64_t b_cols,
+                  bool tb, T* c, bool accumulate) {
+  using Map = Eigen::Map<const RowMatrix<T>>;
+  const Map A(a, a_rows, a_cols);
+  const Map B(b, b_rows, b_cols);
+  const int64_t m = ta ? a_cols : a_rows, k = ta ? a_rows : a_cols, n = tb ? b_rows : b_cols;
+  Eigen::Map<RowMatrix<T>> C(c, m, n);
+  with_op(A, ta, [&](const auto& op_a) {
+    with_op(B, tb, [&](const auto& op_b) {
+      parallel_for(m, std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n)), [&](int64_t i, int64_t j) {
+        assign_product(C.middleRows(i, j - i), op_a.middleRows(i, j - i), op_b, accumulate);
+      });
+    });
+  });
+}
+
+// op(A) from row `first` on, op(B) from column `first` on.
+template <typename T>
+GemmOperand<T> from_row(GemmOperand<T> a, int64_t first) {
+  a.data += a.column_major ? first : first * a.stride;
+  return a;
+}
+template <typename T>
+GemmOperand<T> from_column(GemmOperand<T> b, int64_t first) {
+  b.data += b.column_major ? first * b.stride : first;
+  return b;
+}
+
+// C (m x n) = op(A) op(B) with the threads splitting the rows of C (each
+// packs all of op(B)) or its columns (each packs all of op(A)): whichever
+// copies less.
+template <typename T>
+void split_product(int64_t m, int64_t k, int64_t n, GemmOperand<T> a, GemmOperand<T> b, T* c, bool accumulate) {
   if (n > m) {
     const int64_t groups = (n + kColumnGroup - 1) / kColumnGroup;
-    const int64_t min_groups = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, flops_per_column * kColumnGroup));
+    const int64_t min_groups = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * m * kColumnGroup));
     parallel_for(groups, min_groups, [&](int64_t begin, int64_t end) {
       const int64_t first = begin * kColumnGroup, columns = std::min(n, end * kColumnGroup) - first;
-      assign_product(c.middleCols(first, columns), op_a, op_b.middleCols(first, columns), accumulate);
+      gemm_block(m, columns, k, a, from_column(b, first), c + first, n, accumulate);
     });
   } else {
-    const int64_t min_rows = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, flops_per_row));
+    const int64_t min_rows = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n));
     parallel_for(m, min_rows, [&](int64_t begin, int64_t end) {
-      assign_product(c.middleRows(begin, end - begin), op_a.middleRows(begin, end - begin), op_b, accumulate);
+      gemm_block(end - begin, n, k, from_row(a, begin), b, c + begin * n, n, accumulate);
     });
   }
 }
@@ -125,20 +158,15 @@ template void gemm_nt_narrow<double>(const double*, int64_t, int64_t, const doub
 template <typename T>
 void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T* b, int64_t b_rows, int64_t b_cols,
           bool transpose_b, T* c, bool accumulate) {
-  using Map = Eigen::Map<const RowMatrix<T>>;
-  const Map A(a, a_rows, a_cols);
-  const Map B(b, b_rows, b_cols);
   const int64_t m = transpose_a ? a_cols : a_rows;
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
-  Eigen::Map<RowMatrix<T>> C(c, m, n);
-  if (k == 0) {
-    if (!accumulate) C.setZero();
+  if (m < kMinBlockedSide || n < kMinBlockedSide || k == 0) {
+    thin_product(a, a_rows, a_cols, transpose_a, b, b_rows, b_cols, transpose_b, c, accumulate);
     return;
   }
-  with_op(A, transpose_a, [&](const auto& op_a) {
-    with_op(B, transpose_b, [&](const auto& op_b) { split_product<T>(op_a, op_b, C, accumulate); });
-  });
+  // op(M) of a row-major M is M itself, or its transpose: column-major with the same stride.
+  split_product<T>(m, k, n, {a, a_cols, transpose_a}, {b, b_cols, transpose_b}, c, accumulate);
 }
 
 template void gemm<float>(const float*, int64_t, int64_t, bool, const float*, int64_t, int64_t, bool, float*, bool);

@@ -4,6 +4,9 @@
 // element count and handed out again instead of going back to malloc (large
 // blocks would otherwise be mmap'ed and page-faulted on every step). The cache
 // is bounded; set MOTION_NO_BUFFER_CACHE=1 to disable it (sanitizer runs).
+// With the cache on, the first allocation also sets glibc's malloc to keep
+// freed blocks below 32 MiB in the heap (up to 256 MiB free at its top)
+// rather than unmapping them: the ops' other temporaries are megabytes too.
 #pragma once
 
 #include <cstddef>
