@@ -9,7 +9,6 @@
 
 #include <random>
 
-#include "core/autograd/concurrent_backward.h"
 #include "core/autograd/engine.h"
 #include "core/autograd/grad_mode.h"
 #include "core/models/classifier.h"
@@ -20,6 +19,7 @@
 #include "core/ops/reduction.h"
 #include "core/optim/optimizer.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 
 namespace motion {
 namespace {
@@ -74,11 +74,11 @@ void BM_ClassifierForward(benchmark::State& state) {
 
 // One WGAN-GP critic update: D(real), D(fake), gradient penalty (double
 // backward), backward into the critic, Adam step, as wgan_trainer runs it (the
-// three passes concurrently, then the backward passes of the score terms and
-// of the penalty concurrently). Fake motions come from the generator without a
+// three passes concurrently). Fake motions come from the generator without a
 // graph, as in training.
 void BM_CriticStep(benchmark::State& state) {
   set_threads(state);
+  keep_freed_memory_in_the_heap();  // as the trainers do
   const int64_t batch = state.range(0);
   Rng rng(1);
   Generator<float> generator({100, 5, false}, rng);
@@ -98,8 +98,9 @@ void BM_CriticStep(benchmark::State& state) {
     for (int64_t i = 0; i < batch; ++i) eps.data()[i] = uniform(rng);
     adam.zero_grad();
     const CriticPassResults<float> passes = run_critic_passes<float>(critic, {{real, y}, {fake, y}}, {real, fake, y, eps});
-    const TensorF score_terms = sub(mean(passes.scores[1]), mean(passes.scores[0]));
-    backward_sum_concurrently<float>({score_terms, mul_scalar(passes.penalty, 10.f)}, critic.parameters());
+    const TensorF loss =
+        add(sub(mean(passes.scores[1]), mean(passes.scores[0])), mul_scalar(passes.penalty, 10.f));
+    backward(loss);
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);
@@ -109,6 +110,7 @@ void BM_CriticStep(benchmark::State& state) {
 // the critic's weights), Adam step.
 void BM_GeneratorStep(benchmark::State& state) {
   set_threads(state);
+  keep_freed_memory_in_the_heap();  // as the trainers do
   const int64_t batch = state.range(0);
   Rng rng(1);
   Generator<float> generator({100, 5, false}, rng);

@@ -8,7 +8,6 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/autograd/concurrent_backward.h"
 #include "core/autograd/engine.h"
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classification_preprocessing.h"
@@ -19,6 +18,7 @@
 #include "core/optim/optimizer.h"
 #include "core/parallel/map_keeping_rejections.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 
 namespace motion {
 
@@ -236,6 +236,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   const bool auxiliary = options.aux_classifier_weight > 0;
   if (auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
   const float w_aux = static_cast<float>(options.aux_classifier_weight);
+  keep_freed_memory_in_the_heap();
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
   EvalModeOnExit eval_on_exit{model};
@@ -305,7 +306,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
       const TensorF d_real = passes.scores[0];
       const TensorF d_fake = passes.scores[1];
       const TensorF d_mismatch = mismatch ? passes.scores[2] : TensorF();
-      TensorF loss, score_terms, penalty_term;
+      TensorF loss;
       const TensorF gp = passes.penalty;
       if (dcgan) {
         TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
@@ -324,16 +325,10 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         } else if (mismatch) {
           fake_term = add(mul_scalar(fake_term, 1 - w_mismatch), mul_scalar(mean(d_mismatch), w_mismatch));
         }
-        score_terms = sub(fake_term, mean(d_real));
-        penalty_term = mul_scalar(gp, lambda);
-        loss = add(score_terms, penalty_term);
+        loss = add(sub(fake_term, mean(d_real)), mul_scalar(gp, lambda));
       }
       d_opt.zero_grad();
-      if (penalty_term.defined()) {
-        backward_sum_concurrently<float>({score_terms, penalty_term}, d.parameters());  // the two graphs share weights only
-      } else {
-        backward(loss);
-      }
+      backward(loss);
       d_opt.step();
       ++critic_steps;
       ++result.critic_steps;

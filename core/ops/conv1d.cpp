@@ -60,7 +60,13 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
       for (int64_t b = 0; b < g.batch; ++b, out += g.out_length) {
         const T* src = x + (b * g.in_channels + c) * g.in_length;
         std::fill(out, out + span.first, T(0));
-        for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t * stride + offset];
+        if (stride == 1 && span.last > span.first) {
+          std::copy_n(src + (span.first + offset), span.last - span.first, out + span.first);
+        } else if (stride == 2) {  // the critic's: a constant stride the compiler vectorises
+          for (int64_t t = span.first; t < span.last; ++t) out[t] = src[2 * t + offset];
+        } else {
+          for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t * stride + offset];
+        }
         std::fill(out + span.last, out + g.out_length, T(0));
       }
     }

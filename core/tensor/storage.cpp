@@ -83,19 +83,6 @@ class BufferCache {
   BufferCache() {
     const char* off = std::getenv("MOTION_NO_BUFFER_CACHE");
     enabled_ = !(off != nullptr && off[0] == '1');
-    if (enabled_) keep_freed_memory_in_the_heap();
-  }
-
-  // The ops' other temporaries (gather indices, GEMM packing) are megabytes
-  // each and freed within a step. By default glibc maps such blocks afresh
-  // (or trims the heap under them) and the next step faults every page in
-  // again: a third of a generator step at batch 64 (perf). These settings
-  // keep up to kTrimThreshold of freed memory in the heap for reuse.
-  static void keep_freed_memory_in_the_heap() {
-    constexpr int kMmapThreshold = 32 << 20;   // blocks below 32 MiB come from the heap
-    constexpr int kTrimThreshold = 256 << 20;  // the heap keeps up to 256 MiB free at its top
-    mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
-    mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
   }
   static std::size_t round_up(std::size_t bytes) {
     std::size_t n = bytes == 0 ? kAlignment : bytes;
@@ -116,6 +103,13 @@ std::shared_ptr<T[]> allocate_storage(int64_t count) {
   const std::size_t bytes = static_cast<std::size_t>(count) * sizeof(T);
   T* p = static_cast<T*>(BufferCache::instance().take(bytes));
   return std::shared_ptr<T[]>(p, [bytes](T* q) { BufferCache::instance().give_back(q, bytes); });
+}
+
+void keep_freed_memory_in_the_heap() {
+  constexpr int kMmapThreshold = 32 << 20;   // blocks below 32 MiB come from the heap
+  constexpr int kTrimThreshold = 256 << 20;  // the heap keeps up to 256 MiB free at its top
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 
 std::size_t storage_cache_bytes() { return BufferCache::instance().cached_bytes(); }

@@ -4,9 +4,6 @@
 // element count and handed out again instead of going back to malloc (large
 // blocks would otherwise be mmap'ed and page-faulted on every step). The cache
 // is bounded; set MOTION_NO_BUFFER_CACHE=1 to disable it (sanitizer runs).
-// With the cache on, the first allocation also sets glibc's malloc to keep
-// freed blocks below 32 MiB in the heap (up to 256 MiB free at its top)
-// rather than unmapping them: the ops' other temporaries are megabytes too.
 #pragma once
 
 #include <cstddef>
@@ -16,6 +13,14 @@ namespace motion {
 
 template <typename T>
 std::shared_ptr<T[]> allocate_storage(int64_t count);
+
+// Sets glibc's malloc, for the whole process, to keep freed blocks below
+// 32 MiB in the heap (up to 256 MiB free at its top) instead of unmapping
+// them. A training step frees megabytes of temporaries besides tensors
+// (gather indices, broadcast indices) and by default the next step faults
+// every page in again: a third of a generator step at batch 64 (perf). The
+// trainers call it; a server that only serves leaves malloc's defaults.
+void keep_freed_memory_in_the_heap();
 
 // Bytes currently held in the cache (not in use by any tensor).
 std::size_t storage_cache_bytes();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <malloc.h>
 
 namespace motion {
 namespace {
@@ -41,6 +42,23 @@ TEST(StorageCacheTest, FreedBuffersAreReusedUpToTheLimit) {
   { auto g = allocate_storage<float>(10); }
   EXPECT_EQ(storage_cache_bytes(), 0u);
   storage_cache_set_limit(std::size_t{1} << 30);
+}
+
+// An 8 MiB block comes from the heap, not a fresh mapping, and its memory stays in the heap once freed.
+TEST(StorageMallocTest, FreedBlocksStayInTheHeap) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer replaces malloc";
+#else
+  keep_freed_memory_in_the_heap();
+  constexpr std::size_t kBytes = std::size_t{8} << 20;
+  const std::size_t mapped_before = mallinfo2().hblkhd;
+  void* block = std::malloc(kBytes);
+  ASSERT_NE(block, nullptr);
+  static_cast<volatile char*>(block)[kBytes - 1] = 1;
+  EXPECT_EQ(mallinfo2().hblkhd, mapped_before);  // not mmap'ed
+  std::free(block);
+  EXPECT_GE(mallinfo2().fordblks, kBytes);  // kept, free, in the heap
+#endif
 }
 
 }  // namespace

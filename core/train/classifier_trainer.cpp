@@ -10,6 +10,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/ops/loss.h"
 #include "core/optim/optimizer.h"
+#include "core/tensor/storage.h"
 
 namespace motion {
 namespace {
@@ -97,6 +98,7 @@ ClassifierTrainingResult train_classifier(TrainableClassifier model, const Label
   check_data(validation, "validation set");
 
   Rng rng(options.seed);
+  keep_freed_memory_in_the_heap();
   model.module->set_training(true);
   Adam<float> adam(model.module->parameters(),
                    {.lr = options.learning_rate, .beta1 = options.beta1, .beta2 = options.beta2, .eps = 1e-8});
