@@ -60,9 +60,11 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
       for (int64_t b = 0; b < g.batch; ++b, out += g.out_length) {
         const T* src = x + (b * g.in_channels + c) * g.in_length;
         std::fill(out, out + span.first, T(0));
-        if (stride == 1 && span.last > span.first) {
-          std::copy_n(src + (span.first + offset), span.last - span.first, out + span.first);
-        } else if (stride == 2) {  // the critic's: a constant stride the compiler vectorises
+        // Constant strides for the networks' convolutions: loops the compiler vectorises (spans are 4-32 long,
+        // too short for a memcpy call to pay).
+        if (stride == 1) {
+          for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t + offset];
+        } else if (stride == 2) {
           for (int64_t t = span.first; t < span.last; ++t) out[t] = src[2 * t + offset];
         } else {
           for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t * stride + offset];

@@ -52,32 +52,54 @@ Tensor<T> max_pool1d(const Tensor<T>& x, int64_t kernel, int64_t stride) {
   return gather(x, index, {x.size(0), x.size(1), out_length});
 }
 
+namespace {
+
+// y[b, c, t] = x[b, c, t / factor]: values only.
+template <typename T>
+Tensor<T> repeat_steps(const Tensor<T>& x, int64_t factor) {
+  Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), x.size(2) * factor});
+  const T* px = x.data();
+  T* py = y.data();
+  const int64_t n = x.numel();
+  if (factor == 2) {  // the generator's: a constant factor the compiler vectorises
+    for (int64_t i = 0; i < n; ++i) py[2 * i] = py[2 * i + 1] = px[i];
+    return y;
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    for (int64_t f = 0; f < factor; ++f) py[i * factor + f] = px[i];
+  }
+  return y;
+}
+
+// The adjoint of upsample_nearest1d: y[b, c, t] = sum over f < factor of g[b, c, t * factor + f].
+template <typename T>
+Tensor<T> sum_steps(const Tensor<T>& g, int64_t factor) {
+  Tensor<T> y = Tensor<T>::empty({g.size(0), g.size(1), g.size(2) / factor});
+  const T* pg = g.data();
+  T* py = y.data();
+  const int64_t n = y.numel();
+  for (int64_t i = 0; i < n; ++i) {
+    T s = pg[i * factor];
+    for (int64_t f = 1; f < factor; ++f) s += pg[i * factor + f];
+    py[i] = s;
+  }
+  return record(y, "upsample_nearest1d_backward", {g}, [factor](const Tensor<T>& gy, const std::vector<bool>&) {
+    return std::vector<Tensor<T>>{upsample_nearest1d(gy, factor)};
+  });
+}
+
+}  // namespace
+
 template <typename T>
 Tensor<T> upsample_nearest1d(const Tensor<T>& x, int64_t factor) {
   if (x.dim() != 3) {
     throw std::invalid_argument("upsample_nearest1d needs (B, C, T), got " + shape_to_string(x.shape()));
   }
   if (factor < 1) throw std::invalid_argument("upsample_nearest1d: factor must be >= 1");
-  const int64_t rows = x.size(0) * x.size(1), length = x.size(2), out_length = length * factor;
-  if (!should_record<T>({x})) {  // inference: copy directly, no index
-    Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), out_length});
-    const T* px = x.data();
-    T* py = y.data();
-    for (int64_t r = 0; r < rows; ++r) {
-      for (int64_t t = 0; t < length; ++t) {
-        const T v = px[r * length + t];
-        for (int64_t f = 0; f < factor; ++f) py[(r * length + t) * factor + f] = v;
-      }
-    }
-    return y;
-  }
-  auto index = std::make_shared<std::vector<int64_t>>(static_cast<std::size_t>(rows * out_length));
-  for (int64_t r = 0; r < rows; ++r) {
-    for (int64_t t = 0; t < out_length; ++t) {
-      (*index)[static_cast<std::size_t>(r * out_length + t)] = r * length + t / factor;
-    }
-  }
-  return gather(x, index, {x.size(0), x.size(1), out_length});
+  return record(repeat_steps(x, factor), "upsample_nearest1d", {x},
+                [factor](const Tensor<T>& g, const std::vector<bool>&) {
+                  return std::vector<Tensor<T>>{sum_steps(g, factor)};
+                });
 }
 
 template TensorF max_pool1d(const TensorF&, int64_t, int64_t);
