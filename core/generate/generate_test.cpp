@@ -19,6 +19,7 @@
 #include "core/generate/wgan_trainer.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/synthetic_carry.h"
+#include "core/parallel/thread_pool.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion {
@@ -362,6 +363,33 @@ TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
     EXPECT_TRUE(stopped.stopped);
     EXPECT_EQ(stopped.critic_steps, 0);
   }
+}
+
+// The critic's passes run as concurrent tasks: the same seed and thread count
+// still give the same weights, bit for bit, with three scored passes (the
+// mismatch term) and the penalty.
+TEST(WganTrainerTest, SameSeedAndThreadCountGiveTheSameWeights) {
+  const int threads = num_threads();
+  set_num_threads(2);
+  std::vector<std::vector<float>> runs;
+  for (int run = 0; run < 2; ++run) {
+    GeneratorModel model = fitted_model();
+    const GanTrainingSet set = tiny_set(model, 4);
+    GanTrainingOptions o;
+    o.epochs = 2;
+    o.batch_size = 8;
+    o.n_critic = 2;
+    o.mismatch_weight = 0.5;
+    train_gan(model, set, o, {}, {});
+    std::vector<float> weights;
+    for (const auto& m : {static_cast<const Module<float>*>(&model.generator()),
+                          static_cast<const Module<float>*>(&model.critic())}) {
+      for (const auto& p : m->parameters()) weights.insert(weights.end(), p.data(), p.data() + p.numel());
+    }
+    runs.push_back(std::move(weights));
+  }
+  set_num_threads(threads);
+  EXPECT_EQ(runs[0], runs[1]);
 }
 
 TEST(WganTrainerTest, TrainingCheckpointResumesTheAdamState) {
