@@ -97,9 +97,9 @@ void BM_CriticStep(benchmark::State& state) {
     TensorF eps = TensorF::empty({batch, 1, 1});
     for (int64_t i = 0; i < batch; ++i) eps.data()[i] = uniform(rng);
     adam.zero_grad();
-    const CriticPassResults<float> passes = run_critic_passes<float>(critic, {{real, y}, {fake, y}}, {real, fake, y, eps});
-    const TensorF loss =
-        add(sub(mean(passes.scores[1]), mean(passes.scores[0])), mul_scalar(passes.penalty, 10.f));
+    const CriticPassResults<float> passes =
+        run_critic_passes<float>(critic, {{real, y}, {fake, y}}, {real, fake, y, eps});
+    const TensorF loss = add(sub(mean(passes.scores[1]), mean(passes.scores[0])), mul_scalar(passes.penalty, 10.f));
     backward(loss);
     adam.step();
   }

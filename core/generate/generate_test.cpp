@@ -382,8 +382,8 @@ TEST(WganTrainerTest, SameSeedAndThreadCountGiveTheSameWeights) {
     o.mismatch_weight = 0.5;
     train_gan(model, set, o, {}, {});
     std::vector<float> weights;
-    for (const auto& m : {static_cast<const Module<float>*>(&model.generator()),
-                          static_cast<const Module<float>*>(&model.critic())}) {
+    for (const auto& m :
+         {static_cast<const Module<float>*>(&model.generator()), static_cast<const Module<float>*>(&model.critic())}) {
       for (const auto& p : m->parameters()) weights.insert(weights.end(), p.data(), p.data() + p.numel());
     }
     runs.push_back(std::move(weights));

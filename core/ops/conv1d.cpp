@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/autograd/node.h"
 #include "core/ops/gemm.h"
@@ -59,7 +60,7 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
       T* out = cols + row * ncols;
       for (int64_t b = 0; b < g.batch; ++b, out += g.out_length) {
         const T* src = x + (b * g.in_channels + c) * g.in_length;
-        std::fill(out, out + span.first, T(0));
+        for (int64_t t = 0; t < span.first; ++t) out[t] = T(0);  // loops, not memset calls: 0-2 values
         // Constant strides for the networks' convolutions: loops the compiler vectorises (spans are 4-32 long,
         // too short for a memcpy call to pay).
         if (stride == 1) {
@@ -69,7 +70,7 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
         } else {
           for (int64_t t = span.first; t < span.last; ++t) out[t] = src[t * stride + offset];
         }
-        std::fill(out + span.last, out + g.out_length, T(0));
+        for (int64_t t = span.last; t < g.out_length; ++t) out[t] = T(0);
       }
     }
   });
@@ -112,14 +113,18 @@ template <typename T>
 void col2im(const T* cols, const ConvGeometry& g, T* x) {
   const int64_t ncols = g.columns(), stride = g.options.stride;
   const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
+  std::vector<ValidSpan> spans;  // per kernel tap
+  for (int64_t k = 0; k < g.kernel; ++k) {
+    spans.push_back(valid_span(k * g.options.dilation - g.options.padding, stride, g.in_length, g.out_length));
+  }
   parallel_for(g.in_channels, min_channels, [&](int64_t begin, int64_t end) {
     for (int64_t c = begin; c < end; ++c) {
       for (int64_t b = 0; b < g.batch; ++b) {
         T* dst = x + (b * g.in_channels + c) * g.in_length;
-        std::fill(dst, dst + g.in_length, T(0));
+        for (int64_t i = 0; i < g.in_length; ++i) dst[i] = T(0);
         for (int64_t k = 0; k < g.kernel; ++k) {
           const int64_t offset = k * g.options.dilation - g.options.padding;
-          const ValidSpan span = valid_span(offset, stride, g.in_length, g.out_length);
+          const ValidSpan span = spans[static_cast<std::size_t>(k)];
           const T* src = cols + (c * g.kernel + k) * ncols + b * g.out_length;
           for (int64_t t = span.first; t < span.last; ++t) dst[t * stride + offset] += src[t];
         }

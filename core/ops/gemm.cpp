@@ -49,9 +49,10 @@ void thin_product(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* 
   Eigen::Map<RowMatrix<T>> C(c, m, n);
   with_op(A, ta, [&](const auto& op_a) {
     with_op(B, tb, [&](const auto& op_b) {
-      parallel_for(m, std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n)), [&](int64_t i, int64_t j) {
-        assign_product(C.middleRows(i, j - i), op_a.middleRows(i, j - i), op_b, accumulate);
-      });
+      parallel_for(m, std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n)),
+                   [&](int64_t i, int64_t j) {
+                     assign_product(C.middleRows(i, j - i), op_a.middleRows(i, j - i), op_b, accumulate);
+                   });
     });
   });
 }

@@ -36,7 +36,8 @@ void expect_block_matches_reference(int64_t rows, int64_t cols, int64_t depth, b
         s += a[static_cast<std::size_t>(a_cm ? i + p * lda : i * lda + p)] *
              b[static_cast<std::size_t>(b_cm ? p + j * ldb : p * ldb + j)];
       }
-      ASSERT_NEAR(c[at], s, 1e-12 * (1 + std::abs(s))) << "(" << i << ", " << j << ") a_cm " << a_cm << " b_cm " << b_cm;
+      ASSERT_NEAR(c[at], s, 1e-12 * (1 + std::abs(s)))
+          << "(" << i << ", " << j << ") a_cm " << a_cm << " b_cm " << b_cm;
     }
   }
 }

@@ -72,8 +72,8 @@ void expect_gemm_matches_reference(int64_t m, int64_t k, int64_t n, bool ta, boo
   gemm<T>(a.data(), ta ? k : m, ta ? m : k, ta, b.data(), tb ? n : k, tb ? k : n, tb, c.data(), accumulate);
   for (std::size_t i = 0; i < c.size(); ++i) {
     ASSERT_NEAR(c[i], reference[i], tolerance * (1 + std::abs(reference[i])))
-        << "m " << m << " k " << k << " n " << n << " ta " << ta << " tb " << tb << " acc " << accumulate
-        << " threads " << num_threads() << " at " << i;
+        << "m " << m << " k " << k << " n " << n << " ta " << ta << " tb " << tb << " acc " << accumulate << " threads "
+        << num_threads() << " at " << i;
   }
 }
 

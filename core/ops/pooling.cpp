@@ -96,10 +96,9 @@ Tensor<T> upsample_nearest1d(const Tensor<T>& x, int64_t factor) {
     throw std::invalid_argument("upsample_nearest1d needs (B, C, T), got " + shape_to_string(x.shape()));
   }
   if (factor < 1) throw std::invalid_argument("upsample_nearest1d: factor must be >= 1");
-  return record(repeat_steps(x, factor), "upsample_nearest1d", {x},
-                [factor](const Tensor<T>& g, const std::vector<bool>&) {
-                  return std::vector<Tensor<T>>{sum_steps(g, factor)};
-                });
+  return record(
+      repeat_steps(x, factor), "upsample_nearest1d", {x},
+      [factor](const Tensor<T>& g, const std::vector<bool>&) { return std::vector<Tensor<T>>{sum_steps(g, factor)}; });
 }
 
 template TensorF max_pool1d(const TensorF&, int64_t, int64_t);

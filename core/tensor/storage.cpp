@@ -1,9 +1,9 @@
 #include "core/tensor/storage.h"
 
+#include <malloc.h>
 #include <cstdint>
 #include <cstdlib>
 #include <iterator>
-#include <malloc.h>
 #include <mutex>
 #include <new>
 #include <unordered_map>

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <malloc.h>
+#include <cstdlib>
 
 namespace motion {
 namespace {
