@@ -13,11 +13,13 @@
 #include "core/autograd/grad_mode.h"
 #include "core/models/classifier.h"
 #include "core/models/critic.h"
+#include "core/models/critic_passes.h"
 #include "core/models/generator.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/optim/optimizer.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 
 namespace motion {
 namespace {
@@ -71,10 +73,12 @@ void BM_ClassifierForward(benchmark::State& state) {
 }
 
 // One WGAN-GP critic update: D(real), D(fake), gradient penalty (double
-// backward), backward into the critic, Adam step. Fake motions come from the
-// generator without a graph, as in training.
+// backward), backward into the critic, Adam step, as wgan_trainer runs it (the
+// three passes concurrently). Fake motions come from the generator without a
+// graph, as in training.
 void BM_CriticStep(benchmark::State& state) {
   set_threads(state);
+  keep_freed_memory_in_the_heap();  // as the trainers do
   const int64_t batch = state.range(0);
   Rng rng(1);
   Generator<float> generator({100, 5, false}, rng);
@@ -93,17 +97,20 @@ void BM_CriticStep(benchmark::State& state) {
     TensorF eps = TensorF::empty({batch, 1, 1});
     for (int64_t i = 0; i < batch; ++i) eps.data()[i] = uniform(rng);
     adam.zero_grad();
-    const TensorF loss = add(sub(mean(critic.forward(fake, y)), mean(critic.forward(real, y))),
-                             mul_scalar(gradient_penalty(critic, real, fake, y, eps), 10.f));
+    const CriticPassResults<float> passes =
+        run_critic_passes<float>(critic, {{real, y}, {fake, y}}, {real, fake, y, eps});
+    const TensorF loss = add(sub(mean(passes.scores[1]), mean(passes.scores[0])), mul_scalar(passes.penalty, 10.f));
     backward(loss);
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);
 }
 
-// One generator update: -mean(D(G(z))), backward into the generator, Adam step.
+// One generator update: -mean(D(G(z))), backward into the generator only (not
+// the critic's weights), Adam step.
 void BM_GeneratorStep(benchmark::State& state) {
   set_threads(state);
+  keep_freed_memory_in_the_heap();  // as the trainers do
   const int64_t batch = state.range(0);
   Rng rng(1);
   Generator<float> generator({100, 5, false}, rng);
@@ -114,7 +121,7 @@ void BM_GeneratorStep(benchmark::State& state) {
     const TensorF z = normal_tensor({batch, 100}, rng);
     adam.zero_grad();
     const TensorF loss = neg(mean(critic.forward(generator.forward(z, y), y)));
-    backward(loss);
+    backward_into(loss, generator.parameters());
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);

@@ -13,10 +13,12 @@
 #include "core/classify/classification_preprocessing.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
+#include "core/models/critic_passes.h"
 #include "core/ops/ops.h"
 #include "core/optim/optimizer.h"
 #include "core/parallel/map_keeping_rejections.h"
 #include "core/parallel/thread_pool.h"
+#include "core/tensor/storage.h"
 
 namespace motion {
 
@@ -173,6 +175,20 @@ TensorF normal_tensor(const Shape& shape, Rng& rng) {
   return t;
 }
 
+// Each row's wrong condition for the mismatch term: a random sample from another cell.
+std::vector<int64_t> wrong_rows_for(const GanTrainingSet& data, const std::vector<int64_t>& rows, Rng& rng) {
+  const auto n = static_cast<uint64_t>(data.size());
+  std::vector<int64_t> wrong_rows;
+  for (const int64_t row : rows) {
+    int64_t other = 0;
+    do {
+      other = static_cast<int64_t>(uniform_index(rng, n));
+    } while (data.cells[static_cast<std::size_t>(other)] == data.cells[static_cast<std::size_t>(row)]);
+    wrong_rows.push_back(other);
+  }
+  return wrong_rows;
+}
+
 // Puts both networks back into eval mode however train_gan exits.
 struct EvalModeOnExit {
   GeneratorModel& model;
@@ -220,6 +236,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   const bool auxiliary = options.aux_classifier_weight > 0;
   if (auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
   const float w_aux = static_cast<float>(options.aux_classifier_weight);
+  keep_freed_memory_in_the_heap();
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
   EvalModeOnExit eval_on_exit{model};
@@ -277,22 +294,20 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         NoGradGuard no_grad;
         fake = g.forward(normal_tensor({batch, zd}, rng), y);
       }
-      const TensorF d_real = d.forward(real, y);
-      const TensorF d_fake = d.forward(fake, y);
-      TensorF d_mismatch;
-      if (mismatch) {
-        // Each row's wrong condition: that of a random sample from another cell.
-        std::vector<int64_t> wrong_rows;
-        for (const int64_t row : rows) {
-          int64_t other = 0;
-          do {
-            other = static_cast<int64_t>(uniform_index(rng, static_cast<uint64_t>(n)));
-          } while (data.cells[static_cast<std::size_t>(other)] == data.cells[static_cast<std::size_t>(row)]);
-          wrong_rows.push_back(other);
-        }
-        d_mismatch = d.forward(real, rows_of(data.y, wrong_rows));
+      std::vector<CriticPassInput<float>> inputs{{real, y}, {fake, y}};
+      if (mismatch) inputs.push_back({real, rows_of(data.y, wrong_rows_for(data, rows, rng))});
+      PenaltyInputs<float> penalty;
+      if (!dcgan) {
+        TensorF eps = TensorF::empty({batch, 1, 1});
+        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
+        penalty = {real, fake, y, eps};
       }
-      TensorF loss, gp;
+      CriticPassResults<float> passes = run_critic_passes(d, inputs, penalty);
+      const TensorF d_real = passes.scores[0];
+      const TensorF d_fake = passes.scores[1];
+      const TensorF d_mismatch = mismatch ? passes.scores[2] : TensorF();
+      TensorF loss;
+      const TensorF gp = passes.penalty;
       if (dcgan) {
         TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
         if (mismatch) {
@@ -302,9 +317,6 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         loss = add(bce_with_logits(d_real, TensorF::full(d_real.shape(), static_cast<float>(options.real_label))),
                    fake_term);
       } else {
-        TensorF eps = TensorF::empty({batch, 1, 1});
-        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
-        gp = gradient_penalty(d, real, fake, y, eps);
         TensorF fake_term = mean(d_fake);
         if (mismatch && margin > 0) {
           // Hinge: push D(real, y) above D(real, y') by the margin, no further.
@@ -352,7 +364,7 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         sum_aux_fake += accuracy_against(logits, asked);
       }
       g_opt.zero_grad();
-      backward(g_loss);
+      backward_into(g_loss, g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
       g_opt.step();
       ++generator_steps;
       ++result.generator_steps;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include "core/ops/gemm_block.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {
@@ -10,11 +11,82 @@ namespace {
 template <typename T>
 using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Rows per thread chunk: enough work per chunk to be worth a wake-up.
-int64_t min_rows_per_chunk(int64_t k, int64_t n) {
-  const int64_t flops_per_row = 2 * k * n;
-  constexpr int64_t kMinFlops = 2'000'000;
-  return std::max<int64_t>(1, kMinFlops / std::max<int64_t>(1, flops_per_row));
+// Products of at least this many flops go to more than one thread.
+constexpr int64_t kMinFlopsPerChunk = 2'000'000;
+
+// Columns of C are handed to threads in whole groups of this many, so every
+// chunk but the last fills Eigen's register blocks.
+constexpr int64_t kColumnGroup = 16;
+
+// Products with fewer rows or columns than this are matrix-vector-like:
+// Eigen's own product (which takes its GEMV kernels for them) splits by rows.
+constexpr int64_t kMinBlockedSide = 8;
+
+// op(M): M itself or its transpose, as an Eigen expression.
+template <typename M, typename F>
+void with_op(const M& matrix, bool transpose, F&& f) {
+  if (transpose)
+    f(matrix.transpose());
+  else
+    f(matrix);
+}
+
+template <typename Dst, typename Lhs, typename Rhs>
+void assign_product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
+  if (accumulate)
+    dst.noalias() += lhs * rhs;
+  else
+    dst.noalias() = lhs * rhs;
+}
+
+template <typename T>
+void thin_product(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows, int64_t b_cols,
+                  bool tb, T* c, bool accumulate) {
+  using Map = Eigen::Map<const RowMatrix<T>>;
+  const Map A(a, a_rows, a_cols);
+  const Map B(b, b_rows, b_cols);
+  const int64_t m = ta ? a_cols : a_rows, k = ta ? a_rows : a_cols, n = tb ? b_rows : b_cols;
+  Eigen::Map<RowMatrix<T>> C(c, m, n);
+  with_op(A, ta, [&](const auto& op_a) {
+    with_op(B, tb, [&](const auto& op_b) {
+      parallel_for(m, std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n)),
+                   [&](int64_t i, int64_t j) {
+                     assign_product(C.middleRows(i, j - i), op_a.middleRows(i, j - i), op_b, accumulate);
+                   });
+    });
+  });
+}
+
+// op(A) from row `first` on, op(B) from column `first` on.
+template <typename T>
+GemmOperand<T> from_row(GemmOperand<T> a, int64_t first) {
+  a.data += a.column_major ? first : first * a.stride;
+  return a;
+}
+template <typename T>
+GemmOperand<T> from_column(GemmOperand<T> b, int64_t first) {
+  b.data += b.column_major ? first * b.stride : first;
+  return b;
+}
+
+// C (m x n) = op(A) op(B) with the threads splitting the rows of C (each
+// packs all of op(B)) or its columns (each packs all of op(A)): whichever
+// copies less.
+template <typename T>
+void split_product(int64_t m, int64_t k, int64_t n, GemmOperand<T> a, GemmOperand<T> b, T* c, bool accumulate) {
+  if (n > m) {
+    const int64_t groups = (n + kColumnGroup - 1) / kColumnGroup;
+    const int64_t min_groups = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * m * kColumnGroup));
+    parallel_for(groups, min_groups, [&](int64_t begin, int64_t end) {
+      const int64_t first = begin * kColumnGroup, columns = std::min(n, end * kColumnGroup) - first;
+      gemm_block(m, columns, k, a, from_column(b, first), c + first, n, accumulate);
+    });
+  } else {
+    const int64_t min_rows = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * k * n));
+    parallel_for(m, min_rows, [&](int64_t begin, int64_t end) {
+      gemm_block(end - begin, n, k, from_row(a, begin), b, c + begin * n, n, accumulate);
+    });
+  }
 }
 
 // One R x C block of C = A Bt^T: lanes of one SIMD register accumulate
@@ -87,43 +159,15 @@ template void gemm_nt_narrow<double>(const double*, int64_t, int64_t, const doub
 template <typename T>
 void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T* b, int64_t b_rows, int64_t b_cols,
           bool transpose_b, T* c, bool accumulate) {
-  using Map = Eigen::Map<const RowMatrix<T>>;
-  const Map A(a, a_rows, a_cols);
-  const Map B(b, b_rows, b_cols);
   const int64_t m = transpose_a ? a_cols : a_rows;
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
-  Eigen::Map<RowMatrix<T>> C(c, m, n);
-  if (k == 0) {
-    if (!accumulate) C.setZero();
+  if (m < kMinBlockedSide || n < kMinBlockedSide || k == 0) {
+    thin_product(a, a_rows, a_cols, transpose_a, b, b_rows, b_cols, transpose_b, c, accumulate);
     return;
   }
-  parallel_for(m, min_rows_per_chunk(k, n), [&](int64_t begin, int64_t end) {
-    const int64_t rows = end - begin;
-    auto c_rows = C.middleRows(begin, rows);
-    // op(A).middleRows(begin, rows)
-    if (!transpose_a && !transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleRows(begin, rows) * B;
-      else
-        c_rows.noalias() = A.middleRows(begin, rows) * B;
-    } else if (!transpose_a && transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleRows(begin, rows) * B.transpose();
-      else
-        c_rows.noalias() = A.middleRows(begin, rows) * B.transpose();
-    } else if (transpose_a && !transpose_b) {
-      if (accumulate)
-        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B;
-      else
-        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B;
-    } else {
-      if (accumulate)
-        c_rows.noalias() += A.middleCols(begin, rows).transpose() * B.transpose();
-      else
-        c_rows.noalias() = A.middleCols(begin, rows).transpose() * B.transpose();
-    }
-  });
+  // op(M) of a row-major M is M itself, or its transpose: column-major with the same stride.
+  split_product<T>(m, k, n, {a, a_cols, transpose_a}, {b, b_cols, transpose_b}, c, accumulate);
 }
 
 template void gemm<float>(const float*, int64_t, int64_t, bool, const float*, int64_t, int64_t, bool, float*, bool);

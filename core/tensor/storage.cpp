@@ -1,5 +1,6 @@
 #include "core/tensor/storage.h"
 
+#include <malloc.h>
 #include <cstdint>
 #include <cstdlib>
 #include <iterator>
@@ -102,6 +103,13 @@ std::shared_ptr<T[]> allocate_storage(int64_t count) {
   const std::size_t bytes = static_cast<std::size_t>(count) * sizeof(T);
   T* p = static_cast<T*>(BufferCache::instance().take(bytes));
   return std::shared_ptr<T[]>(p, [bytes](T* q) { BufferCache::instance().give_back(q, bytes); });
+}
+
+void keep_freed_memory_in_the_heap() {
+  constexpr int kMmapThreshold = 32 << 20;   // blocks below 32 MiB come from the heap
+  constexpr int kTrimThreshold = 256 << 20;  // the heap keeps up to 256 MiB free at its top
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 
 std::size_t storage_cache_bytes() { return BufferCache::instance().cached_bytes(); }

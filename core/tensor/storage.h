@@ -14,6 +14,14 @@ namespace motion {
 template <typename T>
 std::shared_ptr<T[]> allocate_storage(int64_t count);
 
+// Sets glibc's malloc, for the whole process, to keep freed blocks below
+// 32 MiB in the heap (up to 256 MiB free at its top) instead of unmapping
+// them. A training step frees megabytes of temporaries besides tensors
+// (gather indices, broadcast indices) and by default the next step faults
+// every page in again: a third of a generator step at batch 64 (perf). The
+// trainers call it; a server that only serves leaves malloc's defaults.
+void keep_freed_memory_in_the_heap();
+
 // Bytes currently held in the cache (not in use by any tensor).
 std::size_t storage_cache_bytes();
 // Drops every cached buffer.
