@@ -72,7 +72,7 @@ double count_error(const std::array<int, kStrategyCount>& counts, const Strategy
 StrategyVector performed_targets(const CorpusPlan& plan, const StrategyVector& annotated) {
   using Matrix = Eigen::Matrix<double, kStrategyCount, kStrategyCount>;
   Matrix flow = Matrix::Zero();
-  const PlanOptions options = plan_options(simulation_options(plan.config));
+  const PlanOptions options = simulation_options(plan.config).plan;
   for (const TrialCondition& c : plan.trials) {
     if (c.c7_missing) continue;
     RandomStream rng(c.seed);
@@ -169,19 +169,20 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
 
 SimulationOptions simulation_options(const SimulatorConfig& config) {
   SimulationOptions options;
-  options.rate_hz = config.rate_hz;
   options.noise_m = config.noise_m;
-  options.gap_trial_fraction = config.gap_trial_fraction;
-  options.long_gap_trial_fraction = config.long_gap_trial_fraction;
-  options.glitch_trial_fraction = config.glitch_trial_fraction;
-  options.cues = config.cues;
-  options.label_noise = config.label_noise;
-  options.ambiguous_label_rate = config.ambiguous_label_rate;
+  PlanOptions& p = options.plan;
+  p.rate_hz = config.rate_hz;
+  p.gap_trial_fraction = config.gap_trial_fraction;
+  p.long_gap_trial_fraction = config.long_gap_trial_fraction;
+  p.glitch_trial_fraction = config.glitch_trial_fraction;
+  p.cues = config.cues;
+  p.label_noise = config.label_noise;
+  p.ambiguous_label_rate = config.ambiguous_label_rate;
   return options;
 }
 
 std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan) {
-  const PlanOptions options = plan_options(simulation_options(plan.config));
+  const PlanOptions options = simulation_options(plan.config).plan;
   std::array<int, kStrategyCount> counts{};
   for (const TrialCondition& c : plan.trials) {
     if (c.c7_missing) continue;

@@ -41,7 +41,7 @@ void add_scattered_gaps(TrialPlan& plan, bool c7_missing, RandomStream& rng) {
 
 // Gaps on a hand or the bowl near each grasp and release of the hands; at
 // most one of them long.
-void add_grasp_gaps(TrialPlan& plan, bool long_gap, RandomStream& rng) {
+void add_grasp_gaps(TrialPlan& plan, bool long_gap, double rate, RandomStream& rng) {
   std::vector<std::pair<double, int>> events;  // (time, hand marker)
   for (std::size_t h = 0; h < 2; ++h) {
     const HandPlan& hp = plan.hands[h];
@@ -54,7 +54,7 @@ void add_grasp_gaps(TrialPlan& plan, bool long_gap, RandomStream& rng) {
   const std::size_t long_one = long_gap ? static_cast<std::size_t>(rng.below(events.size())) : events.size();
   for (std::size_t i = 0; i < events.size(); ++i) {
     const bool is_long = i == long_one;
-    if (!is_long && !rng.bernoulli(0.3)) continue;
+    if (!is_long && !rng.bernoulli(rate)) continue;
     const int marker = rng.bernoulli(0.4) ? kBowl : events[i].second;
     const double length_s = is_long ? rng.uniform(0.2, 0.5) : rng.uniform(0.02, 0.13);
     const double start = events[i].first + rng.uniform(-0.15, 0.1) - 0.5 * length_s;
@@ -93,7 +93,7 @@ void plan_recording_faults(TrialPlan& plan, bool c7_missing, const PlanOptions& 
   const bool long_gap = rng.bernoulli(options.long_gap_trial_fraction);
   const bool glitch = rng.bernoulli(options.glitch_trial_fraction);
   if (scattered) add_scattered_gaps(plan, c7_missing, rng);
-  add_grasp_gaps(plan, long_gap, rng);
+  add_grasp_gaps(plan, long_gap, options.grasp_gap_rate, rng);
   if (glitch) add_glitch(plan, c7_missing, rng);
   plan.noise_seed = rng.next();
 }

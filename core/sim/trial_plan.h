@@ -142,7 +142,8 @@ struct TrialPlan {
 
 struct PlanOptions {
   double rate_hz = 119.88;
-  double gap_trial_fraction = 0.35;       // share of trials with occlusion gaps
+  double gap_trial_fraction = 0.35;       // share of trials with 1-3 short gaps anywhere
+  double grasp_gap_rate = 0.3;            // chance of a gap on a hand or the bowl at each grasp and release
   double long_gap_trial_fraction = 0.05;  // share of trials with a long (0.2-0.5 s) gap at grasp or release
   double glitch_trial_fraction = 0.04;    // share of trials with a marker swap or ghost sample
   CueSwitches cues;                       // which label effects are simulated

@@ -48,21 +48,9 @@ Trial render_trial(const Participant& participant, const TrialCondition& conditi
   return trial;
 }
 
-PlanOptions plan_options(const SimulationOptions& options) {
-  PlanOptions p;
-  p.rate_hz = options.rate_hz;
-  p.gap_trial_fraction = options.gap_trial_fraction;
-  p.long_gap_trial_fraction = options.long_gap_trial_fraction;
-  p.glitch_trial_fraction = options.glitch_trial_fraction;
-  p.cues = options.cues;
-  p.label_noise = options.label_noise;
-  p.ambiguous_label_rate = options.ambiguous_label_rate;
-  return p;
-}
-
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
                      const SimulationOptions& options) {
-  const TrialPlan plan = plan_trial(participant, condition, rng, plan_options(options));
+  const TrialPlan plan = plan_trial(participant, condition, rng, options.plan);
   return render_trial(participant, condition, plan, options.noise_m);
 }
 

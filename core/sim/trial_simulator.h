@@ -11,14 +11,8 @@
 namespace motion::sim {
 
 struct SimulationOptions {
-  double rate_hz = 119.88;
-  double noise_m = 0.001;                 // sd of the Gaussian noise on every coordinate
-  double gap_trial_fraction = 0.35;       // share of trials with 1-3 short gaps (< 0.1 s each) anywhere
-  double long_gap_trial_fraction = 0.05;  // share with a 0.2-0.5 s gap at a grasp or release
-  double glitch_trial_fraction = 0.04;    // share with a marker swap or ghost sample
-  CueSwitches cues;                       // which label effects are simulated (label_effects.h)
-  double label_noise = 0.05;              // annotation.h
-  double ambiguous_label_rate = 0.4;      // annotation.h
+  PlanOptions plan;        // rate, recording faults, cues, annotation (trial_plan.h)
+  double noise_m = 0.001;  // sd of the Gaussian noise on every coordinate
 };
 
 // The markers of a plan at frames t = f / rate (canonical order, metres), with
@@ -28,9 +22,6 @@ struct SimulationOptions {
 // are set.
 Trial render_trial(const Participant& participant, const TrialCondition& condition, const TrialPlan& plan,
                    double noise_m);
-
-// The planning part of the options.
-PlanOptions plan_options(const SimulationOptions& options);
 
 // plan_trial + render_trial. The trial's randomness comes from `rng` only.
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,

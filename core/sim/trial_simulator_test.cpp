@@ -373,11 +373,14 @@ TEST(SimTrialSimulatorTest, AnyRateSamplesTheSameMotion) {
   const Case& k = cases().front();
   RandomStream a(k.condition.seed), b(k.condition.seed);
   SimulationOptions slow;
-  slow.rate_hz = 100.0;
+  slow.plan.rate_hz = 100.0;
   slow.noise_m = 0.0;
-  slow.gap_trial_fraction = 0.0;
+  slow.plan.gap_trial_fraction = 0.0;
+  slow.plan.long_gap_trial_fraction = 0.0;
+  slow.plan.glitch_trial_fraction = 0.0;
+  slow.plan.grasp_gap_rate = 0.0;
   SimulationOptions fast = slow;
-  fast.rate_hz = 240.0;
+  fast.plan.rate_hz = 240.0;
   const Trial t100 = simulate_trial(*k.participant, k.condition, a, slow);
   const Trial t240 = simulate_trial(*k.participant, k.condition, b, fast);
   EXPECT_DOUBLE_EQ(t100.frame_rate_hz, 100.0);
