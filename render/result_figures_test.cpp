@@ -54,10 +54,10 @@ TEST(ResultFiguresTest, ConfusionsFromALogAnEvalObjectAndJsonLines) {
   ASSERT_EQ(from_log.size(), 1u);
   EXPECT_EQ(from_log[0].classes, (std::vector<std::string>{"A", "B", "C", "D", "G"}));
   EXPECT_EQ(from_log[0].counts[1][1], 39);
-  const auto from_jsonl = read_confusions_file(source_file("docs/results/classifier.jsonl"));
-  EXPECT_GE(from_jsonl.size(), 9u);
+  const auto from_jsonl = read_confusions_file(source_file("docs/results/classifier-calibration.jsonl"));
+  EXPECT_EQ(from_jsonl.size(), 3u);
   EXPECT_THAT(from_jsonl[0].title, HasSubstr("weight / hierarchical / study / all x10"));
-  EXPECT_EQ(from_jsonl[0].counts, (std::vector<std::vector<double>>{{63, 12}, {6, 69}}));
+  EXPECT_EQ(from_jsonl[0].counts, (std::vector<std::vector<double>>{{55, 20}, {33, 42}}));
   const auto from_eval = parse_confusions(R"({"classes":["a","b"],"confusion":[[1,2],[3,4]],"accuracy":0.5})", "e");
   EXPECT_THAT(from_eval[0].title, HasSubstr("accuracy 0.50"));
   const PlotFigure f = confusion_figure(from_jsonl);

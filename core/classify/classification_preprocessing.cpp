@@ -56,7 +56,8 @@ ClassificationPreprocessing ClassificationPreprocessing::from_metadata(const std
   p.spikes.max_speed_mps = read_number(m, "preprocessing.spike_max_speed_mps", p.spikes.max_speed_mps);
   p.spikes.max_spike_s = read_number(m, "preprocessing.spike_max_s", p.spikes.max_spike_s);
   if (!(p.spikes.max_speed_mps > 0) || !(p.spikes.max_spike_s > 0))
-    throw std::invalid_argument("metadata 'preprocessing.spike_max_speed_mps' and 'preprocessing.spike_max_s' must be > 0");
+    throw std::invalid_argument(
+        "metadata 'preprocessing.spike_max_speed_mps' and 'preprocessing.spike_max_s' must be > 0");
   p.gaps.max_gap_s = read_number(m, "preprocessing.gap_max_s", p.gaps.max_gap_s);
   if (auto it = m.find("preprocessing.gap_method"); it != m.end()) {
     if (it->second == "cubic") {

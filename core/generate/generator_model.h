@@ -59,9 +59,9 @@
 #include "core/generate/duration_regression.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/normalization.h"
-#include "core/random/random.h"
 #include "core/models/critic.h"
 #include "core/models/generator.h"
+#include "core/random/random.h"
 
 namespace motion {
 

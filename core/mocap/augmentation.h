@@ -45,8 +45,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/random/random.h"
 #include "core/mocap/trial.h"
+#include "core/random/random.h"
 
 namespace motion {
 

@@ -15,7 +15,7 @@
 namespace motion::lab {
 
 struct CorpusSource {
-  std::string data_dir;            // empty: simulate
+  std::string data_dir;             // empty: simulate
   sim::SimulatorConfig simulation;  // without --data
 
   void add_options(CLI::App& cmd);

@@ -60,7 +60,7 @@ void add_plot_command(CLI::App& app) {
   CLI::App* confusion = add_plot_subcommand(
       *plot, "confusion",
       "confusion matrices: of a training log's validation line, 'eval classifier --json' output, or JSON lines",
-      "a training log, a JSON object or a JSON-lines file (docs/results/classifier.jsonl)", c, 900, 420);
+      "a training log, a JSON object or a JSON-lines file (docs/results/classifier-calibration.jsonl)", c, 900, 420);
   confusion->add_option("--index", c->indices, "only these matrices of the file (0-based, in file order)");
   confusion->callback([c] {
     std::vector<render::Confusion> all = render::read_confusions_file(c->file);
