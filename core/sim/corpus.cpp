@@ -66,12 +66,11 @@ double count_error(const std::array<int, kStrategyCount>& counts, const Strategy
   return worst;
 }
 
-// Performed counts x whose annotation gives `annotated`: with the plan's
-// annotation flows F (F[p][a], the share of trials performed as p that are
-// annotated as a), solves F^T x = annotated; at least 1 per strategy.
-StrategyVector performed_targets(const CorpusPlan& plan, const StrategyVector& annotated) {
-  using Matrix = Eigen::Matrix<double, kStrategyCount, kStrategyCount>;
-  Matrix flow = Matrix::Zero();
+using FlowMatrix = Eigen::Matrix<double, kStrategyCount, kStrategyCount>;
+
+// Trials with C7 performed as p and annotated as a, at (p, a): each trial planned once.
+FlowMatrix annotation_flows(const CorpusPlan& plan) {
+  FlowMatrix flow = FlowMatrix::Zero();
   const PlanOptions options = simulation_options(plan.config).plan;
   for (const TrialCondition& c : plan.trials) {
     if (c.c7_missing) continue;
@@ -79,6 +78,20 @@ StrategyVector performed_targets(const CorpusPlan& plan, const StrategyVector& a
     const Strategy a = plan_trial(plan.participant_of(c), c, rng, options).annotated_strategy;
     flow(static_cast<int>(c.strategy), static_cast<int>(a)) += 1.0;
   }
+  return flow;
+}
+
+std::array<int, kStrategyCount> annotated_counts_of(const FlowMatrix& flows) {
+  std::array<int, kStrategyCount> counts{};
+  for (int a = 0; a < kStrategyCount; ++a)
+    counts[static_cast<std::size_t>(a)] = static_cast<int>(std::lround(flows.col(a).sum()));
+  return counts;
+}
+
+// Performed counts x whose annotation gives `annotated`: with the annotation
+// flows as shares F (F[p][a], the share of trials performed as p that are
+// annotated as a), solves F^T x = annotated; at least 1 per strategy.
+StrategyVector performed_targets(FlowMatrix flow, const StrategyVector& annotated) {
   for (int p = 0; p < kStrategyCount; ++p) {
     const double n = flow.row(p).sum();
     if (n > 0)
@@ -141,7 +154,8 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
   options.calibrate = config.match_study_strategy_counts;
   options.match_counts = config.match_study_strategy_counts;
   plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
-  plan.annotated_counts = annotated_strategy_counts(plan);
+  FlowMatrix flows = annotation_flows(plan);
+  plan.annotated_counts = annotated_counts_of(flows);
   // The study's counts are of annotated labels, and annotation moves
   // ambiguous trials between strategies: draw the performed strategies so
   // that the annotated ones land on the study's counts.
@@ -153,9 +167,10 @@ CorpusPlan plan_corpus(const SimulatorConfig& config) {
     double best_error = count_error(plan.annotated_counts, study, options.min_count);
     options.tolerance = 0.05;
     for (int round = 0; round < 6 && best_error > 0.08; ++round) {
-      options.targets = performed_targets(plan, study);
+      options.targets = performed_targets(flows, study);
       plan.strategies = assign_strategies(plan.trials, plan.participants, config.seed, config.strategy_model, options);
-      plan.annotated_counts = annotated_strategy_counts(plan);
+      flows = annotation_flows(plan);
+      plan.annotated_counts = annotated_counts_of(flows);
       const double error = count_error(plan.annotated_counts, study, options.min_count);
       if (error < best_error) {
         best_error = error;
@@ -182,14 +197,7 @@ SimulationOptions simulation_options(const SimulatorConfig& config) {
 }
 
 std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan) {
-  const PlanOptions options = simulation_options(plan.config).plan;
-  std::array<int, kStrategyCount> counts{};
-  for (const TrialCondition& c : plan.trials) {
-    if (c.c7_missing) continue;
-    RandomStream rng(c.seed);
-    ++counts[static_cast<std::size_t>(plan_trial(plan.participant_of(c), c, rng, options).annotated_strategy)];
-  }
-  return counts;
+  return annotated_counts_of(annotation_flows(plan));
 }
 
 Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
