@@ -65,10 +65,11 @@ std::vector<double> parse_list(const std::map<std::string, std::string>& m, cons
   return out;
 }
 
-GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant variant) {
+GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant variant, GeneratorOutput output) {
   GeneratorConfig c;
   c.cond_dim = schema.dim();
   c.batch_norm = variant != GanVariant::kWganGp;
+  c.rigid_output = output == GeneratorOutput::kRigidMarkers;
   return c;
 }
 
@@ -282,10 +283,20 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
 
 // ---- GeneratorModel
 
-GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed)
-    : schema_(std::move(schema)), variant_(variant) {
+std::string to_string(GeneratorOutput output) {
+  return output == GeneratorOutput::kRigidMarkers ? "rigid-markers" : "markers";
+}
+
+GeneratorOutput parse_generator_output(const std::string& name) {
+  if (name == "markers") return GeneratorOutput::kMarkers;
+  if (name == "rigid-markers") return GeneratorOutput::kRigidMarkers;
+  throw std::invalid_argument("unknown generator output '" + name + "' (markers, rigid-markers)");
+}
+
+GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)
+    : schema_(std::move(schema)), variant_(variant), output_(output) {
   Rng rng(init_seed);
-  generator_ = std::make_shared<Generator<float>>(generator_config(schema_, variant_), rng);
+  generator_ = std::make_shared<Generator<float>>(generator_config(schema_, variant_, output_), rng);
   critic_ = std::make_shared<Critic<float>>(critic_config(schema_, variant_), rng);
   generator_->set_training(false);
   critic_->set_training(false);
@@ -377,6 +388,11 @@ TensorF GeneratorModel::forward_chunk(const std::vector<ConditionLabels>& labels
   return generator_->forward(z, y);
 }
 
+void GeneratorModel::fit_rigid_output(const TensorF& x_normalised) {
+  if (!generator_->rigid) throw std::logic_error("fit_rigid_output: the generator has no rigid output layer");
+  generator_->rigid->fit(x_normalised, normalization);
+}
+
 void GeneratorModel::calibrate_duration_motion_term(uint64_t seed, int64_t per_cell) {
   DurationRegression term = durations.motion_term();
   if (!term.active()) return;
@@ -412,6 +428,7 @@ Checkpoint GeneratorModel::to_checkpoint() const {
   c.metadata["model.kind"] = "generator";
   c.metadata["generator.variant"] = to_string(variant_);
   c.metadata["generator.z_dim"] = std::to_string(z_dim());
+  if (output_ != GeneratorOutput::kMarkers) c.metadata["generator.output"] = to_string(output_);
   c.metadata["generator.frames"] = std::to_string(kStudySequenceFrames);
   check_truncation(default_truncation, "generator.truncation");
   c.metadata["generator.truncation"] = format_double(default_truncation);
@@ -433,7 +450,10 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
     if (required(c.metadata, "generator.z_dim") != "100") {
       throw std::invalid_argument("generator.z_dim must be 100 (the reference generator)");
     }
-    GeneratorModel model(ConditionSchema::from_metadata(c.metadata), variant, 0);
+    const auto output = c.metadata.find("generator.output");
+    GeneratorModel model(
+        ConditionSchema::from_metadata(c.metadata), variant, 0,
+        output == c.metadata.end() ? GeneratorOutput::kMarkers : parse_generator_output(output->second));
     if (const auto t = c.metadata.find("generator.truncation"); t != c.metadata.end()) {
       model.default_truncation = parse_double(t->second, "generator.truncation");
       check_truncation(model.default_truncation, "generator.truncation");
@@ -477,10 +497,10 @@ void GeneratorModel::save(const std::string& path) const { save_checkpoint(path,
 GeneratorModel GeneratorModel::load(const std::string& path) { return from_checkpoint(load_checkpoint(path), path); }
 
 void GeneratorModel::load_weights(const GeneratorModel& other) {
-  if (!(other.schema_ == schema_) || other.variant_ != variant_) {
-    throw CheckpointError("cannot resume: the checkpoint is a " + to_string(other.variant_) + " model with schema " +
-                          other.schema_.describe() + ", this run is " + to_string(variant_) + " with " +
-                          schema_.describe());
+  if (!(other.schema_ == schema_) || other.variant_ != variant_ || other.output_ != output_) {
+    throw CheckpointError("cannot resume: the checkpoint is a " + to_string(other.variant_) + " model (output " +
+                          to_string(other.output_) + ") with schema " + other.schema_.describe() + ", this run is " +
+                          to_string(variant_) + " with " + schema_.describe() + " and output " + to_string(output_));
   }
   copy_state(*other.generator_, *generator_, "generator");
   copy_state(*other.critic_, *critic_, "critic");

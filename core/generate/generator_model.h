@@ -74,6 +74,16 @@ enum class GanVariant { kWganGp, kWganGpBn, kDcgan };
 std::string to_string(GanVariant variant);
 GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_argument
 
+// The generator's output layer (metadata generator.output; absent: markers):
+//   kMarkers       the reference network's 48 marker columns;
+//   kRigidMarkers  42 parameters through a RigidMarkerOutput
+//                  (core/models/rigid_marker_output.h): head, thorax and
+//                  pelvis markers rigid by construction. Its template and
+//                  statistics are fitted on the training set (fit_rigid_output).
+enum class GeneratorOutput { kMarkers, kRigidMarkers };
+std::string to_string(GeneratorOutput output);
+GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument
+
 // One standard normal from two raw draws (Box-Muller, cosine branch; the
 // sine branch is discarded so every normal costs exactly two draws).
 double standard_normal(Rng& rng);
@@ -137,10 +147,16 @@ struct GeneratedMotion {
 class GeneratorModel {
  public:
   // Fresh networks (PyTorch-default initialisation from init_seed), eval mode.
-  GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed);
+  GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed,
+                 GeneratorOutput output = GeneratorOutput::kMarkers);
 
   const ConditionSchema& schema() const { return schema_; }
   GanVariant variant() const { return variant_; }
+  GeneratorOutput output() const { return output_; }
+  // kRigidMarkers: fits the output layer's template and statistics on the
+  // normalised training motions (N, 32, 48) with `normalization` (set it
+  // first); std::logic_error for a kMarkers model.
+  void fit_rigid_output(const TensorF& x_normalised);
   int64_t z_dim() const { return generator_->config().z_dim; }
   Generator<float>& generator() const { return *generator_; }
   Critic<float>& critic() const { return *critic_; }
@@ -196,6 +212,7 @@ class GeneratorModel {
 
   ConditionSchema schema_;
   GanVariant variant_;
+  GeneratorOutput output_;
   std::shared_ptr<Generator<float>> generator_;
   std::shared_ptr<Critic<float>> critic_;
 };

@@ -11,6 +11,7 @@
 #include "core/autograd/engine.h"
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classification_preprocessing.h"
+#include "core/generate/foot_contact_loss.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
 #include "core/models/critic_passes.h"
@@ -236,6 +237,14 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   const bool auxiliary = options.aux_classifier_weight > 0;
   if (auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
   const float w_aux = static_cast<float>(options.aux_classifier_weight);
+  if (!(options.foot_contact_weight >= 0) || !std::isfinite(options.foot_contact_weight)) {
+    throw std::invalid_argument("train_gan: foot_contact_weight must be a finite number >= 0");
+  }
+  const bool foot_contact = options.foot_contact_weight > 0;
+  if (foot_contact && model.normalization.features() != kFeatureCount) {
+    throw std::invalid_argument("train_gan: foot_contact_weight needs the model's normalisation");
+  }
+  const float w_foot = static_cast<float>(options.foot_contact_weight);
   keep_freed_memory_in_the_heap();
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
@@ -277,7 +286,8 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   int since_generator = 0;
   for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
     portable_shuffle(order, rng);
-    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0, sum_aux_real = 0, sum_aux_fake = 0;
+    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0, sum_aux_real = 0, sum_aux_fake = 0,
+           sum_foot = 0;
     int64_t critic_steps = 0, generator_steps = 0;
     const double epoch_start = elapsed();
     for (int64_t b = 0; b < batches_per_epoch; ++b) {
@@ -363,6 +373,11 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
         g_loss = add(g_loss, mul_scalar(cross_entropy(logits, asked), w_aux));
         sum_aux_fake += accuracy_against(logits, asked);
       }
+      if (foot_contact) {
+        const TensorF sliding = foot_contact_loss(generated, model.normalization);
+        g_loss = add(g_loss, mul_scalar(sliding, w_foot));
+        sum_foot += static_cast<double>(sliding.item());
+      }
       g_opt.zero_grad();
       backward_into(g_loss, g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
       g_opt.step();
@@ -388,6 +403,8 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     p.metrics["aux_accuracy_fake"] = !auxiliary            ? 0.0
                                      : generator_steps > 0 ? sum_aux_fake / static_cast<double>(generator_steps)
                                                            : std::numeric_limits<double>::quiet_NaN();
+    p.metrics["foot_contact_loss"] = generator_steps > 0 ? sum_foot / static_cast<double>(generator_steps)
+                                                         : std::numeric_limits<double>::quiet_NaN();
     p.metrics["generator_loss"] =
         generator_steps > 0 ? sum_g / static_cast<double>(generator_steps) : std::numeric_limits<double>::quiet_NaN();
     p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);

@@ -42,6 +42,9 @@
 //     makes. It exists only during training: it is not part of the model or
 //     of the training checkpoint, so a resumed run trains it afresh. a = 0
 //     (the default, the study's loss) skips it.
+//   Foot contact (foot_contact_weight f > 0): the generator's loss gains
+//     f * foot_contact_loss(G(z, y)) (foot_contact_loss.h): planted toes
+//     should not slide. f = 0 (the default, the study's loss) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -132,6 +135,7 @@ struct GanTrainingOptions {
   double mismatch_weight = 0;        // matching-aware critic (see above), in [0, 1); needs a condition
   double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
   double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
+  double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -152,7 +156,8 @@ struct GanTrainingResult {
 // mean D(real, y'); 0 when mismatch_weight is 0), aux_loss_real (the auxiliary
 // classifier's cross-entropy on real batches) and aux_accuracy_fake (how often it
 // names the requested cell of the generator's batches; both 0 when
-// aux_classifier_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
+// aux_classifier_weight is 0), foot_contact_loss (cm^2 per planted step of the
+// generator's batches, 0 when foot_contact_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
 // are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
 // can resume). `stop` is checked before every

@@ -20,7 +20,9 @@ Generator<T>::Generator(GeneratorConfig config, Rng& rng) : config_(config) {
   fc = this->register_module("fc", std::make_shared<Linear<T>>(config.z_dim + config.cond_dim, 384 * 4, rng));
   c1 = this->register_module("c1", std::make_shared<Conv1d<T>>(384, 192, 5, same, rng));
   c2 = this->register_module("c2", std::make_shared<Conv1d<T>>(192, 96, 5, same, rng));
-  c3 = this->register_module("c3", std::make_shared<Conv1d<T>>(96, 48, 5, same, rng));
+  const int64_t out_channels = config.rigid_output ? kRigidOutputParameters : 48;
+  c3 = this->register_module("c3", std::make_shared<Conv1d<T>>(96, out_channels, 5, same, rng));
+  if (config.rigid_output) rigid = this->register_module("rigid", std::make_shared<RigidMarkerOutput<T>>());
   if (config.batch_norm) {
     bn1 = this->register_module("bn1", std::make_shared<BatchNorm1d<T>>(192));
     bn2 = this->register_module("bn2", std::make_shared<BatchNorm1d<T>>(96));
@@ -48,8 +50,8 @@ Tensor<T> Generator<T>::forward(const Tensor<T>& z, const Tensor<T>& y) {
   h = c2->forward(upsample_nearest1d(h, 2));
   if (bn2) h = bn2->forward(h);
   h = leaky_relu(h, slope);
-  h = c3->forward(upsample_nearest1d(h, 2));
-  return transpose(h, 1, 2);
+  h = transpose(c3->forward(upsample_nearest1d(h, 2)), 1, 2);
+  return rigid ? rigid->forward(h) : h;
 }
 
 template class Generator<float>;

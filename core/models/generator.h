@@ -5,10 +5,15 @@
 //   -> up x2, conv 48 k5 p2 (linear) -> transpose to (B, 32, 48)
 // Output in normalised units. Names: fc, c1, c2, c3 (and bn1, bn2 with batch
 // norm, the study's ablation). 639,312 parameters with c = 0, 646,992 with c = 5.
+// With rigid_output (beyond the reference network; spec/architectures.md
+// "Beyond the reference networks"): c3 has 42 output channels and the
+// transposed result goes through a RigidMarkerOutput ("rigid"), 643,812
+// parameters with c = 5.
 #pragma once
 
 #include <memory>
 
+#include "core/models/rigid_marker_output.h"
 #include "core/nn/layers.h"
 
 namespace motion {
@@ -17,6 +22,9 @@ struct GeneratorConfig {
   int64_t z_dim = 100;
   int64_t cond_dim = 0;
   bool batch_norm = false;  // batch norm after c1 and c2 (ablation)
+  // c3 makes the 42 parameters of a RigidMarkerOutput (rigid_marker_output.h)
+  // in place of the 48 marker columns; the output is (B, 32, 48) either way.
+  bool rigid_output = false;
 };
 
 template <typename T>
@@ -30,6 +38,7 @@ class Generator : public Module<T> {
   std::shared_ptr<Linear<T>> fc;
   std::shared_ptr<Conv1d<T>> c1, c2, c3;
   std::shared_ptr<BatchNorm1d<T>> bn1, bn2;
+  std::shared_ptr<RigidMarkerOutput<T>> rigid;  // with rigid_output
 
  private:
   GeneratorConfig config_;

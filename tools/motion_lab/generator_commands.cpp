@@ -156,6 +156,8 @@ struct TrainOptions {
   double mismatch_weight = 0;
   double mismatch_margin = 0;
   double aux_weight = 0;
+  double foot_contact_weight = 0;
+  std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
   std::string out;
@@ -212,6 +214,16 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "they were asked for (trained on real motions; 0: the study's loss)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
+  cmd->add_option("--foot-contact-weight", o->foot_contact_weight,
+                  "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; "
+                  "0: the study's loss)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--output", o->output,
+                  "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
+                  "pelvis rigid by construction)")
+      ->check(CLI::IsMember({"markers", "rigid-markers"}))
+      ->capture_default_str();
   cmd->add_option("--truncation", o->truncation,
                   "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
                   "resumed model's, else 0)")
@@ -230,7 +242,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const ConditionSchema schema =
         o->unconditional ? ConditionSchema()
                          : ConditionSchema::from_field_names(split_commas(o->condition, EmptyItems::kSkip));
-    GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2));
+    GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2),
+                         parse_generator_output(o->output));
     std::string resumed_from;
     GanOptimizerState resumed_optimizer;
     if (!o->resume.empty()) {
@@ -247,6 +260,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     augmentation.copies = o->augment_factor;
     const GanTrainingSet data =
         build_gan_training_set(split.train, schema, augmentation, derive_seed(o->seed, 1), model.normalization);
+    if (model.output() == GeneratorOutput::kRigidMarkers && o->resume.empty()) model.fit_rigid_output(data.x);
     model.durations = fit_duration_model(split.train, schema, &model.normalization);
 
     GanTrainingOptions t;
@@ -260,6 +274,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     t.mismatch_weight = o->mismatch_weight;
     t.mismatch_margin = o->mismatch_margin;
     t.aux_classifier_weight = o->aux_weight;
+    t.foot_contact_weight = o->foot_contact_weight;
     t.initial_optimizer = resumed_optimizer;
 
     auto& p = model.provenance;
@@ -279,6 +294,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     p["mismatch_weight"] = std::to_string(o->mismatch_weight);
     p["mismatch_margin"] = std::to_string(o->mismatch_margin);
     p["aux_classifier_weight"] = std::to_string(o->aux_weight);
+    p["foot_contact_weight"] = std::to_string(o->foot_contact_weight);
+    p["output"] = o->output;
     p["rejected_trials"] = std::to_string(corpus.rejected.size());
     p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
     if (!resumed_from.empty()) {
@@ -292,7 +309,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
         << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
         << split.test.size() << " held out (" << join_list(split.held_out) << ")\n";
     log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
-           "aux_accuracy_fake,critic_steps,elapsed_s\n";
+           "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss\n";
 
     // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
     const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
@@ -303,10 +320,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
         model, data, t,
         [&bar](const TrainingProgress& e) {
           char extra[240];
-          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f  A %.3f",
+          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f  A %.3f  F %.3f",
                         e.metrics.at("critic_loss"), e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"),
-                        e.metrics.at("generator_loss"), e.metrics.at("mismatch_gap"),
-                        e.metrics.at("aux_accuracy_fake"));
+                        e.metrics.at("generator_loss"), e.metrics.at("mismatch_gap"), e.metrics.at("aux_accuracy_fake"),
+                        e.metrics.at("foot_contact_loss"));
           bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
         },
         interrupt.token(),
@@ -322,7 +339,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       log << e.epoch << "," << e.metrics.at("critic_loss") << "," << e.metrics.at("wasserstein") << ","
           << e.metrics.at("gradient_penalty") << "," << e.metrics.at("generator_loss") << ","
           << e.metrics.at("mismatch_gap") << "," << e.metrics.at("aux_loss_real") << ","
-          << e.metrics.at("aux_accuracy_fake") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << "\n";
+          << e.metrics.at("aux_accuracy_fake") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << ","
+          << e.metrics.at("foot_contact_loss") << "\n";
     }
     model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // on the trained generator
     const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;

@@ -1,0 +1,73 @@
+#include "core/generate/foot_contact_loss.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/mocap/markers.h"
+#include "core/ops/elementwise.h"
+#include "core/ops/reduction.h"
+#include "core/ops/shape_ops.h"
+
+namespace motion {
+
+namespace {
+
+constexpr int kToes[] = {13, 14};  // LTOE, RTOE
+constexpr double kMetresToCm = 100.0;
+
+// The constant plant mask (B, T-1, 1) of toe marker `m`.
+template <typename T>
+Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization& normalization) {
+  const int64_t b_count = motions.size(0), frames = motions.size(1);
+  const int column = 3 * m + 2;
+  const double mean = normalization.mean()[static_cast<std::size_t>(column)];
+  const double std = normalization.stddev()[static_cast<std::size_t>(column)];
+  Tensor<T> mask = Tensor<T>::zeros({b_count, frames - 1, 1});
+  std::vector<double> height(static_cast<std::size_t>(frames));
+  for (int64_t b = 0; b < b_count; ++b) {
+    for (int64_t t = 0; t < frames; ++t) {
+      height[static_cast<std::size_t>(t)] =
+          static_cast<double>(motions.data()[(b * frames + t) * kFeatureCount + column]) * std + mean;
+    }
+    const double lowest = *std::min_element(height.begin(), height.end());
+    for (int64_t t = 0; t + 1 < frames; ++t) {
+      const bool planted = height[static_cast<std::size_t>(t)] <= lowest + kPlantedHeight &&
+                           height[static_cast<std::size_t>(t + 1)] <= lowest + kPlantedHeight;
+      mask.data()[b * (frames - 1) + t] = planted ? T(1) : T(0);
+    }
+  }
+  return mask;
+}
+
+}  // namespace
+
+template <typename T>
+Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization) {
+  if (motions.dim() != 3 || motions.size(2) != kFeatureCount || motions.size(1) < 2) {
+    throw std::invalid_argument("foot_contact_loss: motions must be (B, T >= 2, 48)");
+  }
+  if (normalization.features() != kFeatureCount) {
+    throw std::invalid_argument("foot_contact_loss: the normalisation must have 48 features");
+  }
+  const int64_t frames = motions.size(1);
+  Tensor<T> total;
+  double planted_steps = 0;
+  for (int m : kToes) {
+    const Tensor<T> mask = plant_mask(motions, m, normalization);
+    for (int64_t i = 0; i < mask.numel(); ++i) planted_steps += static_cast<double>(mask.data()[i]);
+    for (int axis = 0; axis < 2; ++axis) {
+      const int column = 3 * m + axis;
+      const Tensor<T> x = slice(motions, 2, column, 1);
+      const auto scale = static_cast<T>(normalization.stddev()[static_cast<std::size_t>(column)] * kMetresToCm);
+      const Tensor<T> step = mul_scalar(sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1)), scale);
+      const Tensor<T> term = sum(mul_constant(square(step), mask));
+      total = total.defined() ? add(total, term) : term;
+    }
+  }
+  return mul_scalar(total, static_cast<T>(1.0 / std::max(1.0, planted_steps)));
+}
+
+template TensorF foot_contact_loss(const TensorF&, const FeatureNormalization&);
+template TensorD foot_contact_loss(const TensorD&, const FeatureNormalization&);
+
+}  // namespace motion

@@ -1,0 +1,29 @@
+// A geometric loss that keeps planted feet still (after the foot-contact
+// loss of MDM, Tevet et al. 2023, "Human Motion Diffusion Model"), for the
+// generator's loss (wgan_trainer.h, foot_contact_weight).
+//
+// For each toe marker (LTOE, RTOE) of each motion, a frame step t -> t+1 is
+// planted when the toe's height at both ends lies within kPlantedHeight of
+// its lowest height in that motion (the plausibility metric's definition,
+// generator_metrics.h). The loss is the mean squared horizontal displacement
+// of planted steps, in cm^2 per frame step:
+//   L = sum_{toe, b, t} w_btk |x_{b,t+1,k} - x_{b,t,k}|^2_xy / max(1, sum w)
+// The plant mask w is computed from the values, as a constant: no gradient
+// flows through which steps count as planted, only through the displacements
+// (so the generator cannot lower the loss by lifting the feet, only by
+// keeping planted feet still). Displacements are undone from the model's
+// z-scoring: dx = (x'_{t+1} - x'_t) std_column.
+#pragma once
+
+#include "core/mocap/normalization.h"
+#include "core/tensor/tensor.h"
+
+namespace motion {
+
+inline constexpr double kPlantedHeight = 0.02;  // metres above the toe's lowest point
+
+// motions (B, T, 48), normalised with `normalization` -> scalar (cm^2).
+template <typename T>
+Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization);
+
+}  // namespace motion

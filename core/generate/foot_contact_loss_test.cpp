@@ -1,0 +1,75 @@
+// The foot-contact loss: still planted toes cost nothing, a planted toe
+// sliding 1 cm per step costs 1 cm^2, a lifted toe's motion is free, and the
+// gradient (first and second order) is right.
+#include "core/generate/foot_contact_loss.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/mocap/markers.h"
+#include "tests/support/gradcheck.h"
+
+namespace motion {
+namespace {
+
+constexpr int kLeftToe = 13, kRightToe = 14;
+
+// Identity statistics: normalised values are metres.
+FeatureNormalization identity() {
+  return FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std::vector<double>(kFeatureCount, 1.0));
+}
+
+TensorD still_motion(int64_t frames) {
+  TensorD x = TensorD::zeros({1, frames, kFeatureCount});
+  for (int64_t t = 0; t < frames; ++t) {
+    x.data()[t * kFeatureCount + 3 * kLeftToe + 2] = 0.04;
+    x.data()[t * kFeatureCount + 3 * kRightToe + 2] = 0.04;
+  }
+  return x;
+}
+
+TEST(FootContactLossTest, StillPlantedToesCostNothing) {
+  EXPECT_DOUBLE_EQ(foot_contact_loss(still_motion(6), identity()).item(), 0.0);
+}
+
+TEST(FootContactLossTest, APlantedToeSlidingOneCentimetrePerStepCostsOneSquareCentimetre) {
+  TensorD x = still_motion(5);
+  for (int64_t t = 0; t < 5; ++t) x.data()[t * kFeatureCount + 3 * kLeftToe + 0] = 0.01 * static_cast<double>(t);
+  // 4 planted steps per toe: left 1 cm^2 each, right 0; the mean over 8 steps.
+  EXPECT_NEAR(foot_contact_loss(x, identity()).item(), 0.5, 1e-12);
+}
+
+TEST(FootContactLossTest, ALiftedToesMotionIsFreeAndTheStatisticsAreUndone) {
+  TensorD x = still_motion(4);
+  for (int64_t t = 2; t < 4; ++t) {
+    x.data()[t * kFeatureCount + 3 * kRightToe + 2] = 0.2;                           // lifted
+    x.data()[t * kFeatureCount + 3 * kRightToe + 1] = 0.3 * static_cast<double>(t);  // moving forward
+  }
+  // Right toe: only step 0 -> 1 is planted (still); left: three still steps.
+  EXPECT_DOUBLE_EQ(foot_contact_loss(x, identity()).item(), 0.0);
+  // With a column scale of 2 (std 0.5 on the left toe's x), 1 normalised unit is 0.5 m.
+  std::vector<double> std(kFeatureCount, 1.0);
+  std[3 * kLeftToe] = 0.5;
+  TensorD y = still_motion(2);
+  y.data()[1 * kFeatureCount + 3 * kLeftToe] = 0.02;
+  // 0.02 * 0.5 m = 1 cm on the left's one planted step; the right's step still: mean 0.5.
+  EXPECT_NEAR(foot_contact_loss(y, FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std)).item(), 0.5,
+              1e-12);
+}
+
+TEST(FootContactLossTest, GradientsFirstAndSecondOrder) {
+  std::mt19937_64 rng(2);
+  TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.01, 0.01);  // every step planted
+  EXPECT_TRUE(test::gradients_are_correct(
+      [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity()); }, {x}));
+}
+
+TEST(FootContactLossTest, WrongShapesAreRefused) {
+  EXPECT_THROW(foot_contact_loss(TensorD::zeros({1, 1, kFeatureCount}), identity()), std::invalid_argument);
+  EXPECT_THROW(foot_contact_loss(TensorD::zeros({1, 4, 45}), identity()), std::invalid_argument);
+  EXPECT_THROW(foot_contact_loss(TensorD::zeros({1, 4, kFeatureCount}), FeatureNormalization()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace motion

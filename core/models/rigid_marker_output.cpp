@@ -1,0 +1,218 @@
+#include "core/models/rigid_marker_output.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/mocap/markers.h"
+#include "core/ops/elementwise.h"
+#include "core/ops/reduction.h"
+#include "core/ops/shape_ops.h"
+
+namespace motion {
+
+namespace {
+
+constexpr int kGroupMarkers = 11;            // markers in the three groups
+constexpr double kNormFloor = 1e-8;          // |a| = sqrt(|a|^2 + floor)
+constexpr double kParameterStdFloor = 1e-3;  // metres for centroids, unit-vector components for directions
+
+Eigen::Vector3d marker_of(const float* frame, int m) { return {frame[3 * m], frame[3 * m + 1], frame[3 * m + 2]}; }
+
+Eigen::Vector3d mean_of(const float* frame, const std::vector<int>& markers) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int m : markers) sum += marker_of(frame, m);
+  return sum / static_cast<double>(markers.size());
+}
+
+struct GroupFrame {
+  Eigen::Vector3d centroid;
+  Eigen::Matrix3d rotation;  // columns e1 e2 e3
+};
+
+GroupFrame group_frame(const float* frame, const RigidMarkerGroup& group) {
+  GroupFrame f;
+  f.centroid = mean_of(frame, group.markers);
+  const Eigen::Vector3d right = mean_of(frame, group.right) - mean_of(frame, group.left);
+  const Eigen::Vector3d forward = mean_of(frame, group.front) - mean_of(frame, group.back);
+  const Eigen::Vector3d e1 = right / std::sqrt(right.squaredNorm() + kNormFloor);
+  const Eigen::Vector3d f_orth = forward - forward.dot(e1) * e1;
+  const Eigen::Vector3d e2 = f_orth / std::sqrt(f_orth.squaredNorm() + kNormFloor);
+  f.rotation.col(0) = e1;
+  f.rotation.col(1) = e2;
+  f.rotation.col(2) = e1.cross(e2);
+  return f;
+}
+
+// Tensor of shape `shape` from doubles.
+template <typename T>
+void assign(Tensor<T>& destination, const std::vector<double>& values) {
+  if (destination.numel() != static_cast<int64_t>(values.size())) {
+    throw std::logic_error("RigidMarkerOutput: buffer size mismatch");
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) destination.data()[i] = static_cast<T>(values[i]);
+}
+
+template <typename T>
+Tensor<T> unit(const Tensor<T>& v) {
+  const Tensor<T> norm = sqrt(add_scalar(sum_dims(square(v), {2}, true), static_cast<T>(kNormFloor)));
+  return div(v, norm);
+}
+
+template <typename T>
+Tensor<T> component(const Tensor<T>& v, int64_t k) {
+  return slice(v, 2, k, 1);
+}
+
+// e1 x e2, componentwise on (B, T, 3).
+template <typename T>
+Tensor<T> cross(const Tensor<T>& a, const Tensor<T>& b) {
+  const Tensor<T> ax = component(a, 0), ay = component(a, 1), az = component(a, 2);
+  const Tensor<T> bx = component(b, 0), by = component(b, 1), bz = component(b, 2);
+  return concat<T>({sub(mul(ay, bz), mul(az, by)), sub(mul(az, bx), mul(ax, bz)), sub(mul(ax, by), mul(ay, bx))}, 2);
+}
+
+}  // namespace
+
+const std::vector<RigidMarkerGroup>& rigid_marker_groups() {
+  static const std::vector<RigidMarkerGroup> groups = {
+      {"head", {0, 1, 2, 3}, {0, 2}, {1, 3}, {0, 1}, {2, 3}},
+      {"thorax", {4, 5, 6}, {5}, {6}, {5, 6}, {4}},
+      {"pelvis", {7, 8, 9, 10}, {7, 9}, {8, 10}, {7, 8}, {9, 10}},
+  };
+  return groups;
+}
+
+const std::vector<int>& free_markers() {
+  static const std::vector<int> markers = {11, 12, 13, 14, 15};
+  return markers;
+}
+
+std::array<double, kRigidOutputParameters> rigid_parameters_of_frame(const float* frame_48) {
+  std::array<double, kRigidOutputParameters> p{};
+  std::size_t k = 0;
+  for (const RigidMarkerGroup& group : rigid_marker_groups()) {
+    const GroupFrame f = group_frame(frame_48, group);
+    for (int a = 0; a < 3; ++a) p[k++] = f.centroid[a];
+    for (int a = 0; a < 3; ++a) p[k++] = f.rotation(a, 0);
+    for (int a = 0; a < 3; ++a) p[k++] = f.rotation(a, 1);
+  }
+  for (int m : free_markers()) {
+    for (int a = 0; a < 3; ++a) p[k++] = frame_48[3 * m + a];
+  }
+  return p;
+}
+
+template <typename T>
+RigidMarkerOutput<T>::RigidMarkerOutput() {
+  marker_template = this->register_buffer("template", Tensor<T>::zeros({kGroupMarkers, 3}));
+  parameter_mean = this->register_buffer("parameter_mean", Tensor<T>::zeros({kRigidOutputParameters}));
+  parameter_std = this->register_buffer("parameter_std", Tensor<T>::ones({kRigidOutputParameters}));
+  output_mean = this->register_buffer("output_mean", Tensor<T>::zeros({kFeatureCount}));
+  output_std = this->register_buffer("output_std", Tensor<T>::ones({kFeatureCount}));
+}
+
+template <typename T>
+void RigidMarkerOutput<T>::fit(const Tensor<float>& x_normalised, const FeatureNormalization& normalization) {
+  if (x_normalised.dim() != 3 || x_normalised.size(2) != kFeatureCount || x_normalised.numel() == 0) {
+    throw std::invalid_argument("RigidMarkerOutput::fit: motions must be (N, T, 48), N, T >= 1");
+  }
+  if (normalization.features() != kFeatureCount) {
+    throw std::invalid_argument("RigidMarkerOutput::fit: the normalisation must have 48 features");
+  }
+  const int64_t frames = x_normalised.numel() / kFeatureCount;
+  std::vector<float> metres(x_normalised.data(), x_normalised.data() + x_normalised.numel());
+  normalization.invert(metres.data(), frames);
+  Eigen::MatrixXd offsets = Eigen::MatrixXd::Zero(kGroupMarkers, 3);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(kRigidOutputParameters);
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(kRigidOutputParameters);
+  for (int64_t r = 0; r < frames; ++r) {
+    const float* frame = metres.data() + r * kFeatureCount;
+    int row = 0;
+    for (const RigidMarkerGroup& group : rigid_marker_groups()) {
+      const GroupFrame f = group_frame(frame, group);
+      for (int m : group.markers) {
+        offsets.row(row++) += (f.rotation.transpose() * (marker_of(frame, m) - f.centroid)).transpose();
+      }
+    }
+    const auto p = rigid_parameters_of_frame(frame);
+    const Eigen::Map<const Eigen::VectorXd> v(p.data(), kRigidOutputParameters);
+    sum += v;
+    sum_sq += v.cwiseProduct(v);
+  }
+  const auto n = static_cast<double>(frames);
+  offsets /= n;
+  std::vector<double> t(offsets.size()), mean(kRigidOutputParameters), std(kRigidOutputParameters);
+  for (int m = 0; m < kGroupMarkers; ++m) {
+    for (int a = 0; a < 3; ++a) t[static_cast<std::size_t>(3 * m + a)] = offsets(m, a);
+  }
+  for (int k = 0; k < kRigidOutputParameters; ++k) {
+    mean[static_cast<std::size_t>(k)] = sum[k] / n;
+    const double variance = std::max(0.0, sum_sq[k] / n - (sum[k] / n) * (sum[k] / n));
+    std[static_cast<std::size_t>(k)] = std::max(std::sqrt(variance), kParameterStdFloor);
+  }
+  assign(marker_template, t);
+  assign(parameter_mean, mean);
+  assign(parameter_std, std);
+  assign(output_mean, normalization.mean());
+  assign(output_std, normalization.stddev());
+}
+
+template <typename T>
+Tensor<T> RigidMarkerOutput<T>::forward(const Tensor<T>& params) const {
+  if (params.dim() != 3 || params.size(2) != kRigidOutputParameters) {
+    throw std::invalid_argument("RigidMarkerOutput: parameters must be (B, T, 42), got " +
+                                shape_to_string(params.shape()));
+  }
+  const Tensor<T> u = add(mul(params, parameter_std), parameter_mean);
+  std::vector<Tensor<T>> markers(kMarkerCount);
+  int64_t offset = 0;
+  int row = 0;
+  for (const RigidMarkerGroup& group : rigid_marker_groups()) {
+    const Tensor<T> centroid = slice(u, 2, offset, 3);
+    const Tensor<T> e1 = unit(slice(u, 2, offset + 3, 3));
+    const Tensor<T> forward_direction = slice(u, 2, offset + 6, 3);
+    const Tensor<T> e2 = unit(sub(forward_direction, mul(sum_dims(mul(e1, forward_direction), {2}, true), e1)));
+    const Tensor<T> e3 = cross(e1, e2);
+    for (int m : group.markers) {
+      const T* t = marker_template.data() + 3 * row++;
+      markers[static_cast<std::size_t>(m)] =
+          add(add(add(centroid, mul_scalar(e1, t[0])), mul_scalar(e2, t[1])), mul_scalar(e3, t[2]));
+    }
+    offset += kRigidGroupParameters;
+  }
+  for (int m : free_markers()) {
+    markers[static_cast<std::size_t>(m)] = slice(u, 2, offset, 3);
+    offset += 3;
+  }
+  return div(sub(concat<T>(markers, 2), output_mean), output_std);
+}
+
+template <typename T>
+Tensor<T> RigidMarkerOutput<T>::encode(const Tensor<T>& x_normalised) const {
+  if (x_normalised.dim() != 3 || x_normalised.size(2) != kFeatureCount) {
+    throw std::invalid_argument("RigidMarkerOutput::encode: motions must be (B, T, 48)");
+  }
+  const int64_t frames = x_normalised.numel() / kFeatureCount;
+  Tensor<T> out = Tensor<T>::empty({x_normalised.size(0), x_normalised.size(1), kRigidOutputParameters});
+  std::vector<float> frame(kFeatureCount);
+  for (int64_t r = 0; r < frames; ++r) {
+    for (int c = 0; c < kFeatureCount; ++c) {
+      frame[static_cast<std::size_t>(c)] =
+          static_cast<float>(x_normalised.data()[r * kFeatureCount + c] * output_std.data()[c] + output_mean.data()[c]);
+    }
+    const auto p = rigid_parameters_of_frame(frame.data());
+    for (int k = 0; k < kRigidOutputParameters; ++k) {
+      out.data()[r * kRigidOutputParameters + k] =
+          static_cast<T>((p[static_cast<std::size_t>(k)] - parameter_mean.data()[k]) / parameter_std.data()[k]);
+    }
+  }
+  return out;
+}
+
+template class RigidMarkerOutput<float>;
+template class RigidMarkerOutput<double>;
+
+}  // namespace motion

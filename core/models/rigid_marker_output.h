@@ -1,0 +1,87 @@
+// An output layer that keeps the body's rigid marker groups rigid by
+// construction (issue 16, "bodies that hold together"; the kinematic route,
+// reduced to the groups whose markers sit on one bone).
+//
+// Groups (spec/markers.md indices):
+//   head   LFHD RFHD LBHD RBHD (0-3)   right = mean(R) - mean(L), forward = mean(F) - mean(B)
+//   thorax C7 LSHO RSHO (4-6)          right = RSHO - LSHO, forward = mean(LSHO, RSHO) - C7
+//   pelvis LASI RASI LPSI RPSI (7-10)  right = mean(R) - mean(L), forward = mean(ASI) - mean(PSI)
+// Each group's frame: e1 = right / |right|, e2 = the forward direction made
+// orthogonal to e1 (Gram-Schmidt), e3 = e1 x e2. A group marker is
+//   p_m = centroid + R t_m,   R = [e1 e2 e3],
+// with t_m the marker's offset in the group frame: a template fitted once on
+// the training motions (the mean of R^T (p_m - centroid) over every frame), so
+// the distances inside a group are the template's in every frame.
+//
+// Parameters per frame (the network's 42 channels, each z-scored with the
+// statistics of the same quantity in the training motions):
+//   per group (head, thorax, pelvis): centroid (3), e1 direction (3),
+//     forward direction (3) - the "6-D" rotation of Zhou et al. 2019 ("On the
+//     continuity of rotation representations in neural networks");
+//   free markers LHND RHND LTOE RTOE BOWL: their 3 coordinates (15), passed
+//     through unchanged (they are already the normalised output columns).
+// Output: (B, T, 48) canonical columns, normalised with the model's 48-column
+// statistics (core/mocap/normalization.h), as the reference generator's.
+//
+// Jacobian: every step is a composition of differentiable engine ops (slice,
+// broadcast add/mul/div, sqrt, sum_dims, concat), so the backward is theirs:
+//   normalise  v = (u - s_mean) / s_std            dv/du = 1 / s_std
+//   Gram-Schmidt e1 = a / |a|, b' = b - (e1.b) e1, e2 = b' / |b'|, e3 = e1 x e2
+//   markers    p_m = c + e1 t_m1 + e2 t_m2 + e3 t_m3   (t_m constant)
+// |a| is computed as sqrt(|a|^2 + kNormFloor) so a vanishing direction gives
+// a finite gradient.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/mocap/normalization.h"
+#include "core/nn/module.h"
+
+namespace motion {
+
+struct RigidMarkerGroup {
+  const char* name;
+  std::vector<int> markers;                   // canonical indices
+  std::vector<int> left, right, front, back;  // markers averaged for the right and forward axes
+};
+// The three groups above, in parameter order.
+const std::vector<RigidMarkerGroup>& rigid_marker_groups();
+// The markers outside every group, in parameter order (LHND RHND LTOE RTOE BOWL).
+const std::vector<int>& free_markers();
+
+inline constexpr int64_t kRigidGroupParameters = 9;    // centroid, e1 direction, forward direction
+inline constexpr int64_t kRigidOutputParameters = 42;  // 3 groups x 9 + 5 free markers x 3
+
+// The group quantities of one frame of canonical markers in metres:
+// centroid, e1 direction (right, unnormalised) and forward direction of each
+// group, then the free markers' coordinates (42 values, parameter order).
+std::array<double, kRigidOutputParameters> rigid_parameters_of_frame(const float* frame_48);
+
+template <typename T>
+class RigidMarkerOutput : public Module<T> {
+ public:
+  // Identity statistics and an empty template; fit() or a checkpoint fills them.
+  RigidMarkerOutput();
+  // Fits the template and the parameter statistics on normalised motions x
+  // (N, T, 48) with their normalisation (the model's), and stores that
+  // normalisation for the output.
+  void fit(const Tensor<float>& x_normalised, const FeatureNormalization& normalization);
+  // params (B, T, 42), z-scored as above -> (B, T, 48) normalised markers.
+  Tensor<T> forward(const Tensor<T>& params) const;
+  // The z-scored parameters of normalised motions (B, T, 48) (no graph):
+  // forward(encode(x)) reproduces x's free markers exactly and its group
+  // markers as the best rigid copy of the template under this frame choice.
+  Tensor<T> encode(const Tensor<T>& x_normalised) const;
+
+  // Buffers (saved in checkpoints as <prefix>.template etc.):
+  Tensor<T> marker_template;                // (11, 3): t_m of the group markers, group order
+  Tensor<T> parameter_mean, parameter_std;  // (42)
+  Tensor<T> output_mean, output_std;        // (48)
+};
+
+extern template class RigidMarkerOutput<float>;
+extern template class RigidMarkerOutput<double>;
+
+}  // namespace motion
