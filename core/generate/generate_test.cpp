@@ -582,6 +582,20 @@ TEST(GeneratorMetricsTest, DiversityAndMultimodality) {
   EXPECT_LT(d, 11.0);
 }
 
+TEST(GeneratorMetricsTest, NearestNeighbourDistancesAreRootMeanSquarePerValue) {
+  Eigen::MatrixXf references(3, 4), queries(2, 4);
+  references << 0, 0, 0, 0,  //
+      1, 1, 1, 1,            //
+      5, 5, 5, 5;
+  queries << 1, 1, 1, 3,  // nearest: the row of ones, squared distance 4 over 4 values -> 1
+      0, 0, 0, 0;         // a copy of a reference -> 0
+  const std::vector<double> d = nearest_neighbour_distances(queries, references);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0], 1.0, 1e-6);
+  EXPECT_NEAR(d[1], 0.0, 1e-6);
+  EXPECT_THROW(nearest_neighbour_distances(queries, Eigen::MatrixXf(0, 4)), std::invalid_argument);
+}
+
 TEST(GeneratorMetricsTest, BowlThroughTorsoIsImpossible) {
   Trial t = make_synthetic_carry();
   EXPECT_EQ(bowl_inside_torso_frame(t), -1);

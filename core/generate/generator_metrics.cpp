@@ -193,58 +193,6 @@ PlausibilityStats plausibility(const std::vector<Trial>& motions) {
   return s;
 }
 
-// ---- recognizer
-
-MotionRecognizer::MotionRecognizer(ConditionSchema schema, uint64_t seed) : schema_(std::move(schema)) {
-  Rng rng(seed);
-  net_ = std::make_shared<Classifier<float>>(schema_.cell_count(), rng);
-}
-
-MotionRecognizer MotionRecognizer::train(const std::vector<const SynthesisTrial*>& trials,
-                                         const ConditionSchema& schema, const RecognizerOptions& options,
-                                         const TrainingCallback& progress, std::stop_token stop) {
-  MotionRecognizer r(schema, derive_seed(options.seed, 1));
-  AugmentationOptions augmentation = AugmentationOptions::classification();
-  augmentation.copies = std::max(1, options.augment_copies);
-  const GanTrainingSet set = build_gan_training_set(trials, schema, augmentation, options.seed, r.normalization_);
-  LabelledSequences data{set.x, set.cells};
-  Classifier<float>* net = r.net_.get();
-  const TrainableClassifier trainable{net, [net](const TensorF& x, Rng& rng, bool training) {
-                                        return training ? net->forward(x, rng) : net->forward(x);
-                                      }};
-  ClassifierTrainingOptions training;
-  training.epochs = options.epochs;
-  training.seed = derive_seed(options.seed, 2);
-  train_classifier(trainable, data, LabelledSequences{}, training, progress, stop);
-  net->set_training(false);
-  r.train_accuracy_ = score_classifier(trainable, data).accuracy;
-  return r;
-}
-
-Eigen::MatrixXd MotionRecognizer::features(const std::vector<FeatureMatrix>& motions) const {
-  if (motions.empty()) return Eigen::MatrixXd(0, 24);
-  NoGradGuard no_grad;
-  const TensorF x = normalized_batch(motions, normalization_);
-  const int64_t n = x.shape()[0];
-  Eigen::MatrixXd out;
-  for (int64_t begin = 0; begin < n; begin += 256) {
-    const int64_t b = std::min<int64_t>(256, n - begin);
-    const TensorF h = relu(net_->fc->forward(net_->features(slice(x, 0, begin, b))));
-    const int64_t k = h.shape()[1];
-    if (out.size() == 0) out.resize(n, k);
-    for (int64_t i = 0; i < b; ++i)
-      for (int64_t j = 0; j < k; ++j) out(begin + i, j) = static_cast<double>(h.data()[i * k + j]);
-  }
-  return out;
-}
-
-std::vector<int64_t> MotionRecognizer::predict(const std::vector<FeatureMatrix>& motions) const {
-  if (motions.empty()) return {};
-  NoGradGuard no_grad;
-  const TensorF x = normalized_batch(motions, normalization_);
-  return predicted_classes(net_->forward(x));
-}
-
 // ---- evaluation
 
 namespace {
@@ -293,113 +241,276 @@ LogDurationStats log_duration_stats(const std::vector<double>& v) {
 
 }  // namespace
 
-GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,
-                                       const GeneratorEvaluationOptions& options,
-                                       const TrainingCallback& recognizer_progress) {
-  if (split.train.size() < 2) throw std::invalid_argument("evaluate_generator: need at least 2 training trials");
-  if (options.count < 2) throw std::invalid_argument("evaluate_generator: count must be at least 2");
-  GeneratorEvaluation e;
-  const ConditionSchema rec_schema = model.schema().empty() ? ConditionSchema::study() : model.schema();
-  const MotionRecognizer recognizer =
-      MotionRecognizer::train(split.train, rec_schema, options.recognizer, recognizer_progress);
-  e.recognizer_train_accuracy = recognizer.train_accuracy();
-  for (int64_t c = 0; c < rec_schema.cell_count(); ++c) e.recognizer_classes.push_back(rec_schema.cell_name(c));
-  e.train_trials = static_cast<int64_t>(split.train.size());
-  e.test_trials = static_cast<int64_t>(split.test.size());
-
-  const Eigen::MatrixXd train_features = recognizer.features(features_of(split.train));
-  const bool have_test = split.test.size() >= 2;
-  const Eigen::MatrixXd test_features = recognizer.features(features_of(split.test));
-
-  // Generated motions, labels drawn from the training trials.
-  Rng rng(derive_seed(options.seed, 7));
-  std::vector<ConditionLabels> labels;
-  std::vector<int64_t> true_cells;
-  for (int64_t i = 0; i < options.count; ++i) {
-    const SynthesisTrial* t = split.train[static_cast<std::size_t>(uniform_index(rng, split.train.size()))];
-    labels.push_back(model.schema().labels_of(t->labels));
-    true_cells.push_back(rec_schema.cell_index(rec_schema.labels_of(t->labels)));
+std::vector<double> nearest_neighbour_distances(const Eigen::MatrixXf& queries, const Eigen::MatrixXf& references) {
+  if (references.rows() == 0 || queries.cols() != references.cols()) {
+    throw std::invalid_argument("nearest_neighbour_distances: need references of the queries' size");
   }
-  const std::vector<GeneratedMotion> generated = model.generate_each(labels, options.seed, options.truncation);
-  std::vector<FeatureMatrix> gen_matrices;
-  std::vector<Trial> gen_trials;
-  for (const auto& g : generated) {
-    gen_matrices.push_back(to_feature_matrix(g.trial));
-    gen_trials.push_back(g.trial);
-  }
-  const Eigen::MatrixXd gen_features = recognizer.features(gen_matrices);
-  MotionSetMetrics& m = e.generated;
-  m.n = options.count;
-  m.fid_train = frechet_distance(gen_features, train_features);
-  m.fid_test = have_test ? frechet_distance(gen_features, test_features) : kNaN;
-  m.diversity = feature_diversity(gen_features, options.diversity_pairs, derive_seed(options.seed, 8));
-  if (model.schema().empty()) {
-    m.accuracy = kNaN;
-    m.multimodality = kNaN;
-  } else {
-    m.accuracy = accuracy_of(recognizer.predict(gen_matrices), true_cells);
-    m.multimodality =
-        feature_multimodality(gen_features, true_cells, options.multimodality_pairs, derive_seed(options.seed, 9));
-  }
-  m.plausibility = plausibility(gen_trials);
-
-  // Real held-out motions, measured the same way.
-  MotionSetMetrics& r = e.real;
-  r.n = static_cast<int64_t>(split.test.size());
-  if (have_test) {
-    std::vector<int64_t> cells;
-    for (const SynthesisTrial* t : split.test) cells.push_back(rec_schema.cell_index(rec_schema.labels_of(t->labels)));
-    r.fid_train = frechet_distance(test_features, train_features);
-    const int64_t half = test_features.rows() / 2;
-    r.fid_test =
-        half >= 2 ? frechet_distance(test_features.topRows(half), test_features.bottomRows(test_features.rows() - half))
-                  : kNaN;
-    r.accuracy = accuracy_of(recognizer.predict(features_of(split.test)), cells);
-    r.diversity = feature_diversity(test_features, options.diversity_pairs, derive_seed(options.seed, 8));
-    r.multimodality =
-        feature_multimodality(test_features, cells, options.multimodality_pairs, derive_seed(options.seed, 9));
-    r.plausibility = plausibility(trajectories(split.test));
-  } else {
-    r.fid_train = r.fid_test = r.accuracy = r.diversity = r.multimodality = kNaN;
-  }
-
-  {
-    std::vector<int64_t> cells;
-    for (const SynthesisTrial* t : split.train) {
-      cells.push_back(rec_schema.cell_index(rec_schema.labels_of(t->labels)));
+  const Eigen::VectorXf reference_norms = references.rowwise().squaredNorm();
+  std::vector<double> out;
+  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+    const Eigen::VectorXf cross = references * queries.row(i).transpose();
+    const double q = queries.row(i).squaredNorm();
+    double best = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < references.rows(); ++j) {
+      best = std::min(best, q + static_cast<double>(reference_norms[j]) - 2.0 * static_cast<double>(cross[j]));
     }
-    e.real_train_diversity = feature_diversity(train_features, options.diversity_pairs, derive_seed(options.seed, 8));
-    e.real_train_multimodality =
-        feature_multimodality(train_features, cells, options.multimodality_pairs, derive_seed(options.seed, 9));
+    out.push_back(std::sqrt(std::max(0.0, best) / static_cast<double>(queries.cols())));
   }
+  return out;
+}
 
-  DurationMetrics& d = e.durations;
+namespace {
+
+// Rows: the motions normalised with the model's statistics, flattened.
+Eigen::MatrixXf normalised_rows(const std::vector<FeatureMatrix>& motions, const FeatureNormalization& n) {
+  if (motions.empty()) return {};
+  Eigen::MatrixXf rows(static_cast<Eigen::Index>(motions.size()), motions.front().size());
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    const FeatureMatrix f = n.applied(motions[i]);
+    rows.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(f.data(), f.size());
+  }
+  return rows;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+MemorisationStats memorisation(const std::vector<FeatureMatrix>& generated, const std::vector<FeatureMatrix>& train,
+                               const std::vector<FeatureMatrix>& unseen, const FeatureNormalization& n) {
+  MemorisationStats m;
+  const Eigen::MatrixXf references = normalised_rows(train, n);
+  const std::vector<double> g = nearest_neighbour_distances(normalised_rows(generated, n), references);
+  const std::vector<double> r =
+      unseen.empty() ? std::vector<double>{} : nearest_neighbour_distances(normalised_rows(unseen, n), references);
+  m.generated = static_cast<int64_t>(g.size());
+  m.real = static_cast<int64_t>(r.size());
+  m.generated_median = median_of(g);
+  m.real_median = median_of(r);
+  m.generated_mean = mean_of(g);
+  m.real_mean = mean_of(r);
+  if (r.empty()) {
+    m.generated_below_real_p5 = kNaN;
+  } else {
+    std::vector<double> sorted = r;
+    std::sort(sorted.begin(), sorted.end());
+    const double p5 = sorted[static_cast<std::size_t>(0.05 * static_cast<double>(sorted.size() - 1))];
+    m.generated_below_real_p5 =
+        static_cast<double>(std::count_if(g.begin(), g.end(), [p5](double d) { return d < p5; })) /
+        static_cast<double>(g.size());
+  }
+  return m;
+}
+
+// Per schema field: how often the predicted cell has the true cell's value.
+std::map<std::string, double> field_accuracy_of(const ConditionSchema& schema, const std::vector<int64_t>& predicted,
+                                                const std::vector<int64_t>& truth) {
+  std::map<std::string, double> out;
+  if (truth.empty()) return out;
+  for (const auto& [field, value] : schema.cell_labels(0)) {
+    int64_t right = 0;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      right += schema.cell_labels(predicted[i]).at(field) == schema.cell_labels(truth[i]).at(field);
+    }
+    out[field] = static_cast<double>(right) / static_cast<double>(truth.size());
+  }
+  return out;
+}
+
+// The motions an evaluation compares, prepared once for every recognizer.
+struct EvaluationSets {
+  ConditionSchema schema;  // the recognizer's
+  std::vector<FeatureMatrix> generated, train, test;
+  std::vector<int64_t> generated_cells, train_cells, test_cells;
+  std::vector<int64_t> reference_rows;  // size-matched reference: rows of train
+};
+
+std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials) {
+  std::vector<int64_t> cells;
+  for (const SynthesisTrial* t : trials) cells.push_back(schema.cell_index(schema.labels_of(t->labels)));
+  return cells;
+}
+
+RecognizerRun run_recognizer(const EvaluationSets& sets, const std::vector<const SynthesisTrial*>& train_trials,
+                             bool conditional, const GeneratorEvaluationOptions& options, uint64_t seed,
+                             const TrainingCallback& progress) {
+  RecognizerOptions ro = options.recognizer;
+  ro.seed = seed;
+  const MotionRecognizer recognizer = MotionRecognizer::train(train_trials, sets.schema, ro, progress);
+  RecognizerRun run;
+  run.seed = seed;
+  run.train_accuracy = recognizer.train_accuracy();
+  run.validation_accuracy = recognizer.validation_accuracy();
+  run.best_epoch = recognizer.best_epoch();
+  const Eigen::MatrixXd train = recognizer.features(sets.train);
+  const Eigen::MatrixXd gen = recognizer.features(sets.generated);
+  const bool have_test = sets.test.size() >= 2;
+  const Eigen::MatrixXd test = recognizer.features(sets.test);
+  const uint64_t s = options.seed;
+  run.generated_fid_train = frechet_distance(gen, train);
+  run.generated_fid_test = have_test ? frechet_distance(gen, test) : kNaN;
+  run.generated_diversity = feature_diversity(gen, options.diversity_pairs, derive_seed(s, 8));
+  if (conditional) {
+    const std::vector<int64_t> predicted = recognizer.predict(sets.generated);
+    run.generated_accuracy = accuracy_of(predicted, sets.generated_cells);
+    run.generated_field_accuracy = field_accuracy_of(sets.schema, predicted, sets.generated_cells);
+    run.generated_multimodality =
+        feature_multimodality(gen, sets.generated_cells, options.multimodality_pairs, derive_seed(s, 9));
+  } else {
+    run.generated_accuracy = run.generated_multimodality = kNaN;
+  }
+  run.real_train_diversity = feature_diversity(train, options.diversity_pairs, derive_seed(s, 8));
+  run.real_train_multimodality =
+      feature_multimodality(train, sets.train_cells, options.multimodality_pairs, derive_seed(s, 9));
+  if (!have_test) {
+    run.real_fid_train = run.real_fid_test = run.real_accuracy = run.real_diversity = run.real_multimodality = kNaN;
+    run.fid_matched = run.fid_matched_floor = kNaN;
+    return run;
+  }
+  run.real_fid_train = frechet_distance(test, train);
+  const int64_t half = test.rows() / 2;
+  run.real_fid_test = half >= 2 ? frechet_distance(test.topRows(half), test.bottomRows(test.rows() - half)) : kNaN;
+  const std::vector<int64_t> predicted = recognizer.predict(sets.test);
+  run.real_accuracy = accuracy_of(predicted, sets.test_cells);
+  run.real_field_accuracy = field_accuracy_of(sets.schema, predicted, sets.test_cells);
+  run.real_diversity = feature_diversity(test, options.diversity_pairs, derive_seed(s, 8));
+  run.real_multimodality = feature_multimodality(test, sets.test_cells, options.multimodality_pairs, derive_seed(s, 9));
+  Eigen::MatrixXd reference(static_cast<Eigen::Index>(sets.reference_rows.size()), train.cols());
+  for (std::size_t i = 0; i < sets.reference_rows.size(); ++i) {
+    reference.row(static_cast<Eigen::Index>(i)) = train.row(sets.reference_rows[i]);
+  }
+  const Eigen::Index n = std::min<Eigen::Index>(test.rows(), gen.rows());
+  run.fid_matched = frechet_distance(gen.topRows(n), reference.topRows(n));
+  run.fid_matched_floor = frechet_distance(test.topRows(n), reference.topRows(n));
+  return run;
+}
+
+// The feature-space means over the recognizer runs into the evaluation.
+void average_runs(GeneratorEvaluation& e) {
+  const auto k = static_cast<double>(e.recognizers.size());
+  MotionSetMetrics& g = e.generated;
+  MotionSetMetrics& r = e.real;
+  g.fid_train = g.fid_test = g.accuracy = g.diversity = g.multimodality = 0;
+  r.fid_train = r.fid_test = r.accuracy = r.diversity = r.multimodality = 0;
+  e.real_train_diversity = e.real_train_multimodality = e.recognizer_train_accuracy = 0;
+  e.fid_matched = e.fid_matched_floor = 0;
+  for (const RecognizerRun& run : e.recognizers) {
+    g.fid_train += run.generated_fid_train / k;
+    g.fid_test += run.generated_fid_test / k;
+    g.accuracy += run.generated_accuracy / k;
+    g.diversity += run.generated_diversity / k;
+    g.multimodality += run.generated_multimodality / k;
+    r.fid_train += run.real_fid_train / k;
+    r.fid_test += run.real_fid_test / k;
+    r.accuracy += run.real_accuracy / k;
+    r.diversity += run.real_diversity / k;
+    r.multimodality += run.real_multimodality / k;
+    e.real_train_diversity += run.real_train_diversity / k;
+    e.real_train_multimodality += run.real_train_multimodality / k;
+    e.recognizer_train_accuracy += run.train_accuracy / k;
+    e.fid_matched += run.fid_matched / k;
+    e.fid_matched_floor += run.fid_matched_floor / k;
+    for (const auto& [field, a] : run.generated_field_accuracy) g.field_accuracy[field] += a / k;
+    for (const auto& [field, a] : run.real_field_accuracy) r.field_accuracy[field] += a / k;
+  }
+}
+
+DurationMetrics duration_metrics(const GeneratorModel& model, const std::vector<GeneratedMotion>& generated,
+                                 const std::vector<const SynthesisTrial*>& test) {
+  DurationMetrics d;
   d.motion_term = model.durations.motion_term().active();
   std::vector<double> generated_log;
   for (const auto& g : generated) generated_log.push_back(std::log(g.duration_s));
   const LogDurationStats generated_stats = log_duration_stats(generated_log);
   d.generated_mean_s = generated_stats.mean_s;
   d.generated_std_log = generated_stats.std_log;
-  if (have_test) {
-    std::vector<double> real_log;
-    double squared = 0, squared_cell_only = 0;
-    for (const SynthesisTrial* t : split.test) {
-      const double truth = std::log(t->duration_s);
-      real_log.push_back(truth);
-      const int64_t cell = model.schema().cell_index(model.schema().labels_of(t->labels));
-      const FeatureMatrix normalised = model.normalization.applied(t->features);
-      squared += std::pow(truth - model.durations.predicted_log(cell, normalised.data()), 2);
-      squared_cell_only += std::pow(truth - model.durations.mean_log(cell), 2);
-    }
-    const auto n = static_cast<double>(split.test.size());
-    d.rmse_log = std::sqrt(squared / n);
-    d.rmse_log_cell_only = std::sqrt(squared_cell_only / n);
-    const LogDurationStats real_stats = log_duration_stats(real_log);
-    d.real_mean_s = real_stats.mean_s;
-    d.real_std_log = real_stats.std_log;
-  } else {
+  if (test.size() < 2) {
     d.rmse_log = d.rmse_log_cell_only = d.real_mean_s = d.real_std_log = kNaN;
+    return d;
   }
+  std::vector<double> real_log;
+  double squared = 0, squared_cell_only = 0;
+  for (const SynthesisTrial* t : test) {
+    const double truth = std::log(t->duration_s);
+    real_log.push_back(truth);
+    const int64_t cell = model.schema().cell_index(model.schema().labels_of(t->labels));
+    const FeatureMatrix normalised = model.normalization.applied(t->features);
+    squared += std::pow(truth - model.durations.predicted_log(cell, normalised.data()), 2);
+    squared_cell_only += std::pow(truth - model.durations.mean_log(cell), 2);
+  }
+  const auto n = static_cast<double>(test.size());
+  d.rmse_log = std::sqrt(squared / n);
+  d.rmse_log_cell_only = std::sqrt(squared_cell_only / n);
+  const LogDurationStats real_stats = log_duration_stats(real_log);
+  d.real_mean_s = real_stats.mean_s;
+  d.real_std_log = real_stats.std_log;
+  return d;
+}
+
+}  // namespace
+
+GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,
+                                       const GeneratorEvaluationOptions& options,
+                                       const TrainingCallback& recognizer_progress) {
+  if (split.train.size() < 2) throw std::invalid_argument("evaluate_generator: need at least 2 training trials");
+  if (options.count < 2) throw std::invalid_argument("evaluate_generator: count must be at least 2");
+  if (options.recognizer_seeds < 1) throw std::invalid_argument("evaluate_generator: recognizer_seeds must be >= 1");
+  GeneratorEvaluation e;
+  EvaluationSets sets{model.schema().empty() ? ConditionSchema::study() : model.schema(), {}, {}, {}, {}, {}, {}, {}};
+  for (int64_t c = 0; c < sets.schema.cell_count(); ++c) e.recognizer_classes.push_back(sets.schema.cell_name(c));
+  e.train_trials = static_cast<int64_t>(split.train.size());
+  e.test_trials = static_cast<int64_t>(split.test.size());
+  sets.train = features_of(split.train);
+  sets.test = features_of(split.test);
+  sets.train_cells = cells_of(sets.schema, split.train);
+  sets.test_cells = cells_of(sets.schema, split.test);
+
+  // Generated motions, labels drawn from the training trials.
+  Rng rng(derive_seed(options.seed, 7));
+  std::vector<ConditionLabels> labels;
+  for (int64_t i = 0; i < options.count; ++i) {
+    const SynthesisTrial* t = split.train[static_cast<std::size_t>(uniform_index(rng, split.train.size()))];
+    labels.push_back(model.schema().labels_of(t->labels));
+    sets.generated_cells.push_back(sets.schema.cell_index(sets.schema.labels_of(t->labels)));
+  }
+  for (std::size_t i = 0; i < split.test.size(); ++i) {
+    sets.reference_rows.push_back(static_cast<int64_t>(uniform_index(rng, split.train.size())));
+  }
+  const std::vector<GeneratedMotion> generated = model.generate_each(labels, options.seed, options.truncation);
+  std::vector<Trial> gen_trials;
+  for (const auto& g : generated) {
+    sets.generated.push_back(to_feature_matrix(g.trial));
+    gen_trials.push_back(g.trial);
+  }
+  e.generated.n = options.count;
+  e.generated.plausibility = plausibility(gen_trials);
+  e.generated.strict = strict_plausibility(gen_trials);
+  e.real.n = static_cast<int64_t>(split.test.size());
+  if (!split.test.empty()) {
+    const std::vector<Trial> real_trials = trajectories(split.test);
+    e.real.plausibility = plausibility(real_trials);
+    e.real.strict = strict_plausibility(real_trials);
+  }
+  e.matched_n = std::min<int64_t>(options.count, e.real.n);
+  e.memorisation = memorisation(sets.generated, sets.train, sets.test, model.normalization);
+  for (int s = 0; s < options.recognizer_seeds; ++s) {
+    const uint64_t seed =
+        s == 0 ? options.recognizer.seed : derive_seed(options.recognizer.seed, static_cast<uint64_t>(s));
+    e.recognizers.push_back(
+        run_recognizer(sets, split.train, !model.schema().empty(), options, seed, recognizer_progress));
+  }
+  average_runs(e);
+  e.durations = duration_metrics(model, generated, split.test);
   return e;
 }
 

@@ -2,12 +2,13 @@
 // does (Action2Motion, Guo et al. 2020; ACTOR, Petrovich et al. 2021), plus
 // plausibility checks on the marker trajectories themselves.
 //
-// Feature space: a recognizer, the study's hierarchical classifier
-// (core/models/classifier.h) trained on real synthesis-sampled training
-// motions (augmented) to recognise the schema's cells (for the study's schema
-// the 6 classes weight x balance; for an unconditional model the study's
-// schema is used). Its penultimate activations, relu(dense 24), are the
-// features (24-d).
+// Feature space: recognizers (motion_recognizer.h) of the schema's cells
+// (for the study's schema the 6 classes weight x balance; for an
+// unconditional model the study's schema is used), the study's hierarchical
+// classifier with a bowl branch, trained with validation and early stopping on
+// the real training motions only; their penultimate activations, relu(dense
+// 24), are the features (24-d). Every feature-space figure is the mean over
+// several recognizer seeds (each seed's figures are kept).
 //
 //   FID            Frechet distance between Gaussians fitted to two feature
 //                  sets: |mu1 - mu2|^2 + tr(S1 + S2 - 2 (S1^1/2 S2 S1^1/2)^1/2)
@@ -30,6 +31,8 @@
 //   foot sliding: horizontal speed of a toe marker while it is planted (its
 //     height within 2 cm of that toe's lowest point in the motion, at both
 //     ends of a frame step), averaged over planted steps of both feet;
+//   strict impossible motion: strict_plausibility.h (the bowl as a ball,
+//     hands, feet, reach; between frames too);
 //   impossible motion (the study's Figure 6.10, the bowl passing through the
 //     body): in some frame the BOWL marker lies inside the torso box, the
 //     box with its base at the hip centre (mean of the 4 waist markers) and
@@ -43,14 +46,16 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stop_token>
 #include <string>
 #include <vector>
 
+#include "core/generate/motion_recognizer.h"
+#include "core/generate/strict_plausibility.h"
 #include "core/generate/wgan_trainer.h"
-#include "core/models/classifier.h"
 
 namespace motion {
 
@@ -80,40 +85,47 @@ int64_t bowl_inside_torso_frame(const Trial& motion);
 // Over motions on the canonical markers (any order), each with its frame rate.
 PlausibilityStats plausibility(const std::vector<Trial>& motions);
 
-struct RecognizerOptions {
-  int epochs = 30;
-  int augment_copies = 10;
-  uint64_t seed = 1;
-};
-
-// The feature extractor of the evaluation.
-class MotionRecognizer {
- public:
-  // Trains on real synthesis-sampled trials (their cells of `schema`).
-  static MotionRecognizer train(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
-                                const RecognizerOptions& options, const TrainingCallback& progress = {},
-                                std::stop_token stop = {});
-  const ConditionSchema& schema() const { return schema_; }
-  double train_accuracy() const { return train_accuracy_; }
-  // Features (N, 24) and predicted cells of 32 x 48 motions in metres.
-  Eigen::MatrixXd features(const std::vector<FeatureMatrix>& motions) const;
-  std::vector<int64_t> predict(const std::vector<FeatureMatrix>& motions) const;
-
- private:
-  MotionRecognizer(ConditionSchema schema, uint64_t seed);
-  ConditionSchema schema_;
-  std::shared_ptr<Classifier<float>> net_;
-  FeatureNormalization normalization_;
-  double train_accuracy_ = 0;
-};
-
+// Feature-space numbers are means over the recognizer seeds
+// (GeneratorEvaluation::recognizers has each one).
 struct MotionSetMetrics {
   int64_t n = 0;
   double fid_train = 0, fid_test = 0;
-  double accuracy = 0;
+  double accuracy = 0;                           // the recognizer's cell == the asked / true cell
+  std::map<std::string, double> field_accuracy;  // per schema field (weight, balance): the cell's value right
   double diversity = 0, multimodality = 0;
   PlausibilityStats plausibility;
+  StrictPlausibility strict;
 };
+
+// One recognizer seed's figures.
+struct RecognizerRun {
+  uint64_t seed = 0;
+  double train_accuracy = 0, validation_accuracy = 0;
+  int best_epoch = 0;
+  double generated_fid_train = 0, generated_fid_test = 0, generated_accuracy = 0;
+  double real_fid_train = 0, real_fid_test = 0, real_accuracy = 0;
+  std::map<std::string, double> generated_field_accuracy, real_field_accuracy;
+  double generated_diversity = 0, generated_multimodality = 0, real_diversity = 0, real_multimodality = 0;
+  double real_train_diversity = 0, real_train_multimodality = 0;
+  double fid_matched = 0, fid_matched_floor = 0;
+};
+
+// Memorisation: per motion, the distance to its nearest real training motion
+// (genuine trials, not augmented), in the model's normalised units as the
+// root mean square over the 32 x 48 values; for generated motions and, as
+// the reference, for real unseen (held-out) motions. A generator that copies
+// its training set has generated distances well below the real ones.
+struct MemorisationStats {
+  int64_t generated = 0, real = 0;
+  double generated_median = 0, real_median = 0;
+  double generated_mean = 0, real_mean = 0;
+  // Share of generated motions nearer to a training motion than the real
+  // unseen motions' 5th percentile distance.
+  double generated_below_real_p5 = 0;
+};
+// Nearest-neighbour RMS distances of each of `queries` to `references`
+// (rows: flattened motions of equal size).
+std::vector<double> nearest_neighbour_distances(const Eigen::MatrixXf& queries, const Eigen::MatrixXf& references);
 
 struct GeneratorEvaluationOptions {
   int64_t count = 1000;  // generated motions
@@ -123,7 +135,8 @@ struct GeneratorEvaluationOptions {
   std::optional<double> truncation;
   int diversity_pairs = 200;
   int multimodality_pairs = 20;
-  RecognizerOptions recognizer;
+  RecognizerOptions recognizer;  // its seed is the first of recognizer_seeds derived seeds
+  int recognizer_seeds = 3;
 };
 
 // generated: `count` motions conditioned on the labels of randomly drawn
@@ -133,6 +146,13 @@ struct GeneratorEvaluationOptions {
 // fid_train is FID(held-out, train) and its fid_test the FID between two
 // halves of the held-out set (a noise floor; NaN under 4 motions).
 // Unconditional models get NaN accuracy and multimodality for `generated`.
+// Size-matched FID: with N the number of held-out motions, a reference set
+// of N training motions (drawn with the seed); fid_matched is FID(the first N
+// generated, reference) and fid_matched_floor FID(held-out, reference): the
+// same sample sizes on both sides, so the floor is the generated figure's
+// real counterpart. NaN under 2 held-out motions.
+// Every feature-space number is averaged over recognizer_seeds recognizers
+// (motion_recognizer.h), each trained on the training trials only.
 // Durations. On the held-out real trials: the RMSE of the model's expected
 // log-duration against the true one, with its motion term (when it has one)
 // and with its cell means alone. For both sets: the mean duration (s) and the
@@ -150,8 +170,12 @@ struct GeneratorEvaluation {
   // generator learned; many more people than the held-out set), the same way.
   double real_train_diversity = 0, real_train_multimodality = 0;
   DurationMetrics durations;
-  double recognizer_train_accuracy = 0;
+  double recognizer_train_accuracy = 0;  // mean over the recognizers
   std::vector<std::string> recognizer_classes;
+  std::vector<RecognizerRun> recognizers;
+  double fid_matched = 0, fid_matched_floor = 0;  // means over the recognizers
+  int64_t matched_n = 0;
+  MemorisationStats memorisation;
   int64_t train_trials = 0, test_trials = 0;
 };
 GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,

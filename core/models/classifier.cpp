@@ -26,8 +26,17 @@ Tensor<T> ClassifierBranch<T>::forward(const Tensor<T>& x) const {
   return reshape(h, {h.size(0), -1});
 }
 
+namespace {
+// Columns of LHND, RHND and BOWL (markers 11, 12, 15).
+const std::vector<int64_t>& bowl_branch_features() {
+  static const std::vector<int64_t> columns = {33, 34, 35, 36, 37, 38, 45, 46, 47};
+  return columns;
+}
+}  // namespace
+
 template <typename T>
-Classifier<T>::Classifier(int64_t n_classes, Rng& rng, T dropout) : n_classes_(n_classes), dropout_(dropout) {
+Classifier<T>::Classifier(int64_t n_classes, Rng& rng, T dropout, bool bowl_branch)
+    : n_classes_(n_classes), dropout_(dropout) {
   if (n_classes < 2) throw std::invalid_argument("Classifier needs at least 2 classes");
   const MarkerCluster clusters[] = {MarkerCluster::kUpper, MarkerCluster::kCentre, MarkerCluster::kLower};
   for (int i = 0; i < 3; ++i) {
@@ -35,7 +44,11 @@ Classifier<T>::Classifier(int64_t n_classes, Rng& rng, T dropout) : n_classes_(n
     branches.push_back(
         this->register_module("branches." + std::to_string(i), std::make_shared<ClassifierBranch<T>>(width, rng)));
   }
-  fc = this->register_module("fc", std::make_shared<Linear<T>>(96, 24, rng));
+  if (bowl_branch) {
+    branches.push_back(this->register_module(
+        "branches.3", std::make_shared<ClassifierBranch<T>>(static_cast<int64_t>(bowl_branch_features().size()), rng)));
+  }
+  fc = this->register_module("fc", std::make_shared<Linear<T>>(32 * static_cast<int64_t>(branches.size()), 24, rng));
   out = this->register_module("out", std::make_shared<Linear<T>>(24, n_classes, rng));
 }
 
@@ -51,6 +64,7 @@ Tensor<T> Classifier<T>::features(const Tensor<T>& x) const {
     parts.push_back(
         branches[static_cast<std::size_t>(i)]->forward(index_select(channels, 1, cluster_features(clusters[i]))));
   }
+  if (branches.size() > 3) parts.push_back(branches[3]->forward(index_select(channels, 1, bowl_branch_features())));
   return concat(parts, 1);
 }
 

@@ -6,6 +6,9 @@
 //   conv 8 k3 d1 p1 + ReLU, maxpool 2, flatten (32)
 // then concat (96), dense 24 + ReLU, dropout 0.5 (training only), dense
 // n_classes (logits). Parameter names as PyTorch: branches.{0,1,2}.c{1,2,3}, fc, out.
+// With bowl_branch (beyond the reference network; the generator evaluation's
+// recognizer, which must see the bowl): a fourth branch of the same shape
+// over LHND RHND BOWL (9 channels), branches.3, and dense 128 -> 24.
 #pragma once
 
 #include <memory>
@@ -27,11 +30,11 @@ template <typename T>
 class Classifier : public Module<T> {
  public:
   static constexpr int64_t kFrames = 32;
-  Classifier(int64_t n_classes, Rng& rng, T dropout = T(0.5));
+  Classifier(int64_t n_classes, Rng& rng, T dropout = T(0.5), bool bowl_branch = false);
   // x (B, 32, 48) -> logits (B, n_classes). Dropout draws from `rng` when training.
   Tensor<T> forward(const Tensor<T>& x, Rng& rng) const;
   Tensor<T> forward(const Tensor<T>& x) const;  // eval-mode convenience (no dropout)
-  // The 96 features before the dense layers (B, 96).
+  // The 96 (128 with the bowl branch) features before the dense layers.
   Tensor<T> features(const Tensor<T>& x) const;
   int64_t n_classes() const { return n_classes_; }
 

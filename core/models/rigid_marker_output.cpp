@@ -16,7 +16,7 @@ namespace motion {
 namespace {
 
 constexpr int kGroupMarkers = 11;            // markers in the three groups
-constexpr double kNormFloor = 1e-8;          // |a| = sqrt(|a|^2 + floor)
+constexpr double kNormFloor = 1e-12;         // |a| = sqrt(|a|^2 + floor)
 constexpr double kParameterStdFloor = 1e-3;  // metres for centroids, unit-vector components for directions
 
 Eigen::Vector3d marker_of(const float* frame, int m) { return {frame[3 * m], frame[3 * m + 1], frame[3 * m + 2]}; }

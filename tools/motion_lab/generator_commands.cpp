@@ -36,6 +36,18 @@ SynthesisCorpus prepare(const std::vector<Trial>& trials) {
   return corpus;
 }
 
+// A named simulated corpus (default, test) or a seed.
+uint64_t parse_corpus_name_or_seed(const std::string& text, const std::string& option) {
+  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 19) {
+    return std::stoull(text);
+  }
+  try {
+    return sim::named_corpus_seed(text);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(option, std::string(e.what()) + " or a seed");
+  }
+}
+
 bool is_checkpoint_file(const std::string& path) { return path.size() > 5 && path.substr(path.size() - 5) == ".ckpt"; }
 
 json set_json(const MotionSetMetrics& m) {
@@ -44,6 +56,7 @@ json set_json(const MotionSetMetrics& m) {
   o["fid_train"] = number(m.fid_train);
   o["fid_test"] = number(m.fid_test);
   o["accuracy"] = number(m.accuracy);
+  for (const auto& [field, a] : m.field_accuracy) o["accuracy_" + field] = number(a);
   o["diversity"] = number(m.diversity);
   o["multimodality"] = number(m.multimodality);
   o["impossible_rate"] = number(m.plausibility.impossible_rate);
@@ -52,7 +65,51 @@ json set_json(const MotionSetMetrics& m) {
   o["waist_rigid_std_m"] = number(m.plausibility.waist_rigid_std_m);
   o["bowl_hand_distance_m"] = number(m.plausibility.bowl_hand_distance_m);
   o["foot_sliding_mps"] = number(m.plausibility.foot_sliding_mps);
+  const StrictPlausibility& s = m.strict;
+  o["strict"] = {{"impossible_rate", number(s.impossible_rate)},
+                 {"bowl_through_body", number(s.bowl_through_body)},
+                 {"hand_through_torso", number(s.hand_through_torso)},
+                 {"foot_through_floor", number(s.foot_through_floor)},
+                 {"overreach", number(s.overreach)},
+                 {"planted_toe_height_m", number(s.planted_toe_height_m)}};
   return o;
+}
+
+// Population standard deviation of one number over the recognizer runs.
+double spread_of(const std::vector<RecognizerRun>& runs, double RecognizerRun::*field) {
+  double sum = 0, sum_sq = 0;
+  for (const RecognizerRun& r : runs) {
+    sum += r.*field;
+    sum_sq += (r.*field) * (r.*field);
+  }
+  const auto n = static_cast<double>(runs.size());
+  return std::sqrt(std::max(0.0, sum_sq / n - (sum / n) * (sum / n)));
+}
+
+json recognizers_json(const GeneratorEvaluation& r) {
+  json runs = json::array();
+  for (const RecognizerRun& run : r.recognizers) {
+    json o;
+    o["seed"] = run.seed;
+    o["train_accuracy"] = number(run.train_accuracy);
+    o["validation_accuracy"] = number(run.validation_accuracy);
+    o["best_epoch"] = run.best_epoch;
+    o["fid_test"] = number(run.generated_fid_test);
+    o["accuracy"] = number(run.generated_accuracy);
+    for (const auto& [field, a] : run.generated_field_accuracy) o["accuracy_" + field] = number(a);
+    o["real_accuracy"] = number(run.real_accuracy);
+    for (const auto& [field, a] : run.real_field_accuracy) o["real_accuracy_" + field] = number(a);
+    o["fid_matched"] = number(run.fid_matched);
+    o["fid_matched_floor"] = number(run.fid_matched_floor);
+    runs.push_back(o);
+  }
+  json spread;
+  spread["fid_test"] = number(spread_of(r.recognizers, &RecognizerRun::generated_fid_test));
+  spread["accuracy"] = number(spread_of(r.recognizers, &RecognizerRun::generated_accuracy));
+  spread["real_accuracy"] = number(spread_of(r.recognizers, &RecognizerRun::real_accuracy));
+  spread["fid_matched"] = number(spread_of(r.recognizers, &RecognizerRun::fid_matched));
+  spread["fid_matched_floor"] = number(spread_of(r.recognizers, &RecognizerRun::fid_matched_floor));
+  return {{"runs", runs}, {"sd", spread}};
 }
 
 // Provenance keys of the numbers `publish generator` measured (ListModels
@@ -76,20 +133,34 @@ void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
   cmd.add_option("--recognizer-augment", e.recognizer.augment_copies, "augmentation copies for the recognizer")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  cmd.add_option("--recognizer-seeds", e.recognizer_seeds, "recognizers trained (their figures are averaged)")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
 }
 
 // `source`'s corpus, split as `model` was trained (its held-out participants).
+// With an unseen corpus (another simulator seed: new participants), its
+// trials replace the held-out ones as the real comparison set, and the
+// model's held-out participants take no part.
 struct ModelCorpus {
-  SynthesisCorpus corpus;
-  SynthesisSplit split;  // points into corpus: keep the ModelCorpus alive while it is used
+  SynthesisCorpus corpus, unseen;
+  SynthesisSplit split;       // points into corpus (and unseen): keep the ModelCorpus alive while it is used
+  std::string unseen_source;  // empty: the held-out participants are the comparison
 };
-std::unique_ptr<ModelCorpus> corpus_of(const GeneratorModel& model, const CorpusSource& source) {
+std::unique_ptr<ModelCorpus> corpus_of(const GeneratorModel& model, const CorpusSource& source,
+                                       const std::optional<CorpusSource>& unseen = std::nullopt) {
   auto c = std::make_unique<ModelCorpus>();
   c->corpus = prepare(source.load());
   const auto held = model.provenance.find("held_out_participants");
   c->split =
       split_synthesis_corpus(c->corpus, held == model.provenance.end() ? std::vector<std::string>{}
                                                                        : split_commas(held->second, EmptyItems::kSkip));
+  if (unseen) {
+    c->unseen = prepare(unseen->load());
+    c->unseen_source = unseen->describe();
+    c->split.test.clear();
+    for (const SynthesisTrial& t : c->unseen.trials) c->split.test.push_back(&t);
+  }
   return c;
 }
 
@@ -105,6 +176,16 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   bar.finish("recognizer training accuracy " + std::to_string(r.recognizer_train_accuracy));
   json out = set_json(r.generated);
   out["real"] = set_json(r.real);
+  out["fid_matched"] = number(r.fid_matched);
+  out["fid_matched_floor"] = number(r.fid_matched_floor);
+  out["matched_n"] = r.matched_n;
+  const MemorisationStats& mem = r.memorisation;
+  out["memorisation"] = {{"generated_nn_median", number(mem.generated_median)},
+                         {"real_unseen_nn_median", number(mem.real_median)},
+                         {"generated_nn_mean", number(mem.generated_mean)},
+                         {"real_unseen_nn_mean", number(mem.real_mean)},
+                         {"generated_below_real_p5", number(mem.generated_below_real_p5)}};
+  out["recognizers"] = recognizers_json(r);
   out["real_train"] = {{"n", r.train_trials},
                        {"diversity", number(r.real_train_diversity)},
                        {"multimodality", number(r.real_train_multimodality)}};
@@ -114,6 +195,7 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   out["condition"] = model.schema().describe();
   out["data"] = source.describe();
   out["held_out"] = split.held_out;
+  if (!data.unseen_source.empty()) out["unseen"] = data.unseen_source + " (all its participants)";
   out["train_trials"] = r.train_trials;
   out["test_trials"] = r.test_trials;
   out["recognizer_classes"] = r.recognizer_classes;
@@ -402,13 +484,23 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                  "latent truncation of the generated motions: 0 (none) or 0.1-10; default: the model's own")
       ->check(CLI::Number);
   ev->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  auto unseen = std::make_shared<std::string>();
+  ev->add_option("--unseen-corpus", *unseen,
+                 "compare with every participant of this simulated corpus (a name: default, test; or a seed) in "
+                 "place of the model's held-out participants: the final figures on people nobody tuned on");
   ev->add_flag("--json", *as_json, "print one JSON object on one line");
-  ev->callback([source, model_path, e, as_json, threads] {
+  ev->callback([source, model_path, e, as_json, threads, unseen] {
     if (*threads > 0) set_num_threads(*threads);
     const std::string path = resolve_model_path(*model_path);
     const GeneratorModel model = GeneratorModel::load(path);
     check_truncation(e->truncation.value_or(model.default_truncation), "--truncation");
-    const json out = evaluation_json(model, path, *source, *corpus_of(model, *source), *e);
+    std::optional<CorpusSource> unseen_source;
+    if (!unseen->empty()) {
+      unseen_source.emplace(*source);
+      unseen_source->data_dir.clear();
+      unseen_source->simulation.seed = parse_corpus_name_or_seed(*unseen, "--unseen-corpus");
+    }
+    const json out = evaluation_json(model, path, *source, *corpus_of(model, *source, unseen_source), *e);
     std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
   });
 }

@@ -1,0 +1,105 @@
+#include "core/generate/motion_recognizer.h"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "core/autograd/grad_mode.h"
+#include "core/classify/classifier_model.h"
+#include "core/ops/ops.h"
+#include "core/train/classifier_trainer.h"
+
+namespace motion {
+
+namespace {
+
+// The trials of `count` participants chosen with the seed (validation), and the rest.
+void split_by_participants(const std::vector<const SynthesisTrial*>& trials, int count, uint64_t seed,
+                           std::vector<const SynthesisTrial*>& fit, std::vector<const SynthesisTrial*>& validation) {
+  std::vector<std::string> people;
+  for (const SynthesisTrial* t : trials) people.push_back(t->labels.participant);
+  std::sort(people.begin(), people.end());
+  people.erase(std::unique(people.begin(), people.end()), people.end());
+  if (count >= static_cast<int>(people.size())) {
+    throw std::invalid_argument("recognizer: " + std::to_string(count) + " validation participants need at least " +
+                                std::to_string(count + 1) + " participants, the training trials have " +
+                                std::to_string(people.size()));
+  }
+  Rng rng(seed);
+  portable_shuffle(people, rng);
+  const std::set<std::string> held(people.begin(), people.begin() + count);
+  for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? validation : fit).push_back(t);
+}
+
+}  // namespace
+
+MotionRecognizer::MotionRecognizer(ConditionSchema schema, uint64_t seed) : schema_(std::move(schema)) {
+  Rng rng(seed);
+  net_ = std::make_shared<Classifier<float>>(schema_.cell_count(), rng, 0.5f, /*bowl_branch=*/true);
+}
+
+MotionRecognizer MotionRecognizer::train(const std::vector<const SynthesisTrial*>& trials,
+                                         const ConditionSchema& schema, const RecognizerOptions& options,
+                                         const TrainingCallback& progress, std::stop_token stop) {
+  MotionRecognizer r(schema, derive_seed(options.seed, 1));
+  std::vector<const SynthesisTrial*> fit, validation;
+  if (options.validation_participants > 0) {
+    split_by_participants(trials, options.validation_participants, derive_seed(options.seed, 3), fit, validation);
+  } else {
+    fit = trials;
+  }
+  AugmentationOptions augmentation = AugmentationOptions::classification();
+  augmentation.copies = std::max(1, options.augment_copies);
+  const GanTrainingSet set = build_gan_training_set(fit, schema, augmentation, options.seed, r.normalization_);
+  const LabelledSequences data{set.x, set.cells};
+  LabelledSequences held;
+  if (!validation.empty()) {
+    AugmentationOptions none = AugmentationOptions::classification();
+    none.copies = 1;
+    const GanTrainingSet v = build_gan_training_set(validation, schema, none, options.seed, r.normalization_);
+    held = LabelledSequences{v.x, v.cells};
+  }
+  Classifier<float>* net = r.net_.get();
+  const TrainableClassifier trainable{net, [net](const TensorF& x, Rng& rng, bool training) {
+                                        return training ? net->forward(x, rng) : net->forward(x);
+                                      }};
+  ClassifierTrainingOptions training;
+  training.epochs = options.epochs;
+  training.seed = derive_seed(options.seed, 2);
+  training.patience = validation.empty() ? 0 : options.patience;
+  const ClassifierTrainingResult result = train_classifier(trainable, data, held, training, progress, stop);
+  net->set_training(false);
+  r.train_accuracy_ = score_classifier(trainable, data).accuracy;
+  r.validation_accuracy_ =
+      validation.empty() ? std::numeric_limits<double>::quiet_NaN() : score_classifier(trainable, held).accuracy;
+  r.best_epoch_ = validation.empty() ? result.epochs_run : result.best_epoch;
+  return r;
+}
+
+Eigen::MatrixXd MotionRecognizer::features(const std::vector<FeatureMatrix>& motions) const {
+  if (motions.empty()) return Eigen::MatrixXd(0, 24);
+  NoGradGuard no_grad;
+  const TensorF x = normalized_batch(motions, normalization_);
+  const int64_t n = x.shape()[0];
+  Eigen::MatrixXd out;
+  for (int64_t begin = 0; begin < n; begin += 256) {
+    const int64_t b = std::min<int64_t>(256, n - begin);
+    const TensorF h = relu(net_->fc->forward(net_->features(slice(x, 0, begin, b))));
+    const int64_t k = h.shape()[1];
+    if (out.size() == 0) out.resize(n, k);
+    for (int64_t i = 0; i < b; ++i)
+      for (int64_t j = 0; j < k; ++j) out(begin + i, j) = static_cast<double>(h.data()[i * k + j]);
+  }
+  return out;
+}
+
+std::vector<int64_t> MotionRecognizer::predict(const std::vector<FeatureMatrix>& motions) const {
+  if (motions.empty()) return {};
+  NoGradGuard no_grad;
+  const TensorF x = normalized_batch(motions, normalization_);
+  return predicted_classes(net_->forward(x));
+}
+
+}  // namespace motion

@@ -1,0 +1,60 @@
+// The generator evaluation's feature extractor and judge (generator_metrics.h):
+// a recognizer of condition cells trained on real motions.
+//
+// Network: the study's hierarchical classifier (core/models/classifier.h)
+// with its bowl branch (LHND RHND BOWL), so it sees all 16 markers; one class
+// per cell of the schema. Its penultimate activations, relu(dense 24), are the
+// features.
+// Training: on real synthesis-sampled trials, augmented (classification
+// augmentation). With validation_participants > 0 those participants' trials
+// (chosen with the seed among the given trials' participants) are kept out
+// for validation and early stopping (patience epochs without a better
+// validation loss; the best epoch's weights are kept); the given trials are
+// the generator's training participants only, so nothing of the evaluation's
+// unseen participants is looked at.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <stop_token>
+#include <vector>
+
+#include "core/generate/wgan_trainer.h"
+#include "core/models/classifier.h"
+
+namespace motion {
+
+struct RecognizerOptions {
+  int epochs = 60;  // at most
+  int augment_copies = 10;
+  uint64_t seed = 1;
+  int validation_participants = 2;  // 0: train on every trial for `epochs`
+  int patience = 10;
+};
+
+class MotionRecognizer {
+ public:
+  // Trains on real synthesis-sampled trials (their cells of `schema`).
+  // Throws std::invalid_argument when validation needs more participants than there are.
+  static MotionRecognizer train(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
+                                const RecognizerOptions& options, const TrainingCallback& progress = {},
+                                std::stop_token stop = {});
+  const ConditionSchema& schema() const { return schema_; }
+  double train_accuracy() const { return train_accuracy_; }
+  double validation_accuracy() const { return validation_accuracy_; }  // NaN without validation
+  int best_epoch() const { return best_epoch_; }
+  // Features (N, 24) and predicted cells of 32 x 48 motions in metres.
+  Eigen::MatrixXd features(const std::vector<FeatureMatrix>& motions) const;
+  std::vector<int64_t> predict(const std::vector<FeatureMatrix>& motions) const;
+
+ private:
+  MotionRecognizer(ConditionSchema schema, uint64_t seed);
+  ConditionSchema schema_;
+  std::shared_ptr<Classifier<float>> net_;
+  FeatureNormalization normalization_;
+  double train_accuracy_ = 0, validation_accuracy_ = 0;
+  int best_epoch_ = 0;
+};
+
+}  // namespace motion
