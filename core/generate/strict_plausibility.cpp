@@ -124,7 +124,7 @@ void planted_heights(const Trial& t, const Markers& m, double& sum, int64_t& ste
 
 MotionFaults strict_faults(const Trial& t) {
   const Markers m = markers_of(t);
-  const double arm_length = 1.1 * kArmToShoulderWidth * mean_shoulder_width(t, m);
+  const double arm_length = kReachTolerance * kArmToShoulderWidth * mean_shoulder_width(t, m);
   MotionFaults faults;
   for (int64_t f = 0; f < t.frames; ++f) {
     const int substeps = f + 1 < t.frames ? kSubsteps : 1;

@@ -10,7 +10,9 @@
 //                          floor (z = 0, the corpus's frame);
 //   overreach              a hand farther from its shoulder marker than the
 //                          arm is long: kArmToShoulderWidth x the motion's
-//                          mean shoulder width (LSHO-RSHO), plus 10 %.
+//                          mean shoulder width (LSHO-RSHO), plus 20 % (people's
+//                          proportions differ: at 10 % the check flagged 3 % of
+//                          the real motions of the default corpus's held-out people).
 // The torso box (the same as plausibility()'s): base at the hip centre (mean
 // of the 4 waist markers), top at the shoulder centre, half-width half the
 // shoulder width along the shoulder line, half-depth half the distance
@@ -35,6 +37,7 @@ inline constexpr int kSubsteps = 4;
 inline constexpr double kBowlBallRadius = 0.03;
 inline constexpr double kFloorTolerance = 0.01;
 inline constexpr double kArmToShoulderWidth = 1.62;
+inline constexpr double kReachTolerance = 1.2;
 
 struct StrictPlausibility {
   int64_t motions = 0;

@@ -78,11 +78,11 @@ TEST(StrictPlausibilityTest, AToeUnderTheFloorIsCaughtBeyondTheTolerance) {
 }
 
 TEST(StrictPlausibilityTest, AHandFartherThanAnArmIsCaught) {
-  // Arm length: 1.1 x 1.62 x 0.4 m = 0.71 m.
+  // Arm length: 1.2 x 1.62 x 0.4 m = 0.78 m.
   Trial t = standing(2);
-  place(t, 1, kLhnd, -0.2, 0.68, 1.4);
+  place(t, 1, kLhnd, -0.2, 0.76, 1.4);
   EXPECT_FALSE(strict_faults(t).overreach);
-  place(t, 1, kLhnd, -0.2, 0.75, 1.4);
+  place(t, 1, kLhnd, -0.2, 0.8, 1.4);
   EXPECT_TRUE(strict_faults(t).overreach);
   const StrictPlausibility s = strict_plausibility({t, standing(2)});
   EXPECT_DOUBLE_EQ(s.overreach, 0.5);

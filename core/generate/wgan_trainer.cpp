@@ -199,11 +199,14 @@ struct EvalModeOnExit {
   }
 };
 
-}  // namespace
+// The loss terms train_gan uses, checked once.
+struct GanSettings {
+  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false;
+  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, lambda = 0;
+};
 
-GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
-                            const TrainingCallback& progress, std::stop_token stop,
-                            const std::function<void(const TrainingProgress&, const GanOptimizerState&)>& on_epoch) {
+GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet& data,
+                              const GanTrainingOptions& options) {
   const int64_t n = data.size();
   const int64_t c = model.schema().dim();
   if (n == 0 || !data.x.defined() || data.x.shape().size() != 3 || data.x.shape()[0] != n) {
@@ -216,35 +219,203 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
   if (options.batch_size < 1 || options.n_critic < 1 || options.epochs < 0) {
     throw std::invalid_argument("train_gan: batch size and n_critic must be >= 1");
   }
+  GanSettings s;
   if (!(options.mismatch_weight >= 0 && options.mismatch_weight < 1)) {
     throw std::invalid_argument("train_gan: mismatch_weight must be in [0, 1)");
   }
-  const bool mismatch = options.mismatch_weight > 0;
-  if (mismatch) {
+  s.mismatch = options.mismatch_weight > 0;
+  if (s.mismatch) {
     if (c == 0) throw std::invalid_argument("train_gan: mismatch_weight needs a conditional model");
     const std::set<int64_t> distinct(data.cells.begin(), data.cells.end());
     if (distinct.size() < 2) throw std::invalid_argument("train_gan: mismatch_weight needs at least two label cells");
   }
-  const float w_mismatch = static_cast<float>(options.mismatch_weight);
-  const bool dcgan = model.variant() == GanVariant::kDcgan;
-  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && dcgan)) {
+  s.w_mismatch = static_cast<float>(options.mismatch_weight);
+  s.dcgan = model.variant() == GanVariant::kDcgan;
+  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && s.dcgan)) {
     throw std::invalid_argument("train_gan: mismatch_margin must be >= 0 (and is for the WGAN-GP variants)");
   }
-  const float margin = static_cast<float>(options.mismatch_margin);
+  s.margin = static_cast<float>(options.mismatch_margin);
   if (!(options.aux_classifier_weight >= 0) || !std::isfinite(options.aux_classifier_weight)) {
     throw std::invalid_argument("train_gan: aux_classifier_weight must be a finite number >= 0");
   }
-  const bool auxiliary = options.aux_classifier_weight > 0;
-  if (auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
-  const float w_aux = static_cast<float>(options.aux_classifier_weight);
+  s.auxiliary = options.aux_classifier_weight > 0;
+  if (s.auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
+  s.w_aux = static_cast<float>(options.aux_classifier_weight);
   if (!(options.foot_contact_weight >= 0) || !std::isfinite(options.foot_contact_weight)) {
     throw std::invalid_argument("train_gan: foot_contact_weight must be a finite number >= 0");
   }
-  const bool foot_contact = options.foot_contact_weight > 0;
-  if (foot_contact && model.normalization.features() != kFeatureCount) {
+  s.foot_contact = options.foot_contact_weight > 0;
+  if (s.foot_contact && model.normalization.features() != kFeatureCount) {
     throw std::invalid_argument("train_gan: foot_contact_weight needs the model's normalisation");
   }
-  const float w_foot = static_cast<float>(options.foot_contact_weight);
+  s.w_foot = static_cast<float>(options.foot_contact_weight);
+  s.lambda = static_cast<float>(options.gp_lambda);
+  return s;
+}
+
+// The networks, optimizers and data of one training run.
+struct GanRun {
+  const GeneratorModel& model;
+  const GanTrainingSet& data;
+  const GanSettings& settings;
+  Generator<float>& g;
+  Critic<float>& d;
+  Adam<float>& g_opt;
+  Adam<float>& d_opt;
+  std::optional<Critic<float>>& aux;
+  std::optional<Adam<float>>& aux_opt;
+  Rng& rng;
+  int64_t batch = 0;
+};
+
+// Sums over one epoch's steps, for its progress report.
+struct EpochSums {
+  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0;
+  int64_t critic_steps = 0, generator_steps = 0;
+};
+
+// The critic loss of the variant on one batch's passes (scores: real, fake, mismatched real).
+TensorF critic_loss(const GanSettings& s, const CriticPassResults<float>& passes, float real_label) {
+  const TensorF& d_real = passes.scores[0];
+  const TensorF& d_fake = passes.scores[1];
+  if (s.dcgan) {
+    TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
+    if (s.mismatch) {
+      const TensorF& d_mismatch = passes.scores[2];
+      fake_term = add(mul_scalar(fake_term, 1 - s.w_mismatch),
+                      mul_scalar(bce_with_logits(d_mismatch, TensorF::zeros(d_mismatch.shape())), s.w_mismatch));
+    }
+    return add(bce_with_logits(d_real, TensorF::full(d_real.shape(), real_label)), fake_term);
+  }
+  TensorF fake_term = mean(d_fake);
+  if (s.mismatch && s.margin > 0) {
+    // Hinge: push D(real, y) above D(real, y') by the margin, no further.
+    const TensorF short_of_margin = relu(add_scalar(sub(passes.scores[2], d_real), s.margin));
+    fake_term = add(fake_term, mul_scalar(mean(short_of_margin), s.w_mismatch));
+  } else if (s.mismatch) {
+    fake_term = add(mul_scalar(fake_term, 1 - s.w_mismatch), mul_scalar(mean(passes.scores[2]), s.w_mismatch));
+  }
+  return add(sub(fake_term, mean(d_real)), mul_scalar(passes.penalty, s.lambda));
+}
+
+// One critic step on the batch `rows` (and the auxiliary classifier's, when on).
+void critic_step(GanRun& run, const std::vector<int64_t>& rows, float real_label, EpochSums& sums) {
+  const GanSettings& s = run.settings;
+  const int64_t c = run.model.schema().dim();
+  const TensorF real = rows_of(run.data.x, rows);
+  const TensorF y = c > 0 ? rows_of(run.data.y, rows) : TensorF();
+  TensorF fake;
+  {
+    NoGradGuard no_grad;
+    fake = run.g.forward(normal_tensor({run.batch, run.model.z_dim()}, run.rng), y);
+  }
+  std::vector<CriticPassInput<float>> inputs{{real, y}, {fake, y}};
+  if (s.mismatch) inputs.push_back({real, rows_of(run.data.y, wrong_rows_for(run.data, rows, run.rng))});
+  PenaltyInputs<float> penalty;
+  if (!s.dcgan) {
+    TensorF eps = TensorF::empty({run.batch, 1, 1});
+    for (int64_t i = 0; i < run.batch; ++i) eps.data()[i] = static_cast<float>(uniform01(run.rng));
+    penalty = {real, fake, y, eps};
+  }
+  const CriticPassResults<float> passes = run_critic_passes(run.d, inputs, penalty);
+  const TensorF loss = critic_loss(s, passes, real_label);
+  run.d_opt.zero_grad();
+  backward(loss);
+  run.d_opt.step();
+  ++sums.critic_steps;
+  sums.loss += static_cast<double>(loss.item());
+  const double real_score = static_cast<double>(mean(passes.scores[0]).item());
+  sums.w += real_score - static_cast<double>(mean(passes.scores[1]).item());
+  if (passes.penalty.defined()) sums.gp += static_cast<double>(passes.penalty.item());
+  if (s.mismatch) sums.mismatch += real_score - static_cast<double>(mean(passes.scores[2]).item());
+  if (s.auxiliary) {
+    const TensorF aux_loss = cross_entropy(run.aux->forward(real, TensorF()), cells_of(run.data, rows));
+    run.aux_opt->zero_grad();
+    backward(aux_loss);
+    run.aux_opt->step();
+    sums.aux_real += static_cast<double>(aux_loss.item());
+  }
+}
+
+// One generator step: the adversarial loss of the variant, plus the auxiliary
+// and foot-contact terms when on.
+void generator_step(GanRun& run, EpochSums& sums) {
+  const GanSettings& s = run.settings;
+  const int64_t c = run.model.schema().dim();
+  TensorF gy;
+  std::vector<int64_t> label_rows;
+  if (c > 0) {
+    for (int64_t i = 0; i < run.batch; ++i) {
+      label_rows.push_back(static_cast<int64_t>(uniform_index(run.rng, run.data.size())));
+    }
+    gy = rows_of(run.data.y, label_rows);
+  }
+  const TensorF generated = run.g.forward(normal_tensor({run.batch, run.model.z_dim()}, run.rng), gy);
+  const TensorF score = run.d.forward(generated, gy);
+  TensorF g_loss = s.dcgan ? bce_with_logits(score, TensorF::ones(score.shape())) : neg(mean(score));
+  if (s.auxiliary) {
+    const std::vector<int64_t> asked = cells_of(run.data, label_rows);
+    const TensorF logits = run.aux->forward(generated, TensorF());
+    g_loss = add(g_loss, mul_scalar(cross_entropy(logits, asked), s.w_aux));
+    sums.aux_fake += accuracy_against(logits, asked);
+  }
+  if (s.foot_contact) {
+    const TensorF sliding = foot_contact_loss(generated, run.model.normalization);
+    g_loss = add(g_loss, mul_scalar(sliding, s.w_foot));
+    sums.foot += static_cast<double>(sliding.item());
+  }
+  run.g_opt.zero_grad();
+  backward_into(g_loss, run.g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
+  run.g_opt.step();
+  ++sums.generator_steps;
+  sums.g += static_cast<double>(g_loss.item());
+}
+
+// The epoch's means as train_gan reports them.
+TrainingProgress epoch_progress(int epoch, const GanTrainingOptions& options, const GanSettings& s,
+                                const EpochSums& sums, const GanTrainingResult& result, double elapsed_s,
+                                double epoch_start_s) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  TrainingProgress p;
+  p.epoch = epoch;
+  p.epochs = options.epochs;
+  p.step = result.generator_steps;
+  p.elapsed_s = elapsed_s;
+  p.eta_s = estimate_remaining_s(p.elapsed_s, epoch, options.epochs);
+  const auto k = static_cast<double>(sums.critic_steps);
+  const auto g = static_cast<double>(sums.generator_steps);
+  p.metrics["critic_loss"] = sums.loss / k;
+  p.metrics["wasserstein"] = sums.w / k;
+  p.metrics["gradient_penalty"] = sums.gp / k;
+  p.metrics["mismatch_gap"] = sums.mismatch / k;
+  p.metrics["aux_loss_real"] = sums.aux_real / k;
+  p.metrics["aux_accuracy_fake"] = !s.auxiliary ? 0.0 : g > 0 ? sums.aux_fake / g : kNaN;
+  p.metrics["foot_contact_loss"] = g > 0 ? sums.foot / g : kNaN;
+  p.metrics["generator_loss"] = g > 0 ? sums.g / g : kNaN;
+  p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
+  p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start_s) / k;
+  return p;
+}
+
+// The auxiliary classifier: the critic's shape, no condition input, one logit per cell.
+void make_auxiliary(const GeneratorModel& model, const GanTrainingOptions& options, const AdamOptions& adam,
+                    std::optional<Critic<float>>& aux, std::optional<Adam<float>>& aux_opt) {
+  CriticConfig config = model.critic().config();
+  config.cond_dim = 0;
+  config.batch_norm = false;
+  config.outputs = model.schema().cell_count();
+  Rng aux_init(options.seed ^ 0x61757863u);  // "auxc": its own stream, the GAN's draws are unchanged
+  aux.emplace(config, aux_init);
+  aux->set_training(true);
+  aux_opt.emplace(aux->parameters(), adam);
+}
+
+}  // namespace
+
+GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
+                            const TrainingCallback& progress, std::stop_token stop,
+                            const std::function<void(const TrainingProgress&, const GanOptimizerState&)>& on_epoch) {
+  const GanSettings settings = check_gan_options(model, data, options);
   keep_freed_memory_in_the_heap();
   Generator<float>& g = model.generator();
   Critic<float>& d = model.critic();
@@ -258,157 +429,41 @@ GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, c
     restore_adam_state(options.initial_optimizer.generator, g, g_opt);
     restore_adam_state(options.initial_optimizer.critic, d, d_opt);
   }
-  const float lambda = static_cast<float>(options.gp_lambda);
-
   Rng rng(options.seed);
-  // The auxiliary classifier: the critic's shape, no condition input, one logit per cell.
   std::optional<Critic<float>> aux;
   std::optional<Adam<float>> aux_opt;
-  if (auxiliary) {
-    CriticConfig config = d.config();
-    config.cond_dim = 0;
-    config.batch_norm = false;
-    config.outputs = model.schema().cell_count();
-    Rng aux_init(options.seed ^ 0x61757863u);  // "auxc": its own stream, the GAN's draws are unchanged
-    aux.emplace(config, aux_init);
-    aux->set_training(true);
-    aux_opt.emplace(aux->parameters(), adam);
-  }
-  const int64_t batch = std::min(options.batch_size, n);
-  const int64_t batches_per_epoch = std::max<int64_t>(1, n / batch);
+  if (settings.auxiliary) make_auxiliary(model, options, adam, aux, aux_opt);
+  const int64_t n = data.size();
+  GanRun run{model, data, settings, g, d, g_opt, d_opt, aux, aux_opt, rng, std::min(options.batch_size, n)};
+  const int64_t batches_per_epoch = std::max<int64_t>(1, n / run.batch);
   std::vector<int64_t> order(static_cast<std::size_t>(n));
   for (int64_t i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
 
   GanTrainingResult result;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  const int64_t zd = model.z_dim();
   int since_generator = 0;
   for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
     portable_shuffle(order, rng);
-    double sum_loss = 0, sum_w = 0, sum_gp = 0, sum_g = 0, sum_mismatch = 0, sum_aux_real = 0, sum_aux_fake = 0,
-           sum_foot = 0;
-    int64_t critic_steps = 0, generator_steps = 0;
+    EpochSums sums;
     const double epoch_start = elapsed();
     for (int64_t b = 0; b < batches_per_epoch; ++b) {
       if (stop.stop_requested() || (options.max_critic_steps > 0 && result.critic_steps >= options.max_critic_steps)) {
         result.stopped = true;
         break;
       }
-      const std::vector<int64_t> rows(order.begin() + b * batch, order.begin() + (b + 1) * batch);
-      const TensorF real = rows_of(data.x, rows);
-      const TensorF y = c > 0 ? rows_of(data.y, rows) : TensorF();
-      // ---- critic step
-      TensorF fake;
-      {
-        NoGradGuard no_grad;
-        fake = g.forward(normal_tensor({batch, zd}, rng), y);
-      }
-      std::vector<CriticPassInput<float>> inputs{{real, y}, {fake, y}};
-      if (mismatch) inputs.push_back({real, rows_of(data.y, wrong_rows_for(data, rows, rng))});
-      PenaltyInputs<float> penalty;
-      if (!dcgan) {
-        TensorF eps = TensorF::empty({batch, 1, 1});
-        for (int64_t i = 0; i < batch; ++i) eps.data()[i] = static_cast<float>(uniform01(rng));
-        penalty = {real, fake, y, eps};
-      }
-      CriticPassResults<float> passes = run_critic_passes(d, inputs, penalty);
-      const TensorF d_real = passes.scores[0];
-      const TensorF d_fake = passes.scores[1];
-      const TensorF d_mismatch = mismatch ? passes.scores[2] : TensorF();
-      TensorF loss;
-      const TensorF gp = passes.penalty;
-      if (dcgan) {
-        TensorF fake_term = bce_with_logits(d_fake, TensorF::zeros(d_fake.shape()));
-        if (mismatch) {
-          fake_term = add(mul_scalar(fake_term, 1 - w_mismatch),
-                          mul_scalar(bce_with_logits(d_mismatch, TensorF::zeros(d_mismatch.shape())), w_mismatch));
-        }
-        loss = add(bce_with_logits(d_real, TensorF::full(d_real.shape(), static_cast<float>(options.real_label))),
-                   fake_term);
-      } else {
-        TensorF fake_term = mean(d_fake);
-        if (mismatch && margin > 0) {
-          // Hinge: push D(real, y) above D(real, y') by the margin, no further.
-          const TensorF short_of_margin = relu(add_scalar(sub(d_mismatch, d_real), margin));
-          fake_term = add(fake_term, mul_scalar(mean(short_of_margin), w_mismatch));
-        } else if (mismatch) {
-          fake_term = add(mul_scalar(fake_term, 1 - w_mismatch), mul_scalar(mean(d_mismatch), w_mismatch));
-        }
-        loss = add(sub(fake_term, mean(d_real)), mul_scalar(gp, lambda));
-      }
-      d_opt.zero_grad();
-      backward(loss);
-      d_opt.step();
-      ++critic_steps;
+      const std::vector<int64_t> rows(order.begin() + b * run.batch, order.begin() + (b + 1) * run.batch);
+      critic_step(run, rows, static_cast<float>(options.real_label), sums);
       ++result.critic_steps;
-      sum_loss += static_cast<double>(loss.item());
-      sum_w += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_fake).item());
-      if (gp.defined()) sum_gp += static_cast<double>(gp.item());
-      if (mismatch) {
-        sum_mismatch += static_cast<double>(mean(d_real).item()) - static_cast<double>(mean(d_mismatch).item());
-      }
-      if (auxiliary) {
-        const TensorF aux_loss = cross_entropy(aux->forward(real, TensorF()), cells_of(data, rows));
-        aux_opt->zero_grad();
-        backward(aux_loss);
-        aux_opt->step();
-        sum_aux_real += static_cast<double>(aux_loss.item());
-      }
-      // ---- generator step every n_critic critic steps
       if (++since_generator < options.n_critic) continue;
       since_generator = 0;
-      TensorF gy;
-      std::vector<int64_t> label_rows;
-      if (c > 0) {
-        for (int64_t i = 0; i < batch; ++i) label_rows.push_back(static_cast<int64_t>(uniform_index(rng, n)));
-        gy = rows_of(data.y, label_rows);
-      }
-      const TensorF generated = g.forward(normal_tensor({batch, zd}, rng), gy);
-      const TensorF score = d.forward(generated, gy);
-      TensorF g_loss = dcgan ? bce_with_logits(score, TensorF::ones(score.shape())) : neg(mean(score));
-      if (auxiliary) {
-        const std::vector<int64_t> asked = cells_of(data, label_rows);
-        const TensorF logits = aux->forward(generated, TensorF());
-        g_loss = add(g_loss, mul_scalar(cross_entropy(logits, asked), w_aux));
-        sum_aux_fake += accuracy_against(logits, asked);
-      }
-      if (foot_contact) {
-        const TensorF sliding = foot_contact_loss(generated, model.normalization);
-        g_loss = add(g_loss, mul_scalar(sliding, w_foot));
-        sum_foot += static_cast<double>(sliding.item());
-      }
-      g_opt.zero_grad();
-      backward_into(g_loss, g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
-      g_opt.step();
-      ++generator_steps;
+      generator_step(run, sums);
       ++result.generator_steps;
-      sum_g += static_cast<double>(g_loss.item());
     }
-    if (critic_steps == 0) break;
-    if (result.stopped && critic_steps < batches_per_epoch) break;  // a partial epoch is not reported
+    if (sums.critic_steps == 0) break;
+    if (result.stopped && sums.critic_steps < batches_per_epoch) break;  // a partial epoch is not reported
     result.epochs_run = epoch;
-    TrainingProgress p;
-    p.epoch = epoch;
-    p.epochs = options.epochs;
-    p.step = result.generator_steps;
-    p.elapsed_s = elapsed();
-    p.eta_s = estimate_remaining_s(p.elapsed_s, epoch, options.epochs);
-    const auto k = static_cast<double>(critic_steps);
-    p.metrics["critic_loss"] = sum_loss / k;
-    p.metrics["wasserstein"] = sum_w / k;
-    p.metrics["gradient_penalty"] = sum_gp / k;
-    p.metrics["mismatch_gap"] = sum_mismatch / k;
-    p.metrics["aux_loss_real"] = sum_aux_real / k;
-    p.metrics["aux_accuracy_fake"] = !auxiliary            ? 0.0
-                                     : generator_steps > 0 ? sum_aux_fake / static_cast<double>(generator_steps)
-                                                           : std::numeric_limits<double>::quiet_NaN();
-    p.metrics["foot_contact_loss"] = generator_steps > 0 ? sum_foot / static_cast<double>(generator_steps)
-                                                         : std::numeric_limits<double>::quiet_NaN();
-    p.metrics["generator_loss"] =
-        generator_steps > 0 ? sum_g / static_cast<double>(generator_steps) : std::numeric_limits<double>::quiet_NaN();
-    p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
-    p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start) / k;
+    const TrainingProgress p = epoch_progress(epoch, options, settings, sums, result, elapsed(), epoch_start);
     result.history.push_back(p);
     if (progress) progress(p);
     if (on_epoch) {
