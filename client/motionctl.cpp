@@ -8,7 +8,12 @@
 //                          positions (frame-major x,y,z in metres, as the wire), duration_s, labels,
 //                          seed, index, model, version}
 //     train                streaming classifier training with a live progress bar (Ctrl-C cancels)
-//     models | reload      the served models; rescan the model root
+//     models | reload      the served models (policy, labels, serving versions); rescan the model root
+//     models set-label MODEL LABEL VERSION   point a label at a version (VERSION 0 removes it)
+//     models set-policy MODEL POLICY         latest, latest:N, specific:V[,V...] or default
+//     models rollback MODEL [--to V] [--label L]   move the label (default: "stable" when the model
+//                          has it) or else the policy back to V (default: the newest older version
+//                          that loads); durable, needs the token
 //     health               the standard gRPC health check
 //     bench                N concurrent workers for a duration (closed loop, or open loop at --rate
 //                          calls/s) on classify, generate or health: throughput, p50/p90/p99
@@ -221,6 +226,110 @@ motion::Trial to_trial(const v1::Sequence& s) {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
+void print_model_line(const v1::ModelInfo& m);
+
+// Sends one UpdateModelVersions call and prints the model after it.
+int update_versions(Common& common, const v1::UpdateModelVersionsRequest& request) {
+  auto stub = v1::MotionService::NewStub(common.channel());
+  grpc::ClientContext ctx;
+  common.prepare(ctx);
+  v1::UpdateModelVersionsResponse response;
+  const grpc::Status s = stub->UpdateModelVersions(&ctx, request, &response);
+  if (!s.ok()) return report(s);
+  print_model_line(response.model());
+  return kOk;
+}
+
+// The newest version on disk older than `than` that did not fail to load, or 0.
+int64_t previous_version(const v1::ModelInfo& m, int64_t than) {
+  int64_t best = 0;
+  for (int64_t v : m.versions())
+    if (v < than && v > best && !m.failed_versions().count(v)) best = v;
+  return best;
+}
+
+// rollback: the label (given, or "stable" when the model has it) moves to the
+// target, else the policy becomes specific:target.
+int rollback(Common& common, const std::string& model, int64_t to, std::string label) {
+  auto stub = v1::MotionService::NewStub(common.channel());
+  grpc::ClientContext ctx;
+  common.prepare(ctx);
+  v1::ListModelsResponse models;
+  const grpc::Status s = stub->ListModels(&ctx, v1::ListModelsRequest{}, &models);
+  if (!s.ok()) return report(s);
+  const auto it = std::find_if(models.models().begin(), models.models().end(),
+                               [&](const v1::ModelInfo& m) { return m.name() == model; });
+  if (it == models.models().end()) {
+    std::cerr << "motionctl: no model named '" << model << "'\n";
+    return kNotFound;
+  }
+  if (label.empty() && it->version_labels().count("stable")) label = "stable";
+  const int64_t from = label.empty()                       ? it->version()
+                       : it->version_labels().count(label) ? it->version_labels().at(label)
+                                                           : it->version();
+  if (to == 0) to = previous_version(*it, from);
+  if (to == 0) {
+    std::cerr << "motionctl: " << model << " has no version older than " << from << " to roll back to\n";
+    return kFailedPrecondition;
+  }
+  v1::UpdateModelVersionsRequest request;
+  request.set_model(model);
+  if (label.empty()) {
+    request.set_policy("specific:" + std::to_string(to));
+  } else {
+    (*request.mutable_set_labels())[label] = to;
+  }
+  std::cerr << model << ": " << (label.empty() ? "policy" : "label " + label) << " from version " << from << " back to "
+            << to << "\n";
+  return update_versions(common, request);
+}
+
+void add_version_commands(CLI::App& models, Common& common, int& result) {
+  auto model = std::make_shared<std::string>();
+  auto label = std::make_shared<std::string>();
+  auto policy = std::make_shared<std::string>();
+  auto version = std::make_shared<int64_t>(0);
+  auto* set_label = models.add_subcommand("set-label", "point a label at a version, durably (needs the token)");
+  set_label->add_option("model", *model, "model name")->required();
+  set_label->add_option("label", *label, "label, e.g. stable or canary")->required();
+  set_label->add_option("version", *version, "version (0 removes the label)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  set_label->callback([&common, &result, model, label, version] {
+    v1::UpdateModelVersionsRequest request;
+    request.set_model(*model);
+    (*request.mutable_set_labels())[*label] = *version;
+    result = update_versions(common, request);
+  });
+  auto* set_policy = models.add_subcommand("set-policy", "set a model's version policy, durably (needs the token)");
+  set_policy->add_option("model", *model, "model name")->required();
+  set_policy->add_option("policy", *policy, "latest, latest:N, specific:V[,V...] or default")->required();
+  set_policy->callback([&common, &result, model, policy] {
+    v1::UpdateModelVersionsRequest request;
+    request.set_model(*model);
+    request.set_policy(*policy);
+    result = update_versions(common, request);
+  });
+  auto* back = models.add_subcommand("rollback", "serve an older version again, durably (needs the token)");
+  back->add_option("model", *model, "model name")->required();
+  back->add_option("--to", *version, "the version (default: the newest older one that loads)")
+      ->check(CLI::PositiveNumber);
+  back->add_option("--label", *label, "the label to move (default: stable when the model has it, else the policy)");
+  back->callback([&common, &result, model, label, version] { result = rollback(common, *model, *version, *label); });
+}
+
+// One line per model: name, kind, default version, task, state, policy, serving versions, labels.
+void print_model_line(const v1::ModelInfo& m) {
+  std::string serving, labels;
+  for (int64_t v : m.serving_versions()) serving += (serving.empty() ? "" : ",") + std::to_string(v);
+  std::vector<std::pair<std::string, int64_t>> sorted(m.version_labels().begin(), m.version_labels().end());
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& [k, v] : sorted) labels += (labels.empty() ? " " : ",") + k + "=" + std::to_string(v);
+  std::printf("%-22s %-10s v%-4lld %-9s %s policy %s serving [%s]%s%s%s\n", m.name().c_str(), m.kind().c_str(),
+              static_cast<long long>(m.version()), m.task().c_str(),
+              m.state() == v1::MODEL_STATE_AVAILABLE ? "available" : "failed", m.policy().c_str(), serving.c_str(),
+              labels.c_str(), m.error().empty() ? "" : ": ", m.error().c_str());
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -246,12 +355,26 @@ int main(int argc, char** argv) {
   classify->add_option("files", files, "trial files")->required();
   classify->add_option("--task", tasks, "weight, balance, strategy (default: all served)");
   classify->add_flag("--json", as_json, "one JSON object per file");
+  int64_t model_version = 0;
+  std::string version_label;
+  const auto add_version_options = [&](CLI::App* cmd) {
+    auto* number =
+        cmd->add_option("--model-version", model_version, "answer with this model version")->check(CLI::PositiveNumber);
+    cmd->add_option("--model-label", version_label, "answer with the version carrying this label (e.g. canary)")
+        ->excludes(number);
+  };
+  const auto set_version = [&](v1::ModelVersion* v) {
+    if (model_version > 0) v->set_number(model_version);
+    if (!version_label.empty()) v->set_label(version_label);
+  };
+  add_version_options(classify);
   classify->callback([&] {
     // One request per file, so one unusable trial (e.g. without C7) does not
     // hide the answers for the others; the exit code is that of the last failure.
     auto stub = v1::MotionService::NewStub(common.channel());
     for (const auto& f : files) {
       v1::ClassifyRequest request;
+      set_version(request.mutable_version());
       try {
         *request.add_sequences() = to_sequence(motion::read_trial_file(f));
       } catch (const std::exception& e) {
@@ -309,6 +432,7 @@ int main(int argc, char** argv) {
   generate->add_option("--truncation", truncation,
                        "latent truncation: 0 (none) or 0.1-10; smaller is more typical, less varied (default: the "
                        "model's, see `models --json`)");
+  add_version_options(generate);
   generate->add_option("--bowl-x", bowl_x, "placement: lab x (m) of the bowl's first sample");
   generate->add_option("--bowl-y", bowl_y, "placement: lab y (m) of the bowl's first sample");
   generate->add_option("--facing", facing, "placement: rotation about z of the carry direction (rad)");
@@ -330,6 +454,7 @@ int main(int argc, char** argv) {
     request.set_count(count);
     request.set_output_frame_rate_hz(rate);
     request.set_model(gen_model);
+    set_version(request.mutable_version());
     if (truncation) request.set_truncation(*truncation);
     if (bowl_x || bowl_y || facing) {
       request.mutable_placement()->set_bowl_start_x_m(bowl_x.value_or(0));
@@ -406,7 +531,10 @@ int main(int argc, char** argv) {
   train->add_option("--split", split, "study or participants");
   train->add_option("--held-out", held_out, "participants held out (--split participants)");
   train->add_option("--architecture", architecture, "hierarchical or lstm");
-  train->add_flag("--publish", publish, "publish the result as the model's next version");
+  train->add_flag("--publish", publish,
+                  "publish the result as the model's next version (it serves only when it passes the promotion gate)");
+  bool force = false;
+  train->add_flag("--force", force, "with --publish: serve the new version even when the promotion gate refuses");
   train->callback([&] {
     v1::TrainRequest request;
     request.set_target(target);
@@ -428,6 +556,7 @@ int main(int argc, char** argv) {
     h->set_held_out_participants(held_out);
     h->set_architecture(architecture);
     request.set_publish(publish);
+    request.set_force(force);
     auto stub = v1::MotionService::NewStub(common.channel());
     grpc::ClientContext ctx;
     const bool deadline_given = app.get_option("--deadline")->count() > 0;
@@ -470,6 +599,19 @@ int main(int argc, char** argv) {
         std::cerr << (tty ? "\n" : "");
         json j = {{"model", f.model_name()}, {"published", f.published()}, {"version", f.version()}};
         for (const auto& [k, v] : f.metrics()) j["metrics"][k] = v;
+        if (f.has_gate()) {
+          const auto& g = f.gate();
+          j["serving"] = g.passed();
+          j["gate"] = {{"passed", g.passed()},
+                       {"forced", g.forced()},
+                       {"reason", g.reason()},
+                       {"serving_version", g.serving_version()},
+                       {"candidate_accuracy", g.candidate_accuracy()},
+                       {"serving_accuracy", g.serving_accuracy()},
+                       {"tolerance", g.tolerance()},
+                       {"reference", g.reference()}};
+          std::cerr << "promotion gate: " << g.reason() << "\n";
+        }
         std::cout << j.dump() << "\n";
       } else if (event.has_failed()) {
         std::cerr << (tty ? "\n" : "") << "training failed: " << event.failed().reason() << "\n";
@@ -490,6 +632,7 @@ int main(int argc, char** argv) {
   auto* models = app.add_subcommand("models", "list the served models");
   models->add_flag("--json", as_json, "as JSON");
   models->callback([&] {
+    if (!models->get_subcommands().empty()) return;  // set-label, set-policy, rollback
     auto stub = v1::MotionService::NewStub(common.channel());
     grpc::ClientContext ctx;
     common.prepare(ctx);
@@ -509,15 +652,20 @@ int main(int argc, char** argv) {
         for (const auto& [k, v] : m.metrics()) j["metrics"][k] = v;
         for (const auto& l : m.labels())
           j["labels"][l.name()] = std::vector<std::string>(l.values().begin(), l.values().end());
+        j["policy"] = m.policy();
+        j["policy_from_file"] = m.policy_from_file();
+        j["version_labels"] = json::object();
+        for (const auto& [k, v] : m.version_labels()) j["version_labels"][k] = v;
+        j["serving_versions"] = std::vector<int64_t>(m.serving_versions().begin(), m.serving_versions().end());
+        j["unserved_versions"] = std::vector<int64_t>(m.unserved_versions().begin(), m.unserved_versions().end());
+        for (const auto& [k, v] : m.failed_versions()) j["failed_versions"][std::to_string(k)] = v;
         std::cout << j.dump() << "\n";
         continue;
       }
-      std::printf("%-22s %-10s v%-4lld %-9s %s%s%s\n", m.name().c_str(), m.kind().c_str(),
-                  static_cast<long long>(m.version()), m.task().c_str(),
-                  m.state() == v1::MODEL_STATE_AVAILABLE ? "available" : "failed", m.error().empty() ? "" : ": ",
-                  m.error().c_str());
+      print_model_line(m);
     }
   });
+  add_version_commands(*models, common, result);
   auto* reload = app.add_subcommand("reload", "rescan the server's model root (needs the token)");
   reload->callback([&] {
     auto stub = v1::MotionService::NewStub(common.channel());

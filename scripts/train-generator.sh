@@ -13,7 +13,10 @@
 #       term, and evaluated (motion-lab publish generator).
 # Each training stage takes about 13-28 minutes on 2 cores (v4's 45 under
 # load); then the served version is evaluated (--json to stdout).
-# Ctrl-C stops a stage cleanly and publishes what it has trained.
+# Each version goes into a folder that already has versions, so it is stored
+# as a candidate (versions.json) until labelled or served by policy
+# (docs/operations.md). Ctrl-C stops a stage cleanly; its weights stay in
+# models/generator-cond/interrupted.ckpt (published only with --publish-interrupted).
 #   scripts/train-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

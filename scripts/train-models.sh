@@ -3,7 +3,7 @@
 # on the default simulated corpus with the study's settings: full augmentation
 # (x10), at most 400 epochs (stopping 100 epochs after the best validation
 # epoch), Adam 1e-3, batch 64, dropout 0.5, best validation epoch kept. Each run publishes the next version of its model folder, with the
-# training log beside the checkpoint.
+# training log beside the checkpoint, through the promotion gate (models/README.md).
 #   scripts/train-models.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

@@ -10,7 +10,7 @@ target_link_libraries(motion_server PUBLIC motion_core motion_proto gRPC::grpc++
 add_executable(motiond main.cpp)
 target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11)
 
-motion_add_test(motion_server_tests server_test.cpp json_log_format_test.cpp request_queue_test.cpp)
+motion_add_test(motion_server_tests server_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp)
 if(TARGET motion_server_tests)
   target_link_libraries(motion_server_tests PRIVATE motion_server)
 endif()

@@ -58,6 +58,17 @@ int main(int argc, char** argv) {
   app.add_option("--model-root", options.service.model_root, "model repository: <root>/<model>/<version>/model.ckpt")
       ->envname("MOTIOND_MODEL_ROOT")
       ->required();
+  std::string version_policy = "latest";
+  app.add_option("--version-policy", version_policy,
+                 "versions that serve for model folders without a policy in their versions.json: latest, latest:N "
+                 "or specific:V[,V...]")
+      ->envname("MOTIOND_VERSION_POLICY")
+      ->capture_default_str();
+  app.add_option("--default-label", options.versions.default_label,
+                 "requests that name no version get the version with this label when it serves (else the newest "
+                 "the policy serves)")
+      ->envname("MOTIOND_DEFAULT_LABEL")
+      ->capture_default_str();
   app.add_option("--data-root", options.service.data_root, "Train datasets must be folders under this one")
       ->envname("MOTIOND_DATA_ROOT");
   app.add_option("--threads", threads, "engine worker threads (0: all cores)")
@@ -160,6 +171,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    options.versions.default_policy = motion::VersionPolicy::parse(version_policy);
+    motion::check_label_name(options.versions.default_label);
     if (threads > 0) motion::set_num_threads(threads);
     motion::storage_cache_set_limit(std::size_t{buffer_cache_mib} << 20);
     if (!token_file.empty()) {

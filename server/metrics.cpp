@@ -2,6 +2,7 @@
 
 #include <prometheus/text_serializer.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace motion::server {
@@ -25,6 +26,14 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
                           .Register(*registry_);
   model_info_family_ =
       &BuildGauge().Name("motion_model_info").Help("The model versions being served (value 1).").Register(*registry_);
+  model_failed_family_ = &BuildGauge()
+                              .Name("motion_model_load_failed")
+                              .Help("Model versions the policy tried that failed to load (value 1).")
+                              .Register(*registry_);
+  model_requests_family_ = &BuildCounter()
+                                .Name("motion_model_requests_total")
+                                .Help("Classify and Generate requests answered, by model and version.")
+                                .Register(*registry_);
   train_jobs_family_ =
       &BuildCounter().Name("motion_train_jobs_total").Help("Training jobs, by result.").Register(*registry_);
   in_flight_ = &BuildGauge()
@@ -76,12 +85,28 @@ void ServerMetrics::handled(const std::string& method, const std::string& type, 
       .Observe(seconds);
 }
 
-void ServerMetrics::model_version(const std::string& model, int64_t from, int64_t to) {
-  if (from > 0) {
-    auto& old = model_info_family_->Add({{"model", model}, {"version", std::to_string(from)}});
-    model_info_family_->Remove(&old);
+namespace {
+
+void replace_gauges(prometheus::Family<prometheus::Gauge>& family, const std::string& model,
+                    const std::vector<int64_t>& before, const std::vector<int64_t>& after) {
+  for (int64_t v : before) {
+    if (std::find(after.begin(), after.end(), v) != after.end()) continue;
+    family.Remove(&family.Add({{"model", model}, {"version", std::to_string(v)}}));
   }
-  if (to > 0) model_info_family_->Add({{"model", model}, {"version", std::to_string(to)}}).Set(1);
+  for (int64_t v : after) family.Add({{"model", model}, {"version", std::to_string(v)}}).Set(1);
+}
+
+}  // namespace
+
+void ServerMetrics::model_versions(const std::string& model, const std::vector<int64_t>& serving_before,
+                                   const std::vector<int64_t>& serving_after, const std::vector<int64_t>& failed_before,
+                                   const std::vector<int64_t>& failed_after) {
+  replace_gauges(*model_info_family_, model, serving_before, serving_after);
+  replace_gauges(*model_failed_family_, model, failed_before, failed_after);
+}
+
+void ServerMetrics::model_request(const std::string& model, int64_t version) {
+  model_requests_family_->Add({{"model", model}, {"version", std::to_string(version)}}).Increment();
 }
 
 void ServerMetrics::train_job(const std::string& result) { train_jobs_family_->Add({{"result", result}}).Increment(); }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace motion::server {
 
@@ -28,8 +29,13 @@ class ServerMetrics {
   prometheus::Gauge& in_flight() { return *in_flight_; }
   void classified(double sequences) { classified_->Increment(sequences); }
   void generated(double sequences) { generated_->Increment(sequences); }
-  // motion_model_info{model, version} = 1 for the served version (0: none).
-  void model_version(const std::string& model, int64_t from, int64_t to);
+  // motion_model_info{model, version} = 1 for every serving version, and
+  // motion_model_load_failed{model, version} = 1 for every version that failed to load.
+  void model_versions(const std::string& model, const std::vector<int64_t>& serving_before,
+                      const std::vector<int64_t>& serving_after, const std::vector<int64_t>& failed_before,
+                      const std::vector<int64_t>& failed_after);
+  // motion_model_requests_total{model, version}: requests answered by a model version.
+  void model_request(const std::string& model, int64_t version);
   void train_job(const std::string& result);  // succeeded | failed | cancelled
   prometheus::Gauge& train_progress() { return *train_progress_; }
   prometheus::Gauge& buffer_cache_bytes() { return *buffer_cache_bytes_; }
@@ -40,6 +46,8 @@ class ServerMetrics {
   prometheus::Family<prometheus::Counter>* handled_family_;
   prometheus::Family<prometheus::Histogram>* handling_family_;
   prometheus::Family<prometheus::Gauge>* model_info_family_;
+  prometheus::Family<prometheus::Gauge>* model_failed_family_;
+  prometheus::Family<prometheus::Counter>* model_requests_family_;
   prometheus::Family<prometheus::Counter>* train_jobs_family_;
   prometheus::Gauge* in_flight_;
   prometheus::Counter* classified_;

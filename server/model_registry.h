@@ -1,21 +1,31 @@
 // The served models, loaded from a TF Serving style repository:
 //   <model root>/<model name>/<version>/model.ckpt
-// Every folder whose latest version holds a classifier checkpoint
-// (model.kind = classifier) is loaded; the classifiers are named
+//   <model root>/<model name>/versions.json   (core/io/version_policy.h)
+// Every folder with versions is a model. Which versions serve follows the
+// folder's version policy (versions.json, else the server's default policy,
+// "latest" unless --version-policy says otherwise), plus every version a
+// label names; versions are tried newest first, so under latest:N a version
+// that fails to load is replaced by the next older one that loads (at start
+// as at a reload), and the failure is kept for ListModels and metrics. When
+// nothing in the policy loads, what served before keeps serving.
+//
+// A request without a version gets the model's default version: the one
+// labelled with the default label (--default-label, "stable") when it
+// serves, else the newest version the policy serves. A request may name a
+// version or a label; one that does not serve is VersionNotServing.
+//
+// Classifier folders (model.kind = classifier) are named
 // classifier-weight, classifier-balance and classifier-strategy by
-// convention, and a task is served by the folder classifier-<task> when it
-// exists, else by the first folder (by name) holding a model of that task.
-// Folders whose latest version holds a generator (model.kind = generator,
-// e.g. generator-cond) are loaded as GeneratorModel and served through
-// make_generator_backend, under the same reload rules. Generate without a
-// model name uses the generator plugged in with set_generator if any, else
-// the folder "generator" if it serves, else the first serving generator
-// folder by name.
+// convention; a task is served by the folder classifier-<task> when it
+// exists, else by the first folder (by name) serving a model of that task.
+// Generator folders (model.kind = generator) serve through
+// make_generator_backend. Generate without a model name uses the generator
+// plugged in with set_generator if any, else the folder "generator", else
+// the first serving generator folder by name.
 //
 // Models are immutable and held by shared_ptr: a request takes a snapshot
 // and finishes on it even when a reload or a publish swaps in a new version.
-// A version that fails to load leaves the previous one serving; the error
-// is kept for ListModels and returned by reload().
+// Reloads, publishes and version-configuration changes are serialised.
 #pragma once
 
 #include <cstdint>
@@ -23,11 +33,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/classify/classifier_model.h"
+#include "core/io/version_policy.h"
 #include "server/generator_backend.h"
 
 namespace motion::server {
@@ -39,70 +50,115 @@ struct ServedClassifier {
   std::shared_ptr<const ClassifierModel> model;
 };
 
+// A version number or a label (both empty: the default version).
+struct VersionSelector {
+  int64_t version = 0;
+  std::string label;
+  bool empty() const { return version == 0 && label.empty(); }
+};
+
+// A request named a version or label that does not serve; the message
+// names the model, what was asked and the serving versions and labels.
+class VersionNotServing : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What serves (for metrics and logs).
+struct ServingState {
+  int64_t default_version = 0;
+  std::vector<int64_t> serving;  // ascending
+  std::vector<int64_t> failed;   // versions that failed to load, ascending
+  bool operator==(const ServingState&) const = default;
+};
+
 struct ModelStatus {
   std::string name;
-  std::string kind;  // classifier | generator | "" (unreadable)
-  int64_t version = 0;
-  std::vector<int64_t> versions;
-  std::string error;
-  std::shared_ptr<const ServedClassifier> classifier;
+  std::string kind;               // classifier | generator | "" (unreadable)
+  int64_t version = 0;            // the default version
+  std::vector<int64_t> versions;  // on disk
+  std::string error;              // load and configuration errors, if any
+  std::string policy;             // the policy in force, e.g. "latest"
+  bool policy_from_file = false;  // from versions.json (else the server's default)
+  VersionConfig config;
+  ServingState state;
+  std::map<int64_t, std::string> failed;  // version -> load error
+  std::map<int64_t, std::shared_ptr<const ServedClassifier>> classifiers;
+  std::map<int64_t, std::shared_ptr<const GeneratorBackend>> generators;
+  std::shared_ptr<const ServedClassifier> classifier;  // the default version's
   std::shared_ptr<const GeneratorBackend> generator;
 };
 
 struct ReloadOutcome {
   std::string name;
   int64_t previous_version = 0;
-  int64_t version = 0;
-  bool ok = true;
+  int64_t version = 0;  // the default version after the reload
+  bool ok = true;       // every version the policy tried loaded
   std::string error;
+};
+
+struct RegistryOptions {
+  VersionPolicy default_policy;          // for folders without a policy in versions.json
+  std::string default_label = "stable";  // the version requests without one get, when it serves
 };
 
 class ModelRegistry {
  public:
-  explicit ModelRegistry(std::string root);
+  explicit ModelRegistry(std::string root, RegistryOptions options = {});
 
   const std::string& root() const { return root_; }
+  const RegistryOptions& options() const { return options_; }
 
-  // Rescans the root; loads new versions; keeps the old version of a model
-  // whose newest version fails. Serialised (one reload at a time).
+  // Rescans the root and applies each folder's policy (see above).
   std::vector<ReloadOutcome> reload();
+  // Removes the staging folders publishes left behind (at start, before serving).
+  std::vector<std::string> remove_abandoned_staging();
 
-  // The classifier serving `task`, or null.
-  std::shared_ptr<const ServedClassifier> classifier(Task task) const;
-  // The default generator (see above), or null.
-  std::shared_ptr<const GeneratorBackend> generator() const;
-  // The generator named `name` (empty: the default), or null.
-  std::shared_ptr<const GeneratorBackend> generator(const std::string& name) const;
+  // The classifier serving `task` (the version `selector` asks for), or null
+  // when no model serves the task. Throws VersionNotServing.
+  std::shared_ptr<const ServedClassifier> classifier(Task task, const VersionSelector& selector = {}) const;
+  // The generator named `name` (empty: the default generator), or null. Throws VersionNotServing.
+  std::shared_ptr<const GeneratorBackend> generator(const std::string& name = "",
+                                                    const VersionSelector& selector = {}) const;
   // Plugs in a generator outside the model root (null removes it).
   void set_generator(std::shared_ptr<const GeneratorBackend> generator);
 
-  // Installs a freshly published classifier version (after publish_model_version).
-  void install(const std::string& name, int64_t version, const std::string& path,
-               std::shared_ptr<const ClassifierModel> model);
+  // Runs `publish` (which writes a new version of model `name` into the
+  // repository and returns its number) with the default classifier serving
+  // that model now (null: none), then reloads the model; serialised with
+  // reloads and configuration changes.
+  int64_t publish(const std::string& name,
+                  const std::function<int64_t(std::shared_ptr<const ServedClassifier> serving)>& publish);
+
+  // Changes model `name`'s versions.json (durably) and applies it. Throws
+  // std::out_of_range (no such model) or std::invalid_argument (a label or a
+  // policy naming a version that is not on disk, a malformed file).
+  ModelStatus update_config(const std::string& name, const std::function<void(VersionConfig&)>& change);
 
   std::vector<ModelStatus> list() const;
   bool ready() const;  // at least one model is serving
 
-  // Called (outside the lock) after the served set changed: (name, old version, new version).
-  std::function<void(const std::string&, int64_t, int64_t)> on_version_change;
+  // Called (outside the lock) after what a model serves changed.
+  std::function<void(const std::string& name, const ServingState& before, const ServingState& after)> on_change;
+  // Tests only: runs inside reload() after the scan, before the result is installed.
+  std::function<void()> during_reload_for_testing;
+
+  struct Entry;  // one model folder's loaded state (model_registry.cpp)
 
  private:
-  struct Entry {
-    std::string kind;
-    std::shared_ptr<const ServedClassifier> classifier;
-    std::shared_ptr<const GeneratorBackend> generator;
-    int64_t served_version() const { return classifier ? classifier->version : generator ? generator->version() : 0; }
-    std::vector<int64_t> versions;
-    std::string error;
-  };
+  using Change = std::tuple<std::string, ServingState, ServingState>;
+
+  Entry load_entry(const std::string& name, const Entry* current) const;
+  ReloadOutcome reload_one_locked(const std::string& name, std::vector<Change>& changes);
+  void notify(const std::vector<Change>& changes) const;
+  std::shared_ptr<const GeneratorBackend> default_generator_locked() const;
 
   std::string root_;
-  std::mutex reload_mutex_;
+  RegistryOptions options_;
+  std::mutex reload_mutex_;  // held by reload, publish and update_config
   mutable std::mutex mutex_;
-  std::map<std::string, Entry> entries_;
+  std::map<std::string, std::shared_ptr<const Entry>> entries_;
   std::shared_ptr<const GeneratorBackend> generator_;
-
-  std::shared_ptr<const GeneratorBackend> generator_locked(const std::string& name) const;
 };
 
 }  // namespace motion::server

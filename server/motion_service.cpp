@@ -1,5 +1,6 @@
 #include "server/motion_service.h"
 
+#include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/io/atomic_file.h"
 #include "core/io/comma_list.h"
 #include "core/mocap/gap_filling.h"
 #include "core/mocap/label_vocabulary.h"
@@ -89,6 +91,25 @@ grpc::Status interrupted(grpc::ServerContextBase* context) {
   return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
 }
 
+// The request's version field; throws INVALID_ARGUMENT naming `field`.
+VersionSelector version_selector(const v1::ModelVersion& version, const std::string& field) {
+  VersionSelector selector;
+  if (version.selector_case() == v1::ModelVersion::kNumber) {
+    if (version.number() < 1) {
+      throw invalid_argument(field + ".number: must be >= 1 (got " + std::to_string(version.number()) + ")");
+    }
+    selector.version = version.number();
+  } else if (version.selector_case() == v1::ModelVersion::kLabel) {
+    try {
+      check_label_name(version.label());
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(field + "." + e.what());
+    }
+    selector.label = version.label();
+  }
+  return selector;
+}
+
 std::map<std::string, std::string> preprocessing_key(const ClassificationPreprocessing& p) {
   std::map<std::string, std::string> m;
   p.write_metadata(m);
@@ -135,6 +156,8 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
     }
   } catch (const RequestError& e) {
     status = e.status();
+  } catch (const VersionNotServing& e) {
+    status = grpc::Status(grpc::StatusCode::NOT_FOUND, std::string("version: ") + e.what());
   } catch (const std::bad_alloc&) {
     status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "out of memory");
   } catch (const std::exception& e) {
@@ -248,10 +271,11 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
     throw invalid_argument("input_kind: unknown value " + std::to_string(request.input_kind()));
   }
   // One snapshot of the served models for the whole request.
+  const VersionSelector selector = version_selector(request.version(), "version");
   std::vector<std::shared_ptr<const ServedClassifier>> served;
   if (request.tasks_size() == 0) {
     for (Task task : {Task::kWeight, Task::kBalance, Task::kStrategy})
-      if (auto c = models_->classifier(task)) served.push_back(std::move(c));
+      if (auto c = models_->classifier(task, selector)) served.push_back(std::move(c));
     if (served.empty()) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
     }
@@ -264,7 +288,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
         throw invalid_argument("tasks[" + std::to_string(i) + "]: unknown task '" + request.tasks(i) +
                                "' (weight, balance, strategy)");
       }
-      auto c = models_->classifier(task);
+      auto c = models_->classifier(task, selector);
       if (!c) {
         throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
                            "no classifier model is loaded for task " + request.tasks(i));
@@ -323,6 +347,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
     }
   }
   metrics_->classified(request.sequences_size());
+  for (const auto& c : served) metrics_->model_request(c->name, c->version);
   return grpc::Status::OK;
 }
 
@@ -368,7 +393,8 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
     }
   }
   // One snapshot of the generator for the whole request.
-  const std::shared_ptr<const GeneratorBackend> generator = models_->generator(request.model());
+  const std::shared_ptr<const GeneratorBackend> generator =
+      models_->generator(request.model(), version_selector(request.version(), "version"));
   if (!generator) {
     if (request.model().empty() || !models_->generator()) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no generator model is loaded");
@@ -416,6 +442,7 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   response.set_model_name(generator->name());
   response.set_model_version(generator->version());
   metrics_->generated(static_cast<double>(generated.size()));
+  metrics_->model_request(generator->name(), generator->version());
   return grpc::Status::OK;
 }
 
@@ -522,41 +549,48 @@ void add_metric(v1::ModelInfo& info, const std::string& name, const std::string&
   }
 }
 
+void fill_model_info(const ModelStatus& s, v1::ModelInfo* m) {
+  m->set_name(s.name);
+  m->set_kind(s.kind);
+  m->set_version(s.version);
+  for (int64_t v : s.versions) m->add_versions(v);
+  m->set_state(s.version > 0 ? v1::MODEL_STATE_AVAILABLE : v1::MODEL_STATE_FAILED);
+  m->set_error(s.error);
+  m->set_policy(s.policy);
+  m->set_policy_from_file(s.policy_from_file);
+  for (const auto& [label, v] : s.config.labels) (*m->mutable_version_labels())[label] = v;
+  for (int64_t v : s.state.serving) m->add_serving_versions(v);
+  for (int64_t v : s.config.unserved) m->add_unserved_versions(v);
+  for (const auto& [v, error] : s.failed) (*m->mutable_failed_versions())[v] = error;
+  if (s.classifier) {
+    const ClassifierModel& c = *s.classifier->model;
+    m->set_task(to_string(c.task()));
+    for (const auto& name : c.classes()) m->add_classes(name);
+    for (const auto& [k, v] : c.provenance) {
+      (*m->mutable_provenance())[k] = v;
+      if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") add_metric(*m, k, v);
+    }
+  }
+  if (s.generator) {
+    for (const auto& entry : s.generator->label_schema()) {
+      v1::LabelSchema* l = m->add_labels();
+      l->set_name(entry.name);
+      for (const auto& v : entry.values) l->add_values(v);
+    }
+    for (const auto& [k, v] : s.generator->provenance()) {
+      (*m->mutable_provenance())[k] = v;
+      // The evaluation `motion-lab publish generator` stored (eval_fid_test, eval_real_accuracy, ...).
+      if (k.rfind("eval_", 0) == 0) add_metric(*m, k.substr(5), v);
+    }
+  }
+}
+
 }  // namespace
 
 grpc::Status MotionServiceImpl::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest*,
                                            v1::ListModelsResponse* response) {
   return handle("ListModels", "unary", context, [&] {
-    for (const ModelStatus& s : models_->list()) {
-      v1::ModelInfo* m = response->add_models();
-      m->set_name(s.name);
-      m->set_kind(s.kind);
-      m->set_version(s.version);
-      for (int64_t v : s.versions) m->add_versions(v);
-      m->set_state(s.version > 0 ? v1::MODEL_STATE_AVAILABLE : v1::MODEL_STATE_FAILED);
-      m->set_error(s.error);
-      if (s.classifier) {
-        const ClassifierModel& c = *s.classifier->model;
-        m->set_task(to_string(c.task()));
-        for (const auto& name : c.classes()) m->add_classes(name);
-        for (const auto& [k, v] : c.provenance) {
-          (*m->mutable_provenance())[k] = v;
-          if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") add_metric(*m, k, v);
-        }
-      }
-      if (s.generator) {
-        for (const auto& entry : s.generator->label_schema()) {
-          v1::LabelSchema* l = m->add_labels();
-          l->set_name(entry.name);
-          for (const auto& v : entry.values) l->add_values(v);
-        }
-        for (const auto& [k, v] : s.generator->provenance()) {
-          (*m->mutable_provenance())[k] = v;
-          // The evaluation `motion-lab publish generator` stored (eval_fid_test, eval_real_accuracy, ...).
-          if (k.rfind("eval_", 0) == 0) add_metric(*m, k.substr(5), v);
-        }
-      }
-    }
+    for (const ModelStatus& s : models_->list()) fill_model_info(s, response->add_models());
     return grpc::Status::OK;
   });
 }
@@ -574,6 +608,72 @@ grpc::Status MotionServiceImpl::ReloadModels(grpc::ServerContext* context, const
       r->set_error(o.error);
       if (!o.ok) spdlog::warn("model {}: {} (still serving version {})", o.name, o.error, o.version);
     }
+    return grpc::Status::OK;
+  });
+}
+
+namespace {
+
+// Applies the request's changes to a model's version configuration (see the proto).
+void apply_version_changes(const v1::UpdateModelVersionsRequest& request, VersionConfig& config) {
+  if (request.policy() == "default") {
+    config.policy.reset();
+  } else if (!request.policy().empty()) {
+    try {
+      config.policy = VersionPolicy::parse(request.policy());
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(e.what());
+    }
+  }
+  for (const auto& [label, version] : request.set_labels()) {
+    try {
+      check_label_name(label);
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(std::string("set_labels.") + e.what());
+    }
+    if (version < 0) throw invalid_argument("set_labels[" + label + "]: version must be >= 0 (0 removes)");
+    if (version == 0)
+      config.labels.erase(label);
+    else
+      config.labels[label] = version;
+  }
+  auto& unserved = config.unserved;
+  for (int64_t v : request.serve()) unserved.erase(std::remove(unserved.begin(), unserved.end(), v), unserved.end());
+  for (int64_t v : request.unserve()) {
+    if (v < 1) throw invalid_argument("unserve: " + std::to_string(v) + " is not a version number");
+    if (std::find(unserved.begin(), unserved.end(), v) == unserved.end()) unserved.push_back(v);
+  }
+  std::sort(unserved.begin(), unserved.end());
+}
+
+}  // namespace
+
+grpc::Status MotionServiceImpl::UpdateModelVersions(grpc::ServerContext* context,
+                                                    const v1::UpdateModelVersionsRequest* request,
+                                                    v1::UpdateModelVersionsResponse* response) {
+  return handle("UpdateModelVersions", "unary", context, [&] {
+    require_token(context);
+    if (request->model().empty()) throw invalid_argument("model: a model name is required");
+    ModelStatus status;
+    try {
+      status = models_->update_config(request->model(),
+                                      [&](VersionConfig& config) { apply_version_changes(*request, config); });
+    } catch (const std::out_of_range& e) {
+      throw RequestError(grpc::StatusCode::NOT_FOUND, e.what());
+    } catch (const AtomicWriteError& e) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
+                         std::string(e.what()) +
+                             " (is the model root read-only here? change versions where the "
+                             "repository is writable, then reload)");
+    } catch (const RequestError&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(e.what());
+    }
+    spdlog::warn("model {}: versions changed by UpdateModelVersions ({}): policy {}, default version {}, serving [{}]",
+                 status.name, request->ShortDebugString(), status.policy, status.version,
+                 fmt::join(status.state.serving, ", "));
+    fill_model_info(status, response->mutable_model());
     return grpc::Status::OK;
   });
 }

@@ -53,6 +53,8 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
                           v1::ListModelsResponse* response) override;
   grpc::Status ReloadModels(grpc::ServerContext* context, const v1::ReloadModelsRequest* request,
                             v1::ReloadModelsResponse* response) override;
+  grpc::Status UpdateModelVersions(grpc::ServerContext* context, const v1::UpdateModelVersionsRequest* request,
+                                   v1::UpdateModelVersionsResponse* response) override;
 
   // Cancels a running training job and refuses new ones (SIGTERM).
   void begin_shutdown() { shutting_down_ = true; }

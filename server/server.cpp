@@ -4,6 +4,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
 #include <prometheus/exposer.h>
+#include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -15,12 +16,16 @@ namespace motion::server {
 MotionServer::MotionServer(ServerOptions options)
     : options_(std::move(options)),
       metrics_(std::make_shared<ServerMetrics>()),
-      models_(std::make_shared<ModelRegistry>(options_.service.model_root)) {
-  models_->on_version_change = [this](const std::string& name, int64_t from, int64_t to) {
-    metrics_->model_version(name, from, to);
-    spdlog::info("model {}: now serving version {} (was {})", name, to, from);
+      models_(std::make_shared<ModelRegistry>(options_.service.model_root, options_.versions)) {
+  models_->on_change = [this](const std::string& name, const ServingState& before, const ServingState& after) {
+    metrics_->model_versions(name, before.serving, after.serving, before.failed, after.failed);
+    spdlog::info("model {}: default version {} (was {}), serving versions [{}] (were [{}])", name,
+                 after.default_version, before.default_version, fmt::join(after.serving, ", "),
+                 fmt::join(before.serving, ", "));
     update_health();
   };
+  for (const std::string& path : models_->remove_abandoned_staging())
+    spdlog::warn("removed '{}', the staging folder of a publish that did not finish", path);
   reload();
   service_ = std::make_unique<MotionServiceImpl>(options_.service, models_, metrics_);
 }

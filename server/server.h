@@ -23,6 +23,7 @@ struct ServerOptions {
   std::string listen = "0.0.0.0:50051";  // HOST:PORT; port 0 picks a free one
   std::string metrics_listen;            // HOST:PORT; empty: no metrics endpoint
   ServiceOptions service;                // limits, roots, token
+  RegistryOptions versions;              // default version policy and label
   int max_message_bytes = 16 << 20;
   std::string tls_cert_pem, tls_key_pem;  // both set: TLS
   // > 0: a connection gets GOAWAY after this long (gRPC adds +-10 % jitter), so

@@ -17,14 +17,17 @@
 #include <future>
 #include <thread>
 
+#include "core/classify/promotion_gate.h"
 #include "core/generate/generator_model.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/io/model_repository.h"
+#include "core/io/version_policy.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/synthetic_carry.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/convert.h"
 #include "server/server.h"
+#include "tests/support/classifier_fixtures.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion::server {
@@ -34,12 +37,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 ClassifierModel fitted_model(Task task = Task::kBalance, uint64_t seed = 3) {
-  ClassifierModel model(task, ClassifierArchitecture::kHierarchical, seed);
-  const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
-  model.normalization = FeatureNormalization::fit({p.features, p.features * 1.01f});
-  model.provenance["corpus"] = "test";
-  model.provenance["validation_accuracy"] = "0.5";
-  return model;
+  return testing_support::fitted_classifier(task, seed);
 }
 
 v1::Sequence carry_sequence(const SyntheticCarryOptions& o = {}) { return to_sequence(make_synthetic_carry(o)); }
@@ -158,6 +156,28 @@ class ServerTest : public ::testing::Test {
     grpc::health::v1::HealthCheckResponse resp;
     EXPECT_TRUE(stub->Check(&ctx, req, &resp).ok());
     return resp.status();
+  }
+
+  grpc::Status update_versions(const v1::UpdateModelVersionsRequest& request,
+                               v1::UpdateModelVersionsResponse* response = nullptr, const std::string& token = "") {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+    v1::UpdateModelVersionsResponse unused;
+    return stub_->UpdateModelVersions(&ctx, request, response ? response : &unused);
+  }
+  // The version of classifier-balance that answers a Classify asking for `version` (0: none).
+  int64_t classified_by(const v1::ModelVersion& version = {}) {
+    v1::ClassifyRequest request;
+    *request.add_sequences() = carry_sequence();
+    *request.mutable_version() = version;
+    v1::ClassifyResponse response;
+    const grpc::Status s = classify(request, &response);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return s.ok() ? response.results(0).results(0).model_version() : 0;
+  }
+  void write_reference(const std::string& json) const {
+    std::ofstream(fs::path(model_dir()) / kReferenceFileName) << json;
   }
 
   static v1::TrainRequest tiny_train(uint32_t epochs = 1) {
@@ -640,6 +660,7 @@ TEST_F(ServerTest, TrainRejectsBadRequests) {
 }
 
 TEST_F(ServerTest, TrainStreamsProgressAndPublishesANewVersion) {
+  write_reference(R"({"simulated": {"seed": 6174, "participants": 1}, "tolerance": 1})");  // any version passes
   start();
   v1::TrainRequest r = tiny_train();
   r.set_publish(true);
@@ -656,6 +677,14 @@ TEST_F(ServerTest, TrainStreamsProgressAndPublishesANewVersion) {
   ASSERT_TRUE(events.back().has_finished());
   EXPECT_TRUE(events.back().finished().published());
   EXPECT_EQ(events.back().finished().version(), 2);
+  const v1::PromotionGate& gate = events.back().finished().gate();
+  EXPECT_TRUE(gate.passed());
+  EXPECT_FALSE(gate.forced());
+  EXPECT_EQ(gate.serving_version(), 1);
+  EXPECT_GE(gate.candidate_accuracy(), 0);
+  EXPECT_GE(gate.serving_accuracy(), 0);
+  EXPECT_EQ(gate.reference(), "simulated corpus seed 6174 (1 participants)");
+  EXPECT_THAT(gate.reason(), HasSubstr("passed: reference accuracy"));
   EXPECT_TRUE(fs::exists(fs::path(model_dir()) / "2" / "model.ckpt"));
   EXPECT_TRUE(fs::exists(fs::path(model_dir()) / "2" / "training.log"));
   EXPECT_EQ(list().models(0).version(), 2);
@@ -668,6 +697,54 @@ TEST_F(ServerTest, TrainStreamsProgressAndPublishesANewVersion) {
   EXPECT_THAT(metrics, HasSubstr("motion_train_jobs_total{result=\"succeeded\"} 1"));
   EXPECT_THAT(metrics, HasSubstr("motion_model_info{model=\"classifier-balance\",version=\"2\"} 1"));
   EXPECT_THAT(metrics, ::testing::Not(HasSubstr("version=\"1\"")));
+}
+
+TEST_F(ServerTest, APublishTheGateRefusesIsStoredAsACandidateAndForceServesIt) {
+  start();
+  v1::TrainRequest r = tiny_train();
+  r.set_publish(true);
+  std::vector<v1::TrainEvent> events;
+  ASSERT_TRUE(train(r, &events).ok());
+  ASSERT_TRUE(events.back().has_finished());
+  const v1::TrainFinished& refused = events.back().finished();
+  EXPECT_TRUE(refused.published());
+  EXPECT_EQ(refused.version(), 2);
+  EXPECT_FALSE(refused.gate().passed());
+  EXPECT_THAT(refused.gate().reason(), HasSubstr("no reference evaluation set"));
+  EXPECT_TRUE(fs::exists(fs::path(model_dir()) / "2" / "model.ckpt"));
+  v1::ModelInfo info = list().models(0);
+  EXPECT_EQ(info.version(), 1);  // what is served by default did not change
+  EXPECT_EQ(info.version_labels().at("candidate"), 2);
+  EXPECT_THAT(info.unserved_versions(), ::testing::ElementsAre(2));
+  EXPECT_EQ(classified_by(), 1);
+  v1::ModelVersion candidate;
+  candidate.set_label("candidate");
+  EXPECT_EQ(classified_by(candidate), 2);  // asked for by name only
+  // A restart does not serve it either.
+  server_.reset();
+  start();
+  EXPECT_EQ(classified_by(), 1);
+
+  // Trained on the reference corpus: refused, whatever the figures.
+  write_reference(R"({"simulated": {"seed": 5, "participants": 1}, "tolerance": 1})");
+  events.clear();
+  ASSERT_TRUE(train(r, &events).ok());
+  EXPECT_FALSE(events.back().finished().gate().passed());
+  EXPECT_THAT(events.back().finished().gate().reason(), HasSubstr("trained on the reference corpus (seed 5)"));
+  EXPECT_EQ(classified_by(), 1);
+
+  // force serves it, and says so.
+  r.set_force(true);
+  events.clear();
+  ASSERT_TRUE(train(r, &events).ok());
+  const v1::TrainFinished& forced = events.back().finished();
+  EXPECT_EQ(forced.version(), 4);
+  EXPECT_TRUE(forced.gate().passed());
+  EXPECT_TRUE(forced.gate().forced());
+  EXPECT_THAT(forced.gate().reason(), HasSubstr("by force"));
+  EXPECT_EQ(classified_by(), 4);
+  info = list().models(0);
+  EXPECT_THAT(info.unserved_versions(), ::testing::ElementsAre(2, 3));
 }
 
 TEST_F(ServerTest, CancelledTrainStopsQuicklyOneJobAtATimeAndTheModelIsUntouched) {
@@ -725,6 +802,132 @@ TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {
   while (reader->Read(&e)) {
   }
   reader->Finish();
+}
+
+// ---------------------------------------------------------------- Versions
+
+TEST_F(ServerTest, ClassifyAndGenerateAskForAVersionOrALabel) {
+  publish_model_version(model_dir(), fitted_model(Task::kBalance, 9).to_checkpoint());
+  std::ofstream(fs::path(model_dir()) / kVersionConfigFileName) << R"({"labels": {"stable": 1, "canary": 2}})";
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  start();
+  const v1::ModelInfo info = list().models(0);
+  EXPECT_EQ(info.policy(), "latest");
+  EXPECT_FALSE(info.policy_from_file());
+  EXPECT_EQ(info.version(), 1);  // stable
+  EXPECT_THAT(info.serving_versions(), ::testing::ElementsAre(1, 2));
+  EXPECT_EQ(info.version_labels().at("canary"), 2);
+  EXPECT_EQ(classified_by(), 1);
+  v1::ModelVersion v;
+  v.set_label("canary");
+  EXPECT_EQ(classified_by(v), 2);
+  v.set_number(2);
+  EXPECT_EQ(classified_by(v), 2);
+  v1::ClassifyRequest request;
+  *request.add_sequences() = carry_sequence();
+  request.mutable_version()->set_number(5);
+  expect_status(classify(request), grpc::StatusCode::NOT_FOUND,
+                "version 5 is not serving (serving versions 1, 2; labels canary=2, stable=1)");
+  request.mutable_version()->set_label("nightly");
+  expect_status(classify(request), grpc::StatusCode::NOT_FOUND, "label 'nightly' is not serving");
+  request.mutable_version()->set_label("a b");
+  expect_status(classify(request), grpc::StatusCode::INVALID_ARGUMENT, "version.label");
+  request.mutable_version()->set_number(-1);
+  expect_status(classify(request), grpc::StatusCode::INVALID_ARGUMENT, "version.number: must be >= 1");
+
+  v1::GenerateRequest g;
+  (*g.mutable_labels())["weight"] = "heavy";
+  (*g.mutable_labels())["balance"] = "balanced";
+  g.set_count(1);
+  g.set_model("generator-cond");
+  v1::GenerateResponse out;
+  ASSERT_TRUE(generate(g, &out).ok());
+  EXPECT_EQ(out.model_version(), 2);
+  g.mutable_version()->set_number(1);
+  ASSERT_TRUE(generate(g, &out).ok());
+  EXPECT_EQ(out.model_version(), 1);
+  g.mutable_version()->set_number(3);
+  expect_status(generate(g), grpc::StatusCode::NOT_FOUND, "model generator-cond: version 3 is not serving");
+
+  const std::string metrics = server_->metrics().serialize();
+  EXPECT_THAT(metrics, HasSubstr("motion_model_requests_total{model=\"classifier-balance\",version=\"1\"} 1"));
+  EXPECT_THAT(metrics, HasSubstr("motion_model_requests_total{model=\"classifier-balance\",version=\"2\"} 2"));
+  EXPECT_THAT(metrics, HasSubstr("motion_model_requests_total{model=\"generator-cond\",version=\"1\"} 1"));
+  EXPECT_THAT(metrics, HasSubstr("motion_model_info{model=\"classifier-balance\",version=\"1\"} 1"));
+  EXPECT_THAT(metrics, HasSubstr("motion_model_info{model=\"classifier-balance\",version=\"2\"} 1"));
+}
+
+TEST_F(ServerTest, StartUpServesThePreviousVersionWhenTheNewestIsBrokenAndCleansStaging) {
+  fs::create_directories(fs::path(model_dir()) / "2");
+  std::ofstream(fs::path(model_dir()) / "2" / "model.ckpt") << "MOTNCKPT but not really a checkpoint";
+  const fs::path staging = fs::path(model_dir()) / (".staging-3-" + std::to_string(::getpid()));
+  fs::create_directories(staging);
+  start();
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_EQ(health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  const v1::ModelInfo info = list().models(0);
+  EXPECT_EQ(info.state(), v1::MODEL_STATE_AVAILABLE);
+  EXPECT_EQ(info.version(), 1);
+  EXPECT_THAT(info.failed_versions().at(2), HasSubstr("version 2 failed to load"));
+  EXPECT_EQ(classified_by(), 1);
+  EXPECT_THAT(server_->metrics().serialize(),
+              HasSubstr("motion_model_load_failed{model=\"classifier-balance\",version=\"2\"} 1"));
+}
+
+TEST_F(ServerTest, UpdateModelVersionsNeedsTheTokenAndARollbackSurvivesARestart) {
+  publish_model_version(model_dir(), fitted_model(Task::kBalance, 9).to_checkpoint());
+  ServerOptions o = options();
+  o.service.auth_token = "s3cret";
+  start(o);
+  EXPECT_EQ(classified_by(), 2);
+  v1::UpdateModelVersionsRequest rollback;
+  rollback.set_model("classifier-balance");
+  rollback.set_policy("specific:1");
+  expect_status(update_versions(rollback), grpc::StatusCode::UNAUTHENTICATED, "authorization");
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("authorization", "Bearer s3cret");
+    ctx.TryCancel();
+    v1::UpdateModelVersionsResponse response;
+    EXPECT_EQ(stub_->UpdateModelVersions(&ctx, rollback, &response).error_code(), grpc::StatusCode::CANCELLED);
+  }
+  v1::UpdateModelVersionsRequest bad = rollback;
+  bad.set_policy("oldest");
+  expect_status(update_versions(bad, nullptr, "s3cret"), grpc::StatusCode::INVALID_ARGUMENT, "unknown policy");
+  bad = rollback;
+  bad.set_model("classifier-colour");
+  expect_status(update_versions(bad, nullptr, "s3cret"), grpc::StatusCode::NOT_FOUND, "no model folder");
+  bad = rollback;
+  (*bad.mutable_set_labels())["stable"] = 7;
+  expect_status(update_versions(bad, nullptr, "s3cret"), grpc::StatusCode::INVALID_ARGUMENT,
+                "version 7 is not on disk");
+  EXPECT_EQ(classified_by(), 2);  // nothing applied by a refused change
+
+  v1::UpdateModelVersionsResponse response;
+  ASSERT_TRUE(update_versions(rollback, &response, "s3cret").ok());
+  EXPECT_EQ(response.model().version(), 1);
+  EXPECT_EQ(response.model().policy(), "specific:1");
+  EXPECT_TRUE(response.model().policy_from_file());
+  EXPECT_EQ(classified_by(), 1);
+  server_.reset();  // a restart keeps the rollback
+  start(o);
+  EXPECT_EQ(classified_by(), 1);
+  EXPECT_EQ(list().models(0).policy(), "specific:1");
+
+  // A label moves the default; "default" returns to the server's policy.
+  v1::UpdateModelVersionsRequest label;
+  label.set_model("classifier-balance");
+  label.set_policy("default");
+  (*label.mutable_set_labels())["stable"] = 2;
+  ASSERT_TRUE(update_versions(label, &response, "s3cret").ok());
+  EXPECT_EQ(response.model().policy(), "latest");
+  EXPECT_EQ(classified_by(), 2);
+  (*label.mutable_set_labels())["stable"] = 0;  // removes it
+  label.add_unserve(2);
+  ASSERT_TRUE(update_versions(label, &response, "s3cret").ok());
+  EXPECT_EQ(classified_by(), 1);
+  EXPECT_TRUE(response.model().version_labels().empty());
 }
 
 // ---------------------------------------------------------------- Metrics

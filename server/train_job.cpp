@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
+#include "core/classify/promotion_gate.h"
 #include "core/io/model_repository.h"
 #include "core/mocap/dataset.h"
 #include "core/mocap/format_error.h"
@@ -56,6 +59,47 @@ std::string now_utc() {
   gmtime_r(&t, &tm);
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
+  out.set_passed(d.serve);
+  out.set_forced(d.forced);
+  out.set_reason(d.reason);
+  out.set_serving_version(d.serving_version);
+  out.set_candidate_accuracy(d.candidate_accuracy);
+  out.set_serving_accuracy(d.serving_accuracy);
+  out.set_tolerance(d.tolerance);
+  out.set_reference(d.reference);
+}
+
+// Publishes `model` as the next version through the promotion gate. The
+// reference corpus is simulated before the registry's publish lock is taken;
+// the comparison and the publish run under it. Returns the published version
+// (0 when stopped first) and sets `decision`.
+int64_t publish_gated(const TrainPlan& plan, const std::string& job_id, const std::string& model_root,
+                      ModelRegistry& models, const ClassifierModel& model, const std::string& log, std::stop_token stop,
+                      PromotionDecision& decision) {
+  const std::string dir = (fs::path(model_root) / plan.model_name).string();
+  std::vector<Trial> reference;
+  if (const std::optional<ReferenceSet> set = read_reference_set(dir)) reference = reference_trials(*set, stop);
+  int64_t published = 0;
+  models.publish(plan.model_name, [&](std::shared_ptr<const ServedClassifier> serving) -> int64_t {
+    if (stop.stop_requested()) return 0;
+    GateInput input{dir,          &model,    serving ? serving->model.get() : nullptr, serving ? serving->version : 0,
+                    std::nullopt, plan.force};
+    if (plan.simulated) input.training_corpus_seed = plan.corpus.seed;
+    decision = decide_promotion(input, reference);
+    published = publish_with_decision(dir, model.to_checkpoint(), {{"training.log", log}}, decision);
+    return published;
+  });
+  if (decision.forced) {
+    spdlog::warn("train job={} model={} version={} published as serving by force: {}", job_id, plan.model_name,
+                 published, decision.reason);
+  } else {
+    spdlog::info("train job={} model={} version={} promotion gate: {}", job_id, plan.model_name, published,
+                 decision.reason);
+  }
+  return published;
 }
 
 }  // namespace
@@ -139,6 +183,7 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
                     std::to_string(plan.corpus.participants) + " participants)";
   }
   plan.publish = request.publish();
+  plan.force = request.force();
   return plan;
 }
 
@@ -258,12 +303,12 @@ TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, co
     (*f->mutable_metrics())["train_trials"] = static_cast<double>(r.train_trials);
     (*f->mutable_metrics())["validation_trials"] = static_cast<double>(r.validation_trials);
     if (plan.publish) {
-      const std::string dir = (fs::path(model_root) / plan.model_name).string();
-      const int64_t version = publish_model_version(dir, r.model.to_checkpoint(), {{"training.log", log.str()}});
-      const std::string path = (fs::path(dir) / std::to_string(version) / kModelFileName).string();
-      models.install(plan.model_name, version, path, std::make_shared<const ClassifierModel>(std::move(r.model)));
+      PromotionDecision d;
+      const int64_t version = publish_gated(plan, job_id, model_root, models, r.model, log.str(), stop, d);
+      if (version == 0) return cancelled();
       f->set_version(version);
       f->set_published(true);
+      set_gate(*f->mutable_gate(), d);
     }
     emit(std::move(e));
     result.outcome = TrainOutcome::kFinished;

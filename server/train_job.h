@@ -25,6 +25,7 @@ struct TrainPlan {
   sim::SimulatorConfig corpus;
   std::string dataset_dir;  // absolute, under the data root
   bool publish = false;
+  bool force = false;  // publish as serving even when the promotion gate refuses
   std::string describe;
 };
 
@@ -39,8 +40,9 @@ struct TrainJobResult {
   bool precondition = false;  // kFailed by the data (FAILED_PRECONDITION) rather than internally
 };
 
-// Runs the plan; publishes into `model_root` and installs into `models` when
-// asked and not stopped. `progress_ratio` receives the overall progress 0..1.
+// Runs the plan; when asked and not stopped, publishes into `model_root`
+// through the promotion gate (core/classify/promotion_gate.h) and reloads the
+// model in `models`. `progress_ratio` receives the overall progress 0..1.
 TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, const std::string& model_root,
                             ModelRegistry& models, const std::function<void(v1::TrainEvent)>& emit,
                             const std::function<void(double)>& progress_ratio, std::stop_token stop);

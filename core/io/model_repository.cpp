@@ -1,5 +1,6 @@
 #include "core/io/model_repository.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/io/atomic_file.h"
 
@@ -22,7 +24,39 @@ bool is_version_name(const std::string& s) {
   return s[0] != '0';
 }
 
+constexpr std::string_view kStagingPrefix = ".staging-";
+
+// The pid in ".staging-<version>-<pid>", or 0.
+pid_t staging_pid(const std::string& name) {
+  if (name.rfind(kStagingPrefix, 0) != 0) return 0;
+  const std::size_t dash = name.rfind('-');
+  if (dash == std::string::npos || dash < kStagingPrefix.size()) return 0;
+  const std::string pid = name.substr(dash + 1);
+  if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) return 0;
+  return static_cast<pid_t>(std::stol(pid));
+}
+
+bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
+
 }  // namespace
+
+std::vector<std::string> remove_abandoned_staging(const std::string& model_dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  if (!fs::is_directory(model_dir, ec)) return removed;
+  std::vector<fs::path> abandoned;
+  for (const auto& entry : fs::directory_iterator(model_dir, ec)) {
+    const pid_t pid = staging_pid(entry.path().filename().string());
+    if (pid > 0 && entry.is_directory(ec) && (pid == ::getpid() || !process_exists(pid))) {
+      abandoned.push_back(entry.path());
+    }
+  }
+  for (const fs::path& path : abandoned) {
+    fs::remove_all(path, ec);
+    if (!ec) removed.push_back(path.string());
+  }
+  return removed;
+}
 
 std::vector<int64_t> model_versions(const std::string& model_dir) {
   std::vector<int64_t> versions;
@@ -52,7 +86,8 @@ std::string resolve_model_path(const std::string& path) {
 }
 
 int64_t publish_model_version(const std::string& model_dir, const Checkpoint& checkpoint,
-                              const std::vector<std::pair<std::string, std::string>>& extra_files) {
+                              const std::vector<std::pair<std::string, std::string>>& extra_files,
+                              const std::function<void(int64_t)>& before_rename) {
   fs::create_directories(model_dir);
   const std::vector<int64_t> versions = model_versions(model_dir);
   const int64_t version = versions.empty() ? 1 : versions.back() + 1;
@@ -64,6 +99,7 @@ int64_t publish_model_version(const std::string& model_dir, const Checkpoint& ch
     save_checkpoint((staging / kModelFileName).string(), checkpoint);
     for (const auto& [name, contents] : extra_files) write_file_atomically((staging / name).string(), contents);
     const fs::path target = fs::path(model_dir) / std::to_string(version);
+    if (before_rename) before_rename(version);
     if (::rename(staging.c_str(), target.c_str()) != 0) {
       const int error = errno;
       throw std::runtime_error("cannot publish '" + target.string() + "': " + std::strerror(error));

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,17 @@ std::string resolve_model_path(const std::string& path);
 // the version folder is assembled under a temporary name and renamed into
 // place, so a reader never sees a version without its complete checkpoint.
 // Returns the new version number. `extra_files` (name -> contents) are
-// written beside the checkpoint.
+// written beside the checkpoint. `before_rename` (if set) runs with the new
+// version number after the files are complete and before the folder appears.
 int64_t publish_model_version(const std::string& model_dir, const Checkpoint& checkpoint,
-                              const std::vector<std::pair<std::string, std::string>>& extra_files = {});
+                              const std::vector<std::pair<std::string, std::string>>& extra_files = {},
+                              const std::function<void(int64_t)>& before_rename = {});
+
+// Removes the staging folders (".staging-<version>-<pid>") that a publish
+// left behind when its process died before the rename: those whose process
+// no longer exists on this machine, and those named with this process's own
+// pid (an earlier process with the same pid, e.g. pid 1 in a container: call
+// this before publishing). Returns the folders removed.
+std::vector<std::string> remove_abandoned_staging(const std::string& model_dir);
 
 }  // namespace motion

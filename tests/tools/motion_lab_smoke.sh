@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end check of motion-lab as users run it: synthesise a small corpus,
 # inspect a trial, convert it to C3D, JSON and back to CSV, train a classifier for one epoch, evaluate it with --json;
+# publish classifiers into a model folder through the promotion gate, and stop one with Ctrl-C;
 # train a generator for two critic steps, evaluate it, publish it with a new
 # default truncation and refitted durations.
 # Fails on any non-zero exit or missing JSON key.
@@ -44,6 +45,42 @@ for key in task classes n accuracy confusion; do
 done
 grep -q '"task":"balance"' <<<"$eval_json"
 
+# Into a model folder: the first version serves; the next goes through the
+# promotion gate (no reference.json here: refused, stored unserved and
+# labelled candidate) unless --force; a run stopped by Ctrl-C keeps its
+# weights in interrupted.ckpt and publishes nothing unless --publish-interrupted.
+cls="$dir/classifier-balance"
+train_cls() {
+  "$lab" train classifier --data "$dir/corpus" --task balance --split lpo --held-out 1 --augment none --out "$cls" "$@"
+}
+json_field() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval('d' + sys.argv[1]))" "$1"; }
+train_cls --epochs 1 >/dev/null 2>&1
+test -s "$cls/1/model.ckpt"
+refused=$(train_cls --epochs 1 2>/dev/null)
+test "$(json_field '["serving"]' <<<"$refused")" = False || { echo "gate did not refuse: $refused" >&2; exit 1; }
+grep -q "no reference evaluation set" <<<"$refused"
+test "$(json_field '["unserved"]' <"$cls/versions.json")" = "[2]"
+test "$(json_field '["labels"]["candidate"]' <"$cls/versions.json")" = 2
+forced=$(train_cls --epochs 1 --force 2>/dev/null)
+test "$(json_field '["gate"]["forced"]' <<<"$forced")" = True || { echo "--force did not serve: $forced" >&2; exit 1; }
+interrupt_cls() {
+  train_cls --epochs 100000 "$@" >"$dir/int.out" 2>"$dir/int.err" &
+  local pid=$! i
+  for i in $(seq 1 600); do
+    grep -q "train balance" "$dir/int.err" 2>/dev/null && break
+    sleep 0.1
+  done
+  sleep 1
+  kill -INT "$pid"
+  wait "$pid" || { echo "interrupted train classifier failed: $(tail -n 3 "$dir/int.err")" >&2; exit 1; }
+}
+interrupt_cls
+test -s "$cls/interrupted.ckpt"
+test ! -e "$cls/4" || { echo "an interrupted run was published" >&2; exit 1; }
+test "$(json_field '["published"]' <"$dir/int.out")" = False
+interrupt_cls --publish-interrupted
+test -s "$cls/4/model.ckpt"
+
 # The generator: a few critic steps, the evaluation at a chosen truncation, and
 # publish with a new default truncation (a new version carrying its numbers).
 "$lab" train generator --data "$dir/corpus" --held-out 1 --epochs 1 --n-critic 1 --augment-factor 1 \
@@ -72,6 +109,8 @@ test -s "$dir/gen/2/model.ckpt"
 grep -q '"truncation": 0.5' "$dir/gen/2/evaluation.json"
 grep -q "default truncation 0 (none) -> 0.5" "$dir/gen/2/training.log"
 grep -q "the training log of" "$dir/gen/2/training.log"
+# A generator into a folder with versions is a candidate (no reference gate for generators).
+test "$(json_field '["labels"]["candidate"]' <"$dir/gen/versions.json")" = 2
 # The new default is what eval uses without --truncation.
 grep -q '"truncation":0.5' <<<"$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 \
   --recognizer-epochs 1 --recognizer-augment 1 --json 2>/dev/null)"

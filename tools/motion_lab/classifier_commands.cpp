@@ -14,6 +14,7 @@
 #include "tools/motion_lab/corpus_source.h"
 #include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/publish_target.h"
 #include "tools/motion_lab/run_log.h"
 
 namespace motion::lab {
@@ -133,11 +134,15 @@ TrainingCallback epoch_progress(ProgressBar& bar) {
 void add_classifier_commands(CLI::App& train, CLI::App& eval) {
   // ---- motion-lab train classifier
   auto options = std::make_shared<ClassifierCommandOptions>();
-  auto out = std::make_shared<std::string>();
+  auto out = std::make_shared<PublishTarget>();
   CLI::App* train_cmd = train.add_subcommand("classifier", "train a weight, balance or strategy classifier");
   options->add_options(*train_cmd);
-  train_cmd->add_option("--out", *out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
+  train_cmd
+      ->add_option("--out", out->out,
+                   "a model folder (publishes the next version N/model.ckpt, through the promotion gate when the "
+                   "folder serves a version) or a .ckpt file")
       ->required();
+  out->add_options(*train_cmd, true);
   train_cmd->callback([options, out, train_cmd] {
     if (options->threads > 0) set_num_threads(options->threads);
     const std::vector<Trial> trials = options->source.load();
@@ -172,15 +177,13 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
     summary["train_trials"] = r.train_trials;
     summary["train_samples"] = r.train_samples;
     log << "# validation: " << summary.dump() << "\n";
-    std::string where;
-    if (out->size() > 5 && out->substr(out->size() - 5) == ".ckpt") {
-      r.model.save(*out);
-      where = *out;
-    } else {
-      const int64_t version = publish_model_version(*out, r.model.to_checkpoint(), {{"training.log", log.str()}});
-      where = *out + "/" + std::to_string(version) + "/" + kModelFileName;
-    }
-    summary["model"] = where;
+    std::optional<uint64_t> corpus_seed;
+    if (options->source.data_dir.empty()) corpus_seed = options->source.simulation.seed;
+    const bool publishes = !out->is_file() && (!interrupt.interrupted() || out->publish_interrupted);
+    const PromotionDecision decision = publishes ? out->classifier_decision(r.model, corpus_seed) : PromotionDecision{};
+    const json written = out->write(r.model.to_checkpoint(), {{"training.log", log.str()}}, decision,
+                                    interrupt.interrupted());  // named: items() must not outlive it
+    for (const auto& [k, v] : written.items()) summary[k] = v;
     std::cout << summary.dump() << "\n";
   });
 

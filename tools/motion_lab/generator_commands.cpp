@@ -19,6 +19,7 @@
 #include "tools/motion_lab/corpus_source.h"
 #include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
+#include "tools/motion_lab/publish_target.h"
 #include "tools/motion_lab/run_log.h"
 
 namespace motion::lab {
@@ -159,6 +160,7 @@ struct TrainOptions {
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
   std::string out;
+  PublishTarget target;  // --force, --publish-interrupted (target.out = out)
 };
 
 }  // namespace
@@ -219,11 +221,15 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   cmd->add_option("--resume", o->resume,
                   "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
                   "folder/.ckpt (weights; Adam restarts)");
-  cmd->add_option("--out", o->out, "a model folder (publishes the next version N/model.ckpt) or a .ckpt file")
+  cmd->add_option("--out", o->out,
+                  "a model folder (publishes the next version N/model.ckpt; a candidate when the folder has "
+                  "versions, unless --force) or a .ckpt file")
       ->required();
+  o->target.add_options(*cmd, true);
   cmd->callback([o, cmd] {
     if (o->threads > 0) set_num_threads(o->threads);
     if (o->truncation) check_truncation(*o->truncation, "--truncation");
+    o->target.out = o->out;
     const std::vector<Trial> trials = o->source.load();
     const SynthesisCorpus corpus = prepare(trials);
     const SynthesisSplit split = split_synthesis_corpus(corpus, o->held_out, o->seed);
@@ -298,7 +304,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
     if (!is_checkpoint_file(o->out)) std::filesystem::create_directories(o->out);
     ProgressBar bar("train generator");
-    const StopOnInterrupt interrupt;  // Ctrl-C: stop at the next step, publish what is trained
+    const StopOnInterrupt interrupt;  // Ctrl-C: stop at the next step; published only with --publish-interrupted
     const GanTrainingResult r = train_gan(
         model, data, t,
         [&bar](const TrainingProgress& e) {
@@ -355,15 +361,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       summary["last_epoch"] = last;
     }
     log << "# summary: " << summary.dump() << "\n";
-    std::string where;
-    if (is_checkpoint_file(o->out)) {
-      model.save(o->out);
-      where = o->out;
-    } else {
-      const int64_t version = publish_model_version(o->out, model.to_checkpoint(), {{"training.log", log.str()}});
-      where = o->out + "/" + std::to_string(version) + "/" + kModelFileName;
-    }
-    summary["model"] = where;
+    const json written = o->target.write(model.to_checkpoint(), {{"training.log", log.str()}},
+                                         o->target.generator_decision(), interrupt.interrupted());
+    for (const auto& [k, v] : written.items()) summary[k] = v;
     std::cout << summary.dump() << "\n";
   });
 
@@ -400,7 +400,7 @@ void add_publish_generator_command(CLI::App& publish) {
   struct PublishOptions {
     CorpusSource source;
     std::string model;
-    std::string out;
+    PublishTarget target;
     std::optional<double> truncation;  // unset: keep the model's
     bool refit_durations = false;
     bool evaluate = true;
@@ -416,7 +416,10 @@ void add_publish_generator_command(CLI::App& publish) {
   o->source.add_options(*cmd);
   cmd->add_option("--model", o->model, "the trained generator: a checkpoint file or a model folder (its latest)")
       ->required();
-  cmd->add_option("--out", o->out, "the model folder that gets the next version")->required();
+  cmd->add_option("--out", o->target.out,
+                  "the model folder that gets the next version (a candidate when it has versions, unless --force)")
+      ->required();
+  o->target.add_options(*cmd, false);
   cmd->add_option("--truncation", o->truncation,
                   "the default latent truncation the new version serves with: 0 (none) or 0.1-10 (default: "
                   "the model's)")
@@ -495,9 +498,7 @@ void add_publish_generator_command(CLI::App& publish) {
       log << "# the training log of " << path << ":\n" << trained.str();
     }
     files.emplace_back("training.log", log.str());
-    const int64_t version = publish_model_version(o->out, model.to_checkpoint(), files);
-    json summary;
-    summary["model"] = o->out + "/" + std::to_string(version) + "/" + kModelFileName;
+    json summary = o->target.write(model.to_checkpoint(), files, o->target.generator_decision(), false);
     summary["derived_from"] = path;
     summary["truncation"] = model.default_truncation;
     summary["changes"] = changes;

@@ -1,0 +1,66 @@
+// The model repository: versions, publishing, and abandoned staging folders.
+#include "core/io/model_repository.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace motion {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Checkpoint small_checkpoint() {
+  Checkpoint c;
+  c.tensors.emplace_back("w", TensorF::from_vector({2}, {1, 2}));
+  c.metadata["model.kind"] = "test";
+  return c;
+}
+
+pid_t finished_process() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST(ModelRepository, PublishesNumberedVersions) {
+  const fs::path dir = fresh_dir("motion_repo_publish");
+  EXPECT_EQ(publish_model_version(dir.string(), small_checkpoint(), {{"training.log", "x"}}), 1);
+  EXPECT_EQ(publish_model_version(dir.string(), small_checkpoint()), 2);
+  EXPECT_EQ(model_versions(dir.string()), (std::vector<int64_t>{1, 2}));
+  EXPECT_TRUE(fs::exists(dir / "1" / "training.log"));
+  EXPECT_EQ(resolve_model_path(dir.string()), (dir / "2" / kModelFileName).string());
+  fs::remove_all(dir);
+}
+
+TEST(ModelRepository, RemovesStagingFoldersOfProcessesThatAreGone) {
+  const fs::path dir = fresh_dir("motion_repo_staging");
+  const fs::path dead = dir / (".staging-3-" + std::to_string(finished_process()));
+  const fs::path own = dir / (".staging-4-" + std::to_string(::getpid()));
+  const fs::path alive = dir / (".staging-5-" + std::to_string(::getppid()));
+  const fs::path other = dir / ".notes";
+  for (const fs::path& p : {dead, own, alive, other}) fs::create_directories(p);
+  std::ofstream(dead / kModelFileName) << "half";
+  const std::vector<std::string> removed = remove_abandoned_staging(dir.string());
+  EXPECT_EQ(removed.size(), 2u);
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(own));
+  EXPECT_TRUE(fs::exists(alive));  // a publish still running in another process
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(remove_abandoned_staging((dir / "missing").string()).empty());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace motion
