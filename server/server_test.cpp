@@ -842,13 +842,20 @@ TEST_F(ServerTest, ClassifyAndGenerateAskForAVersionOrALabel) {
   g.set_count(1);
   g.set_model("generator-cond");
   v1::GenerateResponse out;
-  ASSERT_TRUE(generate(g, &out).ok());
+  const grpc::Status generated = generate(g, &out);
+  ASSERT_TRUE(generated.ok()) << generated.error_message();
   EXPECT_EQ(out.model_version(), 2);
-  g.mutable_version()->set_number(1);
+  g.mutable_version()->set_number(1);  // latest serves 2 only
+  expect_status(generate(g), grpc::StatusCode::NOT_FOUND,
+                "model generator-cond: version 1 is not serving (serving versions 2; labels none)");
+  std::ofstream(fs::path(generator_dir()) / kVersionConfigFileName) << R"({"labels": {"canary": 1}})";
+  server_->reload();
+  g.mutable_version()->set_label("canary");
   ASSERT_TRUE(generate(g, &out).ok());
   EXPECT_EQ(out.model_version(), 1);
-  g.mutable_version()->set_number(3);
-  expect_status(generate(g), grpc::StatusCode::NOT_FOUND, "model generator-cond: version 3 is not serving");
+  g.clear_version();
+  ASSERT_TRUE(generate(g, &out).ok());
+  EXPECT_EQ(out.model_version(), 2);  // no stable label: the newest
 
   const std::string metrics = server_->metrics().serialize();
   EXPECT_THAT(metrics, HasSubstr("motion_model_requests_total{model=\"classifier-balance\",version=\"1\"} 1"));
