@@ -64,7 +64,9 @@ test "$(json_field '["labels"]["candidate"]' <"$cls/versions.json")" = 2
 forced=$(train_cls --epochs 1 --force 2>/dev/null)
 test "$(json_field '["gate"]["forced"]' <<<"$forced")" = True || { echo "--force did not serve: $forced" >&2; exit 1; }
 interrupt_cls() {
-  train_cls --epochs 100000 "$@" >"$dir/int.out" 2>"$dir/int.err" &
+  # motion-lab itself in the background (not a function's subshell), so it gets the SIGINT.
+  "$lab" train classifier --data "$dir/corpus" --task balance --split lpo --held-out 1 --augment none --out "$cls" \
+    --epochs 100000 "$@" >"$dir/int.out" 2>"$dir/int.err" &
   local pid=$! i
   for i in $(seq 1 600); do
     grep -q "train balance" "$dir/int.err" 2>/dev/null && break
