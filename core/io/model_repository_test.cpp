@@ -1,4 +1,4 @@
-// The model repository: versions, publishing, and abandoned staging folders.
+// The model repository: the hook before a version appears, and abandoned staging folders.
 #include "core/io/model_repository.h"
 
 #include <gtest/gtest.h>
@@ -34,13 +34,24 @@ pid_t finished_process() {
   return child;
 }
 
-TEST(ModelRepository, PublishesNumberedVersions) {
-  const fs::path dir = fresh_dir("motion_repo_publish");
-  EXPECT_EQ(publish_model_version(dir.string(), small_checkpoint(), {{"training.log", "x"}}), 1);
-  EXPECT_EQ(publish_model_version(dir.string(), small_checkpoint()), 2);
-  EXPECT_EQ(model_versions(dir.string()), (std::vector<int64_t>{1, 2}));
-  EXPECT_TRUE(fs::exists(dir / "1" / "training.log"));
-  EXPECT_EQ(resolve_model_path(dir.string()), (dir / "2" / kModelFileName).string());
+TEST(ModelRepository, BeforeRenameRunsWithTheNewVersionBeforeItsFolderAppears) {
+  const fs::path dir = fresh_dir("motion_repo_before_rename");
+  int64_t seen = 0;
+  bool folder_existed = true;
+  EXPECT_EQ(publish_model_version(dir.string(), small_checkpoint(), {},
+                                  [&](int64_t v) {
+                                    seen = v;
+                                    folder_existed = fs::exists(dir / std::to_string(v));
+                                  }),
+            1);
+  EXPECT_EQ(seen, 1);
+  EXPECT_FALSE(folder_existed);
+  // A failure there publishes nothing and leaves no staging folder.
+  EXPECT_THROW(
+      publish_model_version(dir.string(), small_checkpoint(), {}, [](int64_t) { throw std::runtime_error("no"); }),
+      std::runtime_error);
+  EXPECT_EQ(model_versions(dir.string()), (std::vector<int64_t>{1}));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   fs::remove_all(dir);
 }
 
