@@ -13,7 +13,7 @@
 //     models set-policy MODEL POLICY         latest, latest:N, specific:V[,V...] or default
 //     models rollback MODEL [--to V] [--label L]   move the label (default: "stable" when the model
 //                          has it) or else the policy back to V (default: the newest older version
-//                          that loads); durable, needs the token
+//                          that loads and is not unserved); durable, needs the token
 //     health               the standard gRPC health check
 //     bench                N concurrent workers for a duration (closed loop, or open loop at --rate
 //                          calls/s) on classify, generate or health: throughput, p50/p90/p99
@@ -240,11 +240,15 @@ int update_versions(Common& common, const v1::UpdateModelVersionsRequest& reques
   return kOk;
 }
 
-// The newest version on disk older than `than` that did not fail to load, or 0.
+// The newest version on disk older than `than` that neither failed to load
+// nor is unserved (e.g. refused by the promotion gate), or 0.
 int64_t previous_version(const v1::ModelInfo& m, int64_t than) {
   int64_t best = 0;
-  for (int64_t v : m.versions())
-    if (v < than && v > best && !m.failed_versions().count(v)) best = v;
+  const auto& unserved = m.unserved_versions();
+  for (int64_t v : m.versions()) {
+    const bool skipped = std::find(unserved.begin(), unserved.end(), v) != unserved.end();
+    if (v < than && v > best && !m.failed_versions().count(v) && !skipped) best = v;
+  }
   return best;
 }
 
@@ -279,9 +283,12 @@ int rollback(Common& common, const std::string& model, int64_t to, std::string l
   } else {
     (*request.mutable_set_labels())[label] = to;
   }
-  std::cerr << model << ": " << (label.empty() ? "policy" : "label " + label) << " from version " << from << " back to "
-            << to << "\n";
-  return update_versions(common, request);
+  const int rc = update_versions(common, request);
+  if (rc == kOk) {
+    std::cerr << model << ": " << (label.empty() ? "policy" : "label " + label) << " moved from version " << from
+              << " back to " << to << "\n";
+  }
+  return rc;
 }
 
 void add_version_commands(CLI::App& models, Common& common, int& result) {
