@@ -259,6 +259,7 @@ ModelStatus ModelRegistry::update_config(const std::string& name, const std::fun
                                   version_list(versions) + ")");
     }
   };
+  check_config_size(config);
   for (const auto& [label, v] : config.labels) on_disk(v, "labels[" + label + "]");
   if (config.policy && config.policy->kind == VersionPolicy::Kind::kSpecific)
     for (int64_t v : config.policy->versions) on_disk(v, "policy");

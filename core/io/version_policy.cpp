@@ -101,6 +101,17 @@ void check_label_name(const std::string& name) {
   }
 }
 
+void check_config_size(const VersionConfig& config) {
+  if (config.labels.size() > kMaxLabels) {
+    throw std::invalid_argument("labels: " + std::to_string(config.labels.size()) + " labels exceed the limit of " +
+                                std::to_string(kMaxLabels) + " per model");
+  }
+  if (config.unserved.size() > static_cast<std::size_t>(kMaxPolicyVersions)) {
+    throw std::invalid_argument("unserved: " + std::to_string(config.unserved.size()) +
+                                " versions exceed the limit of " + std::to_string(kMaxPolicyVersions));
+  }
+}
+
 VersionConfig parse_version_config(const std::string& text, const std::string& source) {
   json j;
   try {
@@ -137,6 +148,11 @@ VersionConfig parse_version_config(const std::string& text, const std::string& s
     } else {
       throw std::invalid_argument(where + ": unknown key (policy, labels, unserved)");
     }
+  }
+  try {
+    check_config_size(config);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
   }
   return config;
 }

@@ -13,6 +13,7 @@
 //   versions it refuses here; a specific policy that lists one serves it).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -22,7 +23,8 @@
 namespace motion {
 
 inline constexpr const char* kVersionConfigFileName = "versions.json";
-inline constexpr int64_t kMaxPolicyVersions = 100;
+inline constexpr int64_t kMaxPolicyVersions = 100;  // versions a policy or unserved lists
+inline constexpr std::size_t kMaxLabels = 64;        // labels per model
 
 struct VersionPolicy {
   enum class Kind { kLatest, kSpecific };
@@ -46,6 +48,9 @@ struct VersionConfig {
 
 // Throws std::invalid_argument unless `name` is 1..64 letters, digits, '-', '_' or '.'.
 void check_label_name(const std::string& name);
+// Throws std::invalid_argument when the configuration has more than kMaxLabels labels or
+// kMaxPolicyVersions unserved versions.
+void check_config_size(const VersionConfig& config);
 
 // Parses versions.json text; throws std::invalid_argument naming `source` and the key.
 VersionConfig parse_version_config(const std::string& text, const std::string& source);

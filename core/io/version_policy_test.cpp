@@ -78,6 +78,10 @@ TEST(VersionConfig, LabelNamesAreBounded) {
   EXPECT_THROW(check_label_name(""), std::invalid_argument);
   EXPECT_THROW(check_label_name(std::string(65, 'a')), std::invalid_argument);
   EXPECT_THROW(check_label_name("a\nb"), std::invalid_argument);
+  VersionConfig many;
+  for (std::size_t i = 0; i <= kMaxLabels; ++i) many.labels["l" + std::to_string(i)] = 1;
+  EXPECT_THROW(check_config_size(many), std::invalid_argument);
+  EXPECT_THAT(parse_error(version_config_json(many)), HasSubstr("labels exceed the limit of 64"));
 }
 
 TEST(VersionConfig, ReadsAndWritesTheFileBesideTheVersions) {
