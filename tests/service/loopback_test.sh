@@ -3,7 +3,8 @@
 # model repository (a copy), driven by motionctl. Checks health, models,
 # generate in every format (and that the same request gives the same bytes),
 # classify of a recorded trial, errors and their exit codes, the bearer token,
-# a cancelled train (served model untouched), the metrics endpoint, JSON logs,
+# a cancelled train (served model untouched), a published train refused by the
+# promotion gate and a rollback, the metrics endpoint, JSON logs,
 # TLS, and a clean SIGTERM.
 #   tests/service/loopback_test.sh MOTIOND MOTIONCTL MOTION_LAB MODELS_DIR
 set -euo pipefail
@@ -158,6 +159,18 @@ wait "$train" || rc=$?
 versions_after=$(find "$dir/models" -name model.ckpt | sort)
 [[ $versions_before == "$versions_after" ]] || fail "a cancelled train changed the model repository: $(diff <(echo "$versions_before") <(echo "$versions_after"))"
 wait_healthy "$addr"
+
+# ---- issue 21: a test training published at chance level does not replace the served model
+served() { "${ctl[@]}" models | awk '$1 == "classifier-balance" {print $3}'; }
+before=$(served)
+"$motionctl" --addr "$addr" --token-file "$dir/token" train --target balance --participants 3 --epochs 4 \
+  --split participants --held-out 1 --publish >"$dir/gate.json" 2>"$dir/gate.err" || fail "train --publish: $(tail -n 3 "$dir/gate.err")"
+grep -q '"serving":false' "$dir/gate.json" || fail "the promotion gate let a 4-epoch model serve: $(cat "$dir/gate.json")"
+grep -q 'refused: reference accuracy' "$dir/gate.json" || fail "the gate's refusal does not give the figures: $(cat "$dir/gate.json")"
+[[ $(served) == "$before" ]] || fail "train --publish changed the served classifier-balance from $before to $(served)"
+expect_exit 6 "$motionctl" --addr "$addr" models rollback classifier-balance  # needs the token
+expect_exit 0 "$motionctl" --addr "$addr" --token-file "$dir/token" models rollback classifier-balance
+[[ $(served) == v1 ]] || fail "rollback did not serve version 1 of classifier-balance: $(served)"
 
 # ---- metrics
 metrics=$(exec 3<>"/dev/tcp/127.0.0.1/$mport" && printf 'GET /metrics HTTP/1.0\r\nHost: x\r\n\r\n' >&3 && cat <&3)
