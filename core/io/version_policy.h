@@ -24,7 +24,7 @@ namespace motion {
 
 inline constexpr const char* kVersionConfigFileName = "versions.json";
 inline constexpr int64_t kMaxPolicyVersions = 100;  // versions a policy or unserved lists
-inline constexpr std::size_t kMaxLabels = 64;        // labels per model
+inline constexpr std::size_t kMaxLabels = 64;       // labels per model
 
 struct VersionPolicy {
   enum class Kind { kLatest, kSpecific };
