@@ -113,6 +113,14 @@ trials=("$dir"/corpus/P*.csv)
 for task in weight balance strategy; do
   grep -q "$task" "$dir/classify.txt" || fail "classify output lacks $task: $(cat "$dir/classify.txt")"
 done
+# A version or label by name: version 1 of every classifier (bundled, not serving under latest) is NOT_FOUND
+# naming the serving versions; version 2 answers.
+expect_exit 8 "${ctl[@]}" classify --model-version 1 "${trials[0]}"
+grep -q "version 1 is not serving (serving versions 2" "$dir/err" || fail "NOT_FOUND lacks the serving versions: $(cat "$dir/err")"
+expect_exit 8 "${ctl[@]}" generate --weight heavy --balance balanced --model-label canary --out "$dir/gen-canary"
+"${ctl[@]}" classify --task weight --model-version 2 --json "${trials[0]}" >"$dir/classify-v2.json" 2>"$dir/err" ||
+  fail "classify --model-version 2: $(cat "$dir/err")"
+grep -q '"version":2' "$dir/classify-v2.json" || fail "classify --model-version 2 answered: $(cat "$dir/classify-v2.json")"
 
 # ---- bench: closed loop, open loop at a fixed rate (exactly the schedule), the transport alone
 for method in generate classify health; do
