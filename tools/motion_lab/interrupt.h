@@ -1,7 +1,9 @@
 // Ctrl-C (SIGINT) and SIGTERM during a motion-lab training command: the
 // first one asks the training loop to stop cleanly at the next step (the
-// command then saves what it has, as with a finished run); a second one
-// ends the process at once with the usual exit status of the signal.
+// command then saves what it has: a .ckpt --out as usual, a model folder's
+// <folder>/interrupted.ckpt, published as a version only with
+// --publish-interrupted; publish_target.h); a second one ends the process at
+// once with the usual exit status of the signal.
 #pragma once
 
 #include <stop_token>
