@@ -69,7 +69,8 @@ GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant varia
   GeneratorConfig c;
   c.cond_dim = schema.dim();
   c.batch_norm = variant != GanVariant::kWganGp;
-  c.rigid_output = output == GeneratorOutput::kRigidMarkers;
+  c.rigid_output = output != GeneratorOutput::kMarkers;
+  c.grounded_toes = output == GeneratorOutput::kRigidGrounded;
   return c;
 }
 
@@ -284,13 +285,22 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
 // ---- GeneratorModel
 
 std::string to_string(GeneratorOutput output) {
-  return output == GeneratorOutput::kRigidMarkers ? "rigid-markers" : "markers";
+  switch (output) {
+    case GeneratorOutput::kRigidMarkers:
+      return "rigid-markers";
+    case GeneratorOutput::kRigidGrounded:
+      return "rigid-grounded";
+    case GeneratorOutput::kMarkers:
+      break;
+  }
+  return "markers";
 }
 
 GeneratorOutput parse_generator_output(const std::string& name) {
   if (name == "markers") return GeneratorOutput::kMarkers;
   if (name == "rigid-markers") return GeneratorOutput::kRigidMarkers;
-  throw std::invalid_argument("unknown generator output '" + name + "' (markers, rigid-markers)");
+  if (name == "rigid-grounded") return GeneratorOutput::kRigidGrounded;
+  throw std::invalid_argument("unknown generator output '" + name + "' (markers, rigid-markers, rigid-grounded)");
 }
 
 GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)

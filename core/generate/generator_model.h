@@ -80,7 +80,9 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 //                  (core/models/rigid_marker_output.h): head, thorax and
 //                  pelvis markers rigid by construction. Its template and
 //                  statistics are fitted on the training set (fit_rigid_output).
-enum class GeneratorOutput { kMarkers, kRigidMarkers };
+//   kRigidGrounded the same with the toes kept above the training motions'
+//                  lowest toe height by construction.
+enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded };
 std::string to_string(GeneratorOutput output);
 GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument
 
@@ -153,7 +155,7 @@ class GeneratorModel {
   const ConditionSchema& schema() const { return schema_; }
   GanVariant variant() const { return variant_; }
   GeneratorOutput output() const { return output_; }
-  // kRigidMarkers: fits the output layer's template and statistics on the
+  // kRigidMarkers, kRigidGrounded: fits the output layer's template and statistics on the
   // normalised training motions (N, 32, 48) with `normalization` (set it
   // first); std::logic_error for a kMarkers model.
   void fit_rigid_output(const TensorF& x_normalised);

@@ -3,10 +3,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "core/mocap/markers.h"
+#include "core/ops/activation.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"
@@ -105,8 +107,23 @@ std::array<double, kRigidOutputParameters> rigid_parameters_of_frame(const float
   return p;
 }
 
+namespace {
+
+// h + s softplus((z - h) / s), softplus(x) = relu(x) + log(1 + exp(-|x|)) (no overflow).
 template <typename T>
-RigidMarkerOutput<T>::RigidMarkerOutput() {
+Tensor<T> above_floor(const Tensor<T>& z, T floor) {
+  const auto s = static_cast<T>(kToeFloorSoftness);
+  const Tensor<T> x = mul_scalar(add_scalar(z, -floor), T(1) / s);
+  const Tensor<T> magnitude = add(relu(x), relu(neg(x)));
+  const Tensor<T> softplus = add(relu(x), log(add_scalar(exp(neg(magnitude)), T(1))));
+  return add_scalar(mul_scalar(softplus, s), floor);
+}
+
+}  // namespace
+
+template <typename T>
+RigidMarkerOutput<T>::RigidMarkerOutput(bool grounded_toes) {
+  if (grounded_toes) toe_floor = this->register_buffer("toe_floor", Tensor<T>::zeros({2}));
   marker_template = this->register_buffer("template", Tensor<T>::zeros({kGroupMarkers, 3}));
   parameter_mean = this->register_buffer("parameter_mean", Tensor<T>::zeros({kRigidOutputParameters}));
   parameter_std = this->register_buffer("parameter_std", Tensor<T>::ones({kRigidOutputParameters}));
@@ -158,6 +175,16 @@ void RigidMarkerOutput<T>::fit(const Tensor<float>& x_normalised, const FeatureN
   assign(parameter_std, std);
   assign(output_mean, normalization.mean());
   assign(output_std, normalization.stddev());
+  if (grounded_toes()) {
+    double lowest[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    for (int64_t r = 0; r < frames; ++r) {
+      for (int k = 0; k < 2; ++k) {
+        lowest[k] = std::min(
+            lowest[k], static_cast<double>(metres[static_cast<std::size_t>(r * kFeatureCount + 3 * (13 + k) + 2)]));
+      }
+    }
+    assign(toe_floor, {lowest[0], lowest[1]});
+  }
 }
 
 template <typename T>
@@ -184,7 +211,11 @@ Tensor<T> RigidMarkerOutput<T>::forward(const Tensor<T>& params) const {
     offset += kRigidGroupParameters;
   }
   for (int m : free_markers()) {
-    markers[static_cast<std::size_t>(m)] = slice(u, 2, offset, 3);
+    Tensor<T> p = slice(u, 2, offset, 3);
+    if (grounded_toes() && (m == 13 || m == 14)) {
+      p = concat<T>({slice(p, 2, 0, 2), above_floor(slice(p, 2, 2, 1), toe_floor.data()[m - 13])}, 2);
+    }
+    markers[static_cast<std::size_t>(m)] = p;
     offset += 3;
   }
   return div(sub(concat<T>(markers, 2), output_mean), output_std);

@@ -20,6 +20,11 @@
 //     continuity of rotation representations in neural networks");
 //   free markers LHND RHND LTOE RTOE BOWL: their 3 coordinates (15), passed
 //     through unchanged (they are already the normalised output columns).
+// Grounded toes (optional, `grounded_toes`): the toe markers' heights are
+// kept above a floor by construction,
+//   z = h + s softplus((z_raw - h) / s),   s = kToeFloorSoftness,
+// with h the lowest toe height of the training motions (buffer toe_floor,
+// per toe, fitted): about z_raw above h + 3 s, never below h.
 // Output: (B, T, 48) canonical columns, normalised with the model's 48-column
 // statistics (core/mocap/normalization.h), as the reference generator's.
 //
@@ -53,6 +58,7 @@ const std::vector<int>& free_markers();
 
 inline constexpr int64_t kRigidGroupParameters = 9;    // centroid, e1 direction, forward direction
 inline constexpr int64_t kRigidOutputParameters = 42;  // 3 groups x 9 + 5 free markers x 3
+inline constexpr double kToeFloorSoftness = 0.005;     // metres
 
 // The group quantities of one frame of canonical markers in metres:
 // centroid, e1 direction (right, unnormalised) and forward direction of each
@@ -63,7 +69,8 @@ template <typename T>
 class RigidMarkerOutput : public Module<T> {
  public:
   // Identity statistics and an empty template; fit() or a checkpoint fills them.
-  RigidMarkerOutput();
+  explicit RigidMarkerOutput(bool grounded_toes = false);
+  bool grounded_toes() const { return toe_floor.defined(); }
   // Fits the template and the parameter statistics on normalised motions x
   // (N, T, 48) with their normalisation (the model's), and stores that
   // normalisation for the output.
@@ -79,6 +86,7 @@ class RigidMarkerOutput : public Module<T> {
   Tensor<T> marker_template;                // (11, 3): t_m of the group markers, group order
   Tensor<T> parameter_mean, parameter_std;  // (42)
   Tensor<T> output_mean, output_std;        // (48)
+  Tensor<T> toe_floor;                      // (2): LTOE, RTOE lowest heights; undefined unless grounded
 };
 
 extern template class RigidMarkerOutput<float>;

@@ -153,3 +153,35 @@ TEST(RigidMarkerOutputTest, WrongShapesAreRefusedNamingTheShape) {
 
 }  // namespace
 }  // namespace motion
+
+namespace motion {
+namespace {
+
+TEST(RigidMarkerOutputTest, GroundedToesNeverGoBelowTheTrainingMotionsLowestToe) {
+  RigidMarkerOutput<double> layer(/*grounded_toes=*/true);
+  ASSERT_TRUE(layer.grounded_toes());
+  Fitted f;
+  fit_on_rigid_bodies(f, 4, 6);
+  layer.fit(f.x, f.normalization);
+  const double floor_left = layer.toe_floor.data()[0];
+  std::mt19937_64 rng(9);
+  const TensorD params = random_uniform({4, 8, kRigidOutputParameters}, rng, -20, 20);
+  const TensorD metres = to_metres(layer.forward(params), f.normalization);
+  const TensorD plain = to_metres(f.layer.forward(params), f.normalization);
+  int below_in_plain = 0;
+  for (int64_t r = 0; r < metres.numel() / kFeatureCount; ++r) {
+    EXPECT_GE(metres.data()[r * kFeatureCount + 3 * 13 + 2], floor_left - 1e-9);
+    below_in_plain += plain.data()[r * kFeatureCount + 3 * 13 + 2] < floor_left;
+    // Well above the floor the height is the ungrounded one; the other coordinates always are.
+    const double z = plain.data()[r * kFeatureCount + 3 * 13 + 2];
+    if (z > floor_left + 0.1) EXPECT_NEAR(metres.data()[r * kFeatureCount + 3 * 13 + 2], z, 1e-9);
+    EXPECT_NEAR(metres.data()[r * kFeatureCount + 3 * 13], plain.data()[r * kFeatureCount + 3 * 13], 1e-12);
+  }
+  EXPECT_GT(below_in_plain, 0);  // the parameters do ask for toes under the floor
+  const TensorD small = random_uniform({1, 2, kRigidOutputParameters}, rng, -1, 1);
+  EXPECT_TRUE(gradients_are_correct([&](const std::vector<TensorD>& in) { return layer.forward(in[0]); }, {small},
+                                    {1e-6, 1e-6, 1e-4}));
+}
+
+}  // namespace
+}  // namespace motion

@@ -305,8 +305,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       ->capture_default_str();
   cmd->add_option("--output", o->output,
                   "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
-                  "pelvis rigid by construction)")
-      ->check(CLI::IsMember({"markers", "rigid-markers"}))
+                  "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor)")
+      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded"}))
       ->capture_default_str();
   cmd->add_option("--truncation", o->truncation,
                   "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
@@ -348,7 +348,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     augmentation.copies = o->augment_factor;
     const GanTrainingSet data =
         build_gan_training_set(split.train, schema, augmentation, derive_seed(o->seed, 1), model.normalization);
-    if (model.output() == GeneratorOutput::kRigidMarkers && o->resume.empty()) model.fit_rigid_output(data.x);
+    if (model.output() != GeneratorOutput::kMarkers && o->resume.empty()) model.fit_rigid_output(data.x);
     model.durations = fit_duration_model(split.train, schema, &model.normalization);
 
     GanTrainingOptions t;
