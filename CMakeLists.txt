@@ -14,6 +14,9 @@ option(MOTION_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOTION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOTION_BUILD_BENCH "Build the Google Benchmark suites" ON)
+# The libFuzzer harnesses (fuzz/, clang only; the `fuzz` preset, scripts/fuzz.sh): the engine,
+# the proto code and the harnesses, nothing else.
+option(MOTION_FUZZ "Build the libFuzzer harnesses instead of the project" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
@@ -32,6 +35,10 @@ endif()
 if(MOTION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOTION_FUZZ)
+  # Coverage for libFuzzer everywhere; the harnesses link its main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -65,6 +72,13 @@ function(motion_add_test name)
 endfunction()
 
 add_subdirectory(core)
+if(MOTION_FUZZ)
+  find_package(Protobuf REQUIRED)
+  find_package(gRPC CONFIG REQUIRED)
+  add_subdirectory(proto)
+  add_subdirectory(fuzz)
+  return()
+endif()
 if(MOTION_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -5,19 +5,22 @@
 
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
+#include "server/client_text.h"
 #include "server/request_error.h"
 
 namespace motion::server {
 namespace {
+
+constexpr std::size_t kMaxMarkerNameBytes = 128;
 
 std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
 
 }  // namespace
 
 Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& limits) {
-  if (!std::isfinite(s.frame_rate_hz()) || s.frame_rate_hz() <= 0) {
-    throw invalid_argument(field + ".frame_rate_hz: must be finite and > 0 (got " + std::to_string(s.frame_rate_hz()) +
-                           ")");
+  if (!std::isfinite(s.frame_rate_hz()) || s.frame_rate_hz() <= 0 || s.frame_rate_hz() > limits.max_frame_rate_hz) {
+    throw invalid_argument(field + ".frame_rate_hz: must be in (0, " + std::to_string(limits.max_frame_rate_hz) +
+                           "] Hz, the limit (got " + std::to_string(s.frame_rate_hz()) + ")");
   }
   if (s.frames() == 0) throw invalid_argument(field + ".frames: must be >= 1");
   if (s.frames() > limits.max_frames) {
@@ -29,7 +32,7 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
                            " markers exceed the limit of " + std::to_string(limits.max_markers));
   }
   Trial t;
-  t.id = s.id().empty() ? field : s.id();
+  t.id = s.id().empty() ? field : client_text(s.id());
   t.frame_rate_hz = s.frame_rate_hz();
   t.frames = s.frames();
   if (s.marker_names_size() == 0) {
@@ -40,7 +43,13 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
       const std::string name(strip_subject_prefix(s.marker_names(i)));
       const std::string where = field + ".marker_names[" + std::to_string(i) + "]";
       if (name.empty()) throw invalid_argument(where + ": empty marker name");
-      if (!seen.insert(name).second) throw invalid_argument(where + ": marker '" + name + "' is listed twice");
+      if (name.size() > kMaxMarkerNameBytes) {
+        throw invalid_argument(where + ": a name of " + std::to_string(name.size()) + " bytes exceeds the limit of " +
+                               std::to_string(kMaxMarkerNameBytes));
+      }
+      if (!seen.insert(name).second) {
+        throw invalid_argument(where + ": marker '" + client_text(name) + "' is listed twice");
+      }
       t.marker_names.push_back(name);
     }
   }
@@ -55,6 +64,10 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
     const float v = s.positions(static_cast<int>(i));
     if (std::isinf(v)) {
       throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: infinite value (NaN marks a gap)");
+    }
+    if (std::abs(v) > limits.max_abs_position_m) {
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: " + std::to_string(v) +
+                             " m is beyond the limit of +-" + std::to_string(limits.max_abs_position_m) + " m");
     }
     t.positions[i] = v;
   }

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/mocap/sampling.h"
+
 namespace motion::server {
 
 void apply_placement(Trial& trial, double x, double y, double facing_rad) {
@@ -33,6 +35,10 @@ class ModelGeneratorBackend final : public GeneratorBackend {
   std::string name() const override { return name_; }
   int64_t version() const override { return version_; }
   std::vector<LabelSchemaEntry> label_schema() const override { return schema_; }
+  int64_t max_frames(double output_rate_hz) const override {
+    if (output_rate_hz <= 0) return kStudySequenceFrames;
+    return static_cast<int64_t>(std::floor(model_->durations.max_s() * output_rate_hz)) + 1;
+  }
   std::map<std::string, std::string> provenance() const override {
     std::map<std::string, std::string> p = model_->provenance;
     p["variant"] = to_string(model_->variant());

@@ -48,6 +48,9 @@ class GeneratorBackend {
   virtual int64_t version() const = 0;
   virtual std::vector<LabelSchemaEntry> label_schema() const = 0;
   virtual std::map<std::string, std::string> provenance() const { return {}; }
+  // The most frames one generated motion can have at `output_rate_hz` (0:
+  // native frames), so a request's cost is known before any work.
+  virtual int64_t max_frames(double output_rate_hz) const = 0;
   // `count` motions on the canonical markers.
   virtual std::vector<GeneratedSequence> generate(const GenerationRequest& request) const = 0;
 };

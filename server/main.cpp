@@ -18,6 +18,7 @@
 #include "core/tensor/storage.h"
 #include "server/json_log_format.h"
 #include "server/server.h"
+#include "server/text_log_format.h"
 
 namespace {
 
@@ -100,6 +101,20 @@ int main(int argc, char** argv) {
   app.add_option("--auth-token-file", token_file, "bearer token required for Train and ReloadModels")
       ->envname("MOTIOND_AUTH_TOKEN_FILE")
       ->check(CLI::ExistingFile);
+  app.add_flag("--insecure-admin", options.service.insecure_admin,
+               "without --auth-token-file, open Train and ReloadModels to anyone who reaches the port "
+               "(otherwise they are refused with PERMISSION_DENIED; SIGHUP still reloads)")
+      ->envname("MOTIOND_INSECURE_ADMIN");
+  uint32_t request_memory_mib = 256;
+  app.add_option("--max-request-memory-mib", request_memory_mib,
+                 "working memory one Classify or Generate request may need, computed from its fields before "
+                 "any work; larger requests get INVALID_ARGUMENT naming the fields")
+      ->envname("MOTIOND_MAX_REQUEST_MEMORY_MIB")
+      ->check(CLI::Range(1u, 65536u))
+      ->capture_default_str();
+  app.add_option("--max-frame-rate", options.service.limits.max_frame_rate_hz, "Classify frame_rate_hz (Hz)")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
   std::string aliases_file;
   app.add_option("--marker-aliases", aliases_file,
                  "Classify: lab marker names -> canonical (lines 'lab_name,canonical_name')")
@@ -144,7 +159,7 @@ int main(int argc, char** argv) {
   if (log_json) {
     spdlog::set_formatter(motion::server::make_json_log_formatter());
   } else {
-    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+    spdlog::set_formatter(motion::server::make_text_log_formatter());
   }
 
   // Before the engine's and gRPC's threads exist. Measured (docs/benchmarks.md):
@@ -161,6 +176,7 @@ int main(int argc, char** argv) {
 
   try {
     if (threads > 0) motion::set_num_threads(threads);
+    options.service.limits.max_request_memory_bytes = uint64_t{request_memory_mib} << 20;
     motion::storage_cache_set_limit(std::size_t{buffer_cache_mib} << 20);
     if (!token_file.empty()) {
       options.service.auth_token = trim(read_file(token_file, "token file"));
@@ -175,8 +191,12 @@ int main(int argc, char** argv) {
     options.max_connection_age_ms = static_cast<int64_t>(max_connection_age_s * 1000);
     motion::server::MotionServer server(options);
     server.start();
-    spdlog::info("engine threads {}, auth {}, malloc arenas {}", motion::num_threads(),
-                 options.service.auth_token.empty() ? "off" : "bearer token", arenas);
+    spdlog::info(
+        "engine threads {}, auth {}, malloc arenas {}", motion::num_threads(),
+        options.service.auth_token.empty()
+            ? (options.service.insecure_admin ? "off (--insecure-admin)" : "off (Train and ReloadModels refused)")
+            : "bearer token",
+        arenas);
     for (;;) {
       int sig = 0;
       if (sigwait(&signals, &sig) != 0) continue;

@@ -11,13 +11,16 @@
 
 #include "core/io/comma_list.h"
 #include "core/mocap/gap_filling.h"
+#include "core/mocap/invalid_trial.h"
 #include "core/mocap/label_vocabulary.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/motion_window.h"
 #include "core/mocap/subject_prefix.h"
 #include "core/parallel/thread_pool.h"
 #include "core/tensor/storage.h"
+#include "server/client_text.h"
 #include "server/convert.h"
+#include "server/request_cost.h"
 #include "server/request_error.h"
 #include "server/train_job.h"
 
@@ -109,9 +112,26 @@ MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<Mod
 
 MotionServiceImpl::~MotionServiceImpl() = default;
 
+grpc::Status MotionServiceImpl::failure_status(const char* method, uint64_t id, std::exception_ptr error) const {
+  try {
+    std::rethrow_exception(error);
+  } catch (const RequestError& e) {
+    return e.status();
+  } catch (const std::bad_alloc&) {
+    spdlog::error("rpc id={} method={} out of memory", id, method);
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "out of memory");
+  } catch (const std::exception& e) {
+    spdlog::error("rpc id={} method={} internal error: {}", id, method, e.what());
+  } catch (...) {
+    spdlog::error("rpc id={} method={} internal error: an exception that is not std::exception", id, method);
+  }
+  return grpc::Status(grpc::StatusCode::INTERNAL, "internal error (request id " + std::to_string(id) +
+                                                      "); the server log has the details under this id");
+}
+
 template <class Body>
 grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grpc::ServerContextBase* context,
-                                       Body&& body, Arrival arrival) {
+                                       Body&& body, Arrival arrival, const google::protobuf::Message* response) {
   const uint64_t id = next_request_id_++;
   uint32_t now_in_flight = 0;
   if (!arrival.queued) {
@@ -133,13 +153,11 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
       const SerialRegion serial;
       status = body();
     }
-  } catch (const RequestError& e) {
-    status = e.status();
-  } catch (const std::bad_alloc&) {
-    status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "out of memory");
-  } catch (const std::exception& e) {
-    status = grpc::Status(grpc::StatusCode::INTERNAL, e.what());
+  } catch (...) {
+    status = failure_status(method, id, std::current_exception());
   }
+  if (status.ok() && response) status = response_size_status(*response, options_.limits);
+  status = grpc::Status(status.error_code(), bounded_status_message(status.error_message()));
   if (!arrival.queued) {
     --in_flight_;
     metrics_->in_flight().Decrement();
@@ -149,25 +167,25 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   metrics_->handled(method, type, code_name(status.error_code()), seconds);
   std::string request_id;
   const auto meta = context->client_metadata().find("x-request-id");
-  if (meta != context->client_metadata().end()) request_id = std::string(meta->second.data(), meta->second.size());
+  if (meta != context->client_metadata().end()) {
+    request_id = " request_id=" + client_text(std::string_view(meta->second.data(), meta->second.size()));
+  }
   if (status.ok()) {
     spdlog::info("rpc id={} method={} status={} latency_ms={:.3f} peer={}{}", id, method,
-                 code_name(status.error_code()), seconds * 1e3, context->peer(),
-                 request_id.empty() ? "" : " request_id=" + request_id);
+                 code_name(status.error_code()), seconds * 1e3, context->peer(), request_id);
   } else {
     spdlog::warn("rpc id={} method={} status={} latency_ms={:.3f} peer={}{} error='{}'", id, method,
-                 code_name(status.error_code()), seconds * 1e3, context->peer(),
-                 request_id.empty() ? "" : " request_id=" + request_id, status.error_message());
+                 code_name(status.error_code()), seconds * 1e3, context->peer(), request_id, status.error_message());
   }
   return status;
 }
 
 template <class Body>
 grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::CallbackServerContext* context,
-                                                     Body&& body) {
+                                                     const google::protobuf::Message* response, Body&& body) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (!queue_) {
-    reactor->Finish(handle(method, "unary", context, body));
+    reactor->Finish(handle(method, "unary", context, body, Arrival{}, response));
     return reactor;
   }
   // Counted from arrival: the latency histogram and the in-flight gauge include the wait.
@@ -175,8 +193,8 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
   metrics_->started(method, "unary");
   metrics_->in_flight().Increment();
   const bool queued =
-      queue_->submit([this, method, context, reactor, arrival, body = std::forward<Body>(body)]() mutable {
-        const grpc::Status status = handle(method, "unary", context, body, arrival);
+      queue_->submit([this, method, context, reactor, arrival, response, body = std::forward<Body>(body)]() mutable {
+        const grpc::Status status = handle(method, "unary", context, body, arrival, response);
         metrics_->in_flight().Decrement();  // before the client can see the answer
         reactor->Finish(status);
       });
@@ -196,7 +214,12 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
 }
 
 void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
-  if (options_.auth_token.empty()) return;
+  if (options_.auth_token.empty()) {
+    if (options_.insecure_admin) return;
+    throw RequestError(grpc::StatusCode::PERMISSION_DENIED,
+                       "Train and ReloadModels are disabled: the server has no --auth-token-file "
+                       "(or start it with --insecure-admin to open them to anyone who reaches the port)");
+  }
   const auto it = context->client_metadata().find("authorization");
   if (it == context->client_metadata().end()) {
     throw RequestError(grpc::StatusCode::UNAUTHENTICATED, "this method needs 'authorization: Bearer <token>' metadata");
@@ -213,7 +236,7 @@ void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
 grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContext* context,
                                                       const v1::ClassifyRequest* request,
                                                       v1::ClassifyResponse* response) {
-  return enqueue("Classify", context,
+  return enqueue("Classify", context, response,
                  [this, context, request, response] { return classify(context, *request, *response); });
 }
 
@@ -226,10 +249,11 @@ MarkerAliases MotionServiceImpl::request_marker_aliases(const v1::ClassifyReques
   }
   MarkerAliases aliases = options_.marker_aliases;
   for (const auto& [lab, canonical] : request.marker_aliases()) {
-    const std::string where = "marker_aliases['" + lab + "']";
+    const std::string where = "marker_aliases['" + client_text(lab) + "']";
     if (lab.empty()) throw invalid_argument("marker_aliases: an empty lab marker name");
     if (std::find(kMarkerNames.begin(), kMarkerNames.end(), canonical) == kMarkerNames.end()) {
-      throw invalid_argument(where + ": '" + canonical + "' is not one of the canonical 16 markers (LFHD ... BOWL)");
+      throw invalid_argument(where + ": '" + client_text(canonical) +
+                             "' is not one of the canonical 16 markers (LFHD ... BOWL)");
     }
     aliases[std::string(strip_subject_prefix(lab))] = canonical;
   }
@@ -261,7 +285,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
       try {
         task = parse_task(request.tasks(i));
       } catch (const std::invalid_argument&) {
-        throw invalid_argument("tasks[" + std::to_string(i) + "]: unknown task '" + request.tasks(i) +
+        throw invalid_argument("tasks[" + std::to_string(i) + "]: unknown task '" + client_text(request.tasks(i)) +
                                "' (weight, balance, strategy)");
       }
       auto c = models_->classifier(task);
@@ -272,6 +296,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
       served.push_back(std::move(c));
     }
   }
+  check_cost(classify_cost(request), limits);
   const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
   const MarkerAliases aliases = request_marker_aliases(request);
   for (int i = 0; i < request.sequences_size(); ++i) {
@@ -318,9 +343,9 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
       throw invalid_argument(field + ": " + e.what());
     } catch (const NoMotionError& e) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, field + ": " + e.what());
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidTrial& e) {
       throw invalid_argument(field + ": " + e.what());
-    }
+    }  // anything else is the engine's fault: INTERNAL (failure_status)
   }
   metrics_->classified(request.sequences_size());
   return grpc::Status::OK;
@@ -331,7 +356,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
 grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContext* context,
                                                       const v1::GenerateRequest* request,
                                                       v1::GenerateResponse* response) {
-  return enqueue("Generate", context, [this, request, response] { return generate(*request, *response); });
+  return enqueue("Generate", context, response, [this, request, response] { return generate(*request, *response); });
 }
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {
@@ -358,13 +383,21 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   if (!std::isfinite(p.bowl_start_x_m()) || !std::isfinite(p.bowl_start_y_m()) || !std::isfinite(p.facing_rad())) {
     throw invalid_argument("placement: every field must be finite");
   }
+  if (std::abs(p.bowl_start_x_m()) > limits.max_abs_position_m ||
+      std::abs(p.bowl_start_y_m()) > limits.max_abs_position_m) {
+    throw invalid_argument("placement: bowl_start_x_m and bowl_start_y_m must be within +-" +
+                           std::to_string(limits.max_abs_position_m) + " m, the limit");
+  }
+  if (std::abs(p.facing_rad()) > 1000) throw invalid_argument("placement.facing_rad: must be within +-1000 rad");
   for (const auto& [key, value] : request.labels()) {
     const std::vector<std::string>* allowed = vocabulary(key);
     if (!allowed) {
-      throw invalid_argument("labels: unknown label '" + key + "' (weight, balance, size, orientation, strategy)");
+      throw invalid_argument("labels: unknown label '" + client_text(key) +
+                             "' (weight, balance, size, orientation, strategy)");
     }
     if (!is_one_of(value, *allowed)) {
-      throw invalid_argument("labels[" + key + "]: unknown value '" + value + "' (" + join_list(*allowed, ", ") + ")");
+      throw invalid_argument("labels[" + key + "]: unknown value '" + client_text(value) + "' (" +
+                             join_list(*allowed, ", ") + ")");
     }
   }
   // One snapshot of the generator for the whole request.
@@ -373,9 +406,10 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
     if (request.model().empty() || !models_->generator()) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no generator model is loaded");
     }
-    throw RequestError(grpc::StatusCode::NOT_FOUND, "model: no generator named '" + request.model() + "' (serving '" +
-                                                        models_->generator()->name() + "')");
+    throw RequestError(grpc::StatusCode::NOT_FOUND, "model: no generator named '" + client_text(request.model()) +
+                                                        "' (serving '" + models_->generator()->name() + "')");
   }
+  check_cost(generate_cost(request.count(), generator->max_frames(rate), rate), limits);
   GenerationRequest g;
   const std::vector<LabelSchemaEntry> schema = generator->label_schema();
   for (const auto& entry : schema) {
@@ -403,13 +437,13 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   g.bowl_start_x_m = p.bowl_start_x_m();
   g.bowl_start_y_m = p.bowl_start_y_m();
   g.facing_rad = p.facing_rad();
-  std::vector<GeneratedSequence> generated;
-  try {
-    generated = generator->generate(g);
-  } catch (const std::invalid_argument& e) {
-    throw invalid_argument(std::string("labels: ") + e.what());
-  }
+  // The labels are checked against the schema above: what the generator throws is internal.
+  const std::vector<GeneratedSequence> generated = generator->generate(g);
   for (const GeneratedSequence& m : generated) {
+    if (!std::all_of(m.trial.positions.begin(), m.trial.positions.end(), [](double v) { return std::isfinite(v); })) {
+      throw std::runtime_error("generator " + generator->name() + " version " + std::to_string(generator->version()) +
+                               ": motion " + m.trial.id + " has a non-finite position");
+    }
     *response.add_sequences() = to_sequence(m.trial);
     response.add_durations_s(m.duration_s);
   }

@@ -26,6 +26,7 @@ struct ServiceOptions {
   std::string model_root;        // where Train publishes (the registry's root)
   std::string data_root;         // Train datasets live under it; empty: datasets refused
   std::string auth_token;        // required for Train and ReloadModels when not empty
+  bool insecure_admin = false;   // without a token: Train and ReloadModels open to anyone (else refused)
   uint32_t max_in_flight = 64;   // requests being handled at once (sync methods and queued work)
   int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
   bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
@@ -68,13 +69,18 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
     std::chrono::steady_clock::time_point at = std::chrono::steady_clock::now();
     bool queued = false;
   };
+  // Runs body and answers its status; a `response` larger than the message limit is
+  // answered RESOURCE_EXHAUSTED here, so the logged and counted status is the client's.
   template <class Body>
   grpc::Status handle(const char* method, const char* type, grpc::ServerContextBase* context, Body&& body,
-                      Arrival arrival = {});
+                      Arrival arrival = {}, const google::protobuf::Message* response = nullptr);
   // Queues body for the request workers (RESOURCE_EXHAUSTED when the queue is full); the
   // reactor finishes with its status.
   template <class Body>
-  grpc::ServerUnaryReactor* enqueue(const char* method, grpc::CallbackServerContext* context, Body&& body);
+  grpc::ServerUnaryReactor* enqueue(const char* method, grpc::CallbackServerContext* context,
+                                    const google::protobuf::Message* response, Body&& body);
+  // Maps what body threw to the client's status (internal failures: INTERNAL with the request id).
+  grpc::Status failure_status(const char* method, uint64_t id, std::exception_ptr error) const;
   void require_token(grpc::ServerContextBase* context) const;
 
   MarkerAliases request_marker_aliases(const v1::ClassifyRequest& request) const;

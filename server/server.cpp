@@ -22,6 +22,7 @@ MotionServer::MotionServer(ServerOptions options)
     update_health();
   };
   reload();
+  options_.service.limits.max_message_bytes = static_cast<uint64_t>(options_.max_message_bytes);
   service_ = std::make_unique<MotionServiceImpl>(options_.service, models_, metrics_);
 }
 

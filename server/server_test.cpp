@@ -58,6 +58,7 @@ class TestGenerator : public GeneratorBackend {
   std::vector<LabelSchemaEntry> label_schema() const override {
     return {{"weight", {"heavy", "heaviest"}}, {"balance", {"balanced", "unbalanced"}}};
   }
+  int64_t max_frames(double) const override { return 101; }  // 1 s at the synthetic carry's 100 Hz
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
     std::vector<GeneratedSequence> out;
     for (uint32_t i = 0; i < r.count; ++i) {
@@ -97,6 +98,7 @@ class ServerTest : public ::testing::Test {
     o.service.limits.max_frames = 2000;
     o.service.limits.max_sequences = 4;
     o.service.limits.max_count = 8;
+    o.service.insecure_admin = true;  // Train and ReloadModels without a token (the auth test sets one)
     return o;
   }
 

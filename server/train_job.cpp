@@ -121,6 +121,7 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
   if (request.data_case() == v1::TrainRequest::kDataset) {
     plan.simulated = false;
     plan.dataset_dir = resolve_dataset(request.dataset(), data_root);
+    plan.data_root = data_root;
     plan.describe = "dataset " + request.dataset();
   } else {
     const v1::SimulatedCorpus& s = request.simulated();
@@ -181,7 +182,7 @@ TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, co
         data_progress(end, 2 * n);
       }
     } else {
-      const Dataset dataset = Dataset::open(plan.dataset_dir);
+      const Dataset dataset = Dataset::open(plan.dataset_dir, plan.data_root);
       for (std::size_t i = 0; i < dataset.size(); ++i) {
         if (stop.stop_requested()) return cancelled();
         trials.push_back(dataset.load(i));

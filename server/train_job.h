@@ -24,6 +24,7 @@ struct TrainPlan {
   bool simulated = true;
   sim::SimulatorConfig corpus;
   std::string dataset_dir;  // absolute, under the data root
+  std::string data_root;    // every manifest entry must resolve under it (symlinks included)
   bool publish = false;
   std::string describe;
 };

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/mocap/invalid_trial.h"
 #include "core/mocap/markers.h"
 
 namespace motion {
@@ -90,9 +91,9 @@ ClassificationPreprocessing ClassificationPreprocessing::from_metadata(const std
 PreparedSequence prepare_for_classification(const Trial& raw, const ClassificationPreprocessing& preprocessing,
                                             const MarkerAliases& aliases) {
   if (!(raw.frame_rate_hz > 0) || !std::isfinite(raw.frame_rate_hz)) {
-    throw std::invalid_argument("trial '" + raw.id + "': frame rate must be > 0");
+    throw InvalidTrial("trial '" + raw.id + "': frame rate must be > 0");
   }
-  if (raw.frames < 2) throw std::invalid_argument("trial '" + raw.id + "': needs at least 2 frames");
+  if (raw.frames < 2) throw InvalidTrial("trial '" + raw.id + "': needs at least 2 frames");
   PreparedSequence p;
   p.canonical = map_to_canonical_markers(raw, aliases).trial;
   require_markers(p.canonical);
@@ -115,15 +116,15 @@ PreparedSequence prepare_for_classification(const Trial& raw, const Classificati
 
 FeatureMatrix sampled_window_features(const Trial& window, int64_t frames) {
   if (window.frames != frames) {
-    throw std::invalid_argument("a sampled window must have " + std::to_string(frames) + " frames, not " +
-                                std::to_string(window.frames));
+    throw InvalidTrial("a sampled window must have " + std::to_string(frames) + " frames, not " +
+                       std::to_string(window.frames));
   }
   const Trial canonical = map_to_canonical_markers(window).trial;
   for (int64_t f = 0; f < canonical.frames; ++f) {
     for (int64_t m = 0; m < kMarkerCount; ++m) {
       if (!canonical.present(f, m)) {
-        throw std::invalid_argument("sampled window: marker " + std::string(kMarkerNames[static_cast<std::size_t>(m)]) +
-                                    " missing at frame " + std::to_string(f));
+        throw InvalidTrial("sampled window: marker " + std::string(kMarkerNames[static_cast<std::size_t>(m)]) +
+                           " missing at frame " + std::to_string(f));
       }
     }
   }

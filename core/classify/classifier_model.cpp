@@ -99,6 +99,12 @@ TensorF normalized_batch(const std::vector<FeatureMatrix>& features, const Featu
 
 Classification ClassifierModel::classify_features(const FeatureMatrix& features) const {
   const std::vector<double> p = probabilities_normalized(normalized_batch({features}, normalization)).front();
+  if (!std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); })) {
+    std::string values;
+    for (const double v : p) values += (values.empty() ? "" : ", ") + std::to_string(v);
+    throw NonFiniteOutputError("classifier " + to_string(task_) + ": the network's output is not finite (" + values +
+                               ")");
+  }
   Classification c;
   c.classes = classes_;
   c.probabilities = p;

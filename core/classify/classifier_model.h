@@ -11,6 +11,7 @@
 
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ std::string to_string(ClassifierArchitecture architecture);
 ClassifierArchitecture parse_classifier_architecture(const std::string& name);  // throws std::invalid_argument
 std::string to_string(Task task);
 Task parse_task(const std::string& name);  // weight | balance | strategy; throws std::invalid_argument
+
+// The network gave a probability that is not finite: never a label. An
+// engine fault (or an input the caller should have bounded), not a class.
+class NonFiniteOutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct Classification {
   std::string label;                  // the most probable class

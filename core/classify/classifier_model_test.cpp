@@ -114,5 +114,16 @@ TEST(ModelRepositoryTest, PublishesVersionsAndResolvesTheLatest) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 19: features of 3e38 gave probabilities (nan, nan) and the label of the first class.
+TEST(ClassifierModelTest, NonFiniteNetworkOutputIsAnErrorNeverALabel) {
+  const ClassifierModel model = fitted_model();
+  FeatureMatrix huge(32, 48);
+  huge.setConstant(3e38f);
+  EXPECT_THROW(model.classify_features(huge), NonFiniteOutputError);
+  FeatureMatrix fine(32, 48);
+  fine.setConstant(0.5f);
+  EXPECT_NO_THROW(model.classify_features(fine));
+}
+
 }  // namespace
 }  // namespace motion

@@ -85,7 +85,8 @@ std::size_t value_index(const ConditionField& f, const ConditionLabels& labels) 
 }
 
 void reject_unknown(const std::vector<ConditionField>& fields, const ConditionLabels& labels) {
-  for (const auto& [key, value] : labels) {
+  for (const auto& entry : labels) {
+    const std::string& key = entry.first;  // a plain reference: clang 14 cannot capture a structured binding
     const bool known =
         std::any_of(fields.begin(), fields.end(), [&](const ConditionField& f) { return f.name == key; });
     if (!known) {

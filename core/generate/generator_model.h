@@ -106,6 +106,8 @@ class DurationModel {
   // normal).
   double sample(int64_t cell, double normal, const float* generated_motion = nullptr) const;
   double median_s(int64_t cell) const;
+  // The longest duration sample() returns (its clamp; 0 when not fitted).
+  double max_s() const { return max_s_; }
   // The cell's mean log-duration (the fit's; the pooled one for a sparse cell).
   double mean_log(int64_t cell) const;
   // The expected log-duration of a real, normalised motion: the cell mean plus

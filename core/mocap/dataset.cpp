@@ -145,9 +145,23 @@ std::string quote_if_needed(const std::string& s) {
   return q + "\"";
 }
 
+// Whether `path`, resolved (symlinks, `..`), lies under the resolved folder `root`.
+bool resolves_under(const fs::path& path, const fs::path& root) {
+  std::error_code ec;
+  const fs::path target = fs::weakly_canonical(path, ec);
+  if (ec) return false;
+  const fs::path base = fs::weakly_canonical(root, ec);
+  if (ec) return false;
+  auto b = base.begin();
+  auto t = target.begin();
+  for (; b != base.end() && t != target.end(); ++b, ++t)
+    if (*b != *t) break;
+  return b == base.end();
+}
+
 }  // namespace
 
-Dataset Dataset::open(const std::string& root) {
+Dataset Dataset::open(const std::string& root, const std::string& confine_to) {
   const std::string source = manifest_path(root);
   std::string text;
   try {
@@ -159,6 +173,7 @@ Dataset Dataset::open(const std::string& root) {
 
   Dataset ds;
   ds.root_ = root;
+  ds.confine_to_ = confine_to;
   std::map<std::string, int64_t> id_lines;
   int64_t line_no = 0;
   bool header_seen = false;
@@ -196,6 +211,9 @@ Dataset Dataset::open(const std::string& root) {
           "duplicate trial_id '" + e.trial_id + "' (first on line " + std::to_string(it->second) + ")");
     std::error_code ec;
     const fs::path file_path = fs::path(root) / e.file;
+    if (!confine_to.empty() && !resolves_under(file_path, confine_to))
+      throw MocapFormatError(source, line_no, -1,
+                             "file '" + e.file + "' of trial '" + e.trial_id + "' resolves outside the data root");
     if (!fs::is_regular_file(file_path, ec))
       throw MocapFormatError(source, line_no, -1, "file '" + e.file + "' of trial '" + e.trial_id + "' does not exist");
     id_lines.emplace(e.trial_id, line_no);
@@ -210,6 +228,8 @@ Trial Dataset::load(std::size_t i) const {
     throw std::out_of_range("Dataset::load: index " + std::to_string(i) + " of " + std::to_string(entries_.size()));
   const DatasetEntry& e = entries_[i];
   const std::string path = (fs::path(root_) / e.file).string();
+  if (!confine_to_.empty() && !resolves_under(path, confine_to_))
+    throw MocapFormatError(path, -1, -1, "trial '" + e.trial_id + "' resolves outside the data root");
   const std::string ext = lower(fs::path(e.file).extension().string());
   Trial t;
   if (ext == ".csv") {

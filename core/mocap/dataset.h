@@ -25,7 +25,10 @@ struct DatasetEntry {
 class Dataset {
  public:
   // Reads and validates <root>/manifest.csv (and that every file exists).
-  static Dataset open(const std::string& root);
+  // With `confine_to` (a folder) every entry's file, resolved with its
+  // symlinks and `..`, must lie under it (its own resolution), else
+  // MocapFormatError naming the line; load() checks again before reading.
+  static Dataset open(const std::string& root, const std::string& confine_to = "");
 
   const std::string& root() const { return root_; }
   const std::vector<DatasetEntry>& entries() const { return entries_; }
@@ -38,6 +41,7 @@ class Dataset {
 
  private:
   std::string root_;
+  std::string confine_to_;  // empty: not confined
   std::vector<DatasetEntry> entries_;
 };
 

@@ -207,5 +207,42 @@ TEST_F(DatasetTest, LoadsTrialsWithIdAndLabels) {
   EXPECT_EQ(progress, (std::vector<std::pair<std::size_t, std::size_t>>{{1, 2}, {2, 2}}));
 }
 
+// Issue 19: with a confining folder (the server's --data-root) no entry is read from outside it,
+// neither through `..` nor through a symlink; entries in a sibling folder under it are fine.
+TEST_F(DatasetTest, ConfinedManifestEntriesMustResolveUnderTheDataRoot) {
+  const fs::path data = root_ / "data";
+  const fs::path ds = data / "ds";
+  fs::create_directories(ds);
+  fs::create_directories(data / "other");
+  std::ofstream(root_ / "secret.csv") << "Trajectories\n";
+  std::ofstream(ds / "ok.csv") << "Trajectories\n";
+  std::ofstream(data / "other" / "shared.csv") << "Trajectories\n";
+  fs::create_symlink(root_ / "secret.csv", ds / "link.csv");
+  const auto manifest = [&](const std::string& file) {
+    std::ofstream(ds / "manifest.csv") << kHeader << "t1,P01,S,heavy,balanced,facing,B,ok.csv\n"
+                                       << "t2,P01,S,heavy,balanced,facing,B," << file << "\n";
+  };
+  manifest("../other/shared.csv");
+  EXPECT_EQ(Dataset::open(ds.string(), data.string()).size(), 2u);
+  for (const std::string escape : {"../../secret.csv", "link.csv", "../ds/../../secret.csv"}) {
+    manifest(escape);
+    EXPECT_EQ(Dataset::open(ds.string()).size(), 2u) << escape;  // not confined: as before
+    try {
+      Dataset::open(ds.string(), data.string());
+      ADD_FAILURE() << escape << " was accepted";
+    } catch (const MocapFormatError& e) {
+      EXPECT_EQ(e.line(), 3) << e.what();
+      EXPECT_NE(std::string(e.what()).find("resolves outside the data root"), std::string::npos) << e.what();
+    }
+  }
+  // A symlink swapped in after open is refused by load.
+  manifest("late.csv");
+  std::ofstream(ds / "late.csv") << "Trajectories\n";
+  const Dataset opened = Dataset::open(ds.string(), data.string());
+  fs::remove(ds / "late.csv");
+  fs::create_symlink(root_ / "secret.csv", ds / "late.csv");
+  EXPECT_THROW(opened.load(1), MocapFormatError);
+}
+
 }  // namespace
 }  // namespace motion

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/mocap/invalid_trial.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/mocap_file.h"
 #include "core/mocap/subject_prefix.h"
@@ -74,9 +75,9 @@ MarkerAliases read_marker_aliases_file(const std::string& path) {
 
 MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& aliases) {
   if (raw.frames < 0 || static_cast<int64_t>(raw.positions.size()) != raw.frames * raw.markers() * 3) {
-    throw std::invalid_argument("trial '" + raw.id + "': positions has " + std::to_string(raw.positions.size()) +
-                                " values for " + std::to_string(raw.frames) + " frames x " +
-                                std::to_string(raw.markers()) + " markers x 3");
+    throw InvalidTrial("trial '" + raw.id + "': positions has " + std::to_string(raw.positions.size()) +
+                       " values for " + std::to_string(raw.frames) + " frames x " + std::to_string(raw.markers()) +
+                       " markers x 3");
   }
   // Keyed by lab name without subject prefix.
   std::map<std::string, int> alias_target;
@@ -114,8 +115,8 @@ MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& alia
     }
     const auto t = static_cast<std::size_t>(target);
     if (source_column[t] >= 0) {
-      throw std::invalid_argument("trial '" + raw.id + "': markers '" + report.sources[t] + "' and '" + name +
-                                  "' both map onto " + std::string(kMarkerNames[t]));
+      throw InvalidTrial("trial '" + raw.id + "': markers '" + report.sources[t] + "' and '" + name +
+                         "' both map onto " + std::string(kMarkerNames[t]));
     }
     source_column[t] = m;
     report.sources[t] = name;

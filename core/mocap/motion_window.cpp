@@ -13,8 +13,11 @@
 namespace motion {
 namespace {
 
+// Rounded; at most 2^40 frames, so the frame arithmetic cannot overflow at any rate.
 int64_t frames_for(double seconds, double rate_hz) {
-  return std::max<int64_t>(0, static_cast<int64_t>(std::llround(seconds * rate_hz)));
+  const double frames = seconds * rate_hz;
+  if (!(frames < 0x1p40)) return int64_t{1} << 40;
+  return std::max<int64_t>(0, static_cast<int64_t>(std::llround(frames)));
 }
 
 std::string format_speed(double v) {

@@ -30,7 +30,8 @@ SpikeReport remove_marker_spikes(Trial& trial, int64_t marker, const SpikeOption
   SpikeReport report;
   if (!options.enabled) return report;
   const double dt = 1.0 / trial.frame_rate_hz;
-  const auto max_run = std::max<int64_t>(1, std::llround(options.max_spike_s * trial.frame_rate_hz));
+  // At most 2^40 frames, so no rate can overflow the conversion.
+  const auto max_run = std::max<int64_t>(1, std::llround(std::min(options.max_spike_s * trial.frame_rate_hz, 0x1p40)));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto limit = [&](int64_t frames) { return options.max_speed_mps * dt * static_cast<double>(frames); };
   int64_t last = -1;  // last trusted present sample

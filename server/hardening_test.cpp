@@ -1,0 +1,320 @@
+// Issue 19's findings against an in-process motiond: the cost of a request is
+// known before the work and the logged status is the client's; bounds on
+// rates and coordinates; client strings bounded in statuses and logs; engine
+// faults answered INTERNAL with a request id; admin calls closed without a
+// token; manifest entries confined under the data root.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/model_repository.h"
+#include "core/mocap/synthetic_carry.h"
+#include "server/convert.h"
+#include "server/server.h"
+#include "server/text_log_format.h"
+#include "tests/support/generator_fixtures.h"
+
+namespace motion::server {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// A generator whose engine misbehaves in a chosen way.
+class FaultyGenerator : public GeneratorBackend {
+ public:
+  enum class Fault { kUnderstatesItsFrames, kShapeCheck, kNonFinite };
+  explicit FaultyGenerator(Fault fault) : fault_(fault) {}
+  std::string name() const override { return "generator"; }
+  int64_t version() const override { return 3; }
+  std::vector<LabelSchemaEntry> label_schema() const override { return {{"weight", {"heavy", "heaviest"}}}; }
+  int64_t max_frames(double) const override { return 1; }
+  std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
+    if (fault_ == Fault::kShapeCheck) throw std::invalid_argument("conv1d: input (8, 47) does not match weight (48)");
+    std::vector<GeneratedSequence> out;
+    for (uint32_t i = 0; i < r.count; ++i) {
+      SyntheticCarryOptions o;
+      o.seed = r.seed + i;
+      o.duration_s = 4;
+      out.push_back({make_synthetic_carry(o), 4.0});
+      if (fault_ == Fault::kNonFinite) out.back().trial.positions[7] = INFINITY;
+    }
+    return out;
+  }
+
+ private:
+  Fault fault_;
+};
+
+class HardeningTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("motion_hardening_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "data");
+    ClassifierModel model(Task::kBalance, ClassifierArchitecture::kHierarchical, 3);
+    const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
+    model.normalization = FeatureNormalization::fit({p.features, p.features * 1.01f});
+    publish_model_version((root_ / "models" / "classifier-balance").string(), model.to_checkpoint());
+    // The server's log as text lines, as motiond writes them.
+    previous_logger_ = spdlog::default_logger();
+    auto logger = std::make_shared<spdlog::logger>("motiond", std::make_shared<spdlog::sinks::ostream_sink_mt>(log_));
+    logger->set_formatter(make_text_log_formatter());
+    logger->set_level(spdlog::level::info);
+    spdlog::set_default_logger(logger);
+  }
+  void TearDown() override {
+    server_.reset();
+    spdlog::set_default_logger(previous_logger_);
+    fs::remove_all(root_);
+  }
+
+  ServerOptions options() const {
+    ServerOptions o;
+    o.listen = "";
+    o.service.model_root = (root_ / "models").string();
+    o.service.data_root = (root_ / "data").string();
+    o.service.limits.max_count = 8;
+    o.service.insecure_admin = true;
+    return o;
+  }
+  void start(ServerOptions o) {
+    server_ = std::make_unique<MotionServer>(std::move(o));
+    server_->start();
+    stub_ = v1::MotionService::NewStub(server_->in_process_channel());
+  }
+  static void deadline(grpc::ClientContext& ctx) {
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  }
+  grpc::Status generate(const v1::GenerateRequest& r) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::GenerateResponse response;
+    return stub_->Generate(&ctx, r, &response);
+  }
+  grpc::Status classify(const v1::ClassifyRequest& r) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ClassifyResponse response;
+    return stub_->Classify(&ctx, r, &response);
+  }
+  grpc::Status reload() {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::ReloadModelsResponse response;
+    return stub_->ReloadModels(&ctx, {}, &response);
+  }
+  grpc::Status train(const v1::TrainRequest& request) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    auto reader = stub_->Train(&ctx, request);
+    v1::TrainEvent e;
+    while (reader->Read(&e)) {
+    }
+    return reader->Finish();
+  }
+  // The log lines of calls to `method`.
+  std::vector<std::string> rpc_lines(const std::string& method) const {
+    std::vector<std::string> lines;
+    std::istringstream in(log_.str());
+    for (std::string line; std::getline(in, line);)
+      if (line.find(" method=" + method + " ") != std::string::npos) lines.push_back(line);
+    return lines;
+  }
+  std::string metrics() const { return server_->metrics().serialize(); }
+
+  static v1::GenerateRequest heavy(uint32_t count, double rate_hz) {
+    v1::GenerateRequest r;
+    (*r.mutable_labels())["weight"] = "heavy";
+    (*r.mutable_labels())["balance"] = "balanced";
+    r.set_count(count);
+    r.set_output_frame_rate_hz(rate_hz);
+    return r;
+  }
+  static v1::ClassifyRequest carry() {
+    v1::ClassifyRequest r;
+    *r.add_sequences() = to_sequence(make_synthetic_carry());
+    return r;
+  }
+
+  fs::path root_;
+  std::ostringstream log_;
+  std::shared_ptr<spdlog::logger> previous_logger_;
+  std::unique_ptr<MotionServer> server_;
+  std::unique_ptr<v1::MotionService::Stub> stub_;
+};
+
+// ---------------------------------------------------------------- 1. cost known before work
+
+TEST_F(HardeningTest, GenerateTooLargeForTheMessageLimitIsRefusedBeforeAnyWork) {
+  publish_model_version((root_ / "models" / "generator").string(),
+                        testing_support::untrained_generator_model().to_checkpoint());
+  ServerOptions o = options();
+  o.max_message_bytes = 64 << 10;
+  start(o);
+  const grpc::Status s = generate(heavy(8, 1000));
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("count x output_frame_rate_hz: the response would be up to"));
+  EXPECT_THAT(s.error_message(), HasSubstr("message limit of 65536 bytes (--max-message-bytes)"));
+  EXPECT_THAT(metrics(), HasSubstr("motion_generated_sequences_total 0"));  // nothing was generated
+  EXPECT_TRUE(generate(heavy(8, 0)).ok());                                  // the native 32 frames fit
+
+  o = options();
+  o.service.limits.max_request_memory_bytes = 4 << 20;
+  server_.reset();
+  start(o);
+  EXPECT_THAT(generate(heavy(8, 1000)).error_message(), HasSubstr("per-request memory budget of 4 MiB"));
+}
+
+TEST_F(HardeningTest, TheLoggedAndCountedStatusIsTheOneTheClientReceived) {
+  ServerOptions o = options();
+  o.max_message_bytes = 64 << 10;
+  start(o);
+  // A backend that understates its output: caught after the work, before gRPC refuses to send it.
+  server_->models().set_generator(std::make_shared<FaultyGenerator>(FaultyGenerator::Fault::kUnderstatesItsFrames));
+  v1::GenerateRequest r = heavy(8, 0);
+  r.mutable_labels()->erase("balance");
+  const grpc::Status s = generate(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("exceeds the message limit of 65536 bytes"));
+  const std::vector<std::string> lines = rpc_lines("Generate");
+  ASSERT_EQ(lines.size(), 1u) << log_.str();
+  EXPECT_THAT(lines[0], HasSubstr("status=ResourceExhausted"));
+  EXPECT_THAT(metrics(),
+              HasSubstr("grpc_server_handled_total{grpc_code=\"ResourceExhausted\",grpc_method=\"Generate\""));
+  EXPECT_THAT(metrics(), Not(HasSubstr("grpc_server_handled_total{grpc_code=\"OK\",grpc_method=\"Generate\"")));
+}
+
+// ---------------------------------------------------------------- 3. numbers
+
+TEST_F(HardeningTest, RatesAndCoordinatesAreBoundedAndNonFiniteOutputIsNoLabel) {
+  start(options());
+  v1::ClassifyRequest r = carry();
+  r.mutable_sequences(0)->set_positions(5, 3e38f);
+  grpc::Status s = classify(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("sequences[0].positions[5]"));
+  EXPECT_THAT(s.error_message(), HasSubstr("beyond the limit of +-1000"));
+  r = carry();
+  r.mutable_sequences(0)->set_frame_rate_hz(1.8e20);
+  s = classify(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("sequences[0].frame_rate_hz: must be in (0, 10000"));
+  v1::GenerateRequest g = heavy(1, 0);
+  g.mutable_placement()->set_bowl_start_x_m(1e30);
+  EXPECT_THAT(generate(g).error_message(), HasSubstr("placement: bowl_start_x_m and bowl_start_y_m must be within"));
+
+  // A generator whose output is not finite: an error, never a motion.
+  server_->models().set_generator(std::make_shared<FaultyGenerator>(FaultyGenerator::Fault::kNonFinite));
+  g = heavy(1, 0);
+  g.mutable_labels()->erase("balance");
+  s = generate(g);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INTERNAL) << s.error_message();
+  EXPECT_THAT(log_.str(), HasSubstr("has a non-finite position"));
+}
+
+// ---------------------------------------------------------------- 4. client strings
+
+TEST_F(HardeningTest, ClientStringsAreCutInStatusesAndLogsAndCannotForgeLogLines) {
+  start(options());
+  v1::GenerateRequest r = heavy(1, 0);
+  (*r.mutable_labels())[std::string(1'000'000, 'k')] = "v";
+  grpc::Status s = generate(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("(1000000 bytes)"));
+  EXPECT_LT(s.error_message().size(), 300u);
+  r = heavy(1, 0);
+  (*r.mutable_labels())["weight"] = "x\n2026-12-18T00:00:00.000 info rpc id=99 method=Generate status=OK";
+  s = generate(r);
+  EXPECT_THAT(s.error_message(), HasSubstr("unknown value 'x\\n2026"));
+  v1::ClassifyRequest c = carry();
+  c.add_tasks(std::string(100'000, 't'));
+  EXPECT_LT(classify(c).error_message().size(), 300u);
+  const std::vector<std::string> lines = rpc_lines("Generate");
+  ASSERT_EQ(lines.size(), 2u) << log_.str();  // one line per call: the forged one is inside the second
+  EXPECT_LT(lines[0].size(), 600u);
+  EXPECT_THAT(lines[1], HasSubstr("status=InvalidArgument"));
+  EXPECT_LT(log_.str().size(), 4000u);
+}
+
+// ---------------------------------------------------------------- 8. error taxonomy
+
+TEST_F(HardeningTest, EngineFaultsAreInternalWithARequestIdLoggedInFull) {
+  start(options());
+  server_->models().set_generator(std::make_shared<FaultyGenerator>(FaultyGenerator::Fault::kShapeCheck));
+  v1::GenerateRequest r = heavy(1, 0);
+  r.mutable_labels()->erase("balance");
+  const grpc::Status s = generate(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INTERNAL);
+  EXPECT_THAT(s.error_message(), HasSubstr("internal error (request id "));
+  EXPECT_THAT(s.error_message(), Not(HasSubstr("conv1d")));  // the details stay in the log
+  EXPECT_THAT(s.error_message(), Not(HasSubstr("labels")));  // no client field is blamed
+  const std::string id = s.error_message().substr(s.error_message().find("request id ") + 11);
+  EXPECT_THAT(log_.str(), HasSubstr("rpc id=" + id.substr(0, id.find(')')) +
+                                    " method=Generate internal error: conv1d: input (8, 47) does not match"));
+  // A client's mistake in the same call path stays INVALID_ARGUMENT naming the field.
+  r = heavy(1, 0);
+  r.set_count(0);
+  EXPECT_EQ(generate(r).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  // And in Classify: a trial the engine rejects for its content is the client's (InvalidTrial).
+  v1::ClassifyRequest one_frame;
+  v1::Sequence* seq = one_frame.add_sequences();
+  seq->set_frame_rate_hz(100);
+  seq->set_frames(1);
+  seq->mutable_positions()->Resize(48, 0.5f);
+  const grpc::Status c = classify(one_frame);
+  EXPECT_EQ(c.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(c.error_message(), HasSubstr("sequences[0]: trial 'sequences[0]': needs at least 2 frames"));
+}
+
+// ---------------------------------------------------------------- 7. admin calls
+
+TEST_F(HardeningTest, AdminCallsAreRefusedWithoutATokenUnlessInsecureAdmin) {
+  ServerOptions o = options();
+  o.service.insecure_admin = false;
+  start(o);
+  grpc::Status s = reload();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_THAT(s.error_message(), HasSubstr("--auth-token-file"));
+  EXPECT_THAT(s.error_message(), HasSubstr("--insecure-admin"));
+  v1::TrainRequest t;
+  t.set_target("balance");
+  t.mutable_simulated()->set_participants(2);
+  EXPECT_EQ(train(t).error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(classify(carry()).ok());  // the other methods stay open
+  server_.reset();
+  start(options());  // --insecure-admin
+  EXPECT_TRUE(reload().ok());
+}
+
+// ---------------------------------------------------------------- 5. paths
+
+TEST_F(HardeningTest, TrainRefusesManifestEntriesOutsideTheDataRoot) {
+  start(options());
+  const fs::path ds = root_ / "data" / "escape";
+  fs::create_directories(ds);
+  std::ofstream(root_ / "secret.csv") << "Trajectories\n";
+  fs::create_symlink(root_ / "secret.csv", ds / "link.csv");
+  for (const std::string file : {"../../secret.csv", "link.csv"}) {
+    std::ofstream(ds / "manifest.csv") << "trial_id,participant,size,weight,balance,orientation,strategy,file\n"
+                                       << "t1,P01,S,heavy,balanced,facing,B," << file << "\n";
+    v1::TrainRequest t;
+    t.set_target("balance");
+    t.set_dataset("escape");
+    const grpc::Status s = train(t);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << file << ": " << s.error_message();
+    EXPECT_THAT(s.error_message(), HasSubstr("resolves outside the data root")) << file;
+  }
+}
+
+}  // namespace
+}  // namespace motion::server
