@@ -17,6 +17,8 @@ services:
     environment:
       MOTIOND_LOG_JSON: "true"
     command: ["--max-in-flight=64", "--grace=20"]
+    # Without a token Train and ReloadModels are refused (PERMISSION_DENIED). To allow them,
+    # mount a token file and set MOTIOND_AUTH_TOKEN_FILE to it (docs/operations.md).
     # To serve (and hot-reload) a model repository from the host instead:
     # volumes:
     #   - ../models:/opt/motion/models:ro

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one list of what motion needs, as Debian 12 packages.
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
-# server), curl and python3-yaml are for the deployment tests in tests/deploy/.
+# server), curl and python3-yaml are for the deployment tests in tests/deploy/; clang and
+# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh.
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
 set -euo pipefail
@@ -16,6 +17,7 @@ packages=(
   libcairo2-dev libgif-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  clang libclang-rt-14-dev
   prometheus curl python3 python3-yaml
   openssl
 )

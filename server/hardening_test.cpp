@@ -3,16 +3,22 @@
 // rates and coordinates; client strings bounded in statuses and logs; engine
 // faults answered INTERNAL with a request id; admin calls closed without a
 // token; manifest entries confined under the data root.
+#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
+#include <thread>
 
 #include "core/io/model_repository.h"
 #include "core/mocap/synthetic_carry.h"
@@ -314,6 +320,149 @@ TEST_F(HardeningTest, TrainRefusesManifestEntriesOutsideTheDataRoot) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << file << ": " << s.error_message();
     EXPECT_THAT(s.error_message(), HasSubstr("resolves outside the data root")) << file;
   }
+}
+
+// ---------------------------------------------------------------- 2. memory across requests, connections
+
+// Holds the server's one request worker until release().
+class WorkerHold {
+ public:
+  explicit WorkerHold(RequestQueue& queue) {
+    std::promise<void> started;
+    EXPECT_TRUE(queue.submit([this, &started] {
+      started.set_value();
+      released_.wait();
+    }));
+    started.get_future().wait();
+  }
+  ~WorkerHold() { release_.set_value(); }
+
+ private:
+  std::promise<void> release_;
+  std::shared_future<void> released_ = release_.get_future().share();
+};
+
+TEST_F(HardeningTest, RequestsInFlightAreBoundedInBytes) {
+  ServerOptions o = options();
+  o.service.request_workers = 1;
+  o.service.max_in_flight_bytes = 1 << 20;
+  start(o);
+  SyntheticCarryOptions long_carry;
+  long_carry.duration_s = 40;  // 4001 frames x 48 floats: about 770 KB on the wire
+  v1::ClassifyRequest big;
+  *big.add_sequences() = to_sequence(make_synthetic_carry(long_carry));
+  ASSERT_GT(big.ByteSizeLong(), 600'000u);
+  grpc::Status first_status;
+  std::promise<void> first_done;
+  grpc::ClientContext first_ctx;
+  deadline(first_ctx);
+  v1::ClassifyResponse first_response;
+  {
+    WorkerHold hold(*server_->service().request_queue());
+    stub_->async()->Classify(&first_ctx, &big, &first_response, [&](grpc::Status s) {
+      first_status = std::move(s);
+      first_done.set_value();
+    });
+    while (server_->service().request_queue()->waiting() < 1) std::this_thread::yield();
+    const grpc::Status second = classify(big);  // 64 such calls were 1 GiB before the budget
+    EXPECT_EQ(second.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << second.error_message();
+    EXPECT_THAT(second.error_message(), HasSubstr("over the budget of 1048576 bytes (--max-in-flight-mib)"));
+  }
+  first_done.get_future().wait();
+  EXPECT_NE(first_status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << first_status.error_message();
+  // The worker gives the bytes back once the work has returned (just after the answer).
+  for (int i = 0; i < 500 && server_->service().request_queue()->bytes_in_flight() > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(server_->service().request_queue()->bytes_in_flight(), 0u);
+}
+
+int connect_loopback(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// The reply to GET /metrics, or "" when none came within 10 s.
+std::string scrape(int port) {
+  const int fd = connect_loopback(port);
+  if (fd < 0) return "";
+  timeval timeout{10, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  const std::string request = "GET /metrics HTTP/1.0\r\nHost: localhost\r\n\r\n";
+  std::string out;
+  if (::send(fd, request.data(), request.size(), 0) >= 0) {
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
+TEST_F(HardeningTest, IdleConnectionsCannotStallTheMetricsEndpoint) {
+  ServerOptions o = options();
+  o.metrics_listen = "127.0.0.1:0";
+  start(o);
+  // With prometheus-cpp's default of 2 threads, 2 connections that send nothing held both
+  // until civetweb's 30 s request timeout and every scrape waited behind them.
+  std::vector<int> idle;
+  for (int i = 0; i < 6; ++i) idle.push_back(connect_loopback(server_->metrics_port()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the server accept them
+  EXPECT_THAT(scrape(server_->metrics_port()), HasSubstr("200 OK"));
+  for (const int fd : idle) ::close(fd);
+}
+
+TEST_F(HardeningTest, IdleClientConnectionsAreClosedAndStreamsPerConnectionCapped) {
+  ServerOptions o = options();
+  o.listen = "127.0.0.1:0";
+  o.max_connection_idle_ms = 300;
+  o.max_concurrent_streams = 1;
+  start(o);
+  const std::string target = "127.0.0.1:" + std::to_string(server_->port());
+  const auto channel = grpc::CreateChannel(target, grpc::InsecureChannelCredentials());
+  const auto stub = v1::MotionService::NewStub(channel);
+  const auto list = [](v1::MotionService::Stub& s, int seconds) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+    v1::ListModelsResponse r;
+    return s.ListModels(&ctx, {}, &r);
+  };
+  ASSERT_TRUE(list(*stub, 20).ok());
+  // No calls for the idle time: the server sends GOAWAY and the connection goes.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (channel->GetState(false) == GRPC_CHANNEL_READY && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(channel->GetState(false), GRPC_CHANNEL_READY);
+
+  // One stream per connection: a running Train holds it, a second call on the
+  // connection waits; another connection is served.
+  grpc::ClientContext train_ctx;
+  deadline(train_ctx);
+  v1::TrainRequest t;
+  t.set_target("balance");
+  t.mutable_simulated()->set_participants(2);
+  t.mutable_classifier()->set_epochs(10000);
+  auto reader = stub->Train(&train_ctx, t);
+  v1::TrainEvent e;
+  ASSERT_TRUE(reader->Read(&e));
+  EXPECT_EQ(list(*stub, 1).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  grpc::ChannelArguments separate;
+  separate.SetInt("motion.test.connection", 2);  // its own connection, not the shared subchannel
+  const auto other =
+      v1::MotionService::NewStub(grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), separate));
+  EXPECT_TRUE(list(*other, 20).ok());
+  train_ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  reader->Finish();
 }
 
 }  // namespace

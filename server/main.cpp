@@ -137,6 +137,28 @@ int main(int argc, char** argv) {
       ->envname("MOTIOND_MAX_CONNECTION_AGE")
       ->check(CLI::Range(0.0, 2000000.0))
       ->capture_default_str();
+  uint32_t in_flight_mib = 256;
+  app.add_option("--max-in-flight-mib", in_flight_mib,
+                 "MiB of Classify and Generate requests waiting or running; a request that would exceed it gets "
+                 "RESOURCE_EXHAUSTED (one request is always admitted)")
+      ->envname("MOTIOND_MAX_IN_FLIGHT_MIB")
+      ->check(CLI::Range(1u, 65536u))
+      ->capture_default_str();
+  double keepalive_s = 60, idle_s = 300;
+  app.add_option("--keepalive", keepalive_s,
+                 "seconds of silence before the server pings a connection (dropped after 20 s without an answer; "
+                 "0: off)")
+      ->envname("MOTIOND_KEEPALIVE")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  app.add_option("--max-connection-idle", idle_s, "seconds without calls before a connection gets GOAWAY (0: never)")
+      ->envname("MOTIOND_MAX_CONNECTION_IDLE")
+      ->check(CLI::Range(0.0, 2000000.0))
+      ->capture_default_str();
+  app.add_option("--max-concurrent-streams", options.max_concurrent_streams, "calls at once on one connection")
+      ->envname("MOTIOND_MAX_CONCURRENT_STREAMS")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   app.add_option("--grace", grace_s, "seconds to drain in-flight requests on SIGTERM")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
@@ -189,6 +211,9 @@ int main(int argc, char** argv) {
       options.tls_key_pem = read_file(key_file, "TLS key");
     }
     options.max_connection_age_ms = static_cast<int64_t>(max_connection_age_s * 1000);
+    options.keepalive_time_ms = static_cast<int64_t>(keepalive_s * 1000);
+    options.max_connection_idle_ms = static_cast<int64_t>(idle_s * 1000);
+    options.service.max_in_flight_bytes = std::size_t{in_flight_mib} << 20;
     motion::server::MotionServer server(options);
     server.start();
     spdlog::info(

@@ -105,10 +105,11 @@ MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<Mod
     : options_(std::move(options)),
       models_(std::move(models)),
       metrics_(std::move(metrics)),
-      queue_(options_.inline_requests ? nullptr
-                                      : std::make_unique<RequestQueue>(
-                                            options_.request_workers > 0 ? options_.request_workers : num_threads(),
-                                            std::max<std::size_t>(1, options_.max_in_flight))) {}
+      queue_(options_.inline_requests
+                 ? nullptr
+                 : std::make_unique<RequestQueue>(
+                       options_.request_workers > 0 ? options_.request_workers : num_threads(),
+                       std::max<std::size_t>(1, options_.max_in_flight), options_.max_in_flight_bytes)) {}
 
 MotionServiceImpl::~MotionServiceImpl() = default;
 
@@ -182,6 +183,7 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
 
 template <class Body>
 grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::CallbackServerContext* context,
+                                                     const google::protobuf::Message& request,
                                                      const google::protobuf::Message* response, Body&& body) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (!queue_) {
@@ -192,16 +194,27 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
   const Arrival arrival{std::chrono::steady_clock::now(), true};
   metrics_->started(method, "unary");
   metrics_->in_flight().Increment();
-  const bool queued =
-      queue_->submit([this, method, context, reactor, arrival, response, body = std::forward<Body>(body)]() mutable {
+  // The request's bytes count against the queue's budget until its work has run.
+  const std::size_t bytes = request.ByteSizeLong();
+  RequestQueue::Refusal why = RequestQueue::Refusal::kNone;
+  const bool queued = queue_->submit(
+      [this, method, context, reactor, arrival, response, body = std::forward<Body>(body)]() mutable {
         const grpc::Status status = handle(method, "unary", context, body, arrival, response);
         metrics_->in_flight().Decrement();  // before the client can see the answer
         reactor->Finish(status);
-      });
+      },
+      bytes, &why);
   if (!queued) {
     const grpc::Status status = handle(
         method, "unary", context,
-        [this] {
+        [this, why, bytes] {
+          if (why == RequestQueue::Refusal::kBytes) {
+            return grpc::Status(
+                grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "server saturated: requests in flight hold " + std::to_string(queue_->bytes_in_flight()) +
+                    " bytes and this one " + std::to_string(bytes) + " more, over the budget of " +
+                    std::to_string(queue_->byte_budget()) + " bytes (--max-in-flight-mib); retry later");
+          }
           return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                               "server saturated: " + std::to_string(queue_->capacity()) +
                                   " requests waiting (the limit, --max-in-flight); retry later");
@@ -236,7 +249,7 @@ void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
 grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContext* context,
                                                       const v1::ClassifyRequest* request,
                                                       v1::ClassifyResponse* response) {
-  return enqueue("Classify", context, response,
+  return enqueue("Classify", context, *request, response,
                  [this, context, request, response] { return classify(context, *request, *response); });
 }
 
@@ -356,7 +369,8 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
 grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContext* context,
                                                       const v1::GenerateRequest* request,
                                                       v1::GenerateResponse* response) {
-  return enqueue("Generate", context, response, [this, request, response] { return generate(*request, *response); });
+  return enqueue("Generate", context, *request, response,
+                 [this, request, response] { return generate(*request, *response); });
 }
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -23,11 +24,13 @@ namespace motion::server {
 
 struct ServiceOptions {
   Limits limits;
-  std::string model_root;        // where Train publishes (the registry's root)
-  std::string data_root;         // Train datasets live under it; empty: datasets refused
-  std::string auth_token;        // required for Train and ReloadModels when not empty
-  bool insecure_admin = false;   // without a token: Train and ReloadModels open to anyone (else refused)
-  uint32_t max_in_flight = 64;   // requests being handled at once (sync methods and queued work)
+  std::string model_root;       // where Train publishes (the registry's root)
+  std::string data_root;        // Train datasets live under it; empty: datasets refused
+  std::string auth_token;       // required for Train and ReloadModels when not empty
+  bool insecure_admin = false;  // without a token: Train and ReloadModels open to anyone (else refused)
+  uint32_t max_in_flight = 64;  // requests being handled at once (sync methods and queued work)
+  // Bytes of Classify and Generate requests waiting or running (0: unbounded).
+  std::size_t max_in_flight_bytes = std::size_t{256} << 20;
   int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
   bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
   MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
@@ -78,7 +81,8 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
   // reactor finishes with its status.
   template <class Body>
   grpc::ServerUnaryReactor* enqueue(const char* method, grpc::CallbackServerContext* context,
-                                    const google::protobuf::Message* response, Body&& body);
+                                    const google::protobuf::Message& request, const google::protobuf::Message* response,
+                                    Body&& body);
   // Maps what body threw to the client's status (internal failures: INTERNAL with the request id).
   grpc::Status failure_status(const char* method, uint64_t id, std::exception_ptr error) const;
   void require_token(grpc::ServerContextBase* context) const;

@@ -5,6 +5,10 @@
 // RESOURCE_EXHAUSTED), so a flood of requests costs a refusal each instead of
 // unbounded memory, and gRPC's own threads never run the engine: health
 // checks, ListModels and new calls stay responsive however long the queue is.
+// A byte budget bounds memory too: each request counts its size from submit
+// until its work has run, and a request that would take the bytes in flight
+// past the budget is refused (one request is always admitted when nothing
+// else is in flight, so a budget below one message cannot lock the queue).
 // The price is a thread hand-off per request (measured in docs/benchmarks.md;
 // motiond --inline-requests skips the queue).
 #pragma once
@@ -21,27 +25,39 @@ namespace motion::server {
 
 class RequestQueue {
  public:
-  // workers >= 1 threads; capacity >= 1 requests waiting (not counting the running ones).
-  RequestQueue(int workers, std::size_t capacity);
+  enum class Refusal { kNone, kFull, kBytes, kClosing };
+
+  // workers >= 1 threads; capacity >= 1 requests waiting (not counting the running ones);
+  // byte_budget: bytes of requests waiting or running (0: unbounded).
+  RequestQueue(int workers, std::size_t capacity, std::size_t byte_budget = 0);
   ~RequestQueue();  // runs what is queued, then joins the workers
   RequestQueue(const RequestQueue&) = delete;
   RequestQueue& operator=(const RequestQueue&) = delete;
 
-  // False (and `work` is dropped) when the queue is full or closing.
-  bool submit(std::function<void()> work);
+  // False (and `work` is dropped) when the queue is full, over its byte budget with
+  // `bytes` more, or closing; *why (when given) says which.
+  bool submit(std::function<void()> work, std::size_t bytes = 0, Refusal* why = nullptr);
 
   std::size_t waiting() const;
+  std::size_t bytes_in_flight() const;
+  std::size_t byte_budget() const { return byte_budget_; }
   int workers() const { return static_cast<int>(threads_.size()); }
   std::size_t capacity() const { return capacity_; }
 
  private:
   void run();
-  bool pop(std::function<void()>& work);  // under mutex_: the oldest waiting work, if any
+  struct Item {
+    std::function<void()> work;
+    std::size_t bytes = 0;
+  };
+  bool pop(Item& item);  // under mutex_: the oldest waiting work, if any
 
   const std::size_t capacity_;
+  const std::size_t byte_budget_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<std::function<void()>> queue_;
+  std::deque<Item> queue_;
+  std::size_t bytes_in_flight_ = 0;  // waiting and running
   bool closing_ = false;
   std::vector<std::thread> threads_;
 };

@@ -72,5 +72,30 @@ TEST(RequestQueue, RefusesBadSizes) {
   EXPECT_THROW(RequestQueue(1, 0), std::invalid_argument);
 }
 
+// Issue 19: the queue bounded calls, not bytes (64 queued 16 MiB requests are 1 GiB).
+TEST(RequestQueue, RefusesWorkThatWouldTakeTheBytesInFlightPastTheBudget) {
+  RequestQueue queue(1, 100, 1000);
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::promise<void> started;
+  ASSERT_TRUE(queue.submit(
+      [&] {
+        started.set_value();
+        released.wait();
+      },
+      600));
+  started.get_future().wait();
+  EXPECT_EQ(queue.bytes_in_flight(), 600u);  // running work still holds its bytes
+  RequestQueue::Refusal why = RequestQueue::Refusal::kNone;
+  EXPECT_FALSE(queue.submit([] {}, 500, &why));
+  EXPECT_EQ(why, RequestQueue::Refusal::kBytes);
+  EXPECT_TRUE(queue.submit([] {}, 400, &why));
+  EXPECT_EQ(why, RequestQueue::Refusal::kNone);
+  release.set_value();
+  while (queue.bytes_in_flight() > 0) std::this_thread::yield();
+  // Alone, a request larger than the budget is admitted (the message limit bounds it).
+  EXPECT_TRUE(queue.submit([] {}, 5000));
+}
+
 }  // namespace
 }  // namespace motion::server

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace motion::server {
 
@@ -72,9 +74,19 @@ void MotionServer::start() {
   grpc::ResourceQuota quota("motiond");
   quota.SetMaxThreads(max_threads);
   builder.SetResourceQuota(quota);
+  const auto ms = [](int64_t v) { return static_cast<int>(std::clamp<int64_t>(v, 0, INT32_MAX)); };
   if (options_.max_connection_age_ms > 0) {
-    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS,
-                               static_cast<int>(std::min<int64_t>(options_.max_connection_age_ms, INT32_MAX)));
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, ms(options_.max_connection_age_ms));
+  }
+  if (options_.max_connection_idle_ms > 0) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, ms(options_.max_connection_idle_ms));
+  }
+  if (options_.keepalive_time_ms > 0) {
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, ms(options_.keepalive_time_ms));
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, ms(options_.keepalive_timeout_ms));
+  }
+  if (options_.max_concurrent_streams > 0) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options_.max_concurrent_streams);
   }
   // The sync server's thread manager ends a worker that finds more than MAX_POLLERS
   // threads polling and starts one when fewer than MIN_POLLERS are left, so with the
@@ -91,7 +103,11 @@ void MotionServer::start() {
   update_health();
   if (!options_.metrics_listen.empty()) {
     try {
-      exposer_ = std::make_unique<prometheus::Exposer>(options_.metrics_listen);
+      // civetweb options (prometheus-cpp's Exposer(options)): a scrape thread waits at most
+      // request_timeout_ms for a connection's request, so idle connections cannot stall scrapes.
+      exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
+          "listening_ports", options_.metrics_listen, "num_threads", std::to_string(options_.metrics_threads),
+          "request_timeout_ms", std::to_string(options_.metrics_request_timeout_ms)});
     } catch (const std::exception& e) {
       throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
     }

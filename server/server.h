@@ -29,6 +29,19 @@ struct ServerOptions {
   // clients that balance over several replicas reconnect and find new ones.
   // Calls in flight on the old connection run to their end (no grace limit).
   int64_t max_connection_age_ms = 0;
+  // Connection hygiene: the server pings a connection idle for keepalive_time_ms and
+  // drops it when no answer comes within keepalive_timeout_ms (a vanished client);
+  // a connection without calls for max_connection_idle_ms gets GOAWAY (0: never);
+  // at most max_concurrent_streams calls at once per connection.
+  int64_t keepalive_time_ms = 60000;
+  int64_t keepalive_timeout_ms = 20000;
+  int64_t max_connection_idle_ms = 300000;
+  int max_concurrent_streams = 32;
+  // The metrics endpoint: threads serving scrapes, and how long one connection may
+  // take to send its request before it is closed (so idle connections cannot hold
+  // every thread: each is freed within the timeout).
+  int metrics_threads = 8;
+  int metrics_request_timeout_ms = 5000;
 };
 
 class MotionServer {

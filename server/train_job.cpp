@@ -10,6 +10,7 @@
 #include "core/mocap/dataset.h"
 #include "core/mocap/format_error.h"
 #include "core/parallel/thread_pool.h"
+#include "server/client_text.h"
 #include "server/request_error.h"
 
 namespace motion::server {
@@ -29,7 +30,8 @@ std::string resolve_dataset(const std::string& relative, const std::string& data
   if (relative.empty()) throw invalid_argument("dataset: empty path (a folder relative to the data root)");
   const fs::path rel(relative);
   if (rel.is_absolute()) {
-    throw permission_denied("dataset: '" + relative + "' is absolute; give a folder relative to the data root");
+    throw permission_denied("dataset: '" + client_text(relative) +
+                            "' is absolute; give a folder relative to the data root");
   }
   std::error_code ec;
   const fs::path root = fs::weakly_canonical(data_root, ec);
@@ -38,9 +40,11 @@ std::string resolve_dataset(const std::string& relative, const std::string& data
   auto t = target.begin();
   for (; r != root.end() && t != target.end(); ++r, ++t)
     if (*r != *t) break;
-  if (r != root.end() || ec) throw permission_denied("dataset: '" + relative + "' is outside the data root");
+  if (r != root.end() || ec)
+    throw permission_denied("dataset: '" + client_text(relative) + "' is outside the data root");
   if (!fs::is_directory(target, ec)) {
-    throw RequestError(grpc::StatusCode::NOT_FOUND, "dataset: '" + relative + "' is not a folder under the data root");
+    throw RequestError(grpc::StatusCode::NOT_FOUND,
+                       "dataset: '" + client_text(relative) + "' is not a folder under the data root");
   }
   return target.string();
 }
@@ -69,7 +73,7 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
   try {
     plan.task = parse_task(request.target());
   } catch (const std::invalid_argument&) {
-    throw invalid_argument("target: unknown target '" + request.target() +
+    throw invalid_argument("target: unknown target '" + client_text(request.target()) +
                            "' (weight, balance, strategy or generator)");
   }
   plan.model_name = "classifier-" + to_string(plan.task);
@@ -122,7 +126,7 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
     plan.simulated = false;
     plan.dataset_dir = resolve_dataset(request.dataset(), data_root);
     plan.data_root = data_root;
-    plan.describe = "dataset " + request.dataset();
+    plan.describe = "dataset " + client_text(request.dataset());
   } else {
     const v1::SimulatedCorpus& s = request.simulated();
     if (s.participants() > 13) {
