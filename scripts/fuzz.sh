@@ -6,8 +6,9 @@
 # crash, leak, timeout or sanitizer report (the input is kept under
 # build/fuzz/artifacts/<harness>/ to become a regression test).
 #   scripts/fuzz.sh [--seconds N] [--runs N] [HARNESS...]
-#     --seconds N  wall time per harness (default 30; what .ci/run uses)
-#     --runs N     stop each harness after N executions instead (a long run: docs/reliability.md)
+#     --seconds N  wall time per harness (default 30 without --runs; what .ci/run uses)
+#     --runs N     stop each harness after N executions (a long run: docs/reliability.md);
+#                  with --seconds too, at whichever comes first
 #     HARNESS      vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request
 #                  (default: all)
 # The execution count of each harness is printed from libFuzzer's final stats
@@ -16,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/find-shared.sh
 
-seconds=30
+seconds=""
 runs=0
 harnesses=()
 while (($#)); do
@@ -66,8 +67,10 @@ for h in "${harnesses[@]}"; do
   corpus=$build/corpus/$h
   artifacts=$build/artifacts/$h
   mkdir -p "$corpus" "$artifacts"
-  limit=(-max_total_time="$seconds")
-  ((runs > 0)) && limit=(-runs="$runs")
+  limit=()
+  ((runs > 0)) && limit+=(-runs="$runs")
+  [[ -n $seconds ]] && limit+=(-max_total_time="$seconds")
+  ((${#limit[@]})) || limit=(-max_total_time=30)
   log=$build/$h.log
   echo "== fuzz $h (${limit[*]}, $(ls "$seeds/$h" | wc -l) seeds)"
   rc=0

@@ -36,6 +36,25 @@ std::string canonical_list() {
   return list;
 }
 
+// A trial on the canonical names must map without two columns onto one marker: a table that
+// maps canonical X onto C while C's own column still maps onto C (found by fuzzing) made every
+// such trial fail, blaming the trial for the table. Swaps (X -> C and C -> X) are fine.
+void reject_ambiguous_canonical_targets(const MarkerAliases& aliases, const std::map<std::string, int64_t>& line_of,
+                                        const std::string& source) {
+  std::map<std::string, std::string> source_of;  // target -> the canonical column mapping onto it
+  for (const std::string_view name : kMarkerNames) {
+    const std::string column(name);
+    const auto alias = aliases.find(column);
+    const std::string target = alias == aliases.end() ? column : alias->second;
+    const auto [it, inserted] = source_of.emplace(target, column);
+    if (inserted) continue;
+    const std::string& remapped = alias != aliases.end() ? column : it->second;
+    throw MocapFormatError(source, line_of.at(remapped), -1,
+                           "canonical markers '" + it->second + "' and '" + column + "' would both map onto " + target +
+                               ": a trial with both columns would be ambiguous (a swap of two markers is fine)");
+  }
+}
+
 }  // namespace
 
 MarkerAliases parse_marker_aliases(std::istream& in, const std::string& source) {
@@ -65,6 +84,7 @@ MarkerAliases parse_marker_aliases(std::istream& in, const std::string& source) 
     aliases.emplace(lab, canonical);
   }
   if (in.bad()) throw MocapFormatError(source, line + 1, -1, "reading the alias file failed");
+  reject_ambiguous_canonical_targets(aliases, line_of, source);
   return aliases;
 }
 

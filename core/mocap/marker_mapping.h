@@ -27,7 +27,9 @@ using MarkerAliases = std::map<std::string, std::string>;  // lab name -> canoni
 
 // Throws MocapFormatError naming `source` and the line for: a line without
 // exactly two comma-separated names, an empty name, a canonical name not in
-// kMarkerNames, a lab name listed twice.
+// kMarkerNames, a lab name listed twice, and a canonical lab name mapped onto
+// another canonical marker whose own name is not mapped elsewhere (a trial on
+// the canonical names would have two columns for one marker; a swap is fine).
 MarkerAliases parse_marker_aliases(std::istream& in, const std::string& source);
 MarkerAliases read_marker_aliases_file(const std::string& path);  // unreadable file: MocapFormatError
 

@@ -234,5 +234,25 @@ TEST(MarkerMappingAliasFileTest, ReadsFilesAndNamesAMissingOne) {
   }
 }
 
+// Found by fuzz/marker_aliases_fuzz (crash-965e1da6...): "RFHD,BOWL" parsed, then every trial
+// with both an RFHD and a BOWL column failed to map ("both map onto BOWL"), blaming the trial
+// for the table. Now the table is refused, naming its line; a swap still parses.
+TEST(MarkerMappingTest, AliasTableMappingTwoCanonicalMarkersOntoOneIsRefused) {
+  std::istringstream found(
+      "#canonical\xff\x17"
+      "07:BFIN,RHND\nLF\tN , LHND\nRFHD,BOWL\n");
+  try {
+    parse_marker_aliases(found, "fuzz.aliases");
+    ADD_FAILURE() << "parsed";
+  } catch (const MocapFormatError& e) {
+    EXPECT_EQ(e.line(), 3) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'RFHD' and 'BOWL' would both map onto BOWL"), std::string::npos) << e.what();
+  }
+  std::istringstream swap("LHND,RHND\nRHND,LHND\n");
+  const MarkerAliases swapped = parse_marker_aliases(swap, "swap.aliases");
+  const Trial carry = labelled_trial(canonical_names());
+  EXPECT_NO_THROW(map_to_canonical_markers(carry, swapped));
+}
+
 }  // namespace
 }  // namespace motion
