@@ -1,6 +1,7 @@
 #include "server/request_cost.h"
 
 #include <algorithm>
+#include <sstream>
 
 #include "core/mocap/markers.h"
 #include "server/request_error.h"
@@ -21,6 +22,12 @@ uint64_t marker_name_bytes() {
   return bytes;
 }
 
+std::string format_hz(double hz) {
+  std::ostringstream s;
+  s << hz;
+  return s.str();
+}
+
 std::string mib(uint64_t bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; }
 
 }  // namespace
@@ -34,7 +41,7 @@ RequestCost generate_cost(uint32_t count, int64_t frames_per_motion, double outp
   c.memory_bytes = uint64_t{count} * values * (8 + 4) + c.response_bytes;
   c.fields = "count x output_frame_rate_hz";
   c.how = "count " + std::to_string(count) + " x up to " + std::to_string(frames) + " frames" +
-          (output_rate_hz > 0 ? " at " + std::to_string(output_rate_hz) + " Hz" : std::string(" (native)")) +
+          (output_rate_hz > 0 ? " at " + format_hz(output_rate_hz) + " Hz" : std::string(" (native)")) +
           " x 16 markers x 3";
   return c;
 }

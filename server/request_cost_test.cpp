@@ -49,7 +49,7 @@ TEST(RequestCostTest, RefusalNamesTheFieldsTheFigureAndTheLimit) {
   } catch (const RequestError& e) {
     EXPECT_EQ(e.code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(e.what(), HasSubstr("count x output_frame_rate_hz: the response would be up to"));
-    EXPECT_THAT(e.what(), HasSubstr("count 1024 x up to 5001 frames at 1000"));
+    EXPECT_THAT(e.what(), HasSubstr("count 1024 x up to 5001 frames at 1000 Hz"));
     EXPECT_THAT(e.what(), HasSubstr("message limit of 16777216 bytes (--max-message-bytes)"));
   }
   limits.max_message_bytes = uint64_t{1} << 40;
