@@ -3,14 +3,10 @@
 // rates and coordinates; client strings bounded in statuses and logs; engine
 // faults answered INTERNAL with a request id; admin calls closed without a
 // token; manifest entries confined under the data root.
-#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
-#include <sys/time.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -26,6 +22,7 @@
 #include "server/server.h"
 #include "server/text_log_format.h"
 #include "tests/support/generator_fixtures.h"
+#include "tests/support/loopback_http.h"
 
 namespace motion::server {
 namespace {
@@ -377,34 +374,8 @@ TEST_F(HardeningTest, RequestsInFlightAreBoundedInBytes) {
   EXPECT_EQ(server_->service().request_queue()->bytes_in_flight(), 0u);
 }
 
-int connect_loopback(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-// The reply to GET /metrics, or "" when none came within 10 s.
-std::string scrape(int port) {
-  const int fd = connect_loopback(port);
-  if (fd < 0) return "";
-  timeval timeout{10, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  const std::string request = "GET /metrics HTTP/1.0\r\nHost: localhost\r\n\r\n";
-  std::string out;
-  if (::send(fd, request.data(), request.size(), 0) >= 0) {
-    char buf[4096];
-    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return out;
-}
+using testing_support::connect_loopback;
+using testing_support::http_get;
 
 TEST_F(HardeningTest, IdleConnectionsCannotStallTheMetricsEndpoint) {
   ServerOptions o = options();
@@ -415,7 +386,7 @@ TEST_F(HardeningTest, IdleConnectionsCannotStallTheMetricsEndpoint) {
   std::vector<int> idle;
   for (int i = 0; i < 6; ++i) idle.push_back(connect_loopback(server_->metrics_port()));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the server accept them
-  EXPECT_THAT(scrape(server_->metrics_port()), HasSubstr("200 OK"));
+  EXPECT_THAT(http_get(server_->metrics_port(), "/metrics"), HasSubstr("200 OK"));
   for (const int fd : idle) ::close(fd);
 }
 

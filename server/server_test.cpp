@@ -26,6 +26,7 @@
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/generator_fixtures.h"
+#include "tests/support/loopback_http.h"
 
 namespace motion::server {
 namespace {
@@ -731,27 +732,7 @@ TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {
 
 // ---------------------------------------------------------------- Metrics
 
-std::string http_get(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return "";
-  }
-  const std::string request = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
-  if (::send(fd, request.data(), request.size(), 0) < 0) {
-    ::close(fd);
-    return "";
-  }
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  ::close(fd);
-  return out;
-}
+using testing_support::http_get;
 
 // The value of the sample line that starts with `series` (name{labels}), or NaN.
 double sample(const std::string& text, const std::string& series) {

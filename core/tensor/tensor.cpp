@@ -10,10 +10,15 @@
 namespace motion {
 
 int64_t shape_numel(const Shape& shape) {
-  int64_t n = 1;
   for (int64_t d : shape) {
     if (d < 0) throw std::invalid_argument("negative dimension in shape " + shape_to_string(shape));
-    n *= d;
+    if (d == 0) return 0;  // before multiplying: [2^40, 2^40, 0] is empty, not an overflow
+  }
+  int64_t n = 1;
+  for (int64_t d : shape) {
+    if (__builtin_mul_overflow(n, d, &n)) {
+      throw std::invalid_argument("shape " + shape_to_string(shape) + " has more than 2^63 elements");
+    }
   }
   return n;
 }
