@@ -9,6 +9,7 @@
 #     --seconds N  wall time per harness (default 30 without --runs; what .ci/run uses)
 #     --runs N     stop each harness after N executions (a long run: docs/reliability.md);
 #                  with --seconds too, at whichever comes first
+#     --seed N     libFuzzer's random seed (default 0: a new one each run; .ci/run passes 1)
 #     HARNESS      vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request
 #                  (default: all)
 # The execution count of each harness is printed from libFuzzer's final stats
@@ -19,12 +20,14 @@ source scripts/find-shared.sh
 
 seconds=""
 runs=0
+seed=0
 harnesses=()
 while (($#)); do
   case $1 in
     --seconds) seconds=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    --seed) seed=$2; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) harnesses+=("$1"); shift ;;
   esac
 done
@@ -71,6 +74,7 @@ for h in "${harnesses[@]}"; do
   ((runs > 0)) && limit+=(-runs="$runs")
   [[ -n $seconds ]] && limit+=(-max_total_time="$seconds")
   ((${#limit[@]})) || limit=(-max_total_time=30)
+  limit+=(-seed="$seed")
   log=$build/$h.log
   echo "== fuzz $h (${limit[*]}, $(ls "$seeds/$h" | wc -l) seeds)"
   rc=0

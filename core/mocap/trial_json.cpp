@@ -78,6 +78,8 @@ TrialJson read_trial_json(std::string_view text, const std::string& source) {
     j = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     throw MocapFormatError(source, -1, static_cast<int64_t>(e.byte), std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond double's range
+    throw MocapFormatError(source, -1, -1, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) fail(source, "a trial JSON file holds one object");
 

@@ -201,5 +201,19 @@ TEST(TrialJsonTest, SetTrialLabelKnowsTheStudyFields) {
   EXPECT_EQ(l.balance, "balanced");
 }
 
+// Found by fuzz/trial_json_fuzz (crash-2c911838...): a number beyond double's range made
+// nlohmann::json throw out_of_range (406), not parse_error, and it escaped the reader.
+TEST(TrialJsonTest, ANumberBeyondDoublesRangeIsAFormatError) {
+  for (const std::string text :
+       {R"({"frame_rate_hz": 1.4E08009502114176, "frames": 1})", R"({"positions": [1e400]})"}) {
+    try {
+      read_trial_json(text, "huge.json");
+      ADD_FAILURE() << text;
+    } catch (const MocapFormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motion
