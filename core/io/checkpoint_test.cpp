@@ -121,22 +121,22 @@ TEST(CheckpointTest, EveryCorruptionIsRejectedWithAClearMessage) {
 }
 
 // Found by fuzz/checkpoint_resealed_fuzz (crash-3bcf488c...): a tensor with a zero dimension
-// and huge other ones, e.g. [0, 2^40, 2^40], passed the size checks (no values) and then
+// and huge other ones, e.g. [2^40, 2^40, 0], passed the size checks (no values) and then
 // overflowed int64 computing its element count (undefined behaviour; UBSan aborted).
 TEST(CheckpointTest, EmptyTensorWithHugeOtherDimensionsParsesAsEmpty) {
   Checkpoint c;
-  c.tensors.emplace_back("z", TensorF::zeros({0, 4, 4}));
+  c.tensors.emplace_back("z", TensorF::zeros({4, 4, 0}));
   std::string bytes = serialize_checkpoint(c);
   const std::size_t dims = bytes.find("z") + 1 + 4;  // past the name and the u32 rank
   const int64_t huge = kCheckpointMaxDimension;
-  std::memcpy(bytes.data() + dims + 8, &huge, 8);  // little-endian host
-  std::memcpy(bytes.data() + dims + 16, &huge, 8);
+  std::memcpy(bytes.data() + dims, &huge, 8);  // little-endian host
+  std::memcpy(bytes.data() + dims + 8, &huge, 8);
   const uint32_t crc = crc32_ieee(std::string_view(bytes).substr(0, bytes.size() - 4));
   std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);
   const Checkpoint parsed = parse_checkpoint(bytes, "fuzz");
   ASSERT_EQ(parsed.tensors.size(), 1u);
   EXPECT_EQ(parsed.tensors[0].second.numel(), 0);
-  EXPECT_EQ(parsed.tensors[0].second.shape(), (Shape{0, huge, huge}));
+  EXPECT_EQ(parsed.tensors[0].second.shape(), (Shape{huge, huge, 0}));
   EXPECT_EQ(shape_numel({huge, huge, 0}), 0);
   EXPECT_THROW(shape_numel({huge, huge}), std::invalid_argument);
 }
