@@ -29,6 +29,7 @@
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
 #include "tests/support/generator_fixtures.h"
+#include "tests/support/loopback_http.h"
 
 namespace motion::server {
 namespace {
@@ -56,6 +57,7 @@ class TestGenerator : public GeneratorBackend {
   std::vector<LabelSchemaEntry> label_schema() const override {
     return {{"weight", {"heavy", "heaviest"}}, {"balance", {"balanced", "unbalanced"}}};
   }
+  int64_t max_frames(double) const override { return 101; }  // 1 s at the synthetic carry's 100 Hz
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
     std::vector<GeneratedSequence> out;
     for (uint32_t i = 0; i < r.count; ++i) {
@@ -95,6 +97,7 @@ class ServerTest : public ::testing::Test {
     o.service.limits.max_frames = 2000;
     o.service.limits.max_sequences = 4;
     o.service.limits.max_count = 8;
+    o.service.insecure_admin = true;  // Train and ReloadModels without a token (the auth test sets one)
     return o;
   }
 
@@ -939,27 +942,7 @@ TEST_F(ServerTest, UpdateModelVersionsNeedsTheTokenAndARollbackSurvivesARestart)
 
 // ---------------------------------------------------------------- Metrics
 
-std::string http_get(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return "";
-  }
-  const std::string request = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
-  if (::send(fd, request.data(), request.size(), 0) < 0) {
-    ::close(fd);
-    return "";
-  }
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  ::close(fd);
-  return out;
-}
+using testing_support::http_get;
 
 // The value of the sample line that starts with `series` (name{labels}), or NaN.
 double sample(const std::string& text, const std::string& series) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/mocap/invalid_trial.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/mocap_file.h"
 #include "core/mocap/subject_prefix.h"
@@ -35,6 +36,25 @@ std::string canonical_list() {
   return list;
 }
 
+// A trial on the canonical names must map without two columns onto one marker: a table that
+// maps canonical X onto C while C's own column still maps onto C (found by fuzzing) made every
+// such trial fail, blaming the trial for the table. Swaps (X -> C and C -> X) are fine.
+void reject_ambiguous_canonical_targets(const MarkerAliases& aliases, const std::map<std::string, int64_t>& line_of,
+                                        const std::string& source) {
+  std::map<std::string, std::string> source_of;  // target -> the canonical column mapping onto it
+  for (const std::string_view name : kMarkerNames) {
+    const std::string column(name);
+    const auto alias = aliases.find(column);
+    const std::string target = alias == aliases.end() ? column : alias->second;
+    const auto [it, inserted] = source_of.emplace(target, column);
+    if (inserted) continue;
+    const std::string& remapped = alias != aliases.end() ? column : it->second;
+    throw MocapFormatError(source, line_of.at(remapped), -1,
+                           "canonical markers '" + it->second + "' and '" + column + "' would both map onto " + target +
+                               ": a trial with both columns would be ambiguous (a swap of two markers is fine)");
+  }
+}
+
 }  // namespace
 
 MarkerAliases parse_marker_aliases(std::istream& in, const std::string& source) {
@@ -64,6 +84,7 @@ MarkerAliases parse_marker_aliases(std::istream& in, const std::string& source) 
     aliases.emplace(lab, canonical);
   }
   if (in.bad()) throw MocapFormatError(source, line + 1, -1, "reading the alias file failed");
+  reject_ambiguous_canonical_targets(aliases, line_of, source);
   return aliases;
 }
 
@@ -74,9 +95,9 @@ MarkerAliases read_marker_aliases_file(const std::string& path) {
 
 MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& aliases) {
   if (raw.frames < 0 || static_cast<int64_t>(raw.positions.size()) != raw.frames * raw.markers() * 3) {
-    throw std::invalid_argument("trial '" + raw.id + "': positions has " + std::to_string(raw.positions.size()) +
-                                " values for " + std::to_string(raw.frames) + " frames x " +
-                                std::to_string(raw.markers()) + " markers x 3");
+    throw InvalidTrial("trial '" + raw.id + "': positions has " + std::to_string(raw.positions.size()) +
+                       " values for " + std::to_string(raw.frames) + " frames x " + std::to_string(raw.markers()) +
+                       " markers x 3");
   }
   // Keyed by lab name without subject prefix.
   std::map<std::string, int> alias_target;
@@ -114,8 +135,8 @@ MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& alia
     }
     const auto t = static_cast<std::size_t>(target);
     if (source_column[t] >= 0) {
-      throw std::invalid_argument("trial '" + raw.id + "': markers '" + report.sources[t] + "' and '" + name +
-                                  "' both map onto " + std::string(kMarkerNames[t]));
+      throw InvalidTrial("trial '" + raw.id + "': markers '" + report.sources[t] + "' and '" + name +
+                         "' both map onto " + std::string(kMarkerNames[t]));
     }
     source_column[t] = m;
     report.sources[t] = name;
