@@ -174,7 +174,9 @@ TEST(RigidMarkerOutputTest, GroundedToesNeverGoBelowTheTrainingMotionsLowestToe)
     below_in_plain += plain.data()[r * kFeatureCount + 3 * 13 + 2] < floor_left;
     // Well above the floor the height is the ungrounded one; the other coordinates always are.
     const double z = plain.data()[r * kFeatureCount + 3 * 13 + 2];
-    if (z > floor_left + 0.1) EXPECT_NEAR(metres.data()[r * kFeatureCount + 3 * 13 + 2], z, 1e-9);
+    if (z > floor_left + 0.1) {
+      EXPECT_NEAR(metres.data()[r * kFeatureCount + 3 * 13 + 2], z, 1e-9);
+    }
     EXPECT_NEAR(metres.data()[r * kFeatureCount + 3 * 13], plain.data()[r * kFeatureCount + 3 * 13], 1e-12);
   }
   EXPECT_GT(below_in_plain, 0);  // the parameters do ask for toes under the floor
