@@ -81,7 +81,7 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 //                  pelvis markers rigid by construction. Its template and
 //                  statistics are fitted on the training set (fit_rigid_output).
 //   kRigidGrounded the same with the toes kept above the training motions'
-//                  lowest toe height by construction.
+//                  floor (a low quantile of their toe heights) by construction.
 enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded };
 std::string to_string(GeneratorOutput output);
 GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument

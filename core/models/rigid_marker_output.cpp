@@ -3,9 +3,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/mocap/markers.h"
 #include "core/ops/activation.h"
@@ -176,14 +178,18 @@ void RigidMarkerOutput<T>::fit(const Tensor<float>& x_normalised, const FeatureN
   assign(output_mean, normalization.mean());
   assign(output_std, normalization.stddev());
   if (grounded_toes()) {
-    double lowest[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    for (int64_t r = 0; r < frames; ++r) {
-      for (int k = 0; k < 2; ++k) {
-        lowest[k] = std::min(
-            lowest[k], static_cast<double>(metres[static_cast<std::size_t>(r * kFeatureCount + 3 * (13 + k) + 2)]));
+    // A low quantile, not the minimum: a single glitched sample must not lower the floor.
+    double floors[2];
+    for (int k = 0; k < 2; ++k) {
+      std::vector<float> heights(static_cast<std::size_t>(frames));
+      for (int64_t r = 0; r < frames; ++r) {
+        heights[static_cast<std::size_t>(r)] = metres[static_cast<std::size_t>(r * kFeatureCount + 3 * (13 + k) + 2)];
       }
+      const auto at = static_cast<std::ptrdiff_t>(kToeFloorQuantile * static_cast<double>(frames - 1));
+      std::nth_element(heights.begin(), heights.begin() + at, heights.end());
+      floors[k] = heights[static_cast<std::size_t>(at)];
     }
-    assign(toe_floor, {lowest[0], lowest[1]});
+    assign(toe_floor, {floors[0], floors[1]});
   }
 }
 

@@ -23,8 +23,9 @@
 // Grounded toes (optional, `grounded_toes`): the toe markers' heights are
 // kept above a floor by construction,
 //   z = h + s softplus((z_raw - h) / s),   s = kToeFloorSoftness,
-// with h the lowest toe height of the training motions (buffer toe_floor,
-// per toe, fitted): about z_raw above h + 3 s, never below h.
+// with h the toe's kToeFloorQuantile height over the training motions' frames
+// (buffer toe_floor, per toe, fitted; a quantile so that glitched samples do
+// not lower it): about z_raw above h + 3 s, never below h.
 // Output: (B, T, 48) canonical columns, normalised with the model's 48-column
 // statistics (core/mocap/normalization.h), as the reference generator's.
 //
@@ -59,6 +60,7 @@ const std::vector<int>& free_markers();
 inline constexpr int64_t kRigidGroupParameters = 9;    // centroid, e1 direction, forward direction
 inline constexpr int64_t kRigidOutputParameters = 42;  // 3 groups x 9 + 5 free markers x 3
 inline constexpr double kToeFloorSoftness = 0.005;     // metres
+inline constexpr double kToeFloorQuantile = 0.001;
 
 // The group quantities of one frame of canonical markers in metres:
 // centroid, e1 direction (right, unnormalised) and forward direction of each

@@ -157,7 +157,7 @@ TEST(RigidMarkerOutputTest, WrongShapesAreRefusedNamingTheShape) {
 namespace motion {
 namespace {
 
-TEST(RigidMarkerOutputTest, GroundedToesNeverGoBelowTheTrainingMotionsLowestToe) {
+TEST(RigidMarkerOutputTest, GroundedToesNeverGoBelowTheTrainingMotionsFloor) {
   RigidMarkerOutput<double> layer(/*grounded_toes=*/true);
   ASSERT_TRUE(layer.grounded_toes());
   Fitted f;
