@@ -1,6 +1,7 @@
 #include "core/generate/motion_recognizer.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -15,21 +16,18 @@ namespace motion {
 
 namespace {
 
-// The trials of `count` participants chosen with the seed (validation), and the rest.
+// The trials of up to `count` participants chosen with the seed (validation;
+// at most all but one participant), and the rest.
 void split_by_participants(const std::vector<const SynthesisTrial*>& trials, int count, uint64_t seed,
                            std::vector<const SynthesisTrial*>& fit, std::vector<const SynthesisTrial*>& validation) {
   std::vector<std::string> people;
   for (const SynthesisTrial* t : trials) people.push_back(t->labels.participant);
   std::sort(people.begin(), people.end());
   people.erase(std::unique(people.begin(), people.end()), people.end());
-  if (count >= static_cast<int>(people.size())) {
-    throw std::invalid_argument("recognizer: " + std::to_string(count) + " validation participants need at least " +
-                                std::to_string(count + 1) + " participants, the training trials have " +
-                                std::to_string(people.size()));
-  }
+  const auto held_count = static_cast<std::size_t>(std::min<int64_t>(count, static_cast<int64_t>(people.size()) - 1));
   Rng rng(seed);
   portable_shuffle(people, rng);
-  const std::set<std::string> held(people.begin(), people.begin() + count);
+  const std::set<std::string> held(people.begin(), people.begin() + static_cast<std::ptrdiff_t>(held_count));
   for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? validation : fit).push_back(t);
 }
 

@@ -6,7 +6,8 @@
 // per cell of the schema. Its penultimate activations, relu(dense 24), are the
 // features.
 // Training: on real synthesis-sampled trials, augmented (classification
-// augmentation). With validation_participants > 0 those participants' trials
+// augmentation). With validation_participants > 0 that many participants'
+// trials (at most all but one participant; none when the trials have one)
 // (chosen with the seed among the given trials' participants) are kept out
 // for validation and early stopping (patience epochs without a better
 // validation loss; the best epoch's weights are kept); the given trials are
@@ -36,7 +37,6 @@ struct RecognizerOptions {
 class MotionRecognizer {
  public:
   // Trains on real synthesis-sampled trials (their cells of `schema`).
-  // Throws std::invalid_argument when validation needs more participants than there are.
   static MotionRecognizer train(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
                                 const RecognizerOptions& options, const TrainingCallback& progress = {},
                                 std::stop_token stop = {});
