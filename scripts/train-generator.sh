@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Retrains the served conditional generator, models/generator-cond version 5
-# (docs/results.md, "Generator v5"), on the default simulated corpus with
+# Trains the next conditional generator (docs/results.md, "Generator v5") on
+# the default simulated corpus with
 # participants P03, P05 and P08 held out for validation:
 #   60 epochs, n_critic 5, the hinged matching-aware critic (--mismatch-weight
 #   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 3), the
