@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Trains the next conditional generator (docs/results.md, "Generator v5") on
-# the default simulated corpus with
+# Retrains the served conditional generator, models/generator-cond version 5
+# (docs/results.md, "Generator v5"), on the default simulated corpus with
 # participants P03, P05 and P08 held out for validation:
 #   60 epochs, n_critic 5, the hinged matching-aware critic (--mismatch-weight
 #   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 3), the
@@ -22,6 +22,6 @@ out=models/generator-cond
 work=build/generator-v5
 rm -rf "$work"
 "$lab" train generator --epochs 60 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 3 \
-  --output rigid-grounded --foot-contact-weight 5 --seed 1 --threads "$threads" --out "$work"
+  --output rigid-markers --foot-contact-weight 5 --seed 1 --threads "$threads" --out "$work"
 "$lab" publish generator --model "$work" --refit-durations --count 600 --threads "$threads" --force --out "$out"
 "$lab" eval generator --model "$out" --count 600 --threads "$threads" --unseen-corpus test --json
