@@ -4,8 +4,8 @@
 # participants P03, P05 and P08 held out for validation:
 #   60 epochs, n_critic 5, the hinged matching-aware critic (--mismatch-weight
 #   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 3), the
-#   rigid output layer with grounded toes (--output rigid-grounded) and the
-#   foot-contact loss (weight 5); trained from scratch in build/generator-v5
+#   rigid output layer (--output rigid-markers) and the foot-contact loss
+#   (weight 5); trained from scratch in build/generator-v5
 #   (about 30 minutes on 2 free cores), then published into
 #   models/generator-cond with --force (so it serves: a generator has no
 #   accuracy gate, docs/operations.md) with its duration model refitted and
