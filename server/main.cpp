@@ -113,8 +113,8 @@ int main(int argc, char** argv) {
       ->envname("MOTIOND_AUTH_TOKEN_FILE")
       ->check(CLI::ExistingFile);
   app.add_flag("--insecure-admin", options.service.insecure_admin,
-               "without --auth-token-file, open Train and ReloadModels to anyone who reaches the port "
-               "(otherwise they are refused with PERMISSION_DENIED; SIGHUP still reloads)")
+               "without --auth-token-file, open Train, ReloadModels and UpdateModelVersions to anyone who "
+               "reaches the port (otherwise they are refused with PERMISSION_DENIED; SIGHUP still reloads)")
       ->envname("MOTIOND_INSECURE_ADMIN");
   uint32_t request_memory_mib = 256;
   app.add_option("--max-request-memory-mib", request_memory_mib,
