@@ -8,6 +8,7 @@
 
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classifier_model.h"
+#include "core/generate/foot_contact_loss.h"
 #include "core/ops/ops.h"
 #include "core/train/classifier_trainer.h"
 
@@ -120,34 +121,7 @@ double feature_multimodality(const Eigen::MatrixXd& features, const std::vector<
   return used > 0 ? sum / used : kNaN;
 }
 
-int64_t bowl_inside_torso_frame(const Trial& t) {
-  const int64_t bowl = marker(t, "BOWL"), lsho = marker(t, "LSHO"), rsho = marker(t, "RSHO");
-  const int64_t lasi = marker(t, "LASI"), rasi = marker(t, "RASI"), lpsi = marker(t, "LPSI"), rpsi = marker(t, "RPSI");
-  for (int64_t f = 0; f < t.frames; ++f) {
-    const Eigen::Vector3d front = 0.5 * (position(t, f, lasi) + position(t, f, rasi));
-    const Eigen::Vector3d back = 0.5 * (position(t, f, lpsi) + position(t, f, rpsi));
-    const Eigen::Vector3d hip = 0.5 * (front + back);
-    const Eigen::Vector3d shoulder = 0.5 * (position(t, f, lsho) + position(t, f, rsho));
-    const Eigen::Vector3d axis = shoulder - hip;
-    const double length = axis.norm();
-    if (!(length > 1e-6)) continue;
-    const Eigen::Vector3d up = axis / length;
-    Eigen::Vector3d lateral = position(t, f, rsho) - position(t, f, lsho);
-    lateral -= lateral.dot(up) * up;
-    const double width = lateral.norm();
-    if (!(width > 1e-6)) continue;
-    lateral /= width;
-    const Eigen::Vector3d depth_axis = up.cross(lateral);
-    const double half_depth = 0.5 * std::abs((front - back).dot(depth_axis));
-    const Eigen::Vector3d r = position(t, f, bowl) - hip;
-    const double along = r.dot(up);
-    if (along >= 0 && along <= length && std::abs(r.dot(lateral)) <= 0.5 * width &&
-        std::abs(r.dot(depth_axis)) <= half_depth) {
-      return f;
-    }
-  }
-  return -1;
-}
+int64_t bowl_inside_torso_frame(const Trial& t) { return first_frame_inside_torso(t, "BOWL"); }
 
 PlausibilityStats plausibility(const std::vector<Trial>& motions) {
   PlausibilityStats s;
@@ -176,7 +150,7 @@ PlausibilityStats plausibility(const std::vector<Trial>& motions) {
       double lowest = std::numeric_limits<double>::infinity();
       for (int64_t f = 0; f < t.frames; ++f) lowest = std::min(lowest, t.at(f, m, 2));
       for (int64_t f = 0; f + 1 < t.frames; ++f) {
-        if (t.at(f, m, 2) > lowest + 0.02 || t.at(f + 1, m, 2) > lowest + 0.02) continue;
+        if (t.at(f, m, 2) > lowest + kPlantedHeight || t.at(f + 1, m, 2) > lowest + kPlantedHeight) continue;
         const double dx = t.at(f + 1, m, 0) - t.at(f, m, 0), dy = t.at(f + 1, m, 1) - t.at(f, m, 1);
         sliding += std::hypot(dx, dy) / dt;
         ++planted_steps;

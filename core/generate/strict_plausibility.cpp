@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/generate/foot_contact_loss.h"
+
 namespace motion {
 namespace {
 
@@ -113,7 +115,7 @@ void planted_heights(const Trial& t, const Markers& m, double& sum, int64_t& ste
     double lowest = std::numeric_limits<double>::infinity();
     for (int64_t f = 0; f < t.frames; ++f) lowest = std::min(lowest, t.at(f, toe, 2));
     for (int64_t f = 0; f + 1 < t.frames; ++f) {
-      if (t.at(f, toe, 2) > lowest + 0.02 || t.at(f + 1, toe, 2) > lowest + 0.02) continue;
+      if (t.at(f, toe, 2) > lowest + kPlantedHeight || t.at(f + 1, toe, 2) > lowest + kPlantedHeight) continue;
       sum += 0.5 * (t.at(f, toe, 2) + t.at(f + 1, toe, 2));
       ++steps;
     }
@@ -121,6 +123,24 @@ void planted_heights(const Trial& t, const Markers& m, double& sum, int64_t& ste
 }
 
 }  // namespace
+
+int64_t first_frame_inside_torso(const Trial& t, const char* name) {
+  // Only the torso's markers and the one asked about are needed.
+  Markers m{};
+  m.lsho = index_of(t, "LSHO");
+  m.rsho = index_of(t, "RSHO");
+  m.lasi = index_of(t, "LASI");
+  m.rasi = index_of(t, "RASI");
+  m.lpsi = index_of(t, "LPSI");
+  m.rpsi = index_of(t, "RPSI");
+  const int64_t marker = index_of(t, name);
+  for (int64_t f = 0; f < t.frames; ++f) {
+    const Pose p(t, f, 0);
+    const TorsoBox box = torso_box(p, m);
+    if (box.valid && box.contains(p(marker))) return f;
+  }
+  return -1;
+}
 
 MotionFaults strict_faults(const Trial& t) {
   const Markers m = markers_of(t);

@@ -56,6 +56,10 @@ struct MotionFaults {
 };
 MotionFaults strict_faults(const Trial& motion);
 
+// First frame at which marker `name` lies inside the torso box, or -1
+// (plausibility()'s bowl-in-torso test, generator_metrics.h).
+int64_t first_frame_inside_torso(const Trial& motion, const char* name);
+
 StrictPlausibility strict_plausibility(const std::vector<Trial>& motions);
 
 }  // namespace motion
