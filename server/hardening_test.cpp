@@ -326,9 +326,10 @@ class WorkerHold {
  public:
   explicit WorkerHold(RequestQueue& queue) {
     std::promise<void> started;
-    EXPECT_TRUE(queue.submit([this, &started] {
+    // The work keeps its own copy of the future: the hold may be destroyed while the worker still waits on it.
+    EXPECT_TRUE(queue.submit([released = released_, &started] {
       started.set_value();
-      released_.wait();
+      released.wait();
     }));
     started.get_future().wait();
   }

@@ -962,9 +962,10 @@ class QueueBlocker {
     for (int w = 0; w < queue.workers(); ++w) {
       std::promise<void> started;
       std::future<void> running = started.get_future();
-      EXPECT_TRUE(queue.submit([this, &started] {
+      // The work keeps its own copy of the future: the blocker may be destroyed while a worker still waits on it.
+      EXPECT_TRUE(queue.submit([released = released_, &started] {
         started.set_value();
-        released_.wait();
+        released.wait();
       }));
       running.wait();
     }
