@@ -157,14 +157,33 @@ std::optional<ServingOnDisk> serving_classifier_on_disk(const std::string& model
   return std::nullopt;
 }
 
+namespace {
+
+// `config` without what a publish that died before its rename wrote about
+// `version` (unserved, the candidate label): the number is free again.
+VersionConfig without_unpublished_version(VersionConfig config, int64_t version) {
+  std::erase(config.unserved, version);
+  const auto candidate = config.labels.find(kCandidateLabel);
+  if (candidate != config.labels.end() && candidate->second == version) config.labels.erase(candidate);
+  return config;
+}
+
+}  // namespace
+
 int64_t publish_with_decision(const std::string& model_dir, const Checkpoint& checkpoint,
                               const std::vector<std::pair<std::string, std::string>>& extra_files,
                               const PromotionDecision& decision) {
-  if (decision.serve) return publish_model_version(model_dir, checkpoint, extra_files);
   fs::create_directories(model_dir);
   const VersionConfig before = read_version_config(model_dir);
+  if (decision.serve) {
+    const auto forget_stale = [&](int64_t version) {
+      const VersionConfig config = without_unpublished_version(before, version);
+      if (!(config == before)) write_version_config(model_dir, config);
+    };
+    return publish_model_version(model_dir, checkpoint, extra_files, forget_stale);
+  }
   const auto unserve = [&](int64_t version) {
-    VersionConfig config = before;
+    VersionConfig config = without_unpublished_version(before, version);
     config.unserved.push_back(version);
     std::sort(config.unserved.begin(), config.unserved.end());
     config.labels[kCandidateLabel] = version;

@@ -85,7 +85,9 @@ std::optional<ServingOnDisk> serving_classifier_on_disk(const std::string& model
 
 // publish_model_version through the decision: a refused version is written
 // to versions.json as unserved and labelled candidate before its folder
-// appears. Returns the version.
+// appears. What versions.json says of the new version's number before then
+// (left by a publish killed between those two steps) is forgotten, so a
+// version that passed is never kept unserved by it. Returns the version.
 int64_t publish_with_decision(const std::string& model_dir, const Checkpoint& checkpoint,
                               const std::vector<std::pair<std::string, std::string>>& extra_files,
                               const PromotionDecision& decision);

@@ -125,5 +125,32 @@ TEST_F(PromotionGate, ARefusedVersionIsStoredUnservedAndLabelledCandidate) {
   EXPECT_FALSE(serving_classifier_on_disk(dir_.string()));
 }
 
+TEST_F(PromotionGate, WhatADeadPublishWroteOfItsVersionIsForgotten) {
+  const ClassifierModel a = always(4);
+  PromotionDecision serve;
+  serve.serve = true;
+  EXPECT_EQ(publish_with_decision(dir_.string(), a.to_checkpoint(), {}, serve), 1);
+  // A refused publish of version 2 killed after its versions.json write, before the rename.
+  VersionConfig dead;
+  dead.unserved = {2};
+  dead.labels[kCandidateLabel] = 2;
+  dead.labels["stable"] = 1;
+  write_version_config(dir_.string(), dead);
+  EXPECT_EQ(publish_with_decision(dir_.string(), a.to_checkpoint(), {}, serve), 2);
+  VersionConfig after = read_version_config(dir_.string());
+  EXPECT_TRUE(after.unserved.empty());
+  EXPECT_FALSE(after.labels.contains(kCandidateLabel));
+  EXPECT_EQ(after.labels.at("stable"), 1);
+  // The same left-over before a refused version 3: unserved lists 3 once.
+  dead.unserved = {3};
+  dead.labels[kCandidateLabel] = 3;
+  write_version_config(dir_.string(), dead);
+  PromotionDecision refuse;
+  EXPECT_EQ(publish_with_decision(dir_.string(), a.to_checkpoint(), {}, refuse), 3);
+  after = read_version_config(dir_.string());
+  EXPECT_EQ(after.unserved, (std::vector<int64_t>{3}));
+  EXPECT_EQ(after.labels.at(kCandidateLabel), 3);
+}
+
 }  // namespace
 }  // namespace motion

@@ -1,5 +1,7 @@
 #include "core/io/atomic_file.h"
 
+#include "core/io/fault_point.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -122,6 +124,7 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   if (const int error = fd.close()) {
     fail_save(path, "closing " + quote_name(temporary.path()) + " failed: " + errno_text(error));
   }
+  fault_point("atomic-file.synced");
   if (::rename(temporary.path().c_str(), path.c_str()) != 0) {
     const int error = errno;
     fail_save(path, "renaming " + quote_name(temporary.path()) + " over the target failed: " + errno_text(error));

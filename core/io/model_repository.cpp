@@ -11,24 +11,18 @@
 #include <string_view>
 
 #include "core/io/atomic_file.h"
+#include "core/io/fault_point.h"
 
 namespace motion {
 namespace fs = std::filesystem;
 
 namespace {
 
-bool is_version_name(const std::string& s) {
-  if (s.empty() || s.size() > 18) return false;
-  for (char c : s)
-    if (c < '0' || c > '9') return false;
-  return s[0] != '0';
-}
-
 constexpr std::string_view kStagingPrefix = ".staging-";
 
 // The pid in ".staging-<version>-<pid>", or 0.
 pid_t staging_pid(const std::string& name) {
-  if (name.rfind(kStagingPrefix, 0) != 0) return 0;
+  if (!is_staging_folder_name(name)) return 0;
   const std::size_t dash = name.rfind('-');
   if (dash == std::string::npos || dash < kStagingPrefix.size()) return 0;
   const std::string pid = name.substr(dash + 1);
@@ -39,6 +33,15 @@ pid_t staging_pid(const std::string& name) {
 bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
 }  // namespace
+
+bool is_version_folder_name(const std::string& s) {
+  if (s.empty() || s.size() > 18) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  return s[0] != '0';
+}
+
+bool is_staging_folder_name(const std::string& name) { return name.rfind(kStagingPrefix, 0) == 0; }
 
 std::vector<std::string> remove_abandoned_staging(const std::string& model_dir) {
   std::vector<std::string> removed;
@@ -64,7 +67,8 @@ std::vector<int64_t> model_versions(const std::string& model_dir) {
   if (!fs::is_directory(model_dir, ec)) return versions;
   for (const auto& entry : fs::directory_iterator(model_dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (entry.is_directory(ec) && is_version_name(name) && fs::is_regular_file(entry.path() / kModelFileName, ec)) {
+    if (entry.is_directory(ec) && is_version_folder_name(name) &&
+        fs::is_regular_file(entry.path() / kModelFileName, ec)) {
       versions.push_back(std::stoll(name));
     }
   }
@@ -95,15 +99,20 @@ int64_t publish_model_version(const std::string& model_dir, const Checkpoint& ch
       fs::path(model_dir) / (".staging-" + std::to_string(version) + "-" + std::to_string(::getpid()));
   fs::remove_all(staging);
   fs::create_directories(staging);
+  fault_point("publish.staging-created");
   try {
     save_checkpoint((staging / kModelFileName).string(), checkpoint);
+    fault_point("publish.checkpoint-written");
     for (const auto& [name, contents] : extra_files) write_file_atomically((staging / name).string(), contents);
+    fault_point("publish.files-written");
     const fs::path target = fs::path(model_dir) / std::to_string(version);
     if (before_rename) before_rename(version);
+    fault_point("publish.ready-to-rename");
     if (::rename(staging.c_str(), target.c_str()) != 0) {
       const int error = errno;
       throw std::runtime_error("cannot publish '" + target.string() + "': " + std::strerror(error));
     }
+    fault_point("publish.renamed");
   } catch (...) {
     std::error_code ec;
     fs::remove_all(staging, ec);

@@ -15,6 +15,11 @@ namespace motion {
 
 inline constexpr const char* kModelFileName = "model.ckpt";
 
+// "1", "2", ...: a whole number without leading zeros, as version folders are named.
+bool is_version_folder_name(const std::string& name);
+// ".staging-<version>-<pid>": a version being assembled by publish_model_version.
+bool is_staging_folder_name(const std::string& name);
+
 // Versions present in a model folder (numeric subfolders holding model.ckpt), ascending.
 std::vector<int64_t> model_versions(const std::string& model_dir);
 

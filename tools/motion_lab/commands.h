@@ -7,6 +7,7 @@ namespace motion::lab {
 
 void add_synth_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
+void add_check_models_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_classifier_commands(CLI::App& train, CLI::App& eval);
 void add_generator_commands(CLI::App& train, CLI::App& eval);

@@ -1,6 +1,7 @@
 // motion-lab: the lab's command line.
 //   motion-lab synth --out DIR [--seed N] [--participants N]
 //   motion-lab inspect FILE [--json]
+//   motion-lab check-models ROOT [--json]
 //   motion-lab convert IN OUT [--markers ALIASES] [--units mm|m] [--subject NAME] [--c3d-integer]
 //   motion-lab train classifier --task weight|balance|strategy --out PATH ...
 //   motion-lab eval classifier --model PATH --data DIR [--json]
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   motion::lab::add_synth_command(app);
   motion::lab::add_inspect_command(app);
+  motion::lab::add_check_models_command(app);
   motion::lab::add_convert_command(app);
   motion::lab::add_render_command(app);
   motion::lab::add_plot_command(app);
