@@ -36,6 +36,7 @@ source "$repo_root/tests/deploy/lib.sh"
 motiond=$build/server/motiond motionctl=$build/client/motionctl lab=$build/tools/motion-lab
 for exe in "$motiond" "$motionctl" "$lab"; do [[ -x $exe ]] || fail "$exe is missing: build the targets motiond motionctl motion-lab"; done
 RANDOM=$seed
+watchdog $((120 + 60 * rounds))  # stops the script and its servers before ctest's timeout
 
 points=(publish.staging-created publish.checkpoint-written publish.files-written publish.ready-to-rename
   publish.renamed atomic-file.synced:1 atomic-file.synced:2 atomic-file.synced:3)
@@ -101,6 +102,8 @@ for ((round = 1; round <= rounds; round++)); do
     delay=$(awk -v d="$duration" -v r="$RANDOM" 'BEGIN {printf "%.2f", d * (0.3 + 0.8 * r / 32767)}')
   else
     point=${points[$(((round - 1 - (round - 1) / 3) % ${#points[@]}))]}
+    # The third atomic write (versions.json: the candidate's labels) happens on the gate's path only.
+    [[ $point == atomic-file.synced:3 ]] && gate=gate
   fi
   versions_before=$(version_count)
   if [[ $mode == train ]]; then

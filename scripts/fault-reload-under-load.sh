@@ -30,6 +30,7 @@ DEPLOY_TEST=fault-reload
 source "$repo_root/tests/deploy/lib.sh"
 motiond=$build/server/motiond motionctl=$build/client/motionctl
 model=generator-cond
+watchdog $((240 + duration * 2))  # stops the script and its servers before ctest's timeout
 repo=$WORK/models
 mkdir -p "$repo"
 cp -a "$repo_root/models/$model" "$repo/"

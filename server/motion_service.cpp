@@ -1,5 +1,7 @@
 #include "server/motion_service.h"
 
+#include "core/io/utc_time.h"
+
 #include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
@@ -505,7 +507,7 @@ grpc::Status MotionServiceImpl::train(grpc::ServerContext* context, const v1::Tr
                                       grpc::ServerWriter<v1::TrainEvent>& writer) {
   require_token(context);
   if (shutting_down_) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down");
-  const TrainPlan plan = plan_training(request, options_.data_root);
+  const TrainPlan plan = plan_training(request, options_.data_root, options_.model_root);
   if (plan.publish && options_.model_root.empty()) {
     throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "publish: the server has no --model-root");
   }
@@ -523,9 +525,10 @@ grpc::Status MotionServiceImpl::train(grpc::ServerContext* context, const v1::Tr
     }
   } busy_reset{training_busy_, *metrics_};
 
-  const std::string job_id = "train-" + std::to_string(next_job_id_++);
+  // Unique across restarts too: a generator job's checkpoint is named by it.
+  const std::string job_id = "train-" + compact_utc_time() + "-" + std::to_string(next_job_id_++);
   spdlog::info("train job={} model={} data='{}' epochs={} publish={}", job_id, plan.model_name, plan.describe,
-               plan.run.training.epochs, plan.publish);
+               plan.epochs, plan.publish);
 
   std::mutex mutex;
   std::condition_variable ready;

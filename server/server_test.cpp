@@ -629,7 +629,14 @@ TEST_F(ServerTest, TrainRejectsBadRequests) {
   expect_status(train(r), invalid, "unknown target 'colour'");
   r = tiny_train();
   r.set_target("generator");
-  expect_status(train(r), grpc::StatusCode::FAILED_PRECONDITION, "generator training");
+  r.mutable_generator()->set_variant("gan");
+  expect_status(train(r), invalid, "generator.variant");
+  r.mutable_generator()->set_variant("");
+  r.mutable_generator()->set_held_out_participants(2);  // the corpus has 2
+  expect_status(train(r), invalid, "generator.held_out_participants: 2 must be fewer");
+  r.mutable_generator()->set_held_out_participants(0);
+  r.mutable_generator()->set_resume_job("train-0");
+  expect_status(train(r), grpc::StatusCode::NOT_FOUND, "generator.resume_job");
   r = tiny_train();
   r.mutable_classifier()->set_epochs(20000);
   expect_status(train(r), invalid, "classifier.epochs");
@@ -781,6 +788,108 @@ TEST_F(ServerTest, CancelledTrainStopsQuicklyOneJobAtATimeAndTheModelIsUntouched
   EXPECT_EQ(model_versions(model_dir()), (std::vector<int64_t>{1}));
   EXPECT_EQ(list().models(0).version(), 1);
   EXPECT_THAT(server_->metrics().serialize(), HasSubstr("motion_train_jobs_total{result=\"cancelled\"} 1"));
+}
+
+// A generator through Train: a tiny run (2 participants, 1 copy: 15 critic steps an epoch).
+v1::TrainRequest tiny_generator_train(uint32_t epochs = 1) {
+  v1::TrainRequest r;
+  r.set_target("generator");
+  r.mutable_simulated()->set_seed(5);
+  r.mutable_simulated()->set_participants(2);
+  v1::GeneratorHyperparameters& g = *r.mutable_generator();
+  g.set_epochs(epochs);
+  g.set_batch_size(16);
+  g.set_n_critic(2);
+  g.set_augmentation_factor(1);
+  g.set_held_out_participants(0);
+  g.set_output("rigid-markers");
+  g.set_model("generator-trained");
+  return r;
+}
+
+TEST_F(ServerTest, TrainGeneratorPublishesAVersionThatGenerateServes) {
+  start();
+  v1::TrainRequest r = tiny_generator_train();
+  r.set_publish(true);
+  std::vector<v1::TrainEvent> events;
+  const grpc::Status s = train(r, &events);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  bool started = false, epoch = false, checkpoint = false;
+  for (const auto& e : events) {
+    started = started || (e.has_started() && e.started().model_name() == "generator-trained");
+    epoch = epoch ||
+            (e.has_progress() && e.progress().phase() == "train" && e.progress().metrics().contains("wasserstein"));
+    checkpoint = checkpoint || (e.has_checkpoint() && e.checkpoint().path().find(".training/") != std::string::npos);
+  }
+  EXPECT_TRUE(started && epoch && checkpoint);
+  ASSERT_TRUE(events.back().has_finished());
+  const v1::TrainFinished& f = events.back().finished();
+  EXPECT_TRUE(f.published());
+  EXPECT_EQ(f.version(), 1);
+  EXPECT_TRUE(f.gate().passed());  // the first version of a new folder serves
+  EXPECT_EQ(f.metrics().at("epochs_run"), 1);
+  EXPECT_GT(f.metrics().at("critic_steps"), 0);
+  const fs::path dir = root_ / "models" / "generator-trained";
+  EXPECT_TRUE(fs::exists(dir / "1" / "model.ckpt"));
+  EXPECT_TRUE(fs::exists(dir / "1" / "training.log"));
+  EXPECT_FALSE(fs::exists(dir / ".training")) << "a published job leaves no checkpoint";
+  v1::GenerateRequest g;
+  (*g.mutable_labels())["weight"] = "heavy";
+  (*g.mutable_labels())["balance"] = "balanced";
+  g.set_model("generator-trained");
+  g.set_count(1);
+  v1::GenerateResponse response;
+  const grpc::Status generated = generate(g, &response);
+  ASSERT_TRUE(generated.ok()) << generated.error_message();
+  EXPECT_EQ(response.model_name(), "generator-trained");
+  EXPECT_EQ(response.model_version(), 1);
+  EXPECT_EQ(response.sequences_size(), 1);
+
+  // A second publish into the folder is a candidate: Generate keeps version 1.
+  events.clear();
+  ASSERT_TRUE(train(r, &events).ok());
+  EXPECT_EQ(events.back().finished().version(), 2);
+  EXPECT_FALSE(events.back().finished().gate().passed());
+  ASSERT_TRUE(generate(g, &response).ok());
+  EXPECT_EQ(response.model_version(), 1);
+}
+
+TEST_F(ServerTest, ACancelledGeneratorJobKeepsItsCheckpointAndAnotherJobResumesIt) {
+  start();
+  v1::TrainRequest r = tiny_generator_train(100000);
+  r.set_publish(true);
+  grpc::ClientContext ctx;
+  deadline(ctx, 120);
+  auto reader = stub_->Train(&ctx, r);
+  v1::TrainEvent e;
+  std::string job, checkpoint;
+  while (reader->Read(&e)) {
+    if (e.has_started()) job = e.started().job_id();
+    if (e.has_checkpoint()) {
+      checkpoint = e.checkpoint().path();
+      break;
+    }
+  }
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  ASSERT_FALSE(job.empty());
+  EXPECT_EQ(checkpoint, "generator-trained/.training/" + job + ".ckpt");
+  EXPECT_TRUE(fs::exists(root_ / "models" / checkpoint));
+  EXPECT_FALSE(fs::exists(root_ / "models" / "generator-trained" / "1")) << "cancelled: nothing published";
+  for (int i = 0; i < 100 && server_->service().training(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+
+  v1::TrainRequest resumed = tiny_generator_train();
+  resumed.mutable_generator()->set_resume_job(job);
+  resumed.set_publish(true);
+  std::vector<v1::TrainEvent> events;
+  const grpc::Status s = train(resumed, &events);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(events.back().finished().version(), 1);
+  const Checkpoint published = load_checkpoint((root_ / "models" / "generator-trained" / "1" / "model.ckpt").string());
+  EXPECT_THAT(published.metadata.at("provenance.resumed_from"), HasSubstr(job + ".ckpt (weights and Adam state)"));
 }
 
 TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {

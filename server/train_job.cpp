@@ -10,11 +10,13 @@
 
 #include "core/classify/promotion_gate.h"
 #include "core/io/model_repository.h"
+#include "core/io/utc_time.h"
 #include "core/mocap/dataset.h"
 #include "core/mocap/format_error.h"
 #include "core/parallel/thread_pool.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
+#include "server/train_events.h"
 
 namespace motion::server {
 namespace fs = std::filesystem;
@@ -50,19 +52,6 @@ std::string resolve_dataset(const std::string& relative, const std::string& data
                        "dataset: '" + client_text(relative) + "' is not a folder under the data root");
   }
   return target.string();
-}
-
-void put_metrics(google::protobuf::Map<std::string, double>& out, const std::map<std::string, double>& in) {
-  for (const auto& [k, v] : in) out[k] = v;
-}
-
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
@@ -106,14 +95,8 @@ int64_t publish_gated(const TrainPlan& plan, const std::string& job_id, const st
   return published;
 }
 
-}  // namespace
-
-TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data_root) {
-  TrainPlan plan;
-  if (request.target() == "generator") {
-    throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
-                       "target: generator training is not available in this server yet (no generator trainer)");
-  }
+// The classifier's task and hyperparameters.
+void plan_classifier(const v1::TrainRequest& request, TrainPlan& plan) {
   try {
     plan.task = parse_task(request.target());
   } catch (const std::invalid_argument&) {
@@ -166,6 +149,11 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
     throw invalid_argument("classifier.split: unknown split '" + h.split() + "' (study, participants)");
   }
 
+  plan.epochs = plan.run.training.epochs;
+}
+
+// The data source: a dataset under the data root or the simulated corpus.
+void plan_data(const v1::TrainRequest& request, const std::string& data_root, TrainPlan& plan) {
   if (request.data_case() == v1::TrainRequest::kDataset) {
     plan.simulated = false;
     plan.dataset_dir = resolve_dataset(request.dataset(), data_root);
@@ -178,146 +166,173 @@ TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data
     }
     plan.corpus.seed = s.seed() == 0 ? plan.corpus.seed : s.seed();
     plan.corpus.participants = s.participants() == 0 ? 13 : static_cast<int>(s.participants());
-    if (plan.run.split == SplitKind::kLeaveParticipantsOut &&
+    if (!plan.generator && plan.run.split == SplitKind::kLeaveParticipantsOut &&
         plan.run.held_out_participants >= plan.corpus.participants) {
       throw invalid_argument("classifier.held_out_participants: " + std::to_string(plan.run.held_out_participants) +
                              " must be fewer than the corpus's " + std::to_string(plan.corpus.participants) +
                              " participants");
     }
+    if (plan.generator && plan.generator->run.held_out_participants >= plan.corpus.participants) {
+      throw invalid_argument(
+          "generator.held_out_participants: " + std::to_string(plan.generator->run.held_out_participants) +
+          " must be fewer than the corpus's " + std::to_string(plan.corpus.participants) + " participants");
+    }
     plan.describe = "simulated corpus seed " + std::to_string(plan.corpus.seed) + " (" +
                     std::to_string(plan.corpus.participants) + " participants)";
   }
+}
+
+}  // namespace
+
+TrainPlan plan_training(const v1::TrainRequest& request, const std::string& data_root, const std::string& model_root) {
+  TrainPlan plan;
+  if (request.target() == "generator") {
+    plan.generator = plan_generator_training(request.generator(), model_root);
+    plan.model_name = plan.generator->model_name;
+    plan.epochs = plan.generator->run.training.epochs;
+  } else {
+    plan_classifier(request, plan);
+  }
+  plan_data(request, data_root, plan);
   plan.publish = request.publish();
   plan.force = request.force();
   return plan;
 }
+
+namespace {
+
+using DataProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+// The plan's trials (simulated in parallel, or read from the dataset): the
+// first half of the data phase. False when stopped.
+bool load_trials(const TrainPlan& plan, const DataProgress& data_progress, std::stop_token stop,
+                 std::vector<Trial>& trials) {
+  if (plan.simulated) {
+    const sim::CorpusPlan corpus = sim::plan_corpus(plan.corpus);
+    const std::size_t n = corpus.trials.size();
+    trials.resize(n);
+    for (std::size_t begin = 0; begin < n; begin += kChunk) {
+      if (stop.stop_requested()) return false;
+      const std::size_t end = std::min(n, begin + kChunk);
+      parallel_for(static_cast<int64_t>(end - begin), 1, [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) {
+          const std::size_t k = begin + static_cast<std::size_t>(i);
+          trials[k] = sim::simulate_corpus_trial(corpus, k);
+        }
+      });
+      data_progress(end, 2 * n);
+    }
+    return true;
+  }
+  const Dataset dataset = Dataset::open(plan.dataset_dir, plan.data_root);
+  for (std::size_t i = 0; i < dataset.size(); ++i) {
+    if (stop.stop_requested()) return false;
+    trials.push_back(dataset.load(i));
+    if ((i + 1) % kChunk == 0 || i + 1 == dataset.size()) data_progress(i + 1, 2 * dataset.size());
+  }
+  return true;
+}
+
+// The classification preprocessing of `trials` in chunks: the second half of the data phase.
+std::optional<PreparedCorpus> prepare_for_classifier(std::vector<Trial>& trials, const DataProgress& data_progress,
+                                                     std::stop_token stop) {
+  PreparedCorpus corpus;
+  const ClassificationPreprocessing preprocessing;
+  for (std::size_t begin = 0; begin < trials.size(); begin += 4 * kChunk) {
+    if (stop.stop_requested()) return std::nullopt;
+    const std::size_t end = std::min(trials.size(), begin + 4 * kChunk);
+    const std::vector<Trial> chunk(trials.begin() + static_cast<std::ptrdiff_t>(begin),
+                                   trials.begin() + static_cast<std::ptrdiff_t>(end));
+    PreparedCorpus part = prepare_corpus(chunk, preprocessing);
+    for (auto& t : part.trials) corpus.trials.push_back(std::move(t));
+    for (auto& r : part.rejected) corpus.rejected.push_back(std::move(r));
+    data_progress(trials.size() + end, 2 * trials.size());
+  }
+  trials.clear();
+  trials.shrink_to_fit();
+  return corpus;
+}
+
+// Trains, and publishes through the promotion gate when asked. False when stopped.
+bool train_classifier_job(const TrainPlan& plan, std::vector<Trial>& trials, const TrainJobContext& c,
+                          const DataProgress& data_progress) {
+  const std::optional<PreparedCorpus> corpus = prepare_for_classifier(trials, data_progress, c.stop);
+  if (!corpus) return false;
+  c.emit(started_event(c.job_id, plan.model_name, corpus->trials.size(), corpus->rejected.size()));
+  if (c.stop.stop_requested()) return false;
+
+  std::ostringstream log;
+  log << "# motiond Train job " << c.job_id << ", " << now_utc() << "\n# corpus: " << plan.describe << ", "
+      << corpus->trials.size() << " usable trials, " << corpus->rejected.size() << " rejected\n";
+  log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
+  const TrainingCallback on_epoch = [&](const TrainingProgress& p) {
+    c.emit(epoch_progress_event(p));
+    c.progress_ratio(0.2 + 0.8 * (p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0));
+    const auto metric = [&](const char* k) { return p.metrics.count(k) ? p.metrics.at(k) : 0.0; };
+    log << p.epoch << "," << metric("train_loss") << "," << metric("train_accuracy") << "," << metric("val_loss") << ","
+        << metric("val_accuracy") << "," << p.elapsed_s << "\n";
+    if (p.improved) {
+      v1::TrainEvent e;
+      e.mutable_checkpoint()->set_epoch(static_cast<uint32_t>(p.epoch));
+      put_metrics(*e.mutable_checkpoint()->mutable_metrics(), p.metrics);
+      c.emit(std::move(e));
+    }
+  };
+  ClassifierRunResult r = run_classifier(*corpus, plan.run, on_epoch, c.stop);
+  if (c.stop.stop_requested() || r.training.stopped) return false;
+
+  r.model.provenance["corpus"] = plan.describe;
+  r.model.provenance["trained_at"] = now_utc();
+  r.model.provenance["trained_by"] = "motiond Train " + c.job_id;
+  r.model.provenance["rejected_trials"] = std::to_string(corpus->rejected.size());
+  v1::TrainEvent e;
+  auto* f = e.mutable_finished();
+  f->set_model_name(plan.model_name);
+  (*f->mutable_metrics())["validation_accuracy"] = r.validation.accuracy;
+  (*f->mutable_metrics())["best_epoch"] = r.training.best_epoch;
+  (*f->mutable_metrics())["epochs_run"] = r.training.epochs_run;
+  (*f->mutable_metrics())["train_trials"] = static_cast<double>(r.train_trials);
+  (*f->mutable_metrics())["validation_trials"] = static_cast<double>(r.validation_trials);
+  if (plan.publish) {
+    PromotionDecision d;
+    const int64_t version = publish_gated(plan, c.job_id, c.model_root, *c.models, r.model, log.str(), c.stop, d);
+    if (version == 0) return false;
+    f->set_version(version);
+    f->set_published(true);
+    set_gate(*f->mutable_gate(), d);
+  }
+  c.emit(std::move(e));
+  return true;
+}
+
+}  // namespace
 
 TrainJobResult run_training(const TrainPlan& plan, const std::string& job_id, const std::string& model_root,
                             ModelRegistry& models, const std::function<void(v1::TrainEvent)>& emit,
                             const std::function<void(double)>& progress_ratio, std::stop_token stop) {
   TrainJobResult result;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const auto data_progress = [&](std::size_t done, std::size_t total) {
+  const DataProgress data_progress = [&](std::size_t done, std::size_t total) {
     v1::TrainEvent e;
     auto* p = e.mutable_progress();
     p->set_phase("data");
     const double ratio = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
     p->set_ratio(ratio);
-    p->set_elapsed_s(elapsed());
+    p->set_elapsed_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     emit(std::move(e));  // p points into e: not used after the move
     progress_ratio(0.2 * ratio);
   };
-  const auto cancelled = [&] {
-    result.outcome = TrainOutcome::kCancelled;
-    return result;
-  };
+  const TrainJobContext context{job_id, model_root, &models, emit, progress_ratio, stop};
   try {
-    // Data phase: 0 .. 0.5 loading / simulating, 0.5 .. 1 preprocessing.
     std::vector<Trial> trials;
-    if (plan.simulated) {
-      const sim::CorpusPlan corpus = sim::plan_corpus(plan.corpus);
-      const std::size_t n = corpus.trials.size();
-      trials.resize(n);
-      for (std::size_t begin = 0; begin < n; begin += kChunk) {
-        if (stop.stop_requested()) return cancelled();
-        const std::size_t end = std::min(n, begin + kChunk);
-        parallel_for(static_cast<int64_t>(end - begin), 1, [&](int64_t b, int64_t e) {
-          for (int64_t i = b; i < e; ++i) {
-            const std::size_t k = begin + static_cast<std::size_t>(i);
-            trials[k] = sim::simulate_corpus_trial(corpus, k);
-          }
-        });
-        data_progress(end, 2 * n);
-      }
-    } else {
-      const Dataset dataset = Dataset::open(plan.dataset_dir, plan.data_root);
-      for (std::size_t i = 0; i < dataset.size(); ++i) {
-        if (stop.stop_requested()) return cancelled();
-        trials.push_back(dataset.load(i));
-        if ((i + 1) % kChunk == 0 || i + 1 == dataset.size()) data_progress(i + 1, 2 * dataset.size());
-      }
+    bool completed = load_trials(plan, data_progress, stop, trials);
+    if (completed && plan.generator) {
+      completed = train_generator_job({*plan.generator, plan.describe, plan.publish, plan.force}, trials, context);
+    } else if (completed) {
+      completed = train_classifier_job(plan, trials, context, data_progress);
     }
-    PreparedCorpus corpus;
-    const ClassificationPreprocessing preprocessing;
-    for (std::size_t begin = 0; begin < trials.size(); begin += 4 * kChunk) {
-      if (stop.stop_requested()) return cancelled();
-      const std::size_t end = std::min(trials.size(), begin + 4 * kChunk);
-      const std::vector<Trial> chunk(trials.begin() + static_cast<std::ptrdiff_t>(begin),
-                                     trials.begin() + static_cast<std::ptrdiff_t>(end));
-      PreparedCorpus part = prepare_corpus(chunk, preprocessing);
-      for (auto& t : part.trials) corpus.trials.push_back(std::move(t));
-      for (auto& r : part.rejected) corpus.rejected.push_back(std::move(r));
-      data_progress(trials.size() + end, 2 * trials.size());
-    }
-    trials.clear();
-    trials.shrink_to_fit();
-
-    {
-      v1::TrainEvent e;
-      auto* s = e.mutable_started();
-      s->set_job_id(job_id);
-      s->set_model_name(plan.model_name);
-      s->set_trials(static_cast<uint32_t>(corpus.trials.size()));
-      s->set_rejected(static_cast<uint32_t>(corpus.rejected.size()));
-      emit(std::move(e));
-    }
-    if (stop.stop_requested()) return cancelled();
-
-    std::ostringstream log;
-    log << "# motiond Train job " << job_id << ", " << now_utc() << "\n# corpus: " << plan.describe << ", "
-        << corpus.trials.size() << " usable trials, " << corpus.rejected.size() << " rejected\n";
-    log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
-    const TrainingCallback on_epoch = [&](const TrainingProgress& p) {
-      v1::TrainEvent e;
-      auto* out = e.mutable_progress();
-      out->set_phase("train");
-      out->set_epoch(static_cast<uint32_t>(p.epoch));
-      out->set_epochs(static_cast<uint32_t>(p.epochs));
-      out->set_step(p.step);
-      out->set_elapsed_s(p.elapsed_s);
-      out->set_eta_s(p.eta_s);
-      const double ratio = p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0;
-      out->set_ratio(ratio);
-      put_metrics(*out->mutable_metrics(), p.metrics);
-      emit(std::move(e));  // out points into e: not used after the move
-      progress_ratio(0.2 + 0.8 * ratio);
-      const auto metric = [&](const char* k) { return p.metrics.count(k) ? p.metrics.at(k) : 0.0; };
-      log << p.epoch << "," << metric("train_loss") << "," << metric("train_accuracy") << "," << metric("val_loss")
-          << "," << metric("val_accuracy") << "," << p.elapsed_s << "\n";
-      if (p.improved) {
-        v1::TrainEvent c;
-        c.mutable_checkpoint()->set_epoch(static_cast<uint32_t>(p.epoch));
-        put_metrics(*c.mutable_checkpoint()->mutable_metrics(), p.metrics);
-        emit(std::move(c));
-      }
-    };
-    ClassifierRunResult r = run_classifier(corpus, plan.run, on_epoch, stop);
-    if (stop.stop_requested() || r.training.stopped) return cancelled();
-
-    r.model.provenance["corpus"] = plan.describe;
-    r.model.provenance["trained_at"] = now_utc();
-    r.model.provenance["trained_by"] = "motiond Train " + job_id;
-    r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
-    v1::TrainEvent e;
-    auto* f = e.mutable_finished();
-    f->set_model_name(plan.model_name);
-    (*f->mutable_metrics())["validation_accuracy"] = r.validation.accuracy;
-    (*f->mutable_metrics())["best_epoch"] = r.training.best_epoch;
-    (*f->mutable_metrics())["epochs_run"] = r.training.epochs_run;
-    (*f->mutable_metrics())["train_trials"] = static_cast<double>(r.train_trials);
-    (*f->mutable_metrics())["validation_trials"] = static_cast<double>(r.validation_trials);
-    if (plan.publish) {
-      PromotionDecision d;
-      const int64_t version = publish_gated(plan, job_id, model_root, models, r.model, log.str(), stop, d);
-      if (version == 0) return cancelled();
-      f->set_version(version);
-      f->set_published(true);
-      set_gate(*f->mutable_gate(), d);
-    }
-    emit(std::move(e));
-    result.outcome = TrainOutcome::kFinished;
-    progress_ratio(1.0);
+    result.outcome = completed ? TrainOutcome::kFinished : TrainOutcome::kCancelled;
+    if (completed) progress_ratio(1.0);
     return result;
   } catch (const MocapFormatError& e) {
     result.reason = e.what();

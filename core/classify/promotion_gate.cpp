@@ -157,6 +157,19 @@ std::optional<ServingOnDisk> serving_classifier_on_disk(const std::string& model
   return std::nullopt;
 }
 
+PromotionDecision generator_promotion(const std::string& model_dir, bool force) {
+  PromotionDecision d;
+  const std::vector<int64_t> versions = model_versions(model_dir);
+  d.serving_version = versions.empty() ? 0 : versions.back();
+  d.serve = versions.empty() || force;
+  d.forced = !versions.empty() && force;
+  d.reason = versions.empty() ? "no version serves yet"
+                              : "generators have no reference gate: a new version into a folder with versions is a "
+                                "candidate (label it, e.g. canary, to try it; docs/operations.md)";
+  if (d.forced) d.reason += "; published as serving by force";
+  return d;
+}
+
 namespace {
 
 // `config` without what a publish that died before its rename wrote about

@@ -83,6 +83,11 @@ std::optional<ServingOnDisk> serving_classifier_on_disk(const std::string& model
                                                         const VersionPolicy& default_policy = {},
                                                         const std::string& default_label = "stable");
 
+// The decision for a generator, which has no reference set: it serves only
+// when `model_dir` has no version yet, or by `force`; otherwise it is a
+// candidate (label it, e.g. canary, to try it).
+PromotionDecision generator_promotion(const std::string& model_dir, bool force);
+
 // publish_model_version through the decision: a refused version is written
 // to versions.json as unserved and labelled candidate before its folder
 // appears. What versions.json says of the new version's number before then

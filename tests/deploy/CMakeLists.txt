@@ -26,3 +26,16 @@ add_test(NAME DeployDockerfileLibs
 # The scripts stop themselves (and their servers) after 110 s.
 set_tests_properties(DeployPromtoolRules DeployMotiondMetrics DeployPrometheusScrape DeployModelUpgrade
                      DeployManifests DeployDockerfileLibs PROPERTIES TIMEOUT 150 LABELS deploy)
+
+# Issue 19, item 10: SIGKILL during Train-publish and motion-lab publish (12 rounds each: every fault point of
+# core/io/fault_point.h once, and 4 kills at random moments), and a reload loop under Generate load for 20 s.
+# The 30-round runs of docs/reliability.md are the same scripts with --rounds 30.
+add_test(NAME FaultPublishKillTrain COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault-publish-kill.sh --mode train --rounds 12
+                                            --build ${CMAKE_BINARY_DIR})
+add_test(NAME FaultPublishKillLab COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault-publish-kill.sh --mode lab --rounds 12
+                                          --build ${CMAKE_BINARY_DIR})
+add_test(NAME FaultReloadUnderLoad COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault-reload-under-load.sh --duration 20
+                                           --build ${CMAKE_BINARY_DIR})
+# The scripts stop themselves (and their servers) before the timeout: watchdog in tests/deploy/lib.sh.
+set_tests_properties(FaultPublishKillTrain FaultPublishKillLab FaultReloadUnderLoad PROPERTIES TIMEOUT 900 LABELS fault
+                     RUN_SERIAL TRUE)

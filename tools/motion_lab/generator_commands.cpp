@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/generate/generator_metrics.h"
+#include "core/generate/generator_run.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/io/comma_list.h"
 #include "core/io/model_repository.h"
@@ -116,8 +117,6 @@ json recognizers_json(const GeneratorEvaluation& r) {
 // Provenance keys of the numbers `publish generator` measured (ListModels
 // shows them as metrics).
 constexpr const char* kEvaluationProvenancePrefix = "eval_";
-// Seed of the generated motions the duration motion term is centred on.
-constexpr uint64_t kDurationCalibrationSeed = 20261214;
 
 std::string format_truncation(double t) {
   std::ostringstream out;
@@ -247,6 +246,104 @@ struct TrainOptions {
   PublishTarget target;  // --force, --publish-interrupted (target.out = out)
 };
 
+GeneratorRunOptions run_options(const TrainOptions& o) {
+  GeneratorRunOptions r;
+  r.variant = parse_gan_variant(o.variant);
+  r.condition = o.unconditional ? std::vector<std::string>{} : split_commas(o.condition, EmptyItems::kSkip);
+  r.output = parse_generator_output(o.output);
+  r.augment_factor = o.augment_factor;
+  r.held_out_participants = o.held_out;
+  r.seed = o.seed;
+  r.truncation = o.truncation;
+  GanTrainingOptions& t = r.training;
+  t.epochs = o.epochs;
+  t.batch_size = o.batch;
+  t.n_critic = o.n_critic;
+  t.gp_lambda = o.lambda;
+  t.learning_rate = o.learning_rate;
+  t.max_critic_steps = o.max_critic_steps;
+  t.mismatch_weight = o.mismatch_weight;
+  t.mismatch_margin = o.mismatch_margin;
+  t.aux_classifier_weight = o.aux_weight;
+  t.foot_contact_weight = o.foot_contact_weight;
+  return r;
+}
+
+json run_summary(const GeneratorRunSetup& s, const std::string& variant, const GanTrainingResult& r) {
+  const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
+  json summary;
+  summary["variant"] = variant;
+  summary["condition"] = s.model.schema().describe();
+  summary["train_trials"] = s.split.train.size();
+  summary["train_samples"] = s.data.size();
+  summary["held_out"] = s.split.held_out;
+  summary["epochs_run"] = r.epochs_run;
+  summary["critic_steps"] = r.critic_steps;
+  summary["generator_steps"] = r.generator_steps;
+  summary["seconds"] = r.seconds;
+  summary["seconds_per_critic_step"] = per_step;
+  summary["seconds_per_epoch"] = r.epochs_run > 0 ? r.seconds / r.epochs_run : 0.0;
+  if (!r.history.empty()) {
+    json last;
+    for (const auto& [k, v] : r.history.back().metrics) last[k] = number(v);
+    summary["last_epoch"] = last;
+  }
+  return summary;
+}
+
+// motion-lab train generator: the run of generator_run.h with a progress bar,
+// a per-epoch training checkpoint that resumes exactly, and the publish.
+void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
+  if (o.threads > 0) set_num_threads(o.threads);
+  if (o.truncation) check_truncation(*o.truncation, "--truncation");
+  o.target.out = o.out;
+  const SynthesisCorpus corpus = prepare(o.source.load());
+  std::optional<GeneratorResume> resume;
+  if (!o.resume.empty()) resume = load_generator_resume(resolve_model_path(o.resume));
+  GeneratorRunSetup s = set_up_generator_run(corpus, run_options(o), o.source.describe(), resume ? &*resume : nullptr);
+  GeneratorModel& model = s.model;
+
+  std::ostringstream log;
+  log << run_log_header("train generator", cmd);
+  log << "\n# corpus: " << o.source.describe() << ", " << corpus.trials.size() << " usable trials, "
+      << corpus.rejected.size() << " rejected; " << s.split.train.size() << " train (" << s.data.size() << " samples), "
+      << s.split.test.size() << " held out (" << join_list(s.split.held_out) << ")\n";
+  log << generator_training_log_header();
+
+  // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
+  const std::string epoch_path = is_checkpoint_file(o.out) ? o.out : o.out + "/training.ckpt";
+  if (!is_checkpoint_file(o.out)) std::filesystem::create_directories(o.out);
+  ProgressBar bar("train generator");
+  const StopOnInterrupt interrupt;  // Ctrl-C: stop at the next step; published only with --publish-interrupted
+  const GanTrainingResult r = train_gan(
+      model, s.data, s.training,
+      [&bar](const TrainingProgress& e) {
+        char extra[240];
+        std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f  A %.3f  F %.3f",
+                      e.metrics.at("critic_loss"), e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"),
+                      e.metrics.at("generator_loss"), e.metrics.at("mismatch_gap"), e.metrics.at("aux_accuracy_fake"),
+                      e.metrics.at("foot_contact_loss"));
+        bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
+      },
+      interrupt.token(),
+      [&](const TrainingProgress& e, const GanOptimizerState& optimizer) {
+        model.provenance["epochs_run"] = std::to_string(e.epoch);
+        Checkpoint checkpoint = model.to_checkpoint();
+        optimizer.append_to(checkpoint);
+        save_checkpoint(epoch_path, checkpoint);
+      });
+  bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
+  for (const auto& e : r.history) log << generator_training_log_row(e);
+  finish_generator_run(model, r, o.epochs, interrupt.interrupted());
+  if (interrupt.interrupted()) log << "# interrupted: " << model.provenance["stopped"] << "\n";
+  json summary = run_summary(s, o.variant, r);
+  log << "# summary: " << summary.dump() << "\n";
+  const json written = o.target.write(model.to_checkpoint(), {{"training.log", log.str()}},
+                                      o.target.generator_decision(), interrupt.interrupted());
+  for (const auto& [k, v] : written.items()) summary[k] = v;
+  std::cout << summary.dump() << "\n";
+}
+
 }  // namespace
 
 void add_generator_commands(CLI::App& train, CLI::App& eval) {
@@ -320,152 +417,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "versions, unless --force) or a .ckpt file")
       ->required();
   o->target.add_options(*cmd, true);
-  cmd->callback([o, cmd] {
-    if (o->threads > 0) set_num_threads(o->threads);
-    if (o->truncation) check_truncation(*o->truncation, "--truncation");
-    o->target.out = o->out;
-    const std::vector<Trial> trials = o->source.load();
-    const SynthesisCorpus corpus = prepare(trials);
-    const SynthesisSplit split = split_synthesis_corpus(corpus, o->held_out, o->seed);
-    const ConditionSchema schema =
-        o->unconditional ? ConditionSchema()
-                         : ConditionSchema::from_field_names(split_commas(o->condition, EmptyItems::kSkip));
-    GeneratorModel model(schema, parse_gan_variant(o->variant), derive_seed(o->seed, 2),
-                         parse_generator_output(o->output));
-    std::string resumed_from;
-    GanOptimizerState resumed_optimizer;
-    if (!o->resume.empty()) {
-      resumed_from = resolve_model_path(o->resume);
-      const Checkpoint checkpoint = load_checkpoint(resumed_from);
-      const GeneratorModel previous = GeneratorModel::from_checkpoint(checkpoint, resumed_from);
-      model.load_weights(previous);
-      model.normalization = previous.normalization;
-      model.default_truncation = previous.default_truncation;
-      resumed_optimizer = GanOptimizerState::from_checkpoint(checkpoint);
-    }
-    if (o->truncation) model.default_truncation = *o->truncation;
-    AugmentationOptions augmentation = AugmentationOptions::synthesis();
-    augmentation.copies = o->augment_factor;
-    const GanTrainingSet data =
-        build_gan_training_set(split.train, schema, augmentation, derive_seed(o->seed, 1), model.normalization);
-    if (model.output() != GeneratorOutput::kMarkers && o->resume.empty()) model.fit_rigid_output(data.x);
-    model.durations = fit_duration_model(split.train, schema, &model.normalization);
-
-    GanTrainingOptions t;
-    t.epochs = o->epochs;
-    t.batch_size = o->batch;
-    t.n_critic = o->n_critic;
-    t.gp_lambda = o->lambda;
-    t.learning_rate = o->learning_rate;
-    t.seed = derive_seed(o->seed, 3);
-    t.max_critic_steps = o->max_critic_steps;
-    t.mismatch_weight = o->mismatch_weight;
-    t.mismatch_margin = o->mismatch_margin;
-    t.aux_classifier_weight = o->aux_weight;
-    t.foot_contact_weight = o->foot_contact_weight;
-    t.initial_optimizer = resumed_optimizer;
-
-    auto& p = model.provenance;
-    p["corpus"] = o->source.describe();
-    p["seed"] = std::to_string(o->seed);
-    p["variant"] = o->variant;
-    p["condition"] = schema.describe();
-    p["held_out_participants"] = join_list(split.held_out);
-    p["train_trials"] = std::to_string(split.train.size());
-    p["test_trials"] = std::to_string(split.test.size());
-    p["train_samples"] = std::to_string(data.size());
-    p["augmentation"] = std::to_string(o->augment_factor) + "x";
-    p["n_critic"] = std::to_string(o->n_critic);
-    p["lambda"] = std::to_string(o->lambda);
-    p["batch"] = std::to_string(o->batch);
-    p["lr"] = std::to_string(o->learning_rate);
-    p["mismatch_weight"] = std::to_string(o->mismatch_weight);
-    p["mismatch_margin"] = std::to_string(o->mismatch_margin);
-    p["aux_classifier_weight"] = std::to_string(o->aux_weight);
-    p["foot_contact_weight"] = std::to_string(o->foot_contact_weight);
-    p["output"] = o->output;
-    p["rejected_trials"] = std::to_string(corpus.rejected.size());
-    p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
-    if (!resumed_from.empty()) {
-      p["resumed_from"] =
-          resumed_from + (resumed_optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");
-    }
-
-    std::ostringstream log;
-    log << run_log_header("train generator", *cmd);
-    log << "\n# corpus: " << o->source.describe() << ", " << corpus.trials.size() << " usable trials, "
-        << corpus.rejected.size() << " rejected; " << split.train.size() << " train (" << data.size() << " samples), "
-        << split.test.size() << " held out (" << join_list(split.held_out) << ")\n";
-    log << "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
-           "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss\n";
-
-    // The per-epoch checkpoint: the .ckpt itself, or <folder>/training.ckpt.
-    const std::string epoch_path = is_checkpoint_file(o->out) ? o->out : o->out + "/training.ckpt";
-    if (!is_checkpoint_file(o->out)) std::filesystem::create_directories(o->out);
-    ProgressBar bar("train generator");
-    const StopOnInterrupt interrupt;  // Ctrl-C: stop at the next step; published only with --publish-interrupted
-    const GanTrainingResult r = train_gan(
-        model, data, t,
-        [&bar](const TrainingProgress& e) {
-          char extra[240];
-          std::snprintf(extra, sizeof extra, "D %.4f  W %.4f  GP %.4f  G %.4f  M %.4f  A %.3f  F %.3f",
-                        e.metrics.at("critic_loss"), e.metrics.at("wasserstein"), e.metrics.at("gradient_penalty"),
-                        e.metrics.at("generator_loss"), e.metrics.at("mismatch_gap"), e.metrics.at("aux_accuracy_fake"),
-                        e.metrics.at("foot_contact_loss"));
-          bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
-        },
-        interrupt.token(),
-        [&](const TrainingProgress& e, const GanOptimizerState& optimizer) {
-          // The per-epoch checkpoint resumes exactly: weights and both optimizers.
-          model.provenance["epochs_run"] = std::to_string(e.epoch);
-          Checkpoint checkpoint = model.to_checkpoint();
-          optimizer.append_to(checkpoint);
-          save_checkpoint(epoch_path, checkpoint);
-        });
-    bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
-    for (const auto& e : r.history) {
-      log << e.epoch << "," << e.metrics.at("critic_loss") << "," << e.metrics.at("wasserstein") << ","
-          << e.metrics.at("gradient_penalty") << "," << e.metrics.at("generator_loss") << ","
-          << e.metrics.at("mismatch_gap") << "," << e.metrics.at("aux_loss_real") << ","
-          << e.metrics.at("aux_accuracy_fake") << "," << e.metrics.at("critic_steps") << "," << e.elapsed_s << ","
-          << e.metrics.at("foot_contact_loss") << "\n";
-    }
-    model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // on the trained generator
-    const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
-    p["epochs_run"] = std::to_string(r.epochs_run);
-    if (interrupt.interrupted()) {
-      p["stopped"] = "interrupted after " + std::to_string(r.epochs_run) + " of " + std::to_string(o->epochs) +
-                     " epochs (" + std::to_string(r.critic_steps) + " critic steps)";
-      log << "# interrupted: " << p["stopped"] << "\n";
-    }
-    p["critic_steps"] = std::to_string(r.critic_steps);
-    p["generator_steps"] = std::to_string(r.generator_steps);
-    p["training_seconds"] = std::to_string(r.seconds);
-    p["seconds_per_critic_step"] = std::to_string(per_step);
-    p["trained_at"] = now_utc();
-    json summary;
-    summary["variant"] = o->variant;
-    summary["condition"] = schema.describe();
-    summary["train_trials"] = split.train.size();
-    summary["train_samples"] = data.size();
-    summary["held_out"] = split.held_out;
-    summary["epochs_run"] = r.epochs_run;
-    summary["critic_steps"] = r.critic_steps;
-    summary["generator_steps"] = r.generator_steps;
-    summary["seconds"] = r.seconds;
-    summary["seconds_per_critic_step"] = per_step;
-    summary["seconds_per_epoch"] = r.epochs_run > 0 ? r.seconds / r.epochs_run : 0.0;
-    if (!r.history.empty()) {
-      json last;
-      for (const auto& [k, v] : r.history.back().metrics) last[k] = number(v);
-      summary["last_epoch"] = last;
-    }
-    log << "# summary: " << summary.dump() << "\n";
-    const json written = o->target.write(model.to_checkpoint(), {{"training.log", log.str()}},
-                                         o->target.generator_decision(), interrupt.interrupted());
-    for (const auto& [k, v] : written.items()) summary[k] = v;
-    std::cout << summary.dump() << "\n";
-  });
+  cmd->callback([o, cmd] { run_train_generator(*o, *cmd); });
 
   // ---- motion-lab eval generator
   auto source = std::make_shared<CorpusSource>();

@@ -34,18 +34,7 @@ PromotionDecision PublishTarget::classifier_decision(const ClassifierModel& mode
   return decide_promotion(input);
 }
 
-PromotionDecision PublishTarget::generator_decision() const {
-  PromotionDecision d;
-  const std::vector<int64_t> versions = model_versions(out);
-  d.serving_version = versions.empty() ? 0 : versions.back();
-  d.serve = versions.empty() || force;
-  d.forced = !versions.empty() && force;
-  d.reason = versions.empty() ? "no version serves yet"
-                              : "generators have no reference gate: a new version into a folder with versions is a "
-                                "candidate (label it, e.g. canary, to try it; docs/operations.md)";
-  if (d.forced) d.reason += "; published as serving by force";
-  return d;
-}
+PromotionDecision PublishTarget::generator_decision() const { return generator_promotion(out, force); }
 
 nlohmann::ordered_json PublishTarget::write(const Checkpoint& checkpoint,
                                             const std::vector<std::pair<std::string, std::string>>& extra_files,

@@ -5,10 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
-namespace motion::lab {
+#include "core/io/utc_time.h"  // now_utc, used by every command that writes a log
 
-// The current time, UTC, as 2026-12-14T01:10:55Z.
-std::string now_utc();
+namespace motion::lab {
 
 // "# motion-lab <command>\n# <now_utc>, <threads> threads\n# options: --a=x --b=y"
 // (every option given on the command line but --help), without a final newline.

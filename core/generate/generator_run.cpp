@@ -1,0 +1,108 @@
+#include "core/generate/generator_run.h"
+
+#include <sstream>
+
+#include "core/io/checkpoint.h"
+#include "core/io/comma_list.h"
+#include "core/io/utc_time.h"
+#include "core/random/random.h"
+
+namespace motion {
+
+namespace {
+
+void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const GeneratorRunSetup& s,
+                     const std::string& corpus_description, std::size_t rejected) {
+  auto& p = model.provenance;
+  p["corpus"] = corpus_description;
+  p["seed"] = std::to_string(o.seed);
+  p["variant"] = to_string(o.variant);
+  p["condition"] = model.schema().describe();
+  p["held_out_participants"] = join_list(s.split.held_out);
+  p["train_trials"] = std::to_string(s.split.train.size());
+  p["test_trials"] = std::to_string(s.split.test.size());
+  p["train_samples"] = std::to_string(s.data.size());
+  p["augmentation"] = std::to_string(o.augment_factor) + "x";
+  const GanTrainingOptions& t = o.training;
+  p["n_critic"] = std::to_string(t.n_critic);
+  p["lambda"] = std::to_string(t.gp_lambda);
+  p["batch"] = std::to_string(t.batch_size);
+  p["lr"] = std::to_string(t.learning_rate);
+  p["mismatch_weight"] = std::to_string(t.mismatch_weight);
+  p["mismatch_margin"] = std::to_string(t.mismatch_margin);
+  p["aux_classifier_weight"] = std::to_string(t.aux_classifier_weight);
+  p["foot_contact_weight"] = std::to_string(t.foot_contact_weight);
+  p["output"] = to_string(o.output);
+  p["rejected_trials"] = std::to_string(rejected);
+  p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
+}
+
+}  // namespace
+
+GeneratorResume load_generator_resume(const std::string& path) {
+  const Checkpoint checkpoint = load_checkpoint(path);
+  return {path, GeneratorModel::from_checkpoint(checkpoint, path), GanOptimizerState::from_checkpoint(checkpoint)};
+}
+
+GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
+                                       const std::string& corpus_description, const GeneratorResume* resume) {
+  SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
+  const ConditionSchema schema =
+      options.condition.empty() ? ConditionSchema() : ConditionSchema::from_field_names(options.condition);
+  GeneratorModel model(schema, options.variant, derive_seed(options.seed, 2), options.output);
+  if (resume) {
+    model.load_weights(resume->model);
+    model.normalization = resume->model.normalization;
+    model.default_truncation = resume->model.default_truncation;
+  }
+  if (options.truncation) model.default_truncation = *options.truncation;
+  AugmentationOptions augmentation = AugmentationOptions::synthesis();
+  augmentation.copies = options.augment_factor;
+  GanTrainingSet data =
+      build_gan_training_set(split.train, schema, augmentation, derive_seed(options.seed, 1), model.normalization);
+  if (model.output() != GeneratorOutput::kMarkers && !resume) model.fit_rigid_output(data.x);
+  model.durations = fit_duration_model(split.train, schema, &model.normalization);
+
+  GanTrainingOptions training = options.training;
+  training.seed = derive_seed(options.seed, 3);
+  training.initial_optimizer = resume ? resume->optimizer : GanOptimizerState{};
+  GeneratorRunSetup setup{std::move(split), std::move(model), std::move(data), std::move(training)};
+  record_settings(setup.model, options, setup, corpus_description, corpus.rejected.size());
+  if (resume) {
+    setup.model.provenance["resumed_from"] =
+        resume->path + (resume->optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");
+  }
+  return setup;
+}
+
+void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int epochs_requested, bool interrupted) {
+  model.calibrate_duration_motion_term(kDurationCalibrationSeed);  // on the trained generator
+  auto& p = model.provenance;
+  p["epochs_run"] = std::to_string(r.epochs_run);
+  if (interrupted) {
+    p["stopped"] = "interrupted after " + std::to_string(r.epochs_run) + " of " + std::to_string(epochs_requested) +
+                   " epochs (" + std::to_string(r.critic_steps) + " critic steps)";
+  }
+  const double per_step = r.critic_steps > 0 ? r.seconds / static_cast<double>(r.critic_steps) : 0.0;
+  p["critic_steps"] = std::to_string(r.critic_steps);
+  p["generator_steps"] = std::to_string(r.generator_steps);
+  p["training_seconds"] = std::to_string(r.seconds);
+  p["seconds_per_critic_step"] = std::to_string(per_step);
+  p["trained_at"] = now_utc();
+}
+
+std::string generator_training_log_header() {
+  return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
+         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss\n";
+}
+
+std::string generator_training_log_row(const TrainingProgress& e) {
+  std::ostringstream row;
+  const auto m = [&e](const char* key) { return e.metrics.at(key); };
+  row << e.epoch << "," << m("critic_loss") << "," << m("wasserstein") << "," << m("gradient_penalty") << ","
+      << m("generator_loss") << "," << m("mismatch_gap") << "," << m("aux_loss_real") << "," << m("aux_accuracy_fake")
+      << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << "\n";
+  return row.str();
+}
+
+}  // namespace motion

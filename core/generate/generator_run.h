@@ -1,0 +1,73 @@
+// One generator training run, as `motion-lab train generator` and motiond's
+// Train (target "generator") both run it: the corpus split by participants,
+// the model (fresh, or the weights, statistics and Adam state of a resumed
+// checkpoint), the augmented training set, the rigid output layer's fit, the
+// duration model, the provenance the published model carries, then, after
+// train_gan, the duration motion term's calibration and the run's figures.
+// The caller loads and prepares the corpus, runs train_gan with its own
+// progress reporting, and publishes.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/generate/gan_optimizer_state.h"
+#include "core/generate/generator_model.h"
+#include "core/generate/wgan_trainer.h"
+
+namespace motion {
+
+// Seed of the generated motions the duration motion term is centred on
+// (finish_generator_run, and `motion-lab publish generator --refit-durations`).
+inline constexpr uint64_t kDurationCalibrationSeed = 20261214;
+
+struct GeneratorRunOptions {
+  GanVariant variant = GanVariant::kWganGp;
+  std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional
+  GeneratorOutput output = GeneratorOutput::kMarkers;
+  int augment_factor = 27;           // copies per training trial (the original is one)
+  int held_out_participants = 3;     // 0: every trial trains
+  uint64_t seed = 1;                 // split (seed), augmentation (stream 1), networks (2), training (3)
+  std::optional<double> truncation;  // the published default; unset: the resumed model's, else 0
+  // epochs, batch_size, n_critic, gp_lambda, learning_rate, max_critic_steps and the
+  // extra losses; seed and initial_optimizer are set by set_up_generator_run.
+  GanTrainingOptions training;
+};
+
+// What a run resumes from: a training checkpoint (weights and both Adams) or
+// a model checkpoint (weights; Adam restarts).
+struct GeneratorResume {
+  std::string path;
+  GeneratorModel model;
+  GanOptimizerState optimizer;  // empty for a model checkpoint
+};
+// Throws CheckpointError / std::runtime_error naming the path.
+GeneratorResume load_generator_resume(const std::string& path);
+
+struct GeneratorRunSetup {
+  SynthesisSplit split;  // points into the corpus given to set_up_generator_run
+  GeneratorModel model;
+  GanTrainingSet data;
+  GanTrainingOptions training;
+};
+
+// Throws std::invalid_argument for a condition field the corpus's labels do
+// not have or trials whose labels the schema rejects. `corpus_description`
+// goes to provenance["corpus"].
+GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
+                                       const std::string& corpus_description, const GeneratorResume* resume = nullptr);
+
+// After train_gan: calibrates the duration motion term on the trained
+// generator and records the run (epochs_run, critic and generator steps,
+// seconds, seconds_per_critic_step, trained_at; "stopped" when interrupted)
+// in model.provenance.
+void finish_generator_run(GeneratorModel& model, const GanTrainingResult& result, int epochs_requested,
+                          bool interrupted);
+
+// training.log's per-epoch CSV: the header line and one row per epoch (from train_gan's progress).
+std::string generator_training_log_header();
+std::string generator_training_log_row(const TrainingProgress& epoch);
+
+}  // namespace motion

@@ -1,0 +1,245 @@
+#include "server/generator_train_job.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/classify/promotion_gate.h"
+#include "core/io/checkpoint.h"
+#include "core/io/utc_time.h"
+#include "server/client_text.h"
+#include "server/request_error.h"
+#include "server/train_events.h"
+
+namespace motion::server {
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_range(const std::string& field, double value, double low, double high) {
+  if (!std::isfinite(value) || value < low || value > high) {
+    std::ostringstream m;
+    m << "generator." << field << ": must be in [" << low << ", " << high << "] (got " << value << ")";
+    throw invalid_argument(m.str());
+  }
+}
+
+// 1..64 of [A-Za-z0-9._-], not starting with '.': a model folder or job id that stays inside its folder.
+void check_name(const std::string& field, const std::string& name) {
+  bool ok = !name.empty() && name.size() <= 64 && name[0] != '.';
+  for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-');
+  if (!ok) {
+    throw invalid_argument("generator." + field + ": '" + client_text(name) +
+                           "' must be 1 to 64 letters, digits, '.', '_' or '-', not starting with '.'");
+  }
+}
+
+template <typename Parse>
+auto parse_choice(const std::string& field, const std::string& text, Parse parse) {
+  try {
+    return parse(text);
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument("generator." + field + ": " + e.what());
+  }
+}
+
+void plan_losses(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& run) {
+  GanTrainingOptions& t = run.training;
+  check_range("mismatch_weight", h.mismatch_weight(), 0, 0.99);
+  check_range("mismatch_margin", h.mismatch_margin(), 0, 1000);
+  check_range("aux_classifier_weight", h.aux_classifier_weight(), 0, 1000);
+  check_range("foot_contact_weight", h.foot_contact_weight(), 0, 1000);
+  if (run.condition.empty() && (h.mismatch_weight() > 0 || h.aux_classifier_weight() > 0)) {
+    throw invalid_argument(
+        "generator.mismatch_weight, generator.aux_classifier_weight: need a condition (the "
+        "request is unconditional)");
+  }
+  t.mismatch_weight = h.mismatch_weight();
+  t.mismatch_margin = h.mismatch_margin();
+  t.aux_classifier_weight = h.aux_classifier_weight();
+  t.foot_contact_weight = h.foot_contact_weight();
+}
+
+void plan_schedule(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& run) {
+  GanTrainingOptions& t = run.training;
+  t.epochs = h.epochs() == 0 ? 200 : static_cast<int>(std::min<uint32_t>(h.epochs(), 1u << 30));
+  check_range("epochs", t.epochs, 1, 100000);
+  t.batch_size = h.batch_size() == 0 ? 64 : h.batch_size();
+  check_range("batch_size", static_cast<double>(t.batch_size), 1, 4096);
+  t.n_critic = h.n_critic() == 0 ? 15 : static_cast<int>(std::min<uint32_t>(h.n_critic(), 1u << 30));
+  check_range("n_critic", t.n_critic, 1, 1000);
+  t.learning_rate = h.learning_rate() == 0 ? 1e-4 : h.learning_rate();
+  if (!std::isfinite(t.learning_rate) || t.learning_rate <= 0 || t.learning_rate > 1) {
+    throw invalid_argument("generator.learning_rate: must be in (0, 1] (got " + std::to_string(h.learning_rate()) +
+                           ")");
+  }
+  t.gp_lambda = h.has_gp_lambda() ? h.gp_lambda() : 10;
+  check_range("gp_lambda", t.gp_lambda, 0, 1000);
+  check_range("max_critic_steps", static_cast<double>(h.max_critic_steps()), 0, static_cast<double>(int64_t{1} << 40));
+  t.max_critic_steps = static_cast<int64_t>(h.max_critic_steps());
+  run.augment_factor =
+      h.augmentation_factor() == 0 ? 27 : static_cast<int>(std::min<uint32_t>(h.augmentation_factor(), 1000));
+  check_range("augmentation_factor", run.augment_factor, 1, 64);
+  run.held_out_participants =
+      h.has_held_out_participants() ? static_cast<int>(std::min<uint32_t>(h.held_out_participants(), 1000)) : 3;
+  check_range("held_out_participants", run.held_out_participants, 0, 12);
+  run.seed = h.seed() == 0 ? 1 : h.seed();
+}
+
+}  // namespace
+
+std::string generator_job_checkpoint(const std::string& model_root, const std::string& model, const std::string& job) {
+  return (fs::path(model_root) / model / ".training" / (job + ".ckpt")).string();
+}
+
+GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h, const std::string& model_root) {
+  GeneratorTrainPlan plan;
+  GeneratorRunOptions& run = plan.run;
+  run.variant = parse_choice("variant", h.variant().empty() ? "wgan-gp" : h.variant(), parse_gan_variant);
+  run.output = parse_choice("output", h.output().empty() ? "markers" : h.output(), parse_generator_output);
+  if (h.unconditional() && h.condition_size() > 0) {
+    throw invalid_argument("generator.condition: must be empty for an unconditional generator");
+  }
+  run.condition = h.unconditional()         ? std::vector<std::string>{}
+                  : h.condition_size() == 0 ? std::vector<std::string>{"weight", "balance"}
+                                            : std::vector<std::string>(h.condition().begin(), h.condition().end());
+  if (!run.condition.empty()) {
+    parse_choice("condition", "", [&](const std::string&) { return ConditionSchema::from_field_names(run.condition); });
+  }
+  if (h.has_truncation()) {
+    try {
+      check_truncation(h.truncation(), "generator.truncation");
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(e.what());
+    }
+  }
+  plan_schedule(h, run);
+  plan_losses(h, run);
+  if (h.has_truncation()) run.truncation = h.truncation();
+  plan.model_name = h.model().empty() ? (run.condition.empty() ? "generator" : "generator-cond") : h.model();
+  check_name("model", plan.model_name);
+  if (!h.resume_job().empty()) {
+    check_name("resume_job", h.resume_job());
+    plan.resume_job = h.resume_job();
+    plan.resume_path = generator_job_checkpoint(model_root, plan.model_name, plan.resume_job);
+    std::error_code ec;
+    if (model_root.empty() || !fs::is_regular_file(plan.resume_path, ec)) {
+      throw RequestError(grpc::StatusCode::NOT_FOUND, "generator.resume_job: no training checkpoint of job '" +
+                                                          plan.resume_job + "' in model '" + plan.model_name + "'");
+    }
+  }
+  return plan;
+}
+
+namespace {
+
+// Publishes the trained model as the next version (a candidate into a folder with versions, unless
+// force) under the registry's publish lock; 0 when stopped first.
+int64_t publish_generator(const GeneratorJobSettings& s, const TrainJobContext& c, const GeneratorModel& model,
+                          const std::string& log, PromotionDecision& decision) {
+  const std::string dir = (fs::path(c.model_root) / s.plan.model_name).string();
+  const int64_t version = c.models->publish(s.plan.model_name, [&](auto) -> int64_t {
+    if (c.stop.stop_requested()) return 0;
+    decision = generator_promotion(dir, s.force);
+    return publish_with_decision(dir, model.to_checkpoint(), {{"training.log", log}}, decision);
+  });
+  spdlog::info("train job={} model={} version={} {}", c.job_id, s.plan.model_name, version, decision.reason);
+  return version;
+}
+
+void set_finished(v1::TrainFinished& f, const GeneratorRunSetup& setup, const GanTrainingResult& r) {
+  auto& m = *f.mutable_metrics();
+  m["epochs_run"] = r.epochs_run;
+  m["critic_steps"] = static_cast<double>(r.critic_steps);
+  m["generator_steps"] = static_cast<double>(r.generator_steps);
+  m["seconds"] = r.seconds;
+  m["train_trials"] = static_cast<double>(setup.split.train.size());
+  m["train_samples"] = static_cast<double>(setup.data.size());
+  if (!r.history.empty()) {
+    for (const char* k : {"wasserstein", "critic_loss", "generator_loss", "gradient_penalty"}) {
+      m[k] = r.history.back().metrics.at(k);
+    }
+  }
+}
+
+void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
+  out.set_passed(d.serve);
+  out.set_forced(d.forced);
+  out.set_reason(d.reason);
+  out.set_serving_version(d.serving_version);
+  out.set_candidate_accuracy(-1);
+  out.set_serving_accuracy(-1);
+}
+
+}  // namespace
+
+bool train_generator_job(const GeneratorJobSettings& s, const std::vector<Trial>& trials, const TrainJobContext& c) {
+  const SynthesisCorpus corpus = prepare_synthesis_corpus(trials, [&](std::size_t done, std::size_t total) {
+    v1::TrainEvent e;
+    e.mutable_progress()->set_phase("data");
+    e.mutable_progress()->set_ratio(0.5 + 0.5 * static_cast<double>(done) /
+                                              static_cast<double>(std::max<std::size_t>(total, 1)));
+    c.progress_ratio(0.2 * e.progress().ratio());
+    c.emit(std::move(e));
+  });
+  if (corpus.trials.empty()) throw std::invalid_argument("no usable trial for the generator (all rejected)");
+  if (c.stop.stop_requested()) return false;
+  std::optional<GeneratorResume> resume;
+  if (!s.plan.resume_path.empty()) resume = load_generator_resume(s.plan.resume_path);
+  GeneratorRunSetup setup = set_up_generator_run(corpus, s.plan.run, s.corpus_description, resume ? &*resume : nullptr);
+  setup.model.provenance["trained_by"] = "motiond Train " + c.job_id;
+  c.emit(started_event(c.job_id, s.plan.model_name, corpus.trials.size(), corpus.rejected.size()));
+
+  const std::string checkpoint_path = generator_job_checkpoint(c.model_root, s.plan.model_name, c.job_id);
+  const std::string relative = (fs::path(s.plan.model_name) / ".training" / (c.job_id + ".ckpt")).string();
+  if (!c.model_root.empty()) fs::create_directories(fs::path(checkpoint_path).parent_path());
+  std::ostringstream log;
+  log << "# motiond Train job " << c.job_id << ", " << now_utc() << "\n# corpus: " << s.corpus_description << ", "
+      << corpus.trials.size() << " usable trials, " << corpus.rejected.size() << " rejected; "
+      << setup.split.train.size() << " train (" << setup.data.size() << " samples)\n"
+      << generator_training_log_header();
+  const GanTrainingResult r = train_gan(
+      setup.model, setup.data, setup.training,
+      [&](const TrainingProgress& p) {
+        c.progress_ratio(0.2 + 0.8 * (p.epochs ? static_cast<double>(p.epoch) / p.epochs : 1.0));
+        c.emit(epoch_progress_event(p));
+        log << generator_training_log_row(p);
+      },
+      c.stop,
+      [&](const TrainingProgress& p, const GanOptimizerState& optimizer) {
+        if (c.model_root.empty()) return;
+        setup.model.provenance["epochs_run"] = std::to_string(p.epoch);
+        Checkpoint checkpoint = setup.model.to_checkpoint();
+        optimizer.append_to(checkpoint);
+        save_checkpoint(checkpoint_path, checkpoint);
+        v1::TrainEvent e;
+        e.mutable_checkpoint()->set_epoch(static_cast<uint32_t>(p.epoch));
+        e.mutable_checkpoint()->set_path(relative);
+        put_metrics(*e.mutable_checkpoint()->mutable_metrics(), p.metrics);
+        c.emit(std::move(e));
+      });
+  if (c.stop.stop_requested()) return false;
+  finish_generator_run(setup.model, r, setup.training.epochs, false);
+
+  v1::TrainEvent e;
+  v1::TrainFinished& f = *e.mutable_finished();
+  f.set_model_name(s.plan.model_name);
+  set_finished(f, setup, r);
+  if (s.publish) {
+    PromotionDecision decision;
+    const int64_t version = publish_generator(s, c, setup.model, log.str(), decision);
+    if (version == 0) return false;
+    f.set_version(version);
+    f.set_published(true);
+    set_gate(*f.mutable_gate(), decision);
+    std::error_code ec;
+    fs::remove(checkpoint_path, ec);                          // published: nothing left to resume
+    fs::remove(fs::path(checkpoint_path).parent_path(), ec);  // only when empty
+  }
+  c.emit(std::move(e));
+  return true;
+}
+
+}  // namespace motion::server
