@@ -7,7 +7,9 @@
 //                          DIR/motion_0000.<format> ...; JSON: {frame_rate_hz, frames, marker_names,
 //                          positions (frame-major x,y,z in metres, as the wire), duration_s, labels,
 //                          seed, index, model, version}
-//     train                streaming classifier training with a live progress bar (Ctrl-C cancels)
+//     train                streaming training of a classifier or (--target generator) the generator, with a
+//                          live progress bar (Ctrl-C cancels; a generator job's checkpoint resumes with
+//                          --resume-job)
 //     models | reload      the served models (policy, labels, serving versions); rescan the model root
 //     models set-label MODEL LABEL VERSION   point a label at a version (VERSION 0 removes it)
 //     models set-policy MODEL POLICY         latest, latest:N, specific:V[,V...] or default
@@ -221,6 +223,74 @@ motion::Trial to_trial(const v1::Sequence& s) {
   if (t.marker_names.empty()) t.marker_names.assign(motion::kMarkerNames.begin(), motion::kMarkerNames.end());
   t.positions.assign(s.positions().begin(), s.positions().end());
   return t;
+}
+
+// motionctl train --target generator: the GeneratorHyperparameters flags
+// (the shared --epochs, --batch, --lr, --augment, --seed and --held-out are
+// filled in by the train command).
+struct GeneratorTrainFlags {
+  uint32_t n_critic = 0;
+  std::optional<double> lambda, truncation;
+  std::string variant, condition, output, model, resume_job;
+  bool unconditional = false;
+  double mismatch_weight = 0, mismatch_margin = 0, aux_weight = 0, foot_contact_weight = 0;
+  uint64_t max_critic_steps = 0;
+
+  void add_options(CLI::App& train) {
+    const char* g = "generator (--target generator)";
+    train.add_option("--n-critic", n_critic, "critic batches per generator step (server default 15)")->group(g);
+    train.add_option("--lambda", lambda, "gradient-penalty weight (default 10)")->group(g);
+    train.add_option("--variant", variant, "wgan-gp, wgan-gp-bn or dcgan")->group(g);
+    train.add_option("--condition", condition, "condition fields in order, e.g. weight,balance,size")->group(g);
+    train.add_flag("--unconditional", unconditional, "no condition vector")->group(g);
+    train.add_option("--mismatch-weight", mismatch_weight, "matching-aware critic weight")->group(g);
+    train.add_option("--mismatch-margin", mismatch_margin, "hinge margin of the mismatch term")->group(g);
+    train.add_option("--aux-classifier-weight", aux_weight, "auxiliary cell classifier weight")->group(g);
+    train.add_option("--foot-contact-weight", foot_contact_weight, "foot-contact loss weight")->group(g);
+    train.add_option("--output", output, "markers, rigid-markers or rigid-grounded")->group(g);
+    train.add_option("--truncation", truncation, "the published default truncation (0 or 0.1-10)")->group(g);
+    train.add_option("--max-critic-steps", max_critic_steps, "stop after this many critic steps")->group(g);
+    train.add_option("--model", model, "model folder to publish into (default generator-cond)")->group(g);
+    train.add_option("--resume-job", resume_job, "continue from that job's training checkpoint")->group(g);
+  }
+
+  void fill(v1::GeneratorHyperparameters& h) const {
+    h.set_n_critic(n_critic);
+    if (lambda) h.set_gp_lambda(*lambda);
+    h.set_variant(variant);
+    std::stringstream fields(condition);
+    for (std::string f; std::getline(fields, f, ',');)
+      if (!f.empty()) h.add_condition(f);
+    h.set_unconditional(unconditional);
+    h.set_mismatch_weight(mismatch_weight);
+    h.set_mismatch_margin(mismatch_margin);
+    h.set_aux_classifier_weight(aux_weight);
+    h.set_foot_contact_weight(foot_contact_weight);
+    h.set_output(output);
+    if (truncation) h.set_truncation(*truncation);
+    h.set_max_critic_steps(max_critic_steps);
+    h.set_model(model);
+    h.set_resume_job(resume_job);
+  }
+};
+
+// One progress line of a Train stream (the bar, the epoch, the figures of the job's kind).
+std::string train_progress_line(const v1::TrainProgress& p, bool generator) {
+  const int width = 30;
+  std::string bar(static_cast<std::size_t>(std::clamp(p.ratio(), 0.0, 1.0) * width), '#');
+  bar.resize(width, '.');
+  const auto m = [&](const char* k) { return p.metrics().count(k) ? p.metrics().at(k) : 0.0; };
+  char line[256];
+  if (p.phase() != "train") {
+    std::snprintf(line, sizeof line, "data  [%s] %3.0f%%", bar.c_str(), p.ratio() * 100);
+  } else if (generator) {
+    std::snprintf(line, sizeof line, "train [%s] epoch %u/%u W %.4f D %.4f G %.4f eta %.0fs", bar.c_str(), p.epoch(),
+                  p.epochs(), m("wasserstein"), m("critic_loss"), m("generator_loss"), p.eta_s());
+  } else {
+    std::snprintf(line, sizeof line, "train [%s] epoch %u/%u loss %.4f acc %.3f val %.3f eta %.0fs", bar.c_str(),
+                  p.epoch(), p.epochs(), m("train_loss"), m("train_accuracy"), m("val_accuracy"), p.eta_s());
+  }
+  return line;
 }
 
 std::atomic<bool> g_interrupted{false};
@@ -523,8 +593,8 @@ int main(int argc, char** argv) {
   uint64_t corpus_seed = 0, train_seed = 0;
   double lr = 0, dropout = 0.5;
   bool publish = false;
-  auto* train = app.add_subcommand("train", "train a classifier on the server (Ctrl-C cancels)");
-  train->add_option("--target", target, "weight, balance, strategy (or generator)")->capture_default_str();
+  auto* train = app.add_subcommand("train", "train a classifier or the generator on the server (Ctrl-C cancels)");
+  train->add_option("--target", target, "weight, balance, strategy or generator")->capture_default_str();
   train->add_option("--dataset", dataset, "dataset folder relative to the server's data root");
   train->add_option("--corpus-seed", corpus_seed, "simulated corpus seed (without --dataset)");
   train->add_option("--participants", participants, "simulated corpus participants (1-13)");
@@ -542,6 +612,8 @@ int main(int argc, char** argv) {
                   "publish the result as the model's next version (it serves only when it passes the promotion gate)");
   bool force = false;
   train->add_flag("--force", force, "with --publish: serve the new version even when the promotion gate refuses");
+  GeneratorTrainFlags generator_flags;
+  generator_flags.add_options(*train);
   train->callback([&] {
     v1::TrainRequest request;
     request.set_target(target);
@@ -562,6 +634,17 @@ int main(int argc, char** argv) {
     h->set_split(split);
     h->set_held_out_participants(held_out);
     h->set_architecture(architecture);
+    if (target == "generator") {
+      request.clear_classifier();
+      v1::GeneratorHyperparameters& g = *request.mutable_generator();
+      generator_flags.fill(g);
+      g.set_epochs(epochs);
+      g.set_batch_size(batch);
+      g.set_learning_rate(lr);
+      g.set_augmentation_factor(augment);
+      g.set_seed(train_seed);
+      if (train->get_option("--held-out")->count() > 0) g.set_held_out_participants(held_out);
+    }
     request.set_publish(publish);
     request.set_force(force);
     auto stub = v1::MotionService::NewStub(common.channel());
@@ -582,23 +665,15 @@ int main(int argc, char** argv) {
     auto reader = stub->Train(&ctx, request);
     v1::TrainEvent event;
     const bool tty = ::isatty(2);
+    std::string job, checkpoint;
     while (reader->Read(&event)) {
       if (event.has_progress()) {
-        const auto& p = event.progress();
-        const int width = 30;
-        const int filled = static_cast<int>(p.ratio() * width);
-        std::string bar(static_cast<std::size_t>(filled), '#');
-        bar.resize(width, '.');
-        char line[256];
-        if (p.phase() == "train") {
-          const auto m = [&](const char* k) { return p.metrics().count(k) ? p.metrics().at(k) : 0.0; };
-          std::snprintf(line, sizeof line, "train [%s] epoch %u/%u loss %.4f acc %.3f val %.3f eta %.0fs", bar.c_str(),
-                        p.epoch(), p.epochs(), m("train_loss"), m("train_accuracy"), m("val_accuracy"), p.eta_s());
-        } else {
-          std::snprintf(line, sizeof line, "data  [%s] %3.0f%%", bar.c_str(), p.ratio() * 100);
-        }
-        std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
+        std::cerr << (tty ? "\r\033[K" : "") << train_progress_line(event.progress(), target == "generator")
+                  << (tty ? "" : "\n") << std::flush;
+      } else if (event.has_checkpoint() && !event.checkpoint().path().empty()) {
+        checkpoint = event.checkpoint().path();
       } else if (event.has_started()) {
+        job = event.started().job_id();
         std::cerr << (tty ? "\n" : "") << "job " << event.started().job_id() << ": " << event.started().model_name()
                   << ", " << event.started().trials() << " trials (" << event.started().rejected() << " rejected)\n";
       } else if (event.has_finished()) {
@@ -627,6 +702,10 @@ int main(int argc, char** argv) {
     const grpc::Status s = reader->Finish();
     finished = true;
     watcher.join();
+    if (!s.ok() && !checkpoint.empty()) {
+      std::cerr << "\nthe job's training checkpoint " << checkpoint << " (under the model root) is kept: "
+                << "continue with --resume-job " << job << "\n";
+    }
     if (g_interrupted && s.error_code() == grpc::StatusCode::CANCELLED) {
       std::cerr << "\ntraining cancelled; the served model is unchanged\n";
       result = kCancelled;

@@ -3,6 +3,7 @@
 # model repository (a copy), driven by motionctl. Checks health, models,
 # generate in every format (and that the same request gives the same bytes),
 # classify of a recorded trial, errors and their exit codes, the bearer token,
+# a generator trained through Train and then served,
 # a cancelled train (served model untouched), a published train refused by the
 # promotion gate and a rollback, the metrics endpoint, JSON logs,
 # TLS, and a clean SIGTERM.
@@ -179,6 +180,17 @@ grep -q 'refused: reference accuracy' "$dir/gate.json" || fail "the gate's refus
 expect_exit 6 "$motionctl" --addr "$addr" models rollback classifier-balance  # needs the token
 expect_exit 0 "$motionctl" --addr "$addr" --token-file "$dir/token" models rollback classifier-balance
 [[ $(served) == v1 ]] || fail "rollback did not serve version 1 of classifier-balance: $(served)"
+
+# ---- issue 17: a generator trained through Train, published into a new folder, then served by Generate
+"$motionctl" --addr "$addr" --token-file "$dir/token" train --target generator --participants 2 --epochs 1 \
+  --augment 1 --held-out 0 --batch 16 --n-critic 2 --output rigid-markers --model generator-svc --publish \
+  >"$dir/gen-train.json" 2>"$dir/gen-train.err" || fail "train --target generator: $(tail -n 3 "$dir/gen-train.err")"
+grep -q '"model":"generator-svc"' "$dir/gen-train.json" || fail "generator train: $(cat "$dir/gen-train.json")"
+grep -q '"version":1' "$dir/gen-train.json" || fail "generator train did not publish version 1: $(cat "$dir/gen-train.json")"
+grep -q "train \[.*epoch 1/1 W " "$dir/gen-train.err" || fail "generator train showed no epoch line: $(cat "$dir/gen-train.err")"
+"${ctl[@]}" generate --model generator-svc --weight heavy --balance balanced --count 1 --out "$dir/gen-svc" \
+  --format json >"$dir/gen-svc.txt" 2>"$dir/err" || fail "generate with the trained generator: $(cat "$dir/err")"
+grep -q "from generator-svc version 1" "$dir/gen-svc.txt" || fail "generate answered: $(cat "$dir/gen-svc.txt")"
 
 # ---- metrics
 metrics=$(exec 3<>"/dev/tcp/127.0.0.1/$mport" && printf 'GET /metrics HTTP/1.0\r\nHost: x\r\n\r\n' >&3 && cat <&3)
