@@ -3,7 +3,8 @@
 #   scripts/fault-publish-kill.sh --mode train|lab [--rounds N] [--build DIR] [--seed S]
 # --mode train  motiond runs `motionctl train --target balance --publish` (every
 #               other round with --force, else through the promotion gate, which
-#               refuses a 2-epoch model and stores it as a candidate) and is killed;
+#               refuses a model trained on its reference corpus and stores it as
+#               a candidate) and is killed;
 # --mode lab    `motion-lab publish generator --truncation T --no-eval` (every
 #               other round with --force, else as a candidate) is killed.
 # Rounds cycle through the fault points of core/io/fault_point.h
@@ -15,7 +16,8 @@
 #     version folder is incomplete, versions.json parses (staging folders allowed);
 #   - the version count grew by 0 or 1;
 #   - motiond starts and is SERVING, has removed the abandoned staging folders,
-#     and serves the model at a version no older than before the round.
+#     and serves the model at a version no older than before the round, and
+#     the new version when a forced publish got its folder in place.
 # Prints one line per round and a summary; exits 1 at the first broken round.
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -44,6 +46,8 @@ if [[ $mode == train ]]; then model=classifier-balance; else model=generator-con
 repo=$WORK/models
 mkdir -p "$repo"
 cp -a "$repo_root/models/$model" "$repo/"
+reference_seed=$(sed -n 's/.*"seed": *\([0-9]*\).*/\1/p' "$repo/$model/reference.json" 2>/dev/null | head -n1)
+[[ $mode == lab || -n $reference_seed ]] || fail "no reference corpus seed in $repo/$model/reference.json"
 ctl() { "$motionctl" --addr "$GRPC_ADDR" --deadline 120 "$@"; }
 served() { ctl models | awk -v m="$model" '$1 == m {sub(/^v/, "", $3); print $3}'; }
 version_count() { find "$repo/$model" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' | wc -l; }
@@ -55,8 +59,11 @@ start_run() {
   local force=()
   [[ $1 == force ]] && force=(--force)
   if [[ $mode == train ]]; then
+    # The gate's rounds train on the reference corpus: refused, whatever the figures.
+    local seed=()
+    [[ $1 == gate ]] && seed=(--corpus-seed "$reference_seed")
     ctl --token-file "$WORK/token" train --target balance --participants 2 --epochs 2 --publish "${force[@]}" \
-      >"$WORK/run.log" 2>&1 &
+      "${seed[@]}" >"$WORK/run.log" 2>&1 &
     CLIENT_PID=$!
     RUN_PID=$MOTIOND_PID
   else
@@ -156,6 +163,12 @@ for ((round = 1; round <= rounds; round++)); do
   [[ -n $served_after ]] || fail "round $round: $model is not served after the restart"
   ((served_after >= served_before)) ||
     fail "round $round: the served version went back from v$served_before to v$served_after"
+  # A forced publish whose folder is in place serves the new version after the restart (whatever earlier
+  # kills left in versions.json).
+  newest=$(find "$repo/$model" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -n1)
+  if [[ $gate == force ]] && ((grew == 1 && served_after != newest)); then
+    fail "round $round: the forced publish of v$newest completed but v$served_after is served"
+  fi
   stop_pid "$MOTIOND_PID"
   printf '[%s] round %2d %-5s %-30s client exit %3s  versions %d -> %d  staging left %d  served v%s -> v%s\n' \
     "$DEPLOY_TEST" "$round" "$gate" "${point:-kill after ${delay}}" "$client_rc" "$versions_before" \
