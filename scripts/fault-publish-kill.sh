@@ -8,9 +8,10 @@
 # --mode lab    `motion-lab publish generator --truncation T --no-eval` (every
 #               other round with --force, else as a candidate) is killed.
 # Rounds cycle through the fault points of core/io/fault_point.h
-# (MOTION_FAULT_POINT=<point>: the process kills itself exactly there) and, every
-# third round, a SIGKILL sent from outside at a random moment of the run
-# (uniform over 30-110 % of an unkilled run's duration, measured first).
+# (MOTION_FAULT_POINT=<point>: the process kills itself exactly there), forced
+# and gated in turn, and, every third round, a SIGKILL sent from outside at a
+# random moment of the run (uniform over 30-110 % of an unkilled run's
+# duration, measured first).
 # After every kill:
 #   - `motion-lab check-models` on the repository: every version loads, no
 #     version folder is incomplete, versions.json parses (staging folders allowed);
@@ -103,12 +104,16 @@ say "unkilled run: $(printf '%.1f' "$duration") s, served $model v$before before
 fired=0 outside=0 late=0
 for ((round = 1; round <= rounds; round++)); do
   gate=gate
-  ((round % 2)) && gate=force
   point="" delay=""
   if ((round % 3 == 0)); then
+    ((round % 2)) && gate=force
     delay=$(awk -v d="$duration" -v r="$RANDOM" 'BEGIN {printf "%.2f", d * (0.3 + 0.8 * r / 32767)}')
   else
-    point=${points[$(((round - 1 - (round - 1) / 3) % ${#points[@]}))]}
+    # Point rounds go through the points in turn, alternating force and gate, the other way round on every
+    # second pass, so each point is hit on both paths.
+    index=$((round - 1 - (round - 1) / 3))
+    point=${points[$((index % ${#points[@]}))]}
+    (((index + index / ${#points[@]}) % 2)) || gate=force
     # The third atomic write (versions.json: the candidate's labels) happens on the gate's path only.
     [[ $point == atomic-file.synced:3 ]] && gate=gate
   fi

@@ -47,16 +47,10 @@ double mean_pair_distance(const Eigen::MatrixXd& f, const std::vector<int64_t>& 
 
 Eigen::Vector3d position(const Trial& t, int64_t f, int64_t m) { return {t.at(f, m, 0), t.at(f, m, 1), t.at(f, m, 2)}; }
 
-int64_t marker(const Trial& t, const char* name) {
-  const int64_t m = t.marker_index(name);
-  if (m < 0) throw std::invalid_argument("motion '" + t.id + "' has no marker " + name);
-  return m;
-}
-
 // Mean over the pairs of the std over time of the pair's distance.
 double rigid_std(const Trial& t, const std::vector<const char*>& names) {
   std::vector<int64_t> ms;
-  for (const char* n : names) ms.push_back(marker(t, n));
+  for (const char* n : names) ms.push_back(t.required_marker_index(n));
   double sum = 0;
   int pairs = 0;
   for (std::size_t a = 0; a < ms.size(); ++a) {
@@ -134,7 +128,8 @@ PlausibilityStats plausibility(const std::vector<Trial>& motions) {
     s.shoulder_rigid_std_m += rigid_std(t, {"LSHO", "RSHO"});
     s.waist_rigid_std_m += rigid_std(t, {"LASI", "RASI", "LPSI", "RPSI"});
     if (bowl_inside_torso_frame(t) >= 0) ++impossible;
-    const int64_t bowl = marker(t, "BOWL"), lh = marker(t, "LHND"), rh = marker(t, "RHND");
+    const int64_t bowl = t.required_marker_index("BOWL"), lh = t.required_marker_index("LHND"),
+                  rh = t.required_marker_index("RHND");
     const double dt = 1.0 / t.frame_rate_hz;
     for (int64_t f = 0; f + 1 < t.frames; ++f) {
       const double speed = (position(t, f + 1, bowl) - position(t, f, bowl)).norm() / dt;
@@ -146,7 +141,7 @@ PlausibilityStats plausibility(const std::vector<Trial>& motions) {
       ++moving_frames;
     }
     for (const char* toe : {"LTOE", "RTOE"}) {
-      const int64_t m = marker(t, toe);
+      const int64_t m = t.required_marker_index(toe);
       double lowest = std::numeric_limits<double>::infinity();
       for (int64_t f = 0; f < t.frames; ++f) lowest = std::min(lowest, t.at(f, m, 2));
       for (int64_t f = 0; f + 1 < t.frames; ++f) {

@@ -17,16 +17,11 @@ struct Markers {
   int64_t bowl, lsho, rsho, lasi, rasi, lpsi, rpsi, lhnd, rhnd, ltoe, rtoe;
 };
 
-int64_t index_of(const Trial& t, const char* name) {
-  const int64_t m = t.marker_index(name);
-  if (m < 0) throw std::invalid_argument("motion '" + t.id + "' has no marker " + name);
-  return m;
-}
-
 Markers markers_of(const Trial& t) {
-  return {index_of(t, "BOWL"), index_of(t, "LSHO"), index_of(t, "RSHO"), index_of(t, "LASI"),
-          index_of(t, "RASI"), index_of(t, "LPSI"), index_of(t, "RPSI"), index_of(t, "LHND"),
-          index_of(t, "RHND"), index_of(t, "LTOE"), index_of(t, "RTOE")};
+  return {t.required_marker_index("BOWL"), t.required_marker_index("LSHO"), t.required_marker_index("RSHO"),
+          t.required_marker_index("LASI"), t.required_marker_index("RASI"), t.required_marker_index("LPSI"),
+          t.required_marker_index("RPSI"), t.required_marker_index("LHND"), t.required_marker_index("RHND"),
+          t.required_marker_index("LTOE"), t.required_marker_index("RTOE")};
 }
 
 // All markers of one instant: frame f, or f + s/kSubsteps of the way to f + 1.
@@ -127,13 +122,13 @@ void planted_heights(const Trial& t, const Markers& m, double& sum, int64_t& ste
 int64_t first_frame_inside_torso(const Trial& t, const char* name) {
   // Only the torso's markers and the one asked about are needed.
   Markers m{};
-  m.lsho = index_of(t, "LSHO");
-  m.rsho = index_of(t, "RSHO");
-  m.lasi = index_of(t, "LASI");
-  m.rasi = index_of(t, "RASI");
-  m.lpsi = index_of(t, "LPSI");
-  m.rpsi = index_of(t, "RPSI");
-  const int64_t marker = index_of(t, name);
+  m.lsho = t.required_marker_index("LSHO");
+  m.rsho = t.required_marker_index("RSHO");
+  m.lasi = t.required_marker_index("LASI");
+  m.rasi = t.required_marker_index("RASI");
+  m.lpsi = t.required_marker_index("LPSI");
+  m.rpsi = t.required_marker_index("RPSI");
+  const int64_t marker = t.required_marker_index(name);
   for (int64_t f = 0; f < t.frames; ++f) {
     const Pose p(t, f, 0);
     const TorsoBox box = torso_box(p, m);

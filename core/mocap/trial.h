@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,13 @@ struct Trial {
     for (std::size_t i = 0; i < marker_names.size(); ++i)
       if (marker_names[i] == name) return static_cast<int64_t>(i);
     return -1;
+  }
+  // Column of a marker the caller needs; throws std::invalid_argument
+  // ("trial '<id>' has no marker <name>") when there is none.
+  int64_t required_marker_index(const std::string& name) const {
+    const int64_t m = marker_index(name);
+    if (m < 0) throw std::invalid_argument("trial '" + id + "' has no marker " + name);
+    return m;
   }
   double duration_s() const { return frame_rate_hz > 0 ? static_cast<double>(frames) / frame_rate_hz : 0.0; }
 
