@@ -47,8 +47,11 @@ if [[ $mode == train ]]; then model=classifier-balance; else model=generator-con
 repo=$WORK/models
 mkdir -p "$repo"
 cp -a "$repo_root/models/$model" "$repo/"
-reference_seed=$(sed -n 's/.*"seed": *\([0-9]*\).*/\1/p' "$repo/$model/reference.json" 2>/dev/null | head -n1)
-[[ $mode == lab || -n $reference_seed ]] || fail "no reference corpus seed in $repo/$model/reference.json"
+reference_seed=""
+if [[ $mode == train ]]; then
+  reference_seed=$(sed -n 's/.*"seed": *\([0-9]*\).*/\1/p' "$repo/$model/reference.json" | head -n1)
+  [[ -n $reference_seed ]] || fail "no reference corpus seed in $repo/$model/reference.json"
+fi
 ctl() { "$motionctl" --addr "$GRPC_ADDR" --deadline 120 "$@"; }
 served() { ctl models | awk -v m="$model" '$1 == m {sub(/^v/, "", $3); print $3}'; }
 version_count() { find "$repo/$model" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' | wc -l; }
