@@ -10,7 +10,7 @@ if(TARGET motion_load_test_tests)
 endif()
 
 add_executable(motionctl motionctl.cpp)
-target_link_libraries(motionctl PRIVATE motion_load_test motion_core motion_render motion_proto gRPC::grpc++ CLI11::CLI11
+target_link_libraries(motionctl PRIVATE motion_load_test motion_core motion_export motion_render motion_proto gRPC::grpc++ CLI11::CLI11
                                         nlohmann_json::nlohmann_json)
 
 # The real binaries over loopback (tests/service/loopback_test.sh).

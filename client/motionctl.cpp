@@ -3,7 +3,8 @@
 //   motionctl [--addr HOST:PORT] [--deadline S] [--token T | --token-file F] [--tls [--ca F]] COMMAND
 //     classify FILE...     Vicon CSV or C3D trials; prints label and probabilities per task
 //     generate             --weight W --balance B --seed N --count K [--rate HZ] [--truncation T]
-//                          [--bowl-x M --bowl-y M --facing RAD] --out DIR --format csv|c3d|json; one file per motion,
+//                          [--bowl-x M --bowl-y M --facing RAD] --out DIR --format csv|c3d|json|bvh|glb; one file
+//                          per motion (bvh, glb: the fitted skeleton, core/export/animation_file.h),
 //                          DIR/motion_0000.<format> ...; JSON: {frame_rate_hz, frames, marker_names,
 //                          positions (frame-major x,y,z in metres, as the wire), duration_s, labels,
 //                          seed, index, model, version}
@@ -43,6 +44,7 @@
 #include <thread>
 
 #include "client/load_test.h"
+#include "core/export/animation_file.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
@@ -444,8 +446,10 @@ int main(int argc, char** argv) {
   generate->add_option("--bowl-y", bowl_y, "placement: lab y (m) of the bowl's first sample");
   generate->add_option("--facing", facing, "placement: rotation about z of the carry direction (rad)");
   generate->add_option("--out", out_dir, "output folder")->required();
-  generate->add_option("--format", format, "csv, c3d or json")
-      ->check(CLI::IsMember({"csv", "c3d", "json"}))
+  generate
+      ->add_option("--format", format,
+                   "csv, c3d or json (the markers); bvh or glb (the fitted skeleton as an animation, Y up, metres)")
+      ->check(CLI::IsMember({"csv", "c3d", "json", "bvh", "glb"}))
       ->capture_default_str();
   std::string render_format, render_view = "three-quarter";
   generate->add_option("--render", render_format, "also draw each motion as a stick figure: png, svg or gif")
@@ -489,6 +493,8 @@ int main(int argc, char** argv) {
           motion::write_vicon_csv_file(path, t);
         } else if (format == "c3d") {
           motion::write_c3d_file(path, t);
+        } else if (format == "bvh" || format == "glb") {
+          motion::write_animation_file(path, t);
         } else {
           for (const auto& [k, v] : request.labels()) motion::set_trial_label(t.labels, k, v);
           motion::write_trial_json_file(path, t,

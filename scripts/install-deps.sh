@@ -2,7 +2,8 @@
 # The one list of what motion needs, as Debian 12 packages.
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
 # server), curl and python3-yaml are for the deployment tests in tests/deploy/; clang and
-# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh.
+# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; libassimp-dev writes
+# glTF animation files (core/export/), blender imports them in tests/exchange/.
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
 set -euo pipefail
@@ -15,6 +16,7 @@ packages=(
   prometheus-cpp-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
+  libassimp-dev blender
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
   clang libclang-rt-14-dev

@@ -143,6 +143,7 @@ struct Fitter {
     return {centre, frame_forward_left(mid(f, kLFHD, kRFHD) - mid(f, kLBHD, kRBHD),
                                        mid(f, kLFHD, kLBHD) - mid(f, kRFHD, kRBHD))};
   }
+  SegmentRotations& segments(std::size_t i) { return out.segments[static_cast<std::size_t>(frames[i])]; }
   Vector3d& joint(std::size_t i, Joint j) {
     return out.joints[static_cast<std::size_t>(frames[i])][static_cast<int>(j)];
   }
@@ -182,6 +183,8 @@ void Fitter::prepare(const Trial& trial) {
   std::array<Vector3d, kJointCount> none;
   none.fill(Vector3d::Constant(kNaN));
   out.joints.assign(static_cast<std::size_t>(trial.frames), none);
+  const Matrix3d unknown = Matrix3d::Constant(kNaN);
+  out.segments.assign(static_cast<std::size_t>(trial.frames), SegmentRotations{unknown, unknown, unknown});
   out.markers = filled;
 }
 
@@ -217,6 +220,8 @@ void Fitter::fit_trunk() {
     thorax.push_back(t);
     for (int k = 0; k < 3; ++k) offsets[static_cast<std::size_t>(k)].push_back(t.local(at(f, kC7 + k)));
     joint(i, Joint::kPelvis) = p.origin;
+    segments(i).pelvis = p.rotation;
+    segments(i).thorax = t.rotation;
     joint(i, Joint::kLeftHip) = p.apply(Vector3d(x, y, z));
     joint(i, Joint::kRightHip) = p.apply(Vector3d(x, -y, z));
     joint(i, Joint::kLumbar) = lumbar;
@@ -252,6 +257,7 @@ void Fitter::fit_head() {
     const Pose h{bone_end(neck, measured.origin, out.lengths.neck), measured.rotation};
     joint(i, Joint::kNeck) = neck;
     joint(i, Joint::kHead) = h.origin;
+    segments(i).head = h.rotation;
     for (int k = 0; k < 4; ++k) set_marker(i, k, h.apply(local[static_cast<std::size_t>(k)]));
   }
 }

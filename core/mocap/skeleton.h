@@ -73,11 +73,22 @@ struct SkeletonLengths {
   std::array<double, 2> upper_arm{}, forearm{}, thigh{}, shank{}, foot{};  // [left, right]
 };
 
+// The orientations of the three segments with frames of their own in one
+// frame of the motion: rotations whose columns are the segment's x (forward),
+// y (left) and z (up) axes in trial coordinates.
+struct SegmentRotations {
+  Eigen::Matrix3d pelvis, thorax, head;
+};
+
 struct Skeleton {
   SkeletonLengths lengths;
   int64_t frames = 0;
   // joints[f][j]: joint j (Joint order) in frame f, metres; NaN when frame f lacks a marker.
   std::vector<std::array<Eigen::Vector3d, kJointCount>> joints;
+  // segments[f]: the segment frames of frame f (NaN where the joints are).
+  // The pelvis frame carries the hips and the lumbar joint, the thorax frame
+  // the neck and shoulder joints, as constant offsets.
+  std::vector<SegmentRotations> segments;
   // The canonical markers as the skeleton places them (head, C7 and shoulders
   // from their segments' poses, hands and toes at the ends of the limbs);
   // the pelvis markers and BOWL are copied.
