@@ -11,3 +11,6 @@ motion_add_test(motion_golden_tests ${MOTION_GOLDEN_TESTS})
 
 # Deployment checks (issue 7): deploy/, the Dockerfile, a live motiond and Prometheus.
 add_subdirectory(deploy)
+
+# Exchange with animation software (issue 18): exported files opened in Blender.
+add_subdirectory(exchange)
