@@ -129,4 +129,15 @@ void paint_figure(cairo_t* cr, const Projection& pr, const StickFigure& fig) {
   cairo_restore(cr);
 }
 
+void paint_skeleton(cairo_t* cr, const Projection& pr, const SkeletonFigure& fig) {
+  cairo_save(cr);
+  const FigureSizes size = figure_sizes(pr);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_width(cr, 0.8 * size.bone_width);
+  set_colour(cr, colours::kSkeleton);
+  for (const Segment& s : fig.bones) stroke_segment(cr, pr, s);
+  for (const Eigen::Vector3d& j : fig.joints) fill_dot(cr, pr, j, 0.8 * size.marker_radius);
+  cairo_restore(cr);
+}
+
 }  // namespace motion::render

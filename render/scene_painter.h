@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "render/projection.h"
+#include "render/skeleton_figure.h"
 #include "render/stick_figure.h"
 
 namespace motion::render {
@@ -35,5 +36,9 @@ FigureSizes figure_sizes(const Projection& projection);
 
 void paint_floor(cairo_t* cr, const Projection& projection, const Floor& floor);
 void paint_figure(cairo_t* cr, const Projection& projection, const StickFigure& figure);
+// The skeleton's bones (a little thinner than the stick figure's) and its
+// joints as dots, in colours::kSkeleton; drawn after the stick figure when
+// both are shown.
+void paint_skeleton(cairo_t* cr, const Projection& projection, const SkeletonFigure& figure);
 
 }  // namespace motion::render

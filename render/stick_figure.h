@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/mocap/marker_mapping.h"
+#include "core/mocap/skeleton.h"
 #include "core/mocap/trial.h"
 
 namespace motion::render {
@@ -42,6 +43,7 @@ struct FigureSource {
   std::vector<std::string> missing;  // canonical markers without a source (skeleton only)
   std::vector<std::string> unused;   // source markers not drawn (skeleton only)
   double bowl_radius_m = 0.10;       // from the trial's size label (S M L XL), else 0.10 m
+  std::optional<Skeleton> solved;    // the skeleton fitted to `trial`, when it is drawn (trial_render.h)
 
   // One line for the user: what is drawn of the trial.
   std::string summary() const;

@@ -46,15 +46,24 @@ void paint_caption(cairo_t* cr, const PixelRect& panel, double caption_height, c
   cairo_restore(cr);
 }
 
-// One panel: floor and figure clipped to the panel, then the caption.
+// One panel: floor and figures clipped to the panel, then the caption. The
+// bowl ring is drawn with the skeleton alone too.
 void paint_panel(cairo_t* cr, const FigureSource& source, const Floor& floor, const FilmstripLayout& layout,
-                 std::size_t i, int64_t frame) {
+                 std::size_t i, int64_t frame, FigureDraw draw) {
   const PixelRect& r = layout.panel(i);
   cairo_save(cr);
   cairo_rectangle(cr, r.x, r.y, r.width, r.height - layout.caption_height());
   cairo_clip(cr);
   paint_floor(cr, layout.projection(i), floor);
-  paint_figure(cr, layout.projection(i), stick_figure(source, frame));
+  StickFigure markers = stick_figure(source, frame);
+  if (!draws_markers(draw)) {  // the bowl alone
+    StickFigure bowl;
+    bowl.bowl = markers.bowl;
+    bowl.bowl_radius_m = markers.bowl_radius_m;
+    markers = bowl;
+  }
+  paint_figure(cr, layout.projection(i), markers);
+  if (draws_skeleton(draw)) paint_skeleton(cr, layout.projection(i), skeleton_figure(*source.solved, frame));
   cairo_restore(cr);
   if (layout.captions()) paint_caption(cr, r, layout.caption_height(), time_caption(source.trial, frame));
 }
@@ -176,6 +185,8 @@ std::string render_trial(const FigureSource& source, ImageFormat format, const R
   check_image_size(o.width, o.height, "picture size");
   if (!(source.trial.frame_rate_hz > 0) || !std::isfinite(source.trial.frame_rate_hz))
     throw std::invalid_argument("the trial's frame rate must be > 0 Hz");
+  if (draws_skeleton(o.draw) && !source.solved)
+    throw std::invalid_argument("drawing the skeleton: the figure source has no solved skeleton");
   const std::vector<int64_t> frames = frames_to_render(source.trial, format, o);
   if (frames_drawn != nullptr) *frames_drawn = frames;
   const Floor floor = floor_under(source);
@@ -187,7 +198,7 @@ std::string render_trial(const FigureSource& source, ImageFormat format, const R
       Canvas canvas(ImageFormat::kPng, o.width, o.height);
       cairo_t* cr = canvas.context();
       fill_background(cr, o.width, o.height);
-      paint_panel(cr, source, floor, layout, i, frames[i]);
+      paint_panel(cr, source, floor, layout, i, frames[i], o.draw);
       if (cairo_status(cr) != CAIRO_STATUS_SUCCESS)
         throw std::runtime_error(std::string("drawing: cairo: ") + cairo_status_to_string(cairo_status(cr)));
       gif.add_frame(canvas.pixels(), canvas.stride(), gif_delay_cs(source.trial, frames, i));
@@ -199,13 +210,18 @@ std::string render_trial(const FigureSource& source, ImageFormat format, const R
   Canvas canvas(format, o.width, o.height);
   cairo_t* cr = canvas.context();
   fill_background(cr, o.width, o.height);
-  for (std::size_t i = 0; i < frames.size(); ++i) paint_panel(cr, source, floor, layout, i, frames[i]);
+  for (std::size_t i = 0; i < frames.size(); ++i) paint_panel(cr, source, floor, layout, i, frames[i], o.draw);
   return canvas.finish();
 }
 
 RenderResult render_trial_file(const std::string& path, const Trial& trial, const RenderOptions& options) {
   const ImageFormat format = image_format_of(path);
-  const FigureSource source = figure_source(trial, options.aliases);
+  FigureSource source = figure_source(trial, options.aliases);
+  if (draws_skeleton(options.draw)) {
+    if (!source.skeleton)
+      throw std::invalid_argument("drawing the skeleton needs the canonical body markers; the trial has none of them");
+    source.solved = fit_skeleton(source.trial);
+  }
   RenderResult r;
   r.format = format;
   r.summary = source.summary();

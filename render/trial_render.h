@@ -24,6 +24,7 @@
 #include "core/mocap/trial.h"
 #include "render/canvas.h"
 #include "render/projection.h"
+#include "render/skeleton_figure.h"
 #include "render/stick_figure.h"
 
 namespace motion::render {
@@ -40,6 +41,9 @@ struct RenderOptions {
   int64_t first_frame = 0;
   int64_t last_frame = -1;  // inclusive; -1: the trial's last frame
   bool captions = true;     // the time of each panel / frame, when there is room
+  // The markers' stick figure, the skeleton solved from them
+  // (core/mocap/skeleton.h; the bowl ring stays), or both over each other.
+  FigureDraw draw = FigureDraw::kMarkers;
   MarkerAliases aliases;
 };
 
@@ -79,10 +83,13 @@ std::vector<int64_t> frames_to_render(const Trial& trial, ImageFormat format, co
 
 // The picture's bytes. Throws std::invalid_argument naming the problem for a
 // bad size (canvas.h), a frame range outside the trial (or first > last), a
-// negative frame count, an empty trial; std::runtime_error if cairo or giflib fail.
+// negative frame count, an empty trial, a skeleton to draw that the source
+// lacks (FigureSource::solved); std::runtime_error if cairo or giflib fail.
 std::string render_trial(const FigureSource& source, ImageFormat format, const RenderOptions& options,
                          std::vector<int64_t>* frames_drawn = nullptr);
-// Renders `trial` into `path` (format by extension; atomic write).
+// Renders `trial` into `path` (format by extension; atomic write), fitting
+// its skeleton first when options.draw shows it (std::invalid_argument for a
+// trial without the 15 body markers then).
 RenderResult render_trial_file(const std::string& path, const Trial& trial, const RenderOptions& options);
 
 }  // namespace motion::render

@@ -1,8 +1,9 @@
-// motion-lab render: a trial's stick figure as a PNG filmstrip, an SVG or an
-// animated GIF (render/trial_render.h).
+// motion-lab render: a trial's stick figure, its solved skeleton or both as a
+// PNG filmstrip, an SVG or an animated GIF (render/trial_render.h).
 //   motion-lab render FILE --out OUT.png|.svg|.gif [--width W] [--height H] [--frames N]
 //                     [--view front|side|top|three-quarter] [--first F] [--last L]
 //                     [--camera fixed|follow] [--aliases FILE] [--no-captions]
+//                     [--draw markers|skeleton|both]
 #include <cstdio>
 #include <memory>
 
@@ -17,7 +18,7 @@ namespace motion::lab {
 namespace {
 
 struct RenderArgs {
-  std::string file, out, view = "three-quarter", camera, aliases;
+  std::string file, out, view = "three-quarter", camera, aliases, draw = "markers";
   int width = 1200, height = 300, frames = 0;
   int64_t first = 0, last = -1;
   bool no_captions = false;
@@ -27,8 +28,10 @@ struct RenderArgs {
 
 void add_render_command(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "draw a trial's stick figure: PNG filmstrip, SVG filmstrip or animated GIF (by --out's extension)");
+  CLI::App* cmd = app.add_subcommand("render",
+                                     "draw a trial's stick figure and/or its solved skeleton: PNG filmstrip, SVG "
+                                     "filmstrip or animated GIF (by --out's "
+                                     "extension)");
   cmd->add_option("file", a->file, "a trial: Vicon Nexus CSV, C3D or trial JSON (motionctl generate --format json)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -49,6 +52,11 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--aliases", a->aliases, "marker alias file: lab_name,canonical_name per line")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-captions", a->no_captions, "no time caption under each panel / frame");
+  cmd->add_option("--draw", a->draw,
+                  "markers (the stick figure), skeleton (the skeleton solved from the markers: joints, bones with "
+                  "elbows and knees) or both over each other")
+      ->check(CLI::IsMember({"markers", "skeleton", "both"}))
+      ->capture_default_str();
   cmd->callback([a] {
     render::RenderOptions o;
     o.width = a->width;
@@ -59,6 +67,7 @@ void add_render_command(CLI::App& app) {
     o.first_frame = a->first;
     o.last_frame = a->last;
     o.captions = !a->no_captions;
+    o.draw = render::parse_figure_draw(a->draw);
     if (!a->aliases.empty()) o.aliases = read_marker_aliases_file(a->aliases);
     render::image_format_of(a->out);  // an unknown extension fails before the trial is read
     const Trial trial = read_trial_file(a->file);
