@@ -97,7 +97,7 @@ def check_bvh(expected, path):
             error = distance(got, expected["points"][point][i])
             worst = max(worst, error)
             check(error < TOLERANCE_M, "BVH: frame %d %s off by %.1f mm" % (frame, point, error * 1000))
-    print("blender BVH: %d bones, %d frames at %.4f fps, worst point error %.3f mm"
+    print("blender BVH: %d bones, %d frames at %.4f fps, worst point error %.4f mm"
           % (len(bones), frames, fps, worst * 1000))
 
 
@@ -130,7 +130,7 @@ def check_glb(expected, path):
             error = distance(objects[point].matrix_world.translation, expected["points"][point][i])
             worst = max(worst, error)
             check(error < TOLERANCE_M, "glb: frame %d %s off by %.1f mm" % (frame, point, error * 1000))
-    print("blender glb: %d nodes, %d keys, frame time %.6f s, worst point error %.3f mm"
+    print("blender glb: %d nodes, %d keys, frame time %.6f s, worst point error %.4f mm"
           % (len(parents), len(keys), frame_time, worst * 1000))
 
 
