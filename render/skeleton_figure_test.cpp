@@ -8,22 +8,13 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/sim/corpus.h"
 #include "render/render_test_support.h"
 #include "render/scene_painter.h"
 #include "render/trial_render.h"
+#include "tests/support/simulated_trials.h"
 
 namespace motion::render {
 namespace {
-
-Trial simulated_trial() {
-  sim::SimulatorConfig config;
-  config.participants = 2;
-  config.trial_limit = 1;
-  config.threads = 1;
-  config.missing_c7_trials = 0;
-  return sim::simulate_corpus_trial(sim::plan_corpus(config), 0);
-}
 
 // Pixels of exactly this colour (dot centres are drawn unblended).
 int64_t count_colour(const test::DecodedPng& png, const Colour& c) {
@@ -40,7 +31,7 @@ TEST(SkeletonFigureTest, DrawModesParseAndName) {
 }
 
 TEST(SkeletonFigureTest, HasEveryJointAndBonesThroughTheElbowsAndKnees) {
-  Skeleton s = fit_skeleton(simulated_trial());
+  Skeleton s = fit_skeleton(motion::test::simulated_study_trial());
   const SkeletonFigure f = skeleton_figure(s, 10);
   ASSERT_EQ(f.joints.size(), static_cast<std::size_t>(kJointCount));
   ASSERT_EQ(f.bones.size(), 18u);
@@ -57,7 +48,7 @@ TEST(SkeletonFigureTest, HasEveryJointAndBonesThroughTheElbowsAndKnees) {
 }
 
 TEST(SkeletonFigureTest, PaintsJointsWhereTheyProjectInsteadOfOrBesideTheMarkers) {
-  const Trial t = simulated_trial();
+  const Trial t = motion::test::simulated_study_trial();
   FigureSource source = figure_source(t);
   source.solved = fit_skeleton(source.trial);
   RenderOptions o;

@@ -15,18 +15,9 @@
 #include "core/mocap/skeleton.h"
 #include "core/mocap/trial_file.h"
 #include "core/mocap/trial_json.h"
-#include "core/sim/corpus.h"
+#include "tests/support/simulated_trials.h"
 
 namespace {
-
-motion::Trial simulated_trial() {
-  motion::sim::SimulatorConfig config;
-  config.participants = 2;
-  config.trial_limit = 1;
-  config.threads = 1;
-  config.missing_c7_trials = 0;
-  return motion::sim::simulate_corpus_trial(motion::sim::plan_corpus(config), 0);
-}
 
 nlohmann::json expected_of(const motion::Trial& trial) {
   const motion::Skeleton skeleton = motion::fit_skeleton(trial);
@@ -60,7 +51,7 @@ int main(int argc, char** argv) {
   try {
     const std::filesystem::path dir = argv[1];
     const std::string trial_path = (dir / "trial.json").string();
-    motion::write_trial_json_file(trial_path, simulated_trial());
+    motion::write_trial_json_file(trial_path, motion::test::simulated_study_trial());
     // The expected joints of the trial as convert reads it back.
     motion::write_file_atomically((dir / "expected.json").string(),
                                   expected_of(motion::read_trial_file(trial_path)).dump(1));
