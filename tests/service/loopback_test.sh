@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The real binaries over loopback, as users run them: motiond on the bundled
 # model repository (a copy), driven by motionctl. Checks health, models,
-# generate in every format (and that the same request gives the same bytes),
-# classify of a recorded trial, errors and their exit codes, the bearer token,
+# generate in every format, skeleton animations included (and that the same
+# request gives the same bytes), classify of a recorded trial, errors and their exit codes, the bearer token,
 # a cancelled train (served model untouched), a published train refused by the
 # promotion gate and a rollback, the metrics endpoint, JSON logs,
 # TLS, and a clean SIGTERM.
@@ -74,13 +74,16 @@ for m in classifier-weight classifier-balance classifier-strategy generator-cond
 done
 
 # ---- generate: every format, the same request gives the same bytes
-for format in csv c3d json; do
+for format in csv c3d json bvh glb; do
   "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-$format" \
     --format "$format" >/dev/null 2>"$dir/err" || fail "generate --format $format: $(cat "$dir/err")"
   files=("$dir/gen-$format"/*)
   ((${#files[@]} == 2)) || fail "generate --format $format wrote ${#files[@]} files, expected 2"
   [[ -s ${files[0]} ]] || fail "empty ${files[0]}"
 done
+# The skeleton animations: a BVH hierarchy rooted at the pelvis, a glTF binary.
+[[ $(head -c 21 "$dir/gen-bvh/motion_0000.bvh") == $'HIERARCHY\nROOT pelvis' ]] || fail "generate --format bvh: no BVH"
+[[ $(head -c 4 "$dir/gen-glb/motion_0000.glb") == glTF ]] || fail "generate --format glb: no glTF binary"
 "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-again" --format csv \
   >/dev/null 2>&1 || fail "second generate"
 diff -r "$dir/gen-csv" "$dir/gen-again" >/dev/null || fail "the same Generate request gave different motions"
