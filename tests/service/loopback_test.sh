@@ -3,9 +3,9 @@
 # model repository (a copy), driven by motionctl. Checks health, models,
 # generate in every format, skeleton animations included (and that the same
 # request gives the same bytes), classify of a recorded trial, errors and
-# their exit codes, the bearer token, a cancelled train (served model untouched), a published train refused by the
-# promotion gate and a rollback, the metrics endpoint, JSON logs,
-# TLS, and a clean SIGTERM.
+# their exit codes, the bearer token, a cancelled train (served model
+# untouched), a published train refused by the promotion gate and a
+# rollback, the metrics endpoint, JSON logs, TLS, and a clean SIGTERM.
 #   tests/service/loopback_test.sh MOTIOND MOTIONCTL MOTION_LAB MODELS_DIR
 set -euo pipefail
 motiond=$1 motionctl=$2 lab=$3 models=$4
