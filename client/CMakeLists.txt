@@ -9,7 +9,7 @@ if(TARGET motion_load_test_tests)
   target_link_libraries(motion_load_test_tests PRIVATE motion_load_test)
 endif()
 
-add_executable(motionctl motionctl.cpp)
+add_executable(motionctl motionctl.cpp watch_command.cpp)
 target_link_libraries(motionctl PRIVATE motion_load_test motion_core motion_render motion_proto gRPC::grpc++ CLI11::CLI11
                                         nlohmann_json::nlohmann_json)
 

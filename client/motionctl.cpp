@@ -15,6 +15,8 @@
 //                          has it) or else the policy back to V (default: the newest older version
 //                          that loads and is not unserved); durable, needs the token
 //     health               the standard gRPC health check
+//     watch FILE | --follow   replay a recording (or stdin frames) as a live ClassifyStream and print the
+//                          carries' events as they arrive (client/watch_command.cpp)
 //     bench                N concurrent workers for a duration (closed loop, or open loop at --rate
 //                          calls/s) on classify, generate or health: throughput, p50/p90/p99
 //
@@ -43,6 +45,7 @@
 #include <thread>
 
 #include "client/load_test.h"
+#include "client/watch_command.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
@@ -137,7 +140,8 @@ struct Common {
   bool tls = false;
   std::string ca_file;
 
-  std::shared_ptr<grpc::Channel> channel() const {
+  // index >= 0: a channel of its own (its own connection), for concurrent streams.
+  std::shared_ptr<grpc::Channel> channel(int index = -1) const {
     std::shared_ptr<grpc::ChannelCredentials> creds;
     if (tls || !ca_file.empty()) {
       grpc::SslCredentialsOptions ssl;
@@ -155,6 +159,7 @@ struct Common {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(64 << 20);
     args.SetMaxSendMessageSize(64 << 20);
+    if (index >= 0) args.SetInt("motionctl.channel_index", index);
     return grpc::CreateCustomChannel(addr, creds, args);
   }
 
@@ -806,6 +811,13 @@ int main(int argc, char** argv) {
     for (const auto& [k, v] : r.errors) std::printf("  %d x %s\n", v, k.c_str());
     if (latencies.empty()) result = failed ? kUnavailable : kInternal;
   });
+
+  // ---- watch (client/watch_command.cpp)
+  motion::client::add_watch_command(app,
+                                    {[&common](int index) { return common.channel(index); },
+                                     [&common](grpc::ClientContext& ctx) { common.prepare(ctx, 30 * 86400.0); },
+                                     [](const grpc::Status& s) { return report(s); }},
+                                    result);
 
   try {
     app.parse(argc, argv);

@@ -15,6 +15,29 @@ constexpr std::size_t kMaxMarkerNameBytes = 128;
 
 std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
 
+// The positions of a sequence into t (frames and markers set): exactly
+// frames x markers x 3 finite or NaN values within the coordinate limit.
+void read_positions(const v1::Sequence& s, const std::string& field, const Limits& limits, Trial& t) {
+  const uint64_t expected = static_cast<uint64_t>(t.frames) * static_cast<uint64_t>(t.markers()) * 3u;
+  if (static_cast<uint64_t>(s.positions_size()) != expected) {
+    throw invalid_argument(field + ".positions: " + std::to_string(s.positions_size()) + " values, expected frames x " +
+                           "markers x 3 = " + std::to_string(t.frames) + " x " + std::to_string(t.markers()) +
+                           " x 3 = " + std::to_string(expected));
+  }
+  t.positions.resize(expected);
+  for (std::size_t i = 0; i < expected; ++i) {
+    const float v = s.positions(static_cast<int>(i));
+    if (std::isinf(v)) {
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: infinite value (NaN marks a gap)");
+    }
+    if (std::abs(v) > limits.max_abs_position_m) {
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: " + std::to_string(v) +
+                             " m is beyond the limit of +-" + std::to_string(limits.max_abs_position_m) + " m");
+    }
+    t.positions[i] = v;
+  }
+}
+
 }  // namespace
 
 Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& limits) {
@@ -53,24 +76,18 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
       t.marker_names.push_back(name);
     }
   }
-  const uint64_t expected = static_cast<uint64_t>(t.frames) * static_cast<uint64_t>(t.markers()) * 3u;
-  if (static_cast<uint64_t>(s.positions_size()) != expected) {
-    throw invalid_argument(field + ".positions: " + std::to_string(s.positions_size()) + " values, expected frames x " +
-                           "markers x 3 = " + std::to_string(t.frames) + " x " + std::to_string(t.markers()) +
-                           " x 3 = " + std::to_string(expected));
+  read_positions(s, field, limits, t);
+  return t;
+}
+
+Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Limits& limits, const Trial& header) {
+  if (s.frames() > limits.max_frames) {
+    throw invalid_argument(field + ".frames: " + std::to_string(s.frames()) + " frames exceed the limit of " +
+                           std::to_string(limits.max_frames));
   }
-  t.positions.resize(expected);
-  for (std::size_t i = 0; i < expected; ++i) {
-    const float v = s.positions(static_cast<int>(i));
-    if (std::isinf(v)) {
-      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: infinite value (NaN marks a gap)");
-    }
-    if (std::abs(v) > limits.max_abs_position_m) {
-      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: " + std::to_string(v) +
-                             " m is beyond the limit of +-" + std::to_string(limits.max_abs_position_m) + " m");
-    }
-    t.positions[i] = v;
-  }
+  Trial t = Trial::empty(header.marker_names, s.frames(), header.frame_rate_hz);
+  t.id = header.id;
+  read_positions(s, field, limits, t);
   return t;
 }
 

@@ -15,6 +15,12 @@ namespace motion::server {
 // stripped), NaN gaps allowed.
 Trial to_trial(const v1::Sequence& sequence, const std::string& field, const Limits& limits);
 
+// A chunk of a stream whose first message fixed the rate and the marker
+// names (`header`: rate and names, no frames): frames (0 to the frame limit)
+// and positions only.
+Trial to_stream_chunk(const v1::Sequence& sequence, const std::string& field, const Limits& limits,
+                      const Trial& header);
+
 // An already-sampled window: exactly `frames` frames on the canonical
 // markers in order (marker_names empty or canonical), no gaps.
 Trial to_sampled_window(const v1::Sequence& sequence, const std::string& field, const Limits& limits, int64_t frames);

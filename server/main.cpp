@@ -109,6 +109,23 @@ int main(int argc, char** argv) {
                  "requests handled at once; more get RESOURCE_EXHAUSTED")
       ->check(CLI::Range(1u, 10000u))
       ->capture_default_str();
+  app.add_option("--max-streams", options.service.max_streams,
+                 "ClassifyStream calls open at once; more get RESOURCE_EXHAUSTED")
+      ->envname("MOTIOND_MAX_STREAMS")
+      ->check(CLI::Range(1u, 10000u))
+      ->capture_default_str();
+  app.add_option("--stream-buffer-frames", options.service.stream_buffer_frames,
+                 "frames one ClassifyStream may buffer (a carry with its 2 s pre-roll); a longer carry ends the "
+                 "stream with RESOURCE_EXHAUSTED")
+      ->envname("MOTIOND_STREAM_BUFFER_FRAMES")
+      ->check(CLI::Range(int64_t{1000}, int64_t{10000000}))
+      ->capture_default_str();
+  double stream_idle_s = 30;
+  app.add_option("--stream-idle-timeout", stream_idle_s,
+                 "seconds a ClassifyStream may go without a chunk before it ends with DEADLINE_EXCEEDED")
+      ->envname("MOTIOND_STREAM_IDLE_TIMEOUT")
+      ->check(CLI::Range(0.01, 86400.0))
+      ->capture_default_str();
   app.add_option("--auth-token-file", token_file, "bearer token required for Train and ReloadModels")
       ->envname("MOTIOND_AUTH_TOKEN_FILE")
       ->check(CLI::ExistingFile);
@@ -227,6 +244,7 @@ int main(int argc, char** argv) {
     options.keepalive_time_ms = static_cast<int64_t>(keepalive_s * 1000);
     options.max_connection_idle_ms = static_cast<int64_t>(idle_s * 1000);
     options.service.max_in_flight_bytes = std::size_t{in_flight_mib} << 20;
+    options.service.stream_idle_timeout_ms = static_cast<int64_t>(stream_idle_s * 1000);
     motion::server::MotionServer server(options);
     server.start();
     spdlog::info(

@@ -63,6 +63,25 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
            .Register(*registry_)
            .Add({});
   for (const char* result : {"succeeded", "failed", "cancelled"}) train_jobs_family_->Add({{"result", result}});
+  open_streams_ = &BuildGauge()
+                       .Name("motion_classify_streams_open")
+                       .Help("ClassifyStream calls open right now.")
+                       .Register(*registry_)
+                       .Add({});
+  carries_detected_ = &BuildCounter()
+                           .Name("motion_stream_carries_detected_total")
+                           .Help("Carries ClassifyStream has finished (final results sent).")
+                           .Register(*registry_)
+                           .Add({});
+  // 0.1 ms to 1 s: the target is a final result within 5 ms of the completing frame.
+  final_result_latency_ = &BuildHistogram()
+                               .Name("motion_stream_final_result_seconds")
+                               .Help(
+                                   "ClassifyStream: from receiving the chunk whose frame completes a carry to "
+                                   "handing its final result to gRPC, in seconds.")
+                               .Register(*registry_)
+                               .Add({}, Histogram::BucketBoundaries{0.0001, 0.00025, 0.0005, 0.001, 0.002, 0.003, 0.005,
+                                                                    0.0075, 0.01, 0.025, 0.05, 0.1, 0.25, 1});
 }
 
 std::string ServerMetrics::serialize() const {

@@ -39,6 +39,10 @@ class ServerMetrics {
   void train_job(const std::string& result);  // succeeded | failed | cancelled
   prometheus::Gauge& train_progress() { return *train_progress_; }
   prometheus::Gauge& buffer_cache_bytes() { return *buffer_cache_bytes_; }
+  // ClassifyStream: open streams, carries finished, and the final result's latency.
+  prometheus::Gauge& open_streams() { return *open_streams_; }
+  void carry_detected() { carries_detected_->Increment(); }
+  void final_result_latency(double seconds) { final_result_latency_->Observe(seconds); }
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
@@ -54,6 +58,9 @@ class ServerMetrics {
   prometheus::Counter* generated_;
   prometheus::Gauge* train_progress_;
   prometheus::Gauge* buffer_cache_bytes_;
+  prometheus::Gauge* open_streams_;
+  prometheus::Counter* carries_detected_;
+  prometheus::Histogram* final_result_latency_;
 };
 
 }  // namespace motion::server

@@ -20,55 +20,17 @@
 #include "core/mocap/subject_prefix.h"
 #include "core/parallel/thread_pool.h"
 #include "core/tensor/storage.h"
+#include "server/classify_stream.h"
 #include "server/client_text.h"
 #include "server/convert.h"
 #include "server/request_cost.h"
 #include "server/request_error.h"
+#include "server/status_code_name.h"
 #include "server/train_job.h"
+#include "server/trial_classification.h"
 
 namespace motion::server {
 namespace {
-
-const char* code_name(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "Canceled";
-    case grpc::StatusCode::UNKNOWN:
-      return "Unknown";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "InvalidArgument";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DeadlineExceeded";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NotFound";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "AlreadyExists";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PermissionDenied";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "ResourceExhausted";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FailedPrecondition";
-    case grpc::StatusCode::ABORTED:
-      return "Aborted";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OutOfRange";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "Unimplemented";
-    case grpc::StatusCode::INTERNAL:
-      return "Internal";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "Unavailable";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DataLoss";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "Unauthenticated";
-    default:
-      return "Unknown";
-  }
-}
 
 bool constant_time_equal(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
@@ -113,12 +75,6 @@ VersionSelector version_selector(const v1::ModelVersion& version, const std::str
   return selector;
 }
 
-std::map<std::string, std::string> preprocessing_key(const ClassificationPreprocessing& p) {
-  std::map<std::string, std::string> m;
-  p.write_metadata(m);
-  return m;
-}
-
 }  // namespace
 
 MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<ModelRegistry> models,
@@ -126,6 +82,7 @@ MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<Mod
     : options_(std::move(options)),
       models_(std::move(models)),
       metrics_(std::move(metrics)),
+      streams_(options_.max_streams, std::chrono::milliseconds(options_.stream_idle_timeout_ms)),
       queue_(options_.inline_requests
                  ? nullptr
                  : std::make_unique<RequestQueue>(
@@ -133,6 +90,11 @@ MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<Mod
                        std::max<std::size_t>(1, options_.max_in_flight), options_.max_in_flight_bytes)) {}
 
 MotionServiceImpl::~MotionServiceImpl() = default;
+
+void MotionServiceImpl::begin_shutdown() {
+  shutting_down_ = true;
+  streams_.shutdown();
+}
 
 grpc::Status MotionServiceImpl::failure_status(const char* method, uint64_t id, std::exception_ptr error) const {
   try {
@@ -188,7 +150,7 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   }
   metrics_->buffer_cache_bytes().Set(static_cast<double>(storage_cache_bytes()));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - arrival.at).count();
-  metrics_->handled(method, type, code_name(status.error_code()), seconds);
+  metrics_->handled(method, type, status_code_name(status.error_code()), seconds);
   std::string request_id;
   const auto meta = context->client_metadata().find("x-request-id");
   if (meta != context->client_metadata().end()) {
@@ -196,10 +158,11 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   }
   if (status.ok()) {
     spdlog::info("rpc id={} method={} status={} latency_ms={:.3f} peer={}{}", id, method,
-                 code_name(status.error_code()), seconds * 1e3, context->peer(), request_id);
+                 status_code_name(status.error_code()), seconds * 1e3, context->peer(), request_id);
   } else {
     spdlog::warn("rpc id={} method={} status={} latency_ms={:.3f} peer={}{} error='{}'", id, method,
-                 code_name(status.error_code()), seconds * 1e3, context->peer(), request_id, status.error_message());
+                 status_code_name(status.error_code()), seconds * 1e3, context->peer(), request_id,
+                 status.error_message());
   }
   return status;
 }
@@ -276,26 +239,6 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContex
                  [this, context, request, response] { return classify(context, *request, *response); });
 }
 
-// The server's alias table overlaid with the request's (which wins).
-MarkerAliases MotionServiceImpl::request_marker_aliases(const v1::ClassifyRequest& request) const {
-  constexpr int kMaxAliases = 64;
-  if (request.marker_aliases_size() > kMaxAliases) {
-    throw invalid_argument("marker_aliases: " + std::to_string(request.marker_aliases_size()) +
-                           " entries exceed the limit of " + std::to_string(kMaxAliases));
-  }
-  MarkerAliases aliases = options_.marker_aliases;
-  for (const auto& [lab, canonical] : request.marker_aliases()) {
-    const std::string where = "marker_aliases['" + client_text(lab) + "']";
-    if (lab.empty()) throw invalid_argument("marker_aliases: an empty lab marker name");
-    if (std::find(kMarkerNames.begin(), kMarkerNames.end(), canonical) == kMarkerNames.end()) {
-      throw invalid_argument(where + ": '" + client_text(canonical) +
-                             "' is not one of the canonical 16 markers (LFHD ... BOWL)");
-    }
-    aliases[std::string(strip_subject_prefix(lab))] = canonical;
-  }
-  return aliases;
-}
-
 grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                                          v1::ClassifyResponse& response) {
   const Limits& limits = options_.limits;
@@ -309,33 +252,10 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
   }
   // One snapshot of the served models for the whole request.
   const VersionSelector selector = version_selector(request.version(), "version");
-  std::vector<std::shared_ptr<const ServedClassifier>> served;
-  if (request.tasks_size() == 0) {
-    for (Task task : {Task::kWeight, Task::kBalance, Task::kStrategy})
-      if (auto c = models_->classifier(task, selector)) served.push_back(std::move(c));
-    if (served.empty()) {
-      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
-    }
-  } else {
-    for (int i = 0; i < request.tasks_size(); ++i) {
-      Task task;
-      try {
-        task = parse_task(request.tasks(i));
-      } catch (const std::invalid_argument&) {
-        throw invalid_argument("tasks[" + std::to_string(i) + "]: unknown task '" + client_text(request.tasks(i)) +
-                               "' (weight, balance, strategy)");
-      }
-      auto c = models_->classifier(task, selector);
-      if (!c) {
-        throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
-                           "no classifier model is loaded for task " + request.tasks(i));
-      }
-      served.push_back(std::move(c));
-    }
-  }
+  const ServedClassifiers served = served_classifiers(*models_, request.tasks(), selector);
   check_cost(classify_cost(request), limits);
   const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
-  const MarkerAliases aliases = request_marker_aliases(request);
+  const MarkerAliases aliases = overlay_marker_aliases(options_.marker_aliases, request.marker_aliases());
   for (int i = 0; i < request.sequences_size(); ++i) {
     if (context->IsCancelled()) return interrupted(context);
     const std::string field = "sequences[" + std::to_string(i) + "]";
@@ -343,36 +263,12 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
     v1::SequenceResult* out = response.add_results();
     out->set_id(s.id());
     try {
-      std::optional<FeatureMatrix> window_features;
-      std::map<std::string, std::string> last_key;
-      std::optional<FeatureMatrix> raw_features;
-      Trial trial;
       if (windows) {
         const int64_t frames = served.front()->model->preprocessing.sampling.frames;
-        window_features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
+        const FeatureMatrix features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
+        for (const auto& c : served) fill_task_result(*c, c->model->classify_features(features), out->add_results());
       } else {
-        trial = to_trial(s, field, limits);
-      }
-      for (const auto& c : served) {
-        Classification result;
-        if (windows) {
-          result = c->model->classify_features(*window_features);
-        } else {
-          // Models trained with the same preprocessing share the prepared features.
-          auto key = preprocessing_key(c->model->preprocessing);
-          if (!raw_features || key != last_key) {
-            raw_features = prepare_for_classification(trial, c->model->preprocessing, aliases).features;
-            last_key = std::move(key);
-          }
-          result = c->model->classify_features(*raw_features);
-        }
-        v1::TaskResult* r = out->add_results();
-        r->set_task(to_string(c->model->task()));
-        r->set_label(result.label);
-        for (const auto& name : result.classes) r->add_classes(name);
-        for (double p : result.probabilities) r->add_probabilities(p);
-        r->set_model_name(c->name);
-        r->set_model_version(c->version);
+        classify_raw_trial(to_trial(s, field, limits), served, aliases, out->mutable_results());
       }
     } catch (const RequestError&) {
       throw;
@@ -387,6 +283,15 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
   metrics_->classified(request.sequences_size());
   for (const auto& c : served) metrics_->model_request(c->name, c->version);
   return grpc::Status::OK;
+}
+
+// ------------------------------------------------------------------ ClassifyStream
+
+grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>* MotionServiceImpl::ClassifyStream(
+    grpc::CallbackServerContext* context) {
+  const StreamServices services{
+      *models_, *metrics_, streams_, options_.limits, options_.marker_aliases, options_.stream_buffer_frames};
+  return new ClassifyStreamReactor(context, services, next_request_id_++);
 }
 
 // ------------------------------------------------------------------ Generate

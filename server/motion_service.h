@@ -19,6 +19,7 @@
 #include "server/metrics.h"
 #include "server/model_registry.h"
 #include "server/request_queue.h"
+#include "server/stream_registry.h"
 
 namespace motion::server {
 
@@ -34,14 +35,22 @@ struct ServiceOptions {
   int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
   bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
   MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
+  // ClassifyStream: streams open at once, frames one stream may buffer (a carry
+  // with its pre-roll), and how long a stream may go without a chunk.
+  uint32_t max_streams = 64;
+  int64_t stream_buffer_frames = 24000;  // 200 s at 120 Hz, 9 MiB per stream
+  int64_t stream_idle_timeout_ms = 30000;
 };
 
 // Classify and Generate use gRPC's callback API: their handlers put the work
 // on a bounded RequestQueue and return, and the queue's workers run the
 // engine and finish the call (measured against the sync server in
-// docs/benchmarks.md). The rest are sync methods.
-class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Classify<
-                                    v1::MotionService::WithCallbackMethod_Generate<v1::MotionService::Service>> {
+// docs/benchmarks.md). ClassifyStream is a callback reactor
+// (classify_stream.h) that runs its classifications on gRPC's callback
+// threads as chunks arrive. The rest are sync methods.
+class MotionServiceImpl final
+    : public v1::MotionService::WithCallbackMethod_Classify<v1::MotionService::WithCallbackMethod_Generate<
+          v1::MotionService::WithCallbackMethod_ClassifyStream<v1::MotionService::Service>>> {
  public:
   MotionServiceImpl(ServiceOptions options, std::shared_ptr<ModelRegistry> models,
                     std::shared_ptr<ServerMetrics> metrics);
@@ -49,6 +58,8 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
 
   grpc::ServerUnaryReactor* Classify(grpc::CallbackServerContext* context, const v1::ClassifyRequest* request,
                                      v1::ClassifyResponse* response) override;
+  grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>* ClassifyStream(
+      grpc::CallbackServerContext* context) override;
   grpc::ServerUnaryReactor* Generate(grpc::CallbackServerContext* context, const v1::GenerateRequest* request,
                                      v1::GenerateResponse* response) override;
   grpc::Status Train(grpc::ServerContext* context, const v1::TrainRequest* request,
@@ -60,8 +71,9 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
   grpc::Status UpdateModelVersions(grpc::ServerContext* context, const v1::UpdateModelVersionsRequest* request,
                                    v1::UpdateModelVersionsResponse* response) override;
 
-  // Cancels a running training job and refuses new ones (SIGTERM).
-  void begin_shutdown() { shutting_down_ = true; }
+  // Cancels a running training job, ends open streams and refuses new ones (SIGTERM).
+  void begin_shutdown();
+  std::size_t open_streams() const { return streams_.open(); }
   bool training() const { return training_busy_; }
   // The queue Classify and Generate wait in (null with inline_requests).
   RequestQueue* request_queue() { return queue_.get(); }
@@ -89,7 +101,6 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
   grpc::Status failure_status(const char* method, uint64_t id, std::exception_ptr error) const;
   void require_token(grpc::ServerContextBase* context) const;
 
-  MarkerAliases request_marker_aliases(const v1::ClassifyRequest& request) const;
   grpc::Status classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                         v1::ClassifyResponse& response);
   grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse& response);
@@ -104,6 +115,7 @@ class MotionServiceImpl final : public v1::MotionService::WithCallbackMethod_Cla
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
+  StreamRegistry streams_;
   std::unique_ptr<RequestQueue>
       queue_;  // null with inline_requests; last: its workers use the members above until it is destroyed
 };

@@ -1,0 +1,70 @@
+// A participant's session: their simulated trials one after the other as one
+// continuous recording, for testing online carry detection.
+//
+// Between two trials the person idles, steps back from the table and returns
+// (a bridge of idle_before_s + walk_s + idle_after_s, the idle times drawn
+// uniformly from their ranges) while the bowl stays where it was put down.
+// Each trial is translated in x and y so that its bowl starts exactly where the
+// previous trial's bowl ended: the carries follow on from one another along
+// the lab's +x (the trials are not rotated, so every carry keeps the study's
+// direction). The bridge moves the body from the last pose of one trial to
+// the first pose of the next: its root (the pelvis centre) along a curve
+// that reaches walk_back_m behind the body, its heading (pelvis orientation
+// about z) and its posture (the markers relative to root and heading) eased
+// with a smoothstep. The bowl's height, if the tables differ, is eased over
+// the whole bridge. Bridge samples get the simulator's marker noise.
+//
+// The carries: each trial's motion window (motion_window.h), offset to the
+// session's frames; start_s = first_frame / rate and end_s = last_frame /
+// rate, with the trial's labels. Trials whose window cannot be found are in
+// the recording but not in the carry list (none in the default corpus).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/mocap/trial.h"
+#include "core/sim/corpus.h"
+
+namespace motion::sim {
+
+struct SessionOptions {
+  double idle_before_min_s = 0.8, idle_before_max_s = 2.0;
+  double walk_s = 2.5;
+  double walk_back_m = 1.0;
+  double idle_after_min_s = 0.8, idle_after_max_s = 2.0;
+  double noise_m = 0.001;
+  uint64_t seed = 1;
+  std::size_t trials_per_session = 0;  // 0: every trial of the participant
+};
+
+struct SessionCarry {
+  std::string trial_id;
+  TrialLabels labels;
+  int64_t first_frame = 0;  // inclusive, session frames
+  int64_t last_frame = 0;   // inclusive
+  double start_s = 0;
+  double end_s = 0;
+};
+
+struct Session {
+  Trial recording;  // canonical markers, the trials' rate; id "<participant>_session"
+  std::vector<SessionCarry> carries;
+};
+
+// Joins trials (same rate, same markers) with bridges. Throws std::invalid_argument for none or mixed trials.
+Session join_trials(const std::vector<Trial>& trials, const SessionOptions& options = {});
+
+// The session of one participant (index into plan.participants) from their trials in design order.
+Session simulate_session(const CorpusPlan& plan, int participant, const SessionOptions& options = {});
+
+// Writes <dir>/<participant>_session.csv (Vicon CSV, millimetres) and
+// <dir>/<participant>_session.carries.csv for every participant of the
+// configuration. The carries file has the header
+//   carry,trial_id,start_s,end_s,first_frame,last_frame,participant,size,weight,balance,orientation,strategy
+// and one row per carry (times with 4 decimals, frames 0-based in the session).
+void write_sessions(const std::string& dir, const SimulatorConfig& config, const SessionOptions& options = {},
+                    const CorpusProgress& progress = {});
+
+}  // namespace motion::sim

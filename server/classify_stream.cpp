@@ -1,0 +1,306 @@
+#include "server/classify_stream.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/mocap/invalid_trial.h"
+#include "core/mocap/markers.h"
+#include "core/parallel/thread_pool.h"
+#include "server/convert.h"
+#include "server/request_error.h"
+#include "server/status_code_name.h"
+
+namespace motion::server {
+namespace {
+
+constexpr double kDefaultEstimateIntervalS = 0.25;
+constexpr double kMinEstimateIntervalS = 0.05;
+constexpr double kMaxEstimateIntervalS = 60;
+
+int64_t nanoseconds(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+
+// The stream's rate and marker names from the first chunk's sequence (which may hold no frames).
+Trial stream_header(const v1::Sequence& s, const std::string& field, const Limits& limits) {
+  v1::Sequence names_only;
+  names_only.set_frame_rate_hz(s.frame_rate_hz());
+  *names_only.mutable_marker_names() = s.marker_names();
+  names_only.set_id(s.id());
+  names_only.set_frames(1);
+  const int markers = s.marker_names_size() == 0 ? kMarkerCount : s.marker_names_size();
+  names_only.mutable_positions()->Resize(std::min(markers, static_cast<int>(limits.max_markers) + 1) * 3, 0.0f);
+  Trial header = to_trial(names_only, field, limits);
+  header.frames = 0;
+  header.positions.clear();
+  return header;
+}
+
+// Why a carry's frames cannot be classified, or "" when they can (the exceptions Classify maps to statuses).
+template <class Body>
+std::string classification_error(Body&& body) {
+  try {
+    body();
+  } catch (const RejectedTrial& e) {
+    return e.what();
+  } catch (const NoMotionError& e) {
+    return e.what();
+  } catch (const InvalidTrial& e) {
+    return e.what();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+ClassifyStreamReactor::ClassifyStreamReactor(grpc::CallbackServerContext* context, StreamServices services,
+                                             uint64_t request_id)
+    : context_(context), services_(services), id_(request_id), last_activity_ns_(nanoseconds(Clock::now())) {
+  services_.metrics.started("ClassifyStream", "bidi_stream");
+  std::lock_guard lock(mutex_);
+  switch (services_.registry.add(this)) {
+    case StreamRegistry::Admission::kAdmitted:
+      registered_ = true;
+      services_.metrics.open_streams().Increment();
+      StartRead(&request_);
+      return;
+    case StreamRegistry::Admission::kFull:
+      finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                          "server saturated: " + std::to_string(services_.registry.max_streams()) +
+                              " streams open (the limit, --max-streams); retry later"));
+      return;
+    case StreamRegistry::Admission::kShuttingDown:
+      finish(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down"));
+      return;
+  }
+}
+
+void ClassifyStreamReactor::OnReadDone(bool ok) {
+  const Clock::time_point received = Clock::now();
+  std::lock_guard lock(mutex_);
+  last_activity_ns_ = nanoseconds(received);
+  if (finishing_) return;
+  if (!ok) {  // the client closed its side (or the call was cancelled: OnCancel finishes it)
+    if (context_->IsCancelled()) return finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client"));
+    if (detector_) {
+      const SerialRegion serial;
+      send_events(detector_->finish(), received);
+    }
+    return finish(grpc::Status::OK);
+  }
+  try {
+    take_chunk(received);
+  } catch (const RequestError& e) {
+    return finish(e.status());
+  } catch (const CarryBufferFull& e) {
+    return finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                               "chunk[" + std::to_string(chunks_) + "]: " + e.what() + ", --stream-buffer-frames"));
+  } catch (const std::exception& e) {
+    spdlog::error("rpc id={} method=ClassifyStream internal error: {}", id_, e.what());
+    return finish(grpc::Status(grpc::StatusCode::INTERNAL, "internal error (request id " + std::to_string(id_) +
+                                                               "); the server log has the details under this id"));
+  }
+  ++chunks_;
+  StartRead(&request_);
+}
+
+// The chunk in request_ (index chunks_) through the detector; its events queued.
+void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
+  const std::string field = "chunk[" + std::to_string(chunks_) + "]";
+  if (chunks_ == 0) {
+    start_stream(request_);
+  } else {
+    check_later_chunk(request_, field);
+  }
+  const Trial chunk = to_stream_chunk(request_.sequence(), field + ".sequence", services_.limits, header_);
+  if (chunk.frames == 0) return;
+  const SerialRegion serial;
+  send_events(detector_->push(map_to_canonical_markers(chunk, aliases_).trial), received);
+}
+
+void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first) {
+  const std::string field = "chunk[0]";
+  header_ = stream_header(first.sequence(), field + ".sequence", services_.limits);
+  served_ = served_classifiers(services_.models, first.tasks(), {}, field + ".tasks");
+  aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");
+  try {
+    const MarkerMappingReport report = map_to_canonical_markers(header_, aliases_).report;
+    if (report.sources.back().empty()) {
+      throw invalid_argument(field + ".sequence.marker_names: no marker maps onto BOWL (the carry is found from it)");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(field + ".sequence.marker_names: " + e.what());
+  }
+  OnlineCarryOptions options;
+  options.window = served_.front()->model->preprocessing.window;  // the motion window the model was trained with
+  options.max_buffer_frames = services_.buffer_frames;
+  const double interval = first.estimate_interval_s();
+  if (interval != 0) {
+    if (!std::isfinite(interval) || interval < kMinEstimateIntervalS || interval > kMaxEstimateIntervalS) {
+      throw invalid_argument(field + ".estimate_interval_s: must be 0 (0.25 s) or in [0.05, 60] s (got " +
+                             std::to_string(interval) + ")");
+    }
+    options.estimate_interval_s = interval;
+  } else {
+    options.estimate_interval_s = kDefaultEstimateIntervalS;
+  }
+  detector_.emplace(header_.frame_rate_hz, options);
+}
+
+void ClassifyStreamReactor::check_later_chunk(const v1::ClassifyStreamRequest& chunk, const std::string& field) const {
+  const v1::Sequence& s = chunk.sequence();
+  if (s.marker_names_size() != 0) {
+    throw invalid_argument(field + ".sequence.marker_names: only the first message names the markers");
+  }
+  if (s.frame_rate_hz() != 0 && s.frame_rate_hz() != header_.frame_rate_hz) {
+    throw invalid_argument(field + ".sequence.frame_rate_hz: " + std::to_string(s.frame_rate_hz()) +
+                           " differs from the stream's " + std::to_string(header_.frame_rate_hz) +
+                           " Hz (later chunks: 0 or the same)");
+  }
+  if (chunk.tasks_size() != 0) throw invalid_argument(field + ".tasks: only the first message names the tasks");
+  if (!chunk.marker_aliases().empty()) {
+    throw invalid_argument(field + ".marker_aliases: only the first message has marker aliases");
+  }
+  if (chunk.estimate_interval_s() != 0) {
+    throw invalid_argument(field + ".estimate_interval_s: only the first message sets it");
+  }
+}
+
+void ClassifyStreamReactor::send_events(const std::vector<CarryEvent>& events, Clock::time_point received) {
+  const double rate = header_.frame_rate_hz;
+  for (const CarryEvent& e : events) {
+    Outgoing out;
+    switch (e.kind) {
+      case CarryEvent::Kind::kStarted: {
+        v1::CarryStarted* s = out.event.mutable_carry_started();
+        s->set_carry_index(e.carry_index);
+        s->set_start_s(static_cast<double>(e.first_frame) / rate);
+        break;
+      }
+      case CarryEvent::Kind::kEstimate: {
+        v1::CarryEstimate* s = out.event.mutable_estimate();
+        const std::string why =
+            classification_error([&] { classify_raw_trial(e.frames, served_, {}, s->mutable_results()); });
+        if (!why.empty()) continue;  // too little seen yet: no estimate
+        s->set_carry_index(e.carry_index);
+        s->set_start_s(static_cast<double>(e.first_frame) / rate);
+        s->set_seen_s(static_cast<double>(e.decided_at_frame) / rate);
+        break;
+      }
+      case CarryEvent::Kind::kFinished:
+        out.event = finished_event(e);
+        out.completed_at = received;
+        break;
+    }
+    queue(std::move(out));
+  }
+}
+
+v1::ClassifyStreamEvent ClassifyStreamReactor::finished_event(const CarryEvent& e) {
+  const double rate = header_.frame_rate_hz;
+  v1::ClassifyStreamEvent event;
+  v1::CarryFinished* f = event.mutable_carry_finished();
+  f->set_carry_index(e.carry_index);
+  f->set_start_s(static_cast<double>(e.first_frame) / rate);
+  f->set_end_s(static_cast<double>(e.last_frame) / rate);
+  f->set_classified_from_s(static_cast<double>(e.frames_first) / rate);
+  f->set_classified_to_s(static_cast<double>(e.decided_at_frame) / rate);
+  const std::string why =
+      classification_error([&] { classify_raw_trial(e.frames, served_, {}, f->mutable_results()); });
+  if (!why.empty()) {
+    f->clear_results();
+    f->set_error(why);
+  }
+  ++carries_;
+  services_.metrics.carry_detected();
+  for (const auto& c : served_) services_.metrics.model_request(c->name, c->version);
+  return event;
+}
+
+void ClassifyStreamReactor::queue(Outgoing outgoing) {
+  outgoing_.push_back(std::move(outgoing));
+  write_next();
+}
+
+void ClassifyStreamReactor::write_next() {
+  if (writing_ || finish_called_) return;
+  if (outgoing_.empty()) {
+    if (finishing_) {
+      finish_called_ = true;
+      Finish(status_);
+    }
+    return;
+  }
+  current_ = std::move(outgoing_.front());
+  outgoing_.pop_front();
+  if (current_.completed_at) {
+    services_.metrics.final_result_latency(
+        std::chrono::duration<double>(Clock::now() - *current_.completed_at).count());
+  }
+  writing_ = true;
+  StartWrite(&current_.event);
+}
+
+void ClassifyStreamReactor::OnWriteDone(bool ok) {
+  std::lock_guard lock(mutex_);
+  writing_ = false;
+  if (!ok) {  // the call is over for gRPC (cancelled, or the client went away)
+    outgoing_.clear();
+    if (!finishing_) {
+      finishing_ = true;
+      status_ = grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
+    }
+  }
+  write_next();
+}
+
+void ClassifyStreamReactor::finish(const grpc::Status& status) {
+  if (finishing_) return;
+  finishing_ = true;
+  status_ = status;
+  write_next();
+}
+
+void ClassifyStreamReactor::OnCancel() {
+  std::lock_guard lock(mutex_);
+  outgoing_.clear();
+  finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client"));
+}
+
+void ClassifyStreamReactor::OnDone() {
+  services_.registry.remove(this);
+  const double seconds = std::chrono::duration<double>(Clock::now() - opened_).count();
+  const char* code = status_code_name(status_.error_code());
+  services_.metrics.handled("ClassifyStream", "bidi_stream", code, seconds);
+  if (registered_) services_.metrics.open_streams().Decrement();
+  if (status_.ok()) {
+    spdlog::info("rpc id={} method=ClassifyStream status={} latency_ms={:.3f} chunks={} carries={} peer={}", id_, code,
+                 seconds * 1e3, chunks_, carries_, context_->peer());
+  } else {
+    spdlog::warn("rpc id={} method=ClassifyStream status={} latency_ms={:.3f} chunks={} carries={} peer={} error='{}'",
+                 id_, code, seconds * 1e3, chunks_, carries_, context_->peer(), status_.error_message());
+  }
+  delete this;
+}
+
+std::chrono::steady_clock::time_point ClassifyStreamReactor::last_activity() const {
+  return Clock::time_point(std::chrono::nanoseconds(last_activity_ns_.load()));
+}
+
+void ClassifyStreamReactor::idle_timeout() {
+  std::lock_guard lock(mutex_);
+  const auto ms = services_.registry.idle_timeout().count();
+  finish(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                      "no chunk for " + std::to_string(ms) + " ms (the limit, --stream-idle-timeout)"));
+}
+
+void ClassifyStreamReactor::shutdown() {
+  std::lock_guard lock(mutex_);
+  finish(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down; the stream ends"));
+}
+
+}  // namespace motion::server

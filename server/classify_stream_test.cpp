@@ -1,0 +1,323 @@
+// ClassifyStream in process: a stream of several carries gets started,
+// estimates and finished events in order with final results equal to
+// Classify on the frames they name; malformed chunks, too many streams, the
+// buffer limit, cancellation, the idle timeout and shutdown end the stream
+// with a status naming the chunk or the limit; the metrics count the carries.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "core/io/model_repository.h"
+#include "core/mocap/synthetic_carry.h"
+#include "server/convert.h"
+#include "server/server.h"
+#include "tests/support/classifier_fixtures.h"
+
+namespace motion::server {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// Three carries in a row (each synthetic carry ends still for 2.5 s, longer than the merge gap).
+Trial three_carries() {
+  Trial session;
+  for (uint64_t seed : {11, 12, 13}) {
+    SyntheticCarryOptions o;
+    o.seed = seed;
+    o.duration_s = 6.0;
+    const Trial t = make_synthetic_carry(o);
+    if (session.frames == 0) {
+      session = t;
+      continue;
+    }
+    session.frames += t.frames;
+    session.positions.insert(session.positions.end(), t.positions.begin(), t.positions.end());
+  }
+  session.id = "session";
+  return session;
+}
+
+Trial slice(const Trial& t, int64_t first, int64_t count) {
+  Trial s = Trial::empty(t.marker_names, count, t.frame_rate_hz);
+  s.id = t.id;
+  const auto width = static_cast<std::ptrdiff_t>(t.markers() * 3);
+  std::copy(t.positions.begin() + first * width, t.positions.begin() + (first + count) * width, s.positions.begin());
+  return s;
+}
+
+// A chunk of frames [first, first + count); the first chunk also names the stream.
+v1::ClassifyStreamRequest chunk(const Trial& t, int64_t first, int64_t count) {
+  v1::ClassifyStreamRequest r;
+  *r.mutable_sequence() = to_sequence(slice(t, first, count));
+  if (first != 0) {
+    r.mutable_sequence()->clear_marker_names();
+    r.mutable_sequence()->set_frame_rate_hz(0);
+    r.mutable_sequence()->clear_id();
+  }
+  return r;
+}
+
+struct StreamResult {
+  std::vector<v1::ClassifyStreamEvent> events;
+  grpc::Status status;
+};
+
+class ClassifyStreamTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    spdlog::set_level(spdlog::level::err);
+    root_ = fs::temp_directory_path() / ("motion_stream_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    publish_model_version((root_ / "classifier-balance").string(),
+                          testing_support::fitted_classifier(Task::kBalance, 3).to_checkpoint());
+  }
+  void TearDown() override {
+    if (server_) server_->shutdown(std::chrono::milliseconds(2000));
+    server_.reset();
+    fs::remove_all(root_);
+  }
+  ServerOptions options() const {
+    ServerOptions o;
+    o.listen = "";
+    o.service.model_root = root_.string();
+    o.service.limits.max_frames = 5000;
+    return o;
+  }
+  void start(ServerOptions o) {
+    server_ = std::make_unique<MotionServer>(std::move(o));
+    server_->start();
+    stub_ = v1::MotionService::NewStub(server_->in_process_channel());
+  }
+  // Sends the chunks, closes the stream and collects every event and the status.
+  StreamResult run(const std::vector<v1::ClassifyStreamRequest>& chunks) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    auto stream = stub_->ClassifyStream(&ctx);
+    StreamResult result;
+    std::thread reader([&] {
+      v1::ClassifyStreamEvent e;
+      while (stream->Read(&e)) result.events.push_back(e);
+    });
+    for (const auto& c : chunks)
+      if (!stream->Write(c)) break;
+    stream->WritesDone();
+    reader.join();
+    result.status = stream->Finish();
+    return result;
+  }
+  std::vector<v1::ClassifyStreamRequest> chunks_of(const Trial& t, int64_t size) const {
+    std::vector<v1::ClassifyStreamRequest> out;
+    for (int64_t f = 0; f < t.frames; f += size) out.push_back(chunk(t, f, std::min(size, t.frames - f)));
+    return out;
+  }
+  void wait_for_open_streams(std::size_t n) {
+    for (int i = 0; i < 500 && server_->service().open_streams() != n; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_EQ(server_->service().open_streams(), n);
+  }
+
+  fs::path root_;
+  std::unique_ptr<MotionServer> server_;
+  std::unique_ptr<v1::MotionService::Stub> stub_;
+};
+
+TEST_F(ClassifyStreamTest, SeveralCarriesInOrderWithFinalResultsEqualToClassify) {
+  start(options());
+  const Trial session = three_carries();
+  const StreamResult r = run(chunks_of(session, 40));
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  std::vector<v1::CarryFinished> finished;
+  int estimates = 0;
+  uint32_t current = 0;
+  bool open = false;
+  for (const auto& e : r.events) {
+    if (e.has_carry_started()) {
+      EXPECT_FALSE(open);
+      current = e.carry_started().carry_index;
+      open = true;
+    } else if (e.has_estimate()) {
+      EXPECT_TRUE(open);
+      EXPECT_EQ(e.estimate().carry_index(), current);
+      EXPECT_EQ(e.estimate().results_size(), 1);
+      ++estimates;
+    } else {
+      ASSERT_TRUE(e.has_carry_finished());
+      EXPECT_TRUE(open);
+      EXPECT_EQ(e.carry_finished().carry_index(), current);
+      finished.push_back(e.carry_finished());
+      open = false;
+    }
+  }
+  ASSERT_EQ(finished.size(), 3u);
+  EXPECT_GE(estimates, 3 * 8);  // ~2.3 s of carry each, one estimate per 0.25 s
+  const double rate = session.frame_rate_hz;
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    const v1::CarryFinished& f = finished[i];
+    EXPECT_EQ(f.carry_index(), i);
+    EXPECT_TRUE(f.error().empty()) << f.error();
+    EXPECT_NEAR(f.start_s(), static_cast<double>(i) * 6.0 + 1.0, 0.3);
+    EXPECT_NEAR(f.end_s(), static_cast<double>(i) * 6.0 + 3.5, 0.3);
+    // Classify on exactly the frames the final result names.
+    const int64_t first = std::llround(f.classified_from_s() * rate);
+    const int64_t last = std::llround(f.classified_to_s() * rate);
+    v1::ClassifyRequest request;
+    *request.add_sequences() = to_sequence(slice(session, first, last - first + 1));
+    v1::ClassifyResponse response;
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->Classify(&ctx, request, &response).ok());
+    ASSERT_EQ(f.results_size(), response.results(0).results_size());
+    for (int k = 0; k < f.results_size(); ++k) {
+      EXPECT_EQ(f.results(k).label(), response.results(0).results(k).label());
+      EXPECT_THAT(f.results(k).probabilities(),
+                  ::testing::ElementsAreArray(response.results(0).results(k).probabilities()));
+    }
+  }
+  const std::string metrics = server_->metrics().serialize();
+  EXPECT_THAT(metrics, HasSubstr("motion_stream_carries_detected_total 3"));
+  EXPECT_THAT(metrics, HasSubstr("motion_stream_final_result_seconds_count 3"));
+  EXPECT_THAT(metrics, HasSubstr("motion_classify_streams_open 0"));
+}
+
+TEST_F(ClassifyStreamTest, MalformedChunksNameTheChunkAndTheField) {
+  start(options());
+  const Trial t = three_carries();
+  auto chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[2].mutable_sequence()->mutable_positions()->RemoveLast();
+  StreamResult r = run(chunks);
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[2].sequence.positions"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[1].mutable_sequence()->add_marker_names("LFHD");
+  r = run(chunks);
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[1].sequence.marker_names"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[3].mutable_sequence()->set_frame_rate_hz(50);
+  r = run(chunks);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[3].sequence.frame_rate_hz"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[0].mutable_sequence()->set_frame_rate_hz(0);
+  r = run(chunks);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[0].sequence.frame_rate_hz"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[0].add_tasks("colour");
+  r = run(chunks);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[0].tasks[0]"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[0].set_estimate_interval_s(0.01);
+  r = run(chunks);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[0].estimate_interval_s"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[0].mutable_sequence()->set_marker_names(15, "CUP");
+  r = run(chunks);
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("BOWL"));
+
+  chunks = chunks_of(slice(t, 0, 400), 100);
+  chunks[1].mutable_sequence()->set_positions(5, std::numeric_limits<float>::infinity());
+  r = run(chunks);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[1].sequence.positions[5]"));
+}
+
+TEST_F(ClassifyStreamTest, TooManyStreamsIsResourceExhausted) {
+  ServerOptions o = options();
+  o.service.max_streams = 2;
+  start(o);
+  const Trial t = three_carries();
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>>> open;
+  for (int i = 0; i < 2; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    open.push_back(stub_->ClassifyStream(contexts.back().get()));
+    ASSERT_TRUE(open.back()->Write(chunk(t, 0, 10)));
+  }
+  wait_for_open_streams(2);
+  const StreamResult third = run(chunks_of(slice(t, 0, 100), 50));
+  EXPECT_EQ(third.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(third.status.error_message(), HasSubstr("--max-streams"));
+  for (auto& s : open) {
+    s->WritesDone();
+    EXPECT_TRUE(s->Finish().ok());
+  }
+}
+
+TEST_F(ClassifyStreamTest, ACarryLongerThanTheBufferIsResourceExhausted) {
+  ServerOptions o = options();
+  o.service.stream_buffer_frames = 1000;  // 8.3 s at 119.88 Hz
+  start(o);
+  SyntheticCarryOptions c;
+  c.duration_s = 16;
+  c.move_end_s = 15;
+  const StreamResult r = run(chunks_of(make_synthetic_carry(c), 200));
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(r.status.error_message(), HasSubstr("--stream-buffer-frames"));
+  EXPECT_THAT(r.status.error_message(), HasSubstr("1000"));
+}
+
+TEST_F(ClassifyStreamTest, CancellationEndsTheStream) {
+  start(options());
+  const Trial t = three_carries();
+  grpc::ClientContext ctx;
+  auto stream = stub_->ClassifyStream(&ctx);
+  ASSERT_TRUE(stream->Write(chunk(t, 0, 300)));
+  wait_for_open_streams(1);
+  ctx.TryCancel();
+  v1::ClassifyStreamEvent e;
+  while (stream->Read(&e)) {
+  }
+  EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  wait_for_open_streams(0);
+}
+
+TEST_F(ClassifyStreamTest, AnIdleStreamTimesOut) {
+  ServerOptions o = options();
+  o.service.stream_idle_timeout_ms = 200;
+  start(o);
+  grpc::ClientContext ctx;
+  auto stream = stub_->ClassifyStream(&ctx);
+  ASSERT_TRUE(stream->Write(chunk(three_carries(), 0, 100)));
+  v1::ClassifyStreamEvent e;
+  while (stream->Read(&e)) {
+  }
+  const grpc::Status status = stream->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_THAT(status.error_message(), HasSubstr("--stream-idle-timeout"));
+}
+
+TEST_F(ClassifyStreamTest, ShutdownEndsOpenStreamsAfterTheirEvents) {
+  start(options());
+  const Trial t = three_carries();
+  grpc::ClientContext ctx;
+  auto stream = stub_->ClassifyStream(&ctx);
+  const auto chunks = chunks_of(slice(t, 0, 800), 100);  // the first carry, finished
+  for (const auto& c : chunks) ASSERT_TRUE(stream->Write(c));
+  std::vector<v1::ClassifyStreamEvent> events;
+  v1::ClassifyStreamEvent e;
+  while (events.empty() || !events.back().has_carry_finished()) {
+    ASSERT_TRUE(stream->Read(&e));
+    events.push_back(e);
+  }
+  std::thread stop([&] { server_->shutdown(std::chrono::milliseconds(5000)); });
+  while (stream->Read(&e)) {
+  }
+  const grpc::Status status = stream->Finish();
+  stop.join();
+  server_.reset();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(status.error_message(), HasSubstr("shutting down"));
+}
+
+}  // namespace
+}  // namespace motion::server

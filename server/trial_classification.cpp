@@ -1,0 +1,93 @@
+#include "server/trial_classification.h"
+
+#include <algorithm>
+
+#include "core/mocap/markers.h"
+#include "core/mocap/subject_prefix.h"
+#include "server/client_text.h"
+#include "server/request_error.h"
+
+namespace motion::server {
+namespace {
+
+std::map<std::string, std::string> preprocessing_key(const ClassificationPreprocessing& p) {
+  std::map<std::string, std::string> m;
+  p.write_metadata(m);
+  return m;
+}
+
+}  // namespace
+
+ServedClassifiers served_classifiers(const ModelRegistry& models,
+                                     const google::protobuf::RepeatedPtrField<std::string>& tasks,
+                                     const VersionSelector& selector, const std::string& field) {
+  ServedClassifiers served;
+  if (tasks.empty()) {
+    for (Task task : {Task::kWeight, Task::kBalance, Task::kStrategy})
+      if (auto c = models.classifier(task, selector)) served.push_back(std::move(c));
+    if (served.empty()) throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
+    return served;
+  }
+  for (int i = 0; i < tasks.size(); ++i) {
+    Task task;
+    try {
+      task = parse_task(tasks.Get(i));
+    } catch (const std::invalid_argument&) {
+      throw invalid_argument(field + "[" + std::to_string(i) + "]: unknown task '" + client_text(tasks.Get(i)) +
+                             "' (weight, balance, strategy)");
+    }
+    auto c = models.classifier(task, selector);
+    if (!c) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
+                         "no classifier model is loaded for task " + tasks.Get(i));
+    }
+    served.push_back(std::move(c));
+  }
+  return served;
+}
+
+MarkerAliases overlay_marker_aliases(const MarkerAliases& server,
+                                     const google::protobuf::Map<std::string, std::string>& request,
+                                     const std::string& field) {
+  constexpr std::size_t kMaxAliases = 64;
+  if (request.size() > kMaxAliases) {
+    throw invalid_argument(field + ": " + std::to_string(request.size()) + " entries exceed the limit of " +
+                           std::to_string(kMaxAliases));
+  }
+  MarkerAliases aliases = server;
+  for (const auto& [lab, canonical] : request) {
+    const std::string where = field + "['" + client_text(lab) + "']";
+    if (lab.empty()) throw invalid_argument(field + ": an empty lab marker name");
+    if (std::find(kMarkerNames.begin(), kMarkerNames.end(), canonical) == kMarkerNames.end()) {
+      throw invalid_argument(where + ": '" + client_text(canonical) +
+                             "' is not one of the canonical 16 markers (LFHD ... BOWL)");
+    }
+    aliases[std::string(strip_subject_prefix(lab))] = canonical;
+  }
+  return aliases;
+}
+
+void fill_task_result(const ServedClassifier& served, const Classification& result, v1::TaskResult* r) {
+  r->set_task(to_string(served.model->task()));
+  r->set_label(result.label);
+  for (const auto& name : result.classes) r->add_classes(name);
+  for (double p : result.probabilities) r->add_probabilities(p);
+  r->set_model_name(served.name);
+  r->set_model_version(served.version);
+}
+
+void classify_raw_trial(const Trial& trial, const ServedClassifiers& served, const MarkerAliases& aliases,
+                        google::protobuf::RepeatedPtrField<v1::TaskResult>* results) {
+  std::map<std::string, std::string> last_key;
+  std::optional<FeatureMatrix> features;
+  for (const auto& c : served) {
+    auto key = preprocessing_key(c->model->preprocessing);
+    if (!features || key != last_key) {
+      features = prepare_for_classification(trial, c->model->preprocessing, aliases).features;
+      last_key = std::move(key);
+    }
+    fill_task_result(*c, c->model->classify_features(*features), results->Add());
+  }
+}
+
+}  // namespace motion::server
