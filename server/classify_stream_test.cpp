@@ -139,7 +139,7 @@ TEST_F(ClassifyStreamTest, SeveralCarriesInOrderWithFinalResultsEqualToClassify)
   for (const auto& e : r.events) {
     if (e.has_carry_started()) {
       EXPECT_FALSE(open);
-      current = e.carry_started().carry_index;
+      current = e.carry_started().carry_index();
       open = true;
     } else if (e.has_estimate()) {
       EXPECT_TRUE(open);

@@ -7,14 +7,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/io/atomic_file.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/motion_window.h"
 #include "core/mocap/vicon_csv.h"
+#include "core/parallel/thread_pool.h"
 #include "core/random/random.h"
 
 namespace motion::sim {
@@ -186,16 +189,23 @@ void write_sessions(const std::string& dir, const SimulatorConfig& config, const
   const CorpusPlan plan = plan_corpus(config);
   std::filesystem::create_directories(dir);
   const std::size_t total = plan.participants.size();
-  for (std::size_t p = 0; p < total; ++p) {
-    const Session s = simulate_session(plan, static_cast<int>(p), options);
-    const std::filesystem::path base = std::filesystem::path(dir) / s.recording.id;
-    ViconCsvWriteOptions csv;
-    csv.subject = plan.participants[p].id;
-    csv.decimals = config.csv_decimals;
-    write_vicon_csv_file(base.string() + ".csv", s.recording, csv);
-    write_file_atomically(base.string() + ".carries.csv", carries_csv(s));
-    if (progress) progress(p + 1, total);
-  }
+  std::mutex mutex;
+  std::size_t done = 0;
+  // One participant per worker; each session is written as soon as it is simulated.
+  parallel_for(static_cast<int64_t>(total), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t p = begin; p < end; ++p) {
+      const Session s = simulate_session(plan, static_cast<int>(p), options);
+      const std::filesystem::path base = std::filesystem::path(dir) / s.recording.id;
+      ViconCsvWriteOptions csv;
+      csv.subject = plan.participants[static_cast<std::size_t>(p)].id;
+      csv.decimals = config.csv_decimals;
+      write_vicon_csv_file(base.string() + ".csv", s.recording, csv);
+      write_file_atomically(base.string() + ".carries.csv", carries_csv(s));
+      std::lock_guard lock(mutex);
+      ++done;
+      if (progress) progress(done, total);
+    }
+  });
 }
 
 }  // namespace motion::sim

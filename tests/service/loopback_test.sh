@@ -9,6 +9,7 @@
 #   tests/service/loopback_test.sh MOTIOND MOTIONCTL MOTION_LAB MODELS_DIR
 set -euo pipefail
 motiond=$1 motionctl=$2 lab=$3 models=$4
+root=$(cd "$(dirname "$0")/../.." && pwd)
 dir=$(mktemp -d)
 pids=()
 cleanup() {
@@ -121,6 +122,43 @@ expect_exit 8 "${ctl[@]}" generate --weight heavy --balance balanced --model-lab
 "${ctl[@]}" classify --task weight --model-version 2 --json "${trials[0]}" >"$dir/classify-v2.json" 2>"$dir/err" ||
   fail "classify --model-version 2: $(cat "$dir/err")"
 grep -q '"version":2' "$dir/classify-v2.json" || fail "classify --model-version 2 answered: $(cat "$dir/classify-v2.json")"
+
+# ---- watch: a simulated session (4 trials in a row) as a live ClassifyStream at 40x real time finds its
+# carries (a detection overlapping its true carry by half); --follow streams frames from stdin
+"$lab" synth --sessions --out "$dir/sessions" --participants 1 --seed 5 --session-trials 4 >/dev/null 2>&1 ||
+  fail "motion-lab synth --sessions"
+session=("$dir"/sessions/*_session.csv)
+carries=("$dir"/sessions/*_session.carries.csv)
+"${ctl[@]}" watch "${session[0]}" --speed 40 --json >"$dir/watch.jsonl" 2>"$dir/err" || fail "watch: $(cat "$dir/err")"
+want=$(($(wc -l <"${carries[0]}") - 1))
+got=$(grep -c '"event":"finished"' "$dir/watch.jsonl" || true)
+((want == 4 && got == want)) || fail "watch found $got carries, the session has $want: $(cat "$dir/watch.jsonl")"
+grep -q '"event":"estimate"' "$dir/watch.jsonl" || fail "watch printed no estimate"
+"$root/scripts/carry-detection-score.py" --min-precision 1 --min-recall 1 "${carries[0]}" "$dir/watch.jsonl" \
+  >"$dir/score.txt" || fail "watch's carries do not match the session's: $(cat "$dir/score.txt")"
+python3 - >"$dir/follow.txt" <<'PY'
+import json, math
+names = ["LFHD", "RFHD", "LBHD", "RBHD", "C7", "LSHO", "RSHO", "LASI", "RASI", "LPSI", "RPSI", "LHND", "RHND",
+         "LTOE", "RTOE", "BOWL"]
+body = {"LFHD": (-0.3, 0.08, 1.7), "RFHD": (-0.3, -0.08, 1.7), "LBHD": (-0.45, 0.08, 1.68), "RBHD": (-0.45, -0.08, 1.68),
+        "C7": (-0.45, 0, 1.5), "LSHO": (-0.4, 0.2, 1.45), "RSHO": (-0.4, -0.2, 1.45), "LASI": (-0.3, 0.12, 1.0),
+        "RASI": (-0.3, -0.12, 1.0), "LPSI": (-0.45, 0.06, 1.02), "RPSI": (-0.45, -0.06, 1.02),
+        "LHND": (0, 0.12, 0.8), "RHND": (0, -0.12, 0.8), "LTOE": (-0.2, 0.1, 0.02), "RTOE": (-0.2, -0.1, 0.02),
+        "BOWL": (0, 0, 0.8)}
+print(json.dumps({"frame_rate_hz": 100, "marker_names": names}))
+for f in range(600):
+    t = f / 100
+    u = min(max((t - 1.0) / 2.5, 0), 1)
+    x = 1.5 * (10 * u**3 - 15 * u**4 + 6 * u**5)
+    row = []
+    for n in names:
+        bx, by, bz = body[n]
+        row += [bx + x + 0.001 * math.sin(7 * f + len(n)), by, bz + 0.001 * math.cos(5 * f)]
+    print(",".join(f"{v:.5f}" for v in row))
+PY
+"${ctl[@]}" watch --follow --json <"$dir/follow.txt" >"$dir/follow.jsonl" 2>"$dir/err" ||
+  fail "watch --follow: $(cat "$dir/err")"
+grep -q '"event":"finished"' "$dir/follow.jsonl" || fail "watch --follow found no carry: $(cat "$dir/follow.jsonl")"
 
 # ---- bench: closed loop, open loop at a fixed rate (exactly the schedule), the transport alone
 for method in generate classify health; do
