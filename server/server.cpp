@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace motion::server {
@@ -139,8 +140,14 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
   if (!server_) return;
   spdlog::info("shutting down: draining in-flight requests for up to {} ms", grace.count());
   if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) health->Shutdown();
+  const auto deadline = std::chrono::steady_clock::now() + grace;
   service_->begin_shutdown();
-  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  // Open streams have been told to end: let them send their last events and status
+  // before the transports close (within the grace).
+  while (service_->open_streams() > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  server_->Shutdown(std::chrono::system_clock::now() +
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   server_->Wait();
   server_.reset();
   exposer_.reset();

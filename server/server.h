@@ -59,8 +59,9 @@ class MotionServer {
 
   // Reloads the model root (SIGHUP); returns the per-model outcomes.
   std::vector<ReloadOutcome> reload();
-  // Stops accepting, cancels training, waits up to `grace` for in-flight
-  // calls (then cancels them), and returns when the server has stopped.
+  // Stops accepting, cancels training, ends open ClassifyStreams (waiting for
+  // them to send their status), waits up to `grace` in all for in-flight calls
+  // (then cancels them), and returns when the server has stopped.
   void shutdown(std::chrono::milliseconds grace);
 
   ModelRegistry& models() { return *models_; }
