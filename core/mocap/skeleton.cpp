@@ -40,6 +40,12 @@ constexpr double kAnkleAboveToe = 0.07;          // m
 constexpr double kUpperArmShare = 0.47;          // of shoulder-to-hand-marker
 constexpr double kThighShare = 0.5;              // of hip-to-ankle
 constexpr double kRidge = 1e-4;                  // per sample, pulls a fitted joint to its prior
+// Flexion limits of the two-bone joints, from straight: the normal active
+// ranges of the American Academy of Orthopaedic Surgeons (elbow 0-150
+// degrees, knee 0-135 degrees). Hyperextension cannot happen: the chain
+// always bends towards its pole.
+constexpr double kElbowMaxFlexion = 150 * M_PI / 180;
+constexpr double kKneeMaxFlexion = 135 * M_PI / 180;
 
 struct Pose {
   Vector3d origin = Vector3d::Zero();
@@ -105,22 +111,36 @@ Vector3d sphere_centre(const std::vector<std::vector<Vector3d>>& sets, const Vec
   return normal.ldlt().solve(rhs).head<3>();
 }
 
-// The middle joint of a two-bone chain from `root` towards `target`, bent
-// towards `pole`; the chain is straight when the target is out of reach.
-Vector3d two_bone_middle(const Vector3d& root, const Vector3d& target, double l1, double l2, const Vector3d& pole) {
+// A bone of length `length` from `from` towards `target`.
+Vector3d bone_end(const Vector3d& from, const Vector3d& target, double length) {
+  return from + length * (target - from).normalized();
+}
+
+struct TwoBoneChain {
+  Vector3d middle, end;
+};
+
+// A two-bone chain (lengths l1, l2) from `root` towards `target`, bent
+// towards `pole` (so it never bends the other way). Within its flexion limit
+// the end is at the target; a target closer to the root than the chain at
+// `max_flexion` (radians from straight) gets the chain at that flexion, its
+// end short of the target on the root-target line; a target out of reach
+// gets the straight chain towards it. With a, b the bones and c the
+// root-end distance, the interior angle at the middle joint is
+// gamma = pi - flexion and c^2 = a^2 + b^2 - 2 a b cos(gamma).
+TwoBoneChain two_bone_chain(const Vector3d& root, const Vector3d& target, double l1, double l2, const Vector3d& pole,
+                            double max_flexion) {
   const Vector3d d = target - root;
   const Vector3d u = d.norm() > 1e-9 ? Vector3d(d.normalized()) : Vector3d(pole.normalized());
-  const double dist = std::clamp(d.norm(), std::fabs(l1 - l2) + 1e-9, l1 + l2);
+  const double shortest = std::sqrt(std::max(0.0, l1 * l1 + l2 * l2 - 2 * l1 * l2 * std::cos(M_PI - max_flexion)));
+  const double dist = std::clamp(d.norm(), std::max(shortest, 1e-9), l1 + l2);
   const double along = (l1 * l1 - l2 * l2 + dist * dist) / (2 * dist);
   const double out = std::sqrt(std::max(0.0, l1 * l1 - along * along));
   Vector3d v = pole - pole.dot(u) * u;
   if (v.norm() < 1e-9) v = u.unitOrthogonal();
-  return root + along * u + out * v.normalized();
-}
-
-// A bone of length `length` from `from` towards `target`.
-Vector3d bone_end(const Vector3d& from, const Vector3d& target, double length) {
-  return from + length * (target - from).normalized();
+  const Vector3d middle = root + along * u + out * v.normalized();
+  const Vector3d end_target = root + dist * u;
+  return {middle, bone_end(middle, end_target, l2)};
 }
 
 struct Fitter {
@@ -280,8 +300,10 @@ void Fitter::fit_arm(int side) {
     const Vector3d shoulder = thorax[i].apply(joint_local);
     const Vector3d target = at(frames[i], hand);
     const Vector3d pole = thorax[i].rotation * Vector3d(-1, 0.5 * out_sign, -0.5);
-    const Vector3d elbow = two_bone_middle(shoulder, target, out.lengths.upper_arm[s], out.lengths.forearm[s], pole);
-    const Vector3d end = bone_end(elbow, target, out.lengths.forearm[s]);
+    const TwoBoneChain arm =
+        two_bone_chain(shoulder, target, out.lengths.upper_arm[s], out.lengths.forearm[s], pole, kElbowMaxFlexion);
+    const Vector3d& elbow = arm.middle;
+    const Vector3d& end = arm.end;
     joint(i, side == 0 ? Joint::kLeftShoulder : Joint::kRightShoulder) = shoulder;
     joint(i, side == 0 ? Joint::kLeftElbow : Joint::kRightElbow) = elbow;
     joint(i, side == 0 ? Joint::kLeftHand : Joint::kRightHand) = end;
@@ -309,8 +331,10 @@ void Fitter::fit_leg(int side) {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Vector3d target = at(frames[i], toe) - foot[i];
     const Vector3d pole = pelvis(frames[i]).rotation.col(0);
-    const Vector3d knee = two_bone_middle(joint(i, hip), target, out.lengths.thigh[s], out.lengths.shank[s], pole);
-    const Vector3d ankle = bone_end(knee, target, out.lengths.shank[s]);
+    const TwoBoneChain leg =
+        two_bone_chain(joint(i, hip), target, out.lengths.thigh[s], out.lengths.shank[s], pole, kKneeMaxFlexion);
+    const Vector3d& knee = leg.middle;
+    const Vector3d& ankle = leg.end;
     joint(i, side == 0 ? Joint::kLeftKnee : Joint::kRightKnee) = knee;
     joint(i, side == 0 ? Joint::kLeftAnkle : Joint::kRightAnkle) = ankle;
     joint(i, side == 0 ? Joint::kLeftToe : Joint::kRightToe) = ankle + foot[i];

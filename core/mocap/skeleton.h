@@ -27,7 +27,10 @@
 //     sits a constant foot vector behind and above the toe marker, level, in
 //     the pelvis heading. Each limb's length is the longest distance the
 //     motion needs (so every target is reached), split 0.47 / 0.53 (arm)
-//     and 0.5 / 0.5 (leg) between its bones.
+//     and 0.5 / 0.5 (leg) between its bones. Joint limits: the elbow flexes
+//     at most 150 degrees and the knee 135 (AAOS normal ranges), and neither
+//     hyperextends (the chain bends towards its pole); a target nearer than
+//     the limit allows leaves the hand (ankle) short of it.
 // Gaps are filled first (gap_filling.h, linear); a frame in which a marker
 // is still missing has NaN joints.
 #pragma once

@@ -139,6 +139,45 @@ Trial standing_figure(double pw, double pd, int64_t frames) {
   return t;
 }
 
+// Flexion at a two-bone joint, degrees from straight.
+double flexion_deg(const Skeleton& s, int64_t f, Joint root, Joint middle, Joint end) {
+  const Vector3d a = joint(s, f, root) - joint(s, f, middle), b = joint(s, f, end) - joint(s, f, middle);
+  return 180 - std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0)) * 180 / M_PI;
+}
+
+TEST(SkeletonTest, ElbowsAndKneesStayWithinTheirFlexionLimits) {
+  Trial t = simulated_trials(1).front();
+  // The left hand marker pulled onto the left shoulder for 20 frames: an elbow folded past 150 degrees.
+  const int64_t hand = t.marker_index("LHND"), shoulder = t.marker_index("LSHO");
+  for (int64_t f = 200; f < 220; ++f)
+    for (int a = 0; a < 3; ++a)
+      t.positions[static_cast<std::size_t>((f * t.markers() + hand) * 3 + a)] =
+          t.at(f, shoulder, a) + (a == 2 ? -0.03 : 0.0);
+  const Skeleton s = fit_skeleton(t);
+  double elbow_max = 0, knee_max = 0;
+  for (int64_t f = 0; f < s.frames; ++f) {
+    if (std::isnan(joint(s, f, Joint::kPelvis).x())) continue;
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      elbow_max = std::max(elbow_max, flexion_deg(s, f, left ? Joint::kLeftShoulder : Joint::kRightShoulder,
+                                                  left ? Joint::kLeftElbow : Joint::kRightElbow,
+                                                  left ? Joint::kLeftHand : Joint::kRightHand));
+      knee_max = std::max(knee_max, flexion_deg(s, f, left ? Joint::kLeftHip : Joint::kRightHip,
+                                                left ? Joint::kLeftKnee : Joint::kRightKnee,
+                                                left ? Joint::kLeftAnkle : Joint::kRightAnkle));
+    }
+  }
+  EXPECT_NEAR(elbow_max, 150, 1e-6) << "the folded elbow stops at its limit";
+  EXPECT_LE(knee_max, 135 + 1e-6);
+  // There the hand is short of its marker; elsewhere it is on it.
+  EXPECT_GT(
+      (joint(s, 210, Joint::kLeftHand) - Vector3d(t.at(210, hand, 0), t.at(210, hand, 1), t.at(210, hand, 2))).norm(),
+      0.01);
+  EXPECT_LT(
+      (joint(s, 100, Joint::kLeftHand) - Vector3d(t.at(100, hand, 0), t.at(100, hand, 1), t.at(100, hand, 2))).norm(),
+      1e-9);
+}
+
 TEST(SkeletonTest, HipJointCentresFollowHarringtonsRegression) {
   const double pw = 0.25, pd = 0.16;
   const Skeleton s = fit_skeleton(standing_figure(pw, pd, 20));
