@@ -5,7 +5,7 @@ session's carries (motion-lab synth --sessions: <participant>_session.carries.cs
 A detected carry (a "finished" event) matches a true one when their intervals
 [start_s, end_s] overlap by at least half of the longer of the two (each true
 carry matches at most one detection, greedily in time order). Also prints the
-final results' client-side latency and, with --labels, how often the final
+final results' client-side latency and how often the final
 label of each task equals the true one.
 
   scripts/carry-detection-score.py [--min-precision P] [--min-recall R] MANIFEST WATCH_JSONL [MANIFEST WATCH_JSONL ...]

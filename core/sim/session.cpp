@@ -63,6 +63,27 @@ Eigen::Vector3d rotate_z(const Eigen::Vector3d& p, double angle) {
 
 double smoothstep(double u) { return u * u * (3 - 2 * u); }
 
+// Turns every marker of `t` by `angle` about the vertical through `pivot`.
+void rotate_about_vertical(Trial& t, const Eigen::Vector3d& pivot, double angle) {
+  for (int64_t f = 0; f < t.frames; ++f)
+    for (int64_t m = 0; m < t.markers(); ++m) {
+      const Eigen::Vector3d p(t.at(f, m, 0), t.at(f, m, 1), t.at(f, m, 2));
+      const Eigen::Vector3d q = pivot + rotate_z(p - pivot, angle);
+      t.at(f, m, 0) = q.x();
+      t.at(f, m, 1) = q.y();
+    }
+}
+
+// The bowl's travel in the horizontal plane from the trial's first to its last sample, if both exist.
+std::optional<Eigen::Vector3d> bowl_travel(const Trial& t, int64_t bowl) {
+  const std::optional<Eigen::Vector3d> from = edge_pose(t, false)[static_cast<std::size_t>(bowl)];
+  const std::optional<Eigen::Vector3d> to = edge_pose(t, true)[static_cast<std::size_t>(bowl)];
+  if (!from || !to) return std::nullopt;
+  Eigen::Vector3d d = *to - *from;
+  d.z() = 0;
+  return d.norm() > 1e-6 ? std::optional(d) : std::nullopt;
+}
+
 void translate_xy(Trial& t, const Eigen::Vector3d& shift) {
   for (int64_t f = 0; f < t.frames; ++f)
     for (int64_t m = 0; m < t.markers(); ++m) {
@@ -121,15 +142,23 @@ Session join_trials(const std::vector<Trial>& trials, const SessionOptions& opti
   if (bowl < 0) throw std::invalid_argument("join_trials: no BOWL marker");
   RandomStream rng(options.seed);
   std::optional<Pose> previous_end;
+  std::optional<Eigen::Vector3d> previous_travel;
   const auto frames_of = [rate](double seconds) { return std::max<int64_t>(1, std::llround(seconds * rate)); };
   for (const Trial& original : trials) {
     if (original.frame_rate_hz != rate || original.marker_names != trials[0].marker_names)
       throw std::invalid_argument("join_trials: trial '" + original.id + "' has another rate or other markers");
     Trial t = original;
     if (previous_end) {
-      const Pose start = edge_pose(t, false);
+      // The trial carries the bowl back the way the previous one came (turned about the vertical through
+      // its bowl's first sample), from where the previous one left it: the carries go to and fro between
+      // two places instead of drifting away across the lab.
+      const std::optional<Eigen::Vector3d> to = edge_pose(t, false)[static_cast<std::size_t>(bowl)];
+      const std::optional<Eigen::Vector3d> travel = bowl_travel(t, bowl);
+      if (to && travel && previous_travel) {
+        const double back = std::atan2(-previous_travel->y(), -previous_travel->x());
+        rotate_about_vertical(t, *to, back - std::atan2(travel->y(), travel->x()));
+      }
       const auto& from = (*previous_end)[static_cast<std::size_t>(bowl)];
-      const auto& to = start[static_cast<std::size_t>(bowl)];
       if (from && to) translate_xy(t, *from - *to);
       const int64_t idle_before = frames_of(rng.uniform(options.idle_before_min_s, options.idle_before_max_s));
       const int64_t walk = frames_of(options.walk_s);
@@ -146,6 +175,7 @@ Session join_trials(const std::vector<Trial>& trials, const SessionOptions& opti
     }
     append(s.recording, t);
     previous_end = edge_pose(t, true);
+    previous_travel = bowl_travel(t, bowl);
   }
   return s;
 }

@@ -4,10 +4,13 @@
 // Between two trials the person idles, steps back from the table and returns
 // (a bridge of idle_before_s + walk_s + idle_after_s, the idle times drawn
 // uniformly from their ranges) while the bowl stays where it was put down.
-// Each trial is translated in x and y so that its bowl starts exactly where the
-// previous trial's bowl ended: the carries follow on from one another along
-// the lab's +x (the trials are not rotated, so every carry keeps the study's
-// direction). The bridge moves the body from the last pose of one trial to
+// Each trial is turned about the vertical through its bowl's first sample so
+// that it carries the bowl back the way the previous trial came, and
+// translated in x and y so that its bowl starts exactly where the previous
+// trial's bowl ended: the carries go to and fro between two places near the
+// study's tables instead of drifting across the lab (the study's
+// augmentation turns trials about the same pivot, so the classifiers know
+// such motions). The bridge moves the body from the last pose of one trial to
 // the first pose of the next: its root (the pelvis centre) along a curve
 // that reaches walk_back_m behind the body, its heading (pelvis orientation
 // about z) and its posture (the markers relative to root and heading) eased
