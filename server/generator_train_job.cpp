@@ -106,7 +106,11 @@ GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h
                   : h.condition_size() == 0 ? std::vector<std::string>{"weight", "balance"}
                                             : std::vector<std::string>(h.condition().begin(), h.condition().end());
   if (!run.condition.empty()) {
-    parse_choice("condition", "", [&](const std::string&) { return ConditionSchema::from_field_names(run.condition); });
+    try {
+      (void)ConditionSchema::from_field_names(run.condition);
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(std::string("generator.condition: ") + e.what());
+    }
   }
   if (h.has_truncation()) {
     try {
@@ -162,15 +166,6 @@ void set_finished(v1::TrainFinished& f, const GeneratorRunSetup& setup, const Ga
       m[k] = r.history.back().metrics.at(k);
     }
   }
-}
-
-void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
-  out.set_passed(d.serve);
-  out.set_forced(d.forced);
-  out.set_reason(d.reason);
-  out.set_serving_version(d.serving_version);
-  out.set_candidate_accuracy(-1);
-  out.set_serving_accuracy(-1);
 }
 
 }  // namespace

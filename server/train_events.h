@@ -1,9 +1,10 @@
-// The TrainEvent messages the classifier and generator jobs both send.
+// The TrainEvent messages (and parts of them) the classifier and generator jobs both send.
 #pragma once
 
 #include <map>
 #include <string>
 
+#include "core/classify/promotion_gate.h"
 #include "core/train/training_progress.h"
 #include "motion/v1/motion.pb.h"
 
@@ -37,6 +38,19 @@ inline v1::TrainEvent started_event(const std::string& job_id, const std::string
   s->set_trials(static_cast<uint32_t>(trials));
   s->set_rejected(static_cast<uint32_t>(rejected));
   return e;
+}
+
+// The promotion gate's decision as TrainFinished.gate (a generator's decision
+// leaves the accuracies at -1: not measured).
+inline void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
+  out.set_passed(d.serve);
+  out.set_forced(d.forced);
+  out.set_reason(d.reason);
+  out.set_serving_version(d.serving_version);
+  out.set_candidate_accuracy(d.candidate_accuracy);
+  out.set_serving_accuracy(d.serving_accuracy);
+  out.set_tolerance(d.tolerance);
+  out.set_reference(d.reference);
 }
 
 }  // namespace motion::server

@@ -54,17 +54,6 @@ std::string resolve_dataset(const std::string& relative, const std::string& data
   return target.string();
 }
 
-void set_gate(v1::PromotionGate& out, const PromotionDecision& d) {
-  out.set_passed(d.serve);
-  out.set_forced(d.forced);
-  out.set_reason(d.reason);
-  out.set_serving_version(d.serving_version);
-  out.set_candidate_accuracy(d.candidate_accuracy);
-  out.set_serving_accuracy(d.serving_accuracy);
-  out.set_tolerance(d.tolerance);
-  out.set_reference(d.reference);
-}
-
 // Publishes `model` as the next version through the promotion gate. The
 // reference corpus is simulated before the registry's publish lock is taken;
 // the comparison and the publish run under it. Returns the published version
