@@ -39,6 +39,7 @@ TEST(GeneratorTrainPlanTest, DefaultsAreMotionLabsTrainGenerator) {
   EXPECT_EQ(r.condition, (std::vector<std::string>{"weight", "balance"}));
   EXPECT_EQ(r.output, GeneratorOutput::kMarkers);
   EXPECT_EQ(r.augment_factor, 27);
+  EXPECT_FALSE(r.scale_about_floor);
   EXPECT_EQ(r.held_out_participants, 3);
   EXPECT_EQ(r.seed, 1u);
   EXPECT_FALSE(r.truncation);
@@ -55,7 +56,9 @@ TEST(GeneratorTrainPlanTest, DefaultsAreMotionLabsTrainGenerator) {
   h.set_held_out_participants(0);
   h.set_output("rigid-grounded");
   h.set_truncation(0.8);
+  h.set_scale_centre("floor");
   const GeneratorTrainPlan u = plan_generator_training(h, "");
+  EXPECT_TRUE(u.run.scale_about_floor);
   EXPECT_EQ(u.model_name, "generator");
   EXPECT_TRUE(u.run.condition.empty());
   EXPECT_DOUBLE_EQ(u.run.training.gp_lambda, 0);
@@ -75,6 +78,7 @@ TEST(GeneratorTrainPlanTest, EveryLimitIsNamed) {
   expect_refused([](H& h) { h.set_held_out_participants(13); }, "generator.held_out_participants");
   expect_refused([](H& h) { h.set_variant("gan"); }, "generator.variant: unknown generator variant 'gan'");
   expect_refused([](H& h) { h.set_output("bones"); }, "generator.output");
+  expect_refused([](H& h) { h.set_scale_centre("hips"); }, "generator.scale_centre: must be trunk or floor");
   expect_refused([](H& h) { h.add_condition("colour"); }, "generator.condition");
   expect_refused(
       [](H& h) {

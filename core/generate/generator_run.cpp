@@ -23,6 +23,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["test_trials"] = std::to_string(s.split.test.size());
   p["train_samples"] = std::to_string(s.data.size());
   p["augmentation"] = std::to_string(o.augment_factor) + "x";
+  p["scale_centre"] = o.scale_about_floor ? "floor" : "trunk";
   const GanTrainingOptions& t = o.training;
   p["n_critic"] = std::to_string(t.n_critic);
   p["lambda"] = std::to_string(t.gp_lambda);
@@ -58,6 +59,7 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
   if (options.truncation) model.default_truncation = *options.truncation;
   AugmentationOptions augmentation = AugmentationOptions::synthesis();
   augmentation.copies = options.augment_factor;
+  augmentation.scale_about_floor = options.scale_about_floor;
   GanTrainingSet data =
       build_gan_training_set(split.train, schema, augmentation, derive_seed(options.seed, 1), model.normalization);
   if (model.output() != GeneratorOutput::kMarkers && !resume) model.fit_rigid_output(data.x);

@@ -28,6 +28,7 @@ struct GeneratorRunOptions {
   std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional
   GeneratorOutput output = GeneratorOutput::kMarkers;
   int augment_factor = 27;           // copies per training trial (the original is one)
+  bool scale_about_floor = false;    // augmentation scales about the trunk centre's floor point (augmentation.h)
   int held_out_participants = 3;     // 0: every trial trains
   uint64_t seed = 1;                 // split (seed), augmentation (stream 1), networks (2), training (3)
   std::optional<double> truncation;  // the published default; unset: the resumed model's, else 0

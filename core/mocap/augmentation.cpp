@@ -50,6 +50,7 @@ AugmentationParams draw_augmentation(Rng& rng, const AugmentationOptions& o) {
     p.dy_m = dy;
   }
   if (o.scale) p.scale = s;
+  p.scale_about_floor = o.scale_about_floor;
   if (o.rotate) p.angle_rad = (o.rotate_both_directions && negative ? -deg : deg) * std::numbers::pi / 180.0;
   return p;
 }
@@ -132,7 +133,8 @@ Trial apply_augmentation(const Trial& trial, const AugmentationParams& params,
   if (params.scale != 1) {
     const std::vector<Eigen::Vector3d> centres = scale_centres(out);
     for (int64_t f = 0; f < out.frames; ++f) {
-      const Eigen::Vector3d& ct = centres[static_cast<std::size_t>(f)];
+      Eigen::Vector3d ct = centres[static_cast<std::size_t>(f)];
+      if (params.scale_about_floor) ct.z() = 0;
       for (int64_t m = 0; m < out.markers(); ++m)
         for (int a = 0; a < 3; ++a) out.at(f, m, a) = ct[a] + params.scale * (out.at(f, m, a) - ct[a]);
     }

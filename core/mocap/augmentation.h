@@ -12,7 +12,11 @@
 //     p' = c_t + s (p - c_t) for every marker, the bowl included (it is held
 //     in the hands). A frame without all six markers uses the centre of the
 //     nearest frame that has them. The body's path is kept; its size changes
-//     ("simulating more participants of different sizes");
+//     ("simulating more participants of different sizes"). With
+//     scale_about_floor the centre is c_t's point on the floor, (c_x, c_y, 0):
+//     heights scale too, so markers on the floor stay on it (the study's
+//     centre moves the toes through the floor by up to 15 % of the trunk
+//     centre's height, about 14 cm, which a generator then learns);
 //   - rotation about the vertical (z) axis through the bowl's start position
 //     (x, y of the bowl's first present sample) by an angle uniform in
 //     [rotate_min_deg, rotate_max_deg] (0-60 degrees, "rotating the motion
@@ -56,6 +60,7 @@ struct AugmentationOptions {
   bool scale = true;
   double scale_min = 0.85;
   double scale_max = 1.15;
+  bool scale_about_floor = false;  // centre (c_x, c_y, 0) instead of c_t
   bool rotate = true;
   double rotate_min_deg = 0.0;
   double rotate_max_deg = 60.0;
@@ -76,6 +81,7 @@ struct AugmentationParams {
   double dx_m = 0;
   double dy_m = 0;
   double scale = 1;
+  bool scale_about_floor = false;
   double angle_rad = 0;  // counter-clockwise seen from above
 };
 

@@ -105,6 +105,36 @@ TEST(AugmentationTest, ScalingMultipliesEveryDistanceByOneFactorAboutTheBodyCent
   EXPECT_LT((centres[9] - 0.5 * (shoulder + hip)).norm(), 1e-12);
 }
 
+TEST(AugmentationTest, ScalingAboutTheFloorScalesHeightsAndKeepsTheCentresGroundPoint) {
+  const Trial t = sample_trial();
+  AugmentationParams p;
+  p.scale = 0.85;
+  p.scale_about_floor = true;
+  const Trial small = apply_augmentation(t, p);
+  p.scale_about_floor = false;
+  const Trial trunk = apply_augmentation(t, p);
+  const std::vector<Eigen::Vector3d> centres = scale_centres(t);
+  for (int64_t f = 0; f < t.frames; f += 17) {
+    const Eigen::Vector3d c = centres[static_cast<std::size_t>(f)];
+    for (int64_t m = 0; m < 16; ++m) {
+      // Heights scale about the floor (z = 0); x and y about the centre, as the study's scaling.
+      EXPECT_NEAR(small.at(f, m, 2), 0.85 * t.at(f, m, 2), 1e-12);
+      EXPECT_NEAR(small.at(f, m, 0), c.x() + 0.85 * (t.at(f, m, 0) - c.x()), 1e-12);
+      EXPECT_NEAR(small.at(f, m, 0), trunk.at(f, m, 0), 1e-12);
+    }
+  }
+  // A toe near the floor stays above it; the study's centre puts it below.
+  const int64_t ltoe = 13;
+  EXPECT_GT(t.at(0, ltoe, 2), 0);
+  EXPECT_GT(small.at(0, ltoe, 2), 0);
+  p.scale = 1.15;
+  EXPECT_LT(apply_augmentation(t, p).at(0, ltoe, 2), t.at(0, ltoe, 2) - 0.05);
+  AugmentationOptions o;
+  o.scale_about_floor = true;
+  Rng rng(3);
+  EXPECT_TRUE(draw_augmentation(rng, o).scale_about_floor);
+}
+
 TEST(AugmentationTest, TranslationKeepsRelativePositions) {
   const Trial t = sample_trial();
   std::vector<AugmentationParams> params;

@@ -5,6 +5,14 @@
 
 namespace motion {
 
+std::string strategy_group(std::string_view strategy) {
+  if (strategy == "A" || strategy == "B") return "unimanual";
+  if (strategy == "C" || strategy == "D") return "hand-off";
+  for (std::string_view s : {"E", "F", "G", "H", "I"})
+    if (strategy == s) return "bimanual";
+  return "";
+}
+
 double weight_kg(std::string_view weight) {
   if (weight == "heavy") return 0.64;
   if (weight == "heavier") return 1.14;

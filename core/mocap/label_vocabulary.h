@@ -27,6 +27,9 @@ inline const std::vector<std::string>& strategy_labels() {
   static const std::vector<std::string> v = {"A", "B", "C", "D", "E", "F", "G", "H", "I"};
   return v;
 }
+// The strategy's group: "unimanual" (A, B), "hand-off" (C, D) or "bimanual"
+// (both hands at some point: E, F, G, H, I); "" for anything else.
+std::string strategy_group(std::string_view strategy);
 // Object mass in kilograms for a weight label (heavy 0.64, heavier 1.14, heaviest 1.64).
 double weight_kg(std::string_view weight);
 // Bowl diameter and height in metres for a size label.

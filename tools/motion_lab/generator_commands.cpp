@@ -18,6 +18,7 @@
 #include "core/parallel/thread_pool.h"
 #include "tools/motion_lab/commands.h"
 #include "tools/motion_lab/corpus_source.h"
+#include "tools/motion_lab/generator_claims.h"
 #include "tools/motion_lab/interrupt.h"
 #include "tools/motion_lab/progress_bar.h"
 #include "tools/motion_lab/publish_target.h"
@@ -227,6 +228,7 @@ struct TrainOptions {
   double lambda = 10;
   int64_t batch = 64;
   int augment_factor = 27;
+  std::string scale_centre = "trunk";
   double learning_rate = 1e-4;
   std::string variant = "wgan-gp";
   bool unconditional = false;
@@ -252,6 +254,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.condition = o.unconditional ? std::vector<std::string>{} : split_commas(o.condition, EmptyItems::kSkip);
   r.output = parse_generator_output(o.output);
   r.augment_factor = o.augment_factor;
+  r.scale_about_floor = o.scale_centre == "floor";
   r.held_out_participants = o.held_out;
   r.seed = o.seed;
   r.truncation = o.truncation;
@@ -364,6 +367,11 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   cmd->add_option("--augment-factor", o->augment_factor, "copies per training trial (the original is one)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  cmd->add_option("--scale-centre", o->scale_centre,
+                  "augmentation scales about the trunk centre (trunk, the study's) or its point on the floor "
+                  "(floor: feet stay on the floor)")
+      ->check(CLI::IsMember({"trunk", "floor"}))
+      ->capture_default_str();
   cmd->add_option("--lr", o->learning_rate, "Adam learning rate (betas 0.5, 0.9)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -440,8 +448,12 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   ev->add_option("--unseen-corpus", *unseen,
                  "compare with every participant of this simulated corpus (a name: default, test; or a seed) in "
                  "place of the model's held-out participants: the final figures on people nobody tuned on");
+  auto strategy = std::make_shared<std::string>();
+  ev->add_option("--strategy-model", *strategy,
+                 "also measure the study's conditional claims (strategy mix per condition through this strategy "
+                 "classifier, trunk flexion per weight): a classifier checkpoint or model folder");
   ev->add_flag("--json", *as_json, "print one JSON object on one line");
-  ev->callback([source, model_path, e, as_json, threads, unseen] {
+  ev->callback([source, model_path, e, as_json, threads, unseen, strategy] {
     if (*threads > 0) set_num_threads(*threads);
     const std::string path = resolve_model_path(*model_path);
     const GeneratorModel model = GeneratorModel::load(path);
@@ -452,7 +464,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       unseen_source->data_dir.clear();
       unseen_source->simulation.seed = parse_corpus_name_or_seed(*unseen, "--unseen-corpus");
     }
-    const json out = evaluation_json(model, path, *source, *corpus_of(model, *source, unseen_source), *e);
+    const std::unique_ptr<ModelCorpus> data = corpus_of(model, *source, unseen_source);
+    json out = evaluation_json(model, path, *source, *data, *e);
+    if (!strategy->empty()) out["conditional_claims"] = conditional_claims_json(model, data->split, *strategy, *e);
     std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
   });
 }
