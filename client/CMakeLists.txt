@@ -1,4 +1,4 @@
-# motionctl: the command-line client of motiond.
+# motionctl: the command-line client of motiond, one file per command.
 # motion_load_test: the load generator of `motionctl bench` (no gRPC in it).
 add_library(motion_load_test STATIC load_test.cpp)
 target_include_directories(motion_load_test PUBLIC ${PROJECT_SOURCE_DIR})
@@ -9,9 +9,23 @@ if(TARGET motion_load_test_tests)
   target_link_libraries(motion_load_test_tests PRIVATE motion_load_test)
 endif()
 
-add_executable(motionctl motionctl.cpp watch_command.cpp)
-target_link_libraries(motionctl PRIVATE motion_load_test motion_core motion_export motion_render motion_proto gRPC::grpc++ CLI11::CLI11
-                                        nlohmann_json::nlohmann_json)
+# Everything of motionctl but main, so the tests link it.
+add_library(motion_client STATIC
+  connection.cpp exit_codes.cpp wire_sequence.cpp model_version_flags.cpp model_listing.cpp train_progress.cpp
+  classify_command.cpp generate_command.cpp train_command.cpp models_command.cpp health_command.cpp
+  bench_command.cpp watch_command.cpp)
+target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_export motion_render motion_proto
+                                           gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(motionctl motionctl.cpp)
+target_link_libraries(motionctl PRIVATE motion_client)
+
+motion_add_test(motion_client_tests connection_test.cpp exit_codes_test.cpp wire_sequence_test.cpp
+                model_listing_test.cpp train_progress_test.cpp)
+if(TARGET motion_client_tests)
+  target_link_libraries(motion_client_tests PRIVATE motion_client)
+endif()
 
 # The real binaries over loopback (tests/service/loopback_test.sh).
 if(MOTION_BUILD_TESTS)

@@ -16,7 +16,6 @@
 //    "latency_ms" (finished: wall time from sending the chunk with the
 //    carry's last classified frame to the event's arrival), "error",
 //    "results": [{"task", "label", "probability"}]}
-#include "client/watch_command.h"
 
 #include <algorithm>
 #include <atomic>
@@ -29,6 +28,9 @@
 #include <thread>
 #include <vector>
 
+#include "client/commands.h"
+#include "client/exit_codes.h"
+#include "client/load_test.h"
 #include "core/mocap/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
@@ -38,6 +40,9 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using Stream = grpc::ClientReaderWriter<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>;
+
+// A stream's deadline unless --deadline is given: 30 days.
+constexpr double kWatchDeadlineS = 30 * 86400.0;
 
 struct WatchOptions {
   std::string file;
@@ -202,10 +207,11 @@ struct StreamOutcome {
 };
 
 // One stream: sends (file or stdin) while a reader thread handles every event.
-StreamOutcome watch_one(const WatchHooks& hooks, int index, const WatchOptions& o, const Trial* trial, bool print) {
+StreamOutcome watch_one(const Connection& connection, int index, const WatchOptions& o, const Trial* trial,
+                        bool print) {
   grpc::ClientContext ctx;
-  hooks.prepare(ctx);
-  auto stub = v1::MotionService::NewStub(hooks.channel(index));
+  connection.prepare(ctx, connection.deadline_given() ? 0 : kWatchDeadlineS);
+  auto stub = v1::MotionService::NewStub(connection.channel(index));
   std::unique_ptr<Stream> stream = stub->ClassifyStream(&ctx);
   const Clock::time_point opened = Clock::now();
   SendTimes sent;
@@ -250,21 +256,14 @@ StreamOutcome watch_one(const WatchHooks& hooks, int index, const WatchOptions& 
   return outcome;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(
-      std::min<double>(static_cast<double>(v.size() - 1), p * static_cast<double>(v.size())))];
-}
-
 // --streams N: N concurrent replays of the trial, each starting 1/N of a second apart; a summary.
-int watch_many(const WatchHooks& hooks, const WatchOptions& o, const Trial& trial) {
+int watch_many(const Connection& connection, const WatchOptions& o, const Trial& trial) {
   std::vector<StreamOutcome> outcomes(static_cast<std::size_t>(o.streams));
   std::vector<std::thread> threads;
   for (int i = 0; i < o.streams; ++i) {
     threads.emplace_back([&, i] {
       std::this_thread::sleep_for(std::chrono::milliseconds(1000 * i / o.streams));
-      outcomes[static_cast<std::size_t>(i)] = watch_one(hooks, i, o, &trial, false);
+      outcomes[static_cast<std::size_t>(i)] = watch_one(connection, i, o, &trial, false);
     });
   }
   for (auto& t : threads) t.join();
@@ -276,7 +275,7 @@ int watch_many(const WatchHooks& hooks, const WatchOptions& o, const Trial& tria
     carries_max = std::max(carries_max, out.carries);
     if (!out.status.ok()) {
       ++failed;
-      rc = hooks.report(out.status);
+      rc = report(out.status);
     }
   }
   std::printf(
@@ -289,7 +288,7 @@ int watch_many(const WatchHooks& hooks, const WatchOptions& o, const Trial& tria
 
 }  // namespace
 
-void add_watch_command(CLI::App& app, WatchHooks hooks, int& result) {
+void add_watch_command(CLI::App& app, const Connection& connection, int& result) {
   auto o = std::make_shared<WatchOptions>();
   CLI::App* cmd = app.add_subcommand("watch", "replay a recording (or stdin frames) as a live ClassifyStream");
   cmd->add_option("file", o->file, "Vicon CSV, C3D or trial JSON recording");
@@ -304,20 +303,20 @@ void add_watch_command(CLI::App& app, WatchHooks hooks, int& result) {
   cmd->add_option("--estimate-interval", o->estimate_interval_s, "seconds of carry between estimates (0: 0.25)");
   cmd->add_option("--streams", o->streams, "replay the file on this many concurrent streams; print a summary")
       ->check(CLI::Range(1, 4096));
-  cmd->callback([hooks, o, &result] {
+  cmd->callback([&connection, o, &result] {
     if (o->follow == !o->file.empty()) throw CLI::ValidationError("watch", "give a FILE or --follow (not both)");
     if (o->follow) {
-      const StreamOutcome out = watch_one(hooks, 0, *o, nullptr, true);
-      result = hooks.report(out.status);
+      const StreamOutcome out = watch_one(connection, 0, *o, nullptr, true);
+      result = report(out.status);
       return;
     }
     const Trial trial = read_trial_file(o->file);
     if (o->streams > 1) {
-      result = watch_many(hooks, *o, trial);
+      result = watch_many(connection, *o, trial);
       return;
     }
-    const StreamOutcome out = watch_one(hooks, 0, *o, &trial, true);
-    result = hooks.report(out.status);
+    const StreamOutcome out = watch_one(connection, 0, *o, &trial, true);
+    result = report(out.status);
   });
 }
 

@@ -1,0 +1,151 @@
+// motionctl bench: N concurrent workers for a duration (closed loop, or open
+// loop at --rate calls/s) on classify, generate or health, each on its own
+// channel; prints throughput and p50/p90/p99 latency (client/load_test.h).
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "client/commands.h"
+#include "client/exit_codes.h"
+#include "client/load_test.h"
+#include "client/wire_sequence.h"
+#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/trial_file.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "motion/v1/motion.grpc.pb.h"
+
+namespace motion::client {
+namespace {
+
+namespace v1 = motion::v1;
+namespace health = grpc::health::v1;
+
+struct BenchOptions {
+  int workers = 4;
+  double duration_s = 10;
+  double rate = 0;
+  std::string method = "classify", file;
+};
+
+void add_options(CLI::App& bench, BenchOptions& o) {
+  bench.add_option("--workers", o.workers, "concurrent workers")->check(CLI::Range(1, 1024))->capture_default_str();
+  bench.add_option("--duration", o.duration_s, "seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  bench
+      .add_option("--method", o.method,
+                  "classify, generate, or health (the standard health check: the transport's own cost)")
+      ->check(CLI::IsMember({"classify", "generate", "health"}))
+      ->capture_default_str();
+  bench
+      .add_option("--rate", o.rate,
+                  "open loop: offer this many calls per second in all, spread over the workers, and time each "
+                  "call from its scheduled start when the server falls behind (0: closed loop, each worker "
+                  "sends as soon as its last call returns)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  bench.add_option("--file", o.file, "trial to classify (default: a synthetic 10 s carry at 119.88 Hz)");
+}
+
+// The requests every worker sends (one of them, by --method).
+struct BenchRequests {
+  v1::ClassifyRequest classify;
+  v1::GenerateRequest generate;
+  health::HealthCheckRequest health;
+};
+
+// Throws when --file cannot be read.
+BenchRequests bench_requests(const BenchOptions& o) {
+  BenchRequests r;
+  if (!o.file.empty()) {
+    *r.classify.add_sequences() = to_sequence(read_trial_file(o.file));
+  } else {
+    SyntheticCarryOptions carry;
+    carry.duration_s = 1200 / carry.rate_hz;  // 1,200 frames
+    carry.move_start_s = 2;
+    carry.move_end_s = 6;
+    *r.classify.add_sequences() = to_sequence(make_synthetic_carry(carry));
+  }
+  (*r.generate.mutable_labels())["weight"] = "heavy";
+  (*r.generate.mutable_labels())["balance"] = "balanced";
+  r.generate.set_count(1);
+  return r;
+}
+
+// One unary call; an empty string on success, else "<phrase>: <message>".
+template <typename Stub, typename Method, typename Request, typename Response>
+std::string unary_call(const Connection& connection, Stub& stub, Method method, const Request& request,
+                       Response response) {
+  grpc::ClientContext ctx;
+  connection.prepare(ctx);
+  const grpc::Status s = (stub.*method)(&ctx, request, &response);
+  return s.ok() ? std::string() : std::string(code_text(s.error_code())) + ": " + s.error_message();
+}
+
+// Worker w's call, on a channel of its own (a separate connection, as an independent client).
+LoadTestCall worker_call(const Connection& connection, const BenchOptions& o, const BenchRequests& requests, int w) {
+  std::shared_ptr<grpc::Channel> channel = connection.channel(w);
+  const Connection* c = &connection;
+  if (o.method == "health") {
+    auto stub = std::shared_ptr(health::Health::NewStub(channel));
+    return [c, stub, &requests] {
+      return unary_call(*c, *stub, &health::Health::Stub::Check, requests.health, health::HealthCheckResponse());
+    };
+  }
+  auto stub = std::shared_ptr(v1::MotionService::NewStub(channel));
+  if (o.method == "classify") {
+    return [c, stub, &requests] {
+      return unary_call(*c, *stub, &v1::MotionService::Stub::Classify, requests.classify, v1::ClassifyResponse());
+    };
+  }
+  return [c, stub, &requests] {
+    return unary_call(*c, *stub, &v1::MotionService::Stub::Generate, requests.generate, v1::GenerateResponse());
+  };
+}
+
+void print_result(const BenchOptions& o, LoadTestResult& r) {
+  std::vector<double>& latencies = r.latencies_ms;
+  const std::string loop =
+      o.rate > 0 ? "open loop at " + std::to_string(static_cast<int64_t>(o.rate)) + " /s" : "closed loop";
+  std::printf("%s: %d workers, %s, %.1f s: %zu ok, %d failed, %.1f req/s\n", o.method.c_str(), o.workers, loop.c_str(),
+              r.elapsed_s, latencies.size(), r.failed(), static_cast<double>(latencies.size()) / r.elapsed_s);
+  if (!latencies.empty()) {
+    std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(latencies, 0.5),
+                percentile(latencies, 0.9), percentile(latencies, 0.99),
+                *std::max_element(latencies.begin(), latencies.end()));
+  }
+  if (o.rate > 0 && r.behind_schedule > 0) {
+    std::printf("  %lld calls sent more than 0.1 ms behind schedule (the server could not keep up)\n",
+                static_cast<long long>(r.behind_schedule));
+  }
+  for (const auto& [k, v] : r.errors) std::printf("  %d x %s\n", v, k.c_str());
+}
+
+int bench(const Connection& connection, const BenchOptions& o) {
+  BenchRequests requests;
+  try {
+    requests = bench_requests(o);
+  } catch (const std::exception& e) {
+    std::cerr << "motionctl: " << e.what() << "\n";
+    return kLocalInput;
+  }
+  LoadTestOptions load;
+  load.workers = o.workers;
+  load.duration_s = o.duration_s;
+  load.rate_per_s = o.rate;
+  LoadTestResult r = run_load_test(load, [&](int w) { return worker_call(connection, o, requests, w); });
+  print_result(o, r);
+  if (r.latencies_ms.empty()) return r.failed() ? kUnavailable : kInternal;
+  return kOk;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, const Connection& connection, int& result) {
+  auto o = std::make_shared<BenchOptions>();
+  auto* command = app.add_subcommand("bench", "load test: N concurrent workers for a duration");
+  add_options(*command, *o);
+  command->callback([o, &connection, &result] { result = bench(connection, *o); });
+}
+
+}  // namespace motion::client

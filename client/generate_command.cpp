@@ -1,0 +1,146 @@
+// motionctl generate: new carries for a condition from the served generator,
+// one file per motion (DIR/motion_0000.<format> ...): csv, c3d or json for the
+// markers, bvh or glb for the fitted skeleton (core/export/animation_file.h);
+// --render also draws each as a stick figure.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "client/commands.h"
+#include "client/exit_codes.h"
+#include "client/model_version_flags.h"
+#include "client/wire_sequence.h"
+#include "core/export/animation_file.h"
+#include "core/mocap/c3d.h"
+#include "core/mocap/trial_json.h"
+#include "core/mocap/vicon_csv.h"
+#include "motion/v1/motion.grpc.pb.h"
+#include "render/trial_render.h"
+
+namespace motion::client {
+namespace {
+
+namespace v1 = motion::v1;
+
+struct GenerateOptions {
+  std::string weight, balance, out_dir, format = "csv", model;
+  uint64_t seed = 0;
+  uint32_t count = 1;
+  double rate = 0;
+  std::optional<double> bowl_x, bowl_y, facing, truncation;
+  ModelVersionFlags version;
+  std::string render_format, render_view = "three-quarter";
+};
+
+void add_options(CLI::App& generate, GenerateOptions& o) {
+  generate.add_option("--weight", o.weight, "heavy, heavier, heaviest");
+  generate.add_option("--balance", o.balance, "balanced, unbalanced");
+  generate.add_option("--seed", o.seed, "seed (same seed and model version: same motion)")->capture_default_str();
+  generate.add_option("--count", o.count, "motions")->check(CLI::Range(1u, 100000u))->capture_default_str();
+  generate.add_option("--rate", o.rate, "output frame rate for real-time playback (0: native 32 frames)");
+  generate.add_option("--model", o.model, "generator model name");
+  generate.add_option("--truncation", o.truncation,
+                      "latent truncation: 0 (none) or 0.1-10; smaller is more typical, less varied (default: the "
+                      "model's, see `models --json`)");
+  o.version.add_options(generate);
+  generate.add_option("--bowl-x", o.bowl_x, "placement: lab x (m) of the bowl's first sample");
+  generate.add_option("--bowl-y", o.bowl_y, "placement: lab y (m) of the bowl's first sample");
+  generate.add_option("--facing", o.facing, "placement: rotation about z of the carry direction (rad)");
+  generate.add_option("--out", o.out_dir, "output folder")->required();
+  generate
+      .add_option("--format", o.format,
+                  "csv, c3d or json (the markers); bvh or glb (the fitted skeleton as an animation, Y up, metres)")
+      ->check(CLI::IsMember({"csv", "c3d", "json", "bvh", "glb"}))
+      ->capture_default_str();
+  generate.add_option("--render", o.render_format, "also draw each motion as a stick figure: png, svg or gif")
+      ->check(CLI::IsMember({"png", "svg", "gif"}));
+  generate.add_option("--view", o.render_view, "--render view: front, side, top, three-quarter")
+      ->check(CLI::IsMember({"front", "side", "top", "three-quarter"}))
+      ->capture_default_str();
+}
+
+v1::GenerateRequest generate_request(const GenerateOptions& o) {
+  v1::GenerateRequest request;
+  if (!o.weight.empty()) (*request.mutable_labels())["weight"] = o.weight;
+  if (!o.balance.empty()) (*request.mutable_labels())["balance"] = o.balance;
+  request.set_seed(o.seed);
+  request.set_count(o.count);
+  request.set_output_frame_rate_hz(o.rate);
+  request.set_model(o.model);
+  o.version.fill(*request.mutable_version());
+  if (o.truncation) request.set_truncation(*o.truncation);
+  if (o.bowl_x || o.bowl_y || o.facing) {
+    request.mutable_placement()->set_bowl_start_x_m(o.bowl_x.value_or(0));
+    request.mutable_placement()->set_bowl_start_y_m(o.bowl_y.value_or(0));
+    request.mutable_placement()->set_facing_rad(o.facing.value_or(0));
+  }
+  return request;
+}
+
+// Writes motion `index` as <stem>.<format> (and its picture with --render).
+void write_motion(const GenerateOptions& o, const v1::GenerateRequest& request, const v1::GenerateResponse& response,
+                  int index) {
+  Trial t = to_trial(response.sequences(index));
+  const double duration = index < response.durations_s_size() ? response.durations_s(index) : t.duration_s();
+  char name[64];
+  std::snprintf(name, sizeof name, "motion_%04d", index);
+  const std::string stem = (std::filesystem::path(o.out_dir) / name).string();
+  const std::string path = stem + "." + o.format;
+  if (o.format == "csv") {
+    write_vicon_csv_file(path, t);
+  } else if (o.format == "c3d") {
+    write_c3d_file(path, t);
+  } else if (o.format == "bvh" || o.format == "glb") {
+    write_animation_file(path, t);
+  } else {
+    for (const auto& [k, v] : request.labels()) set_trial_label(t.labels, k, v);
+    write_trial_json_file(path, t, {duration, request.seed(), index, response.model_name(), response.model_version()});
+  }
+  std::printf("wrote %s (%lld frames x %lld markers at %.3f Hz, %.3f s)\n", path.c_str(),
+              static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
+  if (o.render_format.empty()) return;
+  render::RenderOptions picture;
+  picture.view = render::parse_view(o.render_view);
+  if (o.render_format == "gif") {
+    picture.width = 360;
+    picture.height = 270;
+  }
+  const std::string picture_path = stem + "." + o.render_format;
+  const render::RenderResult r = render::render_trial_file(picture_path, t, picture);
+  std::printf("drew %s (%zu frames)\n", picture_path.c_str(), r.frames.size());
+}
+
+int generate(const Connection& connection, const GenerateOptions& o) {
+  const v1::GenerateRequest request = generate_request(o);
+  auto stub = v1::MotionService::NewStub(connection.channel());
+  grpc::ClientContext ctx;
+  connection.prepare(ctx);
+  v1::GenerateResponse response;
+  const grpc::Status s = stub->Generate(&ctx, request, &response);
+  if (!s.ok()) return report(s);
+  try {
+    std::filesystem::create_directories(o.out_dir);
+    for (int i = 0; i < response.sequences_size(); ++i) write_motion(o, request, response, i);
+  } catch (const std::exception& e) {
+    std::cerr << "motionctl: " << e.what() << "\n";
+    return kLocalInput;
+  }
+  std::printf("%d motion(s) from %s version %lld, seed %llu\n", response.sequences_size(),
+              response.model_name().c_str(), static_cast<long long>(response.model_version()),
+              static_cast<unsigned long long>(request.seed()));
+  return kOk;
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app, const Connection& connection, int& result) {
+  auto o = std::make_shared<GenerateOptions>();
+  auto* command = app.add_subcommand("generate", "generate carries for a condition");
+  add_options(*command, *o);
+  command->callback([o, &connection, &result] { result = generate(connection, *o); });
+}
+
+}  // namespace motion::client

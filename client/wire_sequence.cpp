@@ -1,0 +1,51 @@
+#include "client/wire_sequence.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/mocap/markers.h"
+#include "core/mocap/subject_prefix.h"
+
+namespace motion::client {
+
+namespace v1 = motion::v1;
+
+v1::Sequence to_sequence(const Trial& t) {
+  v1::Sequence s;
+  s.set_id(t.id);
+  s.set_frame_rate_hz(t.frame_rate_hz);
+  s.set_frames(static_cast<uint32_t>(t.frames));
+  std::vector<int64_t> columns;
+  for (int64_t m = 0; m < t.markers(); ++m) {
+    const std::string name(strip_subject_prefix(t.marker_names[static_cast<std::size_t>(m)]));
+    const bool canonical = std::find(kMarkerNames.begin(), kMarkerNames.end(), name) != kMarkerNames.end();
+    bool seen = false;
+    for (const auto& n : s.marker_names()) seen = seen || n == name;
+    if (canonical && !seen) {
+      columns.push_back(m);
+      s.add_marker_names(name);
+    }
+  }
+  if (columns.empty()) {
+    throw std::runtime_error("trial '" + t.id + "' has none of the canonical 16 markers (LFHD ... BOWL)");
+  }
+  for (int64_t f = 0; f < t.frames; ++f)
+    for (int64_t m : columns)
+      for (int a = 0; a < 3; ++a) s.add_positions(static_cast<float>(t.at(f, m, a)));
+  return s;
+}
+
+Trial to_trial(const v1::Sequence& s) {
+  Trial t;
+  t.id = s.id();
+  t.frame_rate_hz = s.frame_rate_hz();
+  t.frames = s.frames();
+  for (const auto& n : s.marker_names()) t.marker_names.push_back(n);
+  if (t.marker_names.empty()) t.marker_names.assign(kMarkerNames.begin(), kMarkerNames.end());
+  t.positions.assign(s.positions().begin(), s.positions().end());
+  return t;
+}
+
+}  // namespace motion::client
