@@ -12,7 +12,8 @@
 # build/generator-experiments/<name> (training.log: the curves), is plotted
 # into docs/img/experiment-<name>.png and evaluated on the held-out
 # participants (docs/results/experiment-<name>.json; 300 motions, 1
-# recognizer seed). Runs go two at a time with --threads 1 each by default.
+# recognizer seed; the conditional run also the study's conditional claims
+# through models/classifier-strategy). Runs go two at a time with --threads 1 each by default.
 #   scripts/generator-experiments.sh [--threads N] [--build DIR] [--epochs E] [--only NAME]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -50,7 +51,9 @@ run() {
   local log
   log=$(ls "$out"/*/training.log | tail -1)
   "$lab" plot training "$log" --columns "$columns" --out "docs/img/experiment-$name.png"
-  "$lab" eval generator --model "$out" --count 300 --recognizer-seeds 1 --threads "$threads" --json \
+  local claims=()
+  [[ $name == cond-* ]] && claims=(--strategy-model models/classifier-strategy)
+  "$lab" eval generator --model "$out" --count 300 --recognizer-seeds 1 --threads "$threads" "${claims[@]}" --json \
     > "docs/results/experiment-$name.json" 2> "$work/$name.eval.log"
   echo "$name: done ($(tail -1 "$log"))"
 }
