@@ -13,7 +13,8 @@
 # into docs/img/experiment-<name>.png and evaluated on the held-out
 # participants (docs/results/experiment-<name>.json; 300 motions, 1
 # recognizer seed; the conditional run also the study's conditional claims
-# through models/classifier-strategy). Runs go two at a time with --threads 1 each by default.
+# through models/classifier-strategy). Runs go two at a time, each with
+# --threads (default 0: all cores; the figures in docs/results.md ran so).
 #   scripts/generator-experiments.sh [--threads N] [--build DIR] [--epochs E] [--only NAME]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -28,7 +29,6 @@ while (($#)); do
   esac
 done
 set -- "${rest[@]+"${rest[@]}"}"
-threads=1
 source scripts/lab-options.sh
 work=build/generator-experiments
 mkdir -p "$work" docs/img docs/results
@@ -55,7 +55,7 @@ run() {
   [[ $name == cond-* ]] && claims=(--strategy-model models/classifier-strategy)
   "$lab" eval generator --model "$out" --count 300 --recognizer-seeds 1 --threads "$threads" "${claims[@]}" --json \
     > "docs/results/experiment-$name.json" 2> "$work/$name.eval.log"
-  echo "$name: done ($(tail -1 "$log"))"
+  echo "$name: done ($(grep -v '^#' "$log" | tail -1))"
 }
 
 names=(dcgan wgan-gp wgan-gp-bn cond-wgan-gp)
