@@ -11,6 +11,9 @@
 namespace motion {
 
 Trial carry_recording(const Trial& motion, double duration_s, double rate_hz, double still_s) {
+  if (!(duration_s > 0) || !std::isfinite(duration_s) || !(rate_hz > 0) || !(still_s >= 0) || motion.frames < 2) {
+    throw std::invalid_argument("carry_recording: need a motion of 2 frames or more, a positive duration and rate");
+  }
   const double span = duration_s + 2 * still_s;
   const auto frames = static_cast<int64_t>(std::floor(span * rate_hz)) + 1;
   // The motion's own time runs from 0 to duration_s at rate (frames - 1) / duration_s.

@@ -31,7 +31,9 @@
 
 namespace motion {
 
-// A 32-frame motion over duration_s as a recording: rate_hz, still_s held at both ends.
+// A 32-frame motion over duration_s as a recording: rate_hz, still_s held at
+// both ends. Throws std::invalid_argument for fewer than 2 frames or a duration
+// or rate that is not positive.
 Trial carry_recording(const Trial& motion, double duration_s, double rate_hz = 119.88, double still_s = 1.5);
 
 // Mean trunk flexion over the frames (degrees from the vertical); NaN when no

@@ -70,6 +70,8 @@ TEST(ConditionalClaims, ARecordingHoldsTheMotionBetweenTwoStillPhases) {
   const MotionWindow w = motion_window(r);
   EXPECT_GT(w.start_s(), 1.3);
   EXPECT_LT(w.end_s(), 1.7 + s.duration_s);
+  EXPECT_THROW(carry_recording(motion, 0), std::invalid_argument);
+  EXPECT_THROW(carry_recording(motion, s.duration_s, 0), std::invalid_argument);
 }
 
 TEST(ConditionalClaims, IdenticalSetsAgreeAndTheClassifierMustReadStrategy) {
