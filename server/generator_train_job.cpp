@@ -99,10 +99,8 @@ GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h
   GeneratorRunOptions& run = plan.run;
   run.variant = parse_choice("variant", h.variant().empty() ? "wgan-gp" : h.variant(), parse_gan_variant);
   run.output = parse_choice("output", h.output().empty() ? "markers" : h.output(), parse_generator_output);
-  if (!h.scale_centre().empty() && h.scale_centre() != "trunk" && h.scale_centre() != "floor") {
-    throw invalid_argument("generator.scale_centre: must be trunk or floor (got '" + h.scale_centre() + "')");
-  }
-  run.scale_about_floor = h.scale_centre() == "floor";
+  run.scale_about_floor =
+      parse_choice("scale_centre", h.scale_centre().empty() ? "trunk" : h.scale_centre(), parse_scale_centre);
   if (h.unconditional() && h.condition_size() > 0) {
     throw invalid_argument("generator.condition: must be empty for an unconditional generator");
   }

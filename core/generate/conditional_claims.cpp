@@ -5,7 +5,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/eval/classification_metrics.h"
+#include "core/mocap/gap_filling.h"
 #include "core/mocap/label_vocabulary.h"
+#include "core/mocap/motion_window.h"
 #include "core/mocap/sampling.h"
 
 namespace motion {
@@ -70,26 +73,24 @@ StrategyMix mix_of(const std::vector<std::string>& strategies, int64_t unreadabl
   return mix;
 }
 
+// Over the finite values (a motion without the trunk markers has NaN flexion).
 FlexionStats stats_of(const std::vector<double>& values) {
-  FlexionStats s;
+  std::vector<double> finite;
   for (double v : values)
-    if (std::isfinite(v)) {
-      s.mean_deg += v;
-      ++s.n;
-    }
-  if (s.n == 0) return s;
-  s.mean_deg /= static_cast<double>(s.n);
-  for (double v : values)
-    if (std::isfinite(v)) s.sd_deg += (v - s.mean_deg) * (v - s.mean_deg);
-  s.sd_deg = s.n > 1 ? std::sqrt(s.sd_deg / static_cast<double>(s.n - 1)) : 0;
-  return s;
+    if (std::isfinite(v)) finite.push_back(v);
+  const MeanAndSpread m = mean_and_spread(finite);
+  return {static_cast<int64_t>(finite.size()), m.mean, m.stddev};
 }
 
 // The strategy the classifier reads in a motion, or "" when its preprocessing refuses it.
 std::string read_strategy(const ClassifierModel& classifier, const Trial& motion, double duration_s) {
   try {
     return classifier.classify_trial(carry_recording(motion, duration_s)).label;
-  } catch (const std::exception&) {
+  } catch (const RejectedTrial&) {
+    return "";
+  } catch (const NoMotionError&) {
+    return "";
+  } catch (const std::invalid_argument&) {
     return "";
   }
 }
@@ -118,7 +119,8 @@ ConditionalClaims measure_conditional_claims(const ConditionSchema& schema,
   }
   int64_t right = 0, read = 0;
   for (const SynthesisTrial* t : real) {
-    const Trial motion = from_feature_matrix(t->features, 31 / t->duration_s, t->id);
+    const Trial motion =
+        from_feature_matrix(t->features, static_cast<double>(t->features.rows() - 1) / t->duration_s, t->id);
     CellReadings& c = cells[static_cast<std::size_t>(schema.cell_index(schema.labels_of(t->labels)))];
     const std::string s = read_strategy(strategy_classifier, motion, t->duration_s);
     if (s.empty()) {

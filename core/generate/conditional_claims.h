@@ -63,7 +63,6 @@ struct ConditionalClaims {
   std::map<std::string, FlexionStats> generated_flexion;  // weight -> stats
   std::map<std::string, FlexionStats> real_flexion;
   double real_strategy_accuracy = 0;  // the classifier on the rebuilt real motions against their labels
-  std::string strategy_model;         // what read the strategies
 };
 
 // Needs a schema with a "weight" field for the flexion rows (cells without

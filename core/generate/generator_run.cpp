@@ -1,6 +1,7 @@
 #include "core/generate/generator_run.h"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "core/io/checkpoint.h"
 #include "core/io/comma_list.h"
@@ -23,7 +24,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["test_trials"] = std::to_string(s.split.test.size());
   p["train_samples"] = std::to_string(s.data.size());
   p["augmentation"] = std::to_string(o.augment_factor) + "x";
-  p["scale_centre"] = o.scale_about_floor ? "floor" : "trunk";
+  p["scale_centre"] = scale_centre_name(o.scale_about_floor);
   const GanTrainingOptions& t = o.training;
   p["n_critic"] = std::to_string(t.n_critic);
   p["lambda"] = std::to_string(t.gp_lambda);
@@ -39,6 +40,14 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
 }
 
 }  // namespace
+
+bool parse_scale_centre(const std::string& name) {
+  if (name == "trunk") return false;
+  if (name == "floor") return true;
+  throw std::invalid_argument("must be trunk or floor (got '" + name + "')");
+}
+
+const char* scale_centre_name(bool about_floor) { return about_floor ? "floor" : "trunk"; }
 
 GeneratorResume load_generator_resume(const std::string& path) {
   const Checkpoint checkpoint = load_checkpoint(path);

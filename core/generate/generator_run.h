@@ -23,6 +23,11 @@ namespace motion {
 // (finish_generator_run, and `motion-lab publish generator --refit-durations`).
 inline constexpr uint64_t kDurationCalibrationSeed = 20261214;
 
+// The augmentation's scale centre by name: "trunk" (the study's) or "floor"
+// (GeneratorRunOptions::scale_about_floor); throws std::invalid_argument.
+bool parse_scale_centre(const std::string& name);
+const char* scale_centre_name(bool about_floor);
+
 struct GeneratorRunOptions {
   GanVariant variant = GanVariant::kWganGp;
   std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional

@@ -4,13 +4,14 @@
 
 #include "core/generate/conditional_claims.h"
 #include "core/io/model_repository.h"
+#include "tools/motion_lab/json_number.h"
 
 namespace motion::lab {
 namespace {
 
 using json = nlohmann::json;
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+constexpr auto number = json_number<json>;
 
 json mix_json(const StrategyMix& m) {
   json j = {{"n", m.motions}, {"unreadable", m.unreadable}};

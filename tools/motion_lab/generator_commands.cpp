@@ -20,6 +20,7 @@
 #include "tools/motion_lab/corpus_source.h"
 #include "tools/motion_lab/generator_claims.h"
 #include "tools/motion_lab/interrupt.h"
+#include "tools/motion_lab/json_number.h"
 #include "tools/motion_lab/progress_bar.h"
 #include "tools/motion_lab/publish_target.h"
 #include "tools/motion_lab/run_log.h"
@@ -29,7 +30,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+constexpr auto number = json_number<json>;
 
 SynthesisCorpus prepare(const std::vector<Trial>& trials) {
   ProgressBar bar("preprocess");
@@ -254,7 +255,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.condition = o.unconditional ? std::vector<std::string>{} : split_commas(o.condition, EmptyItems::kSkip);
   r.output = parse_generator_output(o.output);
   r.augment_factor = o.augment_factor;
-  r.scale_about_floor = o.scale_centre == "floor";
+  r.scale_about_floor = parse_scale_centre(o.scale_centre);
   r.held_out_participants = o.held_out;
   r.seed = o.seed;
   r.truncation = o.truncation;
