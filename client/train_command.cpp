@@ -29,7 +29,7 @@ namespace v1 = motion::v1;
 // filled in by the train command).
 struct GeneratorTrainFlags {
   uint32_t n_critic = 0;
-  std::optional<double> lambda, truncation;
+  std::optional<double> lambda, truncation, scale_spread;
   std::string variant, condition, output, model, resume_job, scale_centre;
   bool unconditional = false;
   double mismatch_weight = 0, mismatch_margin = 0, aux_weight = 0, foot_contact_weight = 0;
@@ -49,6 +49,8 @@ struct GeneratorTrainFlags {
     train.add_option("--output", output, "markers, rigid-markers or rigid-grounded")->group(g);
     train.add_option("--scale-centre", scale_centre, "augmentation scales about the trunk centre or the floor")
         ->check(CLI::IsMember({"trunk", "floor"}))
+        ->group(g);
+    train.add_option("--scale-spread", scale_spread, "augmentation scale factors in 1 +/- this (default 0.15)")
         ->group(g);
     train.add_option("--truncation", truncation, "the published default truncation (0 or 0.1-10)")->group(g);
     train.add_option("--max-critic-steps", max_critic_steps, "stop after this many critic steps")->group(g);
@@ -70,6 +72,7 @@ struct GeneratorTrainFlags {
     h.set_foot_contact_weight(foot_contact_weight);
     h.set_output(output);
     h.set_scale_centre(scale_centre);
+    if (scale_spread) h.set_scale_spread(*scale_spread);
     if (truncation) h.set_truncation(*truncation);
     h.set_max_critic_steps(max_critic_steps);
     h.set_model(model);

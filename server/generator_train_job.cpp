@@ -101,6 +101,10 @@ GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h
   run.output = parse_choice("output", h.output().empty() ? "markers" : h.output(), parse_generator_output);
   run.scale_about_floor =
       parse_choice("scale_centre", h.scale_centre().empty() ? "trunk" : h.scale_centre(), parse_scale_centre);
+  if (h.has_scale_spread()) {
+    check_range("scale_spread", h.scale_spread(), 0, kMaxScaleSpread);
+    run.scale_spread = h.scale_spread();
+  }
   if (h.unconditional() && h.condition_size() > 0) {
     throw invalid_argument("generator.condition: must be empty for an unconditional generator");
   }

@@ -40,6 +40,7 @@ TEST(GeneratorTrainPlanTest, DefaultsAreMotionLabsTrainGenerator) {
   EXPECT_EQ(r.output, GeneratorOutput::kMarkers);
   EXPECT_EQ(r.augment_factor, 27);
   EXPECT_FALSE(r.scale_about_floor);
+  EXPECT_DOUBLE_EQ(r.scale_spread, 0.15);
   EXPECT_EQ(r.held_out_participants, 3);
   EXPECT_EQ(r.seed, 1u);
   EXPECT_FALSE(r.truncation);
@@ -57,8 +58,10 @@ TEST(GeneratorTrainPlanTest, DefaultsAreMotionLabsTrainGenerator) {
   h.set_output("rigid-grounded");
   h.set_truncation(0.8);
   h.set_scale_centre("floor");
+  h.set_scale_spread(0);
   const GeneratorTrainPlan u = plan_generator_training(h, "");
   EXPECT_TRUE(u.run.scale_about_floor);
+  EXPECT_DOUBLE_EQ(u.run.scale_spread, 0);
   EXPECT_EQ(u.model_name, "generator");
   EXPECT_TRUE(u.run.condition.empty());
   EXPECT_DOUBLE_EQ(u.run.training.gp_lambda, 0);
@@ -79,6 +82,9 @@ TEST(GeneratorTrainPlanTest, EveryLimitIsNamed) {
   expect_refused([](H& h) { h.set_variant("gan"); }, "generator.variant: unknown generator variant 'gan'");
   expect_refused([](H& h) { h.set_output("bones"); }, "generator.output");
   expect_refused([](H& h) { h.set_scale_centre("hips"); }, "generator.scale_centre: must be trunk or floor");
+  expect_refused([](H& h) { h.set_scale_spread(0.6); }, "generator.scale_spread: must be in [0, 0.5] (got 0.6)");
+  expect_refused([](H& h) { h.set_scale_spread(-0.01); }, "generator.scale_spread: must be in [0, 0.5]");
+  expect_refused([](H& h) { h.set_scale_spread(std::nan("")); }, "generator.scale_spread: must be in [0, 0.5]");
   expect_refused([](H& h) { h.add_condition("colour"); }, "generator.condition");
   expect_refused(
       [](H& h) {

@@ -1,5 +1,6 @@
 #include "core/generate/generator_run.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,6 +26,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["train_samples"] = std::to_string(s.data.size());
   p["augmentation"] = std::to_string(o.augment_factor) + "x";
   p["scale_centre"] = scale_centre_name(o.scale_about_floor);
+  p["scale_spread"] = std::to_string(o.scale_spread);
   const GanTrainingOptions& t = o.training;
   p["n_critic"] = std::to_string(t.n_critic);
   p["lambda"] = std::to_string(t.gp_lambda);
@@ -49,6 +51,14 @@ bool parse_scale_centre(const std::string& name) {
 
 const char* scale_centre_name(bool about_floor) { return about_floor ? "floor" : "trunk"; }
 
+void check_scale_spread(double spread) {
+  if (!std::isfinite(spread) || spread < 0 || spread > kMaxScaleSpread) {
+    std::ostringstream m;
+    m << "must be in [0, " << kMaxScaleSpread << "] (got " << spread << ")";
+    throw std::invalid_argument(m.str());
+  }
+}
+
 GeneratorResume load_generator_resume(const std::string& path) {
   const Checkpoint checkpoint = load_checkpoint(path);
   return {path, GeneratorModel::from_checkpoint(checkpoint, path), GanOptimizerState::from_checkpoint(checkpoint)};
@@ -56,6 +66,11 @@ GeneratorResume load_generator_resume(const std::string& path) {
 
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
                                        const std::string& corpus_description, const GeneratorResume* resume) {
+  try {
+    check_scale_spread(options.scale_spread);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("scale spread: ") + e.what());
+  }
   SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
   const ConditionSchema schema =
       options.condition.empty() ? ConditionSchema() : ConditionSchema::from_field_names(options.condition);
@@ -69,6 +84,8 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
   AugmentationOptions augmentation = AugmentationOptions::synthesis();
   augmentation.copies = options.augment_factor;
   augmentation.scale_about_floor = options.scale_about_floor;
+  augmentation.scale_min = 1 - options.scale_spread;
+  augmentation.scale_max = 1 + options.scale_spread;
   GanTrainingSet data =
       build_gan_training_set(split.train, schema, augmentation, derive_seed(options.seed, 1), model.normalization);
   if (model.output() != GeneratorOutput::kMarkers && !resume) model.fit_rigid_output(data.x);

@@ -28,12 +28,18 @@ inline constexpr uint64_t kDurationCalibrationSeed = 20261214;
 bool parse_scale_centre(const std::string& name);
 const char* scale_centre_name(bool about_floor);
 
+// The augmentation's largest scale spread: factors from 0.5 to 1.5.
+inline constexpr double kMaxScaleSpread = 0.5;
+// Throws std::invalid_argument naming the limits unless 0 <= spread <= kMaxScaleSpread.
+void check_scale_spread(double spread);
+
 struct GeneratorRunOptions {
   GanVariant variant = GanVariant::kWganGp;
   std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional
   GeneratorOutput output = GeneratorOutput::kMarkers;
   int augment_factor = 27;           // copies per training trial (the original is one)
   bool scale_about_floor = false;    // augmentation scales about the trunk centre's floor point (augmentation.h)
+  double scale_spread = 0.15;        // augmentation scales by a factor uniform in 1 +/- this, [0, kMaxScaleSpread]
   int held_out_participants = 3;     // 0: every trial trains
   uint64_t seed = 1;                 // split (seed), augmentation (stream 1), networks (2), training (3)
   std::optional<double> truncation;  // the published default; unset: the resumed model's, else 0
@@ -60,7 +66,8 @@ struct GeneratorRunSetup {
 };
 
 // Throws std::invalid_argument for a condition field the corpus's labels do
-// not have or trials whose labels the schema rejects. `corpus_description`
+// not have, a scale spread check_scale_spread refuses, or trials whose labels
+// the schema rejects. `corpus_description`
 // goes to provenance["corpus"].
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
                                        const std::string& corpus_description, const GeneratorResume* resume = nullptr);

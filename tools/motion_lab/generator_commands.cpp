@@ -230,6 +230,7 @@ struct TrainOptions {
   int64_t batch = 64;
   int augment_factor = 27;
   std::string scale_centre = "trunk";
+  double scale_spread = 0.15;
   double learning_rate = 1e-4;
   std::string variant = "wgan-gp";
   bool unconditional = false;
@@ -256,6 +257,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.output = parse_generator_output(o.output);
   r.augment_factor = o.augment_factor;
   r.scale_about_floor = parse_scale_centre(o.scale_centre);
+  r.scale_spread = o.scale_spread;
   r.held_out_participants = o.held_out;
   r.seed = o.seed;
   r.truncation = o.truncation;
@@ -372,6 +374,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "augmentation scales about the trunk centre (trunk, the study's) or its point on the floor "
                   "(floor: feet stay on the floor)")
       ->check(CLI::IsMember({"trunk", "floor"}))
+      ->capture_default_str();
+  cmd->add_option("--scale-spread", o->scale_spread,
+                  "augmentation scales by a factor uniform in 1 +/- this (the study's 0.15)")
+      ->check(CLI::Range(0.0, kMaxScaleSpread))
       ->capture_default_str();
   cmd->add_option("--lr", o->learning_rate, "Adam learning rate (betas 0.5, 0.9)")
       ->check(CLI::PositiveNumber)

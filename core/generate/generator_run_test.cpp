@@ -1,0 +1,75 @@
+// A generator run's set-up: the scale centre's names, the scale spread's
+// limits, and the spread reaching the augmentation and the provenance.
+#include "core/generate/generator_run.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tests/support/generator_fixtures.h"
+
+namespace motion {
+namespace {
+
+using ::testing::HasSubstr;
+
+const SynthesisCorpus& tiny_corpus() {
+  static const SynthesisCorpus corpus = prepare_synthesis_corpus(testing_support::labelled_synthetic_carries());
+  return corpus;
+}
+
+GeneratorRunOptions tiny_run(double scale_spread) {
+  GeneratorRunOptions o;
+  o.augment_factor = 3;
+  o.held_out_participants = 0;
+  o.scale_about_floor = true;
+  o.scale_spread = scale_spread;
+  return o;
+}
+
+TEST(GeneratorRunTest, ScaleCentreNamesRoundTrip) {
+  EXPECT_FALSE(parse_scale_centre("trunk"));
+  EXPECT_TRUE(parse_scale_centre("floor"));
+  EXPECT_STREQ(scale_centre_name(parse_scale_centre("floor")), "floor");
+  EXPECT_STREQ(scale_centre_name(parse_scale_centre("trunk")), "trunk");
+  EXPECT_THROW(parse_scale_centre("hips"), std::invalid_argument);
+}
+
+TEST(GeneratorRunTest, ScaleSpreadIsWithinZeroAndItsMaximum) {
+  EXPECT_NO_THROW(check_scale_spread(0));
+  EXPECT_NO_THROW(check_scale_spread(kMaxScaleSpread));
+  for (double bad : {-0.01, kMaxScaleSpread + 0.01, std::nan(""), INFINITY}) {
+    try {
+      check_scale_spread(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("must be in [0, 0.5]"));
+    }
+  }
+  try {
+    (void)set_up_generator_run(tiny_corpus(), tiny_run(0.7), "tiny");
+    ADD_FAILURE() << "a spread of 0.7 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("scale spread: must be in [0, 0.5] (got 0.7)"));
+  }
+}
+
+TEST(GeneratorRunTest, ScaleSpreadReachesTheAugmentationAndTheProvenance) {
+  ASSERT_FALSE(tiny_corpus().trials.empty());
+  const GeneratorRunSetup none = set_up_generator_run(tiny_corpus(), tiny_run(0), "tiny");
+  const GeneratorRunSetup narrow = set_up_generator_run(tiny_corpus(), tiny_run(0.05), "tiny");
+  const GeneratorRunSetup again = set_up_generator_run(tiny_corpus(), tiny_run(0.05), "tiny");
+  EXPECT_EQ(none.model.provenance.at("scale_spread"), "0.000000");
+  EXPECT_EQ(narrow.model.provenance.at("scale_spread"), "0.050000");
+  EXPECT_EQ(narrow.model.provenance.at("scale_centre"), "floor");
+  ASSERT_EQ(none.data.size(), narrow.data.size());
+  // The draws are the same (one scale factor per copy whatever the spread), so
+  // the sets differ only by the scaling: the same seed and spread repeat it.
+  EXPECT_EQ((narrow.data.x.vec() - again.data.x.vec()).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT((none.data.x.vec() - narrow.data.x.vec()).cwiseAbs().maxCoeff(), 1e-3f);
+}
+
+}  // namespace
+}  // namespace motion
