@@ -3,6 +3,23 @@
 file(GLOB_RECURSE MOTION_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/export/")
+if(MOTION_FUZZ)
+  # The harnesses read files and wire messages (fuzz/): the engine without
+  # the simulator and the generator, among the slowest sources to compile.
+  list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/core/(sim|generate)/")
+endif()
+
+# A sanitized Debug build (the `asan` preset) compiles the numeric code at
+# -O2, still instrumented and with assertions on: the engine (tensor storage,
+# ops, autograd, layers, optimizers), the simulator and the mocap data layer.
+# At -O0 Eigen's products and small fixed-size matrices run one to two orders
+# of magnitude slower, and the tests that simulate a corpus and train on it
+# take most of an hour.
+if(MOTION_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(MOTION_KERNEL_SOURCES ${MOTION_CORE_SOURCES})
+  list(FILTER MOTION_KERNEL_SOURCES INCLUDE REGEX "/core/(tensor|ops|autograd|nn|optim|sim|mocap)/")
+  set_source_files_properties(${MOTION_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O2)
+endif()
 
 add_library(motion_core STATIC ${MOTION_CORE_SOURCES})
 target_include_directories(motion_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "tests/support/generator_fixtures.h"
@@ -40,7 +41,7 @@ TEST(GeneratorRunTest, ScaleCentreNamesRoundTrip) {
 TEST(GeneratorRunTest, ScaleSpreadIsWithinZeroAndItsMaximum) {
   EXPECT_NO_THROW(check_scale_spread(0));
   EXPECT_NO_THROW(check_scale_spread(kMaxScaleSpread));
-  for (double bad : {-0.01, kMaxScaleSpread + 0.01, std::nan(""), INFINITY}) {
+  for (double bad : {-0.01, kMaxScaleSpread + 0.01, std::nan(""), std::numeric_limits<double>::infinity()}) {
     try {
       check_scale_spread(bad);
       ADD_FAILURE() << "accepted " << bad;
