@@ -4,9 +4,9 @@ file(GLOB_RECURSE MOTION_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/export/")
 if(MOTION_FUZZ)
-  # The harnesses read files and wire messages (fuzz/): the engine without
-  # the simulator and the generator, among the slowest sources to compile.
-  list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/core/(sim|generate)/")
+  # The harnesses read files, checkpoints and wire messages (fuzz/): the
+  # engine without the simulator, which none of them links.
+  list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/core/sim/")
 endif()
 
 # A sanitized Debug build (the `asan` preset) compiles the numeric code at
