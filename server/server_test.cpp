@@ -109,6 +109,9 @@ class ServerTest : public ::testing::Test {
   }
   void start() { start(options()); }
 
+  // A Train call's deadline only guards against a hang: under ASan a tiny
+  // generator training takes up to about 90 s on the 2-core machine.
+  static constexpr double kTrainDeadlineSeconds = 300;
   static void deadline(grpc::ClientContext& ctx, double s = 20) {
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(s * 1000)));
   }
@@ -142,7 +145,7 @@ class ServerTest : public ::testing::Test {
   grpc::Status train(const v1::TrainRequest& request, std::vector<v1::TrainEvent>* events = nullptr,
                      const std::string& token = "") {
     grpc::ClientContext ctx;
-    deadline(ctx, 120);
+    deadline(ctx, kTrainDeadlineSeconds);
     if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
     auto reader = stub_->Train(&ctx, request);
     v1::TrainEvent e;
@@ -764,7 +767,7 @@ TEST_F(ServerTest, CancelledTrainStopsQuicklyOneJobAtATimeAndTheModelIsUntouched
   v1::TrainRequest r = tiny_train(10000);
   r.set_publish(true);
   grpc::ClientContext ctx;
-  deadline(ctx, 120);
+  deadline(ctx, kTrainDeadlineSeconds);
   auto reader = stub_->Train(&ctx, r);
   v1::TrainEvent e;
   ASSERT_TRUE(reader->Read(&e));  // the job is running
@@ -859,7 +862,7 @@ TEST_F(ServerTest, ACancelledGeneratorJobKeepsItsCheckpointAndAnotherJobResumesI
   v1::TrainRequest r = tiny_generator_train(100000);
   r.set_publish(true);
   grpc::ClientContext ctx;
-  deadline(ctx, 120);
+  deadline(ctx, kTrainDeadlineSeconds);
   auto reader = stub_->Train(&ctx, r);
   v1::TrainEvent e;
   std::string job, checkpoint;
@@ -897,7 +900,7 @@ TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {
   o.service.max_in_flight = 1;
   start(o);
   grpc::ClientContext ctx;
-  deadline(ctx, 120);
+  deadline(ctx, kTrainDeadlineSeconds);
   auto reader = stub_->Train(&ctx, tiny_train(10000));
   v1::TrainEvent e;
   ASSERT_TRUE(reader->Read(&e));
