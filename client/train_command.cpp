@@ -46,7 +46,7 @@ struct GeneratorTrainFlags {
     train.add_option("--mismatch-margin", mismatch_margin, "hinge margin of the mismatch term")->group(g);
     train.add_option("--aux-classifier-weight", aux_weight, "auxiliary cell classifier weight")->group(g);
     train.add_option("--foot-contact-weight", foot_contact_weight, "foot-contact loss weight")->group(g);
-    train.add_option("--output", output, "markers, rigid-markers or rigid-grounded")->group(g);
+    train.add_option("--output", output, "markers, rigid-markers, rigid-grounded or rigid-reach")->group(g);
     train.add_option("--scale-centre", scale_centre, "augmentation scales about the trunk centre or the floor")
         ->check(CLI::IsMember({"trunk", "floor"}))
         ->group(g);

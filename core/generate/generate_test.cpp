@@ -149,6 +149,30 @@ TEST(GeneratorModelTest, CheckpointRoundTripKeepsEverything) {
   EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(wrong, "x.ckpt"); }), HasSubstr("not a generator"));
 }
 
+TEST(GeneratorModelTest, EveryOutputLayerRoundTripsThroughItsNameAndACheckpoint) {
+  for (const GeneratorOutput output : {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers,
+                                       GeneratorOutput::kRigidGrounded, GeneratorOutput::kRigidReach}) {
+    SCOPED_TRACE(to_string(output));
+    EXPECT_EQ(parse_generator_output(to_string(output)), output);
+    GeneratorModel model(ConditionSchema::study(), GanVariant::kWganGp, 5, output);
+    GanTrainingSet set = tiny_set(model, 2);
+    if (output != GeneratorOutput::kMarkers) model.fit_rigid_output(set.x);
+    model.durations = fit_duration_model(tiny().train, model.schema());
+    const std::string path = ::testing::TempDir() + "/gen_out_" + std::to_string(::getpid()) + ".ckpt";
+    model.save(path);
+    const GeneratorModel loaded = GeneratorModel::load(path);
+    std::filesystem::remove(path);
+    EXPECT_EQ(loaded.output(), output);
+    const Checkpoint c = model.to_checkpoint();
+    EXPECT_EQ(c.find("generator.rigid.toe_floor") != nullptr,
+              output == GeneratorOutput::kRigidGrounded || output == GeneratorOutput::kRigidReach);
+    EXPECT_EQ(c.find("generator.rigid.reach_limit") != nullptr, output == GeneratorOutput::kRigidReach);
+    EXPECT_EQ(model.generate(kHeavyBalanced, 3, 2)[1].trial.positions,
+              loaded.generate(kHeavyBalanced, 3, 2)[1].trial.positions);
+  }
+  EXPECT_THAT(error_of([] { parse_generator_output("rigid"); }), HasSubstr("rigid-reach"));
+}
+
 TEST(GeneratorModelTest, GenerationIsDeterministicInMetresAndResamplesInRealTime) {
   const GeneratorModel model = fitted_model();
   const auto a = model.generate(kHeavyBalanced, 42, 3);

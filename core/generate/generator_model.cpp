@@ -70,7 +70,8 @@ GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant varia
   c.cond_dim = schema.dim();
   c.batch_norm = variant != GanVariant::kWganGp;
   c.rigid_output = output != GeneratorOutput::kMarkers;
-  c.grounded_toes = output == GeneratorOutput::kRigidGrounded;
+  c.grounded_toes = output == GeneratorOutput::kRigidGrounded || output == GeneratorOutput::kRigidReach;
+  c.hands_within_reach = output == GeneratorOutput::kRigidReach;
   return c;
 }
 
@@ -290,6 +291,8 @@ std::string to_string(GeneratorOutput output) {
       return "rigid-markers";
     case GeneratorOutput::kRigidGrounded:
       return "rigid-grounded";
+    case GeneratorOutput::kRigidReach:
+      return "rigid-reach";
     case GeneratorOutput::kMarkers:
       break;
   }
@@ -300,7 +303,9 @@ GeneratorOutput parse_generator_output(const std::string& name) {
   if (name == "markers") return GeneratorOutput::kMarkers;
   if (name == "rigid-markers") return GeneratorOutput::kRigidMarkers;
   if (name == "rigid-grounded") return GeneratorOutput::kRigidGrounded;
-  throw std::invalid_argument("unknown generator output '" + name + "' (markers, rigid-markers, rigid-grounded)");
+  if (name == "rigid-reach") return GeneratorOutput::kRigidReach;
+  throw std::invalid_argument("unknown generator output '" + name +
+                              "' (markers, rigid-markers, rigid-grounded, rigid-reach)");
 }
 
 GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)

@@ -82,7 +82,10 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 //                  statistics are fitted on the training set (fit_rigid_output).
 //   kRigidGrounded the same with the toes kept above the training motions'
 //                  floor (a low quantile of their toe heights) by construction.
-enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded };
+//   kRigidReach    the same and the hands kept within reach of their
+//                  shoulders (a high quantile of the training motions'
+//                  hand-to-shoulder distances) by construction.
+enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded, kRigidReach };
 std::string to_string(GeneratorOutput output);
 GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument
 
@@ -157,7 +160,7 @@ class GeneratorModel {
   const ConditionSchema& schema() const { return schema_; }
   GanVariant variant() const { return variant_; }
   GeneratorOutput output() const { return output_; }
-  // kRigidMarkers, kRigidGrounded: fits the output layer's template and statistics on the
+  // kRigidMarkers, kRigidGrounded, kRigidReach: fits the output layer's template and statistics on the
   // normalised training motions (N, 32, 48) with `normalization` (set it
   // first); std::logic_error for a kMarkers model.
   void fit_rigid_output(const TensorF& x_normalised);

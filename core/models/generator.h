@@ -25,7 +25,8 @@ struct GeneratorConfig {
   // c3 makes the 42 parameters of a RigidMarkerOutput (rigid_marker_output.h)
   // in place of the 48 marker columns; the output is (B, 32, 48) either way.
   bool rigid_output = false;
-  bool grounded_toes = false;  // with rigid_output: the toes kept above the floor (rigid_marker_output.h)
+  bool grounded_toes = false;       // with rigid_output: the toes kept above the floor (rigid_marker_output.h)
+  bool hands_within_reach = false;  // with rigid_output: the hands kept within reach (rigid_marker_output.h)
 };
 
 template <typename T>

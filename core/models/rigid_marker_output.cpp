@@ -19,7 +19,9 @@ namespace motion {
 
 namespace {
 
-constexpr int kGroupMarkers = 11;            // markers in the three groups
+constexpr int kGroupMarkers = 11;  // markers in the three groups
+constexpr int kLeftShoulder = 5, kRightShoulder = 6, kLeftHand = 11, kRightHand = 12;
+constexpr int kLeftToe = 13;
 constexpr double kNormFloor = 1e-12;         // |a| = sqrt(|a|^2 + floor)
 constexpr double kParameterStdFloor = 1e-3;  // metres for centroids, unit-vector components for directions
 
@@ -111,21 +113,45 @@ std::array<double, kRigidOutputParameters> rigid_parameters_of_frame(const float
 
 namespace {
 
-// h + s softplus((z - h) / s), softplus(x) = relu(x) + log(1 + exp(-|x|)) (no overflow).
+// softplus(x) = relu(x) + log(1 + exp(-|x|)) (no overflow).
+template <typename T>
+Tensor<T> softplus(const Tensor<T>& x) {
+  const Tensor<T> magnitude = add(relu(x), relu(neg(x)));
+  return add(relu(x), log(add_scalar(exp(neg(magnitude)), T(1))));
+}
+
+// h + s softplus((z - h) / s): z well above h unchanged, never below h.
 template <typename T>
 Tensor<T> above_floor(const Tensor<T>& z, T floor) {
   const auto s = static_cast<T>(kToeFloorSoftness);
-  const Tensor<T> x = mul_scalar(add_scalar(z, -floor), T(1) / s);
-  const Tensor<T> magnitude = add(relu(x), relu(neg(x)));
-  const Tensor<T> softplus = add(relu(x), log(add_scalar(exp(neg(magnitude)), T(1))));
-  return add_scalar(mul_scalar(softplus, s), floor);
+  return add_scalar(mul_scalar(softplus(mul_scalar(add_scalar(z, -floor), T(1) / s)), s), floor);
+}
+
+// shoulder + v d'/d with v = hand - shoulder, d = |v| and
+// d' = L - s softplus((L - d) / s): the hand no farther than L from the shoulder.
+template <typename T>
+Tensor<T> within_reach(const Tensor<T>& hand, const Tensor<T>& shoulder, T reach) {
+  const auto s = static_cast<T>(kReachSoftness);
+  const Tensor<T> v = sub(hand, shoulder);
+  const Tensor<T> d = sqrt(add_scalar(sum_dims(square(v), {2}, true), static_cast<T>(kNormFloor)));
+  const Tensor<T> slack = mul_scalar(add_scalar(neg(d), reach), T(1) / s);
+  const Tensor<T> limited = add_scalar(mul_scalar(softplus(slack), -s), reach);
+  return add(shoulder, mul(v, div(limited, d)));
+}
+
+// The `quantile` quantile of `values` (0.5: the median).
+double column_quantile(std::vector<float> values, double quantile) {
+  const auto at = static_cast<std::ptrdiff_t>(quantile * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + at, values.end());
+  return values[static_cast<std::size_t>(at)];
 }
 
 }  // namespace
 
 template <typename T>
-RigidMarkerOutput<T>::RigidMarkerOutput(bool grounded_toes) {
+RigidMarkerOutput<T>::RigidMarkerOutput(bool grounded_toes, bool hands_within_reach) {
   if (grounded_toes) toe_floor = this->register_buffer("toe_floor", Tensor<T>::zeros({2}));
+  if (hands_within_reach) reach_limit = this->register_buffer("reach_limit", Tensor<T>::zeros({2}));
   marker_template = this->register_buffer("template", Tensor<T>::zeros({kGroupMarkers, 3}));
   parameter_mean = this->register_buffer("parameter_mean", Tensor<T>::zeros({kRigidOutputParameters}));
   parameter_std = this->register_buffer("parameter_std", Tensor<T>::ones({kRigidOutputParameters}));
@@ -177,19 +203,36 @@ void RigidMarkerOutput<T>::fit(const Tensor<float>& x_normalised, const FeatureN
   assign(parameter_std, std);
   assign(output_mean, normalization.mean());
   assign(output_std, normalization.stddev());
+  fit_limits(metres, frames);
+}
+
+template <typename T>
+void RigidMarkerOutput<T>::fit_limits(const std::vector<float>& metres, int64_t frames) {
+  // Quantiles, not the extremes: a single glitched sample must not move a limit.
+  std::vector<float> values(static_cast<std::size_t>(frames));
+  const auto at = [&](int64_t r, int marker, int axis) {
+    return metres[static_cast<std::size_t>(r * kFeatureCount + 3 * marker + axis)];
+  };
   if (grounded_toes()) {
-    // A low quantile, not the minimum: a single glitched sample must not lower the floor.
     double floors[2];
     for (int k = 0; k < 2; ++k) {
-      std::vector<float> heights(static_cast<std::size_t>(frames));
-      for (int64_t r = 0; r < frames; ++r) {
-        heights[static_cast<std::size_t>(r)] = metres[static_cast<std::size_t>(r * kFeatureCount + 3 * (13 + k) + 2)];
-      }
-      const auto at = static_cast<std::ptrdiff_t>(kToeFloorQuantile * static_cast<double>(frames - 1));
-      std::nth_element(heights.begin(), heights.begin() + at, heights.end());
-      floors[k] = heights[static_cast<std::size_t>(at)];
+      for (int64_t r = 0; r < frames; ++r) values[static_cast<std::size_t>(r)] = at(r, kLeftToe + k, 2);
+      floors[k] = column_quantile(values, kToeFloorQuantile);
     }
     assign(toe_floor, {floors[0], floors[1]});
+  }
+  if (hands_within_reach()) {
+    double reaches[2];
+    const int hands[2] = {kLeftHand, kRightHand}, shoulders[2] = {kLeftShoulder, kRightShoulder};
+    for (int k = 0; k < 2; ++k) {
+      for (int64_t r = 0; r < frames; ++r) {
+        double sq = 0;
+        for (int a = 0; a < 3; ++a) sq += std::pow(at(r, hands[k], a) - at(r, shoulders[k], a), 2);
+        values[static_cast<std::size_t>(r)] = static_cast<float>(std::sqrt(sq));
+      }
+      reaches[k] = column_quantile(values, kReachQuantile);
+    }
+    assign(reach_limit, {reaches[0], reaches[1]});
   }
 }
 
@@ -218,11 +261,17 @@ Tensor<T> RigidMarkerOutput<T>::forward(const Tensor<T>& params) const {
   }
   for (int m : free_markers()) {
     Tensor<T> p = slice(u, 2, offset, 3);
-    if (grounded_toes() && (m == 13 || m == 14)) {
-      p = concat<T>({slice(p, 2, 0, 2), above_floor(slice(p, 2, 2, 1), toe_floor.data()[m - 13])}, 2);
+    if (grounded_toes() && (m == kLeftToe || m == kLeftToe + 1)) {
+      p = concat<T>({slice(p, 2, 0, 2), above_floor(slice(p, 2, 2, 1), toe_floor.data()[m - kLeftToe])}, 2);
     }
     markers[static_cast<std::size_t>(m)] = p;
     offset += 3;
+  }
+  if (hands_within_reach()) {
+    for (int k = 0; k < 2; ++k) {
+      auto& hand = markers[static_cast<std::size_t>(kLeftHand + k)];
+      hand = within_reach(hand, markers[static_cast<std::size_t>(kLeftShoulder + k)], reach_limit.data()[k]);
+    }
   }
   return div(sub(concat<T>(markers, 2), output_mean), output_std);
 }

@@ -26,6 +26,14 @@
 // with h the toe's kToeFloorQuantile height over the training motions' frames
 // (buffer toe_floor, per toe, fitted; a quantile so that glitched samples do
 // not lower it): about z_raw above h + 3 s, never below h.
+// Hands within reach (optional, `hands_within_reach`): each hand's distance
+// from its shoulder marker (the thorax group's LSHO, RSHO) is kept below a
+// reach by construction,
+//   v = hand - shoulder, d = |v|, d' = L - s softplus((L - d) / s),
+//   hand' = shoulder + v d' / d,                   s = kReachSoftness,
+// with L the hand's kReachQuantile distance over the training motions' frames
+// (buffer reach_limit, per hand, fitted): hand' = hand for d below about
+// L - 3 s, never farther than L, the direction from the shoulder unchanged.
 // Output: (B, T, 48) canonical columns, normalised with the model's 48-column
 // statistics (core/mocap/normalization.h), as the reference generator's.
 //
@@ -34,6 +42,10 @@
 //   normalise  v = (u - s_mean) / s_std            dv/du = 1 / s_std
 //   Gram-Schmidt e1 = a / |a|, b' = b - (e1.b) e1, e2 = b' / |b'|, e3 = e1 x e2
 //   markers    p_m = c + e1 t_m1 + e2 t_m2 + e3 t_m3   (t_m constant)
+//   floor      dz/dz_raw = sigmoid((z_raw - h) / s)
+//   reach      d'(d) = L - s softplus((L - d) / s), dd'/dd = sigmoid((L - d) / s);
+//              hand' = shoulder + v d'/d, so the hand's and the shoulder's
+//              gradients follow by the product and quotient rules
 // |a| is computed as sqrt(|a|^2 + kNormFloor) so a vanishing direction gives
 // a finite gradient.
 #pragma once
@@ -61,6 +73,8 @@ inline constexpr int64_t kRigidGroupParameters = 9;    // centroid, e1 direction
 inline constexpr int64_t kRigidOutputParameters = 42;  // 3 groups x 9 + 5 free markers x 3
 inline constexpr double kToeFloorSoftness = 0.005;     // metres
 inline constexpr double kToeFloorQuantile = 0.001;
+inline constexpr double kReachSoftness = 0.01;  // metres
+inline constexpr double kReachQuantile = 0.999;
 
 // The group quantities of one frame of canonical markers in metres:
 // centroid, e1 direction (right, unnormalised) and forward direction of each
@@ -71,8 +85,9 @@ template <typename T>
 class RigidMarkerOutput : public Module<T> {
  public:
   // Identity statistics and an empty template; fit() or a checkpoint fills them.
-  explicit RigidMarkerOutput(bool grounded_toes = false);
+  explicit RigidMarkerOutput(bool grounded_toes = false, bool hands_within_reach = false);
   bool grounded_toes() const { return toe_floor.defined(); }
+  bool hands_within_reach() const { return reach_limit.defined(); }
   // Fits the template and the parameter statistics on normalised motions x
   // (N, T, 48) with their normalisation (the model's), and stores that
   // normalisation for the output.
@@ -89,6 +104,12 @@ class RigidMarkerOutput : public Module<T> {
   Tensor<T> parameter_mean, parameter_std;  // (42)
   Tensor<T> output_mean, output_std;        // (48)
   Tensor<T> toe_floor;                      // (2): LTOE, RTOE lowest heights; undefined unless grounded
+  Tensor<T> reach_limit;                    // (2): LHND, RHND farthest from their shoulders; undefined unless limited
+
+ private:
+  // The toe floor and the reach limits (those this layer has) from the
+  // training frames in metres (frames x 48).
+  void fit_limits(const std::vector<float>& metres, int64_t frames);
 };
 
 extern template class RigidMarkerOutput<float>;

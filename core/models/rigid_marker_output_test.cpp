@@ -187,3 +187,62 @@ TEST(RigidMarkerOutputTest, GroundedToesNeverGoBelowTheTrainingMotionsFloor) {
 
 }  // namespace
 }  // namespace motion
+
+namespace motion {
+namespace {
+
+TEST(RigidMarkerOutputTest, HandsWithinReachNeverGoFartherThanTheTrainingMotionsReach) {
+  RigidMarkerOutput<double> layer(/*grounded_toes=*/true, /*hands_within_reach=*/true);
+  ASSERT_TRUE(layer.hands_within_reach());
+  Fitted f;
+  fit_on_rigid_bodies(f, 4, 6);
+  layer.fit(f.x, f.normalization);
+  const double reach[2] = {layer.reach_limit.data()[0], layer.reach_limit.data()[1]};
+  ASSERT_GT(reach[0], 0.1);
+  std::mt19937_64 rng(11);
+  const int64_t frames = 8;
+  const TensorD params = random_uniform({4, frames, kRigidOutputParameters}, rng, -20, 20);
+  const TensorD metres = to_metres(layer.forward(params), f.normalization);
+  const TensorD plain = to_metres(f.layer.forward(params), f.normalization);
+  int beyond_in_plain = 0, near_in_plain = 0;
+  for (int64_t b = 0; b < 4; ++b) {
+    for (int64_t t = 0; t < frames; ++t) {
+      for (int k = 0; k < 2; ++k) {
+        const int hand = 11 + k, shoulder = 5 + k;
+        const double d = distance(metres, b, t, hand, shoulder, frames);
+        const double d_plain = distance(plain, b, t, hand, shoulder, frames);
+        EXPECT_LE(d, reach[k] + 1e-9);
+        beyond_in_plain += d_plain > reach[k];
+        // Well inside the reach the hand is where it was asked to be.
+        if (d_plain < reach[k] - 0.1) {
+          ++near_in_plain;
+          for (int a = 0; a < 3; ++a) {
+            const int64_t at = (b * frames + t) * kFeatureCount + 3 * hand + a;
+            EXPECT_NEAR(metres.data()[at], plain.data()[at], 1e-9);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(beyond_in_plain, 0);  // the parameters do ask for hands out of reach
+  EXPECT_GT(near_in_plain, 0);
+  // The shoulders and the other markers are the grounded layer's.
+  RigidMarkerOutput<double> grounded(/*grounded_toes=*/true);
+  grounded.fit(f.x, f.normalization);
+  const TensorD grounded_metres = to_metres(grounded.forward(params), f.normalization);
+  for (int64_t i = 0; i < metres.numel(); ++i) {
+    const int64_t column = i % kFeatureCount;
+    if (column >= 33 && column < 39) continue;  // LHND, RHND
+    EXPECT_NEAR(metres.data()[i], grounded_metres.data()[i], 1e-12);
+  }
+  // Gradients inside the reach and in its limited part.
+  for (const double scale : {1.0, 20.0}) {
+    const TensorD x = random_uniform({1, 2, kRigidOutputParameters}, rng, -scale, scale);
+    EXPECT_TRUE(gradients_are_correct([&](const std::vector<TensorD>& in) { return layer.forward(in[0]); }, {x},
+                                      {1e-6, 1e-6, 1e-4}))
+        << "parameters within +/-" << scale;
+  }
+}
+
+}  // namespace
+}  // namespace motion

@@ -417,8 +417,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       ->capture_default_str();
   cmd->add_option("--output", o->output,
                   "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
-                  "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor)")
-      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded"}))
+                  "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor) | rigid-reach "
+                  "(and the hands kept within reach of the shoulders)")
+      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded", "rigid-reach"}))
       ->capture_default_str();
   cmd->add_option("--truncation", o->truncation,
                   "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
