@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Counts the issue-16 targets an evaluation meets.
+
+Reads the JSON of `motion-lab eval generator --json` (one or more files) and
+prints, per file, each target with its figure and whether it is met:
+rigid groups at most 2 x real, toe sliding at most 1.5 x real, planted toes
+within 2 cm of the real height, bowl-hand distance within 20 % of real,
+strict impossible-motion rate under 1 %, weight and balance accuracy within
+5 points of real, size-matched FID at most 2 x its floor, diversity within
+10 % of the real training motions, multimodality within 15 % of real,
+generated-to-train nearest-neighbour median at least real-unseen's.
+
+  scripts/generator-targets.py docs/results/generator-v7-candidate-validation.json
+"""
+import json
+import sys
+
+
+def targets(d):
+    """(name, met, figure) for each target of evaluation d."""
+    r = d["real"]
+    strict = d["strict"]
+    t = []
+    rigid = max(d[k] / r[k] for k in ["head_rigid_std_m", "shoulder_rigid_std_m", "waist_rigid_std_m"])
+    t.append(("rigid", rigid <= 2, f"{rigid:.2f}x"))
+    sliding = d["foot_sliding_mps"] / r["foot_sliding_mps"]
+    t.append(("sliding", sliding <= 1.5, f"{sliding:.2f}x"))
+    h = strict["planted_toe_height_m"]
+    t.append(("toe height", abs(h - r["strict"]["planted_toe_height_m"]) <= 0.02, f"{h:.3f} m"))
+    b = d["bowl_hand_distance_m"] / r["bowl_hand_distance_m"] - 1
+    t.append(("bowl-hand", abs(b) <= 0.2, f"{b:+.1%}"))
+    st = strict["impossible_rate"]
+    t.append(("strict", st < 0.01, f"{st:.3f} (beyond reach {strict['overreach']:.3f}, hand through torso "
+                                   f"{strict['hand_through_torso']:.3f}, bowl through body {strict['bowl_through_body']:.3f})"))
+    for factor in ["weight", "balance"]:
+        g, real = d["accuracy_" + factor], r["accuracy_" + factor]
+        t.append((factor, abs(g - real) <= 0.05, f"{g:.3f} vs {real:.3f} ({100 * (g - real):+.1f} points)"))
+    fid = d["fid_matched"] / d["fid_matched_floor"]
+    t.append(("fid", fid <= 2, f"{d['fid_matched']:.2f} / floor {d['fid_matched_floor']:.2f} = {fid:.2f}x"))
+    dv = d["diversity"] / d["real_train"]["diversity"] - 1
+    t.append(("diversity", abs(dv) <= 0.1, f"{d['diversity']:.2f} vs {d['real_train']['diversity']:.2f} ({dv:+.1%})"))
+    mm = d["multimodality"] / r["multimodality"] - 1
+    t.append(("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {r['multimodality']:.2f} ({mm:+.1%})"))
+    m = d["memorisation"]
+    t.append(("nearest", m["generated_nn_median"] >= m["real_unseen_nn_median"],
+              f"{m['generated_nn_median']:.2f} vs {m['real_unseen_nn_median']:.2f}"))
+    return t
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for path in sys.argv[1:]:
+        t = targets(json.load(open(path)))
+        print(f"{path}: {sum(ok for _, ok, _ in t)} of {len(t)} targets met")
+        for name, ok, figure in t:
+            print(f"  {'met   ' if ok else 'missed'} {name:14s} {figure}")
+
+
+if __name__ == "__main__":
+    main()
