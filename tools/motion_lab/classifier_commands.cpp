@@ -129,6 +129,133 @@ TrainingCallback epoch_progress(ProgressBar& bar) {
   };
 }
 
+// The training log of a run: the command, the corpus, one row per epoch and the validation summary.
+std::string classifier_training_log(const CLI::App& command, const ClassifierCommandOptions& options,
+                                    const PreparedCorpus& corpus, const ClassifierRunResult& r, const json& summary) {
+  std::ostringstream log;
+  log << run_log_header("train classifier", command);
+  log << "\n# corpus: " << options.source.describe() << ", " << corpus.trials.size() << " usable trials, "
+      << corpus.rejected.size() << " rejected\n";
+  log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
+  for (const auto& p : r.training.history) {
+    log << p.epoch << "," << p.metrics.at("train_loss") << "," << p.metrics.at("train_accuracy") << ","
+        << (p.metrics.count("val_loss") ? p.metrics.at("val_loss") : 0.0) << ","
+        << (p.metrics.count("val_accuracy") ? p.metrics.at("val_accuracy") : 0.0) << "," << p.elapsed_s << "\n";
+  }
+  log << "# validation: " << summary.dump() << "\n";
+  return log.str();
+}
+
+// motion-lab train classifier: trains, then publishes (through the gate) or writes the checkpoint.
+void train_classifier(const ClassifierCommandOptions& options, const PublishTarget& out, const CLI::App& command) {
+  if (options.threads > 0) set_num_threads(options.threads);
+  const std::vector<Trial> trials = options.source.load();
+  const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
+  ProgressBar bar("train " + options.task);
+  const StopOnInterrupt interrupt;  // Ctrl-C: stop after this step, keep the best epoch so far
+  ClassifierRunResult r =
+      run_classifier(corpus, options.run_options(options.seed), epoch_progress(bar), interrupt.token());
+  bar.finish("best epoch " + std::to_string(r.training.best_epoch) + ", validation accuracy " +
+             std::to_string(r.validation.accuracy));
+  r.model.provenance["corpus"] = options.source.describe();
+  r.model.provenance["seed"] = std::to_string(options.seed);
+  r.model.provenance["epochs"] = std::to_string(options.epochs);
+  r.model.provenance["trained_at"] = now_utc();
+  r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
+  if (interrupt.interrupted()) {
+    r.model.provenance["stopped"] = "interrupted after " + std::to_string(r.training.history.size()) + " of " +
+                                    std::to_string(options.epochs) + " epochs";
+  }
+  json summary = metrics_json(r.validation, r.model.classes());
+  summary["best_epoch"] = r.training.best_epoch;
+  summary["train_trials"] = r.train_trials;
+  summary["train_samples"] = r.train_samples;
+  const std::string log = classifier_training_log(command, options, corpus, r, summary);
+  std::optional<uint64_t> corpus_seed;
+  if (options.source.data_dir.empty()) corpus_seed = options.source.simulation.seed;
+  const bool publishes = !out.is_file() && (!interrupt.interrupted() || out.publish_interrupted);
+  const PromotionDecision decision = publishes ? out.classifier_decision(r.model, corpus_seed) : PromotionDecision{};
+  const json written = out.write(r.model.to_checkpoint(), {{"training.log", log}}, decision,
+                                 interrupt.interrupted());  // named: items() must not outlive it
+  for (const auto& [k, v] : written.items()) summary[k] = v;
+  std::cout << summary.dump() << "\n";
+}
+
+// motion-lab eval classifier --model: a trained model's metrics on the trials of its task.
+void evaluate_classifier_model(const ClassifierCommandOptions& options, const std::vector<Trial>& trials,
+                               const std::string& model_path, bool as_json) {
+  const std::string path = resolve_model_path(model_path);
+  const ClassifierModel model = ClassifierModel::load(path);
+  const PreparedCorpus corpus = prepare(trials, model.preprocessing);
+  std::vector<const PreparedTrial*> subset;
+  for (const auto& t : corpus.trials)
+    if (task_class_index(model.task(), t.labels) >= 0) subset.push_back(&t);
+  const LabelledSequences data = labelled_sequences(subset, model.task(), model.normalization);
+  std::vector<int64_t> predicted;
+  if (data.size() > 0) {
+    for (const auto& p : model.probabilities_normalized(data.x)) {
+      predicted.push_back(std::max_element(p.begin(), p.end()) - p.begin());
+    }
+  }
+  const ClassificationMetrics m =
+      classification_metrics(data.labels, predicted, static_cast<int64_t>(model.classes().size()));
+  json out;
+  out["task"] = to_string(model.task());
+  out["model"] = path;
+  out["data"] = options.source.describe();
+  const json metrics = metrics_json(m, model.classes());  // a named object: items() must not outlive it
+  for (const auto& [k, v] : metrics.items()) out[k] = v;
+  out["rejected_trials"] = corpus.rejected.size();
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
+// motion-lab eval classifier without --model: `seeds` training runs of the
+// configured experiment, their validation metrics' mean and spread.
+void run_classifier_experiment(const ClassifierCommandOptions& options, const std::vector<Trial>& trials, int seeds,
+                               bool as_json) {
+  const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
+  std::vector<double> accuracies;
+  json runs = json::array();
+  std::vector<std::string> classes;
+  std::vector<std::vector<int64_t>> confusion_sum;
+  for (int s = 0; s < seeds; ++s) {
+    const uint64_t run_seed = options.seed + static_cast<uint64_t>(s) * 1000;
+    ProgressBar bar("run " + std::to_string(s + 1) + "/" + std::to_string(seeds));
+    const ClassifierRunResult r = run_classifier(corpus, options.run_options(run_seed), epoch_progress(bar));
+    bar.finish("validation accuracy " + std::to_string(r.validation.accuracy));
+    accuracies.push_back(r.validation.accuracy);
+    classes = r.model.classes();
+    if (confusion_sum.empty())
+      confusion_sum = r.validation.confusion;
+    else
+      for (std::size_t i = 0; i < confusion_sum.size(); ++i)
+        for (std::size_t j = 0; j < confusion_sum.size(); ++j) confusion_sum[i][j] += r.validation.confusion[i][j];
+    json run = metrics_json(r.validation, classes);
+    run["seed"] = run_seed;
+    run["best_epoch"] = r.training.best_epoch;
+    run["train_samples"] = r.train_samples;
+    if (!r.held_out.empty()) run["held_out"] = r.held_out;
+    runs.push_back(run);
+  }
+  const MeanAndSpread a = mean_and_spread(accuracies);
+  json out;
+  out["task"] = options.task;
+  out["arch"] = options.architecture;
+  out["split"] = options.split;
+  out["augment"] = options.augment == "none" ? "none" : options.augment + " x" + std::to_string(options.augment_factor);
+  out["epochs"] = options.epochs;
+  out["data"] = options.source.describe();
+  out["usable_trials"] = corpus.trials.size();
+  out["classes"] = classes;
+  out["accuracy_mean"] = a.mean;
+  out["accuracy_std"] = a.stddev;
+  out["accuracy_min"] = a.min;
+  out["accuracy_max"] = a.max;
+  out["confusion_sum"] = confusion_sum;
+  out["runs"] = runs;
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
 }  // namespace
 
 void add_classifier_commands(CLI::App& train, CLI::App& eval) {
@@ -143,49 +270,7 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
                    "folder serves a version) or a .ckpt file")
       ->required();
   out->add_options(*train_cmd, true);
-  train_cmd->callback([options, out, train_cmd] {
-    if (options->threads > 0) set_num_threads(options->threads);
-    const std::vector<Trial> trials = options->source.load();
-    const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
-    ProgressBar bar("train " + options->task);
-    const StopOnInterrupt interrupt;  // Ctrl-C: stop after this step, keep the best epoch so far
-    ClassifierRunResult r =
-        run_classifier(corpus, options->run_options(options->seed), epoch_progress(bar), interrupt.token());
-    bar.finish("best epoch " + std::to_string(r.training.best_epoch) + ", validation accuracy " +
-               std::to_string(r.validation.accuracy));
-    r.model.provenance["corpus"] = options->source.describe();
-    r.model.provenance["seed"] = std::to_string(options->seed);
-    r.model.provenance["epochs"] = std::to_string(options->epochs);
-    r.model.provenance["trained_at"] = now_utc();
-    r.model.provenance["rejected_trials"] = std::to_string(corpus.rejected.size());
-    if (interrupt.interrupted()) {
-      r.model.provenance["stopped"] = "interrupted after " + std::to_string(r.training.history.size()) + " of " +
-                                      std::to_string(options->epochs) + " epochs";
-    }
-    std::ostringstream log;
-    log << run_log_header("train classifier", *train_cmd);
-    log << "\n# corpus: " << options->source.describe() << ", " << corpus.trials.size() << " usable trials, "
-        << corpus.rejected.size() << " rejected\n";
-    log << "epoch,train_loss,train_accuracy,val_loss,val_accuracy,elapsed_s\n";
-    for (const auto& p : r.training.history) {
-      log << p.epoch << "," << p.metrics.at("train_loss") << "," << p.metrics.at("train_accuracy") << ","
-          << (p.metrics.count("val_loss") ? p.metrics.at("val_loss") : 0.0) << ","
-          << (p.metrics.count("val_accuracy") ? p.metrics.at("val_accuracy") : 0.0) << "," << p.elapsed_s << "\n";
-    }
-    json summary = metrics_json(r.validation, r.model.classes());
-    summary["best_epoch"] = r.training.best_epoch;
-    summary["train_trials"] = r.train_trials;
-    summary["train_samples"] = r.train_samples;
-    log << "# validation: " << summary.dump() << "\n";
-    std::optional<uint64_t> corpus_seed;
-    if (options->source.data_dir.empty()) corpus_seed = options->source.simulation.seed;
-    const bool publishes = !out->is_file() && (!interrupt.interrupted() || out->publish_interrupted);
-    const PromotionDecision decision = publishes ? out->classifier_decision(r.model, corpus_seed) : PromotionDecision{};
-    const json written = out->write(r.model.to_checkpoint(), {{"training.log", log.str()}}, decision,
-                                    interrupt.interrupted());  // named: items() must not outlive it
-    for (const auto& [k, v] : written.items()) summary[k] = v;
-    std::cout << summary.dump() << "\n";
-  });
+  train_cmd->callback([options, out, train_cmd] { train_classifier(*options, *out, *train_cmd); });
 
   // ---- motion-lab eval classifier
   auto eval_options = std::make_shared<ClassifierCommandOptions>();
@@ -206,79 +291,10 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
     if (eval_options->threads > 0) set_num_threads(eval_options->threads);
     const std::vector<Trial> trials = eval_options->source.load();
     if (!model_path->empty()) {
-      const std::string path = resolve_model_path(*model_path);
-      const ClassifierModel model = ClassifierModel::load(path);
-      const PreparedCorpus corpus = prepare(trials, model.preprocessing);
-      std::vector<const PreparedTrial*> subset;
-      for (const auto& t : corpus.trials)
-        if (task_class_index(model.task(), t.labels) >= 0) subset.push_back(&t);
-      const LabelledSequences data = labelled_sequences(subset, model.task(), model.normalization);
-      std::vector<int64_t> predicted;
-      if (data.size() > 0) {
-        for (const auto& p : model.probabilities_normalized(data.x)) {
-          predicted.push_back(std::max_element(p.begin(), p.end()) - p.begin());
-        }
-      }
-      const ClassificationMetrics m =
-          classification_metrics(data.labels, predicted, static_cast<int64_t>(model.classes().size()));
-      json out;
-      out["task"] = to_string(model.task());
-      out["model"] = path;
-      out["data"] = eval_options->source.describe();
-      const json metrics = metrics_json(m, model.classes());  // a named object: items() must not outlive it
-      for (const auto& [k, v] : metrics.items()) out[k] = v;
-      out["rejected_trials"] = corpus.rejected.size();
-      if (*as_json) {
-        std::cout << out.dump() << "\n";
-      } else {
-        std::cout << out.dump(2) << "\n";
-      }
-      return;
+      evaluate_classifier_model(*eval_options, trials, *model_path, *as_json);
+    } else {
+      run_classifier_experiment(*eval_options, trials, *seeds, *as_json);
     }
-    // Experiment mode.
-    const PreparedCorpus corpus = prepare(trials, ClassificationPreprocessing{});
-    std::vector<double> accuracies;
-    json runs = json::array();
-    std::vector<std::string> classes;
-    std::vector<std::vector<int64_t>> confusion_sum;
-    for (int s = 0; s < *seeds; ++s) {
-      const uint64_t run_seed = eval_options->seed + static_cast<uint64_t>(s) * 1000;
-      ProgressBar bar("run " + std::to_string(s + 1) + "/" + std::to_string(*seeds));
-      const ClassifierRunResult r = run_classifier(corpus, eval_options->run_options(run_seed), epoch_progress(bar));
-      bar.finish("validation accuracy " + std::to_string(r.validation.accuracy));
-      accuracies.push_back(r.validation.accuracy);
-      classes = r.model.classes();
-      if (confusion_sum.empty())
-        confusion_sum = r.validation.confusion;
-      else
-        for (std::size_t i = 0; i < confusion_sum.size(); ++i)
-          for (std::size_t j = 0; j < confusion_sum.size(); ++j) confusion_sum[i][j] += r.validation.confusion[i][j];
-      json run = metrics_json(r.validation, classes);
-      run["seed"] = run_seed;
-      run["best_epoch"] = r.training.best_epoch;
-      run["train_samples"] = r.train_samples;
-      if (!r.held_out.empty()) run["held_out"] = r.held_out;
-      runs.push_back(run);
-    }
-    const MeanAndSpread a = mean_and_spread(accuracies);
-    json out;
-    out["task"] = eval_options->task;
-    out["arch"] = eval_options->architecture;
-    out["split"] = eval_options->split;
-    out["augment"] = eval_options->augment == "none"
-                         ? "none"
-                         : eval_options->augment + " x" + std::to_string(eval_options->augment_factor);
-    out["epochs"] = eval_options->epochs;
-    out["data"] = eval_options->source.describe();
-    out["usable_trials"] = corpus.trials.size();
-    out["classes"] = classes;
-    out["accuracy_mean"] = a.mean;
-    out["accuracy_std"] = a.stddev;
-    out["accuracy_min"] = a.min;
-    out["accuracy_max"] = a.max;
-    out["confusion_sum"] = confusion_sum;
-    out["runs"] = runs;
-    std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
   });
 }
 
