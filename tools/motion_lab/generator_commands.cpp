@@ -350,13 +350,8 @@ void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
   std::cout << summary.dump() << "\n";
 }
 
-}  // namespace
-
-void add_generator_commands(CLI::App& train, CLI::App& eval) {
-  // ---- motion-lab train generator
-  auto o = std::make_shared<TrainOptions>();
-  CLI::App* cmd = train.add_subcommand("generator", "train the (conditional) WGAN-GP motion generator");
-  o->source.add_options(*cmd);
+// The training schedule and data options of motion-lab train generator.
+void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
   cmd->add_option("--epochs", o->epochs, "epochs (passes of the critic over the augmented set)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -396,6 +391,10 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   cmd->add_option("--max-critic-steps", o->max_critic_steps, "stop after this many critic steps (smoke runs)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+}
+
+// The loss and output-layer options of motion-lab train generator.
+void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
   cmd->add_option("--mismatch-weight", o->mismatch_weight,
                   "matching-aware critic: weight of real motions with a wrong condition among the fakes "
                   "(0: the study's loss)")
@@ -421,6 +420,37 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "(and the hands kept within reach of the shoulders)")
       ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded", "rigid-reach"}))
       ->capture_default_str();
+}
+
+// motion-lab eval generator: the evaluation of `model_path` against the
+// model's held-out participants or every participant of `unseen`.
+void run_eval_generator(const CorpusSource& source, const std::string& model_path, GeneratorEvaluationOptions e,
+                        bool as_json, int threads, const std::string& unseen, const std::string& strategy) {
+  if (threads > 0) set_num_threads(threads);
+  const std::string path = resolve_model_path(model_path);
+  const GeneratorModel model = GeneratorModel::load(path);
+  check_truncation(e.truncation.value_or(model.default_truncation), "--truncation");
+  std::optional<CorpusSource> unseen_source;
+  if (!unseen.empty()) {
+    unseen_source.emplace(source);
+    unseen_source->data_dir.clear();
+    unseen_source->simulation.seed = parse_corpus_name_or_seed(unseen, "--unseen-corpus");
+  }
+  const std::unique_ptr<ModelCorpus> data = corpus_of(model, source, unseen_source);
+  json out = evaluation_json(model, path, source, *data, e);
+  if (!strategy.empty()) out["conditional_claims"] = conditional_claims_json(model, data->split, strategy, e);
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
+}  // namespace
+
+void add_generator_commands(CLI::App& train, CLI::App& eval) {
+  // ---- motion-lab train generator
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* cmd = train.add_subcommand("generator", "train the (conditional) WGAN-GP motion generator");
+  o->source.add_options(*cmd);
+  add_generator_schedule_options(cmd, o.get());
+  add_generator_loss_options(cmd, o.get());
   cmd->add_option("--truncation", o->truncation,
                   "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
                   "resumed model's, else 0)")
@@ -462,35 +492,114 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                  "classifier, trunk flexion per weight): a classifier checkpoint or model folder");
   ev->add_flag("--json", *as_json, "print one JSON object on one line");
   ev->callback([source, model_path, e, as_json, threads, unseen, strategy] {
-    if (*threads > 0) set_num_threads(*threads);
-    const std::string path = resolve_model_path(*model_path);
-    const GeneratorModel model = GeneratorModel::load(path);
-    check_truncation(e->truncation.value_or(model.default_truncation), "--truncation");
-    std::optional<CorpusSource> unseen_source;
-    if (!unseen->empty()) {
-      unseen_source.emplace(*source);
-      unseen_source->data_dir.clear();
-      unseen_source->simulation.seed = parse_corpus_name_or_seed(*unseen, "--unseen-corpus");
-    }
-    const std::unique_ptr<ModelCorpus> data = corpus_of(model, *source, unseen_source);
-    json out = evaluation_json(model, path, *source, *data, *e);
-    if (!strategy->empty()) out["conditional_claims"] = conditional_claims_json(model, data->split, *strategy, *e);
-    std::cout << (*as_json ? out.dump() : out.dump(2)) << "\n";
+    run_eval_generator(*source, *model_path, *e, *as_json, *threads, *unseen, *strategy);
   });
 }
 
+namespace {
+
+// ---- motion-lab publish generator
+struct PublishOptions {
+  CorpusSource source;
+  std::string model;
+  PublishTarget target;
+  std::optional<double> truncation;  // unset: keep the model's
+  bool refit_durations = false;
+  bool evaluate = true;
+  GeneratorEvaluationOptions evaluation;
+  int threads = 0;
+};
+
+// Refits `model`'s duration model on its training split; returns the change, for the provenance.
+std::string refit_durations(GeneratorModel& model, const ModelCorpus& data) {
+  model.durations = fit_duration_model(data.split.train, model.schema(), &model.normalization);
+  const DurationRegression& term = model.durations.motion_term();
+  std::ostringstream change;
+  change << "durations refitted on " << data.split.train.size() << " training trials: motion term "
+         << (term.active() ? "active" : "inactive") << " (cross-validated log-duration RMSE " << term.cv_rmse_log
+         << " against " << term.cv_rmse_log_cell_only << " for the cell means alone, " << term.folds
+         << " participant folds)";
+  model.provenance["duration_model"] =
+      term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
+                    : "lognormal per condition cell, fitted on the training trials";
+  return change.str();
+}
+
+// Evaluates the model to be published; its figures go into the provenance and evaluation.json.
+void attach_evaluation(GeneratorModel& model, const std::string& path, PublishOptions& o, const ModelCorpus& data,
+                       std::vector<std::pair<std::string, std::string>>& files, std::ostream& log) {
+  o.evaluation.truncation = std::nullopt;  // the new default
+  const json evaluation = evaluation_json(model, path, o.source, data, o.evaluation);
+  for (const char* key : {"fid_train", "fid_test", "accuracy", "diversity", "multimodality", "impossible_rate"}) {
+    if (!evaluation[key].is_null()) {
+      model.provenance[std::string(kEvaluationProvenancePrefix) + key] = evaluation[key].dump();
+    }
+    if (!evaluation["real"][key].is_null()) {
+      model.provenance[std::string(kEvaluationProvenancePrefix) + "real_" + key] = evaluation["real"][key].dump();
+    }
+  }
+  model.provenance[std::string(kEvaluationProvenancePrefix) + "count"] = std::to_string(o.evaluation.count);
+  model.provenance[std::string(kEvaluationProvenancePrefix) + "seed"] = std::to_string(o.evaluation.seed);
+  files.emplace_back("evaluation.json", evaluation.dump(2) + "\n");
+  log << "# evaluation: " << evaluation.dump() << "\n";
+}
+
+// The training log of the model a version is derived from, appended to `log`.
+void append_source_training_log(const std::string& path, std::ostream& log) {
+  const std::filesystem::path source_log = std::filesystem::path(path).parent_path() / "training.log";
+  if (std::filesystem::exists(source_log)) {
+    std::ifstream in(source_log);
+    std::ostringstream trained;
+    trained << in.rdbuf();
+    log << "# the training log of " << path << ":\n" << trained.str();
+  }
+}
+
+// motion-lab publish generator: the next version with a new truncation and/or refitted durations.
+void publish_generator(PublishOptions& o, const CLI::App& cmd) {
+  if (o.threads > 0) set_num_threads(o.threads);
+  if (o.truncation) check_truncation(*o.truncation, "--truncation");
+  if (!o.truncation && !o.refit_durations) {
+    throw CLI::ValidationError("publish generator", "nothing to change: give --truncation and/or --refit-durations");
+  }
+  const std::string path = resolve_model_path(o.model);
+  GeneratorModel model = GeneratorModel::load(path);
+  const double previous = model.default_truncation;
+  model.default_truncation = o.truncation.value_or(previous);
+  for (auto it = model.provenance.begin(); it != model.provenance.end();) {
+    it = it->first.rfind(kEvaluationProvenancePrefix, 0) == 0 ? model.provenance.erase(it) : std::next(it);
+  }
+  std::vector<std::string> changes;
+  if (o.truncation) {
+    changes.push_back("default truncation " + format_truncation(previous) + " -> " + format_truncation(*o.truncation));
+  }
+  std::unique_ptr<ModelCorpus> data;
+  if (o.refit_durations || o.evaluate) data = corpus_of(model, o.source);
+  if (o.refit_durations) changes.push_back(refit_durations(model, *data));
+  // Centre a (new or kept) motion term on the generator's motions at the new default truncation.
+  model.calibrate_duration_motion_term(kDurationCalibrationSeed);
+  model.provenance["derived_from"] = path;
+  model.provenance["derived_change"] = join_list(changes, "; ");
+  model.provenance["published_at"] = now_utc();
+
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream log;
+  log << run_log_header("publish generator", cmd);
+  log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema and normalisation unchanged"
+      << (o.refit_durations ? "" : ", and the duration model") << ")\n";
+  if (o.evaluate) attach_evaluation(model, path, o, *data, files, log);
+  append_source_training_log(path, log);
+  files.emplace_back("training.log", log.str());
+  json summary = o.target.write(model.to_checkpoint(), files, o.target.generator_decision(), false);
+  summary["derived_from"] = path;
+  summary["truncation"] = model.default_truncation;
+  summary["changes"] = changes;
+  std::cout << summary.dump() << "\n";
+}
+
+}  // namespace
+
 void add_publish_generator_command(CLI::App& publish) {
-  // ---- motion-lab publish generator
-  struct PublishOptions {
-    CorpusSource source;
-    std::string model;
-    PublishTarget target;
-    std::optional<double> truncation;  // unset: keep the model's
-    bool refit_durations = false;
-    bool evaluate = true;
-    GeneratorEvaluationOptions evaluation;
-    int threads = 0;
-  };
   auto o = std::make_shared<PublishOptions>();
   CLI::App* cmd = publish.add_subcommand(
       "generator",
@@ -514,80 +623,7 @@ void add_publish_generator_command(CLI::App& publish) {
   cmd->add_flag("!--no-eval", o->evaluate, "skip the evaluation (the version then carries no measured numbers)");
   add_evaluation_options(*cmd, o->evaluation);
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
-  cmd->callback([o, cmd] {
-    if (o->threads > 0) set_num_threads(o->threads);
-    if (o->truncation) check_truncation(*o->truncation, "--truncation");
-    if (!o->truncation && !o->refit_durations) {
-      throw CLI::ValidationError("publish generator", "nothing to change: give --truncation and/or --refit-durations");
-    }
-    const std::string path = resolve_model_path(o->model);
-    GeneratorModel model = GeneratorModel::load(path);
-    const double previous = model.default_truncation;
-    model.default_truncation = o->truncation.value_or(previous);
-    for (auto it = model.provenance.begin(); it != model.provenance.end();) {
-      it = it->first.rfind(kEvaluationProvenancePrefix, 0) == 0 ? model.provenance.erase(it) : std::next(it);
-    }
-    std::vector<std::string> changes;
-    if (o->truncation) {
-      changes.push_back("default truncation " + format_truncation(previous) + " -> " +
-                        format_truncation(*o->truncation));
-    }
-    std::unique_ptr<ModelCorpus> data;
-    if (o->refit_durations || o->evaluate) data = corpus_of(model, o->source);
-    if (o->refit_durations) {
-      model.durations = fit_duration_model(data->split.train, model.schema(), &model.normalization);
-      const DurationRegression& term = model.durations.motion_term();
-      std::ostringstream change;
-      change << "durations refitted on " << data->split.train.size() << " training trials: motion term "
-             << (term.active() ? "active" : "inactive") << " (cross-validated log-duration RMSE " << term.cv_rmse_log
-             << " against " << term.cv_rmse_log_cell_only << " for the cell means alone, " << term.folds
-             << " participant folds)";
-      changes.push_back(change.str());
-      model.provenance["duration_model"] =
-          term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
-                        : "lognormal per condition cell, fitted on the training trials";
-    }
-    // Centre a (new or kept) motion term on the generator's motions at the new default truncation.
-    model.calibrate_duration_motion_term(kDurationCalibrationSeed);
-    model.provenance["derived_from"] = path;
-    model.provenance["derived_change"] = join_list(changes, "; ");
-    model.provenance["published_at"] = now_utc();
-
-    std::vector<std::pair<std::string, std::string>> files;
-    std::ostringstream log;
-    log << run_log_header("publish generator", *cmd);
-    log << "\n# " << model.provenance["derived_change"] << " (weights, critic, schema and normalisation unchanged"
-        << (o->refit_durations ? "" : ", and the duration model") << ")\n";
-    if (o->evaluate) {
-      o->evaluation.truncation = std::nullopt;  // the new default
-      const json evaluation = evaluation_json(model, path, o->source, *data, o->evaluation);
-      for (const char* key : {"fid_train", "fid_test", "accuracy", "diversity", "multimodality", "impossible_rate"}) {
-        if (!evaluation[key].is_null()) {
-          model.provenance[std::string(kEvaluationProvenancePrefix) + key] = evaluation[key].dump();
-        }
-        if (!evaluation["real"][key].is_null()) {
-          model.provenance[std::string(kEvaluationProvenancePrefix) + "real_" + key] = evaluation["real"][key].dump();
-        }
-      }
-      model.provenance[std::string(kEvaluationProvenancePrefix) + "count"] = std::to_string(o->evaluation.count);
-      model.provenance[std::string(kEvaluationProvenancePrefix) + "seed"] = std::to_string(o->evaluation.seed);
-      files.emplace_back("evaluation.json", evaluation.dump(2) + "\n");
-      log << "# evaluation: " << evaluation.dump() << "\n";
-    }
-    const std::filesystem::path source_log = std::filesystem::path(path).parent_path() / "training.log";
-    if (std::filesystem::exists(source_log)) {
-      std::ifstream in(source_log);
-      std::ostringstream trained;
-      trained << in.rdbuf();
-      log << "# the training log of " << path << ":\n" << trained.str();
-    }
-    files.emplace_back("training.log", log.str());
-    json summary = o->target.write(model.to_checkpoint(), files, o->target.generator_decision(), false);
-    summary["derived_from"] = path;
-    summary["truncation"] = model.default_truncation;
-    summary["changes"] = changes;
-    std::cout << summary.dump() << "\n";
-  });
+  cmd->callback([o, cmd] { publish_generator(*o, *cmd); });
 }
 
 }  // namespace motion::lab
