@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Retrains the served conditional generator, models/generator-cond version 7
-# (docs/results.md, "Generator v7 candidate"), on the default simulated corpus with
+# Retrains the served conditional generator, models/generator-cond version 8
+# (docs/results.md, "Generator v8 candidates", v8b), on the default simulated corpus with
 # participants P03, P05 and P08 held out for validation:
 #   60 epochs, n_critic 5, the hinged matching-aware critic (--mismatch-weight
-#   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 1), the
-#   rigid output layer with the toes kept above the floor (--output
-#   rigid-grounded), the foot-contact loss (weight 5) and the scale
+#   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 0.5), the
+#   rigid output layer with the toes kept above the floor and the hands within
+#   reach (--output rigid-reach), the foot-contact loss (weight 5) and the scale
 #   augmentation about the floor with factors in 0.95-1.05 (--scale-centre
-#   floor --scale-spread 0.05); trained from scratch in build/generator-v7
-#   (about 30 minutes on 2 free cores; 65-85 minutes on one thread; v7 was
+#   floor --scale-spread 0.05); trained from scratch in build/generator-v8
+#   (about 30-40 minutes on 2 free cores; 65 minutes on one thread; v8 was
 #   trained with --threads 1, which reproduces it bit for bit), then published into
 #   models/generator-cond with --force (so it serves: a generator has no
 #   accuracy gate, docs/operations.md) with its duration model refitted and
@@ -16,19 +16,20 @@
 #   participant of the untouched test corpus (--unseen-corpus test, --json to
 #   stdout). Versions 1-4 were trained by the commands in docs/results.md,
 #   "Generator (issue 5)".
-# Version 6 was the same with the study's scale range (--scale-spread 0.15);
+# Version 7 was the same with --aux-classifier-weight 1 --output rigid-grounded;
+# version 6 also with the study's scale range (--scale-spread 0.15);
 # version 5 with --aux-classifier-weight 3 --output rigid-markers and the
 # study's scale centre and range (--scale-centre trunk --scale-spread 0.15).
-# Ctrl-C stops training cleanly; its weights stay in build/generator-v7/interrupted.ckpt.
+# Ctrl-C stops training cleanly; its weights stay in build/generator-v8/interrupted.ckpt.
 #   scripts/train-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/lab-options.sh
 out=models/generator-cond
-work=build/generator-v7
+work=build/generator-v8
 rm -rf "$work"
-"$lab" train generator --epochs 60 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 1 \
-  --output rigid-grounded --foot-contact-weight 5 --scale-centre floor --scale-spread 0.05 --seed 1 --threads "$threads" --out "$work"
+"$lab" train generator --epochs 60 --n-critic 5 --mismatch-weight 0.5 --mismatch-margin 1 --aux-classifier-weight 0.5 \
+  --output rigid-reach --foot-contact-weight 5 --scale-centre floor --scale-spread 0.05 --seed 1 --threads "$threads" --out "$work"
 "$lab" publish generator --model "$work" --refit-durations --count 600 --threads "$threads" --force --out "$out"
 "$lab" eval generator --model "$out" --count 600 --threads "$threads" --unseen-corpus test \
   --strategy-model models/classifier-strategy --json
