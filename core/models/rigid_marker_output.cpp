@@ -61,10 +61,15 @@ void assign(Tensor<T>& destination, const std::vector<double>& values) {
   for (std::size_t i = 0; i < values.size(); ++i) destination.data()[i] = static_cast<T>(values[i]);
 }
 
+// |v| over the last dimension of (B, T, 3), kept: sqrt(|v|^2 + kNormFloor).
+template <typename T>
+Tensor<T> norm_of(const Tensor<T>& v) {
+  return sqrt(add_scalar(sum_dims(square(v), {2}, true), static_cast<T>(kNormFloor)));
+}
+
 template <typename T>
 Tensor<T> unit(const Tensor<T>& v) {
-  const Tensor<T> norm = sqrt(add_scalar(sum_dims(square(v), {2}, true), static_cast<T>(kNormFloor)));
-  return div(v, norm);
+  return div(v, norm_of(v));
 }
 
 template <typename T>
@@ -133,14 +138,14 @@ template <typename T>
 Tensor<T> within_reach(const Tensor<T>& hand, const Tensor<T>& shoulder, T reach) {
   const auto s = static_cast<T>(kReachSoftness);
   const Tensor<T> v = sub(hand, shoulder);
-  const Tensor<T> d = sqrt(add_scalar(sum_dims(square(v), {2}, true), static_cast<T>(kNormFloor)));
+  const Tensor<T> d = norm_of(v);
   const Tensor<T> slack = mul_scalar(add_scalar(neg(d), reach), T(1) / s);
   const Tensor<T> limited = add_scalar(mul_scalar(softplus(slack), -s), reach);
   return add(shoulder, mul(v, div(limited, d)));
 }
 
-// The `quantile` quantile of `values` (0.5: the median).
-double column_quantile(std::vector<float> values, double quantile) {
+// The value of rank quantile x (values.size() - 1) of `values` (no interpolation).
+double rank_quantile(std::vector<float> values, double quantile) {
   const auto at = static_cast<std::ptrdiff_t>(quantile * static_cast<double>(values.size() - 1));
   std::nth_element(values.begin(), values.begin() + at, values.end());
   return values[static_cast<std::size_t>(at)];
@@ -217,7 +222,7 @@ void RigidMarkerOutput<T>::fit_limits(const std::vector<float>& metres, int64_t 
     double floors[2];
     for (int k = 0; k < 2; ++k) {
       for (int64_t r = 0; r < frames; ++r) values[static_cast<std::size_t>(r)] = at(r, kLeftToe + k, 2);
-      floors[k] = column_quantile(values, kToeFloorQuantile);
+      floors[k] = rank_quantile(values, kToeFloorQuantile);
     }
     assign(toe_floor, {floors[0], floors[1]});
   }
@@ -230,7 +235,7 @@ void RigidMarkerOutput<T>::fit_limits(const std::vector<float>& metres, int64_t 
         for (int a = 0; a < 3; ++a) sq += std::pow(at(r, hands[k], a) - at(r, shoulders[k], a), 2);
         values[static_cast<std::size_t>(r)] = static_cast<float>(std::sqrt(sq));
       }
-      reaches[k] = column_quantile(values, kReachQuantile);
+      reaches[k] = rank_quantile(values, kReachQuantile);
     }
     assign(reach_limit, {reaches[0], reaches[1]});
   }

@@ -424,7 +424,7 @@ void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
 
 // motion-lab eval generator: the evaluation of `model_path` against the
 // model's held-out participants or every participant of `unseen`.
-void run_eval_generator(const CorpusSource& source, const std::string& model_path, GeneratorEvaluationOptions e,
+void run_eval_generator(const CorpusSource& source, const std::string& model_path, const GeneratorEvaluationOptions& e,
                         bool as_json, int threads, const std::string& unseen, const std::string& strategy) {
   if (threads > 0) set_num_threads(threads);
   const std::string path = resolve_model_path(model_path);
