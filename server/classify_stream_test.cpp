@@ -13,6 +13,8 @@
 
 #include "core/io/model_repository.h"
 #include "core/mocap/synthetic_carry.h"
+#include "core/sim/corpus.h"
+#include "core/sim/session.h"
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
@@ -116,6 +118,31 @@ class ClassifyStreamTest : public ::testing::Test {
     for (int64_t f = 0; f < t.frames; f += size) out.push_back(chunk(t, f, std::min(size, t.frames - f)));
     return out;
   }
+  // Classify on exactly the frames a final result names gives the same labels and probabilities.
+  void expect_equal_to_classify(const Trial& session, const v1::CarryFinished& f) {
+    const double rate = session.frame_rate_hz;
+    const int64_t first = std::llround(f.classified_from_s() * rate);
+    const int64_t last = std::llround(f.classified_to_s() * rate);
+    v1::ClassifyRequest request;
+    *request.add_sequences() = to_sequence(slice(session, first, last - first + 1));
+    v1::ClassifyResponse response;
+    grpc::ClientContext ctx;
+    const grpc::Status status = stub_->Classify(&ctx, request, &response);
+    if (!f.error().empty()) {  // a carry the stream could not classify: Classify refuses it for the same reason
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << "carry " << f.carry_index();
+      const std::string reason = f.error().substr(f.error().find("rejected: ") + 10);
+      EXPECT_THAT(status.error_message(), HasSubstr(reason)) << "carry " << f.carry_index();
+      return;
+    }
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    ASSERT_EQ(f.results_size(), response.results(0).results_size()) << "carry " << f.carry_index();
+    for (int k = 0; k < f.results_size(); ++k) {
+      EXPECT_EQ(f.results(k).label(), response.results(0).results(k).label()) << "carry " << f.carry_index();
+      EXPECT_THAT(f.results(k).probabilities(),
+                  ::testing::ElementsAreArray(response.results(0).results(k).probabilities()))
+          << "carry " << f.carry_index();
+    }
+  }
   void wait_for_open_streams(std::size_t n) {
     for (int i = 0; i < 500 && server_->service().open_streams() != n; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -156,32 +183,48 @@ TEST_F(ClassifyStreamTest, SeveralCarriesInOrderWithFinalResultsEqualToClassify)
   }
   ASSERT_EQ(finished.size(), 3u);
   EXPECT_GE(estimates, 3 * 8);  // ~2.3 s of carry each, one estimate per 0.25 s
-  const double rate = session.frame_rate_hz;
   for (std::size_t i = 0; i < finished.size(); ++i) {
     const v1::CarryFinished& f = finished[i];
     EXPECT_EQ(f.carry_index(), i);
     EXPECT_TRUE(f.error().empty()) << f.error();
     EXPECT_NEAR(f.start_s(), static_cast<double>(i) * 6.0 + 1.0, 0.3);
     EXPECT_NEAR(f.end_s(), static_cast<double>(i) * 6.0 + 3.5, 0.3);
-    // Classify on exactly the frames the final result names.
-    const int64_t first = std::llround(f.classified_from_s() * rate);
-    const int64_t last = std::llround(f.classified_to_s() * rate);
-    v1::ClassifyRequest request;
-    *request.add_sequences() = to_sequence(slice(session, first, last - first + 1));
-    v1::ClassifyResponse response;
-    grpc::ClientContext ctx;
-    ASSERT_TRUE(stub_->Classify(&ctx, request, &response).ok());
-    ASSERT_EQ(f.results_size(), response.results(0).results_size());
-    for (int k = 0; k < f.results_size(); ++k) {
-      EXPECT_EQ(f.results(k).label(), response.results(0).results(k).label());
-      EXPECT_THAT(f.results(k).probabilities(),
-                  ::testing::ElementsAreArray(response.results(0).results(k).probabilities()));
-    }
+    expect_equal_to_classify(session, f);
   }
   const std::string metrics = server_->metrics().serialize();
   EXPECT_THAT(metrics, HasSubstr("motion_stream_carries_detected_total 3"));
   EXPECT_THAT(metrics, HasSubstr("motion_stream_final_result_seconds_count 3"));
   EXPECT_THAT(metrics, HasSubstr("motion_classify_streams_open 0"));
+}
+
+// A simulated participant's session (sim/session.h: trials joined by walks
+// back and idle time): every carry of its manifest is found once, and every
+// final result equals Classify on the frames it names.
+TEST_F(ClassifyStreamTest, ASimulatedSessionsCarriesAreFoundAndEachFinalResultEqualsClassify) {
+  start(options());
+  sim::SimulatorConfig config;
+  config.participants = 1;
+  sim::SessionOptions session_options;
+  session_options.trials_per_session = 24;
+  const sim::Session session = sim::simulate_session(sim::plan_corpus(config), 0, session_options);
+  ASSERT_EQ(session.carries.size(), 24u);
+  const StreamResult r = run(chunks_of(session.recording, 60));
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  std::vector<v1::CarryFinished> finished;
+  for (const auto& e : r.events)
+    if (e.has_carry_finished()) finished.push_back(e.carry_finished());
+  ASSERT_EQ(finished.size(), session.carries.size());
+  int rejected = 0;  // carries without C7 (the study's missing-marker trials)
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    const v1::CarryFinished& f = finished[i];
+    const sim::SessionCarry& truth = session.carries[i];
+    // Matched when the two intervals overlap by at least half of the longer one.
+    const double overlap = std::min(f.end_s(), truth.end_s) - std::max(f.start_s(), truth.start_s);
+    EXPECT_GE(overlap, 0.5 * std::max(f.end_s() - f.start_s(), truth.end_s - truth.start_s)) << truth.trial_id;
+    rejected += f.error().empty() ? 0 : 1;
+    expect_equal_to_classify(session.recording, f);
+  }
+  EXPECT_LT(rejected, 12);
 }
 
 TEST_F(ClassifyStreamTest, MalformedChunksNameTheChunkAndTheField) {
