@@ -222,13 +222,13 @@ expect_exit 6 "$motionctl" --addr "$addr" models rollback classifier-balance  # 
 expect_exit 0 "$motionctl" --addr "$addr" --token-file "$dir/token" models rollback classifier-balance
 [[ $(served) == v1 ]] || fail "rollback did not serve version 1 of classifier-balance: $(served)"
 
-# ---- issue 17: a generator trained through Train, published into a new folder, then served by Generate
-"$motionctl" --addr "$addr" --token-file "$dir/token" train --target generator --participants 2 --epochs 1 \
+# ---- issue 17: a generator trained through Train for 3 epochs, published into a new folder, then served by Generate
+"$motionctl" --addr "$addr" --token-file "$dir/token" train --target generator --participants 2 --epochs 3 \
   --augment 1 --held-out 0 --batch 16 --n-critic 2 --output rigid-markers --model generator-svc --publish \
   >"$dir/gen-train.json" 2>"$dir/gen-train.err" || fail "train --target generator: $(tail -n 3 "$dir/gen-train.err")"
 grep -q '"model":"generator-svc"' "$dir/gen-train.json" || fail "generator train: $(cat "$dir/gen-train.json")"
 grep -q '"version":1' "$dir/gen-train.json" || fail "generator train did not publish version 1: $(cat "$dir/gen-train.json")"
-grep -q "train \[.*epoch 1/1 W " "$dir/gen-train.err" || fail "generator train showed no epoch line: $(cat "$dir/gen-train.err")"
+grep -q "train \[.*epoch 3/3 W " "$dir/gen-train.err" || fail "generator train showed no epoch line: $(cat "$dir/gen-train.err")"
 "${ctl[@]}" generate --model generator-svc --weight heavy --balance balanced --count 1 --out "$dir/gen-svc" \
   --format json >"$dir/gen-svc.txt" 2>"$dir/err" || fail "generate with the trained generator: $(cat "$dir/err")"
 grep -q "from generator-svc version 1" "$dir/gen-svc.txt" || fail "generate answered: $(cat "$dir/gen-svc.txt")"
