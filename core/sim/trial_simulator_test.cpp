@@ -389,6 +389,19 @@ TEST(SimTrialSimulatorTest, AnyRateSamplesTheSameMotion) {
   for (int m = 0; m < kMarkerCount; ++m) EXPECT_LT((at(t100, 50, m) - at(t240, 120, m)).norm(), 1e-9);
 }
 
+// Kolmogorov-Smirnov distance between the simulated values and a real
+// distribution known only at some quantiles (x at cumulative share p): the
+// largest |F_sim(x) - p| over those points, a lower bound of the full
+// distance.
+double ks_distance_at_quantiles(const std::vector<double>& values, const std::vector<std::pair<double, double>>& real) {
+  double worst = 0;
+  for (const auto& [x, p] : real) {
+    const auto below = std::count_if(values.begin(), values.end(), [x = x](double v) { return v <= x; });
+    worst = std::max(worst, std::abs(static_cast<double>(below) / static_cast<double>(values.size()) - p));
+  }
+  return worst;
+}
+
 // Statistics of hand-speed movements over a reduced corpus, the way the
 // README of ../shared/data/vicon-ue-adl measures real drinking movements.
 TEST(SimTrialSimulatorTest, HandSpeedProfilesLookHuman) {
@@ -432,6 +445,11 @@ TEST(SimTrialSimulatorTest, HandSpeedProfilesLookHuman) {
   // Not textbook minimum jerk: varied shapes (real p10-p90: 1.34-2.14, 0.20-0.68).
   EXPECT_GT(quantile(peak_to_mean, 0.9) - quantile(peak_to_mean, 0.1), 0.4);
   EXPECT_GT(quantile(time_to_peak, 0.9) - quantile(time_to_peak, 0.1), 0.2);
+  // KS distance at most 0.25 against the real p10, median and p90 (the README's table).
+  EXPECT_LE(ks_distance_at_quantiles(duration, {{0.45, 0.1}, {0.81, 0.5}, {1.61, 0.9}}), 0.25);
+  EXPECT_LE(ks_distance_at_quantiles(peak, {{0.25, 0.1}, {0.56, 0.5}, {1.03, 0.9}}), 0.25);
+  EXPECT_LE(ks_distance_at_quantiles(peak_to_mean, {{1.34, 0.1}, {1.68, 0.5}, {2.14, 0.9}}), 0.25);
+  EXPECT_LE(ks_distance_at_quantiles(time_to_peak, {{0.20, 0.1}, {0.41, 0.5}, {0.68, 0.9}}), 0.25);
 }
 
 // The bowl's motion from the plan alone (no body): duration, peak speed and
