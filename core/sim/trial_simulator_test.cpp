@@ -41,28 +41,36 @@ struct Case {
 
 // Noise-free trials from the default corpus, one of every strategy (H and I
 // included), taken from spread-out places of the design so that sizes,
-// weights, balance and orientations vary.
+// weights and balance vary, and with the three start orientations in turn.
+TrialCondition case_condition(const CorpusPlan& plan, Strategy s) {
+  const std::size_t n = plan.trials.size();
+  const auto index = static_cast<std::size_t>(s);
+  const std::size_t from = (index * 97) % n;
+  const auto orientation = static_cast<Orientation>(index % 3);
+  // This strategy's orientation first, then any orientation.
+  for (bool any : {false, true})
+    for (std::size_t j = 0; j < n; ++j) {
+      const TrialCondition& c = plan.trials[(from + j) % n];
+      if (c.strategy == s && (any || c.orientation == orientation)) return c;
+    }
+  TrialCondition c = plan.trials[from];  // a strategy no trial performs (the rarest may have none)
+  c.strategy = s;
+  return c;
+}
+
 const std::vector<Case>& cases() {
   static const std::vector<Case> all = [] {
     std::vector<Case> out;
     const CorpusPlan& plan = default_plan();
-    const std::size_t n = plan.trials.size();
     for (Strategy s : all_strategies()) {
-      const std::size_t from = (static_cast<std::size_t>(s) * 97) % n;
-      for (std::size_t j = 0; j <= n; ++j) {
-        // A strategy no trial performs (the rarest may have none) is given to a trial.
-        TrialCondition c = plan.trials[(from + j) % n];
-        if (j == n) c.strategy = s;
-        if (c.strategy != s) continue;
-        c.c7_missing = false;  // clean trials: every marker, no gaps
-        Case k{&plan.participant_of(c), c, {}, {}};
-        RandomStream rng(c.seed);
-        k.plan = plan_trial(*k.participant, c, rng);
-        k.plan.gaps.clear();
-        k.trial = render_trial(*k.participant, c, k.plan, 0.0);
-        out.push_back(std::move(k));
-        break;
-      }
+      TrialCondition c = case_condition(plan, s);
+      c.c7_missing = false;  // clean trials: every marker, no gaps
+      Case k{&plan.participant_of(c), c, {}, {}};
+      RandomStream rng(c.seed);
+      k.plan = plan_trial(*k.participant, c, rng);
+      k.plan.gaps.clear();
+      k.trial = render_trial(*k.participant, c, k.plan, 0.0);
+      out.push_back(std::move(k));
     }
     return out;
   }();
