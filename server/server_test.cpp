@@ -810,6 +810,30 @@ v1::TrainRequest tiny_generator_train(uint32_t epochs = 1) {
   return r;
 }
 
+// A generator job goes through the same gate as a classifier job: the token,
+// then the one-job limit.
+TEST_F(ServerTest, AGeneratorJobNeedsTheTokenAndIsRefusedWhileAnotherJobRuns) {
+  ServerOptions o = options();
+  o.service.auth_token = "s3cret";
+  start(o);
+  expect_status(train(tiny_generator_train()), grpc::StatusCode::UNAUTHENTICATED, "authorization");
+  expect_status(train(tiny_generator_train(), nullptr, "wrong"), grpc::StatusCode::UNAUTHENTICATED,
+                "invalid bearer token");
+  grpc::ClientContext ctx;
+  deadline(ctx, kTrainDeadlineSeconds);
+  ctx.AddMetadata("authorization", "Bearer s3cret");
+  auto reader = stub_->Train(&ctx, tiny_train(10000));
+  v1::TrainEvent e;
+  ASSERT_TRUE(reader->Read(&e));  // the classifier job is running
+  expect_status(train(tiny_generator_train(), nullptr, "s3cret"), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "already running");
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_FALSE(fs::exists(root_ / "models" / "generator-trained"));
+}
+
 TEST_F(ServerTest, TrainGeneratorPublishesAVersionThatGenerateServes) {
   start();
   v1::TrainRequest r = tiny_generator_train();
