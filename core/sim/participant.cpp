@@ -79,9 +79,11 @@ Participant make_participant(uint64_t seed, int index, Hand dominant_hand) {
   vary(b.head_half_width, 0.05);
 
   MotorStyle& s = p.style;
-  // Between-person differences in movement speed are large (sd ~15 %), larger
-  // than the effect of the object's weight (see trial_plan.cpp).
-  s.tempo = std::clamp(rng.log_normal_factor(0.11), 0.78, 1.30);
+  // Between-person differences in movement speed are large (sd 11 %), larger
+  // than the effect of the object's weight (see trial_plan.cpp). The mean
+  // of 1.08 puts the hand movements' durations and peak speeds within a KS
+  // distance of 0.25 of the real ones (trial_simulator_test.cpp).
+  s.tempo = std::clamp(1.08 * rng.log_normal_factor(0.11), 0.78, 1.30);
   s.time_to_peak = rng.truncated_normal(0.40, 0.035, 0.30, 0.50);
   s.sharpness = rng.truncated_normal(4.6, 0.5, 3.4, 6.0);
   s.reach_flexion_deg = rng.truncated_normal(8.0, 4.0, 0.0, 18.0);

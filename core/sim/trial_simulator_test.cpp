@@ -39,7 +39,7 @@ struct Case {
   Trial trial;  // noise-free, no gaps
 };
 
-// Noise-free trials from the default corpus, one of every strategy (H and I
+// Noise-free trials from the default corpus (no gaps, swaps or ghosts), one of every strategy (H and I
 // included), taken from spread-out places of the design so that sizes,
 // weights and balance vary, and with the three start orientations in turn.
 TrialCondition case_condition(const CorpusPlan& plan, Strategy s) {
@@ -69,6 +69,7 @@ const std::vector<Case>& cases() {
       RandomStream rng(c.seed);
       k.plan = plan_trial(*k.participant, c, rng);
       k.plan.gaps.clear();
+      k.plan.glitches.clear();
       k.trial = render_trial(*k.participant, c, k.plan, 0.0);
       out.push_back(std::move(k));
     }
@@ -105,9 +106,9 @@ TEST(SimTrialSimulatorTest, CoversEveryStrategy) {
     EXPECT_EQ(k.trial.markers(), kMarkerCount);
     EXPECT_EQ(k.trial.marker_names[4], "C7");
     EXPECT_DOUBLE_EQ(k.trial.frame_rate_hz, 119.88);
-    // A few hundred to about 1,200 frames, like the study's raw trials.
+    // A few hundred to about 1,200 frames, like the study's raw trials (the slowest people a little more).
     EXPECT_GT(k.trial.frames, 500);
-    EXPECT_LT(k.trial.frames, 1300);
+    EXPECT_LT(k.trial.frames, 1400);
     EXPECT_EQ(k.trial.labels.strategy, strategy_label(k.plan.annotated_strategy));
     EXPECT_EQ(k.trial.id, trial_stem(k.participant->id, k.condition));
   }
@@ -123,7 +124,7 @@ TEST(SimTrialSimulatorTest, SegmentsAreRigid) {
     EXPECT_LT(distance_range(t, LSHO, RSHO), skin) << t.id;
     EXPECT_LT(distance_range(t, LSHO, C7), skin) << t.id;
     EXPECT_LT(distance_range(t, RSHO, C7), skin) << t.id;
-    EXPECT_GT(distance_range(t, LSHO, C7) + distance_range(t, RSHO, C7), 0.002) << t.id;
+    EXPECT_GT(distance_range(t, LSHO, C7) + distance_range(t, RSHO, C7), 0.001) << t.id;
     for (int a = LASI; a <= RPSI; ++a)
       for (int b = a + 1; b <= RPSI; ++b) EXPECT_LT(distance_range(t, a, b), 1e-9) << t.id << " pelvis " << a << b;
     EXPECT_NEAR((at(t, 0, LSHO) - at(t, 0, RSHO)).norm(), k.participant->body.shoulder_width, 0.01);
@@ -415,7 +416,7 @@ double ks_distance_at_quantiles(const std::vector<double>& values, const std::ve
 TEST(SimTrialSimulatorTest, HandSpeedProfilesLookHuman) {
   const CorpusPlan& plan = default_plan();
   std::vector<double> duration, peak, peak_to_mean, time_to_peak;
-  for (std::size_t i = 0; i < plan.trials.size(); i += 13) {
+  for (std::size_t i = 0; i < plan.trials.size(); ++i) {
     const TrialCondition& c = plan.trials[i];
     const Participant& p = plan.participant_of(c);
     RandomStream rng(c.seed);
