@@ -18,6 +18,7 @@ watchdog 110
 repo=$WORK/models
 mkdir -p "$repo"
 cp -a "$models/classifier-balance" "$models/generator-cond" "$repo/"
+rm -f "$repo/classifier-balance/versions.json"  # this copy's policy: the newest version serves
 v1=$(find "$repo/classifier-balance" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -n1)
 [[ -n $v1 ]] || fail "no version of classifier-balance in $models"
 echo "deploy-test-token" >"$WORK/token"

@@ -102,7 +102,7 @@ elif phase == "scraped1":
 elif phase == "final":
     poll("grpc_server_handled_total: Generate OK 2, Classify OK 3, Generate InvalidArgument 1", handled)
     poll("grpc_server_handling_seconds_bucket series for Classify and Generate", buckets)
-    poll("motion_model_info: the 4 bundled models", value_is('count(motion_model_info{job="motiond"} == 1)', 4))
+    poll("motion_model_info: the 4 bundled models", value_is('count(count by (model) (motion_model_info{job="motiond"} == 1))', 4))
     poll("alerts.yml rule groups loaded and evaluated without errors", rules)
     poll("recording rule job_method_code:grpc_server_handled:rate5m > 0", recorded)
     poll("p99 from the scraped buckets is a latency", p99)
