@@ -38,10 +38,10 @@ def experiment_table(rows):
 
 
 def model_table(rows):
-    print("| task | corpus | trials | test accuracy % | per-class recall % | confusion (rows true) |")
-    print("|---|---|---:|---:|---|---|")
+    print("| task | version | corpus | trials | test accuracy % | per-class recall % | confusion (rows true) |")
+    print("|---|---:|---|---:|---:|---|---|")
     for r in rows:
-        print(f"| {r['task']} | {corpus(r)} | {r.get('n', '')} | {pct(r['accuracy'])} | "
+        print(f"| {r['task']} | {r.get('version', '')} | {corpus(r)} | {r.get('n', '')} | {pct(r['accuracy'])} | "
               f"{recall_text(r['classes'], r['confusion'])} | `{r['confusion']}` |")
 
 
