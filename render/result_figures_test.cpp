@@ -54,10 +54,21 @@ TEST(ResultFiguresTest, ConfusionsFromALogAnEvalObjectAndJsonLines) {
   ASSERT_EQ(from_log.size(), 1u);
   EXPECT_EQ(from_log[0].classes, (std::vector<std::string>{"A", "B", "C", "D", "G"}));
   EXPECT_EQ(from_log[0].counts[1][1], 39);
-  const auto from_jsonl = read_confusions_file(source_file("docs/results/classifier-calibration.jsonl"));
-  EXPECT_EQ(from_jsonl.size(), 3u);
+  // JSON lines as scripts/eval-classifiers.sh writes them (docs/results/classifier-*.jsonl).
+  const std::string jsonl =
+      R"j({"task":"weight","arch":"hierarchical","split":"study","augment":"all x10","epochs":100,)j"
+      R"j("data":"simulated corpus seed 20190901 (13 participants)","classes":["heavy","heaviest"],)j"
+      R"j("accuracy_mean":0.64,"confusion_sum":[[55,20],[33,42]]})j"
+      "\n"
+      R"j({"task":"balance","arch":"hierarchical","split":"lpo","augment":"none","epochs":100,)j"
+      R"j("data":"simulated corpus seed 2718 (13 participants)","classes":["balanced","unbalanced"],)j"
+      R"j("accuracy_mean":0.8,"confusion_sum":[[40,10],[10,40]]})j"
+      "\n";
+  const auto from_jsonl = parse_confusions(jsonl, "rows.jsonl");
+  EXPECT_EQ(from_jsonl.size(), 2u);
   EXPECT_THAT(from_jsonl[0].title, HasSubstr("weight / hierarchical / study / all x10"));
   EXPECT_EQ(from_jsonl[0].counts, (std::vector<std::vector<double>>{{55, 20}, {33, 42}}));
+  EXPECT_EQ(from_jsonl[1].classes, (std::vector<std::string>{"balanced", "unbalanced"}));
   const auto from_eval = parse_confusions(R"({"classes":["a","b"],"confusion":[[1,2],[3,4]],"accuracy":0.5})", "e");
   EXPECT_THAT(from_eval[0].title, HasSubstr("accuracy 0.50"));
   const PlotFigure f = confusion_figure(from_jsonl);
