@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Retrains the served conditional generator, models/generator-cond version 8
-# (docs/results.md, "Generator v8 candidates", v8b), on the default simulated corpus with
+# Retrains the served conditional generator, models/generator-cond version 9
+# (docs/results.md, "Generator v10 candidate": version 8's recipe, v8b of
+# "Generator v8 candidates", on the recalibrated corpus), on the default simulated corpus with
 # participants P03, P05 and P08 held out for validation:
 #   60 epochs, n_critic 5, the hinged matching-aware critic (--mismatch-weight
 #   0.5 --mismatch-margin 1), the auxiliary cell classifier (weight 0.5), the
@@ -8,8 +9,9 @@
 #   reach (--output rigid-reach), the foot-contact loss (weight 5) and the scale
 #   augmentation about the floor with factors in 0.95-1.05 (--scale-centre
 #   floor --scale-spread 0.05); trained from scratch in build/generator-v8
-#   (about 30-40 minutes on 2 free cores; 65 minutes on one thread; v8 was
-#   trained with --threads 1, which reproduces it bit for bit), then published into
+#   (about 30-40 minutes on 2 free cores; 65 minutes on one thread; version 9
+#   was trained with --threads 2, which reproduces it bit for bit, and
+#   version 8 with --threads 1 on the simulator before K1), then published into
 #   models/generator-cond with --force (so it serves: a generator has no
 #   accuracy gate, docs/operations.md) with its duration model refitted and
 #   evaluated on the held-out participants; finally evaluated on every
