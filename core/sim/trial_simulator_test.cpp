@@ -124,7 +124,7 @@ TEST(SimTrialSimulatorTest, SegmentsAreRigid) {
     EXPECT_LT(distance_range(t, LSHO, RSHO), skin) << t.id;
     EXPECT_LT(distance_range(t, LSHO, C7), skin) << t.id;
     EXPECT_LT(distance_range(t, RSHO, C7), skin) << t.id;
-    EXPECT_GT(distance_range(t, LSHO, C7) + distance_range(t, RSHO, C7), 0.001) << t.id;
+    EXPECT_GT(distance_range(t, LSHO, C7) + distance_range(t, RSHO, C7), 0.002) << t.id;
     for (int a = LASI; a <= RPSI; ++a)
       for (int b = a + 1; b <= RPSI; ++b) EXPECT_LT(distance_range(t, a, b), 1e-9) << t.id << " pelvis " << a << b;
     EXPECT_NEAR((at(t, 0, LSHO) - at(t, 0, RSHO)).norm(), k.participant->body.shoulder_width, 0.01);
