@@ -42,6 +42,8 @@ if(MOTION_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# The GEMM kernels (core/ops/gemm_block.cpp): Debian's pthread build of OpenBLAS.
+find_package(OpenBLAS 0.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 

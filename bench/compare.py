@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """One run, both engines: runs motion_bench (Google Benchmark, JSON) and
 bench/pytorch_reference.py on the same networks, batches and thread counts,
-and prints our time, PyTorch's, the ratio and the issue's target.
+and prints our time, PyTorch's, the ratio, the GEMM work of one iteration
+(counted by the engine) with the rate our run did it at, and the issue's target.
 
     /usr/bin/python3 bench/compare.py [--bench build/release/bench/motion_bench] [--min-time 1.0]
         [--repetitions N] [--filter NAME]
@@ -45,14 +46,15 @@ def verdict(name, mine, peer):
 
 
 def fastest_runs(bench_json):
-    """Each benchmark's fastest repetition (wall time), in milliseconds."""
-    best = {}
+    """Each benchmark's fastest repetition (wall time, milliseconds) and its GEMM work (GFLOP per iteration)."""
+    best, gemm_gflop = {}, {}
     for b in json.loads(bench_json)["benchmarks"]:
         if b.get("time_unit") != "ms" or b.get("run_type", "iteration") != "iteration":
             continue
         name = b.get("run_name", b["name"])
         best[name] = min(best.get(name, float("inf")), b["real_time"])
-    return best
+        gemm_gflop[name] = b.get("gemm_gflop", 0.0)
+    return best, gemm_gflop
 
 
 def main():
@@ -68,20 +70,24 @@ def main():
         [args.bench, "--benchmark_format=json", f"--benchmark_min_time={args.min_time}",
          f"--benchmark_repetitions={args.repetitions}", f"--benchmark_filter={args.filter or '.'}"],
         check=True, capture_output=True, text=True).stdout
-    ours = fastest_runs(ours_json)
+    ours, gemm_gflop = fastest_runs(ours_json)
     print("running pytorch_reference.py ...", file=sys.stderr)
     theirs = json.loads(subprocess.run(
         [sys.executable, os.path.join(HERE, "pytorch_reference.py"), f"--min-time={args.min_time}",
          f"--repetitions={args.repetitions}", f"--filter={args.filter}"], check=True, capture_output=True,
         text=True).stdout)
 
-    print(f"| case | motion (ms) | PyTorch {theirs.get('_torch_version', '?')} (ms) | PyTorch / motion | target |")
-    print("|---|---:|---:|---:|---:|")
+    print(f"| case | motion (ms) | PyTorch {theirs.get('_torch_version', '?')} (ms) | PyTorch / motion "
+          "| GEMM GFLOP | motion GEMM GFLOP/s | target |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
     for name in sorted(ours):
         mine, peer = ours[name], theirs.get(name)
         ratio = f"{peer / mine:.1f}x" if peer else "-"
         peer_text = f"{peer:.3f}" if peer else "-"
-        print(f"| {name.removeprefix('BM_')} | {mine:.3f} | {peer_text} | {ratio} | {verdict(name, mine, peer)} |")
+        work = gemm_gflop.get(name, 0.0)
+        rate = f"{work / (mine / 1000):.1f}" if work else "-"
+        print(f"| {name.removeprefix('BM_')} | {mine:.3f} | {peer_text} | {ratio} | {work:.4f} | {rate} "
+              f"| {verdict(name, mine, peer)} |")
 
 
 if __name__ == "__main__":

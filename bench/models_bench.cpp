@@ -7,6 +7,7 @@
 // Arguments: {batch, threads}.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/autograd/engine.h"
@@ -16,6 +17,7 @@
 #include "core/models/critic_passes.h"
 #include "core/models/generator.h"
 #include "core/ops/elementwise.h"
+#include "core/ops/gemm.h"
 #include "core/ops/reduction.h"
 #include "core/optim/optimizer.h"
 #include "core/parallel/thread_pool.h"
@@ -42,6 +44,15 @@ TensorF one_hot_conditions(int64_t batch, Rng& rng) {
 
 void set_threads(const benchmark::State& state) { set_num_threads(static_cast<int>(state.range(1))); }
 
+// The GEMM work of one iteration, in GFLOP (counted by core/ops/gemm.cpp
+// since `flops_before`): with the wall time, how near the case runs to the
+// machine's GEMM speed.
+void report_gemm_work(benchmark::State& state, int64_t flops_before) {
+  const double per_iteration = static_cast<double>(gemm_flops_counted() - flops_before) /
+                               static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["gemm_gflop"] = per_iteration / 1e9;
+}
+
 void BM_GeneratorForward(benchmark::State& state) {
   set_threads(state);
   const int64_t batch = state.range(0);
@@ -50,11 +61,13 @@ void BM_GeneratorForward(benchmark::State& state) {
   const TensorF z = normal_tensor({batch, 100}, rng);
   const TensorF y = one_hot_conditions(batch, rng);
   NoGradGuard no_grad;
+  const int64_t flops_before = gemm_flops_counted();
   for (auto _ : state) {
     TensorF out = generator.forward(z, y);
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations() * batch);
+  report_gemm_work(state, flops_before);
 }
 
 void BM_ClassifierForward(benchmark::State& state) {
@@ -65,11 +78,13 @@ void BM_ClassifierForward(benchmark::State& state) {
   classifier.set_training(false);
   const TensorF x = normal_tensor({batch, 32, 48}, rng);
   NoGradGuard no_grad;
+  const int64_t flops_before = gemm_flops_counted();
   for (auto _ : state) {
     TensorF logits = classifier.forward(x);
     benchmark::DoNotOptimize(logits.data());
   }
   state.SetItemsProcessed(state.iterations() * batch);
+  report_gemm_work(state, flops_before);
 }
 
 // One WGAN-GP critic update: D(real), D(fake), gradient penalty (double
@@ -88,6 +103,7 @@ void BM_CriticStep(benchmark::State& state) {
   const TensorF y = one_hot_conditions(batch, rng);
   const TensorF z = normal_tensor({batch, 100}, rng);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
+  const int64_t flops_before = gemm_flops_counted();
   for (auto _ : state) {
     TensorF fake;
     {
@@ -104,6 +120,7 @@ void BM_CriticStep(benchmark::State& state) {
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);
+  report_gemm_work(state, flops_before);
 }
 
 // One generator update: -mean(D(G(z))), backward into the generator only (not
@@ -117,6 +134,7 @@ void BM_GeneratorStep(benchmark::State& state) {
   Critic<float> critic({5, 32, 48, false}, rng);
   Adam<float> adam(generator.parameters(), {1e-4, 0.5, 0.9, 1e-8});
   const TensorF y = one_hot_conditions(batch, rng);
+  const int64_t flops_before = gemm_flops_counted();
   for (auto _ : state) {
     const TensorF z = normal_tensor({batch, 100}, rng);
     adam.zero_grad();
@@ -125,8 +143,27 @@ void BM_GeneratorStep(benchmark::State& state) {
     adam.step();
   }
   state.SetItemsProcessed(state.iterations() * batch);
+  report_gemm_work(state, flops_before);
 }
 
+// The machine's GEMM limit as the engine reaches it: one square float
+// product (gemm() on OpenBLAS's kernels, split over the threads); the other
+// cases' GEMM work divided by this rate is their floor.
+void BM_GemmSquare(benchmark::State& state) {
+  set_threads(state);
+  const int64_t n = state.range(0);
+  Rng rng(1);
+  const TensorF a = normal_tensor({n, n}, rng), b = normal_tensor({n, n}, rng);
+  TensorF c = TensorF::empty({n, n});
+  const int64_t flops_before = gemm_flops_counted();
+  for (auto _ : state) {
+    gemm<float>(a.data(), n, n, false, b.data(), n, n, false, c.data(), false);
+    benchmark::DoNotOptimize(c.data());
+  }
+  report_gemm_work(state, flops_before);
+}
+
+BENCHMARK(BM_GemmSquare)->ArgNames({"size", "threads"})->ArgsProduct({{1024}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeneratorForward)
     ->ArgNames({"batch", "threads"})
     ->ArgsProduct({{1, 2, 4, 8, 64}, {1, 2}})

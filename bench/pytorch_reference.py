@@ -10,6 +10,7 @@ bench/compare.py runs this next to motion_bench and prints the ratio.
     /usr/bin/python3 bench/pytorch_reference.py [--min-time 1.0] [--filter Generator] [--repetitions N]
 """
 import argparse
+import ctypes
 import json
 import sys
 import time
@@ -148,7 +149,15 @@ def make_cases():
             opt.step()
         return run
 
+    def gemm_square(size):
+        a, b = torch.randn(size, size), torch.randn(size, size)
+
+        def run():
+            torch.mm(a, b)
+        return run
+
     for threads in (1, 2):
+        cases[f"BM_GemmSquare/size:1024/threads:{threads}"] = (threads, lambda: gemm_square(1024))
         for batch in (1, 2, 4, 8, 64):
             cases[f"BM_GeneratorForward/batch:{batch}/threads:{threads}"] = (threads, lambda b=batch: generator_forward(b))
         for batch in (1, 64):
@@ -156,6 +165,16 @@ def make_cases():
         cases[f"BM_CriticStep/batch:64/threads:{threads}"] = (threads, lambda: critic_step(64))
         cases[f"BM_GeneratorStep/batch:64/threads:{threads}"] = (threads, lambda: generator_step(64))
     return cases
+
+
+def set_blas_threads(threads):
+    """torch.set_num_threads leaves the BLAS its dense layers and torch.mm call alone. Debian's libblas.so.3
+    may be OpenBLAS's pthread build (installed with the engine's dependencies), which starts one thread per
+    core: hold it to the case's thread count, as the engine is held."""
+    for path in sorted({line.split()[-1] for line in open("/proc/self/maps") if "openblas" in line}):
+        library = ctypes.CDLL(path)
+        if hasattr(library, "openblas_set_num_threads"):
+            library.openblas_set_num_threads(threads)
 
 
 def time_case(run, min_time):
@@ -182,6 +201,7 @@ def main():
         if args.filter not in name:
             continue
         torch.set_num_threads(threads)
+        set_blas_threads(threads)
         run = make()
         results[name] = min(time_case(run, args.min_time) for _ in range(max(1, args.repetitions)))
         print(f"pytorch {name}: {results[name]:.4f} ms", file=sys.stderr)

@@ -23,7 +23,8 @@ endif()
 
 add_library(motion_core STATIC ${MOTION_CORE_SOURCES})
 target_include_directories(motion_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(motion_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(motion_core PRIVATE ${OpenBLAS_INCLUDE_DIRS})
+target_link_libraries(motion_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenBLAS_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(motion_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 if(MOTION_BUILD_TESTS)

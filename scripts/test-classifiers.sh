@@ -12,20 +12,17 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/lab-options.sh
 out=docs/results/classifier-test.jsonl
 
-# The version motiond serves under the default policy (the newest not listed
-# as unserved in versions.json, where the promotion gate puts a refused one),
-# then the newest version when the gate refused it.
+# The version a default motiond serves (`motion-lab check-models --json`,
+# which applies versions.json as motiond does), then the newest version when
+# that is another (a candidate the promotion gate left unserved).
 versions_to_test() {
-  local dir=$1 unserved="" newest served v
-  [[ -f $dir/versions.json ]] &&
-    unserved=$(tr -d '\n ' <"$dir/versions.json" | sed -n 's/.*"unserved":\[\([0-9,]*\)\].*/\1/p' | tr ',' ' ')
-  newest=$(find "$dir" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -n 1)
-  for v in $(find "$dir" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -rn); do
-    [[ " $unserved " == *" $v "* ]] || { served=$v; break; }
-  done
-  echo "$served"
-  [[ $newest != "$served" ]] && echo "$newest"
-  return 0
+  "$lab" check-models models --json | python3 -c '
+import json, sys
+folder = next(m for m in json.load(sys.stdin)["models"] if m["model"] == sys.argv[1])
+served, newest = folder["default_version"], folder["versions"][-1]["version"]
+print(served)
+if newest != served:
+    print(newest)' "$1"
 }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -35,7 +32,7 @@ for corpus in "--corpus test" "--seed 31415" "--seed 2718"; do
   # shellcheck disable=SC2086
   "$lab" synth --out "$dir" $corpus --threads "$threads"
   for task in weight balance strategy; do
-    for version in $(versions_to_test "models/classifier-$task"); do
+    for version in $(versions_to_test "classifier-$task"); do
       echo "== $task version $version on $corpus" >&2
       "$lab" eval classifier --model "models/classifier-$task/$version/model.ckpt" --data "$dir" --task "$task" \
         --json | sed "s|^{|{\"corpus\":\"${corpus}\",\"version\":${version},|" >>"$out"

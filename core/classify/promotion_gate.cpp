@@ -137,24 +137,19 @@ std::optional<ServingOnDisk> serving_classifier_on_disk(const std::string& model
                                                         const VersionPolicy& default_policy,
                                                         const std::string& default_label) {
   const VersionConfig config = read_version_config(model_dir);
-  const VersionPolicy policy = config.policy.value_or(default_policy);
-  const std::vector<int64_t> on_disk = model_versions(model_dir);
-  const auto load = [&](int64_t v) -> std::optional<ServingOnDisk> {
+  std::optional<ServingOnDisk> serving;
+  const auto loads = [&](int64_t v) {
     try {
       const std::string path = (fs::path(model_dir) / std::to_string(v) / kModelFileName).string();
-      return ServingOnDisk{v, std::make_shared<const ClassifierModel>(ClassifierModel::load(path))};
+      serving = ServingOnDisk{v, std::make_shared<const ClassifierModel>(ClassifierModel::load(path))};
+      return true;
     } catch (const std::exception&) {
-      return std::nullopt;  // a version that does not load does not serve
+      return false;  // a version that does not load does not serve
     }
   };
-  const auto label = config.labels.find(default_label);
-  if (label != config.labels.end() && std::binary_search(on_disk.begin(), on_disk.end(), label->second)) {
-    if (auto s = load(label->second)) return s;
-  }
-  for (int64_t v : policy_candidates(policy, config, on_disk)) {
-    if (auto s = load(v)) return s;  // the newest that loads
-  }
-  return std::nullopt;
+  if (!default_version(config.policy.value_or(default_policy), config, model_versions(model_dir), default_label, loads))
+    return std::nullopt;
+  return serving;
 }
 
 PromotionDecision generator_promotion(const std::string& model_dir, bool force) {

@@ -192,4 +192,18 @@ std::size_t policy_wanted(const VersionPolicy& policy) {
   return policy.kind == VersionPolicy::Kind::kLatest ? static_cast<std::size_t>(policy.latest) : policy.versions.size();
 }
 
+std::optional<int64_t> default_version(const VersionPolicy& policy, const VersionConfig& config,
+                                       const std::vector<int64_t>& on_disk, const std::string& default_label,
+                                       const std::function<bool(int64_t)>& loads) {
+  const auto label = config.labels.find(default_label);
+  if (label != config.labels.end() && std::binary_search(on_disk.begin(), on_disk.end(), label->second) &&
+      loads(label->second)) {
+    return label->second;
+  }
+  for (int64_t v : policy_candidates(policy, config, on_disk)) {
+    if (loads(v)) return v;
+  }
+  return std::nullopt;
+}
+
 }  // namespace motion

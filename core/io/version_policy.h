@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -70,5 +71,13 @@ std::vector<int64_t> policy_candidates(const VersionPolicy& policy, const Versio
                                        const std::vector<int64_t>& on_disk);
 // How many of policy_candidates serve: N for latest:N, all for specific.
 std::size_t policy_wanted(const VersionPolicy& policy);
+
+// The version a request without one gets from a server with `policy` and
+// `default_label`: the label's version when it is on disk and loads, else
+// the newest of policy_candidates that loads; none when nothing loads.
+// `loads(v)` loads version v (or says whether it did).
+std::optional<int64_t> default_version(const VersionPolicy& policy, const VersionConfig& config,
+                                       const std::vector<int64_t>& on_disk, const std::string& default_label,
+                                       const std::function<bool(int64_t)>& loads);
 
 }  // namespace motion

@@ -61,7 +61,13 @@ ModelFolderCheck check_model_folder(const std::string& model_dir) {
     check.versions.push_back(load_version(v, (fs::path(model_dir) / std::to_string(v) / kModelFileName).string()));
   }
   try {
-    (void)read_version_config(model_dir);
+    const VersionConfig config = read_version_config(model_dir);
+    const auto loads = [&](int64_t v) {
+      return std::any_of(check.versions.begin(), check.versions.end(),
+                         [v](const VersionLoadCheck& c) { return c.version == v && c.error.empty(); });
+    };
+    check.default_version =
+        default_version(config.policy.value_or(VersionPolicy{}), config, model_versions(model_dir), "stable", loads);
   } catch (const std::exception& e) {
     check.config_error = e.what();
   }

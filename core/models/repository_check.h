@@ -8,9 +8,13 @@
 //   - staging folders (".staging-<version>-<pid>") are reported, not
 //     failures: motiond ignores them and removes abandoned ones at start;
 //   - versions.json, where present, must parse.
+// It also names the version a motiond with the default options
+// (--version-policy latest, --default-label stable) gives requests without a
+// version.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +32,7 @@ struct ModelFolderCheck {
   std::vector<std::string> incomplete;     // version folders without model.ckpt
   std::vector<std::string> staging;        // staging folder names
   std::string config_error;                // versions.json, when it does not parse
+  std::optional<int64_t> default_version;  // none: no version serves (or versions.json does not parse)
   bool ok() const;
 };
 

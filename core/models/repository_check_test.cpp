@@ -1,4 +1,5 @@
-// The repository check: loadable versions, broken and incomplete ones, staging folders, versions.json.
+// The repository check: loadable versions, broken and incomplete ones, staging folders, versions.json,
+// and the version a default motiond serves.
 #include "core/models/repository_check.h"
 
 #include <gmock/gmock.h>
@@ -47,6 +48,35 @@ TEST_F(RepositoryCheckTest, EveryVersionLoadsInAHealthyRepository) {
   EXPECT_TRUE(checks[0].ok()) << "a staging folder is not a failure";
   EXPECT_EQ(checks[1].versions.at(0).kind, "generator");
   EXPECT_TRUE(checks[1].ok());
+  EXPECT_EQ(checks[0].default_version, 2) << "latest: the newest version";
+  EXPECT_EQ(checks[1].default_version, 1);
+}
+
+TEST_F(RepositoryCheckTest, TheDefaultVersionFollowsUnservedLabelsAndPoliciesAndSkipsBrokenVersions) {
+  const std::string classifier = (root_ / "classifier-balance").string();
+  for (int i = 0; i < 4; ++i)
+    publish_model_version(classifier, testing_support::constant_classifier(Task::kBalance, 0).to_checkpoint());
+  VersionConfig config;
+  config.unserved = {4};
+  write_version_config(classifier, config);
+  EXPECT_EQ(check_model_folder(classifier).default_version, 3) << "the gate's unserved candidate is skipped";
+
+  const fs::path third = fs::path(classifier) / "3" / kModelFileName;
+  fs::resize_file(third, fs::file_size(third) / 2);
+  EXPECT_EQ(check_model_folder(classifier).default_version, 2) << "a version that does not load does not serve";
+
+  config.labels = {{"stable", 1}};
+  write_version_config(classifier, config);
+  EXPECT_EQ(check_model_folder(classifier).default_version, 1) << "the stable label names the default";
+
+  config.labels = {{"stable", 3}};
+  config.policy = VersionPolicy::parse("specific:4");
+  write_version_config(classifier, config);
+  EXPECT_EQ(check_model_folder(classifier).default_version, 4) << "a broken labelled version gives way to the policy";
+
+  config.policy = VersionPolicy::parse("specific:3");
+  write_version_config(classifier, config);
+  EXPECT_EQ(check_model_folder(classifier).default_version, std::nullopt) << "nothing in the policy loads";
 }
 
 TEST_F(RepositoryCheckTest, BrokenIncompleteAndMisconfiguredFoldersFail) {
@@ -70,6 +100,7 @@ TEST_F(RepositoryCheckTest, BrokenIncompleteAndMisconfiguredFoldersFail) {
   check = check_model_folder(other);
   EXPECT_FALSE(check.ok());
   EXPECT_THAT(check.config_error, HasSubstr(kVersionConfigFileName));
+  EXPECT_EQ(check.default_version, std::nullopt) << "no default is named from a versions.json that does not parse";
   EXPECT_THROW(check_model_repository((root_ / "missing").string()), std::runtime_error);
 }
 

@@ -46,9 +46,10 @@ ValidSpan valid_span(int64_t offset, int64_t stride, int64_t length, int64_t out
   return {std::min(first, out_length), std::clamp(last, std::min(first, out_length), out_length)};
 }
 
-// cols[(c*K + k), b*T_out + t] = x[b, c, t*s + k*d - p]
+// cols[(c*K + k), b*T_out + t] = x[b, c, t*s + k*d - p]: each patch row's valid span per sample,
+// for any output length and stride.
 template <typename T>
-void im2col(const T* x, const ConvGeometry& g, T* cols) {
+void im2col_any_length(const T* x, const ConvGeometry& g, T* cols) {
   const int64_t ncols = g.columns(), stride = g.options.stride;
   // A thread wake-up costs a few microseconds: give each chunk >= ~16k copies.
   const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
@@ -74,6 +75,60 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
       }
     }
   });
+}
+
+// x with `padding` zeros on each side of every (b, c) row: (B*C) x (L + 2p).
+// Every index t*s + k*d - p of a patch lies in [-p, L + p), so every copy
+// of im2col_fixed_length reads inside it.
+template <typename T>
+std::vector<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
+  const int64_t padded_length = g.in_length + 2 * g.options.padding;
+  std::vector<T> padded(static_cast<std::size_t>(g.batch * g.in_channels * padded_length), T(0));
+  for (int64_t row = 0; row < g.batch * g.in_channels; ++row) {
+    std::copy_n(x + row * g.in_length, g.in_length, padded.data() + row * padded_length + g.options.padding);
+  }
+  return padded;
+}
+
+// im2col for an output length and stride known at compile time, from the
+// zero-padded rows: no spans to work out, and copies of 4-32 values that
+// the compiler unrolls and vectorises (per-sample loop overhead made the
+// general loop about a tenth of a critic step at batch 64).
+template <typename T, int64_t OutLength, int64_t Stride>
+void im2col_fixed_length(const T* x, const ConvGeometry& g, T* cols) {
+  const std::vector<T> padded = zero_padded_rows(x, g);
+  const int64_t padded_length = g.in_length + 2 * g.options.padding, ncols = g.columns();
+  const int64_t sample_stride = g.in_channels * padded_length;
+  const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
+  parallel_for(g.patch(), min_rows, [&](int64_t begin, int64_t end) {
+    for (int64_t row = begin; row < end; ++row) {
+      const int64_t c = row / g.kernel, k = row % g.kernel;
+      const T* src = padded.data() + c * padded_length + k * g.options.dilation;
+      T* out = cols + row * ncols;
+      for (int64_t b = 0; b < g.batch; ++b, out += OutLength, src += sample_stride) {
+        for (int64_t t = 0; t < OutLength; ++t) out[t] = src[t * Stride];
+      }
+    }
+  });
+}
+
+// The networks' convolutions (output lengths 4-32, strides 1 and 2) take a
+// fixed-length copy; any other geometry the general one. Both write the same values.
+template <typename T>
+void im2col(const T* x, const ConvGeometry& g, T* cols) {
+  const int64_t stride = g.options.stride;
+  switch (stride == 1 || stride == 2 ? g.out_length : 0) {
+    case 4:
+      return stride == 1 ? im2col_fixed_length<T, 4, 1>(x, g, cols) : im2col_fixed_length<T, 4, 2>(x, g, cols);
+    case 8:
+      return stride == 1 ? im2col_fixed_length<T, 8, 1>(x, g, cols) : im2col_fixed_length<T, 8, 2>(x, g, cols);
+    case 16:
+      return stride == 1 ? im2col_fixed_length<T, 16, 1>(x, g, cols) : im2col_fixed_length<T, 16, 2>(x, g, cols);
+    case 32:
+      return stride == 1 ? im2col_fixed_length<T, 32, 1>(x, g, cols) : im2col_fixed_length<T, 32, 2>(x, g, cols);
+    default:
+      return im2col_any_length(x, g, cols);
+  }
 }
 
 // The transpose of im2col, one contiguous patch per output position:
@@ -102,11 +157,19 @@ void im2row(const T* x, const ConvGeometry& g, T* rows) {
 }
 
 // Up to this many output columns (batch x output length), with patches of at
-// least kNarrowConvPatch values, the forward pass uses im2row +
+// least kNarrowConvPatch values, an AVX-512 build's forward pass uses im2row +
 // gemm_nt_narrow instead of im2col + gemm (measured: the generator's three
 // convolutions at batch 1; the classifier's short patches stay faster with gemm).
+// Without AVX-512 the kernel's 4 x 8 blocks of 16 lanes do not fit in the 16
+// vector registers: on the AVX2 machine it took 1.4-2.3 x OpenBLAS's time
+// for those three products (docs/benchmarks.md), so gemm serves them.
 constexpr int64_t kNarrowConvColumns = 32;
 constexpr int64_t kNarrowConvPatch = 256;
+#ifdef __AVX512F__
+constexpr bool kNarrowKernelPays = true;
+#else
+constexpr bool kNarrowKernelPays = false;
+#endif
 
 // gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
 template <typename T>
@@ -186,7 +249,7 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
   }
   const ConvGeometry g = geometry(x.size(0), x.size(1), w.size(0), w.size(2), x.size(2), options);
   Tensor<T> y2 = Tensor<T>::empty({g.out_channels, g.columns()});
-  if (g.columns() <= kNarrowConvColumns && g.patch() >= kNarrowConvPatch) {
+  if (kNarrowKernelPays && g.columns() <= kNarrowConvColumns && g.patch() >= kNarrowConvPatch) {
     Tensor<T> rows = Tensor<T>::empty({g.columns(), g.patch()});
     im2row(x.data(), g, rows.data());
     gemm_nt_narrow<T>(w.data(), g.out_channels, g.patch(), rows.data(), g.columns(), y2.data());

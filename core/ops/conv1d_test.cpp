@@ -113,14 +113,47 @@ TEST_P(Conv1dGradcheck, BackwardWeight) {
       [o, kernel](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], kernel, o); }, {x, gy}));
 }
 
+// Output lengths 4, 8, 16 and 32 at strides 1 and 2 take the fixed-length
+// im2col (the networks' convolutions); the lengths around them the general
+// one. Both must match the direct loops, forward and in the weight gradient.
+TEST(Conv1dTest, FixedLengthPatchesMatchDirectLoops) {
+  for (const int64_t stride : {1, 2}) {
+    for (const int64_t out_length : {3, 4, 5, 8, 16, 32}) {
+      for (const Conv1dOptions o : {Conv1dOptions{stride, 2, 1}, Conv1dOptions{stride, 0, 1},
+                                    Conv1dOptions{stride, 4, 2}, Conv1dOptions{stride, 1, 3}}) {
+        const int64_t kernel = 5, reach = o.dilation * (kernel - 1);
+        const int64_t length = (out_length - 1) * stride + reach + 1 - 2 * o.padding + (stride - 1);
+        if (length < 1) continue;
+        ASSERT_EQ(conv1d_output_length(length, kernel, o), out_length);
+        std::mt19937_64 rng(static_cast<uint64_t>(stride * 1000 + out_length * 10 + o.padding));
+        const TensorD x = random_uniform({3, 4, length}, rng);
+        const TensorD w = random_uniform({2, 4, kernel}, rng);
+        const TensorD y = conv1d(x, w, o);
+        const std::vector<double> expected = direct_conv1d(x, w, o);
+        ASSERT_EQ(static_cast<std::size_t>(y.numel()), expected.size());
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          ASSERT_NEAR(y.data()[i], expected[i], 1e-12)
+              << "stride " << stride << " length " << out_length << " padding " << o.padding << " at " << i;
+        }
+      }
+    }
+  }
+  std::mt19937_64 rng(41);
+  const Conv1dOptions o{2, 2, 1};
+  const TensorD x = random_uniform({2, 3, 16}, rng);  // output length 8, stride 2
+  const TensorD gy = random_uniform({2, 4, 8}, rng);
+  EXPECT_TRUE(
+      gradients_are_correct([o](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], 5, o); }, {x, gy}));
+}
+
 INSTANTIATE_TEST_SUITE_P(StridePaddingDilation, Conv1dGradcheck,
                          ::testing::Values(Conv1dCase{1, 0, 1, 9, 3}, Conv1dCase{1, 1, 1, 8, 3},
                                            Conv1dCase{2, 1, 1, 9, 3}, Conv1dCase{1, 2, 2, 10, 3},
                                            Conv1dCase{2, 2, 2, 11, 3}, Conv1dCase{1, 0, 1, 6, 1}));
 
-// Short outputs with long patches take im2row + gemm_nt_narrow (the
-// generator's convolutions at batch 1); the rest im2col + gemm. The two must
-// agree, and the narrow one must differentiate like the other.
+// Short outputs with long patches take im2row + gemm_nt_narrow in an AVX-512
+// build (the generator's convolutions at batch 1); the rest im2col + gemm.
+// The two must agree, and the narrow one must differentiate like the other.
 TEST(Conv1dTest, NarrowPathAgreesWithTheWidePathAndPassesGradcheck) {
   for (const Conv1dOptions o : {Conv1dOptions{1, 2, 1}, Conv1dOptions{2, 1, 1}, Conv1dOptions{1, 4, 2}}) {
     std::mt19937_64 rng(31);

@@ -1,6 +1,7 @@
 #include "core/ops/gemm.h"
 
 #include <Eigen/Core>
+#include <atomic>
 
 #include "core/ops/gemm_block.h"
 #include "core/parallel/thread_pool.h"
@@ -10,6 +11,10 @@ namespace {
 
 template <typename T>
 using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::atomic<int64_t> flops_counted{0};
+
+void count_flops(int64_t m, int64_t k, int64_t n) { flops_counted.fetch_add(2 * m * k * n, std::memory_order_relaxed); }
 
 // Products of at least this many flops go to more than one thread.
 constexpr int64_t kMinFlopsPerChunk = 2'000'000;
@@ -137,6 +142,7 @@ void narrow_rows(const T* a, int64_t k, const T* bt, int64_t n, T* c) {
 
 template <typename T>
 void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T* c) {
+  count_flops(m, k, n);
   const int64_t blocks = (m + kNarrowRows - 1) / kNarrowRows;
   // A narrow product is a few MFLOP: splitting it costs more in wake-ups than it saves (measured at batch 1).
   constexpr int64_t kMinFlopsPerChunk = 16'000'000;
@@ -162,6 +168,7 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
   const int64_t m = transpose_a ? a_cols : a_rows;
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
+  count_flops(m, k, n);
   if (m < kMinBlockedSide || n < kMinBlockedSide || k == 0) {
     thin_product(a, a_rows, a_cols, transpose_a, b, b_rows, b_cols, transpose_b, c, accumulate);
     return;
@@ -172,5 +179,7 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
 
 template void gemm<float>(const float*, int64_t, int64_t, bool, const float*, int64_t, int64_t, bool, float*, bool);
 template void gemm<double>(const double*, int64_t, int64_t, bool, const double*, int64_t, int64_t, bool, double*, bool);
+
+int64_t gemm_flops_counted() { return flops_counted.load(std::memory_order_relaxed); }
 
 }  // namespace motion

@@ -25,4 +25,9 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
 template <typename T>
 void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T* c);
 
+// The floating-point operations (2 m n k per product) of every gemm() and
+// gemm_nt_narrow() call in this process so far: what the benchmarks report
+// as each case's GEMM work.
+int64_t gemm_flops_counted();
+
 }  // namespace motion

@@ -1,45 +1,39 @@
 #include "core/ops/gemm_block.h"
 
-#include <Eigen/Core>
+#include <cblas.h>
+
 #include <algorithm>
-#include <vector>
 
 namespace motion {
 namespace {
 
-template <typename T>
-using Buffer = std::vector<T, Eigen::aligned_allocator<T>>;
+// OpenBLAS's pthread build starts with one thread per core for every call.
+// The engine's threads already split each product; OpenBLAS runs each block
+// in the calling thread (its locks keep concurrent calls apart).
+void hold_openblas_to_one_thread() {
+  static const bool held = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)held;
+}
 
-// Eigen's blocking for a row-major destination (as its own products choose it:
-// the transposed, column-major problem), pointing at this thread's buffers.
-template <typename T>
-class KeptBlocking : public Eigen::internal::level3_blocking<T, T> {
- public:
-  KeptBlocking(int64_t rows, int64_t cols, int64_t depth) {
-    Eigen::Index kc = depth, mc = cols, nc = rows;
-    Eigen::internal::computeProductBlockingSizes<T, T, 1>(kc, mc, nc, Eigen::Index{1});
-    this->m_kc = kc;
-    this->m_mc = mc;
-    this->m_nc = nc;
-    thread_local Buffer<T> packed_a, packed_b;
-    grow(packed_a, static_cast<std::size_t>(kc * mc));
-    grow(packed_b, static_cast<std::size_t>(kc * nc));
-    this->m_blockA = packed_a.data();
-    this->m_blockB = packed_b.data();
-  }
+// A row-major operand is op = NoTrans; a column-major one is the row-major
+// storage of its transpose, so op = Trans with the same leading dimension.
+CBLAS_TRANSPOSE transpose_of(bool column_major) { return column_major ? CblasTrans : CblasNoTrans; }
 
- private:
-  static void grow(Buffer<T>& buffer, std::size_t size) {
-    if (buffer.size() < size) buffer.resize(size);
-  }
-};
+void call_gemm(int64_t m, int64_t n, int64_t k, GemmOperand<float> a, GemmOperand<float> b, float* c, int64_t ldc,
+               float beta) {
+  cblas_sgemm(CblasRowMajor, transpose_of(a.column_major), transpose_of(b.column_major), static_cast<blasint>(m),
+              static_cast<blasint>(n), static_cast<blasint>(k), 1.0F, a.data, static_cast<blasint>(a.stride), b.data,
+              static_cast<blasint>(b.stride), beta, c, static_cast<blasint>(ldc));
+}
 
-template <typename T, int AOrder, int BOrder>
-void run_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, GemmOperand<T> b, T* c, int64_t ldc) {
-  KeptBlocking<T> blocking(rows, cols, depth);
-  Eigen::internal::general_matrix_matrix_product<Eigen::Index, T, AOrder, false, T, BOrder, false, Eigen::RowMajor,
-                                                 1>::run(rows, cols, depth, a.data, a.stride, b.data, b.stride, c, 1,
-                                                         ldc, T(1), blocking, nullptr);
+void call_gemm(int64_t m, int64_t n, int64_t k, GemmOperand<double> a, GemmOperand<double> b, double* c, int64_t ldc,
+               double beta) {
+  cblas_dgemm(CblasRowMajor, transpose_of(a.column_major), transpose_of(b.column_major), static_cast<blasint>(m),
+              static_cast<blasint>(n), static_cast<blasint>(k), 1.0, a.data, static_cast<blasint>(a.stride), b.data,
+              static_cast<blasint>(b.stride), beta, c, static_cast<blasint>(ldc));
 }
 
 }  // namespace
@@ -47,15 +41,15 @@ void run_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, Gemm
 template <typename T>
 void gemm_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, GemmOperand<T> b, T* c, int64_t ldc,
                 bool accumulate) {
-  if (!accumulate) {
-    for (int64_t i = 0; i < rows; ++i) std::fill_n(c + i * ldc, cols, T(0));
+  if (rows == 0 || cols == 0) return;
+  if (depth == 0) {
+    if (!accumulate) {
+      for (int64_t i = 0; i < rows; ++i) std::fill_n(c + i * ldc, cols, T(0));
+    }
+    return;
   }
-  if (depth == 0) return;
-  constexpr int R = Eigen::RowMajor, C = Eigen::ColMajor;
-  if (!a.column_major && !b.column_major) run_block<T, R, R>(rows, cols, depth, a, b, c, ldc);
-  if (!a.column_major && b.column_major) run_block<T, R, C>(rows, cols, depth, a, b, c, ldc);
-  if (a.column_major && !b.column_major) run_block<T, C, R>(rows, cols, depth, a, b, c, ldc);
-  if (a.column_major && b.column_major) run_block<T, C, C>(rows, cols, depth, a, b, c, ldc);
+  hold_openblas_to_one_thread();
+  call_gemm(rows, cols, depth, a, b, c, ldc, accumulate ? T(1) : T(0));
 }
 
 template void gemm_block<float>(int64_t, int64_t, int64_t, GemmOperand<float>, GemmOperand<float>, float*, int64_t,

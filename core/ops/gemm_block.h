@@ -1,5 +1,5 @@
-// One block of a GEMM on Eigen's packing and register kernels, with packing
-// buffers that each thread keeps (internal to core/ops/gemm.cpp).
+// One block of a GEMM on OpenBLAS's single-threaded kernels (internal to
+// core/ops/gemm.cpp, whose threads each run one block).
 #pragma once
 
 #include <cstdint>
@@ -16,11 +16,12 @@ struct GemmOperand {
 };
 
 // C (rows x cols, row-major, row stride ldc) = A B  (+ C if accumulate), A
-// rows x depth and B depth x cols. Eigen's GEMM allocates its packing buffers
-// on every call; above the stack limit they come from malloc, whose pages
-// the C library returns to the kernel and faults in again call after call
-// (about a third of a generator step at batch 64, measured with perf). Here
-// each thread packs into buffers it keeps and grows, never shrinks.
+// rows x depth and B depth x cols: one call of cblas_sgemm / cblas_dgemm with
+// OpenBLAS held to one thread, so the engine's own split over its threads
+// decides the work of each (and with it the rounding of every value).
+// OpenBLAS's Zen/Haswell kernels run these shapes 1.3-2.5 x faster than
+// Eigen's GEBP on this project's AVX2 machine (docs/benchmarks.md); its
+// packing buffers come from a pool it allocates once.
 template <typename T>
 void gemm_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, GemmOperand<T> b, T* c, int64_t ldc,
                 bool accumulate);

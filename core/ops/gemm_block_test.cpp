@@ -1,12 +1,16 @@
 // gemm_block against a triple loop: both storage orders of each operand, a
 // block inside a wider C (row stride above its width, the cells around it
-// untouched), with and without accumulation, and sizes that grow and shrink
-// between calls (the kept packing buffers are reused and regrown).
+// untouched), with and without accumulation (without, C's old values are
+// never read: NaN there does not leak), and sizes that grow and shrink
+// between calls, from several threads at once.
 #include "core/ops/gemm_block.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace motion {
@@ -21,14 +25,15 @@ void expect_block_matches_reference(int64_t rows, int64_t cols, int64_t depth, b
   std::vector<double> c(static_cast<std::size_t>((rows + 1) * ldc));
   for (double& x : a) x = u(rng);
   for (double& x : b) x = u(rng);
-  for (double& x : c) x = u(rng);
+  for (double& x : c) x = accumulate ? u(rng) : std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> before = c;
   gemm_block<double>(rows, cols, depth, {a.data(), lda, a_cm}, {b.data(), ldb, b_cm}, c.data(), ldc, accumulate);
   for (int64_t i = 0; i <= rows; ++i) {
     for (int64_t j = 0; j < ldc; ++j) {
       const std::size_t at = static_cast<std::size_t>(i * ldc + j);
       if (i == rows || j >= cols) {
-        ASSERT_EQ(c[at], before[at]) << "outside the block at (" << i << ", " << j << ")";
+        ASSERT_TRUE(c[at] == before[at] || (std::isnan(c[at]) && std::isnan(before[at])))
+            << "outside the block at (" << i << ", " << j << ")";
         continue;
       }
       double s = accumulate ? before[at] : 0.0;
@@ -51,6 +56,17 @@ TEST(GemmBlockTest, MatchesTheReferenceForEveryStorageOrder) {
       for (const bool b_cm : {false, true})
         for (const bool acc : {false, true}) expect_block_matches_reference(s.rows, s.cols, s.depth, a_cm, b_cm, acc);
   }
+}
+
+TEST(GemmBlockTest, ConcurrentCallsFromSeveralThreadsEachGetTheirOwnResult) {
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([t] {
+      for (int round = 0; round < 5; ++round)
+        expect_block_matches_reference(40 + 7 * t, 70 + round, 90 + t, t % 2, false, false);
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
 }
 
 }  // namespace

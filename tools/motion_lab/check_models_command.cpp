@@ -1,6 +1,7 @@
 // motion-lab check-models ROOT: loads every version of every model folder as
 // motiond would (core/models/repository_check.h) and says which do not load,
-// which version folders are incomplete and which staging folders are left.
+// which version folders are incomplete and which staging folders are left,
+// and which version a motiond with the default options serves by default.
 // Exit 0 when every folder is sound (staging folders allowed), 1 otherwise.
 #include <cstdio>
 #include <memory>
@@ -19,9 +20,15 @@ nlohmann::ordered_json folder_json(const ModelFolderCheck& c) {
   for (const VersionLoadCheck& v : c.versions) {
     versions.push_back({{"version", v.version}, {"kind", v.kind}, {"loads", v.error.empty()}, {"error", v.error}});
   }
-  return {{"model", c.name},      {"ok", c.ok()},
-          {"versions", versions}, {"incomplete", c.incomplete},
-          {"staging", c.staging}, {"versions_json_error", c.config_error}};
+  nlohmann::ordered_json default_version = nullptr;
+  if (c.default_version) default_version = *c.default_version;
+  return {{"model", c.name},
+          {"ok", c.ok()},
+          {"versions", versions},
+          {"default_version", default_version},
+          {"incomplete", c.incomplete},
+          {"staging", c.staging},
+          {"versions_json_error", c.config_error}};
 }
 
 void print_folder(const ModelFolderCheck& c) {
@@ -33,6 +40,11 @@ void print_folder(const ModelFolderCheck& c) {
   for (const std::string& f : c.incomplete) std::printf("  version folder %s: no model.ckpt (incomplete)\n", f.c_str());
   for (const std::string& f : c.staging) std::printf("  staging folder %s (ignored by motiond)\n", f.c_str());
   if (!c.config_error.empty()) std::printf("  versions.json: %s\n", c.config_error.c_str());
+  if (c.default_version) {
+    std::printf("  serves by default: version %lld\n", static_cast<long long>(*c.default_version));
+  } else {
+    std::printf("  serves by default: none\n");
+  }
 }
 
 }  // namespace
