@@ -163,6 +163,34 @@ void BM_GemmSquare(benchmark::State& state) {
   report_gemm_work(state, flops_before);
 }
 
+// The generator's three convolution products at batch 1 (weights 192 x 1920,
+// 96 x 960, 48 x 480 against 8, 16 and 32 patch rows), one thread, on the
+// narrow kernel (kernel:0) or gemm() (kernel:1): which one conv1d should
+// take on this machine (core/ops/conv1d.cpp, kNarrowKernelPays).
+void BM_Batch1ConvProduct(benchmark::State& state) {
+  set_num_threads(1);
+  constexpr int64_t kShapes[3][3] = {{192, 1920, 8}, {96, 960, 16}, {48, 480, 32}};
+  const int64_t* shape = kShapes[state.range(0)];
+  const int64_t m = shape[0], k = shape[1], n = shape[2];
+  Rng rng(1);
+  const TensorF weights = normal_tensor({m, k}, rng), patch_rows = normal_tensor({n, k}, rng);
+  TensorF out = TensorF::empty({m, n});
+  const int64_t flops_before = gemm_flops_counted();
+  for (auto _ : state) {
+    if (state.range(1) == 0) {
+      gemm_nt_narrow<float>(weights.data(), m, k, patch_rows.data(), n, out.data());
+    } else {
+      gemm<float>(weights.data(), m, k, false, patch_rows.data(), n, k, true, out.data(), false);
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  report_gemm_work(state, flops_before);
+}
+
+BENCHMARK(BM_Batch1ConvProduct)
+    ->ArgNames({"shape", "kernel"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GemmSquare)->ArgNames({"size", "threads"})->ArgsProduct({{1024}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeneratorForward)
     ->ArgNames({"batch", "threads"})

@@ -92,8 +92,8 @@ std::vector<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
 
 // im2col for an output length and stride known at compile time, from the
 // zero-padded rows: no spans to work out, and copies of 4-32 values that
-// the compiler unrolls and vectorises (per-sample loop overhead made the
-// general loop about a tenth of a critic step at batch 64).
+// the compiler unrolls and vectorises (the per-sample spans made the
+// general loop an eighth of a critic step at batch 64, one thread).
 template <typename T, int64_t OutLength, int64_t Stride>
 void im2col_fixed_length(const T* x, const ConvGeometry& g, T* cols) {
   const std::vector<T> padded = zero_padded_rows(x, g);
@@ -161,7 +161,7 @@ void im2row(const T* x, const ConvGeometry& g, T* rows) {
 // gemm_nt_narrow instead of im2col + gemm (measured: the generator's three
 // convolutions at batch 1; the classifier's short patches stay faster with gemm).
 // Without AVX-512 the kernel's 4 x 8 blocks of 16 lanes do not fit in the 16
-// vector registers: on the AVX2 machine it took 1.4-2.3 x OpenBLAS's time
+// vector registers: on the AVX2 machine it took 1.2-2.3 x the time of gemm()
 // for those three products (docs/benchmarks.md), so gemm serves them.
 constexpr int64_t kNarrowConvColumns = 32;
 constexpr int64_t kNarrowConvPatch = 256;

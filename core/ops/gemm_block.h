@@ -19,9 +19,8 @@ struct GemmOperand {
 // rows x depth and B depth x cols: one call of cblas_sgemm / cblas_dgemm with
 // OpenBLAS held to one thread, so the engine's own split over its threads
 // decides the work of each (and with it the rounding of every value).
-// OpenBLAS's Zen/Haswell kernels run these shapes 1.3-2.5 x faster than
-// Eigen's GEBP on this project's AVX2 machine (docs/benchmarks.md); its
-// packing buffers come from a pool it allocates once.
+// OpenBLAS picks its kernels for the CPU at run time; its packing buffers
+// come from a pool it allocates once.
 template <typename T>
 void gemm_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, GemmOperand<T> b, T* c, int64_t ldc,
                 bool accumulate);
