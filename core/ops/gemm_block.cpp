@@ -3,6 +3,10 @@
 #include <cblas.h>
 
 #include <algorithm>
+#include <initializer_list>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace motion {
 namespace {
@@ -16,6 +20,16 @@ void hold_openblas_to_one_thread() {
     return true;
   }();
   (void)held;
+}
+
+// BLAS takes dimensions and leading dimensions as 32-bit ints.
+void check_fits_blas_int(std::initializer_list<int64_t> values) {
+  for (const int64_t v : values) {
+    if (v > std::numeric_limits<blasint>::max()) {
+      throw std::length_error("gemm: a dimension or stride of " + std::to_string(v) + " exceeds BLAS's limit of " +
+                              std::to_string(std::numeric_limits<blasint>::max()));
+    }
+  }
 }
 
 // A row-major operand is op = NoTrans; a column-major one is the row-major
@@ -48,6 +62,7 @@ void gemm_block(int64_t rows, int64_t cols, int64_t depth, GemmOperand<T> a, Gem
     }
     return;
   }
+  check_fits_blas_int({rows, cols, depth, a.stride, b.stride, ldc});
   hold_openblas_to_one_thread();
   call_gemm(rows, cols, depth, a, b, c, ldc, accumulate ? T(1) : T(0));
 }
