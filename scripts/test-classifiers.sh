@@ -13,16 +13,17 @@ source scripts/lab-options.sh
 out=docs/results/classifier-test.jsonl
 
 # The version a default motiond serves (`motion-lab check-models --json`,
-# which applies versions.json as motiond does), then the newest version when
-# that is another (a candidate the promotion gate left unserved).
+# which applies versions.json as motiond does; read once), then the newest
+# version when that is another (a candidate the promotion gate left unserved).
+repository_check=$("$lab" check-models models --json || true)
 versions_to_test() {
-  "$lab" check-models models --json | python3 -c '
+  python3 -c '
 import json, sys
-folder = next(m for m in json.load(sys.stdin)["models"] if m["model"] == sys.argv[1])
+folder = next(m for m in json.loads(sys.argv[2])["models"] if m["model"] == sys.argv[1])
 served, newest = folder["default_version"], folder["versions"][-1]["version"]
 print(served)
 if newest != served:
-    print(newest)' "$1"
+    print(newest)' "$1" "$repository_check"
 }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

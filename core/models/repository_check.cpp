@@ -57,7 +57,8 @@ ModelFolderCheck check_model_folder(const std::string& model_dir) {
   }
   std::sort(check.staging.begin(), check.staging.end());
   std::sort(check.incomplete.begin(), check.incomplete.end());
-  for (int64_t v : model_versions(model_dir)) {
+  const std::vector<int64_t> on_disk = model_versions(model_dir);
+  for (int64_t v : on_disk) {
     check.versions.push_back(load_version(v, (fs::path(model_dir) / std::to_string(v) / kModelFileName).string()));
   }
   try {
@@ -66,8 +67,7 @@ ModelFolderCheck check_model_folder(const std::string& model_dir) {
       return std::any_of(check.versions.begin(), check.versions.end(),
                          [v](const VersionLoadCheck& c) { return c.version == v && c.error.empty(); });
     };
-    check.default_version =
-        default_version(config.policy.value_or(VersionPolicy{}), config, model_versions(model_dir), "stable", loads);
+    check.default_version = default_version(config.policy.value_or(VersionPolicy{}), config, on_disk, "stable", loads);
   } catch (const std::exception& e) {
     check.config_error = e.what();
   }
