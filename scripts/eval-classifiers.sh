@@ -8,11 +8,13 @@
 # scripts/test-classifiers.sh's).
 #   scripts/eval-classifiers.sh [--epochs N] [--seeds N] [--threads N] [--build DIR]
 #                               [--part calibration|generalisation|baselines|ablation|all] [--out FILE]
+#                               [--corpus-seed S]
 # Parts (each its own file under docs/results/ unless --out):
 #   calibration     the study split on the default corpus
 #   generalisation  leave-participants-out on the default corpus, the study split on two other seeds
 #   baselines    the study's weight rows: no augmentation, rotation x4, the LSTM
-#   ablation     per cue, its label's accuracy without it, and with only it (the label's other cues off)
+#   ablation     per cue, its label's accuracy without it, and with only it (the label's other cues off);
+#                with --corpus-seed S on the corpus of that simulator seed (classifier-ablation-seed-S.jsonl)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 epochs=100
@@ -21,6 +23,7 @@ threads=0
 build=build/release
 part=all
 out=""
+corpus_seed=""
 while (($#)); do
   case "$1" in
     --epochs) epochs=$2; shift 2 ;;
@@ -29,6 +32,7 @@ while (($#)); do
     --build) build=$2; shift 2 ;;
     --part) part=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    --corpus-seed) corpus_seed=$2; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -70,17 +74,22 @@ baselines() {
 
 # One seed per row: 17 rows.
 ablation() {
-  begin ablation
-  local cue label other off
+  local cue label other off corpus=()
+  if [[ -n $corpus_seed ]]; then
+    begin "ablation-seed-$corpus_seed"
+    corpus=(--corpus-seed "$corpus_seed")
+  else
+    begin ablation
+  fi
   for cue in "${cues[@]}"; do
     label=${cue%%-*}
-    run --seeds 1 --task "$label" --split study --without-cue "$cue"
+    run "${corpus[@]}" --seeds 1 --task "$label" --split study --without-cue "$cue"
     [[ $label == strategy ]] && continue  # its only cue; which hands hold is the strategy itself
     off=()
     for other in "${cues[@]}"; do
       [[ $other == "$label"-* && $other != "$cue" ]] && off+=(--without-cue "$other")
     done
-    run --seeds 1 --task "$label" --split study "${off[@]}"
+    run "${corpus[@]}" --seeds 1 --task "$label" --split study "${off[@]}"
   done
 }
 

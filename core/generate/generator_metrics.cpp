@@ -180,13 +180,6 @@ std::vector<FeatureMatrix> features_of(const std::vector<const SynthesisTrial*>&
   return out;
 }
 
-double accuracy_of(const std::vector<int64_t>& predicted, const std::vector<int64_t>& truth) {
-  if (truth.empty()) return kNaN;
-  int64_t correct = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) correct += predicted[i] == truth[i];
-  return static_cast<double>(correct) / static_cast<double>(truth.size());
-}
-
 }  // namespace
 
 namespace {
@@ -281,21 +274,6 @@ MemorisationStats memorisation(const std::vector<FeatureMatrix>& generated, cons
   return m;
 }
 
-// Per schema field: how often the predicted cell has the true cell's value.
-std::map<std::string, double> field_accuracy_of(const ConditionSchema& schema, const std::vector<int64_t>& predicted,
-                                                const std::vector<int64_t>& truth) {
-  std::map<std::string, double> out;
-  if (truth.empty()) return out;
-  for (const auto& [field, value] : schema.cell_labels(0)) {
-    int64_t right = 0;
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      right += schema.cell_labels(predicted[i]).at(field) == schema.cell_labels(truth[i]).at(field);
-    }
-    out[field] = static_cast<double>(right) / static_cast<double>(truth.size());
-  }
-  return out;
-}
-
 // The motions an evaluation compares, prepared once for every recognizer.
 struct EvaluationSets {
   ConditionSchema schema;  // the recognizer's
@@ -303,12 +281,6 @@ struct EvaluationSets {
   std::vector<int64_t> generated_cells, train_cells, test_cells;
   std::vector<int64_t> reference_rows;  // size-matched reference: rows of train
 };
-
-std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials) {
-  std::vector<int64_t> cells;
-  for (const SynthesisTrial* t : trials) cells.push_back(schema.cell_index(schema.labels_of(t->labels)));
-  return cells;
-}
 
 RecognizerRun run_recognizer(const EvaluationSets& sets, const std::vector<const SynthesisTrial*>& train_trials,
                              bool conditional, const GeneratorEvaluationOptions& options, uint64_t seed,
@@ -331,8 +303,8 @@ RecognizerRun run_recognizer(const EvaluationSets& sets, const std::vector<const
   run.generated_diversity = feature_diversity(gen, options.diversity_pairs, derive_seed(s, 8));
   if (conditional) {
     const std::vector<int64_t> predicted = recognizer.predict(sets.generated);
-    run.generated_accuracy = accuracy_of(predicted, sets.generated_cells);
-    run.generated_field_accuracy = field_accuracy_of(sets.schema, predicted, sets.generated_cells);
+    run.generated_accuracy = cell_accuracy(predicted, sets.generated_cells);
+    run.generated_field_accuracy = field_accuracy(sets.schema, predicted, sets.generated_cells);
     run.generated_multimodality =
         feature_multimodality(gen, sets.generated_cells, options.multimodality_pairs, derive_seed(s, 9));
   } else {
@@ -350,8 +322,8 @@ RecognizerRun run_recognizer(const EvaluationSets& sets, const std::vector<const
   const int64_t half = test.rows() / 2;
   run.real_fid_test = half >= 2 ? frechet_distance(test.topRows(half), test.bottomRows(test.rows() - half)) : kNaN;
   const std::vector<int64_t> predicted = recognizer.predict(sets.test);
-  run.real_accuracy = accuracy_of(predicted, sets.test_cells);
-  run.real_field_accuracy = field_accuracy_of(sets.schema, predicted, sets.test_cells);
+  run.real_accuracy = cell_accuracy(predicted, sets.test_cells);
+  run.real_field_accuracy = field_accuracy(sets.schema, predicted, sets.test_cells);
   run.real_diversity = feature_diversity(test, options.diversity_pairs, derive_seed(s, 8));
   run.real_multimodality = feature_multimodality(test, sets.test_cells, options.multimodality_pairs, derive_seed(s, 9));
   Eigen::MatrixXd reference(static_cast<Eigen::Index>(sets.reference_rows.size()), train.cols());

@@ -67,6 +67,8 @@ MotionRecognizer MotionRecognizer::train(const std::vector<const SynthesisTrial*
   training.epochs = options.epochs;
   training.seed = derive_seed(options.seed, 2);
   training.patience = validation.empty() ? 0 : options.patience;
+  training.learning_rate = options.learning_rate;
+  training.choose_by = options.choose_by;
   const ClassifierTrainingResult result = train_classifier(trainable, data, held, training, progress, stop);
   net->set_training(false);
   r.train_accuracy_ = score_classifier(trainable, data).accuracy;
@@ -98,6 +100,33 @@ std::vector<int64_t> MotionRecognizer::predict(const std::vector<FeatureMatrix>&
   NoGradGuard no_grad;
   const TensorF x = normalized_batch(motions, normalization_);
   return predicted_classes(net_->forward(x));
+}
+
+std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials) {
+  std::vector<int64_t> cells;
+  for (const SynthesisTrial* t : trials) cells.push_back(schema.cell_index(schema.labels_of(t->labels)));
+  return cells;
+}
+
+double cell_accuracy(const std::vector<int64_t>& predicted, const std::vector<int64_t>& truth) {
+  if (truth.empty()) return std::numeric_limits<double>::quiet_NaN();
+  int64_t correct = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) correct += predicted[i] == truth[i];
+  return static_cast<double>(correct) / static_cast<double>(truth.size());
+}
+
+std::map<std::string, double> field_accuracy(const ConditionSchema& schema, const std::vector<int64_t>& predicted,
+                                             const std::vector<int64_t>& truth) {
+  std::map<std::string, double> out;
+  if (truth.empty()) return out;
+  for (const auto& [field, value] : schema.cell_labels(0)) {
+    int64_t right = 0;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      right += schema.cell_labels(predicted[i]).at(field) == schema.cell_labels(truth[i]).at(field);
+    }
+    out[field] = static_cast<double>(right) / static_cast<double>(truth.size());
+  }
+  return out;
 }
 
 }  // namespace motion

@@ -17,12 +17,15 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <stop_token>
+#include <string>
 #include <vector>
 
 #include "core/generate/wgan_trainer.h"
 #include "core/models/classifier.h"
+#include "core/train/classifier_trainer.h"
 
 namespace motion {
 
@@ -32,6 +35,8 @@ struct RecognizerOptions {
   uint64_t seed = 1;
   int validation_participants = 2;  // 0: train on every trial for `epochs`
   int patience = 10;
+  double learning_rate = 1e-3;  // Adam
+  EpochChoice choose_by = EpochChoice::kAccuracy;
 };
 
 class MotionRecognizer {
@@ -56,5 +61,13 @@ class MotionRecognizer {
   double train_accuracy_ = 0, validation_accuracy_ = 0;
   int best_epoch_ = 0;
 };
+
+// The schema cell of each trial's labels.
+std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials);
+// The share of `predicted` cells equal to `truth` (NaN when empty).
+double cell_accuracy(const std::vector<int64_t>& predicted, const std::vector<int64_t>& truth);
+// Per schema field: how often the predicted cell has the true cell's value.
+std::map<std::string, double> field_accuracy(const ConditionSchema& schema, const std::vector<int64_t>& predicted,
+                                             const std::vector<int64_t>& truth);
 
 }  // namespace motion

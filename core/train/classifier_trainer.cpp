@@ -15,6 +15,14 @@
 namespace motion {
 namespace {
 
+// Whether a validation score beats the best so far: by accuracy (ties broken
+// by the lower loss) or by loss alone.
+bool improves(const ClassifierScore& val, const ClassifierTrainingResult& best, EpochChoice choose_by) {
+  if (choose_by == EpochChoice::kLoss) return val.loss < best.best_val_loss;
+  return val.accuracy > best.best_val_accuracy ||
+         (val.accuracy == best.best_val_accuracy && val.loss < best.best_val_loss);
+}
+
 void check_data(const LabelledSequences& data, const char* what) {
   if (data.size() == 0) return;
   if (!data.x.defined() || data.x.shape().size() != 3 || data.x.shape()[0] != data.size()) {
@@ -153,8 +161,7 @@ ClassifierTrainingResult train_classifier(TrainableClassifier model, const Label
       report.metrics["val_loss"] = val.loss;
       report.metrics["val_accuracy"] = val.accuracy;
     }
-    const bool better = validation.size() == 0 || !have_best || val.accuracy > result.best_val_accuracy ||
-                        (val.accuracy == result.best_val_accuracy && val.loss < result.best_val_loss);
+    const bool better = validation.size() == 0 || !have_best || improves(val, result, options.choose_by);
     if (better) {
       have_best = true;
       result.best_epoch = epoch;

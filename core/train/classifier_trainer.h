@@ -2,7 +2,8 @@
 // cross-entropy over shuffled mini-batches, validation after every epoch,
 // the weights of the best validation epoch kept (best accuracy, ties broken
 // by lower validation loss). The same loop trains the hierarchical CNN and
-// the LSTM baseline, for the CLI and the server's Train endpoint.
+// the LSTM baseline, for the CLI and the server's Train endpoint. With
+// `choose_by = kLoss` the best epoch is the one of the lowest validation loss.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +26,9 @@ struct LabelledSequences {
 // Selects rows of a LabelledSequences.
 LabelledSequences select_rows(const LabelledSequences& data, const std::vector<int64_t>& rows);
 
+// Which validation figure picks the best epoch (and resets the patience).
+enum class EpochChoice { kAccuracy, kLoss };
+
 struct ClassifierTrainingOptions {
   int epochs = 400;  // the study's maximum
   int64_t batch_size = 64;
@@ -32,6 +36,7 @@ struct ClassifierTrainingOptions {
   double beta1 = 0.9, beta2 = 0.999;
   uint64_t seed = 1;  // shuffling and dropout
   int patience = 0;   // stop after this many epochs without improvement (0: never)
+  EpochChoice choose_by = EpochChoice::kAccuracy;
 };
 
 // The network being trained: its parameters (through Module) and a forward

@@ -50,6 +50,25 @@ TEST(ClassifierTrainerTest, LearnsAndKeepsTheBestEpoch) {
   EXPECT_LT(r.history.back().metrics.at("train_loss"), r.history.front().metrics.at("train_loss"));
 }
 
+TEST(ClassifierTrainerTest, ChoosingByLossKeepsTheEpochOfTheLowestValidationLoss) {
+  Rng init(1);
+  Classifier<float> classifier(2, init);
+  const LabelledSequences train = separable_problem(128, 2), val = separable_problem(64, 3);
+  const ClassifierTrainingResult r = train_classifier(
+      trainable(classifier), train, val, {.epochs = 6, .batch_size = 32, .seed = 4, .choose_by = EpochChoice::kLoss});
+  ASSERT_EQ(r.history.size(), 6u);
+  int lowest = 1;
+  for (const TrainingProgress& p : r.history) {
+    if (p.metrics.at("val_loss") < r.history[static_cast<std::size_t>(lowest - 1)].metrics.at("val_loss")) {
+      lowest = p.epoch;
+    }
+  }
+  EXPECT_EQ(r.best_epoch, lowest);
+  EXPECT_DOUBLE_EQ(r.best_val_loss, r.history[static_cast<std::size_t>(lowest - 1)].metrics.at("val_loss"));
+  // On return the model holds that epoch's weights.
+  EXPECT_NEAR(score_classifier(trainable(classifier), val).loss, r.best_val_loss, 1e-6);
+}
+
 TEST(ClassifierTrainerTest, SameSeedSameResult) {
   const LabelledSequences train = separable_problem(64, 5), val = separable_problem(32, 6);
   double losses[2];

@@ -1,10 +1,11 @@
-// motion-lab train generator / eval generator / publish generator (study chapter 6; issue 5).
+// motion-lab train generator / eval generator / eval recognizer / publish generator (study chapter 6; issue 5).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -12,6 +13,7 @@
 
 #include "core/generate/generator_metrics.h"
 #include "core/generate/generator_run.h"
+#include "core/generate/recognizer_cross_validation.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/io/comma_list.h"
 #include "core/io/model_repository.h"
@@ -126,15 +128,36 @@ std::string format_truncation(double t) {
   return t == 0 ? "0 (none)" : out.str();
 }
 
+// The training settings of the evaluation's recognizer (motion_recognizer.h).
+void add_recognizer_options(CLI::App& cmd, RecognizerOptions& r) {
+  cmd.add_option("--recognizer-epochs", r.epochs, "training epochs of the recognizer (at most)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd.add_option("--recognizer-augment", r.augment_copies, "augmentation copies for the recognizer")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd.add_option("--recognizer-patience", r.patience, "epochs without a better validation figure before it stops")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd.add_option("--recognizer-lr", r.learning_rate, "the recognizer's Adam learning rate")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--recognizer-validation-participants", r.validation_participants,
+                 "training participants kept out of the recognizer's training for its early stopping")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  static const std::map<std::string, EpochChoice> kChoices{{"accuracy", EpochChoice::kAccuracy},
+                                                           {"loss", EpochChoice::kLoss}};
+  cmd.add_option("--recognizer-choose-by", r.choose_by,
+                 "the validation figure that picks the recognizer's epoch: accuracy (ties: lower loss; the "
+                 "default) | loss")
+      ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
+}
+
 void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
   cmd.add_option("--count", e.count, "generated motions")->check(CLI::Range(2, 1000000))->capture_default_str();
   cmd.add_option("--seed", e.seed, "seed of generation and pair sampling")->capture_default_str();
-  cmd.add_option("--recognizer-epochs", e.recognizer.epochs, "training epochs of the recognizer")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  cmd.add_option("--recognizer-augment", e.recognizer.augment_copies, "augmentation copies for the recognizer")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_recognizer_options(cmd, e.recognizer);
   cmd.add_option("--recognizer-seeds", e.recognizer_seeds, "recognizers trained (their figures are averaged)")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
@@ -442,6 +465,90 @@ void run_eval_generator(const CorpusSource& source, const std::string& model_pat
   std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
 }
 
+json recognizer_options_json(const RecognizerOptions& r) {
+  return {{"epochs", r.epochs},
+          {"augment_copies", r.augment_copies},
+          {"patience", r.patience},
+          {"learning_rate", r.learning_rate},
+          {"validation_participants", r.validation_participants},
+          {"choose_by", r.choose_by == EpochChoice::kLoss ? "loss" : "accuracy"},
+          {"seed", r.seed}};
+}
+
+json cross_validation_json(const RecognizerCrossValidation& cv) {
+  json folds = json::array();
+  for (const RecognizerFold& f : cv.folds) {
+    json o{{"participants", f.participants},
+           {"trials", f.trials},
+           {"best_epoch", f.best_epoch},
+           {"train_accuracy", number(f.train_accuracy)},
+           {"validation_accuracy", number(f.validation_accuracy)},
+           {"accuracy", number(f.accuracy)}};
+    for (const auto& [field, a] : f.field_accuracy) o["accuracy_" + field] = number(a);
+    folds.push_back(o);
+  }
+  json out{{"accuracy", number(cv.accuracy_mean)}, {"accuracy_sd", number(cv.accuracy_sd)}};
+  for (const auto& [field, a] : cv.field_accuracy) out["accuracy_" + field] = number(a);
+  out["best_epoch_mean"] = number(cv.best_epoch_mean);
+  out["folds"] = folds;
+  return out;
+}
+
+// motion-lab eval recognizer: the evaluation recognizer's accuracy on
+// participants it did not train on, by folds over `model`'s training
+// participants only (its held-out participants take no part).
+void run_eval_recognizer(const CorpusSource& source, const std::string& model_path, const RecognizerOptions& r,
+                         int folds, bool as_json, int threads) {
+  if (threads > 0) set_num_threads(threads);
+  const std::string path = resolve_model_path(model_path);
+  const GeneratorModel model = GeneratorModel::load(path);
+  const std::unique_ptr<ModelCorpus> data = corpus_of(model, source);
+  const ConditionSchema schema = model.schema().empty() ? ConditionSchema::study() : model.schema();
+  ProgressBar bar("train recognizers");
+  RecognizerCrossValidation cv;
+  try {
+    cv = cross_validate_recognizer(data->split.train, schema, r, folds, [&bar](const TrainingProgress& p) {
+      bar.update(static_cast<std::size_t>(p.epoch), static_cast<std::size_t>(p.epochs));
+    });
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--folds", e.what());
+  }
+  bar.finish("accuracy " + std::to_string(cv.accuracy_mean));
+  json out{{"model", path},
+           {"data", source.describe()},
+           {"training_participants_only", true},
+           {"held_out_participants", data->split.held_out},
+           {"folds", folds},
+           {"recognizer", recognizer_options_json(r)}};
+  out.update(cross_validation_json(cv));
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
+void add_eval_recognizer_command(CLI::App& eval) {
+  auto source = std::make_shared<CorpusSource>();
+  auto model_path = std::make_shared<std::string>();
+  auto r = std::make_shared<RecognizerOptions>();
+  auto folds = std::make_shared<int>(5);
+  auto as_json = std::make_shared<bool>(false);
+  auto threads = std::make_shared<int>(0);
+  CLI::App* cmd = eval.add_subcommand(
+      "recognizer",
+      "how well the generator evaluation's recognizer reads condition cells on people it did not train on: folds "
+      "over the model's training participants (its held-out participants take no part), to choose the "
+      "recognizer's settings");
+  source->add_options(*cmd);
+  cmd->add_option("--model", *model_path, "a generator checkpoint or model folder (its split and schema)")->required();
+  add_recognizer_options(*cmd, *r);
+  cmd->add_option("--recognizer-seed", r->seed, "seed of the folds, the recognizers and their training")
+      ->capture_default_str();
+  cmd->add_option("--folds", *folds, "folds of whole participants")->check(CLI::Range(2, 1000))->capture_default_str();
+  cmd->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_flag("--json", *as_json, "print one JSON object on one line");
+  cmd->callback([source, model_path, r, folds, as_json, threads] {
+    run_eval_recognizer(*source, *model_path, *r, *folds, *as_json, *threads);
+  });
+}
+
 }  // namespace
 
 void add_generator_commands(CLI::App& train, CLI::App& eval) {
@@ -494,6 +601,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   ev->callback([source, model_path, e, as_json, threads, unseen, strategy] {
     run_eval_generator(*source, *model_path, *e, *as_json, *threads, *unseen, *strategy);
   });
+  add_eval_recognizer_command(eval);
 }
 
 namespace {
