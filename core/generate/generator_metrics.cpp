@@ -310,6 +310,9 @@ RecognizerRun run_recognizer(const EvaluationSets& sets, const std::vector<const
   } else {
     run.generated_accuracy = run.generated_multimodality = kNaN;
   }
+  const std::vector<int64_t> predicted_train = recognizer.predict(sets.train);
+  run.real_train_accuracy = cell_accuracy(predicted_train, sets.train_cells);
+  run.real_train_field_accuracy = field_accuracy(sets.schema, predicted_train, sets.train_cells);
   run.real_train_diversity = feature_diversity(train, options.diversity_pairs, derive_seed(s, 8));
   run.real_train_multimodality =
       feature_multimodality(train, sets.train_cells, options.multimodality_pairs, derive_seed(s, 9));
@@ -343,7 +346,7 @@ void average_runs(GeneratorEvaluation& e) {
   MotionSetMetrics& r = e.real;
   g.fid_train = g.fid_test = g.accuracy = g.diversity = g.multimodality = 0;
   r.fid_train = r.fid_test = r.accuracy = r.diversity = r.multimodality = 0;
-  e.real_train_diversity = e.real_train_multimodality = e.recognizer_train_accuracy = 0;
+  e.real_train_diversity = e.real_train_multimodality = e.recognizer_train_accuracy = e.real_train_accuracy = 0;
   e.fid_matched = e.fid_matched_floor = 0;
   for (const RecognizerRun& run : e.recognizers) {
     g.fid_train += run.generated_fid_train / k;
@@ -363,6 +366,8 @@ void average_runs(GeneratorEvaluation& e) {
     e.fid_matched_floor += run.fid_matched_floor / k;
     for (const auto& [field, a] : run.generated_field_accuracy) g.field_accuracy[field] += a / k;
     for (const auto& [field, a] : run.real_field_accuracy) r.field_accuracy[field] += a / k;
+    e.real_train_accuracy += run.real_train_accuracy / k;
+    for (const auto& [field, a] : run.real_train_field_accuracy) e.real_train_field_accuracy[field] += a / k;
   }
 }
 

@@ -107,6 +107,10 @@ struct RecognizerRun {
   std::map<std::string, double> generated_field_accuracy, real_field_accuracy;
   double generated_diversity = 0, generated_multimodality = 0, real_diversity = 0, real_multimodality = 0;
   double real_train_diversity = 0, real_train_multimodality = 0;
+  // Read on the real training motions (the people the generator learned; the
+  // recognizer trained on all but its validation participants among them).
+  double real_train_accuracy = 0;
+  std::map<std::string, double> real_train_field_accuracy;
   double fid_matched = 0, fid_matched_floor = 0;
 };
 
@@ -169,6 +173,11 @@ struct GeneratorEvaluation {
   // Diversity and multimodality of the real training motions (the set the
   // generator learned; many more people than the held-out set), the same way.
   double real_train_diversity = 0, real_train_multimodality = 0;
+  // Recognition of the real training motions' cells (mean over the
+  // recognizers): how readable the people the generator imitates are to a
+  // recognizer that trained on them, beside `real` (people it did not).
+  double real_train_accuracy = 0;
+  std::map<std::string, double> real_train_field_accuracy;
   DurationMetrics durations;
   double recognizer_train_accuracy = 0;  // mean over the recognizers
   std::vector<std::string> recognizer_classes;

@@ -411,10 +411,15 @@ double ks_distance_at_quantiles(const std::vector<double>& values, const std::ve
   return worst;
 }
 
-// Statistics of hand-speed movements over a reduced corpus, the way the
-// README of ../shared/data/vicon-ue-adl measures real drinking movements.
-TEST(SimTrialSimulatorTest, HandSpeedProfilesLookHuman) {
-  const CorpusPlan& plan = default_plan();
+// Statistics of hand-speed movements over a whole corpus, the way the
+// README of ../shared/data/vicon-ue-adl measures real drinking movements:
+// on the default corpus and on the two other seeds of docs/results.md.
+class SimHandSpeedTest : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(SimHandSpeedTest, HandSpeedProfilesLookHuman) {
+  SimulatorConfig config;
+  if (GetParam() != 0) config.seed = GetParam();
+  const CorpusPlan plan = plan_corpus(config);
   std::vector<double> duration, peak, peak_to_mean, time_to_peak;
   for (std::size_t i = 0; i < plan.trials.size(); ++i) {
     const TrialCondition& c = plan.trials[i];
@@ -455,11 +460,18 @@ TEST(SimTrialSimulatorTest, HandSpeedProfilesLookHuman) {
   EXPECT_GT(quantile(peak_to_mean, 0.9) - quantile(peak_to_mean, 0.1), 0.4);
   EXPECT_GT(quantile(time_to_peak, 0.9) - quantile(time_to_peak, 0.1), 0.2);
   // KS distance at most 0.25 against the real p10, median and p90 (the README's table).
-  EXPECT_LE(ks_distance_at_quantiles(duration, {{0.45, 0.1}, {0.81, 0.5}, {1.61, 0.9}}), 0.25);
+  // Duration misses 0.25 on the two other seeds (0.255 and 0.276 against
+  // 0.245 on the default corpus: docs/results.md, "The kept statistics on
+  // other seeds"); there it is held to 0.30, so that it does not drift further.
+  const double duration_limit = GetParam() == 0 ? 0.25 : 0.30;
+  EXPECT_LE(ks_distance_at_quantiles(duration, {{0.45, 0.1}, {0.81, 0.5}, {1.61, 0.9}}), duration_limit);
   EXPECT_LE(ks_distance_at_quantiles(peak, {{0.25, 0.1}, {0.56, 0.5}, {1.03, 0.9}}), 0.25);
   EXPECT_LE(ks_distance_at_quantiles(peak_to_mean, {{1.34, 0.1}, {1.68, 0.5}, {2.14, 0.9}}), 0.25);
   EXPECT_LE(ks_distance_at_quantiles(time_to_peak, {{0.20, 0.1}, {0.41, 0.5}, {0.68, 0.9}}), 0.25);
 }
+
+// 0: the default corpus.
+INSTANTIATE_TEST_SUITE_P(Seeds, SimHandSpeedTest, ::testing::Values(uint64_t{0}, uint64_t{31415}, uint64_t{2718}));
 
 // The bowl's motion from the plan alone (no body): duration, peak speed and
 // largest tilt, for every trial of the default corpus.

@@ -94,6 +94,16 @@ for key in fid_train fid_test accuracy diversity multimodality impossible_rate r
   grep -q "\"$key\"" <<<"$gen_json" || { echo "eval generator --json lacks $key: $gen_json" >&2; exit 1; }
 done
 grep -q '"truncation":0.5' <<<"$gen_json" || { echo "eval generator ignored --truncation: $gen_json" >&2; exit 1; }
+grep -q '"real_train":{[^}]*"accuracy_balance"' <<<"$gen_json" ||
+  { echo "eval generator --json lacks real_train accuracy_balance: $gen_json" >&2; exit 1; }
+# eval recognizer folds the training participants: one is too few, and the error says so.
+if "$lab" eval recognizer --model "$dir/gen" --data "$dir/corpus" --folds 2 --recognizer-epochs 1 \
+  --recognizer-augment 1 --json >/dev/null 2>"$dir/err"; then
+  echo "eval recognizer accepted a corpus of one training participant" >&2
+  exit 1
+fi
+grep -q -- "--folds: cross_validate_recognizer: needs at least 3 participants, the trials have 1" "$dir/err" ||
+  { cat "$dir/err" >&2; exit 1; }
 if "$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --truncation 0.01 >/dev/null 2>"$dir/err"; then
   echo "eval generator accepted --truncation 0.01" >&2
   exit 1

@@ -105,6 +105,8 @@ json recognizers_json(const GeneratorEvaluation& r) {
     for (const auto& [field, a] : run.generated_field_accuracy) o["accuracy_" + field] = number(a);
     o["real_accuracy"] = number(run.real_accuracy);
     for (const auto& [field, a] : run.real_field_accuracy) o["real_accuracy_" + field] = number(a);
+    o["real_train_accuracy"] = number(run.real_train_accuracy);
+    for (const auto& [field, a] : run.real_train_field_accuracy) o["real_train_accuracy_" + field] = number(a);
     o["fid_matched"] = number(run.fid_matched);
     o["fid_matched_floor"] = number(run.fid_matched_floor);
     runs.push_back(o);
@@ -213,7 +215,9 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   out["recognizers"] = recognizers_json(r);
   out["real_train"] = {{"n", r.train_trials},
                        {"diversity", number(r.real_train_diversity)},
-                       {"multimodality", number(r.real_train_multimodality)}};
+                       {"multimodality", number(r.real_train_multimodality)},
+                       {"accuracy", number(r.real_train_accuracy)}};
+  for (const auto& [field, a] : r.real_train_field_accuracy) out["real_train"]["accuracy_" + field] = number(a);
   out["model"] = path;
   out["variant"] = to_string(model.variant());
   out["truncation"] = e.truncation.value_or(model.default_truncation);
