@@ -56,13 +56,7 @@ std::vector<const SynthesisTrial*> pointers(const std::vector<SynthesisTrial>& t
 }
 
 RecognizerOptions quick() {
-  RecognizerOptions o;
-  o.epochs = 4;
-  o.augment_copies = 1;
-  o.validation_participants = 1;
-  o.patience = 2;
-  o.seed = 3;
-  return o;
+  return {.epochs = 4, .augment_copies = 1, .seed = 3, .validation_participants = 1, .patience = 2};
 }
 
 TEST(RecognizerCrossValidationTest, EveryParticipantIsScoredInExactlyOneFold) {
