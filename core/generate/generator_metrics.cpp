@@ -174,16 +174,6 @@ std::vector<Trial> trajectories(const std::vector<const SynthesisTrial*>& trials
   return out;
 }
 
-std::vector<FeatureMatrix> features_of(const std::vector<const SynthesisTrial*>& trials) {
-  std::vector<FeatureMatrix> out;
-  for (const SynthesisTrial* t : trials) out.push_back(t->features);
-  return out;
-}
-
-}  // namespace
-
-namespace {
-
 // Of log-durations: the mean duration (of exp(v)) and the population
 // standard deviation of v.
 struct LogDurationStats {
@@ -412,12 +402,12 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   if (options.count < 2) throw std::invalid_argument("evaluate_generator: count must be at least 2");
   if (options.recognizer_seeds < 1) throw std::invalid_argument("evaluate_generator: recognizer_seeds must be >= 1");
   GeneratorEvaluation e;
-  EvaluationSets sets{model.schema().empty() ? ConditionSchema::study() : model.schema(), {}, {}, {}, {}, {}, {}, {}};
+  EvaluationSets sets{recognizer_schema(model), {}, {}, {}, {}, {}, {}, {}};
   for (int64_t c = 0; c < sets.schema.cell_count(); ++c) e.recognizer_classes.push_back(sets.schema.cell_name(c));
   e.train_trials = static_cast<int64_t>(split.train.size());
   e.test_trials = static_cast<int64_t>(split.test.size());
-  sets.train = features_of(split.train);
-  sets.test = features_of(split.test);
+  sets.train = trial_features(split.train);
+  sets.test = trial_features(split.test);
   sets.train_cells = cells_of(sets.schema, split.train);
   sets.test_cells = cells_of(sets.schema, split.test);
 

@@ -20,15 +20,10 @@ namespace {
 // at most all but one participant), and the rest.
 void split_by_participants(const std::vector<const SynthesisTrial*>& trials, int count, uint64_t seed,
                            std::vector<const SynthesisTrial*>& fit, std::vector<const SynthesisTrial*>& validation) {
-  std::vector<std::string> people;
-  for (const SynthesisTrial* t : trials) people.push_back(t->labels.participant);
-  std::sort(people.begin(), people.end());
-  people.erase(std::unique(people.begin(), people.end()), people.end());
+  const std::vector<std::string> people = shuffled_participants(trials, seed);
   const auto held_count = static_cast<std::size_t>(std::min<int64_t>(count, static_cast<int64_t>(people.size()) - 1));
-  Rng rng(seed);
-  portable_shuffle(people, rng);
   const std::set<std::string> held(people.begin(), people.begin() + static_cast<std::ptrdiff_t>(held_count));
-  for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? validation : fit).push_back(t);
+  split_trials_by_participants(trials, held, fit, validation);
 }
 
 }  // namespace
@@ -100,6 +95,32 @@ std::vector<int64_t> MotionRecognizer::predict(const std::vector<FeatureMatrix>&
   NoGradGuard no_grad;
   const TensorF x = normalized_batch(motions, normalization_);
   return predicted_classes(net_->forward(x));
+}
+
+std::vector<std::string> shuffled_participants(const std::vector<const SynthesisTrial*>& trials, uint64_t seed) {
+  std::vector<std::string> people;
+  for (const SynthesisTrial* t : trials) people.push_back(t->labels.participant);
+  std::sort(people.begin(), people.end());
+  people.erase(std::unique(people.begin(), people.end()), people.end());
+  Rng rng(seed);
+  portable_shuffle(people, rng);
+  return people;
+}
+
+void split_trials_by_participants(const std::vector<const SynthesisTrial*>& trials, const std::set<std::string>& held,
+                                  std::vector<const SynthesisTrial*>& rest,
+                                  std::vector<const SynthesisTrial*>& of_held) {
+  for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? of_held : rest).push_back(t);
+}
+
+ConditionSchema recognizer_schema(const GeneratorModel& model) {
+  return model.schema().empty() ? ConditionSchema::study() : model.schema();
+}
+
+std::vector<FeatureMatrix> trial_features(const std::vector<const SynthesisTrial*>& trials) {
+  std::vector<FeatureMatrix> out;
+  for (const SynthesisTrial* t : trials) out.push_back(t->features);
+  return out;
 }
 
 std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials) {

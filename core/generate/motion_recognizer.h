@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <stop_token>
 #include <string>
 #include <vector>
@@ -62,6 +63,17 @@ class MotionRecognizer {
   int best_epoch_ = 0;
 };
 
+// The participants of `trials`, each once, sorted and then shuffled with the seed.
+std::vector<std::string> shuffled_participants(const std::vector<const SynthesisTrial*>& trials, uint64_t seed);
+// Appends the trials of the `held` participants to `of_held`, the others to `rest`, in order.
+void split_trials_by_participants(const std::vector<const SynthesisTrial*>& trials, const std::set<std::string>& held,
+                                  std::vector<const SynthesisTrial*>& rest,
+                                  std::vector<const SynthesisTrial*>& of_held);
+// The schema a recognizer of `model`'s motions reads: the model's, or the
+// study's for an unconditional model.
+ConditionSchema recognizer_schema(const GeneratorModel& model);
+// The trials' 32 x 48 motions.
+std::vector<FeatureMatrix> trial_features(const std::vector<const SynthesisTrial*>& trials);
 // The schema cell of each trial's labels.
 std::vector<int64_t> cells_of(const ConditionSchema& schema, const std::vector<const SynthesisTrial*>& trials);
 // The share of `predicted` cells equal to `truth` (NaN when empty).

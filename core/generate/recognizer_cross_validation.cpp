@@ -5,20 +5,16 @@
 #include <cstddef>
 #include <set>
 #include <stdexcept>
-
-#include "core/random/random.h"
+#include <string>
 
 namespace motion {
 
 namespace {
 
-// The participants of `trials`, sorted, shuffled with the seed, dealt round-robin into `folds` groups.
+// The participants of `trials`, shuffled with the seed, dealt round-robin into `folds` groups (each sorted).
 std::vector<std::vector<std::string>> deal_participants(const std::vector<const SynthesisTrial*>& trials, int folds,
                                                         uint64_t seed) {
-  std::vector<std::string> people;
-  for (const SynthesisTrial* t : trials) people.push_back(t->labels.participant);
-  std::sort(people.begin(), people.end());
-  people.erase(std::unique(people.begin(), people.end()), people.end());
+  const std::vector<std::string> people = shuffled_participants(trials, seed);
   if (people.size() < 3) {
     throw std::invalid_argument("cross_validate_recognizer: needs at least 3 participants, the trials have " +
                                 std::to_string(people.size()));
@@ -27,8 +23,6 @@ std::vector<std::vector<std::string>> deal_participants(const std::vector<const 
     throw std::invalid_argument("cross_validate_recognizer: folds must be 2-" + std::to_string(people.size()) +
                                 " (the participants), got " + std::to_string(folds));
   }
-  Rng rng(seed);
-  portable_shuffle(people, rng);
   std::vector<std::vector<std::string>> groups(static_cast<std::size_t>(folds));
   for (std::size_t i = 0; i < people.size(); ++i) groups[i % groups.size()].push_back(people[i]);
   for (auto& g : groups) std::sort(g.begin(), g.end());
@@ -38,13 +32,10 @@ std::vector<std::vector<std::string>> deal_participants(const std::vector<const 
 RecognizerFold run_fold(const std::vector<const SynthesisTrial*>& trials, const std::vector<std::string>& scored,
                         const ConditionSchema& schema, const RecognizerOptions& options,
                         const TrainingCallback& progress) {
-  const std::set<std::string> held(scored.begin(), scored.end());
   std::vector<const SynthesisTrial*> fit, score;
-  for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? score : fit).push_back(t);
+  split_trials_by_participants(trials, std::set<std::string>(scored.begin(), scored.end()), fit, score);
   const MotionRecognizer recognizer = MotionRecognizer::train(fit, schema, options, progress);
-  std::vector<FeatureMatrix> motions;
-  for (const SynthesisTrial* t : score) motions.push_back(t->features);
-  const std::vector<int64_t> predicted = recognizer.predict(motions);
+  const std::vector<int64_t> predicted = recognizer.predict(trial_features(score));
   const std::vector<int64_t> truth = cells_of(schema, score);
   RecognizerFold fold;
   fold.participants = scored;

@@ -130,6 +130,20 @@ std::string format_truncation(double t) {
   return t == 0 ? "0 (none)" : out.str();
 }
 
+// The names of --recognizer-choose-by.
+const std::map<std::string, EpochChoice>& epoch_choices() {
+  static const std::map<std::string, EpochChoice> choices{{"accuracy", EpochChoice::kAccuracy},
+                                                          {"loss", EpochChoice::kLoss}};
+  return choices;
+}
+
+std::string epoch_choice_name(EpochChoice choice) {
+  for (const auto& [name, c] : epoch_choices()) {
+    if (c == choice) return name;
+  }
+  return "";
+}
+
 // The training settings of the evaluation's recognizer (motion_recognizer.h).
 void add_recognizer_options(CLI::App& cmd, RecognizerOptions& r) {
   cmd.add_option("--recognizer-epochs", r.epochs, "training epochs of the recognizer (at most)")
@@ -148,12 +162,10 @@ void add_recognizer_options(CLI::App& cmd, RecognizerOptions& r) {
                  "training participants kept out of the recognizer's training for its early stopping")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  static const std::map<std::string, EpochChoice> kChoices{{"accuracy", EpochChoice::kAccuracy},
-                                                           {"loss", EpochChoice::kLoss}};
   cmd.add_option("--recognizer-choose-by", r.choose_by,
                  "the validation figure that picks the recognizer's epoch: accuracy (ties: lower loss; the "
                  "default) | loss")
-      ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(epoch_choices(), CLI::ignore_case));
 }
 
 void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
@@ -475,7 +487,7 @@ json recognizer_options_json(const RecognizerOptions& r) {
           {"patience", r.patience},
           {"learning_rate", r.learning_rate},
           {"validation_participants", r.validation_participants},
-          {"choose_by", r.choose_by == EpochChoice::kLoss ? "loss" : "accuracy"},
+          {"choose_by", epoch_choice_name(r.choose_by)},
           {"seed", r.seed}};
 }
 
@@ -507,7 +519,7 @@ void run_eval_recognizer(const CorpusSource& source, const std::string& model_pa
   const std::string path = resolve_model_path(model_path);
   const GeneratorModel model = GeneratorModel::load(path);
   const std::unique_ptr<ModelCorpus> data = corpus_of(model, source);
-  const ConditionSchema schema = model.schema().empty() ? ConditionSchema::study() : model.schema();
+  const ConditionSchema schema = recognizer_schema(model);
   ProgressBar bar("train recognizers");
   RecognizerCrossValidation cv;
   try {
