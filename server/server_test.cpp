@@ -1187,7 +1187,17 @@ TEST_F(ServerTest, GenerateCancelledOrPastItsDeadlineWhileQueuedIsNotRun) {
   v1::GenerateResponse response;
   std::promise<grpc::Status> late;
   stub_->async()->Generate(&ctx, &request, &response, [&late](grpc::Status s) { late.set_value(std::move(s)); });
+  // The server's deadline is its own: when the call arrived plus the timeout
+  // left, so it can pass after the client's. Once the call waits in the queue
+  // (beside the cancelled one), the server's deadline is at most 200 ms away;
+  // the blocker is released only after that.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (server_->service().request_queue()->waiting() < 2 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::yield();
+  }
+  const auto queued = std::chrono::system_clock::now();
   EXPECT_EQ(late.get_future().get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  std::this_thread::sleep_until(queued + std::chrono::milliseconds(210));
   blocker.release();
   // The server answered both without generating: no motion counted, and the queue is empty again.
   while (server_->service().request_queue()->waiting() > 0) std::this_thread::yield();
