@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(MOTION_WERROR "Treat warnings as errors" OFF)
+option(MOTION_CCACHE "Compile through ccache when it is installed" ON)
 option(MOTION_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOTION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTION_BUILD_TESTS "Build the GoogleTest suites" ON)
@@ -17,6 +18,19 @@ option(MOTION_BUILD_BENCH "Build the Google Benchmark suites" ON)
 # The libFuzzer harnesses (fuzz/, clang only; the `fuzz` preset, scripts/fuzz.sh): the engine,
 # the proto code and the harnesses, nothing else.
 option(MOTION_FUZZ "Build the libFuzzer harnesses instead of the project" OFF)
+
+# ccache: a rebuild of unchanged sources (another build folder or a fresh clone, as CI
+# makes) is served from the cache. Paths inside the checkout are hashed relative to it
+# (base_dir) and the build folder is left out of the hash (hash_dir off), so clones in
+# different folders share one cache; ccache rechecks every included header's content.
+if(MOTION_CCACHE)
+  find_program(MOTION_CCACHE_PROGRAM ccache)
+  if(MOTION_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        "${CMAKE_COMMAND}" -E env "CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}" CCACHE_NOHASHDIR=1 "${MOTION_CCACHE_PROGRAM}")
+    message(STATUS "Compiling through ${MOTION_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when

@@ -3,7 +3,8 @@
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
 # server), curl and python3-yaml are for the deployment tests in tests/deploy/; clang and
 # libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; libassimp-dev writes
-# glTF animation files (core/export/), blender imports them in tests/exchange/.
+# glTF animation files (core/export/), blender imports them in tests/exchange/; ccache serves
+# rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
 set -euo pipefail
@@ -18,7 +19,7 @@ packages=(
   libcairo2-dev libgif-dev fonts-dejavu-core
   libassimp-dev blender
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format
+  clang-format ccache
   clang libclang-rt-14-dev
   prometheus curl python3 python3-yaml
   openssl
