@@ -14,7 +14,7 @@ WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake --preset release -DMOTION_NATIVE=OFF -DMOTION_BUILD_TESTS=OFF -DMOTION_BUILD_BENCH=OFF \
+RUN cmake --preset release -DMOTION_NATIVE=OFF -DMOTION_CCACHE=OFF -DMOTION_BUILD_TESTS=OFF -DMOTION_BUILD_BENCH=OFF \
  && cmake --build --preset release --target motiond motionctl \
  && install -D -m 0755 build/release/server/motiond /out/bin/motiond \
  && install -D -m 0755 build/release/client/motionctl /out/bin/motionctl \

@@ -112,7 +112,7 @@ check(any(s.startswith("debian:bookworm ") or s.startswith("debian:bookworm\n") 
 check(len(runtime) == 1, "Dockerfile: no runtime stage FROM debian:bookworm-slim")
 runtime = runtime[0] if runtime else ""
 check("scripts/install-deps.sh" in dockerfile, "Dockerfile: the build stage does not run scripts/install-deps.sh")
-for opt in ("-DMOTION_NATIVE=OFF", "-DMOTION_BUILD_TESTS=OFF", "-DMOTION_BUILD_BENCH=OFF"):
+for opt in ("-DMOTION_NATIVE=OFF", "-DMOTION_CCACHE=OFF", "-DMOTION_BUILD_TESTS=OFF", "-DMOTION_BUILD_BENCH=OFF"):
     check(opt in dockerfile, "Dockerfile: the build does not pass " + opt)
 check(re.search(r"--target\s+motiond\s+motionctl", dockerfile), "Dockerfile: does not build --target motiond motionctl")
 exposed = sorted(int(p) for line in re.findall(r"(?m)^EXPOSE\s+(.+)$", runtime) for p in re.findall(r"\d+", line))
