@@ -32,7 +32,7 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libre2-9 libc-ares2 libssl3 \
-      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libcivetweb1 \
+      libprometheus-cpp-core1.0 libcpp-httplib0.11 \
       libspdlog1.10 libfmt9 libopenblas0-pthread libgfortran5 libquadmath0 \
       libassimp5 libdraco7 libminizip1 \
       libcairo2 libgif7 libpixman-1-0 libpng16-16 libfreetype6 libfontconfig1 libexpat1 libbrotli1 \

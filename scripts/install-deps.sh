@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libopenblas-pthread-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libspdlog-dev libfmt-dev
-  prometheus-cpp-dev
+  prometheus-cpp-dev libcpp-httplib-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
   libassimp-dev blender

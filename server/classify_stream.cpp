@@ -8,6 +8,7 @@
 #include "core/mocap/invalid_trial.h"
 #include "core/mocap/markers.h"
 #include "core/parallel/thread_pool.h"
+#include "server/client_text.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 #include "server/status_code_name.h"
@@ -83,32 +84,72 @@ void ClassifyStreamReactor::OnReadDone(bool ok) {
   const Clock::time_point received = Clock::now();
   std::lock_guard lock(mutex_);
   last_activity_ns_ = nanoseconds(received);
-  if (finishing_) return;
+  if (finishing_) return write_next();
   if (!ok) {  // the client closed its side (or the call was cancelled: OnCancel finishes it)
     if (context_->IsCancelled()) return finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client"));
-    if (detector_) {
-      const SerialRegion serial;
-      send_events(detector_->finish(), received);
+    if (!detector_) return finish(grpc::Status::OK);
+    if (!submit([this, received] { run_end(received); })) {
+      finish(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down"));
     }
-    return finish(grpc::Status::OK);
+    return;
   }
+  if (!submit([this, received] { run_chunk(received); })) {
+    finish(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down"));
+  }
+}
+
+bool ClassifyStreamReactor::submit(std::function<void()> work) {
+  ++jobs_;
+  if (services_.workers.submit(std::move(work))) return true;
+  --jobs_;
+  return false;
+}
+
+void ClassifyStreamReactor::job_done() {
+  --jobs_;
+  last_activity_ns_ = nanoseconds(Clock::now());  // the wait was ours, not the client's
+  write_next();
+}
+
+bool ClassifyStreamReactor::stopping() {
+  std::lock_guard lock(mutex_);
+  return finishing_;
+}
+
+void ClassifyStreamReactor::run_chunk(Clock::time_point received) {
+  grpc::Status status;
   try {
     take_chunk(received);
   } catch (const RequestError& e) {
-    return finish(e.status());
+    status = e.status();
   } catch (const CarryBufferFull& e) {
-    return finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                               "chunk[" + std::to_string(chunks_) + "]: " + e.what() + ", --stream-buffer-frames"));
+    status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                          "chunk[" + std::to_string(chunks_) + "]: " + e.what() + ", --stream-buffer-frames");
   } catch (const std::exception& e) {
     spdlog::error("rpc id={} method=ClassifyStream internal error: {}", id_, e.what());
-    return finish(grpc::Status(grpc::StatusCode::INTERNAL, "internal error (request id " + std::to_string(id_) +
-                                                               "); the server log has the details under this id"));
+    status = grpc::Status(grpc::StatusCode::INTERNAL, "internal error (request id " + std::to_string(id_) +
+                                                          "); the server log has the details under this id");
   }
-  ++chunks_;
-  StartRead(&request_);
+  std::lock_guard lock(mutex_);
+  if (!status.ok()) finish(status);
+  if (!finishing_) {
+    ++chunks_;
+    StartRead(&request_);
+  }
+  job_done();
 }
 
-// The chunk in request_ (index chunks_) through the detector; its events queued.
+void ClassifyStreamReactor::run_end(Clock::time_point received) {
+  {
+    const SerialRegion serial;
+    send_events(detector_->finish(), received);
+  }
+  std::lock_guard lock(mutex_);
+  finish(grpc::Status::OK);
+  job_done();
+}
+
+// The chunk in request_ (index chunks_) through the detector, a slice at a time; its events queued.
 void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
   const std::string field = "chunk[" + std::to_string(chunks_) + "]";
   if (chunks_ == 0) {
@@ -116,10 +157,16 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
   } else {
     check_later_chunk(request_, field);
   }
-  const Trial chunk = to_stream_chunk(request_.sequence(), field + ".sequence", services_.limits, header_);
-  if (chunk.frames == 0) return;
+  const v1::Sequence& sequence = request_.sequence();
   const SerialRegion serial;
-  send_events(detector_->push(map_to_canonical_markers(chunk, aliases_).trial), received);
+  uint64_t first = 0;
+  do {
+    const Trial slice = to_stream_chunk(sequence, field + ".sequence", services_.limits, header_, first,
+                                        static_cast<uint64_t>(kChunkSliceFrames));
+    if (slice.frames == 0) return;
+    send_events(detector_->push(map_to_canonical_markers(slice, aliases_).trial), received);
+    first += static_cast<uint64_t>(slice.frames);
+  } while (first < sequence.frames() && !stopping());
 }
 
 void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first) {
@@ -142,7 +189,7 @@ void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first)
   if (interval != 0) {
     if (!std::isfinite(interval) || interval < kMinEstimateIntervalS || interval > kMaxEstimateIntervalS) {
       throw invalid_argument(field + ".estimate_interval_s: must be 0 (0.25 s) or in [0.05, 60] s (got " +
-                             std::to_string(interval) + ")");
+                             number_text(interval) + ")");
     }
     options.estimate_interval_s = interval;
   } else {
@@ -157,8 +204,8 @@ void ClassifyStreamReactor::check_later_chunk(const v1::ClassifyStreamRequest& c
     throw invalid_argument(field + ".sequence.marker_names: only the first message names the markers");
   }
   if (s.frame_rate_hz() != 0 && s.frame_rate_hz() != header_.frame_rate_hz) {
-    throw invalid_argument(field + ".sequence.frame_rate_hz: " + std::to_string(s.frame_rate_hz()) +
-                           " differs from the stream's " + std::to_string(header_.frame_rate_hz) +
+    throw invalid_argument(field + ".sequence.frame_rate_hz: " + number_text(s.frame_rate_hz()) +
+                           " differs from the stream's " + number_text(header_.frame_rate_hz) +
                            " Hz (later chunks: 0 or the same)");
   }
   if (chunk.tasks_size() != 0) throw invalid_argument(field + ".tasks: only the first message names the tasks");
@@ -222,6 +269,17 @@ v1::ClassifyStreamEvent ClassifyStreamReactor::finished_event(const CarryEvent& 
 }
 
 void ClassifyStreamReactor::queue(Outgoing outgoing) {
+  std::lock_guard lock(mutex_);
+  if (finishing_) return;
+  const std::size_t bytes = outgoing.event.ByteSizeLong();
+  if (unsent_bytes_ + bytes > services_.max_unsent_event_bytes) {
+    outgoing_.clear();
+    return finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                               "the client left " + std::to_string(unsent_bytes_) + " bytes of events unread; " +
+                                   std::to_string(services_.max_unsent_event_bytes) +
+                                   " bytes is the limit of a stream's unsent events (read them as they come)"));
+  }
+  unsent_bytes_ += bytes;
   outgoing_.push_back(std::move(outgoing));
   write_next();
 }
@@ -229,7 +287,7 @@ void ClassifyStreamReactor::queue(Outgoing outgoing) {
 void ClassifyStreamReactor::write_next() {
   if (writing_ || finish_called_) return;
   if (outgoing_.empty()) {
-    if (finishing_) {
+    if (finishing_ && jobs_ == 0) {
       finish_called_ = true;
       Finish(status_);
     }
@@ -248,8 +306,10 @@ void ClassifyStreamReactor::write_next() {
 void ClassifyStreamReactor::OnWriteDone(bool ok) {
   std::lock_guard lock(mutex_);
   writing_ = false;
+  unsent_bytes_ -= std::min(unsent_bytes_, current_.event.ByteSizeLong());
   if (!ok) {  // the call is over for gRPC (cancelled, or the client went away)
     outgoing_.clear();
+    unsent_bytes_ = 0;
     if (!finishing_) {
       finishing_ = true;
       status_ = grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
@@ -261,6 +321,7 @@ void ClassifyStreamReactor::OnWriteDone(bool ok) {
 void ClassifyStreamReactor::finish(const grpc::Status& status) {
   if (finishing_) return;
   finishing_ = true;
+  finish_asked_at_ = Clock::now();
   status_ = status;
   write_next();
 }
@@ -268,6 +329,7 @@ void ClassifyStreamReactor::finish(const grpc::Status& status) {
 void ClassifyStreamReactor::OnCancel() {
   std::lock_guard lock(mutex_);
   outgoing_.clear();
+  unsent_bytes_ = writing_ ? current_.event.ByteSizeLong() : 0;
   finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client"));
 }
 
@@ -293,6 +355,7 @@ std::chrono::steady_clock::time_point ClassifyStreamReactor::last_activity() con
 
 void ClassifyStreamReactor::idle_timeout() {
   std::lock_guard lock(mutex_);
+  if (jobs_ > 0) return;  // the server is still on the last chunk
   const auto ms = services_.registry.idle_timeout().count();
   finish(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                       "no chunk for " + std::to_string(ms) + " ms (the limit, --stream-idle-timeout)"));
@@ -301,6 +364,23 @@ void ClassifyStreamReactor::idle_timeout() {
 void ClassifyStreamReactor::shutdown() {
   std::lock_guard lock(mutex_);
   finish(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server shutting down; the stream ends"));
+}
+
+// A stream that should have ended but whose write the client does not take
+// is cancelled (from a worker: never under the registry's lock).
+void ClassifyStreamReactor::tick(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  if (!finishing_ || !writing_ || cancel_sent_ || now - finish_asked_at_ < services_.write_grace) return;
+  cancel_sent_ = true;
+  spdlog::warn(
+      "rpc id={} method=ClassifyStream: the client has not taken a write for {} ms after the stream "
+      "ended ({}); cancelling it",
+      id_, services_.write_grace.count(), status_.error_message());
+  submit([this] {
+    context_->TryCancel();
+    std::lock_guard lock(mutex_);
+    job_done();
+  });
 }
 
 }  // namespace motion::server

@@ -6,8 +6,17 @@
 // results of classify_raw_trial (what Classify runs) on the carry's frames.
 // Events are written one at a time, in order; the call ends after the last
 // one with OK (the client closed its side), INVALID_ARGUMENT naming the
-// chunk, RESOURCE_EXHAUSTED (too many streams, a carry over the buffer),
+// chunk, RESOURCE_EXHAUSTED (too many streams, a carry over the buffer, a
+// client that leaves more than max_unsent_event_bytes of events unread),
 // DEADLINE_EXCEEDED (idle), UNAVAILABLE (shutdown) or CANCELLED.
+//
+// Bounded work: a chunk's frames go to the detector in slices of
+// kChunkSliceFrames (so converting a chunk never needs more than a slice's
+// memory, and one push yields at most one estimate: the detector's rule),
+// on the stream workers (a RequestQueue), never on gRPC's callback threads;
+// the next chunk is read only when the last one is done. A stream that has
+// to end (an error, the idle timeout, shutdown) while a write waits for a
+// client that does not read is cancelled write_grace later.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -15,6 +24,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -25,6 +35,7 @@
 #include "server/limits.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
+#include "server/request_queue.h"
 #include "server/stream_registry.h"
 #include "server/trial_classification.h"
 
@@ -37,8 +48,13 @@ struct StreamServices {
   StreamRegistry& registry;
   const Limits& limits;
   const MarkerAliases& server_aliases;
-  int64_t buffer_frames;  // --stream-buffer-frames
+  int64_t buffer_frames;               // --stream-buffer-frames
+  RequestQueue& workers;               // runs the streams' chunks
+  std::size_t max_unsent_event_bytes;  // events queued for a client that does not read
+  std::chrono::milliseconds write_grace;
 };
+
+inline constexpr int64_t kChunkSliceFrames = 4096;
 
 class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>,
                                     public StreamRegistry::Stream {
@@ -54,6 +70,7 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   std::chrono::steady_clock::time_point last_activity() const override;
   void idle_timeout() override;
   void shutdown() override;
+  void tick(std::chrono::steady_clock::time_point now) override;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -62,6 +79,12 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
     std::optional<Clock::time_point> completed_at;  // a final result: when its completing chunk arrived
   };
 
+  // On a stream worker: the chunk in request_ (or the end of the stream), then the next read.
+  void run_chunk(Clock::time_point received);
+  void run_end(Clock::time_point received);
+  bool submit(std::function<void()> work);  // under mutex_; false: the workers are closing
+  void job_done();                          // under mutex_
+  bool stopping();
   void take_chunk(Clock::time_point received);
   void start_stream(const v1::ClassifyStreamRequest& first);
   void check_later_chunk(const v1::ClassifyStreamRequest& chunk, const std::string& field) const;
@@ -86,10 +109,14 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   std::optional<OnlineCarryDetector> detector_;
   std::deque<Outgoing> outgoing_;
   Outgoing current_;
+  std::size_t unsent_bytes_ = 0;  // of outgoing_ and current_
+  int jobs_ = 0;                  // worker jobs in flight; Finish waits for them
   bool registered_ = false;
   bool writing_ = false;
   bool finishing_ = false;
   bool finish_called_ = false;
+  bool cancel_sent_ = false;
+  Clock::time_point finish_asked_at_;
   grpc::Status status_;
 };
 

@@ -15,6 +15,7 @@
 #include "core/mocap/synthetic_carry.h"
 #include "core/sim/corpus.h"
 #include "core/sim/session.h"
+#include "server/classify_stream.h"
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
@@ -157,7 +158,7 @@ class ClassifyStreamTest : public ::testing::Test {
 TEST_F(ClassifyStreamTest, SeveralCarriesInOrderWithFinalResultsEqualToClassify) {
   start(options());
   const Trial session = three_carries();
-  const StreamResult r = run(chunks_of(session, 40));
+  const StreamResult r = run(chunks_of(session, 20));  // 0.17 s a chunk: an estimate every 0.25 s
   ASSERT_TRUE(r.status.ok()) << r.status.error_message();
   std::vector<v1::CarryFinished> finished;
   int estimates = 0;
@@ -337,6 +338,81 @@ TEST_F(ClassifyStreamTest, AnIdleStreamTimesOut) {
   const grpc::Status status = stream->Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_THAT(status.error_message(), HasSubstr("--stream-idle-timeout"));
+}
+
+TEST_F(ClassifyStreamTest, OneLongChunkYieldsBoundedEvents) {
+  ServerOptions o = options();
+  o.service.limits.max_frames = 100000;
+  start(o);
+  // Three carries with a tail still for the merge gap, as one chunk, estimates asked every 0.05 s:
+  // per slice of the chunk at most one estimate (the newest), and each finished carry supersedes its own.
+  const Trial t = three_carries();
+  std::vector<v1::ClassifyStreamRequest> one = {chunk(t, 0, t.frames)};
+  one[0].set_estimate_interval_s(0.05);
+  const StreamResult r = run(one);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  int started = 0, estimates = 0, finished = 0;
+  for (const auto& e : r.events) {
+    started += e.has_carry_started();
+    estimates += e.has_estimate();
+    finished += e.has_carry_finished();
+  }
+  EXPECT_EQ(started, 3);
+  EXPECT_EQ(finished, 3);
+  const int slices = static_cast<int>((t.frames + kChunkSliceFrames - 1) / kChunkSliceFrames);
+  EXPECT_LE(estimates, slices);
+  for (const auto& e : r.events)
+    if (e.has_carry_finished()) expect_equal_to_classify(t, e.carry_finished());
+}
+
+// The client writes but never reads: the in-process transport takes one event and then waits.
+TEST_F(ClassifyStreamTest, AClientThatNeverReadsIsEndedWithinTheIdleTimeoutAndAGrace) {
+  ServerOptions o = options();
+  o.service.stream_idle_timeout_ms = 300;
+  o.service.max_streams = 1;
+  start(o);
+  const Trial t = three_carries();
+  grpc::ClientContext ctx;
+  auto stream = stub_->ClassifyStream(&ctx);
+  auto chunks = chunks_of(slice(t, 0, 500), 10);
+  chunks[0].set_estimate_interval_s(0.05);
+  for (const auto& c : chunks) ASSERT_TRUE(stream->Write(c));
+  const auto wrote = std::chrono::steady_clock::now();
+  wait_for_open_streams(0);
+  const double ended_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wrote).count();
+  EXPECT_LT(ended_s, 0.3 + 1.0) << "idle timeout + 1 s";
+  // The slot is free: another stream is served.
+  const StreamResult next = run(chunks_of(slice(t, 0, 800), 100));
+  EXPECT_TRUE(next.status.ok()) << next.status.error_message();
+  ctx.TryCancel();
+  stream->Finish();
+}
+
+TEST_F(ClassifyStreamTest, ASlowReaderPastTheUnsentLimitIsResourceExhausted) {
+  ServerOptions o = options();
+  o.service.stream_max_unsent_bytes = 2048;
+  o.service.stream_write_grace_ms = 10000;  // the reader below comes back well within it
+  start(o);
+  const Trial t = three_carries();
+  grpc::ClientContext ctx;
+  auto stream = stub_->ClassifyStream(&ctx);
+  auto chunks = chunks_of(t, 5);
+  chunks[0].set_estimate_interval_s(0.05);
+  // The writer blocks once the server stops reading (it has refused the stream).
+  std::thread writer([&] {
+    for (const auto& c : chunks)
+      if (!stream->Write(c)) break;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  v1::ClassifyStreamEvent e;
+  int events = 0;
+  while (stream->Read(&e)) ++events;
+  const grpc::Status status = stream->Finish();
+  writer.join();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("2048 bytes is the limit of a stream's unsent events"));
+  EXPECT_LT(events, 40);
+  wait_for_open_streams(0);
 }
 
 TEST_F(ClassifyStreamTest, ShutdownEndsOpenStreamsAfterTheirEvents) {

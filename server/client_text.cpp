@@ -1,5 +1,6 @@
 #include "server/client_text.h"
 
+#include <charconv>
 #include <cstdio>
 
 namespace motion::server {
@@ -45,9 +46,28 @@ std::string client_text(std::string_view text, std::size_t max_bytes) {
   return out;
 }
 
+std::string number_text(double value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
 std::string bounded_status_message(const std::string& message) {
-  if (message.size() <= kMaxStatusBytes) return message;
-  return std::string(utf8_prefix(message, kMaxStatusBytes)) + "... (" + std::to_string(message.size()) + " bytes)";
+  const std::string_view kept = utf8_prefix(message, kMaxStatusBytes);
+  std::string out;
+  out.reserve(kept.size() + 24);
+  for (const char ch : kept) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned>(c));
+      out += escaped;
+    } else {
+      out += ch;
+    }
+  }
+  if (kept.size() < message.size()) out += "... (" + std::to_string(message.size()) + " bytes)";
+  return out;
 }
 
 }  // namespace motion::server

@@ -24,7 +24,12 @@ void append_control_escaped(std::string_view text, std::string& out);
 // control-escaped, followed by "... (N bytes)" when it was cut.
 std::string client_text(std::string_view text, std::size_t max_bytes = kMaxEchoedBytes);
 
-// `message` cut to kMaxStatusBytes (with "... (N bytes)" when cut).
+// A number as the shortest text that reads back as the same double ("0.1",
+// "1e-300", "0.09999999999"), so a refusal shows the value that was refused.
+std::string number_text(double value);
+
+// `message` cut to kMaxStatusBytes (with "... (N bytes)" when cut), with any
+// control character left in it as \xNN: the last guard of every status.
 std::string bounded_status_message(const std::string& message);
 
 }  // namespace motion::server

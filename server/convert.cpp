@@ -1,5 +1,6 @@
 #include "server/convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -15,26 +16,32 @@ constexpr std::size_t kMaxMarkerNameBytes = 128;
 
 std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
 
-// The positions of a sequence into t (frames and markers set): exactly
-// frames x markers x 3 finite or NaN values within the coordinate limit.
-void read_positions(const v1::Sequence& s, const std::string& field, const Limits& limits, Trial& t) {
-  const uint64_t expected = static_cast<uint64_t>(t.frames) * static_cast<uint64_t>(t.markers()) * 3u;
+// Frames [first_frame, first_frame + t.frames) of a sequence's positions into t
+// (markers set): the sequence holds exactly frames x markers x 3 values, each
+// finite or NaN and within the coordinate limit.
+void read_positions(const v1::Sequence& s, const std::string& field, const Limits& limits, uint64_t first_frame,
+                    Trial& t) {
+  const uint64_t width = static_cast<uint64_t>(t.markers()) * 3u;
+  const uint64_t expected = static_cast<uint64_t>(s.frames()) * width;
   if (static_cast<uint64_t>(s.positions_size()) != expected) {
     throw invalid_argument(field + ".positions: " + std::to_string(s.positions_size()) + " values, expected frames x " +
-                           "markers x 3 = " + std::to_string(t.frames) + " x " + std::to_string(t.markers()) +
+                           "markers x 3 = " + std::to_string(s.frames()) + " x " + std::to_string(t.markers()) +
                            " x 3 = " + std::to_string(expected));
   }
-  t.positions.resize(expected);
-  for (std::size_t i = 0; i < expected; ++i) {
+  const uint64_t begin = first_frame * width;
+  const uint64_t count = static_cast<uint64_t>(t.frames) * width;
+  t.positions.resize(count);
+  for (uint64_t k = 0; k < count; ++k) {
+    const uint64_t i = begin + k;
     const float v = s.positions(static_cast<int>(i));
     if (std::isinf(v)) {
       throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: infinite value (NaN marks a gap)");
     }
     if (std::abs(v) > limits.max_abs_position_m) {
-      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: " + std::to_string(v) +
-                             " m is beyond the limit of +-" + std::to_string(limits.max_abs_position_m) + " m");
+      throw invalid_argument(field + ".positions[" + std::to_string(i) + "]: " + number_text(v) +
+                             " m is beyond the limit of +-" + number_text(limits.max_abs_position_m) + " m");
     }
-    t.positions[i] = v;
+    t.positions[k] = v;
   }
 }
 
@@ -42,8 +49,8 @@ void read_positions(const v1::Sequence& s, const std::string& field, const Limit
 
 Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& limits) {
   if (!std::isfinite(s.frame_rate_hz()) || s.frame_rate_hz() <= 0 || s.frame_rate_hz() > limits.max_frame_rate_hz) {
-    throw invalid_argument(field + ".frame_rate_hz: must be in (0, " + std::to_string(limits.max_frame_rate_hz) +
-                           "] Hz, the limit (got " + std::to_string(s.frame_rate_hz()) + ")");
+    throw invalid_argument(field + ".frame_rate_hz: must be in (0, " + number_text(limits.max_frame_rate_hz) +
+                           "] Hz, the limit (got " + number_text(s.frame_rate_hz()) + ")");
   }
   if (s.frames() == 0) throw invalid_argument(field + ".frames: must be >= 1");
   if (s.frames() > limits.max_frames) {
@@ -76,18 +83,20 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
       t.marker_names.push_back(name);
     }
   }
-  read_positions(s, field, limits, t);
+  read_positions(s, field, limits, 0, t);
   return t;
 }
 
-Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Limits& limits, const Trial& header) {
+Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Limits& limits, const Trial& header,
+                      uint64_t first_frame, uint64_t max_frames) {
   if (s.frames() > limits.max_frames) {
     throw invalid_argument(field + ".frames: " + std::to_string(s.frames()) + " frames exceed the limit of " +
                            std::to_string(limits.max_frames));
   }
-  Trial t = Trial::empty(header.marker_names, s.frames(), header.frame_rate_hz);
+  const uint64_t frames = first_frame >= s.frames() ? 0 : std::min<uint64_t>(max_frames, s.frames() - first_frame);
+  Trial t = Trial::empty(header.marker_names, static_cast<int64_t>(frames), header.frame_rate_hz);
   t.id = header.id;
-  read_positions(s, field, limits, t);
+  read_positions(s, field, limits, first_frame, t);
   return t;
 }
 

@@ -3,6 +3,7 @@
 // naming the field (`field` is its path, e.g. "sequences[3]") and the limit.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "core/mocap/trial.h"
@@ -15,11 +16,12 @@ namespace motion::server {
 // stripped), NaN gaps allowed.
 Trial to_trial(const v1::Sequence& sequence, const std::string& field, const Limits& limits);
 
-// A chunk of a stream whose first message fixed the rate and the marker
-// names (`header`: rate and names, no frames): frames (0 to the frame limit)
-// and positions only.
-Trial to_stream_chunk(const v1::Sequence& sequence, const std::string& field, const Limits& limits,
-                      const Trial& header);
+// Frames [first_frame, first_frame + max_frames) (cut at its end) of a
+// stream's chunk, whose first message fixed the rate and the marker names
+// (`header`: rate and names, no frames). The whole chunk is checked: frames
+// (0 to the frame limit) and the count of positions; the values read, each.
+Trial to_stream_chunk(const v1::Sequence& sequence, const std::string& field, const Limits& limits, const Trial& header,
+                      uint64_t first_frame = 0, uint64_t max_frames = UINT64_MAX);
 
 // An already-sampled window: exactly `frames` frames on the canonical
 // markers in order (marker_names empty or canonical), no gaps.

@@ -20,9 +20,8 @@ namespace {
 
 void check_range(const std::string& field, double value, double low, double high) {
   if (!std::isfinite(value) || value < low || value > high) {
-    std::ostringstream m;
-    m << "generator." << field << ": must be in [" << low << ", " << high << "] (got " << value << ")";
-    throw invalid_argument(m.str());
+    throw invalid_argument("generator." + field + ": must be in [" + number_text(low) + ", " + number_text(high) +
+                           "] (got " + number_text(value) + ")");
   }
 }
 
@@ -72,8 +71,7 @@ void plan_schedule(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& r
   check_range("n_critic", t.n_critic, 1, 1000);
   t.learning_rate = h.learning_rate() == 0 ? 1e-4 : h.learning_rate();
   if (!std::isfinite(t.learning_rate) || t.learning_rate <= 0 || t.learning_rate > 1) {
-    throw invalid_argument("generator.learning_rate: must be in (0, 1] (got " + std::to_string(h.learning_rate()) +
-                           ")");
+    throw invalid_argument("generator.learning_rate: must be in (0, 1] (got " + number_text(h.learning_rate()) + ")");
   }
   t.gp_lambda = h.has_gp_lambda() ? h.gp_lambda() : 10;
   check_range("gp_lambda", t.gp_lambda, 0, 1000);

@@ -1,8 +1,10 @@
-// Issue 19's findings against an in-process motiond: the cost of a request is
-// known before the work and the logged status is the client's; bounds on
+// An attacker's requests against an in-process motiond: the cost of a request
+// is known before the work and the logged status is the client's; bounds on
 // rates and coordinates; client strings bounded in statuses and logs; engine
 // faults answered INTERNAL with a request id; admin calls closed without a
-// token; manifest entries confined under the data root.
+// token; manifest entries confined under the data root; the metrics port
+// answering every method and path; tasks bounded; version changes that
+// cannot serve refused; integer fields checked at their type's limits.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
 #include <sstream>
 #include <thread>
@@ -19,8 +22,10 @@
 #include "core/io/model_repository.h"
 #include "core/mocap/synthetic_carry.h"
 #include "server/convert.h"
+#include "server/request_error.h"
 #include "server/server.h"
 #include "server/text_log_format.h"
+#include "server/train_job.h"
 #include "tests/support/generator_fixtures.h"
 #include "tests/support/loopback_http.h"
 
@@ -435,6 +440,191 @@ TEST_F(HardeningTest, IdleClientConnectionsAreClosedAndStreamsPerConnectionCappe
   while (reader->Read(&e)) {
   }
   reader->Finish();
+}
+
+// ---------------------------------------------------------------- metrics port, tasks, versions, integers
+
+TEST_F(HardeningTest, TheMetricsPortAnswersEveryMethodAndPath) {
+  ServerOptions o = options();
+  o.metrics_listen = "127.0.0.1:0";
+  start(o);
+  const int port = server_->metrics_port();
+  using testing_support::http_exchange;
+  const auto ask = [&](const std::string& method, const std::string& path) {
+    return http_exchange(port, method + " " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  };
+  EXPECT_THAT(ask("GET", "/"), HasSubstr("HTTP/1.1 404"));
+  EXPECT_THAT(ask("GET", "/favicon.ico"), HasSubstr("HTTP/1.1 404"));
+  EXPECT_THAT(ask("HEAD", "/metrics"), HasSubstr("HTTP/1.1 200"));
+  EXPECT_THAT(ask("POST", "/metrics"), HasSubstr("HTTP/1.1 405"));
+  EXPECT_THAT(ask("OPTIONS", "/metrics"), HasSubstr("HTTP/1.1 405"));
+  EXPECT_THAT(ask("BREW", "/metrics"), HasSubstr("HTTP/1.1 400"));
+  EXPECT_THAT(http_get(port, "/metrics"), AllOf(HasSubstr("200 OK"), HasSubstr("motion_classify_streams_open 0")));
+  EXPECT_TRUE(classify(carry()).ok());  // the server is alive
+}
+
+TEST_F(HardeningTest, TasksAreBoundedAndEachNamedOnce) {
+  start(options());
+  v1::ClassifyRequest r = carry();
+  for (int i = 0; i < 70000; ++i) r.add_tasks("balance");
+  grpc::Status s = classify(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("tasks: 70000 entries, more than the 3 tasks that exist"));
+  r = carry();
+  r.add_tasks("balance");
+  r.add_tasks("balance");
+  s = classify(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("tasks[1]: task 'balance' is listed twice"));
+  // The stream's first chunk is checked the same way.
+  grpc::ClientContext ctx;
+  deadline(ctx);
+  auto stream = stub_->ClassifyStream(&ctx);
+  v1::ClassifyStreamRequest first;
+  *first.mutable_sequence() = to_sequence(make_synthetic_carry());
+  for (int i = 0; i < 20000; ++i) first.add_tasks("balance");
+  stream->Write(first);
+  stream->WritesDone();
+  v1::ClassifyStreamEvent e;
+  int events = 0;
+  while (stream->Read(&e)) ++events;
+  s = stream->Finish();
+  EXPECT_EQ(events, 0);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("chunk[0].tasks: 20000 entries"));
+}
+
+TEST_F(HardeningTest, VersionChangesThatCannotServeAreRefused) {
+  const std::string dir = (root_ / "models" / "classifier-balance").string();
+  ClassifierModel model(Task::kBalance, ClassifierArchitecture::kHierarchical, 4);
+  const PreparedSequence p = prepare_for_classification(make_synthetic_carry(), model.preprocessing);
+  model.normalization = FeatureNormalization::fit({p.features, p.features * 1.01f});
+  publish_model_version(dir, model.to_checkpoint());  // version 2
+  start(options());
+  const auto update = [&](const v1::UpdateModelVersionsRequest& r) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::UpdateModelVersionsResponse response;
+    return stub_->UpdateModelVersions(&ctx, r, &response);
+  };
+  v1::UpdateModelVersionsRequest r;
+  r.set_model("classifier-balance");
+  r.add_unserve(1);
+  r.add_unserve(2);
+  grpc::Status s = update(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(s.error_message(), HasSubstr("model classifier-balance: the change is refused"));
+  EXPECT_THAT(s.error_message(), HasSubstr("serves none of the versions on disk (1, 2; unserved: 1, 2)"));
+  r.clear_unserve();
+  r.add_unserve(999);
+  s = update(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("unserve[0]: version 999 is not on disk (versions 1, 2)"));
+  r.clear_unserve();
+  r.add_serve(-5);
+  r.add_serve(999);
+  s = update(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("serve[0]: -5 is not a version number"));
+  r.clear_serve();
+  r.set_model(std::string(150, 'm') + "\n" + std::string(1, '\0') + std::string(150, 'n'));
+  s = update(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(s.error_message(), Not(HasSubstr("\n")));
+  EXPECT_THAT(s.error_message(), HasSubstr("... (302 bytes)"));
+  EXPECT_LT(s.error_message().size(), 200u);
+  r.set_model("classifier-balance");
+  r.set_policy(std::string(5000, 'x'));
+  s = update(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("policy: 5000 bytes exceed the limit of 256"));
+
+  // A versions.json that serves nothing, written by hand: the restart says why.
+  server_.reset();
+  std::ofstream(fs::path(dir) / "versions.json") << R"({"unserved": [1, 2]})";
+  start(options());
+  grpc::ClientContext ctx;
+  deadline(ctx);
+  v1::ListModelsResponse models;
+  ASSERT_TRUE(stub_->ListModels(&ctx, {}, &models).ok());
+  ASSERT_EQ(models.models_size(), 1);
+  EXPECT_EQ(models.models(0).state(), v1::MODEL_STATE_FAILED);
+  EXPECT_THAT(models.models(0).error(), HasSubstr("versions.json: version policy latest serves none of the versions"));
+}
+
+TEST_F(HardeningTest, GenerateRefusesARateTooLowForAMotion) {
+  publish_model_version((root_ / "models" / "generator").string(),
+                        testing_support::untrained_generator_model().to_checkpoint());
+  start(options());
+  const grpc::Status s = generate(heavy(1, 1e-300));
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(),
+              HasSubstr("output_frame_rate_hz: must be 0 (native) or in [10, 1000] Hz (got 1e-300)"));
+  EXPECT_TRUE(generate(heavy(1, 10)).ok());
+}
+
+v1::GeneratorHyperparameters* as_generator(v1::TrainRequest& r) {
+  r.set_target("generator");
+  return r.mutable_generator();
+}
+
+// Every integer field of TrainRequest at its type's limits: a plan, or INVALID_ARGUMENT naming the
+// field; never an overflow later.
+TEST(TrainPlanLimitsTest, IntegerFieldsAtTheirTypesLimits) {
+  const uint32_t u32[] = {0, 1, 12, 13, 14, 4096, 4097, 10000, 10001, 65536, 2147483647u, 2147483648u, 4294967295u};
+  const uint64_t u64[] = {0,
+                          1,
+                          uint64_t{1} << 40,
+                          (uint64_t{1} << 40) + 1,
+                          9223372036854775807ull,
+                          9223372036854775808ull,
+                          18446744073709551615ull};
+  using Setter = std::function<void(v1::TrainRequest&, uint64_t)>;
+  const std::vector<std::pair<std::string, Setter>> fields32 = {
+      {"simulated.participants", [](auto& r, uint64_t v) { r.mutable_simulated()->set_participants(v); }},
+      {"classifier.epochs", [](auto& r, uint64_t v) { r.mutable_classifier()->set_epochs(v); }},
+      {"classifier.batch_size", [](auto& r, uint64_t v) { r.mutable_classifier()->set_batch_size(v); }},
+      {"classifier.augmentation_factor",
+       [](auto& r, uint64_t v) { r.mutable_classifier()->set_augmentation_factor(v); }},
+      {"classifier.patience", [](auto& r, uint64_t v) { r.mutable_classifier()->set_patience(v); }},
+      {"classifier.held_out_participants",
+       [](auto& r, uint64_t v) {
+         r.mutable_classifier()->set_split("participants");
+         r.mutable_classifier()->set_held_out_participants(v);
+       }},
+      {"generator.epochs", [](auto& r, uint64_t v) { as_generator(r)->set_epochs(v); }},
+      {"generator.batch_size", [](auto& r, uint64_t v) { as_generator(r)->set_batch_size(v); }},
+      {"generator.n_critic", [](auto& r, uint64_t v) { as_generator(r)->set_n_critic(v); }},
+      {"generator.augmentation_factor", [](auto& r, uint64_t v) { as_generator(r)->set_augmentation_factor(v); }},
+      {"generator.held_out_participants", [](auto& r, uint64_t v) { as_generator(r)->set_held_out_participants(v); }},
+  };
+  const std::vector<std::pair<std::string, Setter>> fields64 = {
+      {"simulated.seed", [](auto& r, uint64_t v) { r.mutable_simulated()->set_seed(v); }},
+      {"classifier.seed", [](auto& r, uint64_t v) { r.mutable_classifier()->set_seed(v); }},
+      {"generator.seed", [](auto& r, uint64_t v) { as_generator(r)->set_seed(v); }},
+      {"generator.max_critic_steps", [](auto& r, uint64_t v) { as_generator(r)->set_max_critic_steps(v); }},
+  };
+  const auto check = [](const std::string& field, const Setter& set, uint64_t v) {
+    v1::TrainRequest r;
+    if (r.target().empty()) r.set_target("balance");
+    set(r, v);
+    r.mutable_simulated();
+    try {
+      const TrainPlan plan = plan_training(r, "", "");
+      EXPECT_GE(plan.epochs, 1) << field << " = " << v;
+      if (!plan.generator && plan.run.split == SplitKind::kLeaveParticipantsOut) {
+        EXPECT_GE(plan.run.held_out_participants, 1) << field << " = " << v;
+        EXPECT_LT(plan.run.held_out_participants, plan.corpus.participants) << field << " = " << v;
+      }
+    } catch (const RequestError& e) {
+      EXPECT_EQ(e.status().error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field << " = " << v;
+      EXPECT_THAT(e.status().error_message(), HasSubstr(field)) << field << " = " << v;
+    }
+  };
+  for (const auto& [field, set] : fields32)
+    for (uint32_t v : u32) check(field, set, v);
+  for (const auto& [field, set] : fields64)
+    for (uint64_t v : u64) check(field, set, v);
 }
 
 }  // namespace

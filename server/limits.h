@@ -11,6 +11,8 @@ struct Limits {
   uint32_t max_count = 1024;         // motions per Generate request
   uint32_t max_markers = 64;         // marker columns per sequence
   double max_output_rate_hz = 1000;  // Generate output_frame_rate_hz
+  // Generate output_frame_rate_hz other than 0 (native): below it a motion has too few frames to classify.
+  double min_output_rate_hz = 10;
   // Classify frame_rate_hz (a Vicon system records at most a few kHz).
   double max_frame_rate_hz = 10000;
   // |coordinate| of Classify positions and Generate placement, metres (a lab is ~10 m).

@@ -5,6 +5,7 @@
 
 #include "core/io/comma_list.h"
 #include "core/io/model_repository.h"
+#include "server/client_text.h"
 
 namespace motion::server {
 namespace fs = std::filesystem;
@@ -48,6 +49,14 @@ std::string version_list(const std::vector<int64_t>& versions) {
   std::vector<std::string> items;
   for (int64_t v : versions) items.push_back(std::to_string(v));
   return items.empty() ? "none" : join_list(items, ", ");
+}
+
+// Why `policy` with `config` serves none of the versions on disk, or "" when it serves one.
+std::string serves_nothing(const VersionPolicy& policy, const VersionConfig& config,
+                           const std::vector<int64_t>& on_disk) {
+  if (on_disk.empty() || !policy_candidates(policy, config, on_disk).empty()) return "";
+  return "version policy " + policy.to_string() + " serves none of the versions on disk (" + version_list(on_disk) +
+         "; unserved: " + version_list(config.unserved) + ")";
 }
 
 // Loads `version` of folder `dir` into `entry` (a classifier or a generator)
@@ -131,6 +140,9 @@ ModelRegistry::Entry ModelRegistry::load_entry(const std::string& name, const En
   }
   e.policy_from_file = e.config.policy.has_value();
   e.policy = e.config.policy.value_or(options_.default_policy);
+  if (const std::string why = serves_nothing(e.policy, e.config, e.versions); !why.empty()) {
+    e.config_error += (e.config_error.empty() ? "" : "; ") + std::string("versions.json: ") + why;
+  }
   const auto load = [&](int64_t v) {
     if (e.serves(v) || e.failed.count(v)) return;
     if (!reuse_version(current, v, e)) load_version(name, dir, v, e);
@@ -244,15 +256,18 @@ int64_t ModelRegistry::publish(const std::string& name,
   return version;
 }
 
-ModelStatus ModelRegistry::update_config(const std::string& name, const std::function<void(VersionConfig&)>& change) {
+ModelStatus ModelRegistry::update_config(
+    const std::string& name, const std::function<void(VersionConfig&, const std::vector<int64_t>&)>& change) {
   std::lock_guard reload_lock(reload_mutex_);
+  const bool plain_name =
+      !name.empty() && name[0] != '.' && name.find('/') == std::string::npos && name.find('\0') == std::string::npos;
   const std::string dir = (fs::path(root_) / name).string();
-  const std::vector<int64_t> versions = model_versions(dir);
-  if (name.empty() || name[0] == '.' || name.find('/') != std::string::npos || versions.empty()) {
-    throw std::out_of_range("model: no model folder named '" + name + "' under the model root");
+  const std::vector<int64_t> versions = plain_name ? model_versions(dir) : std::vector<int64_t>{};
+  if (versions.empty()) {
+    throw std::out_of_range("model: no model folder named '" + client_text(name) + "' under the model root");
   }
   VersionConfig config = read_version_config(dir);
-  change(config);
+  change(config, versions);
   const auto on_disk = [&](int64_t v, const std::string& what) {
     if (!std::binary_search(versions.begin(), versions.end(), v)) {
       throw std::invalid_argument(what + ": version " + std::to_string(v) + " is not on disk (versions " +
@@ -263,13 +278,17 @@ ModelStatus ModelRegistry::update_config(const std::string& name, const std::fun
   for (const auto& [label, v] : config.labels) on_disk(v, "labels[" + label + "]");
   if (config.policy && config.policy->kind == VersionPolicy::Kind::kSpecific)
     for (int64_t v : config.policy->versions) on_disk(v, "policy");
+  if (const std::string why = serves_nothing(config.policy.value_or(options_.default_policy), config, versions);
+      !why.empty()) {
+    throw NothingToServe("model " + client_text(name) + ": the change is refused: " + why);
+  }
   write_version_config(dir, config);
   std::vector<Change> changes;
   reload_one_locked(name, changes);
   notify(changes);
   for (ModelStatus& s : list())
     if (s.name == name) return s;
-  throw std::out_of_range("model: '" + name + "' has no version that serves");
+  throw std::out_of_range("model: '" + client_text(name) + "' has no version that serves");
 }
 
 std::shared_ptr<const ServedClassifier> ModelRegistry::classifier(Task task, const VersionSelector& selector) const {

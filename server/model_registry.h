@@ -64,6 +64,12 @@ class VersionNotServing : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A configuration change would leave a model with no version to serve.
+class NothingToServe : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // What serves (for metrics and logs).
 struct ServingState {
   int64_t default_version = 0;
@@ -130,10 +136,13 @@ class ModelRegistry {
   int64_t publish(const std::string& name,
                   const std::function<int64_t(std::shared_ptr<const ServedClassifier> serving)>& publish);
 
-  // Changes model `name`'s versions.json (durably) and applies it. Throws
-  // std::out_of_range (no such model) or std::invalid_argument (a label or a
-  // policy naming a version that is not on disk, a malformed file).
-  ModelStatus update_config(const std::string& name, const std::function<void(VersionConfig&)>& change);
+  // Changes model `name`'s versions.json (durably) and applies it; `change`
+  // gets the versions on disk (ascending). Throws std::out_of_range (no such
+  // model), std::invalid_argument (a label or a policy naming a version that
+  // is not on disk, a malformed file) or NothingToServe (the policy would
+  // serve none of the versions on disk); the file is then left as it was.
+  ModelStatus update_config(const std::string& name,
+                            const std::function<void(VersionConfig&, const std::vector<int64_t>& on_disk)>& change);
 
   std::vector<ModelStatus> list() const;
   bool ready() const;  // at least one model is serving

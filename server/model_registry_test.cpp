@@ -185,21 +185,31 @@ TEST_F(ModelRegistryTest, ConfigurationChangesAreValidatedDurableAndApplied) {
   publish(4);
   ModelRegistry r(root_.string());
   r.reload();
-  EXPECT_THROW(r.update_config("classifier-colour", [](VersionConfig&) {}), std::out_of_range);
-  EXPECT_THROW(r.update_config("../x", [](VersionConfig&) {}), std::out_of_range);
+  EXPECT_THROW(r.update_config("classifier-colour", [](VersionConfig&, const auto&) {}), std::out_of_range);
+  EXPECT_THROW(r.update_config("../x", [](VersionConfig&, const auto&) {}), std::out_of_range);
   try {
-    r.update_config("classifier-balance", [](VersionConfig& c) { c.labels["stable"] = 9; });
+    r.update_config("classifier-balance", [](VersionConfig& c, const auto&) { c.labels["stable"] = 9; });
     ADD_FAILURE() << "a label on a missing version was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("labels[stable]: version 9 is not on disk (versions 1, 2)"));
   }
-  const ModelStatus s = r.update_config("classifier-balance", [](VersionConfig& c) { c.labels["stable"] = 1; });
+  const ModelStatus s =
+      r.update_config("classifier-balance", [](VersionConfig& c, const auto&) { c.labels["stable"] = 1; });
   EXPECT_EQ(s.version, 1);
   EXPECT_EQ(r.classifier(Task::kBalance)->version, 1);
   ModelRegistry restarted(root_.string());
   restarted.reload();
   EXPECT_EQ(restarted.classifier(Task::kBalance)->version, 1);
   EXPECT_EQ(read_version_config(dir()).labels.at("stable"), 1);
+  // A change that serves nothing is refused and leaves the file as it was.
+  EXPECT_THROW(r.update_config("classifier-balance",
+                               [](VersionConfig& c, const std::vector<int64_t>& on_disk) {
+                                 c.labels.clear();
+                                 c.unserved = on_disk;
+                               }),
+               NothingToServe);
+  EXPECT_EQ(read_version_config(dir()).labels.at("stable"), 1);
+  EXPECT_TRUE(read_version_config(dir()).unserved.empty());
 }
 
 }  // namespace

@@ -84,6 +84,8 @@ MotionServiceImpl::MotionServiceImpl(ServiceOptions options, std::shared_ptr<Mod
     : options_(std::move(options)),
       models_(std::move(models)),
       metrics_(std::move(metrics)),
+      // Each open stream has at most a chunk and a cancel waiting.
+      stream_workers_(std::max(1, options_.stream_workers), std::size_t{2} * options_.max_streams + 2),
       streams_(options_.max_streams, std::chrono::milliseconds(options_.stream_idle_timeout_ms)),
       queue_(options_.inline_requests
                  ? nullptr
@@ -291,8 +293,15 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
 
 grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>* MotionServiceImpl::ClassifyStream(
     grpc::CallbackServerContext* context) {
-  const StreamServices services{
-      *models_, *metrics_, streams_, options_.limits, options_.marker_aliases, options_.stream_buffer_frames};
+  const StreamServices services{*models_,
+                                *metrics_,
+                                streams_,
+                                options_.limits,
+                                options_.marker_aliases,
+                                options_.stream_buffer_frames,
+                                stream_workers_,
+                                options_.stream_max_unsent_bytes,
+                                std::chrono::milliseconds(options_.stream_write_grace_ms)};
   return new ClassifyStreamReactor(context, services, next_request_id_++);
 }
 
@@ -313,10 +322,9 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
                            std::to_string(limits.max_count) + " per request");
   }
   const double rate = request.output_frame_rate_hz();
-  if (!std::isfinite(rate) || rate < 0 || rate > limits.max_output_rate_hz) {
-    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in (0, " +
-                           std::to_string(static_cast<int>(limits.max_output_rate_hz)) + "] Hz (got " +
-                           std::to_string(rate) + ")");
+  if (!std::isfinite(rate) || (rate != 0 && (rate < limits.min_output_rate_hz || rate > limits.max_output_rate_hz))) {
+    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in [" + number_text(limits.min_output_rate_hz) +
+                           ", " + number_text(limits.max_output_rate_hz) + "] Hz (got " + number_text(rate) + ")");
   }
   if (request.has_truncation()) {
     try {
@@ -472,6 +480,7 @@ grpc::Status MotionServiceImpl::train(grpc::ServerContext* context, const v1::Tr
     if (finished) break;
   }
   worker.join();
+  return_freed_memory_to_the_system();  // the trainer kept freed memory in the heap for its steps
 
   switch (result.outcome) {
     case TrainOutcome::kFinished:
@@ -570,15 +579,32 @@ grpc::Status MotionServiceImpl::ReloadModels(grpc::ServerContext* context, const
 
 namespace {
 
+// A serve or unserve entry: a version on disk.
+void check_listed_version(int64_t v, const std::vector<int64_t>& on_disk, const std::string& field) {
+  if (v < 1) throw invalid_argument(field + ": " + std::to_string(v) + " is not a version number (>= 1)");
+  if (!std::binary_search(on_disk.begin(), on_disk.end(), v)) {
+    std::vector<std::string> listed;
+    for (int64_t d : on_disk) listed.push_back(std::to_string(d));
+    throw invalid_argument(field + ": version " + std::to_string(v) + " is not on disk (versions " +
+                           join_list(listed, ", ") + ")");
+  }
+}
+
 // Applies the request's changes to a model's version configuration (see the proto).
-void apply_version_changes(const v1::UpdateModelVersionsRequest& request, VersionConfig& config) {
+void apply_version_changes(const v1::UpdateModelVersionsRequest& request, const std::vector<int64_t>& on_disk,
+                           VersionConfig& config) {
+  constexpr std::size_t kMaxPolicyBytes = 256;
+  if (request.policy().size() > kMaxPolicyBytes) {
+    throw invalid_argument("policy: " + std::to_string(request.policy().size()) + " bytes exceed the limit of " +
+                           std::to_string(kMaxPolicyBytes));
+  }
   if (request.policy() == "default") {
     config.policy.reset();
   } else if (!request.policy().empty()) {
     try {
       config.policy = VersionPolicy::parse(request.policy());
     } catch (const std::invalid_argument& e) {
-      throw invalid_argument(e.what());
+      throw invalid_argument(e.what());  // bounded above; control characters escaped with the status
     }
   }
   for (const auto& [label, version] : request.set_labels()) {
@@ -593,10 +619,13 @@ void apply_version_changes(const v1::UpdateModelVersionsRequest& request, Versio
     else
       config.labels[label] = version;
   }
+  for (int i = 0; i < request.serve_size(); ++i)
+    check_listed_version(request.serve(i), on_disk, "serve[" + std::to_string(i) + "]");
+  for (int i = 0; i < request.unserve_size(); ++i)
+    check_listed_version(request.unserve(i), on_disk, "unserve[" + std::to_string(i) + "]");
   auto& unserved = config.unserved;
   for (int64_t v : request.serve()) unserved.erase(std::remove(unserved.begin(), unserved.end(), v), unserved.end());
   for (int64_t v : request.unserve()) {
-    if (v < 1) throw invalid_argument("unserve: " + std::to_string(v) + " is not a version number");
     if (std::find(unserved.begin(), unserved.end(), v) == unserved.end()) unserved.push_back(v);
   }
   std::sort(unserved.begin(), unserved.end());
@@ -612,10 +641,14 @@ grpc::Status MotionServiceImpl::UpdateModelVersions(grpc::ServerContext* context
     if (request->model().empty()) throw invalid_argument("model: a model name is required");
     ModelStatus status;
     try {
-      status = models_->update_config(request->model(),
-                                      [&](VersionConfig& config) { apply_version_changes(*request, config); });
+      status =
+          models_->update_config(request->model(), [&](VersionConfig& config, const std::vector<int64_t>& on_disk) {
+            apply_version_changes(*request, on_disk, config);
+          });
     } catch (const std::out_of_range& e) {
       throw RequestError(grpc::StatusCode::NOT_FOUND, e.what());
+    } catch (const NothingToServe& e) {
+      throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, e.what());
     } catch (const AtomicWriteError& e) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
                          std::string(e.what()) +
@@ -627,7 +660,7 @@ grpc::Status MotionServiceImpl::UpdateModelVersions(grpc::ServerContext* context
       throw invalid_argument(e.what());
     }
     spdlog::warn("model {}: versions changed by UpdateModelVersions ({}): policy {}, default version {}, serving [{}]",
-                 status.name, request->ShortDebugString(), status.policy, status.version,
+                 status.name, client_text(request->ShortDebugString(), 512), status.policy, status.version,
                  fmt::join(status.state.serving, ", "));
     fill_model_info(status, response->mutable_model());
     return grpc::Status::OK;

@@ -40,14 +40,19 @@ struct ServiceOptions {
   uint32_t max_streams = 64;
   int64_t stream_buffer_frames = 24000;  // 200 s at 120 Hz, 9 MiB per stream
   int64_t stream_idle_timeout_ms = 30000;
+  int stream_workers = 2;  // threads running the streams' chunks (off gRPC's callback threads)
+  // Bytes of events one stream may hold for a client that does not read them.
+  std::size_t stream_max_unsent_bytes = std::size_t{1} << 20;
+  // How long a stream that has ended waits for a client to take a pending write before it is cancelled.
+  int64_t stream_write_grace_ms = 500;
 };
 
 // Classify and Generate use gRPC's callback API: their handlers put the work
 // on a bounded RequestQueue and return, and the queue's workers run the
 // engine and finish the call (measured against the sync server in
 // docs/benchmarks.md). ClassifyStream is a callback reactor
-// (classify_stream.h) that runs its classifications on gRPC's callback
-// threads as chunks arrive. The rest are sync methods.
+// (classify_stream.h) whose chunks run on the stream workers, a queue of
+// their own. The rest are sync methods.
 class MotionServiceImpl final
     : public v1::MotionService::WithCallbackMethod_Classify<v1::MotionService::WithCallbackMethod_Generate<
           v1::MotionService::WithCallbackMethod_ClassifyStream<v1::MotionService::Service>>> {
@@ -115,6 +120,7 @@ class MotionServiceImpl final
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
+  RequestQueue stream_workers_;  // before streams_: the registry's watchdog hands them work
   StreamRegistry streams_;
   std::unique_ptr<RequestQueue>
       queue_;  // null with inline_requests; last: its workers use the members above until it is destroyed

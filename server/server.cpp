@@ -3,7 +3,6 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
-#include <prometheus/exposer.h>
 #include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
@@ -107,26 +106,36 @@ void MotionServer::start() {
     throw std::runtime_error("cannot listen on '" + options_.listen + "'");
   }
   update_health();
-  if (!options_.metrics_listen.empty()) {
-    try {
-      // civetweb options (prometheus-cpp's Exposer(options)): a scrape thread waits at most
-      // request_timeout_ms for a connection's request, so idle connections cannot stall scrapes.
-      exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
-          "listening_ports", options_.metrics_listen, "num_threads", std::to_string(options_.metrics_threads),
-          "request_timeout_ms", std::to_string(options_.metrics_request_timeout_ms)});
-    } catch (const std::exception& e) {
-      throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
-    }
-    exposer_->RegisterCollectable(metrics_->registry());
-    const auto ports = exposer_->GetListeningPorts();
-    metrics_port_ = ports.empty() ? 0 : ports.front();
-  }
+  if (!options_.metrics_listen.empty()) start_metrics_endpoint();
   spdlog::info("motiond listening on {} (port {}){}, metrics {}, model root '{}'", options_.listen, port_,
                options_.tls_cert_pem.empty() ? "" : " with TLS",
                options_.metrics_listen.empty()
                    ? "off"
                    : options_.metrics_listen + " (port " + std::to_string(metrics_port_) + ")",
                options_.service.model_root);
+}
+
+// GET /metrics in the Prometheus text format; every other request is answered by the endpoint (404, 405, ...).
+void MotionServer::start_metrics_endpoint() {
+  HttpEndpointOptions o;
+  o.listen = options_.metrics_listen;
+  o.threads = options_.metrics_threads;
+  o.request_timeout_ms = options_.metrics_request_timeout_ms;
+  o.max_body_bytes = 64 << 10;
+  metrics_endpoint_ = std::make_unique<HttpEndpoint>(o);
+  metrics_endpoint_->route("GET", "/metrics", [metrics = metrics_](const HttpRequest&) {
+    HttpResponse r;
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    r.body = metrics->serialize();
+    return r;
+  });
+  try {
+    metrics_endpoint_->start();
+  } catch (const std::exception& e) {
+    metrics_endpoint_.reset();
+    throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
+  }
+  metrics_port_ = metrics_endpoint_->port();
 }
 
 std::shared_ptr<grpc::Channel> MotionServer::in_process_channel() {
@@ -150,7 +159,7 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   server_->Wait();
   server_.reset();
-  exposer_.reset();
+  metrics_endpoint_.reset();
   spdlog::info("motiond stopped");
 }
 

@@ -1,6 +1,7 @@
 // motiond's server: the gRPC server with MotionService, the standard health
 // service (SERVING once a model is loaded) and reflection, the Prometheus
-// exposer, model loading and reload, and graceful shutdown.
+// metrics endpoint (an HttpEndpoint serving GET /metrics), model loading and
+// reload, and graceful shutdown.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -9,13 +10,10 @@
 #include <memory>
 #include <string>
 
+#include "server/http_endpoint.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
 #include "server/motion_service.h"
-
-namespace prometheus {
-class Exposer;
-}
 
 namespace motion::server {
 
@@ -39,7 +37,7 @@ struct ServerOptions {
   int64_t max_connection_idle_ms = 300000;
   int max_concurrent_streams = 32;
   // The metrics endpoint: threads serving scrapes, and how long one connection may
-  // take to send its request before it is closed (so idle connections cannot hold
+  // take to send a request before it is closed (so idle connections cannot hold
   // every thread: each is freed within the timeout).
   int metrics_threads = 8;
   int metrics_request_timeout_ms = 5000;
@@ -70,13 +68,14 @@ class MotionServer {
 
  private:
   void update_health();
+  void start_metrics_endpoint();
 
   ServerOptions options_;
   std::shared_ptr<ServerMetrics> metrics_;
   std::shared_ptr<ModelRegistry> models_;
   std::unique_ptr<MotionServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<HttpEndpoint> metrics_endpoint_;
   int port_ = 0;
   int metrics_port_ = 0;
 };

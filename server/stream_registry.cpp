@@ -46,8 +46,10 @@ void StreamRegistry::watch(std::stop_token stop) {
   while (!stop.stop_requested()) {
     wake_.wait_for(lock, stop, period, [] { return false; });
     const auto now = std::chrono::steady_clock::now();
-    for (Stream* s : streams_)
+    for (Stream* s : streams_) {
       if (now - s->last_activity() > idle_timeout_) s->idle_timeout();
+      s->tick(now);
+    }
   }
 }
 

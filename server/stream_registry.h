@@ -1,6 +1,7 @@
-// The open ClassifyStream calls: admission against --max-streams, an idle
-// watchdog (a thread that ends streams without a chunk for the idle timeout)
-// and shutdown (every open stream is told to end; new ones are refused).
+// The open ClassifyStream calls: admission against --max-streams, a
+// watchdog (a thread that ends streams without a chunk for the idle timeout
+// and gives every stream a periodic tick) and shutdown (every open stream is
+// told to end; new ones are refused).
 #pragma once
 
 #include <chrono>
@@ -22,6 +23,8 @@ class StreamRegistry {
     virtual std::chrono::steady_clock::time_point last_activity() const = 0;
     virtual void idle_timeout() = 0;  // no chunk for the idle timeout: end the stream
     virtual void shutdown() = 0;      // the server is stopping: end the stream
+    // Every check period (a few times per idle timeout, at least every 100 ms).
+    virtual void tick(std::chrono::steady_clock::time_point) {}
   };
 
   enum class Admission { kAdmitted, kFull, kShuttingDown };

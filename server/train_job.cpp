@@ -102,14 +102,14 @@ void plan_classifier(const v1::TrainRequest& request, TrainPlan& plan) {
   if (batch > 4096) throw invalid_argument("classifier.batch_size: " + std::to_string(batch) + " exceeds 4096");
   const double lr = h.learning_rate() == 0 ? 1e-3 : h.learning_rate();
   if (!std::isfinite(lr) || lr <= 0 || lr > 1) {
-    throw invalid_argument("classifier.learning_rate: must be in (0, 1] (got " + std::to_string(lr) + ")");
+    throw invalid_argument("classifier.learning_rate: must be in (0, 1] (got " + number_text(lr) + ")");
   }
   if (h.augmentation_factor() > 64) {
     throw invalid_argument("classifier.augmentation_factor: " + std::to_string(h.augmentation_factor()) +
                            " exceeds 64");
   }
   if (!std::isfinite(h.dropout()) || h.dropout() < 0 || h.dropout() > 0.95) {
-    throw invalid_argument("classifier.dropout: must be in [0, 0.95] (got " + std::to_string(h.dropout()) + ")");
+    throw invalid_argument("classifier.dropout: must be in [0, 0.95] (got " + number_text(h.dropout()) + ")");
   }
   if (h.patience() > 10000) throw invalid_argument("classifier.patience: exceeds 10000");
   const uint64_t seed = h.seed() == 0 ? 1 : h.seed();
@@ -133,9 +133,15 @@ void plan_classifier(const v1::TrainRequest& request, TrainPlan& plan) {
     plan.run.split = SplitKind::kStudyRandom;
   } else if (h.split() == "participants") {
     plan.run.split = SplitKind::kLeaveParticipantsOut;
+    // Checked against the corpus's participants once they are known; bounded here before any arithmetic.
+    constexpr uint32_t kMaxHeldOut = 10000;
+    if (h.held_out_participants() > kMaxHeldOut) {
+      throw invalid_argument("classifier.held_out_participants: " + std::to_string(h.held_out_participants()) +
+                             " exceeds " + std::to_string(kMaxHeldOut) + " (and must be fewer than the participants)");
+    }
     plan.run.held_out_participants = h.held_out_participants() == 0 ? 3 : static_cast<int>(h.held_out_participants());
   } else {
-    throw invalid_argument("classifier.split: unknown split '" + h.split() + "' (study, participants)");
+    throw invalid_argument("classifier.split: unknown split '" + client_text(h.split()) + "' (study, participants)");
   }
 
   plan.epochs = plan.run.training.epochs;

@@ -28,6 +28,12 @@ ServedClassifiers served_classifiers(const ModelRegistry& models,
     if (served.empty()) throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
     return served;
   }
+  constexpr int kTasks = 3;
+  if (tasks.size() > kTasks) {
+    throw invalid_argument(field + ": " + std::to_string(tasks.size()) + " entries, more than the " +
+                           std::to_string(kTasks) + " tasks that exist (weight, balance, strategy; each at most once)");
+  }
+  std::vector<Task> seen;
   for (int i = 0; i < tasks.size(); ++i) {
     Task task;
     try {
@@ -36,6 +42,11 @@ ServedClassifiers served_classifiers(const ModelRegistry& models,
       throw invalid_argument(field + "[" + std::to_string(i) + "]: unknown task '" + client_text(tasks.Get(i)) +
                              "' (weight, balance, strategy)");
     }
+    if (std::find(seen.begin(), seen.end(), task) != seen.end()) {
+      throw invalid_argument(field + "[" + std::to_string(i) + "]: task '" + tasks.Get(i) +
+                             "' is listed twice (each task at most once)");
+    }
+    seen.push_back(task);
     auto c = models.classifier(task, selector);
     if (!c) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,

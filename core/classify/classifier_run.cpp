@@ -45,6 +45,10 @@ ClassifierRunResult run_classifier(const PreparedCorpus& corpus, const Classifie
   if (options.split == SplitKind::kStudyRandom) {
     split = study_split(options.task, labels, options.split_seed);
   } else {
+    if (options.held_out_participants < 1) {
+      throw std::invalid_argument("run_classifier: held_out_participants must be >= 1 (got " +
+                                  std::to_string(options.held_out_participants) + ")");
+    }
     std::vector<std::size_t> indices = task_indices(options.task, labels);
     if (options.task == Task::kWeight) {
       std::vector<std::string> names(labels.size());

@@ -47,6 +47,11 @@ std::vector<CarryEvent> OnlineCarryDetector::push(const Trial& chunk) {
                             " buffered frames (the limit)");
     }
   }
+  if (pending_estimate_) {  // the carry is still open: the buffer holds its frames
+    add_frames(*pending_estimate_);
+    out.push_back(std::move(*pending_estimate_));
+    pending_estimate_.reset();
+  }
   return out;
 }
 
@@ -108,7 +113,7 @@ void OnlineCarryDetector::update_carry(int64_t s, const std::optional<MotionSegm
     out.push_back(event(CarryEvent::Kind::kStarted, false));
   }
   if (carry_->started && s >= carry_->next_estimate_frame && s <= carry_->span.last) {
-    out.push_back(event(CarryEvent::Kind::kEstimate, true));
+    pending_estimate_ = event(CarryEvent::Kind::kEstimate, false);
     carry_->next_estimate_frame =
         carry_->span.first + ((s - carry_->span.first) / estimate_frames_ + 1) * estimate_frames_;
   }
@@ -119,6 +124,7 @@ void OnlineCarryDetector::update_carry(int64_t s, const std::optional<MotionSegm
 
 void OnlineCarryDetector::close_carry(std::vector<CarryEvent>& out) {
   if (!carry_) return;
+  pending_estimate_.reset();  // the finished event supersedes it
   if (!carry_->started && long_enough(carry_->span, rate_, options_.window)) {
     carry_->started = true;
     carry_->index = next_index_++;
@@ -138,16 +144,19 @@ CarryEvent OnlineCarryDetector::event(CarryEvent::Kind kind, bool with_frames) c
   e.first_frame = carry_->span.first;
   e.last_frame = carry_->span.last;
   e.decided_at_frame = received_ - 1;
-  if (!with_frames) return e;
-  e.frames_first = std::max(context_first(carry_->span.first), buffer_base_);
-  const int64_t count = received_ - e.frames_first;
+  if (with_frames) add_frames(e);
+  return e;
+}
+
+void OnlineCarryDetector::add_frames(CarryEvent& e) const {
+  e.frames_first = std::max(context_first(e.first_frame), buffer_base_);
+  const int64_t count = e.decided_at_frame + 1 - e.frames_first;
   e.frames = Trial::empty({kMarkerNames.begin(), kMarkerNames.end()}, count, rate_);
-  e.frames.id = "carry " + std::to_string(carry_->index);
+  e.frames.id = "carry " + std::to_string(e.carry_index);
   for (int64_t f = 0; f < count; ++f) {
     const Frame& frame = buffer_[static_cast<std::size_t>(e.frames_first + f - buffer_base_)];
     std::copy(frame.begin(), frame.end(), e.frames.positions.begin() + f * kMarkerCount * 3);
   }
-  return e;
 }
 
 int64_t OnlineCarryDetector::context_first(int64_t first) const {

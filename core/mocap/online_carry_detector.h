@@ -13,7 +13,11 @@
 // Events, in frame order:
 //  - kStarted when a carry (a merged segment) reaches min_duration_s;
 //  - kEstimate every estimate_interval_s of a started carry (counted from its
-//    first frame), with the frames seen so far;
+//    first frame), with the frames seen so far. One push yields at most one
+//    estimate, the newest: the estimates a later one of the same push
+//    supersedes are dropped, and so are those of a carry the push finishes
+//    (its kFinished has every frame). So a push's work and memory grow with
+//    its frames, not with their square, however long it is;
 //  - kFinished once no later motion can merge with the carry (merge_gap_s
 //    after its last moving frame) or at the end of the stream, with its frames.
 // A carry's frames run from pre_roll_s before its first frame (never before
@@ -92,6 +96,7 @@ class OnlineCarryDetector {
   void update_carry(int64_t s, const std::optional<MotionSegment>& ended, std::vector<CarryEvent>& out);
   void close_carry(std::vector<CarryEvent>& out);
   CarryEvent event(CarryEvent::Kind kind, bool with_frames) const;
+  void add_frames(CarryEvent& e) const;  // the carry's frames up to e.decided_at_frame
   int64_t context_first(int64_t first) const;
   void trim();
 
@@ -106,9 +111,10 @@ class OnlineCarryDetector {
   int64_t bowl_base_ = 0;
   std::optional<std::array<double, 3>> last_bowl_;
   int64_t received_ = 0;
-  int64_t next_speed_ = 0;      // the next frame whose speed is computed
-  int64_t previous_last_ = -1;  // the last carry's last moving frame
-  std::optional<Carry> carry_;  // a merged segment in progress (started or not yet long enough)
+  int64_t next_speed_ = 0;                      // the next frame whose speed is computed
+  int64_t previous_last_ = -1;                  // the last carry's last moving frame
+  std::optional<Carry> carry_;                  // a merged segment in progress (started or not yet long enough)
+  std::optional<CarryEvent> pending_estimate_;  // the push's newest estimate of carry_, without frames yet
   uint32_t next_index_ = 0;
   bool finished_ = false;
 };

@@ -131,6 +131,27 @@ TEST(OnlineCarryDetectorTest, EstimatesEveryIntervalOfTheCarry) {
   }
 }
 
+TEST(OnlineCarryDetectorTest, OnePushYieldsAtMostTheNewestEstimate) {
+  const Trial t = carry(4, 6.0);
+  OnlineCarryOptions o;
+  o.estimate_interval_s = 0.05;
+  // The whole carry in one push: its finished event supersedes every estimate.
+  OnlineCarryDetector whole(t.frame_rate_hz, o);
+  const std::vector<CarryEvent> all = whole.push(t);
+  EXPECT_EQ(of_kind(all, Kind::kEstimate).size(), 0u);
+  EXPECT_EQ(of_kind(all, Kind::kFinished).size(), 1u);
+  // Cut mid-carry: one estimate, of the newest frames, equal to the one frame-by-frame pushes end with.
+  const Trial cut = slice(t, 0, std::llround(2.5 * t.frame_rate_hz));
+  OnlineCarryDetector once(t.frame_rate_hz, o);
+  const auto estimates = of_kind(once.push(cut), Kind::kEstimate);
+  ASSERT_EQ(estimates.size(), 1u);
+  const auto per_frame = of_kind(stream(cut, 1, o), Kind::kEstimate);
+  ASSERT_GT(per_frame.size(), 10u);
+  EXPECT_EQ(estimates[0].decided_at_frame, per_frame.back().decided_at_frame);
+  EXPECT_EQ(estimates[0].frames_first, per_frame.back().frames_first);
+  EXPECT_EQ(estimates[0].frames.positions, per_frame.back().frames.positions);
+}
+
 TEST(OnlineCarryDetectorTest, TheStreamEndingMidCarryFinishesIt) {
   const Trial t = carry(6);
   const Trial cut = slice(t, 0, std::llround(2.5 * t.frame_rate_hz));

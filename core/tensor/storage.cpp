@@ -112,6 +112,14 @@ void keep_freed_memory_in_the_heap() {
   mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 
+void return_freed_memory_to_the_system() {
+  constexpr int kGlibcDefault = 128 << 10;  // M_MMAP_THRESHOLD's and M_TRIM_THRESHOLD's defaults
+  mallopt(M_MMAP_THRESHOLD, kGlibcDefault);
+  mallopt(M_TRIM_THRESHOLD, kGlibcDefault);
+  BufferCache::instance().clear();
+  malloc_trim(0);
+}
+
 std::size_t storage_cache_bytes() { return BufferCache::instance().cached_bytes(); }
 void storage_cache_clear() { BufferCache::instance().clear(); }
 void storage_cache_set_limit(std::size_t bytes) { BufferCache::instance().set_limit(bytes); }

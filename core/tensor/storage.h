@@ -22,6 +22,11 @@ std::shared_ptr<T[]> allocate_storage(int64_t count);
 // trainers call it; a server that only serves leaves malloc's defaults.
 void keep_freed_memory_in_the_heap();
 
+// Undoes keep_freed_memory_in_the_heap (glibc's default thresholds again),
+// drops the buffer cache and hands the heap's free pages back to the system
+// (malloc_trim): what a server calls when a training job has ended.
+void return_freed_memory_to_the_system();
+
 // Bytes currently held in the cache (not in use by any tensor).
 std::size_t storage_cache_bytes();
 // Drops every cached buffer.

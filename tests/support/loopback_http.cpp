@@ -22,13 +22,16 @@ int connect_loopback(int port) {
 }
 
 std::string http_get(int port, const std::string& path) {
+  return http_exchange(port, "GET " + path + " HTTP/1.0\r\nHost: localhost\r\nConnection: close\r\n\r\n");
+}
+
+std::string http_exchange(int port, const std::string& request, int timeout_ms) {
   const int fd = connect_loopback(port);
   if (fd < 0) return "";
-  timeval timeout{10, 0};
+  timeval timeout{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  const std::string request = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
   std::string out;
-  if (::send(fd, request.data(), request.size(), 0) >= 0) {
+  if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) >= 0) {
     char buf[4096];
     for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
   }

@@ -1,0 +1,195 @@
+#include "server/http_endpoint.h"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "server/client_text.h"
+
+namespace motion::server {
+namespace {
+
+// HOST:PORT or [IPV6]:PORT; throws std::runtime_error naming the address.
+std::pair<std::string, int> host_and_port(const std::string& listen) {
+  const std::size_t colon = listen.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == listen.size()) {
+    throw std::runtime_error("'" + listen + "' is not HOST:PORT");
+  }
+  std::string host = listen.substr(0, colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  int port = -1;
+  try {
+    std::size_t used = 0;
+    port = std::stoi(listen.substr(colon + 1), &used);
+    if (used != listen.size() - colon - 1) port = -1;
+  } catch (const std::exception&) {
+    port = -1;
+  }
+  if (port < 0 || port > 65535) throw std::runtime_error("'" + listen + "': the port must be 0-65535");
+  return {host, port};
+}
+
+// A route path as a regular expression that matches it exactly (paths hold [A-Za-z0-9/_.:-] only).
+std::string exact_pattern(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    if (c == '.') {
+      out += "\\.";
+    } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '/' || c == '_' || c == '-' || c == ':') {
+      out += c;
+    } else {
+      throw std::invalid_argument("http route '" + path + "': only letters, digits and / _ . : - are allowed");
+    }
+  }
+  return out;
+}
+
+std::string allowed_methods(const std::map<std::string, HttpHandler>& methods) {
+  std::string out;
+  for (const auto& [method, handler] : methods) {
+    if (!out.empty()) out += ", ";
+    out += method;
+    if (method == "GET") out += ", HEAD";
+  }
+  return out;
+}
+
+void write(const HttpResponse& reply, httplib::Response& res) {
+  res.status = reply.status;
+  for (const auto& [name, value] : reply.headers) res.set_header(name, value);
+  res.set_content(reply.body, reply.content_type);
+}
+
+// The library's own refusals (bad request line, body or URI too long), in our error format.
+std::string library_error_message(int status) {
+  switch (status) {
+    case 400:
+      return "bad request: the request line or headers could not be parsed";
+    case 413:
+      return "payload too large: the body exceeds this port's limit";
+    case 414:
+      return "URI too long";
+    default:
+      return "the request was refused (HTTP " + std::to_string(status) + ")";
+  }
+}
+
+}  // namespace
+
+std::string HttpRequest::header(const std::string& lower_case_name) const {
+  const auto it = headers.find(lower_case_name);
+  return it == headers.end() ? std::string() : it->second;
+}
+
+HttpResponse http_error(int status, const std::string& message) {
+  HttpResponse r;
+  r.status = status;
+  r.content_type = "application/json";
+  r.body = nlohmann::json{{"code", status}, {"message", message}}.dump(-1, ' ', false,
+                                                                       nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
+HttpEndpoint::HttpEndpoint(HttpEndpointOptions options)
+    : options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {}
+
+HttpEndpoint::~HttpEndpoint() { stop(); }
+
+void HttpEndpoint::route(const std::string& method, const std::string& path, HttpHandler handler) {
+  if (listener_.joinable()) throw std::logic_error("http route added after start");
+  const std::string pattern = exact_pattern(path);
+  auto forward = [this](const httplib::Request& req, httplib::Response& res) { dispatch(req, res); };
+  if (method == "GET") {
+    server_->Get(pattern, forward);
+  } else if (method == "POST") {
+    server_->Post(pattern, forward);
+  } else if (method == "PUT") {
+    server_->Put(pattern, forward);
+  } else if (method == "DELETE") {
+    server_->Delete(pattern, forward);
+  } else if (method == "PATCH") {
+    server_->Patch(pattern, forward);
+  } else {
+    throw std::invalid_argument("http route: method '" + method + "' is not routable");
+  }
+  routes_[path][method] = std::move(handler);
+}
+
+// Unknown paths and methods are answered before the body is read; a known
+// route goes on to the library, which reads the body (within the limit) and
+// calls dispatch().
+void HttpEndpoint::start() {
+  const auto [host, port] = host_and_port(options_.listen);
+  const int threads = std::max(1, options_.threads);
+  server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  const int timeout_ms = std::max(1, options_.request_timeout_ms);
+  server_->set_read_timeout(std::chrono::milliseconds(timeout_ms));
+  server_->set_write_timeout(std::chrono::milliseconds(timeout_ms));
+  server_->set_keep_alive_timeout(std::max<time_t>(1, (timeout_ms + 999) / 1000));
+  server_->set_keep_alive_max_count(100);
+  server_->set_payload_max_length(options_.max_body_bytes);
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const auto route = routes_.find(req.path);
+    if (route == routes_.end()) {
+      write(http_error(404, "not found: " + client_text(req.path)), res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    if (!route->second.count(method)) {
+      HttpResponse reply =
+          http_error(405, "method " + client_text(req.method) + " is not allowed on " + client_text(req.path));
+      reply.headers.emplace_back("Allow", allowed_methods(route->second));
+      write(reply, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  server_->set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // an answer of ours
+    write(http_error(res.status, library_error_message(res.status)), res);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  server_->set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr error) {
+    std::string what = "an exception that is not std::exception";
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    spdlog::error("http {} {}: internal error: {}", req.method, client_text(req.path), what);
+    write(http_error(500, "internal error; the server log has the details"), res);
+  });
+  const bool bound = port == 0 ? (port_ = server_->bind_to_any_port(host)) > 0 : server_->bind_to_port(host, port);
+  if (!bound) throw std::runtime_error("cannot listen on '" + options_.listen + "'");
+  if (port != 0) port_ = port;
+  listener_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+void HttpEndpoint::stop() {
+  if (!listener_.joinable()) return;
+  server_->stop();
+  listener_.join();
+}
+
+void HttpEndpoint::dispatch(const httplib::Request& req, httplib::Response& res) const {
+  const std::string method = req.method == "HEAD" ? "GET" : req.method;
+  const HttpHandler& handler = routes_.at(req.path).at(method);
+  HttpRequest request;
+  request.method = req.method;
+  request.path = req.path;
+  for (const auto& [name, value] : req.headers) {
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    request.headers.emplace(std::move(lower), value);
+  }
+  request.body = req.body;
+  request.remote = req.remote_addr + ":" + std::to_string(req.remote_port);
+  write(handler(request), res);
+}
+
+}  // namespace motion::server
