@@ -1,6 +1,8 @@
 #include "server/client_text.h"
 
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace motion::server {
@@ -47,6 +49,7 @@ std::string client_text(std::string_view text, std::size_t max_bytes) {
 }
 
 std::string number_text(double value) {
+  if (value == std::trunc(value) && std::abs(value) < 1e15) return std::to_string(static_cast<int64_t>(value));
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, value).ptr;
   return std::string(text, end);

@@ -25,7 +25,8 @@ void append_control_escaped(std::string_view text, std::string& out);
 std::string client_text(std::string_view text, std::size_t max_bytes = kMaxEchoedBytes);
 
 // A number as the shortest text that reads back as the same double ("0.1",
-// "1e-300", "0.09999999999"), so a refusal shows the value that was refused.
+// "1e-300", "0.09999999999"; whole numbers below 1e15 as integers, "100000"),
+// so a refusal shows the value that was refused.
 std::string number_text(double value);
 
 // `message` cut to kMaxStatusBytes (with "... (N bytes)" when cut), with any

@@ -28,6 +28,19 @@ TEST(ClientTextTest, StatusMessagesAreBounded) {
   const std::string cut = bounded_status_message(std::string(5000, 'm'));
   EXPECT_LE(cut.size(), kMaxStatusBytes + 32);
   EXPECT_NE(cut.find("(5000 bytes)"), std::string::npos);
+  // Whatever a message still holds, it leaves as one line.
+  EXPECT_EQ(bounded_status_message("model 'a\nb\x01'"), "model 'a\\x0ab\\x01'");
+}
+
+TEST(ClientTextTest, NumbersReadBackAsTheValueThatWasRefused) {
+  EXPECT_EQ(number_text(0.1), "0.1");
+  EXPECT_EQ(number_text(0.09999999999), "0.09999999999");
+  EXPECT_EQ(number_text(0.9500000001), "0.9500000001");
+  EXPECT_EQ(number_text(1e-300), "1e-300");
+  EXPECT_EQ(number_text(100000), "100000");
+  EXPECT_EQ(number_text(-5), "-5");
+  EXPECT_EQ(number_text(1.8e20), "1.8e+20");
+  EXPECT_EQ(std::stod(number_text(1.0 / 3.0)), 1.0 / 3.0);
 }
 
 }  // namespace
