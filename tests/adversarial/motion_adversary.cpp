@@ -4,8 +4,8 @@
 // The server must run with --insecure-admin (Train and UpdateModelVersions
 // are tried) on a copy of a model repository (versions are changed), and its
 // pid is given so its memory can be read from /proc.
-#include <CLI/CLI.hpp>
 #include <grpcpp/grpcpp.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -22,8 +22,8 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/convert.h"
-#include "tests/support/random_http_request.h"
 #include "tests/support/loopback_http.h"
+#include "tests/support/random_http_request.h"
 
 namespace motion::adversary {
 namespace {
@@ -70,23 +70,11 @@ bool has_control_bytes(const std::string& s) {
 }
 
 std::string status_text(const grpc::Status& s) {
-  static const char* names[] = {"OK",
-                                "CANCELLED",
-                                "UNKNOWN",
-                                "INVALID_ARGUMENT",
-                                "DEADLINE_EXCEEDED",
-                                "NOT_FOUND",
-                                "ALREADY_EXISTS",
-                                "PERMISSION_DENIED",
-                                "RESOURCE_EXHAUSTED",
-                                "FAILED_PRECONDITION",
-                                "ABORTED",
-                                "OUT_OF_RANGE",
-                                "UNIMPLEMENTED",
-                                "INTERNAL",
-                                "UNAVAILABLE",
-                                "DATA_LOSS",
-                                "UNAUTHENTICATED"};
+  static const char* names[] = {
+      "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+      "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+      "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+      "DATA_LOSS", "UNAUTHENTICATED"};
   const int code = s.error_code();
   std::string out = code >= 0 && code <= 16 ? names[code] : std::to_string(code);
   if (!s.error_message().empty()) out += " '" + s.error_message() + "'";
@@ -137,7 +125,8 @@ void random_http_requests(Target& t, int count) {
   for (int w = 0; w < 8; ++w) {
     threads.emplace_back([&, w] {
       std::mt19937_64 rng(1000 + static_cast<uint64_t>(w));
-      while (next++ < count) testing_support::http_exchange(t.metrics_port, testing_support::random_http_request(rng), 10);
+      while (next++ < count)
+        testing_support::http_exchange(t.metrics_port, testing_support::random_http_request(rng), 10);
     });
   }
   for (auto& th : threads) th.join();
@@ -147,8 +136,8 @@ void random_http_requests(Target& t, int count) {
   std::snprintf(saw, sizeof saw, "%.1f s; afterwards GET /metrics %s, health %s", seconds_since(t0),
                 scrape.find("200 OK") != std::string::npos ? "200" : "failed", healthy(t) ? "SERVING" : "not serving");
   report("metrics port: random requests",
-         std::to_string(count) + " random requests (methods, paths, headers, bodies) from 8 connections at a time",
-         saw, ok);
+         std::to_string(count) + " random requests (methods, paths, headers, bodies) from 8 connections at a time", saw,
+         ok);
   for (const std::string path : {"/", "/favicon.ico"}) {
     const std::string reply = testing_support::http_get(t.metrics_port, path);
     report("metrics port: GET " + path, "GET " + path, reply.substr(0, reply.find("\r\n")),
@@ -210,8 +199,8 @@ void versions(Target& t) {
   all.set_model(model->name());
   for (int64_t v : model->versions()) all.add_unserve(v);
   grpc::Status s = update_versions(t, all);
-  report("UpdateModelVersions: unserve every version", "unserve: every version of classifier-balance",
-         status_text(s), s.error_code() == grpc::StatusCode::FAILED_PRECONDITION);
+  report("UpdateModelVersions: unserve every version", "unserve: every version of classifier-balance", status_text(s),
+         s.error_code() == grpc::StatusCode::FAILED_PRECONDITION);
   v1::UpdateModelVersionsRequest missing;
   missing.set_model(model->name());
   missing.add_unserve(999);
@@ -336,7 +325,8 @@ void longest_chunk(Target& t, uint32_t frames) {
   });
   const double added = proc_mib(t.pid, "VmHWM") - before;
   char saw[256];
-  std::snprintf(saw, sizeof saw, "%s, %d events in %.1f s; peak RSS %.1f MiB above the %.1f MiB before; health p99 %.1f ms",
+  std::snprintf(saw, sizeof saw,
+                "%s, %d events in %.1f s; peak RSS %.1f MiB above the %.1f MiB before; health p99 %.1f ms",
                 status_text(status).c_str(), events, seconds_since(t0), added, before, p99);
   report("ClassifyStream: one chunk at the limit",
          "one chunk of " + std::to_string(frames) + " frames (" + std::to_string(chunk.ByteSizeLong() >> 20) +
@@ -380,7 +370,8 @@ void never_reads(Target& t, double seconds) {
   ctx.TryCancel();
   stream->Finish();
   char saw[200];
-  std::snprintf(saw, sizeof saw, "%d chunks taken; the stream ended %.2f s after the last (idle timeout %.1f s); "
+  std::snprintf(saw, sizeof saw,
+                "%d chunks taken; the stream ended %.2f s after the last (idle timeout %.1f s); "
                 "peak RSS %.1f MiB above the start",
                 written, took, t.idle_timeout_s, added);
   report("ClassifyStream: a client that never reads",
@@ -420,8 +411,8 @@ void cancelled_trains(Target& t, int jobs) {
     }
     rss.push_back(proc_mib(t.pid, "VmRSS"));
   }
-  std::string saw = "first job " + statuses + "; RSS " + std::to_string(static_cast<int>(start)) +
-                    " MiB before, after each job:";
+  std::string saw =
+      "first job " + statuses + "; RSS " + std::to_string(static_cast<int>(start)) + " MiB before, after each job:";
   for (double v : rss) saw += " " + std::to_string(static_cast<int>(v));
   report("Train: cancelled jobs", std::to_string(jobs) + " classifier jobs cancelled in their first epoch", saw,
          all_trained && rss.back() <= rss.front() + 64);
