@@ -33,16 +33,43 @@ std::pair<std::string, int> host_and_port(const std::string& listen) {
   return {host, port};
 }
 
-// A route path as a regular expression that matches it exactly (paths hold [A-Za-z0-9/_.:-] only).
-std::string exact_pattern(const std::string& path) {
+constexpr std::size_t kMaxParameterBytes = 128;
+
+bool parameter_character(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  while (begin <= path.size()) {
+    const std::size_t end = std::min(path.find('/', begin), path.size());
+    out.push_back(path.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return out;
+}
+
+// A route path as a regular expression (its {name} segments as groups); paths hold [A-Za-z0-9/_.:-{}] only.
+std::string route_pattern(const std::string& path) {
   std::string out;
-  for (const char c : path) {
-    if (c == '.') {
-      out += "\\.";
-    } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '/' || c == '_' || c == '-' || c == ':') {
-      out += c;
-    } else {
-      throw std::invalid_argument("http route '" + path + "': only letters, digits and / _ . : - are allowed");
+  bool first = true;
+  for (const std::string& segment : split_path(path)) {
+    if (!first) out += '/';
+    first = false;
+    if (segment.size() > 2 && segment.front() == '{' && segment.back() == '}') {
+      out += "([A-Za-z0-9._-]+)";
+      continue;
+    }
+    for (const char c : segment) {
+      if (c == '.') {
+        out += "\\.";
+      } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':') {
+        out += c;
+      } else {
+        throw std::invalid_argument("http route '" + path +
+                                    "': only letters, digits, {name} and / _ . : - are allowed");
+      }
     }
   }
   return out;
@@ -101,22 +128,52 @@ HttpEndpoint::~HttpEndpoint() { stop(); }
 
 void HttpEndpoint::route(const std::string& method, const std::string& path, HttpHandler handler) {
   if (listener_.joinable()) throw std::logic_error("http route added after start");
-  const std::string pattern = exact_pattern(path);
+  const std::string pattern = route_pattern(path);
   auto forward = [this](const httplib::Request& req, httplib::Response& res) { dispatch(req, res); };
+  const bool known = routes_.count(path) && routes_.at(path).methods.count(method);
   if (method == "GET") {
-    server_->Get(pattern, forward);
+    if (!known) server_->Get(pattern, forward);
   } else if (method == "POST") {
-    server_->Post(pattern, forward);
+    if (!known) server_->Post(pattern, forward);
   } else if (method == "PUT") {
-    server_->Put(pattern, forward);
+    if (!known) server_->Put(pattern, forward);
   } else if (method == "DELETE") {
-    server_->Delete(pattern, forward);
+    if (!known) server_->Delete(pattern, forward);
   } else if (method == "PATCH") {
-    server_->Patch(pattern, forward);
+    if (!known) server_->Patch(pattern, forward);
   } else {
     throw std::invalid_argument("http route: method '" + method + "' is not routable");
   }
-  routes_[path][method] = std::move(handler);
+  Route& route = routes_[path];
+  route.segments = split_path(path);
+  route.methods[method] = std::move(handler);
+}
+
+const HttpEndpoint::Route* HttpEndpoint::find(const std::string& path,
+                                              std::map<std::string, std::string>* parameters) const {
+  if (const auto exact = routes_.find(path); exact != routes_.end()) return &exact->second;
+  const std::vector<std::string> segments = split_path(path);
+  for (const auto& [name, route] : routes_) {
+    if (route.segments.size() != segments.size()) continue;
+    std::map<std::string, std::string> found;
+    bool match = true;
+    for (std::size_t i = 0; match && i < segments.size(); ++i) {
+      const std::string& want = route.segments[i];
+      if (want.size() > 2 && want.front() == '{' && want.back() == '}') {
+        const std::string& got = segments[i];
+        match = !got.empty() && got.size() <= kMaxParameterBytes &&
+                std::all_of(got.begin(), got.end(), parameter_character);
+        found[want.substr(1, want.size() - 2)] = got;
+      } else {
+        match = want == segments[i];
+      }
+    }
+    if (match) {
+      if (parameters) *parameters = std::move(found);
+      return &route;
+    }
+  }
+  return nullptr;
 }
 
 // Unknown paths and methods are answered before the body is read; a known
@@ -133,16 +190,16 @@ void HttpEndpoint::start() {
   server_->set_keep_alive_max_count(100);
   server_->set_payload_max_length(options_.max_body_bytes);
   server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    const auto route = routes_.find(req.path);
-    if (route == routes_.end()) {
+    const Route* route = find(req.path, nullptr);
+    if (!route) {
       write(http_error(404, "not found: " + client_text(req.path)), res);
       return httplib::Server::HandlerResponse::Handled;
     }
     const std::string method = req.method == "HEAD" ? "GET" : req.method;
-    if (!route->second.count(method)) {
+    if (!route->methods.count(method)) {
       HttpResponse reply =
           http_error(405, "method " + client_text(req.method) + " is not allowed on " + client_text(req.path));
-      reply.headers.emplace_back("Allow", allowed_methods(route->second));
+      reply.headers.emplace_back("Allow", allowed_methods(route->methods));
       write(reply, res);
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -178,8 +235,11 @@ void HttpEndpoint::stop() {
 
 void HttpEndpoint::dispatch(const httplib::Request& req, httplib::Response& res) const {
   const std::string method = req.method == "HEAD" ? "GET" : req.method;
-  const HttpHandler& handler = routes_.at(req.path).at(method);
   HttpRequest request;
+  const Route* route = find(req.path, &request.parameters);
+  if (!route || !route->methods.count(method))
+    return write(http_error(404, "not found: " + client_text(req.path)), res);
+  const HttpHandler& handler = route->methods.at(method);
   request.method = req.method;
   request.path = req.path;
   for (const auto& [name, value] : req.headers) {

@@ -1,5 +1,7 @@
 // HttpEndpoint: one HTTP/1.1 listener of motiond (cpp-httplib, Debian's
-// libcpp-httplib). Routes are exact paths with the methods they accept;
+// libcpp-httplib). Routes are paths with the methods they accept; a path
+// segment written {name} matches 1 to 128 of [A-Za-z0-9._-] and is handed
+// to the handler as a parameter;
 // every other request gets an answer of our own, never the library's: 404
 // for an unknown path, 405 with `Allow` for a known path and another method,
 // 400/413/414 for what the parser refuses, 500 when a handler throws. Every
@@ -40,7 +42,8 @@ struct HttpRequest {
   std::string path;
   std::multimap<std::string, std::string> headers;  // names lower-case
   std::string body;
-  std::string remote;  // peer address:port
+  std::string remote;                             // peer address:port
+  std::map<std::string, std::string> parameters;  // the route's {name} segments
 
   // The first value of a header (name in lower case), or "".
   std::string header(const std::string& lower_case_name) const;
@@ -65,7 +68,7 @@ class HttpEndpoint {
   HttpEndpoint(const HttpEndpoint&) = delete;
   HttpEndpoint& operator=(const HttpEndpoint&) = delete;
 
-  // Before start(): `method` (GET also answers HEAD) on the exact `path`.
+  // Before start(): `method` (GET also answers HEAD) on `path` (exact, or with {name} segments).
   void route(const std::string& method, const std::string& path, HttpHandler handler);
 
   // Binds and serves on a thread of its own; throws std::runtime_error when it cannot bind.
@@ -75,10 +78,16 @@ class HttpEndpoint {
   void stop();
 
  private:
+  struct Route {
+    std::vector<std::string> segments;  // "{name}" marks a parameter
+    std::map<std::string, HttpHandler> methods;
+  };
+  // The route whose segments match `path` (parameters filled in), or null.
+  const Route* find(const std::string& path, std::map<std::string, std::string>* parameters) const;
   void dispatch(const httplib::Request& req, httplib::Response& res) const;
 
   HttpEndpointOptions options_;
-  std::map<std::string, std::map<std::string, HttpHandler>> routes_;  // path -> method -> handler
+  std::map<std::string, Route> routes_;  // by the path as registered
   std::unique_ptr<httplib::Server> server_;
   std::thread listener_;
   int port_ = 0;

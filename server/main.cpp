@@ -62,6 +62,10 @@ void add_serving_options(CLI::App& app, CommandLine& c) {
   app.add_option("--metrics-listen", options.metrics_listen, "Prometheus metrics HOST:PORT (empty: off)")
       ->envname("MOTIOND_METRICS_LISTEN")
       ->capture_default_str();
+  app.add_option("--http-listen", options.http_listen,
+                 "HTTP/JSON API HOST:PORT (POST /v1/classify, /v1/generate, ...; docs/http.md; empty: off)")
+      ->envname("MOTIOND_HTTP_LISTEN")
+      ->capture_default_str();
   app.add_option("--model-root", options.service.model_root, "model repository: <root>/<model>/<version>/model.ckpt")
       ->envname("MOTIOND_MODEL_ROOT")
       ->required();

@@ -36,6 +36,14 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
                                 .Register(*registry_);
   train_jobs_family_ =
       &BuildCounter().Name("motion_train_jobs_total").Help("Training jobs, by result.").Register(*registry_);
+  http_requests_family_ = &BuildCounter()
+                               .Name("motion_http_requests_total")
+                               .Help("HTTP/JSON API requests answered, by method, route and HTTP status.")
+                               .Register(*registry_);
+  http_seconds_family_ = &BuildHistogram()
+                              .Name("motion_http_request_seconds")
+                              .Help("Latency of HTTP/JSON API requests, in seconds.")
+                              .Register(*registry_);
   in_flight_ = &BuildGauge()
                     .Name("motion_requests_in_flight")
                     .Help("RPCs being handled right now, queued Classify and Generate calls included.")
@@ -126,6 +134,13 @@ void ServerMetrics::model_versions(const std::string& model, const std::vector<i
 
 void ServerMetrics::model_request(const std::string& model, int64_t version) {
   model_requests_family_->Add({{"model", model}, {"version", std::to_string(version)}}).Increment();
+}
+
+void ServerMetrics::http_request(const std::string& method, const std::string& route, int code, double seconds) {
+  http_requests_family_->Add({{"method", method}, {"route", route}, {"code", std::to_string(code)}}).Increment();
+  static const prometheus::Histogram::BucketBoundaries buckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
+                                                                  0.1,    0.25,  0.5,    1,     2.5,  5,     10};
+  http_seconds_family_->Add({{"method", method}, {"route", route}}, buckets).Observe(seconds);
 }
 
 void ServerMetrics::train_job(const std::string& result) { train_jobs_family_->Add({{"result", result}}).Increment(); }

@@ -43,6 +43,9 @@ class ServerMetrics {
   prometheus::Gauge& open_streams() { return *open_streams_; }
   void carry_detected() { carries_detected_->Increment(); }
   void final_result_latency(double seconds) { final_result_latency_->Observe(seconds); }
+  // The HTTP/JSON API: motion_http_requests_total{method, route, code} and
+  // motion_http_request_seconds{method, route} (route: the template, e.g. /v1/models/{name}/versions).
+  void http_request(const std::string& method, const std::string& route, int code, double seconds);
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
@@ -53,6 +56,8 @@ class ServerMetrics {
   prometheus::Family<prometheus::Gauge>* model_failed_family_;
   prometheus::Family<prometheus::Counter>* model_requests_family_;
   prometheus::Family<prometheus::Counter>* train_jobs_family_;
+  prometheus::Family<prometheus::Counter>* http_requests_family_;
+  prometheus::Family<prometheus::Histogram>* http_seconds_family_;
   prometheus::Gauge* in_flight_;
   prometheus::Counter* classified_;
   prometheus::Counter* generated_;

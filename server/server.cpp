@@ -1,5 +1,7 @@
 #include "server/server.h"
 
+#include "server/http_gateway.h"
+
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
@@ -107,12 +109,13 @@ void MotionServer::start() {
   }
   update_health();
   if (!options_.metrics_listen.empty()) start_metrics_endpoint();
-  spdlog::info("motiond listening on {} (port {}){}, metrics {}, model root '{}'", options_.listen, port_,
-               options_.tls_cert_pem.empty() ? "" : " with TLS",
-               options_.metrics_listen.empty()
-                   ? "off"
-                   : options_.metrics_listen + " (port " + std::to_string(metrics_port_) + ")",
-               options_.service.model_root);
+  if (!options_.http_listen.empty()) start_http_gateway();
+  const auto where = [](const std::string& listen, int port) {
+    return listen.empty() ? std::string("off") : listen + " (port " + std::to_string(port) + ")";
+  };
+  spdlog::info("motiond listening on {} (port {}){}, metrics {}, http {}, model root '{}'", options_.listen, port_,
+               options_.tls_cert_pem.empty() ? "" : " with TLS", where(options_.metrics_listen, metrics_port_),
+               where(options_.http_listen, http_port_), options_.service.model_root);
 }
 
 // GET /metrics in the Prometheus text format; every other request is answered by the endpoint (404, 405, ...).
@@ -138,6 +141,23 @@ void MotionServer::start_metrics_endpoint() {
   metrics_port_ = metrics_endpoint_->port();
 }
 
+void MotionServer::start_http_gateway() {
+  HttpEndpointOptions o;
+  o.listen = options_.http_listen;
+  o.threads = options_.http_threads;
+  o.request_timeout_ms = options_.http_request_timeout_ms;
+  o.max_body_bytes = std::size_t{4} * static_cast<std::size_t>(options_.max_message_bytes);
+  http_endpoint_ = std::make_unique<HttpEndpoint>(o);
+  HttpGateway(in_process_channel(), metrics_).add_routes(*http_endpoint_);
+  try {
+    http_endpoint_->start();
+  } catch (const std::exception& e) {
+    http_endpoint_.reset();
+    throw std::runtime_error("cannot serve HTTP on '" + options_.http_listen + "': " + e.what());
+  }
+  http_port_ = http_endpoint_->port();
+}
+
 std::shared_ptr<grpc::Channel> MotionServer::in_process_channel() {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options_.max_message_bytes);
@@ -150,6 +170,7 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
   spdlog::info("shutting down: draining in-flight requests for up to {} ms", grace.count());
   if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) health->Shutdown();
   const auto deadline = std::chrono::steady_clock::now() + grace;
+  if (http_endpoint_) http_endpoint_->stop();  // its requests in flight finish over the still-serving channel
   service_->begin_shutdown();
   // Open streams have been told to end: let them send their last events and status
   // before the transports close (within the grace).
@@ -160,6 +181,7 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
   server_->Wait();
   server_.reset();
   metrics_endpoint_.reset();
+  http_endpoint_.reset();
   spdlog::info("motiond stopped");
 }
 

@@ -20,6 +20,7 @@ namespace motion::server {
 struct ServerOptions {
   std::string listen = "0.0.0.0:50051";  // HOST:PORT; port 0 picks a free one
   std::string metrics_listen;            // HOST:PORT; empty: no metrics endpoint
+  std::string http_listen;               // HOST:PORT; empty: no HTTP/JSON API (http_gateway.h)
   ServiceOptions service;                // limits, roots, token
   RegistryOptions versions;              // default version policy and label
   int max_message_bytes = 16 << 20;
@@ -41,6 +42,10 @@ struct ServerOptions {
   // every thread: each is freed within the timeout).
   int metrics_threads = 8;
   int metrics_request_timeout_ms = 5000;
+  // The HTTP/JSON API: connections served at once and the request timeout (its bodies may be
+  // up to 4 x max_message_bytes: JSON numbers take about three times their binary size).
+  int http_threads = 8;
+  int http_request_timeout_ms = 10000;
 };
 
 class MotionServer {
@@ -53,6 +58,7 @@ class MotionServer {
   void start();
   int port() const { return port_; }                  // the bound gRPC port
   int metrics_port() const { return metrics_port_; }  // 0 without metrics
+  int http_port() const { return http_port_; }        // 0 without the HTTP/JSON API
   std::shared_ptr<grpc::Channel> in_process_channel();
 
   // Reloads the model root (SIGHUP); returns the per-model outcomes.
@@ -69,6 +75,7 @@ class MotionServer {
  private:
   void update_health();
   void start_metrics_endpoint();
+  void start_http_gateway();
 
   ServerOptions options_;
   std::shared_ptr<ServerMetrics> metrics_;
@@ -76,8 +83,10 @@ class MotionServer {
   std::unique_ptr<MotionServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<HttpEndpoint> metrics_endpoint_;
+  std::unique_ptr<HttpEndpoint> http_endpoint_;
   int port_ = 0;
   int metrics_port_ = 0;
+  int http_port_ = 0;
 };
 
 }  // namespace motion::server

@@ -1,4 +1,5 @@
-// The go-grpc-prometheus name of a status code (the grpc_code label and log lines).
+// Names of a status code: go-grpc-prometheus's (the grpc_code label and log
+// lines) and google.rpc.Code's (the HTTP API's error bodies).
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -44,6 +45,29 @@ inline const char* status_code_name(grpc::StatusCode code) {
     default:
       return "Unknown";
   }
+}
+
+// The google.rpc.Code name: "INVALID_ARGUMENT", "UNAUTHENTICATED", ...
+inline const char* status_code_enum_name(grpc::StatusCode code) {
+  static const char* const names[] = {"OK",
+                                      "CANCELLED",
+                                      "UNKNOWN",
+                                      "INVALID_ARGUMENT",
+                                      "DEADLINE_EXCEEDED",
+                                      "NOT_FOUND",
+                                      "ALREADY_EXISTS",
+                                      "PERMISSION_DENIED",
+                                      "RESOURCE_EXHAUSTED",
+                                      "FAILED_PRECONDITION",
+                                      "ABORTED",
+                                      "OUT_OF_RANGE",
+                                      "UNIMPLEMENTED",
+                                      "INTERNAL",
+                                      "UNAVAILABLE",
+                                      "DATA_LOSS",
+                                      "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i <= 16 ? names[i] : "UNKNOWN";
 }
 
 }  // namespace motion::server
