@@ -50,10 +50,11 @@ COPY --from=build /out/bin/ /usr/local/bin/
 COPY models/ /opt/motion/models/
 ENV MOTIOND_LISTEN=0.0.0.0:50051 \
     MOTIOND_METRICS_LISTEN=0.0.0.0:9090 \
+    MOTIOND_HTTP_LISTEN=0.0.0.0:8080 \
     MOTIOND_MODEL_ROOT=/opt/motion/models
 USER 10001:10001
-# gRPC (motion.v1.MotionService, grpc.health.v1.Health, reflection) and Prometheus /metrics.
-EXPOSE 50051 9090
+# gRPC (motion.v1.MotionService, grpc.health.v1.Health, reflection), Prometheus /metrics and the HTTP/JSON API.
+EXPOSE 50051 9090 8080
 # SERVING once a model is loaded; NOT_SERVING (exit 10) while none is or while draining.
 HEALTHCHECK --interval=15s --timeout=5s --start-period=30s --retries=3 \
   CMD ["/usr/local/bin/motionctl", "--addr", "127.0.0.1:50051", "--deadline", "3", "health"]

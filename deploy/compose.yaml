@@ -25,6 +25,7 @@ services:
     ports:
       - "127.0.0.1:50051:50051"
       - "127.0.0.1:9464:9090"
+      - "127.0.0.1:8080:8080"
     # Longer than --grace: SIGTERM drains in-flight calls before exiting.
     stop_grace_period: 30s
     healthcheck:

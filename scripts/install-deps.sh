@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one list of what motion needs, as Debian 12 packages.
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
-# server), curl and python3-yaml are for the deployment tests in tests/deploy/; clang and
+# server), curl and python3-yaml are for the deployment tests in tests/deploy/; python3-pip,
+# -setuptools, -venv, -grpcio, -protobuf and -numpy install and run clients/python; clang and
 # libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; libassimp-dev writes
 # glTF animation files (core/export/), blender imports them in tests/exchange/; ccache serves
 # rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
@@ -22,6 +23,7 @@ packages=(
   clang-format ccache
   clang libclang-rt-14-dev
   prometheus curl python3 python3-yaml
+  python3-pip python3-setuptools python3-venv python3-grpcio python3-protobuf python3-numpy
   openssl
 )
 if [[ "${1:-}" == "--bench" ]]; then

@@ -4,18 +4,21 @@
 # (models/), and drives it with motionctl: health, the model list, and a
 # classification of simulated carries (written by `motion-lab synth`, read
 # back as a lab's Vicon CSV files). Generation runs too once a generator model
-# is bundled (models/generator-*). The server is stopped (SIGTERM, graceful)
-# at the end.
-#   scripts/run.sh [--port N] [--metrics-port N]
+# is bundled (models/generator-*), over gRPC with motionctl and over the
+# HTTP/JSON API with curl. The server is stopped (SIGTERM, graceful) at the
+# end.
+#   scripts/run.sh [--port N] [--metrics-port N] [--http-port N]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 port=50051
 metrics_port=9464
+http_port=8080
 while (($#)); do
   case "$1" in
     --port) port=$2; shift 2 ;;
     --metrics-port) metrics_port=$2; shift 2 ;;
-    *) echo "usage: scripts/run.sh [--port N] [--metrics-port N]" >&2; exit 2 ;;
+    --http-port) http_port=$2; shift 2 ;;
+    *) echo "usage: scripts/run.sh [--port N] [--metrics-port N] [--http-port N]" >&2; exit 2 ;;
   esac
 done
 
@@ -26,9 +29,10 @@ bin=build/release
 addr=127.0.0.1:$port
 mkdir -p build/run/data
 
-echo "== starting motiond on $addr (metrics on 127.0.0.1:$metrics_port), models from models/"
-"$bin/server/motiond" --listen "$addr" --metrics-listen "127.0.0.1:$metrics_port" --model-root models \
-  --data-root build/run/data &
+http=http://127.0.0.1:$http_port
+echo "== starting motiond on $addr (metrics on 127.0.0.1:$metrics_port, HTTP/JSON on $http), models from models/"
+"$bin/server/motiond" --listen "$addr" --metrics-listen "127.0.0.1:$metrics_port" --http-listen "127.0.0.1:$http_port" \
+  --model-root models --data-root build/run/data &
 server=$!
 trap 'kill -TERM $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT
 
@@ -54,5 +58,11 @@ ctl classify "${files[@]}" || echo "== (a rejected trial is reported above, e.g.
 
 if ls -d models/generator-* >/dev/null 2>&1; then
   ctl generate --weight heavy --balance balanced --seed 42 --count 2 --out build/run/generated --format csv
+  echo "== curl -X POST $http/v1/generate (the same request over HTTP/JSON; docs/http.md)"
+  curl -sS -X POST "$http/v1/generate" -H 'Content-Type: application/json' \
+    -d '{"labels": {"weight": "heavy", "balance": "balanced"}, "seed": "42", "count": 2}' -o build/run/generated.json
+  python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); s = r["sequences"]
+print("   %d motions of %d frames at %.2f Hz from %s version %s" % (len(s), s[0]["frames"], s[0]["frameRateHz"],
+      r["modelName"], r["modelVersion"]))' build/run/generated.json
 fi
 echo "== done; stopping motiond"

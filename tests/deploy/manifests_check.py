@@ -120,8 +120,10 @@ docker_env = dict(re.findall(r"(MOTIOND_\w+)=(\S+)", " ".join(re.findall(r"(?ms)
 check_env(docker_env, "Dockerfile ENV")
 d_grpc = port_of(effective("listen", docker_env, {}))
 d_metrics = port_of(effective("metrics-listen", docker_env, {}))
-check(exposed == sorted([d_grpc, d_metrics]), "Dockerfile: EXPOSE %s, but motiond listens on %s and %s"
-      % (exposed, d_grpc, d_metrics))
+d_http = port_of(effective("http-listen", docker_env, {}))
+check(d_http is not None, "Dockerfile: the image does not serve the HTTP/JSON API (MOTIOND_HTTP_LISTEN)")
+check(exposed == sorted([d_grpc, d_metrics, d_http]), "Dockerfile: EXPOSE %s, but motiond listens on %s, %s and %s"
+      % (exposed, d_grpc, d_metrics, d_http))
 hc = re.search(r"(?ms)^HEALTHCHECK\s.*?CMD\s+(.*?)(?<!\\)$", runtime)
 check(hc and "motionctl" in hc.group(1) and '"health"' in hc.group(1) and (":%d" % d_grpc) in hc.group(1),
       "Dockerfile: HEALTHCHECK is not `motionctl --addr ...:%s health`" % d_grpc)
@@ -149,9 +151,10 @@ check_env(cm.get("environment") or {}, "compose.yaml motiond environment")
 c_args = parse_args(cm.get("command"), "compose.yaml motiond command")
 c_grpc = port_of(effective("listen", c_env, c_args))
 c_metrics = port_of(effective("metrics-listen", c_env, c_args))
+c_http = port_of(effective("http-listen", c_env, c_args))
 c_ports = sorted(int(str(p).rsplit(":", 1)[1]) for p in cm.get("ports", []))
-check(c_ports == sorted([c_grpc, c_metrics]), "compose.yaml: motiond publishes container ports %s, it listens on %s, %s"
-      % (c_ports, c_grpc, c_metrics))
+c_listens = sorted([c_grpc, c_metrics] + ([c_http] if c_http else []))
+check(c_ports == c_listens, "compose.yaml: motiond publishes container ports %s, it listens on %s" % (c_ports, c_listens))
 test = " ".join(cm.get("healthcheck", {}).get("test", []))
 check("motionctl" in test and "health" in test, "compose.yaml: motiond healthcheck is not motionctl health: " + test)
 for name, s in svc.items():
@@ -199,7 +202,7 @@ check(kimg.get("name") == repo_tag[0] and kimg.get("newTag") == repo_tag[1],
 configmaps = {n: d.get("data", {}) for (k, n), d in objs.items() if k == "ConfigMap"}
 for n, data in configmaps.items():
     check_env(data, "ConfigMap %s" % n)
-    for key in ("MOTIOND_LISTEN", "MOTIOND_METRICS_LISTEN"):
+    for key in ("MOTIOND_LISTEN", "MOTIOND_METRICS_LISTEN", "MOTIOND_HTTP_LISTEN"):
         if key in data:
             check(port_of(data[key]), "ConfigMap %s: %s=%r is not HOST:PORT" % (n, key, data[key]))
 

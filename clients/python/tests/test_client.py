@@ -1,0 +1,89 @@
+"""motion_client against a live motiond (tests/clients/python_client.sh starts one).
+
+Environment: MOTION_ADDR (HOST:PORT of its gRPC port), MOTION_TOKEN (its bearer token),
+MOTION_TRIAL (a Vicon CSV of a simulated carry).
+"""
+import os
+import unittest
+
+import numpy as np
+
+import motion_client
+from motion_client import Client
+
+ADDR = os.environ["MOTION_ADDR"]
+TOKEN = os.environ["MOTION_TOKEN"]
+TRIAL = os.environ["MOTION_TRIAL"]
+
+
+class ClientTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.client = Client(ADDR, token=TOKEN)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+
+    def test_health_and_models(self):
+        self.assertTrue(self.client.health())
+        names = {m["name"]: m for m in self.client.models()}
+        self.assertIn("generator-cond", names)
+        self.assertEqual(names["classifier-weight"]["state"], "MODEL_STATE_AVAILABLE")
+
+    def test_generate_gives_numpy_motions_the_seed_repeats(self):
+        g = self.client.generate(weight="heavy", balance="balanced", seed=42, count=2)
+        self.assertEqual(g.motions.shape, (2, 32, 16, 3))
+        self.assertTrue(np.isfinite(g.motions).all())
+        self.assertEqual(g.model_name, "generator-cond")
+        again = self.client.generate(weight="heavy", balance="balanced", seed=42, count=2)
+        np.testing.assert_array_equal(g.motions, again.motions)
+        other = self.client.generate(weight="heavy", balance="balanced", seed=43, count=2)
+        self.assertFalse(np.array_equal(g.motions, other.motions))
+
+    def test_generate_at_a_rate(self):
+        g = self.client.generate(weight="heaviest", balance="unbalanced", seed=1, count=3, frame_rate_hz=30)
+        for i in range(3):
+            self.assertEqual(g.frames[i], int(g.durations_s[i] * 30) + 1)
+            self.assertTrue(np.isfinite(g.motions[i, :g.frames[i]]).all())
+            self.assertAlmostEqual(g.frame_rate_hz[i], 30)
+
+    def test_classify_a_csv_file_and_an_array(self):
+        [from_file] = self.client.classify(TRIAL)
+        self.assertEqual(set(from_file), {"weight", "balance", "strategy"})
+        for result in from_file.values():
+            self.assertAlmostEqual(sum(result["probabilities"].values()), 1.0, places=5)
+            self.assertIn(result["label"], result["probabilities"])
+        positions, rate, names = motion_client.read_vicon_csv(TRIAL)
+        [from_array] = self.client.classify(positions, frame_rate_hz=rate, marker_names=names, tasks=["balance"])
+        self.assertEqual(set(from_array), {"balance"})
+        self.assertEqual(from_array["balance"], from_file["balance"])
+
+    def test_stream_yields_the_carry(self):
+        positions, rate, names = motion_client.read_vicon_csv(TRIAL)
+        chunks = (positions[f:f + 12] for f in range(0, len(positions), 12))
+        events = list(self.client.stream(chunks, frame_rate_hz=rate, marker_names=names))
+        kinds = [e["kind"] for e in events]
+        self.assertEqual(kinds[0], "started")
+        self.assertEqual(kinds[-1], "finished")
+        self.assertEqual(set(events[-1]["results"]), {"weight", "balance", "strategy"})
+
+    def test_each_status_is_its_own_exception(self):
+        with self.assertRaises(motion_client.InvalidArgument) as e:
+            self.client.generate(weight="heavy", balance="balanced", count=0)
+        self.assertIn("count", e.exception.message)
+        with self.assertRaises(motion_client.InvalidArgument):
+            self.client.generate(weight="feather", balance="balanced")
+        with self.assertRaises(motion_client.NotFound):
+            self.client.generate(weight="heavy", balance="balanced", model="no-such-model")
+        with Client(ADDR) as anonymous, self.assertRaises(motion_client.Unauthenticated):
+            anonymous.reload()
+        self.assertTrue(all(m["ok"] for m in self.client.reload()))
+        with self.assertRaises(ValueError):
+            self.client.classify(np.zeros((10, 5, 3)), frame_rate_hz=100)  # 5 unnamed markers
+        with Client("127.0.0.1:1", timeout=2) as nobody, self.assertRaises(motion_client.Unavailable):
+            nobody.models()
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,4 @@
+# The client libraries in their own languages against a live motiond.
+add_test(NAME PythonClient COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_client.sh $<TARGET_FILE:motiond>
+                                   $<TARGET_FILE:motionctl> $<TARGET_FILE:motion-lab>)
+set_tests_properties(PythonClient PROPERTIES TIMEOUT 360 LABELS clients)
