@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 
 #include "server/client_text.h"
@@ -105,6 +108,61 @@ std::string library_error_message(int status) {
   }
 }
 
+// The endpoint's threads. A connection holds a thread while it is served, so
+// connections beyond the threads wait here. While they are few they are taken
+// in arrival order; once more wait than there are threads (a flood of idle or
+// slow connections) the newest is taken first, so a real request that comes
+// after a thousand idle connections waits for one request timeout, not for
+// all of them (adaptive LIFO). Every connection is still served (or times out)
+// in the end: its socket is closed by the library's handler.
+class AdaptiveLifoPool final : public httplib::TaskQueue {
+ public:
+  explicit AdaptiveLifoPool(std::size_t threads) {
+    for (std::size_t i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
+  }
+  void enqueue(std::function<void()> fn) override {
+    {
+      std::lock_guard lock(mutex_);
+      jobs_.push_back(std::move(fn));
+    }
+    ready_.notify_one();
+  }
+  void shutdown() override {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    ready_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> fn;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;  // stopping, nothing left
+        const bool flooded = jobs_.size() > threads_.size();
+        fn = std::move(flooded ? jobs_.back() : jobs_.front());
+        if (flooded) {
+          jobs_.pop_back();
+        } else {
+          jobs_.pop_front();
+        }
+      }
+      fn();
+    }
+  }
+
+  std::vector<std::thread> threads_;
+  std::deque<std::function<void()>> jobs_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  bool stopping_ = false;
+};
+
 }  // namespace
 
 std::string HttpRequest::header(const std::string& lower_case_name) const {
@@ -182,7 +240,7 @@ const HttpEndpoint::Route* HttpEndpoint::find(const std::string& path,
 void HttpEndpoint::start() {
   const auto [host, port] = host_and_port(options_.listen);
   const int threads = std::max(1, options_.threads);
-  server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  server_->new_task_queue = [threads] { return new AdaptiveLifoPool(static_cast<std::size_t>(threads)); };
   const int timeout_ms = std::max(1, options_.request_timeout_ms);
   server_->set_read_timeout(std::chrono::milliseconds(timeout_ms));
   server_->set_write_timeout(std::chrono::milliseconds(timeout_ms));

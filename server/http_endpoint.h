@@ -9,9 +9,11 @@
 // client's path escaped and bounded (client_text.h).
 //
 // Costs are bounded before any work: a fixed set of threads (a connection
-// holds one while it is served), a read timeout per request (so idle
+// holds one while it is served; when more connections wait than there are
+// threads, the newest is served first, so a flood of idle connections delays
+// a new request by one request timeout), a read timeout per request (so idle
 // connections free their thread), a keep-alive limit, and a body limit
-// (larger bodies are refused with 413 without being read to the end).
+// (larger bodies are refused with 413; the library reads and drops them).
 #pragma once
 
 #include <cstddef>

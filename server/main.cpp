@@ -49,6 +49,7 @@ struct CommandLine {
   std::string version_policy = "latest";
   uint32_t buffer_cache_mib = 256, request_memory_mib = 256, in_flight_mib = 256;
   double stream_idle_s = 30, max_connection_age_s = 0, keepalive_s = 60, idle_s = 300;
+  double http_request_timeout_s = 10;
   int malloc_arenas = 2;
   CommandLine() { options.metrics_listen = "0.0.0.0:9090"; }
 };
@@ -65,6 +66,15 @@ void add_serving_options(CLI::App& app, CommandLine& c) {
   app.add_option("--http-listen", options.http_listen,
                  "HTTP/JSON API HOST:PORT (POST /v1/classify, /v1/generate, ...; docs/http.md; empty: off)")
       ->envname("MOTIOND_HTTP_LISTEN")
+      ->capture_default_str();
+  app.add_option("--http-threads", options.http_threads, "HTTP/JSON connections served at once")
+      ->envname("MOTIOND_HTTP_THREADS")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--http-request-timeout", c.http_request_timeout_s,
+                 "seconds an HTTP/JSON connection may take to send a request (slower ones are closed)")
+      ->envname("MOTIOND_HTTP_REQUEST_TIMEOUT")
+      ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
   app.add_option("--model-root", options.service.model_root, "model repository: <root>/<model>/<version>/model.ckpt")
       ->envname("MOTIOND_MODEL_ROOT")
@@ -268,6 +278,7 @@ motion::server::ServerOptions server_options(const CommandLine& c) {
   options.max_connection_idle_ms = static_cast<int64_t>(c.idle_s * 1000);
   options.service.max_in_flight_bytes = std::size_t{c.in_flight_mib} << 20;
   options.service.stream_idle_timeout_ms = static_cast<int64_t>(c.stream_idle_s * 1000);
+  options.http_request_timeout_ms = static_cast<int>(c.http_request_timeout_s * 1000);
   return options;
 }
 

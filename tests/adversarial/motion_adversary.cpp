@@ -5,6 +5,9 @@
 // are tried) on a copy of a model repository (versions are changed), and its
 // pid is given so its memory can be read from /proc.
 #include <grpcpp/grpcpp.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -35,6 +38,7 @@ struct Target {
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<v1::MotionService::Stub> stub;
   int metrics_port = 0;
+  int http_port = 0;
   int pid = 0;
   double idle_timeout_s = 2;
 };
@@ -116,9 +120,29 @@ Trial carries(int64_t frames) {
   return session;
 }
 
-// ------------------------------------------------------------------ the HTTP port
+// ------------------------------------------------------------------ the HTTP ports
 
-void random_http_requests(Target& t, int count) {
+// Health checks every 10 ms until `stop`; the p99 latency in ms.
+double health_p99_while(Target& t, const std::function<void()>& work) {
+  std::atomic<bool> stop{false};
+  std::vector<double> latencies;
+  std::thread probe([&] {
+    while (!stop) {
+      double ms = 0;
+      healthy(t, &ms);
+      latencies.push_back(ms);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  work();
+  stop = true;
+  probe.join();
+  if (latencies.empty()) return 0;
+  std::sort(latencies.begin(), latencies.end());
+  return latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
+}
+
+void random_http_requests(Target& t, int port, const std::string& which, int count) {
   std::atomic<int> next{0};
   std::vector<std::thread> threads;
   const auto t0 = Clock::now();
@@ -131,18 +155,104 @@ void random_http_requests(Target& t, int count) {
   }
   for (auto& th : threads) th.join();
   const std::string scrape = testing_support::http_get(t.metrics_port, "/metrics");
-  const bool ok = scrape.find("200 OK") != std::string::npos && healthy(t);
-  char saw[160];
-  std::snprintf(saw, sizeof saw, "%.1f s; afterwards GET /metrics %s, health %s", seconds_since(t0),
-                scrape.find("200 OK") != std::string::npos ? "200" : "failed", healthy(t) ? "SERVING" : "not serving");
-  report("metrics port: random requests",
+  const std::string api = testing_support::http_get(t.http_port, "/v1/health");
+  const bool ok = scrape.find("200 OK") != std::string::npos && api.find("200 OK") != std::string::npos && healthy(t);
+  char saw[200];
+  std::snprintf(saw, sizeof saw, "%.1f s; afterwards GET /metrics %s, GET /v1/health %s, gRPC health %s",
+                seconds_since(t0), scrape.find("200 OK") != std::string::npos ? "200" : "failed",
+                api.find("200 OK") != std::string::npos ? "200" : "failed", healthy(t) ? "SERVING" : "not serving");
+  report(which + " port: random requests",
          std::to_string(count) + " random requests (methods, paths, headers, bodies) from 8 connections at a time", saw,
          ok);
-  for (const std::string path : {"/", "/favicon.ico"}) {
-    const std::string reply = testing_support::http_get(t.metrics_port, path);
-    report("metrics port: GET " + path, "GET " + path, reply.substr(0, reply.find("\r\n")),
+  for (const std::string path : {"/favicon.ico", "/metrics/../etc"}) {
+    const std::string reply = testing_support::http_get(port, path);
+    report(which + " port: GET " + path, "GET " + path, reply.substr(0, reply.find("\r\n")),
            reply.rfind("HTTP/1.1 404", 0) == 0 && healthy(t));
   }
+}
+
+// ------------------------------------------------------------------ the HTTP/JSON API
+
+std::string status_line(const std::string& reply) { return reply.substr(0, reply.find("\r\n")); }
+
+std::string post(const std::string& path, const std::string& type, const std::string& body) {
+  return "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: " + type +
+         "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
+void http_bodies(Target& t) {
+  const std::string malformed = "{\"count\": " + std::string(1 << 20, '[');
+  std::string reply = testing_support::http_exchange(t.http_port, post("/v1/generate", "application/json", malformed));
+  report("HTTP: 1 MB of malformed JSON", "POST /v1/generate with 1 MiB of '['", status_line(reply),
+         reply.rfind("HTTP/1.1 400", 0) == 0 && reply.find("INVALID_ARGUMENT") != std::string::npos);
+  reply = testing_support::http_exchange(t.http_port, post("/v1/generate", "text/xml", "<count>1</count>"));
+  report("HTTP: a wrong content type", "POST /v1/generate as text/xml", status_line(reply),
+         reply.rfind("HTTP/1.1 415", 0) == 0);
+  // A 100 MB body, as a client would send it: the length first, then bytes until the server stops taking them.
+  const double before = proc_mib(t.pid, "VmRSS");
+  const int fd = testing_support::connect_loopback(t.http_port);
+  const std::string head =
+      "POST /v1/classify HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "Content-Length: 104857600\r\n\r\n";
+  ::send(fd, head.data(), head.size(), MSG_NOSIGNAL);
+  const std::string block(1 << 16, ' ');
+  std::size_t sent = 0;
+  timeval tv{0, 200000};
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  while (sent < (std::size_t{100} << 20)) {
+    const ssize_t n = ::send(fd, block.data(), block.size(), MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  char buf[512] = {0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const ssize_t got = ::recv(fd, buf, sizeof buf - 1, 0);
+  ::close(fd);
+  const std::string answer = got > 0 ? status_line(std::string(buf, static_cast<std::size_t>(got))) : "(closed)";
+  char saw[200];
+  std::snprintf(saw, sizeof saw, "%s after %.1f MiB were taken; RSS %+.1f MiB", answer.c_str(),
+                static_cast<double>(sent) / (1 << 20), proc_mib(t.pid, "VmRSS") - before);
+  report("HTTP: a 100 MB body", "POST /v1/classify with Content-Length 104857600 and the bytes", saw,
+         answer.rfind("HTTP/1.1 413", 0) == 0 && proc_mib(t.pid, "VmRSS") - before < 64);
+}
+
+// Connections that send nothing or a header a byte at a time: the gRPC side serves meanwhile; HTTP answers
+// again once the request timeout has closed them.
+void http_idle_connections(Target& t, int count, double request_timeout_s) {
+  const double before = proc_mib(t.pid, "VmRSS");
+  std::vector<int> fds;
+  for (int i = 0; i < count; ++i) {
+    const int fd = testing_support::connect_loopback(t.http_port);
+    if (fd < 0) break;
+    if (i % 2 == 1) ::send(fd, "POST /v1/generate HTTP/1.1\r\nX-Slow: ", 36, MSG_NOSIGNAL);  // slow loris
+    fds.push_back(fd);
+  }
+  const auto opened = Clock::now();
+  const double p99 = health_p99_while(t, [&] {
+    while (seconds_since(opened) < 2) {
+      for (std::size_t i = 1; i < fds.size(); i += 2) ::send(fds[i], "a", 1, MSG_NOSIGNAL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+  });
+  const double held = proc_mib(t.pid, "VmRSS") - before;
+  bool answered = false;
+  const auto t0 = Clock::now();
+  while (!answered && seconds_since(t0) < 3 * request_timeout_s + 10) {
+    const std::string reply = testing_support::http_exchange(
+        t.http_port, "GET /v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 2000);
+    answered = reply.rfind("HTTP/1.1 200", 0) == 0;
+  }
+  const double waited = seconds_since(t0);
+  for (const int fd : fds) ::close(fd);
+  char saw[240];
+  std::snprintf(saw, sizeof saw,
+                "%zu open; gRPC health p99 %.1f ms meanwhile; RSS %+.1f MiB; HTTP answered %.1f s "
+                "later",
+                fds.size(), p99, held, waited);
+  report("HTTP: idle and slow-loris connections",
+         std::to_string(count) + " connections, half sending nothing, half a header byte every 0.5 s", saw,
+         static_cast<int>(fds.size()) == count && p99 < 50 && held < 64 && answered &&
+             waited <= 2 * request_timeout_s + 1);
 }
 
 // ------------------------------------------------------------------ tasks
@@ -283,26 +393,6 @@ void numbers_and_strings(Target& t) {
 
 // ------------------------------------------------------------------ ClassifyStream's worst
 
-// Health checks every 10 ms until `stop`; the p99 latency in ms.
-double health_p99_while(Target& t, const std::function<void()>& work) {
-  std::atomic<bool> stop{false};
-  std::vector<double> latencies;
-  std::thread probe([&] {
-    while (!stop) {
-      double ms = 0;
-      healthy(t, &ms);
-      latencies.push_back(ms);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  });
-  work();
-  stop = true;
-  probe.join();
-  if (latencies.empty()) return 0;
-  std::sort(latencies.begin(), latencies.end());
-  return latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
-}
-
 void longest_chunk(Target& t, uint32_t frames) {
   const Trial session = carries(frames);
   v1::ClassifyStreamRequest chunk;
@@ -429,9 +519,15 @@ int main(int argc, char** argv) {
   int http_requests = 10000;
   uint32_t chunk_frames = 80000;
   int train_jobs = 4;
+  int idle_connections = 1000;
+  double http_timeout_s = 2;
   app.add_option("--target", target, "motiond's gRPC address")->capture_default_str();
   app.add_option("--metrics-port", t.metrics_port, "motiond's metrics port")->required();
   app.add_option("--server-pid", t.pid, "motiond's pid (memory from /proc)")->required();
+  app.add_option("--http-port", t.http_port, "motiond's HTTP/JSON port")->required();
+  app.add_option("--http-request-timeout", http_timeout_s, "motiond's --http-request-timeout (s)")
+      ->capture_default_str();
+  app.add_option("--idle-connections", idle_connections, "idle HTTP connections")->capture_default_str();
   app.add_option("--idle-timeout", t.idle_timeout_s, "motiond's --stream-idle-timeout (s)")->capture_default_str();
   app.add_option("--http-requests", http_requests, "random HTTP requests")->capture_default_str();
   app.add_option("--chunk-frames", chunk_frames, "frames of the longest chunk")->capture_default_str();
@@ -446,7 +542,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "motion-adversary: %s is not SERVING\n", target.c_str());
     return 100;
   }
-  random_http_requests(t, http_requests);
+  random_http_requests(t, t.metrics_port, "metrics", http_requests);
+  random_http_requests(t, t.http_port, "HTTP/JSON", http_requests);
+  http_bodies(t);
+  http_idle_connections(t, idle_connections, http_timeout_s);
   tasks(t);
   versions(t);
   numbers_and_strings(t);
