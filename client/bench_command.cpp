@@ -1,11 +1,17 @@
 // motionctl bench: N concurrent workers for a duration (closed loop, or open
 // loop at --rate calls/s) on classify, generate or health, each on its own
-// channel; prints throughput and p50/p90/p99 latency (client/load_test.h).
+// channel (or, with --http, its own keep-alive connection to the HTTP/JSON
+// API: the same requests as JSON, each answer parsed as JSON, as a generic
+// JSON client does);
+// prints throughput and p50/p90/p99 latency (client/load_test.h).
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+
+#include <google/protobuf/util/json_util.h>
+#include <nlohmann/json.hpp>
 
 #include "client/commands.h"
 #include "client/exit_codes.h"
@@ -15,6 +21,9 @@
 #include "core/mocap/trial_file.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
+
+// After Eigen (through core/): the C library headers cpp-httplib includes define names that Eigen uses.
+#include <httplib.h>
 
 namespace motion::client {
 namespace {
@@ -27,6 +36,7 @@ struct BenchOptions {
   double duration_s = 10;
   double rate = 0;
   std::string method = "classify", file;
+  std::string http;  // HOST:PORT of the HTTP/JSON API; empty: gRPC
 };
 
 void add_options(CLI::App& bench, BenchOptions& o) {
@@ -45,6 +55,7 @@ void add_options(CLI::App& bench, BenchOptions& o) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   bench.add_option("--file", o.file, "trial to classify (default: a synthetic 10 s carry at 119.88 Hz)");
+  bench.add_option("--http", o.http, "HOST:PORT: call the HTTP/JSON API (motiond --http-listen) instead of gRPC");
 }
 
 // The requests every worker sends (one of them, by --method).
@@ -82,8 +93,34 @@ std::string unary_call(const Connection& connection, Stub& stub, Method method, 
   return s.ok() ? std::string() : std::string(code_text(s.error_code())) + ": " + s.error_message();
 }
 
+// Worker w's call over HTTP/JSON on a keep-alive connection of its own: the request as JSON, the answer
+// parsed (nlohmann::json), as a generic JSON client does.
+LoadTestCall http_worker_call(const BenchOptions& o, const BenchRequests& requests) {
+  const std::size_t colon = o.http.rfind(':');
+  auto http = std::make_shared<httplib::Client>(o.http.substr(0, colon), std::stoi(o.http.substr(colon + 1)));
+  http->set_keep_alive(true);
+  http->set_tcp_nodelay(true);
+  http->set_read_timeout(120, 0);
+  const auto json = [](const google::protobuf::Message& m) {
+    std::string out;
+    (void)google::protobuf::util::MessageToJsonString(m, &out);
+    return out;
+  };
+  const std::string path = o.method == "health" ? "/v1/health" : "/v1/" + o.method;
+  const std::string body = o.method == "classify" ? json(requests.classify) : json(requests.generate);
+  const std::string method = o.method;
+  return [http, path, body, method]() -> std::string {
+    auto r = method == "health" ? http->Get(path.c_str()) : http->Post(path.c_str(), body, "application/json");
+    if (!r) return "HTTP: " + httplib::to_string(r.error());
+    if (r->status != 200) return "HTTP " + std::to_string(r->status) + ": " + r->body.substr(0, 200);
+    if (!nlohmann::json::accept(r->body)) return "HTTP: the answer is not JSON";
+    return "";
+  };
+}
+
 // Worker w's call, on a channel of its own (a separate connection, as an independent client).
 LoadTestCall worker_call(const Connection& connection, const BenchOptions& o, const BenchRequests& requests, int w) {
+  if (!o.http.empty()) return http_worker_call(o, requests);
   std::shared_ptr<grpc::Channel> channel = connection.channel(w);
   const Connection* c = &connection;
   if (o.method == "health") {
@@ -114,6 +151,7 @@ void print_result(const BenchOptions& o, LoadTestResult& r) {
                 percentile(latencies, 0.9), percentile(latencies, 0.99),
                 *std::max_element(latencies.begin(), latencies.end()));
   }
+  if (!o.http.empty()) std::printf("  over HTTP/JSON at %s\n", o.http.c_str());
   if (o.rate > 0 && r.behind_schedule > 0) {
     std::printf("  %lld calls sent more than 0.1 ms behind schedule (the server could not keep up)\n",
                 static_cast<long long>(r.behind_schedule));

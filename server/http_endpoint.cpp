@@ -247,6 +247,7 @@ void HttpEndpoint::start() {
   server_->set_keep_alive_timeout(std::max<time_t>(1, (timeout_ms + 999) / 1000));
   server_->set_keep_alive_max_count(100);
   server_->set_payload_max_length(options_.max_body_bytes);
+  server_->set_tcp_nodelay(true);  // an answer's last segment goes out at once, not after the peer's delayed ACK
   server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     const Route* route = find(req.path, nullptr);
     if (!route) {

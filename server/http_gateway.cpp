@@ -12,6 +12,7 @@
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/client_text.h"
 #include "server/openapi_document.h"
+#include "server/proto_json.h"
 #include "server/status_code_name.h"
 
 namespace motion::server {
@@ -39,13 +40,7 @@ HttpResponse status_reply(const grpc::Status& s) {
 }
 
 HttpResponse message_reply(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  const auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
-  if (!status.ok()) {
-    return status_reply(grpc::Status(grpc::StatusCode::INTERNAL, "the response could not be written as JSON"));
-  }
-  return json_reply(200, std::move(out));
+  return json_reply(200, to_canonical_json(message));
 }
 
 // The request's body into `message`; an error reply when it is not JSON of that message.
