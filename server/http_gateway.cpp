@@ -12,6 +12,7 @@
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/client_text.h"
 #include "server/openapi_document.h"
+#include "server/playground_assets.h"
 #include "server/proto_json.h"
 #include "server/status_code_name.h"
 
@@ -222,6 +223,14 @@ void HttpGateway::add_routes(HttpEndpoint& endpoint) {
   });
   add("GET", "/v1/health", [impl](const HttpRequest&) { return impl->check_health(); });
   add("GET", "/v1/openapi.json", [](const HttpRequest&) { return json_reply(200, openapi_document()); });
+  for (const PlaygroundAsset& asset : playground_assets()) {
+    endpoint.route("GET", std::string(asset.path), [asset](const HttpRequest&) {
+      HttpResponse r;
+      r.content_type = std::string(asset.content_type);
+      r.body = std::string(asset.body);
+      return r;
+    });
+  }
 }
 
 }  // namespace motion::server

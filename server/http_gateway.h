@@ -15,6 +15,7 @@
 //   PUT  /v1/models/{name}/versions    UpdateModelVersions (the body without `model`)
 //   GET  /v1/health                    200 SERVING / 503 NOT_SERVING
 //   GET  /v1/openapi.json              the OpenAPI 3 document of these routes
+//   GET  /, /static/...                the browser playground (playground_assets.h), when built
 //
 // Train stays gRPC-only: it is a long server stream whose cancellation stops
 // the job, which a plain HTTP response cannot carry.
