@@ -1,0 +1,192 @@
+#include "core/animation/character_gltf.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "core/animation/character_mesh.h"
+
+namespace motion {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+
+// The binary chunk and the JSON arrays that describe it.
+class GltfBuffer {
+ public:
+  // Appends `count` elements of `type` ("SCALAR", "VEC3", ...) of `component`
+  // bytes each; returns the accessor's index.
+  int add(const void* data, std::size_t bytes, int component_type, const std::string& type, std::size_t count,
+          int target = 0) {
+    while (bin_.size() % 4 != 0) bin_.push_back(0);
+    json view = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", bytes}};
+    if (target != 0) view["target"] = target;
+    const auto* p = static_cast<const uint8_t*>(data);
+    bin_.insert(bin_.end(), p, p + bytes);
+    views_.push_back(view);
+    accessors_.push_back(
+        {{"bufferView", views_.size() - 1}, {"componentType", component_type}, {"count", count}, {"type", type}});
+    return static_cast<int>(accessors_.size() - 1);
+  }
+  int add_floats(const std::vector<float>& values, const std::string& type, int width, bool bounds, int target = 0) {
+    const int a = add(values.data(), values.size() * sizeof(float), kFloat, type,
+                      values.size() / static_cast<std::size_t>(width), target);
+    if (bounds) set_bounds(a, values, width);
+    return a;
+  }
+  void finish(json& doc) {
+    while (bin_.size() % 4 != 0) bin_.push_back(0);
+    doc["buffers"] = json::array({{{"byteLength", bin_.size()}}});
+    doc["bufferViews"] = views_;
+    doc["accessors"] = accessors_;
+  }
+  const std::vector<uint8_t>& bin() const { return bin_; }
+
+ private:
+  void set_bounds(int accessor, const std::vector<float>& values, int width) {
+    std::vector<float> lo(static_cast<std::size_t>(width), std::numeric_limits<float>::max());
+    std::vector<float> hi(static_cast<std::size_t>(width), std::numeric_limits<float>::lowest());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::size_t c = i % static_cast<std::size_t>(width);
+      lo[c] = std::min(lo[c], values[i]);
+      hi[c] = std::max(hi[c], values[i]);
+    }
+    accessors_[static_cast<std::size_t>(accessor)]["min"] = lo;
+    accessors_[static_cast<std::size_t>(accessor)]["max"] = hi;
+  }
+
+  std::vector<uint8_t> bin_;
+  json views_ = json::array(), accessors_ = json::array();
+};
+
+json bone_nodes(const HumanoidRig& rig) {
+  json nodes = json::array();
+  for (std::size_t b = 0; b < rig.bones.size(); ++b) {
+    const Eigen::Vector3d& t = rig.bones[b].rest_offset;
+    json node = {{"name", rig.bones[b].name}, {"translation", {t.x(), t.y(), t.z()}}};
+    json children = json::array();
+    for (std::size_t c = 0; c < rig.bones.size(); ++c)
+      if (rig.bones[c].parent == static_cast<int>(b)) children.push_back(c);
+    if (!children.empty()) node["children"] = children;
+    nodes.push_back(node);
+  }
+  return nodes;
+}
+
+// The inverse of every bone's rest transform (a translation: the rest pose has no rotation), column-major.
+int inverse_bind_matrices(const HumanoidRig& rig, GltfBuffer& buffer) {
+  std::vector<float> m;
+  for (std::size_t b = 0; b < rig.bones.size(); ++b) {
+    const Eigen::Vector3f p = rig.rest_position(b).cast<float>();
+    const float column_major[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -p.x(), -p.y(), -p.z(), 1};
+    m.insert(m.end(), column_major, column_major + 16);
+  }
+  return buffer.add_floats(m, "MAT4", 16, false);
+}
+
+json primitive(const SkinnedMesh& mesh, int material, GltfBuffer& buffer) {
+  std::vector<float> positions, normals, weights;
+  std::vector<uint8_t> joints;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    positions.insert(positions.end(), mesh.positions[v].data(), mesh.positions[v].data() + 3);
+    normals.insert(normals.end(), mesh.normals[v].data(), mesh.normals[v].data() + 3);
+    joints.insert(joints.end(), {mesh.joints[v], 0, 0, 0});
+    weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+  }
+  json attributes = {
+      {"POSITION", buffer.add_floats(positions, "VEC3", 3, true, kArrayBuffer)},
+      {"NORMAL", buffer.add_floats(normals, "VEC3", 3, false, kArrayBuffer)},
+      {"JOINTS_0",
+       buffer.add(joints.data(), joints.size(), kUnsignedByte, "VEC4", mesh.positions.size(), kArrayBuffer)},
+      {"WEIGHTS_0", buffer.add_floats(weights, "VEC4", 4, false, kArrayBuffer)},
+  };
+  const int indices = buffer.add(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), kUnsignedInt, "SCALAR",
+                                 mesh.indices.size(), kElementArrayBuffer);
+  return {{"attributes", attributes}, {"indices", indices}, {"material", material}, {"mode", 4}};
+}
+
+json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
+  std::vector<float> times;
+  for (int64_t f = 0; f < a.frames; ++f) times.push_back(static_cast<float>(static_cast<double>(f) / a.frame_rate_hz));
+  const int input = buffer.add_floats(times, "SCALAR", 1, true);
+  json samplers = json::array(), channels = json::array();
+  const auto add_channel = [&](std::size_t bone, const char* path, const std::vector<float>& values, int width) {
+    const int output = buffer.add_floats(values, width == 4 ? "VEC4" : "VEC3", width, false);
+    samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
+    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bone}, {"path", path}}}});
+  };
+  for (std::size_t b = 0; b < a.rig.bones.size(); ++b) {
+    std::vector<float> rotations, translations;
+    for (const CharacterPose& pose : a.poses) {
+      const Eigen::Vector4f q = pose.rotation[b].normalized().coeffs().cast<float>();  // x y z w, as glTF
+      rotations.insert(rotations.end(), q.data(), q.data() + 4);
+      const Eigen::Vector3f t = pose.translation[b].cast<float>();
+      translations.insert(translations.end(), t.data(), t.data() + 3);
+    }
+    add_channel(b, "rotation", rotations, 4);
+    if (a.rig.bones[b].translates) add_channel(b, "translation", translations, 3);
+  }
+  return {{"name", "motion"}, {"samplers", samplers}, {"channels", channels}};
+}
+
+void append_chunk(std::string& out, uint32_t type, const std::string& data) {
+  const auto length = static_cast<uint32_t>(data.size());
+  out.append(reinterpret_cast<const char*>(&length), 4);
+  out.append(reinterpret_cast<const char*>(&type), 4);
+  out += data;
+}
+
+std::string glb_container(const json& doc, const std::vector<uint8_t>& bin) {
+  std::string text = doc.dump();
+  while (text.size() % 4 != 0) text += ' ';
+  const std::string binary(bin.begin(), bin.end());
+  std::string out;
+  const uint32_t header[3] = {0x46546C67u, 2u, static_cast<uint32_t>(12 + 8 + text.size() + 8 + binary.size())};
+  out.append(reinterpret_cast<const char*>(header), sizeof header);
+  append_chunk(out, 0x4E4F534Au, text);
+  append_chunk(out, 0x004E4942u, binary);
+  return out;
+}
+
+}  // namespace
+
+std::string write_character_glb(const CharacterAnimation& a) {
+  if (a.frames < 1 || a.poses.size() != static_cast<std::size_t>(a.frames)) {
+    throw std::invalid_argument("write_character_glb: the animation has no frames");
+  }
+  GltfBuffer buffer;
+  json doc = {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}};
+  json nodes = bone_nodes(a.rig);
+  const std::size_t body = nodes.size();
+  nodes.push_back({{"name", "body"}, {"mesh", 0}, {"skin", 0}});
+  doc["nodes"] = nodes;
+  doc["scene"] = 0;
+  doc["scenes"] = json::array({{{"name", "character"}, {"nodes", {0, body}}}});
+  json joints = json::array();
+  for (std::size_t b = 0; b < a.rig.bones.size(); ++b) joints.push_back(b);
+  doc["skins"] = json::array({{{"name", "humanoid"},
+                               {"joints", joints},
+                               {"skeleton", 0},
+                               {"inverseBindMatrices", inverse_bind_matrices(a.rig, buffer)}}});
+  doc["materials"] = json::array({
+      {{"name", "body"},
+       {"pbrMetallicRoughness", {{"baseColorFactor", {0.62, 0.66, 0.72, 1.0}}, {"metallicFactor", 0.0}}}},
+      {{"name", "bowl"},
+       {"pbrMetallicRoughness", {{"baseColorFactor", {0.85, 0.45, 0.2, 1.0}}, {"metallicFactor", 0.0}}}},
+  });
+  json primitives = json::array({primitive(character_body_mesh(a.rig), 0, buffer)});
+  primitives.push_back(primitive(character_bowl_mesh(a.rig), 1, buffer));
+  doc["meshes"] = json::array({{{"name", "character"}, {"primitives", primitives}}});
+  doc["animations"] = json::array({animation(a, buffer)});
+  buffer.finish(doc);
+  return glb_container(doc, buffer.bin());
+}
+
+}  // namespace motion
