@@ -1,5 +1,7 @@
 #include "core/animation/character_mesh.h"
 
+#include <Eigen/Geometry>
+
 #include <array>
 #include <cmath>
 #include <numbers>

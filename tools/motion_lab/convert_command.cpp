@@ -1,13 +1,15 @@
 // motion-lab convert: a trial file in another format, each by its extension
-// (core/mocap/trial_convert.h), or its fitted skeleton as an animation file
-// (.bvh, .glb: core/export/animation_file.h).
+// (core/mocap/trial_convert.h), or its motion as a character animation on
+// the humanoid rig (.bvh, .glb: core/animation/character_animation_file.h,
+// the code the server's Generate animations come from).
 //   motion-lab convert IN OUT [--markers ALIASES] [--units mm|m] [--subject NAME] [--c3d-integer]
+//                             [--fps HZ] [--in-place] [--height M]
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 
-#include "core/export/animation_file.h"
+#include "core/animation/character_animation_file.h"
 #include "core/mocap/trial_convert.h"
 #include "core/mocap/trial_file.h"
 #include "tools/motion_lab/commands.h"
@@ -19,6 +21,8 @@ namespace {
 struct ConvertArgs {
   std::string in, out, markers, units, subject;
   bool c3d_integer = false;
+  CharacterAnimationOptions animation;
+  bool in_place = false;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -46,13 +50,7 @@ void print_conversion(const ConvertArgs& a, const TrialConversion& c) {
               static_cast<long long>(t.frames), static_cast<long long>(c.output_first_frame), t.frame_rate_hz);
 }
 
-int64_t fitted_frames(const Skeleton& s) {
-  int64_t n = 0;
-  for (const auto& joints : s.joints) n += joints[0].allFinite() ? 1 : 0;
-  return n;
-}
-
-// OUT is .bvh or .glb: the skeleton fitted to IN's markers, as an animation.
+// OUT is .bvh or .glb: IN's motion as a character animation.
 void convert_to_animation(const ConvertArgs& a) {
   if (!a.units.empty() || !a.subject.empty() || a.c3d_integer) {
     throw std::invalid_argument("convert: --units, --subject and --c3d-integer apply to CSV and C3D output, not to " +
@@ -61,18 +59,19 @@ void convert_to_animation(const ConvertArgs& a) {
   const TrialFileRead input = read_trial_file_with_details(a.in);
   for (const std::string& w : input.warnings) std::fprintf(stderr, "%s: warning: %s\n", a.in.c_str(), w.c_str());
   const MarkerAliases aliases = a.markers.empty() ? MarkerAliases{} : read_marker_aliases_file(a.markers);
-  const AnimationFileWrite w = write_animation_file(a.out, input.trial, aliases);
+  CharacterAnimationOptions options = a.animation;
+  options.root_motion = a.in_place ? RootMotion::kInPlace : RootMotion::kWorld;
+  const CharacterFileWrite w = write_character_animation_file(a.out, input.trial, options, aliases);
   if (!w.mapping.unused.empty())
     std::fprintf(stderr, "%s: not used: %s\n", a.in.c_str(), joined(w.mapping.unused).c_str());
-  const int64_t fitted = fitted_frames(w.skeleton);
-  if (fitted < w.rig.frames) {
-    std::fprintf(stderr, "%s: note: %lld frame(s) lack a body marker and hold the nearest fitted pose\n", a.out.c_str(),
-                 static_cast<long long>(w.rig.frames - fitted));
-  }
-  std::printf("%s (%s, %s) -> %s (%s): skeleton of %zu joints, %lld frames, %.6g Hz (frame time %.6g s)\n",
-              a.in.c_str(), trial_format_name(input.format), input.units.c_str(), a.out.c_str(),
-              animation_format_name(w.format), w.rig.joints.size(), static_cast<long long>(w.rig.frames),
-              w.rig.frame_rate_hz, 1 / w.rig.frame_rate_hz);
+  if (!w.animation.has_bowl)
+    std::fprintf(stderr, "%s: note: no BOWL sample, the bowl bone stays at rest\n", a.out.c_str());
+  std::printf(
+      "%s (%s, %s) -> %s (%s): humanoid rig of %d bones for %.3g m, %lld frames, %.6g Hz (frame time %.6g s)%s\n",
+      a.in.c_str(), trial_format_name(input.format), input.units.c_str(), a.out.c_str(),
+      character_file_format_name(w.format), kHumanoidBoneCount, w.animation.rig.body_height_m,
+      static_cast<long long>(w.animation.frames), w.animation.frame_rate_hz, 1 / w.animation.frame_rate_hz,
+      a.in_place ? ", in place" : "");
 }
 
 }  // namespace
@@ -82,13 +81,13 @@ void add_convert_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "convert",
       "convert a trial between Vicon CSV, C3D and trial JSON (by extension), keeping rate, units and gaps; or write "
-      "its fitted skeleton as a BVH or glTF binary animation (.bvh, .glb)");
+      "its motion as a character animation on the humanoid rig, BVH or glTF binary (.bvh, .glb)");
   cmd->add_option("in", a->in, "the trial: .csv (Vicon Nexus Trajectories), .c3d or .json")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("out", a->out,
-                  "the file to write: .csv, .c3d or .json (the markers); .bvh or .glb (the fitted skeleton, Y up, "
-                  "metres)")
+                  "the file to write: .csv, .c3d or .json (the markers); .bvh or .glb (the character animation, Y "
+                  "up, metres)")
       ->required();
   cmd->add_option("--markers,--aliases", a->markers,
                   "marker alias file (lab_name,canonical_name per line): write the 16 canonical markers, "
@@ -98,8 +97,15 @@ void add_convert_command(CLI::App& app) {
       ->check(CLI::IsMember({"mm", "m"}));
   cmd->add_option("--subject", a->subject, "CSV and C3D labels as SUBJECT:MARKER");
   cmd->add_flag("--c3d-integer", a->c3d_integer, "C3D: int16 storage times POINT:SCALE instead of floats");
+  cmd->add_option("--fps", a->animation.frame_rate_hz, ".bvh/.glb: frames per second (any rate in (0, 1000])")
+      ->check(CLI::Range(1e-3, kMaxCharacterRateHz))
+      ->capture_default_str();
+  cmd->add_flag("--in-place", a->in_place, ".bvh/.glb: the root stays at the origin facing +Z");
+  cmd->add_option("--height", a->animation.body_height_m, ".bvh/.glb: the character's height, 1.45-2.05 m")
+      ->check(CLI::Range(kMinBodyHeightM, kMaxBodyHeightM))
+      ->capture_default_str();
   cmd->callback([a] {
-    if (animation_format_of(a->out)) {
+    if (character_file_format_of(a->out)) {
       convert_to_animation(*a);
       return;
     }
