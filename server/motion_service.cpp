@@ -25,6 +25,8 @@
 #include "server/classify_stream.h"
 #include "server/client_text.h"
 #include "server/convert.h"
+#include "server/generate_request.h"
+#include "server/generated_animation.h"
 #include "server/request_cost.h"
 #include "server/request_error.h"
 #include "server/status_code_name.h"
@@ -39,16 +41,6 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
   unsigned char diff = 0;
   for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
   return diff == 0;
-}
-
-// The study's label vocabulary (what a generator condition can name).
-const std::vector<std::string>* vocabulary(const std::string& key) {
-  if (key == "weight") return &weight_labels();
-  if (key == "balance") return &balance_labels();
-  if (key == "size") return &size_labels();
-  if (key == "orientation") return &orientation_labels();
-  if (key == "strategy") return &strategy_labels();
-  return nullptr;
 }
 
 grpc::Status interrupted(grpc::ServerContextBase* context) {
@@ -307,45 +299,7 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContex
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {
   const Limits& limits = options_.limits;
-  if (request.count() == 0) throw invalid_argument("count: must be >= 1");
-  if (request.count() > limits.max_count) {
-    throw invalid_argument("count: " + std::to_string(request.count()) + " exceeds the limit of " +
-                           std::to_string(limits.max_count) + " per request");
-  }
-  const double rate = request.output_frame_rate_hz();
-  if (!std::isfinite(rate) || rate < 0 || rate > limits.max_output_rate_hz) {
-    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in (0, " +
-                           std::to_string(static_cast<int>(limits.max_output_rate_hz)) + "] Hz (got " +
-                           std::to_string(rate) + ")");
-  }
-  if (request.has_truncation()) {
-    try {
-      check_truncation(request.truncation(), "truncation");
-    } catch (const std::invalid_argument& e) {
-      throw invalid_argument(e.what());
-    }
-  }
-  const v1::Placement& p = request.placement();
-  if (!std::isfinite(p.bowl_start_x_m()) || !std::isfinite(p.bowl_start_y_m()) || !std::isfinite(p.facing_rad())) {
-    throw invalid_argument("placement: every field must be finite");
-  }
-  if (std::abs(p.bowl_start_x_m()) > limits.max_abs_position_m ||
-      std::abs(p.bowl_start_y_m()) > limits.max_abs_position_m) {
-    throw invalid_argument("placement: bowl_start_x_m and bowl_start_y_m must be within +-" +
-                           std::to_string(limits.max_abs_position_m) + " m, the limit");
-  }
-  if (std::abs(p.facing_rad()) > 1000) throw invalid_argument("placement.facing_rad: must be within +-1000 rad");
-  for (const auto& [key, value] : request.labels()) {
-    const std::vector<std::string>* allowed = vocabulary(key);
-    if (!allowed) {
-      throw invalid_argument("labels: unknown label '" + client_text(key) +
-                             "' (weight, balance, size, orientation, strategy)");
-    }
-    if (!is_one_of(value, *allowed)) {
-      throw invalid_argument("labels[" + key + "]: unknown value '" + client_text(value) + "' (" +
-                             join_list(*allowed, ", ") + ")");
-    }
-  }
+  check_generate_request(request, limits);
   // One snapshot of the generator for the whole request.
   const std::shared_ptr<const GeneratorBackend> generator =
       models_->generator(request.model(), version_selector(request.version(), "version"));
@@ -356,34 +310,15 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
     throw RequestError(grpc::StatusCode::NOT_FOUND, "model: no generator named '" + client_text(request.model()) +
                                                         "' (serving '" + models_->generator()->name() + "')");
   }
-  check_cost(generate_cost(request.count(), generator->max_frames(rate), rate), limits);
-  GenerationRequest g;
-  const std::vector<LabelSchemaEntry> schema = generator->label_schema();
-  for (const auto& entry : schema) {
-    const auto it = request.labels().find(entry.name);
-    if (it == request.labels().end()) {
-      throw invalid_argument("labels: '" + entry.name + "' is required by generator " + generator->name() + " (" +
-                             join_list(entry.values, ", ") + ")");
-    }
-    if (!is_one_of(it->second, entry.values)) {
-      throw invalid_argument("labels[" + entry.name + "]: generator " + generator->name() + " does not know '" +
-                             it->second + "' (" + join_list(entry.values, ", ") + ")");
-    }
-    g.labels[entry.name] = it->second;
+  const double rate = request.output_frame_rate_hz();
+  RequestCost cost = generate_cost(request.count(), generator->max_frames(rate), rate);
+  if (request.has_animation()) {
+    const double animation_rate = character_animation_options(request.animation()).frame_rate_hz;
+    cost = combined_cost(cost,
+                         animation_cost(request.count(), generator->max_frames(animation_rate), request.animation()));
   }
-  for (const auto& [key, value] : request.labels()) {
-    if (!g.labels.count(key)) {
-      throw invalid_argument("labels: generator " + generator->name() + " is not conditioned on '" + key + "'");
-    }
-  }
-  g.seed = request.seed();
-  g.count = request.count();
-  g.output_rate_hz = rate;
-  if (request.has_truncation()) g.truncation = request.truncation();
-  g.place = request.has_placement();
-  g.bowl_start_x_m = p.bowl_start_x_m();
-  g.bowl_start_y_m = p.bowl_start_y_m();
-  g.facing_rad = p.facing_rad();
+  check_cost(cost, limits);
+  const GenerationRequest g = generation_request(request, *generator);
   // The labels are checked against the schema above: what the generator throws is internal.
   const std::vector<GeneratedSequence> generated = generator->generate(g);
   for (const GeneratedSequence& m : generated) {
@@ -393,6 +328,7 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
     }
     *response.add_sequences() = to_sequence(m.trial);
     response.add_durations_s(m.duration_s);
+    if (request.has_animation()) *response.add_animations() = generated_animation(m.trial, request.animation());
   }
   response.set_model_name(generator->name());
   response.set_model_version(generator->version());

@@ -46,6 +46,39 @@ RequestCost generate_cost(uint32_t count, int64_t frames_per_motion, double outp
   return c;
 }
 
+RequestCost animation_cost(uint32_t count, int64_t frames_per_motion, const v1::AnimationRequest& request) {
+  // Bytes per frame of each format, and per motion besides: SKELETON 101
+  // floats (root, hips and bowl translations, 23 quaternions) and the bone
+  // table; BVH 78 numbers of at most 14 characters and the hierarchy; GLB
+  // the same floats and a key time, and the mesh, skin and JSON.
+  constexpr uint64_t kSkeletonFrame = 101 * 4, kSkeletonFixed = 4096;
+  constexpr uint64_t kBvhFrame = 78 * 14 + 1, kBvhFixed = 8192;
+  constexpr uint64_t kGlbFrame = 101 * 4 + 4, kGlbFixed = 65536;
+  constexpr uint64_t kWorkingFrame = 4096;  // targets, poses and transforms of the motion being animated
+  const uint64_t frames = static_cast<uint64_t>(std::max<int64_t>(1, frames_per_motion));
+  uint64_t per_motion = 64;  // the Animation message's framing
+  std::string formats;
+  for (const int f : request.formats()) {
+    if (f == v1::ANIMATION_FORMAT_SKELETON) per_motion += frames * kSkeletonFrame + kSkeletonFixed;
+    if (f == v1::ANIMATION_FORMAT_BVH) per_motion += frames * kBvhFrame + kBvhFixed;
+    if (f == v1::ANIMATION_FORMAT_GLB) per_motion += frames * kGlbFrame + kGlbFixed;
+    formats +=
+        (formats.empty() ? "" : "+") + v1::AnimationFormat_Name(f).substr(std::string("ANIMATION_FORMAT_").size());
+  }
+  RequestCost c;
+  c.response_bytes = uint64_t{count} * per_motion;
+  // The response as built, one motion's working set and its files, then gRPC's serialized copy.
+  c.memory_bytes = 2 * c.response_bytes + frames * kWorkingFrame + per_motion;
+  c.fields = "count x animation.frame_rate_hz x animation.formats";
+  c.how = "count " + std::to_string(count) + " x up to " + std::to_string(frames) + " animation frames as " + formats;
+  return c;
+}
+
+RequestCost combined_cost(const RequestCost& a, const RequestCost& b) {
+  return {a.response_bytes + b.response_bytes, a.memory_bytes + b.memory_bytes, a.fields + " and " + b.fields,
+          a.how + "; " + b.how};
+}
+
 RequestCost classify_cost(const v1::ClassifyRequest& request) {
   RequestCost c;
   uint64_t largest = 0;

@@ -26,6 +26,14 @@ struct RequestCost {
 // `count` motions of at most `frames_per_motion` frames on the 16 canonical markers.
 RequestCost generate_cost(uint32_t count, int64_t frames_per_motion, double output_rate_hz);
 
+// The character animations of `count` motions of at most
+// `frames_per_motion` frames each at the animation's rate, in the request's
+// formats (generated_animation.h); motions are animated one at a time.
+RequestCost animation_cost(uint32_t count, int64_t frames_per_motion, const v1::AnimationRequest& request);
+
+// Both costs of one request: the figures added, the fields and explanations joined.
+RequestCost combined_cost(const RequestCost& a, const RequestCost& b);
+
 // Sequences are prepared one at a time: the largest one sets the memory.
 RequestCost classify_cost(const v1::ClassifyRequest& request);
 
