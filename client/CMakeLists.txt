@@ -15,7 +15,7 @@ add_library(motion_client STATIC
   classify_command.cpp generate_command.cpp train_command.cpp models_command.cpp health_command.cpp
   bench_command.cpp watch_command.cpp)
 target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_export motion_render motion_proto
+target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_render motion_proto
                                            gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(motionctl motionctl.cpp)

@@ -1,7 +1,11 @@
 // motionctl generate: new carries for a condition from the served generator,
 // one file per motion (DIR/motion_0000.<format> ...): csv, c3d or json for the
-// markers, bvh or glb for the fitted skeleton (core/export/animation_file.h);
-// --render also draws each as a stick figure.
+// markers; bvh, glb or skeleton (.skeleton.json, the SkeletonAnimation as
+// protobuf JSON) for the character animation the server makes
+// (GenerateRequest.animation: --fps, --in-place, --height); --render also
+// draws each motion's markers as a stick figure.
+#include <google/protobuf/util/json_util.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,7 +17,7 @@
 #include "client/exit_codes.h"
 #include "client/model_version_flags.h"
 #include "client/wire_sequence.h"
-#include "core/export/animation_file.h"
+#include "core/io/atomic_file.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/trial_json.h"
 #include "core/mocap/vicon_csv.h"
@@ -30,7 +34,8 @@ struct GenerateOptions {
   uint64_t seed = 0;
   uint32_t count = 1;
   double rate = 0;
-  std::optional<double> bowl_x, bowl_y, facing, truncation;
+  std::optional<double> bowl_x, bowl_y, facing, truncation, fps, height;
+  bool in_place = false;
   ModelVersionFlags version;
   std::string render_format, render_view = "three-quarter";
 };
@@ -52,14 +57,44 @@ void add_options(CLI::App& generate, GenerateOptions& o) {
   generate.add_option("--out", o.out_dir, "output folder")->required();
   generate
       .add_option("--format", o.format,
-                  "csv, c3d or json (the markers); bvh or glb (the fitted skeleton as an animation, Y up, metres)")
-      ->check(CLI::IsMember({"csv", "c3d", "json", "bvh", "glb"}))
+                  "csv, c3d or json (the markers); bvh, glb or skeleton (the server's character animation on its "
+                  "humanoid rig, Y up, metres)")
+      ->check(CLI::IsMember({"csv", "c3d", "json", "bvh", "glb", "skeleton"}))
       ->capture_default_str();
+  generate.add_option("--fps", o.fps,
+                      "bvh/glb/skeleton: animation frames per second, 24-240 (default: the server's, 30)");
+  generate.add_flag("--in-place", o.in_place, "bvh/glb/skeleton: the root stays at the origin facing +Z");
+  generate.add_option("--height", o.height, "bvh/glb/skeleton: the character's height, 1.45-2.05 m (default 1.75)");
   generate.add_option("--render", o.render_format, "also draw each motion as a stick figure: png, svg or gif")
       ->check(CLI::IsMember({"png", "svg", "gif"}));
   generate.add_option("--view", o.render_view, "--render view: front, side, top, three-quarter")
       ->check(CLI::IsMember({"front", "side", "top", "three-quarter"}))
       ->capture_default_str();
+}
+
+bool is_animation(const std::string& format) { return format == "bvh" || format == "glb" || format == "skeleton"; }
+
+// Motion `index`'s animation from the response as `path`; a line saying what was written.
+std::string write_animation(const std::string& path, const std::string& format, const v1::GenerateResponse& response,
+                            int index) {
+  if (index >= response.animations_size())
+    throw std::runtime_error("the server sent no animation for motion " + std::to_string(index));
+  const v1::Animation& a = response.animations(index);
+  if (format == "bvh") {
+    write_file_atomically(path, a.bvh());
+  } else if (format == "glb") {
+    write_file_atomically(path, a.glb());
+  } else {
+    std::string json;  // the skeleton animation
+    google::protobuf::util::JsonPrintOptions options;
+    options.add_whitespace = true;
+    if (!google::protobuf::util::MessageToJsonString(a.skeleton(), &json, options).ok()) {
+      throw std::runtime_error("cannot write the skeleton animation as JSON");
+    }
+    write_file_atomically(path, json);
+  }
+  return "wrote " + path + " (character animation, " + format + ", " +
+         std::to_string(std::filesystem::file_size(path)) + " bytes)\n";
 }
 
 v1::GenerateRequest generate_request(const GenerateOptions& o) {
@@ -72,6 +107,15 @@ v1::GenerateRequest generate_request(const GenerateOptions& o) {
   request.set_model(o.model);
   o.version.fill(*request.mutable_version());
   if (o.truncation) request.set_truncation(*o.truncation);
+  if (is_animation(o.format)) {
+    v1::AnimationRequest& a = *request.mutable_animation();
+    a.add_formats(o.format == "bvh"   ? v1::ANIMATION_FORMAT_BVH
+                  : o.format == "glb" ? v1::ANIMATION_FORMAT_GLB
+                                      : v1::ANIMATION_FORMAT_SKELETON);
+    if (o.fps) a.set_frame_rate_hz(*o.fps);
+    if (o.height) a.set_body_height_m(*o.height);
+    a.set_root_motion(o.in_place ? v1::ROOT_MOTION_IN_PLACE : v1::ROOT_MOTION_WORLD);
+  }
   if (o.bowl_x || o.bowl_y || o.facing) {
     request.mutable_placement()->set_bowl_start_x_m(o.bowl_x.value_or(0));
     request.mutable_placement()->set_bowl_start_y_m(o.bowl_y.value_or(0));
@@ -88,19 +132,21 @@ void write_motion(const GenerateOptions& o, const v1::GenerateRequest& request, 
   char name[64];
   std::snprintf(name, sizeof name, "motion_%04d", index);
   const std::string stem = (std::filesystem::path(o.out_dir) / name).string();
-  const std::string path = stem + "." + o.format;
-  if (o.format == "csv") {
+  const std::string path = stem + (o.format == "skeleton" ? ".skeleton.json" : "." + o.format);
+  if (is_animation(o.format)) {
+    std::fputs(write_animation(path, o.format, response, index).c_str(), stdout);
+  } else if (o.format == "csv") {
     write_vicon_csv_file(path, t);
   } else if (o.format == "c3d") {
     write_c3d_file(path, t);
-  } else if (o.format == "bvh" || o.format == "glb") {
-    write_animation_file(path, t);
   } else {
     for (const auto& [k, v] : request.labels()) set_trial_label(t.labels, k, v);
     write_trial_json_file(path, t, {duration, request.seed(), index, response.model_name(), response.model_version()});
   }
-  std::printf("wrote %s (%lld frames x %lld markers at %.3f Hz, %.3f s)\n", path.c_str(),
-              static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
+  if (!is_animation(o.format)) {
+    std::printf("wrote %s (%lld frames x %lld markers at %.3f Hz, %.3f s)\n", path.c_str(),
+                static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
+  }
   if (o.render_format.empty()) return;
   render::RenderOptions picture;
   picture.view = render::parse_view(o.render_view);

@@ -76,16 +76,24 @@ for m in classifier-weight classifier-balance classifier-strategy generator-cond
 done
 
 # ---- generate: every format, the same request gives the same bytes
-for format in csv c3d json bvh glb; do
+for format in csv c3d json bvh glb skeleton; do
   "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-$format" \
     --format "$format" >/dev/null 2>"$dir/err" || fail "generate --format $format: $(cat "$dir/err")"
   files=("$dir/gen-$format"/*)
   ((${#files[@]} == 2)) || fail "generate --format $format wrote ${#files[@]} files, expected 2"
   [[ -s ${files[0]} ]] || fail "empty ${files[0]}"
 done
-# The skeleton animations: a BVH hierarchy rooted at the pelvis, a glTF binary.
-[[ $(head -c 21 "$dir/gen-bvh/motion_0000.bvh") == $'HIERARCHY\nROOT pelvis' ]] || fail "generate --format bvh: no BVH"
+# The server's character animations: a BVH hierarchy from the rig's root, a glTF binary, the skeleton as JSON;
+# and one at 60 fps in place for a 1.80 m character.
+[[ $(head -c 19 "$dir/gen-bvh/motion_0000.bvh") == $'HIERARCHY\nROOT root' ]] || fail "generate --format bvh: no BVH"
 [[ $(head -c 4 "$dir/gen-glb/motion_0000.glb") == glTF ]] || fail "generate --format glb: no glTF binary"
+grep -q '"name": "leftHand"' "$dir/gen-skeleton/motion_0000.skeleton.json" || fail "generate --format skeleton: no rig"
+"${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --out "$dir/gen-60" --format bvh --fps 60 --in-place \
+  --height 1.80 >/dev/null 2>"$dir/err" || fail "generate --fps 60 --in-place --height 1.80: $(cat "$dir/err")"
+grep -q '^Frame Time: 0.0166666667$' "$dir/gen-60/motion_0000.bvh" || fail "generate --fps 60: not 60 fps"
+"${ctl[@]}" generate --weight heavy --balance balanced --out "$dir/gen-bad" --format glb --fps 300 >/dev/null \
+  2>"$dir/err" && fail "generate --fps 300 succeeded"
+grep -q "animation.frame_rate_hz: must be in \[24, 240\] Hz" "$dir/err" || fail "generate --fps 300: $(cat "$dir/err")"
 "${ctl[@]}" generate --weight heavy --balance balanced --seed 42 --count 2 --out "$dir/gen-again" --format csv \
   >/dev/null 2>&1 || fail "second generate"
 diff -r "$dir/gen-csv" "$dir/gen-again" >/dev/null || fail "the same Generate request gave different motions"
