@@ -9,6 +9,7 @@ void add_synth_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_check_models_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_check_animation_command(CLI::App& app);
 void add_classifier_commands(CLI::App& train, CLI::App& eval);
 void add_generator_commands(CLI::App& train, CLI::App& eval);
 void add_publish_generator_command(CLI::App& publish);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   motion::lab::add_inspect_command(app);
   motion::lab::add_check_models_command(app);
   motion::lab::add_convert_command(app);
+  motion::lab::add_check_animation_command(app);
   motion::lab::add_render_command(app);
   motion::lab::add_plot_command(app);
   CLI::App* train = app.add_subcommand("train", "train a model");

@@ -1,0 +1,186 @@
+// motion-lab check-animation: the character animations (core/animation/) of
+// generated motions measured against the targets, per weight x
+// balance cell of a generator:
+//   rest pose   every clip's rig equal to make_humanoid_rig(height), exactly
+//   hands       median distance of the rig's hand marker point from the hand
+//               marker (scaled to the rig), over all frames and both hands
+//   sliding     toe speed while planted (the generator metric's detector,
+//               core/generate/generator_metrics.h) of the rig's toes, against
+//               the toe markers of real motions of the simulated corpus
+//   bowl-hand   bowl bone to the nearer rig hand while the bowl moves, against
+//               the bowl-hand distance of the real motions' markers, and
+//               against that of the clip's own markers scaled to the rig
+// With --out DIR every clip is also written as DIR/<cell>_<k>.bvh and .glb
+// with DIR/<cell>_<k>.expected.json for tests/exchange/character_import_check.py.
+//   motion-lab check-animation GENERATOR [--count 100] [--fps 60] [--height 1.75] [--real 60] [--out DIR]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/animation/character_animation.h"
+#include "core/animation/character_animation_file.h"
+#include "core/animation/character_markers.h"
+#include "core/generate/generator_metrics.h"
+#include "core/generate/generator_model.h"
+#include "core/io/atomic_file.h"
+#include "core/io/model_repository.h"
+#include "core/mocap/gap_filling.h"
+#include "core/sim/corpus.h"
+#include "tools/motion_lab/commands.h"
+
+namespace motion::lab {
+namespace {
+
+struct CheckArgs {
+  std::string generator, out;
+  int64_t count = 100;
+  double fps = 60, height = kDefaultBodyHeightM;
+  std::size_t real = 60;
+};
+
+struct ClipStats {
+  int64_t clips = 0, rest_mismatches = 0;
+  std::vector<double> hand_errors;
+  std::vector<Trial> rig_markers;
+  std::vector<double> source_bowl_hand;  // of each clip's own markers, scaled to the rig
+};
+
+bool same_rest(const HumanoidRig& a, const HumanoidRig& b) {
+  for (std::size_t i = 0; i < a.bones.size(); ++i)
+    if (a.bones[i].rest_offset != b.bones[i].rest_offset || a.bones[i].end_offset != b.bones[i].end_offset)
+      return false;
+  return true;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+nlohmann::json blender_point(const Eigen::Vector3d& rig) { return {rig.x(), -rig.z(), rig.y()}; }
+
+// What character_import_check.py must find in the clip's files.
+nlohmann::json expected_of(const CharacterAnimation& a) {
+  nlohmann::json out = {{"frame_rate_hz", a.frame_rate_hz}, {"frames", a.frames}};
+  for (const RigBone& b : a.rig.bones)
+    out["bones"][b.name] = b.parent < 0 ? "" : a.rig.bones[static_cast<std::size_t>(b.parent)].name;
+  const int64_t n = a.frames;
+  const std::vector<int64_t> frames = {0, n / 4, n / 2, 3 * n / 4, n - 1};
+  out["checked_frames"] = frames;
+  for (const int64_t f : frames) {
+    const BoneTransforms w = bone_world_transforms(a, f);
+    const BodyTargets& t = a.targets[static_cast<std::size_t>(f)];
+    for (const HumanoidBone b : {HumanoidBone::kLeftHand, HumanoidBone::kRightHand, HumanoidBone::kBowl})
+      out["points"][std::string(humanoid_bone_name(b))].push_back(blender_point(w[bone_index(b)].position));
+    out["holding"].push_back({(t.hand[0] - t.bowl).norm() < 0.25, (t.hand[1] - t.bowl).norm() < 0.25});
+  }
+  return out;
+}
+
+void add_clip(const CheckArgs& o, const Trial& source, const CharacterAnimation& a, const std::string& name,
+              ClipStats& s) {
+  ++s.clips;
+  const double source_bowl_hand = plausibility({source}).bowl_hand_distance_m;
+  if (std::isfinite(source_bowl_hand)) s.source_bowl_hand.push_back(a.scale * source_bowl_hand);
+  if (!same_rest(a.rig, make_humanoid_rig(o.height))) ++s.rest_mismatches;
+  for (int64_t f = 0; f < a.frames; ++f) {
+    const BoneTransforms w = bone_world_transforms(a, f);
+    for (int side = 0; side < 2; ++side)
+      s.hand_errors.push_back(
+          (rig_hand_marker(a.rig, w, side) - a.targets[static_cast<std::size_t>(f)].hand[side]).norm());
+  }
+  s.rig_markers.push_back(character_markers(a));
+  if (o.out.empty()) return;
+  const std::filesystem::path stem = std::filesystem::path(o.out) / name;
+  write_file_atomically(stem.string() + ".bvh", character_file_bytes(a, CharacterFileFormat::kBvh));
+  write_file_atomically(stem.string() + ".glb", character_file_bytes(a, CharacterFileFormat::kGlb));
+  write_file_atomically(stem.string() + ".expected.json", expected_of(a).dump(1));
+}
+
+// Real motions: every k-th trial of the simulated corpus, gaps filled; trials the skeleton cannot fit are skipped.
+std::vector<Trial> real_motions(std::size_t wanted) {
+  const sim::CorpusPlan plan = sim::plan_corpus(sim::SimulatorConfig{});
+  const std::size_t step = std::max<std::size_t>(1, plan.trials.size() / std::max<std::size_t>(1, wanted));
+  std::vector<Trial> out;
+  for (std::size_t i = 0; i < plan.trials.size() && out.size() < wanted; i += step) {
+    if (plan.trials[i].c7_missing) continue;
+    Trial t = sim::simulate_corpus_trial(plan, i);
+    fill_gaps(t);
+    bool complete = true;
+    for (int64_t f = 0; f < t.frames && complete; ++f)
+      for (int64_t m = 0; m < t.markers(); ++m) complete = complete && t.present(f, m);
+    if (complete) out.push_back(std::move(t));
+  }
+  return out;
+}
+
+void print_row(const std::string& name, const ClipStats& s, const PlausibilityStats& real) {
+  const PlausibilityStats rig = plausibility(s.rig_markers);
+  double source = 0;
+  for (const double d : s.source_bowl_hand) source += d / static_cast<double>(s.source_bowl_hand.size());
+  std::printf("%-20s %5lld %9lld %11.2f %11.4f %7.3f %11.4f %+8.1f%% %11.4f %+8.1f%%\n", name.c_str(),
+              static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches), 1000 * median(s.hand_errors),
+              rig.foot_sliding_mps, rig.foot_sliding_mps / real.foot_sliding_mps, rig.bowl_hand_distance_m,
+              100 * (rig.bowl_hand_distance_m / real.bowl_hand_distance_m - 1), source,
+              100 * (rig.bowl_hand_distance_m / source - 1));
+}
+
+void check_animation(const CheckArgs& o) {
+  const GeneratorModel model = GeneratorModel::load(resolve_model_path(o.generator));
+  const CharacterAnimationOptions options{o.fps, RootMotion::kWorld, o.height};
+  if (!o.out.empty()) std::filesystem::create_directories(o.out);
+  const std::vector<Trial> real = real_motions(o.real);
+  const PlausibilityStats real_markers = plausibility(real);
+  ClipStats real_rig, all;
+  for (std::size_t i = 0; i < real.size(); ++i)
+    add_clip({}, real[i], animate_character(real[i], options), "", real_rig);
+  std::printf("%zu real motions of the simulated corpus (markers): toe sliding %.4f m/s, bowl-hand %.4f m\n",
+              real.size(), real_markers.foot_sliding_mps, real_markers.bowl_hand_distance_m);
+  std::printf("%-20s %5s %9s %11s %11s %7s %11s %9s %11s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
+              "slide_m/s", "x_real", "bowl_hand_m", "vs_real", "own_mark_m", "vs_own");
+  print_row("real (rig)", real_rig, real_markers);
+  for (const std::string weight : {"heavy", "heavier", "heaviest"}) {
+    for (const std::string balance : {"balanced", "unbalanced"}) {
+      ClipStats cell;
+      const auto motions = model.generate({{"weight", weight}, {"balance", balance}}, 1, o.count, 0);
+      for (std::size_t k = 0; k < motions.size(); ++k) {
+        const CharacterAnimation a = animate_character(motions[k].trial, options);
+        add_clip(o, motions[k].trial, a, weight + "_" + balance + "_" + std::to_string(k), cell);
+        add_clip({}, motions[k].trial, a, "", all);
+      }
+      print_row(weight + " " + balance, cell, real_markers);
+    }
+  }
+  print_row("all generated", all, real_markers);
+}
+
+}  // namespace
+
+void add_check_animation_command(CLI::App& app) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "check-animation",
+      "measure the character animations of generated motions per weight x balance cell: shared rest pose, hands on "
+      "their markers, planted toe sliding and the bowl-hand distance against real motions of the simulated corpus");
+  cmd->add_option("generator", a->generator, "generator model folder or checkpoint")->required();
+  cmd->add_option("--count", a->count, "motions per cell")->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--fps", a->fps, "animation frame rate")
+      ->check(CLI::Range(1.0, kMaxCharacterRateHz))
+      ->capture_default_str();
+  cmd->add_option("--height", a->height, "character height, m")
+      ->check(CLI::Range(kMinBodyHeightM, kMaxBodyHeightM))
+      ->capture_default_str();
+  cmd->add_option("--real", a->real, "real corpus motions to compare with")
+      ->check(CLI::Range(1, 858))
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "also write every clip's .bvh, .glb and .expected.json here");
+  cmd->callback([a] { check_animation(*a); });
+}
+
+}  // namespace motion::lab
