@@ -25,8 +25,7 @@ RUN cmake --preset release -DMOTION_NATIVE=OFF -DMOTION_CCACHE=OFF -DMOTION_BUIL
 # libgcc-s1, libstdc++6 and zlib1g are already in bookworm-slim);
 # ctest DeployDockerfileLibs (tests/deploy/dockerfile_libs.sh) fails when it
 # drifts from what the binaries need (cairo and giflib with their X and
-# font libraries: motionctl generate --render; Assimp with draco and minizip:
-# motionctl generate --format glb). ca-certificates: motionctl
+# font libraries: motionctl generate --render). ca-certificates: motionctl
 # --tls uses the system roots; fonts-dejavu-core: the captions of --render.
 FROM debian:bookworm-slim AS runtime
 RUN apt-get update \
@@ -34,7 +33,6 @@ RUN apt-get update \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libre2-9 libc-ares2 libssl3 \
       libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libcivetweb1 \
       libspdlog1.10 libfmt9 libopenblas0-pthread libgfortran5 libquadmath0 \
-      libassimp5 libdraco7 libminizip1 \
       libcairo2 libgif7 libpixman-1-0 libpng16-16 libfreetype6 libfontconfig1 libexpat1 libbrotli1 \
       libx11-6 libxau6 libxcb1 libxcb-render0 libxcb-shm0 libxdmcp6 libxext6 libxrender1 libbsd0 libmd0 \
       libstdc++6 libgcc-s1 zlib1g \

@@ -26,7 +26,8 @@ struct BenchOptions {
   int workers = 4;
   double duration_s = 10;
   double rate = 0;
-  std::string method = "classify", file;
+  std::string method = "classify", file, animation;
+  double fps = 0;
 };
 
 void add_options(CLI::App& bench, BenchOptions& o) {
@@ -45,6 +46,10 @@ void add_options(CLI::App& bench, BenchOptions& o) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   bench.add_option("--file", o.file, "trial to classify (default: a synthetic 10 s carry at 119.88 Hz)");
+  bench
+      .add_option("--animation", o.animation, "generate: also ask for the motion's character animation in this format")
+      ->check(CLI::IsMember({"skeleton", "bvh", "glb"}));
+  bench.add_option("--fps", o.fps, "generate --animation: its frame rate (default: the server's, 30)");
 }
 
 // The requests every worker sends (one of them, by --method).
@@ -69,6 +74,13 @@ BenchRequests bench_requests(const BenchOptions& o) {
   (*r.generate.mutable_labels())["weight"] = "heavy";
   (*r.generate.mutable_labels())["balance"] = "balanced";
   r.generate.set_count(1);
+  if (!o.animation.empty()) {
+    v1::AnimationRequest& a = *r.generate.mutable_animation();
+    a.add_formats(o.animation == "glb"   ? v1::ANIMATION_FORMAT_GLB
+                  : o.animation == "bvh" ? v1::ANIMATION_FORMAT_BVH
+                                         : v1::ANIMATION_FORMAT_SKELETON);
+    if (o.fps > 0) a.set_frame_rate_hz(o.fps);
+  }
   return r;
 }
 
@@ -107,7 +119,8 @@ void print_result(const BenchOptions& o, LoadTestResult& r) {
   std::vector<double>& latencies = r.latencies_ms;
   const std::string loop =
       o.rate > 0 ? "open loop at " + std::to_string(static_cast<int64_t>(o.rate)) + " /s" : "closed loop";
-  std::printf("%s: %d workers, %s, %.1f s: %zu ok, %d failed, %.1f req/s\n", o.method.c_str(), o.workers, loop.c_str(),
+  const std::string method = o.method + (o.animation.empty() ? "" : " + " + o.animation + " animation");
+  std::printf("%s: %d workers, %s, %.1f s: %zu ok, %d failed, %.1f req/s\n", method.c_str(), o.workers, loop.c_str(),
               r.elapsed_s, latencies.size(), r.failed(), static_cast<double>(latencies.size()) / r.elapsed_s);
   if (!latencies.empty()) {
     std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(latencies, 0.5),

@@ -2,7 +2,6 @@
 # Sources are picked up by folder; *_test.cpp files beside them form the unit tests.
 file(GLOB_RECURSE MOTION_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-list(FILTER MOTION_CORE_SOURCES EXCLUDE REGEX "/export/")
 if(MOTION_FUZZ)
   # The harnesses read files, checkpoints and wire messages (fuzz/): the
   # engine without the simulator, which none of them links.
@@ -29,22 +28,5 @@ target_compile_definitions(motion_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 if(MOTION_BUILD_TESTS)
   file(GLOB_RECURSE MOTION_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  list(FILTER MOTION_CORE_TESTS EXCLUDE REGEX "/export/")
   motion_add_test(motion_core_tests ${MOTION_CORE_TESTS})
-endif()
-
-# motion_export (core/export/): skeletons as animation files, BVH and glTF
-# binary (Assimp). A library of its own so that only the programs that write
-# them (motion-lab, motionctl) load Assimp, not the server.
-if(NOT MOTION_FUZZ)
-  find_package(assimp REQUIRED)
-  file(GLOB MOTION_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/export/*.cpp)
-  list(FILTER MOTION_EXPORT_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-  add_library(motion_export STATIC ${MOTION_EXPORT_SOURCES})
-  target_link_libraries(motion_export PUBLIC motion_core PRIVATE assimp::assimp)
-  if(MOTION_BUILD_TESTS)
-    file(GLOB MOTION_EXPORT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/export/*_test.cpp)
-    motion_add_test(motion_export_tests ${MOTION_EXPORT_TESTS})
-    target_link_libraries(motion_export_tests PRIVATE motion_export assimp::assimp)
-  endif()
 endif()

@@ -2,8 +2,7 @@
 # The one list of what motion needs, as Debian 12 packages.
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
 # server), curl and python3-yaml are for the deployment tests in tests/deploy/; clang and
-# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; libassimp-dev writes
-# glTF animation files (core/export/), blender (with python3-numpy, which its glTF importer needs)
+# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; blender (with python3-numpy, which its glTF importer needs)
 # imports the character animations in tests/exchange/, and nodejs + npm run the Khronos glTF
 # validator there (tests/gltf_validator, `npm ci` below from its package-lock.json); ccache serves
 # rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
@@ -19,7 +18,7 @@ packages=(
   prometheus-cpp-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
-  libassimp-dev blender python3-numpy nodejs npm
+  blender python3-numpy nodejs npm
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format ccache
   clang libclang-rt-14-dev

@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedInt = 5125;
+constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedShort = 5123;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
 // The binary chunk and the JSON arrays that describe it.
@@ -47,6 +47,7 @@ class GltfBuffer {
     doc["bufferViews"] = views_;
     doc["accessors"] = accessors_;
   }
+  void set_normalized(int accessor) { accessors_[static_cast<std::size_t>(accessor)]["normalized"] = true; }
   const std::vector<uint8_t>& bin() const { return bin_; }
 
  private:
@@ -91,25 +92,33 @@ int inverse_bind_matrices(const HumanoidRig& rig, GltfBuffer& buffer) {
   return buffer.add_floats(m, "MAT4", 16, false);
 }
 
+// Every vertex bound to one joint with weight 1 (unsigned bytes, normalised: 255 is 1).
 json primitive(const SkinnedMesh& mesh, int material, GltfBuffer& buffer) {
-  std::vector<float> positions, normals, weights;
-  std::vector<uint8_t> joints;
+  std::vector<float> positions;
+  std::vector<uint8_t> joints, weights;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     positions.insert(positions.end(), mesh.positions[v].data(), mesh.positions[v].data() + 3);
-    normals.insert(normals.end(), mesh.normals[v].data(), mesh.normals[v].data() + 3);
     joints.insert(joints.end(), {mesh.joints[v], 0, 0, 0});
-    weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    weights.insert(weights.end(), {255, 0, 0, 0});
   }
+  const std::size_t n = mesh.positions.size();
+  const int weight_accessor = buffer.add(weights.data(), weights.size(), kUnsignedByte, "VEC4", n, kArrayBuffer);
+  buffer.set_normalized(weight_accessor);
   json attributes = {
       {"POSITION", buffer.add_floats(positions, "VEC3", 3, true, kArrayBuffer)},
-      {"NORMAL", buffer.add_floats(normals, "VEC3", 3, false, kArrayBuffer)},
-      {"JOINTS_0",
-       buffer.add(joints.data(), joints.size(), kUnsignedByte, "VEC4", mesh.positions.size(), kArrayBuffer)},
-      {"WEIGHTS_0", buffer.add_floats(weights, "VEC4", 4, false, kArrayBuffer)},
+      {"JOINTS_0", buffer.add(joints.data(), joints.size(), kUnsignedByte, "VEC4", n, kArrayBuffer)},
+      {"WEIGHTS_0", weight_accessor},
   };
-  const int indices = buffer.add(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), kUnsignedInt, "SCALAR",
+  const int indices = buffer.add(mesh.indices.data(), mesh.indices.size() * sizeof(uint16_t), kUnsignedShort, "SCALAR",
                                  mesh.indices.size(), kElementArrayBuffer);
   return {{"attributes", attributes}, {"indices", indices}, {"material", material}, {"mode", 4}};
+}
+
+// A bone whose rotation stays the identity (to 1e-9 rad) needs no rotation channel: its node has none.
+bool rotates(const CharacterAnimation& a, std::size_t bone) {
+  for (const CharacterPose& pose : a.poses)
+    if (pose.rotation[bone].angularDistance(Eigen::Quaterniond::Identity()) > 1e-9) return true;
+  return false;
 }
 
 json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
@@ -130,7 +139,7 @@ json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
       const Eigen::Vector3f t = pose.translation[b].cast<float>();
       translations.insert(translations.end(), t.data(), t.data() + 3);
     }
-    add_channel(b, "rotation", rotations, 4);
+    if (rotates(a, b)) add_channel(b, "rotation", rotations, 4);
     if (a.rig.bones[b].translates) add_channel(b, "translation", translations, 3);
   }
   return {{"name", "motion"}, {"samplers", samplers}, {"channels", channels}};

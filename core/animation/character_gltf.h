@@ -7,16 +7,18 @@
 //             matrices of the rest pose
 //   mesh      `character`: the body (character_mesh.h, material `body`)
 //             and the bowl on the bowl bone (material `bowl`), each vertex
-//             bound to one bone with weight 1
-//   animation `motion`: per bone a rotation channel, for root, hips and
-//             bowl a translation channel, keys at frame / rate seconds,
-//             LINEAR interpolation
+//             bound to one bone with weight 1; no normals (readers compute
+//             flat ones, as glTF specifies)
+//   animation `motion`: a rotation channel per bone that turns (bones whose
+//             rotation stays the identity, as hands and toes relative to
+//             their parents, have none), a translation channel for root,
+//             hips and bowl; keys at frame / rate seconds, LINEAR
 // The JSON and the binary chunk are written here with nlohmann-json rather
-// than with Assimp's glTF exporter (core/export/), so that the server,
-// which does not link Assimp, writes the same files as motion-lab and
-// motionctl, and because the exporter writes a skin only from mesh bones
-// with their offset matrices, which this rig would have to fake per vertex
-// group.
+// than with Assimp's glTF exporter: the server writes these files too, and
+// it does not link Assimp (and its draco, minizip and zlib); one writer
+// serves the server, motion-lab and motionctl. The format needs no more
+// than the accessors, buffer views and chunks below, and every file passes
+// the Khronos glTF validator (tests/exchange/character_exchange.sh).
 #pragma once
 
 #include <string>

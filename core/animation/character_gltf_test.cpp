@@ -9,6 +9,7 @@
 
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "tests/support/simulated_trials.h"
 
@@ -53,7 +54,16 @@ TEST(CharacterGltfTest, WritesASkinnedAnimatedCharacter) {
   EXPECT_NEAR(m[13], -hand.y(), 1e-6);
   EXPECT_EQ(doc["meshes"][0]["primitives"].size(), 2u);
   const json& animation = doc["animations"][0];
-  EXPECT_EQ(animation["channels"].size(), kHumanoidBoneCount + 3u);  // rotations, and root, hips, bowl translations
+  std::set<int> rotated, translated;
+  for (const json& c : animation["channels"])
+    (c["target"]["path"] == "rotation" ? rotated : translated).insert(c["target"]["node"].get<int>());
+  EXPECT_EQ(translated, (std::set<int>{0, 1, 22}));  // root, hips, bowl
+  for (const HumanoidBone b : {HumanoidBone::kRoot, HumanoidBone::kHips, HumanoidBone::kLeftUpperArm,
+                               HumanoidBone::kLeftLowerArm, HumanoidBone::kRightUpperLeg, HumanoidBone::kLeftFoot})
+    EXPECT_TRUE(rotated.count(static_cast<int>(bone_index(b)))) << humanoid_bone_name(b);
+  // The hands and toes continue their parents: the identity, no channel.
+  EXPECT_FALSE(rotated.count(static_cast<int>(bone_index(HumanoidBone::kLeftHand))));
+  EXPECT_FALSE(rotated.count(static_cast<int>(bone_index(HumanoidBone::kRightToes))));
   const json& times = doc["accessors"][animation["samplers"][0]["input"].get<int>()];
   EXPECT_EQ(times["count"], a.frames);
   EXPECT_NEAR(times["max"][0].get<double>(), static_cast<double>(a.frames - 1) / 60, 1e-5);

@@ -63,41 +63,37 @@ Vector3d segment_end(const HumanoidRig& rig, B b) {
   return rig.rest_position(b) + rig.bone(b).end_offset;
 }
 
-void add_quad(SkinnedMesh& m, const std::array<Vector3d, 4>& corners, const Vector3d& normal, uint8_t joint) {
-  const auto first = static_cast<uint32_t>(m.positions.size());
-  for (const Vector3d& c : corners) {
-    m.positions.push_back(c.cast<float>());
-    m.normals.push_back(normal.normalized().cast<float>());
-    m.joints.push_back(joint);
-  }
-  for (const uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(first + i);
+uint16_t add_vertex(SkinnedMesh& m, const Vector3d& p, uint8_t joint) {
+  m.positions.push_back(p.cast<float>());
+  m.joints.push_back(joint);
+  return static_cast<uint16_t>(m.positions.size() - 1);
 }
 
-void add_triangle(SkinnedMesh& m, const std::array<Vector3d, 3>& corners, const Vector3d& normal, uint8_t joint) {
-  const auto first = static_cast<uint32_t>(m.positions.size());
-  for (const Vector3d& c : corners) {
-    m.positions.push_back(c.cast<float>());
-    m.normals.push_back(normal.normalized().cast<float>());
-    m.joints.push_back(joint);
-  }
-  for (const uint32_t i : {0u, 1u, 2u}) m.indices.push_back(first + i);
-}
+void add_triangle(SkinnedMesh& m, uint16_t a, uint16_t b, uint16_t c) { m.indices.insert(m.indices.end(), {a, b, c}); }
 
 // A box around the segment from `a` to `b`, `half` wide on both sides.
 void add_box(SkinnedMesh& m, const Vector3d& a, const Vector3d& b, double half, uint8_t joint) {
   const Vector3d u = (b - a).normalized();
   const Vector3d v = (std::abs(u.y()) > 0.9 ? Vector3d::UnitZ() : Vector3d::UnitY()).cross(u).normalized() * half;
   const Vector3d w = u.cross(v).normalized() * half;
-  const Vector3d c = 0.5 * (a + b), l = 0.5 * (b - a);
-  const std::array<Vector3d, 3> axes = {l, v, w};
-  for (int i = 0; i < 3; ++i) {
-    const Vector3d& n = axes[static_cast<std::size_t>(i)];
-    const Vector3d& s = axes[static_cast<std::size_t>((i + 1) % 3)];
-    const Vector3d& t = axes[static_cast<std::size_t>((i + 2) % 3)];
-    for (const double sign : {1.0, -1.0}) {
-      const Vector3d f = c + sign * n, ss = sign * s;  // corners counter-clockwise seen from outside
-      add_quad(m, {f - ss - t, f + ss - t, f + ss + t, f - ss + t}, sign * n, joint);
-    }
+  // Corner i: bit 0 the end (a or b), bit 1 the side along v, bit 2 along w.
+  std::array<uint16_t, 8> c{};
+  for (int i = 0; i < 8; ++i)
+    c[static_cast<std::size_t>(i)] =
+        add_vertex(m, ((i & 1) ? b : a) + ((i & 2) ? v : Vector3d(-v)) + ((i & 4) ? w : Vector3d(-w)), joint);
+  // The six faces, each as two triangles counter-clockwise seen from outside (u, v, w right-handed).
+  constexpr std::array<std::array<int, 4>, 6> kFaces = {{
+      {0, 4, 6, 2},  // at a (normal -u)
+      {1, 3, 7, 5},  // at b (+u)
+      {0, 1, 5, 4},  // -v
+      {2, 6, 7, 3},  // +v
+      {0, 2, 3, 1},  // -w
+      {4, 5, 7, 6},  // +w
+  }};
+  for (const auto& f : kFaces) {
+    const auto at = [&](int k) { return c[static_cast<std::size_t>(f[static_cast<std::size_t>(k)])]; };
+    add_triangle(m, at(0), at(1), at(2));
+    add_triangle(m, at(0), at(2), at(3));
   }
 }
 
@@ -119,24 +115,20 @@ SkinnedMesh character_bowl_mesh(const HumanoidRig& rig) {
   const Vector3d rim = rig.rest_position(B::kBowl);
   const auto joint = static_cast<uint8_t>(bone_index(B::kBowl));
   constexpr int kSides = 8;
-  const auto corner = [&](int k, double depth, double radius) {
-    const double a = 2 * std::numbers::pi * k / kSides;
-    return Vector3d(rim.x() + radius * std::cos(a), rim.y() - depth, rim.z() - radius * std::sin(a));
-  };
+  std::array<uint16_t, kSides> top{}, bottom{};
   for (int k = 0; k < kSides; ++k) {
-    const double mid = 2 * std::numbers::pi * (k + 0.5) / kSides;
-    const Vector3d out(std::cos(mid), -0.3, -std::sin(mid));
-    add_quad(
-        m,
-        {corner(k, kBowlMeshDepthM, 0.6 * kBowlMeshRadiusM), corner(k + 1, kBowlMeshDepthM, 0.6 * kBowlMeshRadiusM),
-         corner(k + 1, 0, kBowlMeshRadiusM), corner(k, 0, kBowlMeshRadiusM)},
-        out, joint);
-    // The bottom: a triangle fan from the centre, facing down.
-    const Vector3d centre(rim.x(), rim.y() - kBowlMeshDepthM, rim.z());
-    add_triangle(m,
-                 {centre, corner(k + 1, kBowlMeshDepthM, 0.6 * kBowlMeshRadiusM),
-                  corner(k, kBowlMeshDepthM, 0.6 * kBowlMeshRadiusM)},
-                 -Vector3d::UnitY(), joint);
+    const double a = 2 * std::numbers::pi * k / kSides;
+    const Vector3d out(std::cos(a), 0, -std::sin(a));  // counter-clockwise about +Y
+    top[static_cast<std::size_t>(k)] = add_vertex(m, rim + kBowlMeshRadiusM * out, joint);
+    bottom[static_cast<std::size_t>(k)] =
+        add_vertex(m, rim + 0.6 * kBowlMeshRadiusM * out - kBowlMeshDepthM * Vector3d::UnitY(), joint);
+  }
+  const uint16_t centre = add_vertex(m, rim - kBowlMeshDepthM * Vector3d::UnitY(), joint);
+  for (std::size_t k = 0; k < kSides; ++k) {
+    const std::size_t n = (k + 1) % kSides;
+    add_triangle(m, bottom[k], bottom[n], top[n]);  // the side, facing out
+    add_triangle(m, bottom[k], top[n], top[k]);
+    add_triangle(m, centre, bottom[n], bottom[k]);  // the bottom, facing down
   }
   return m;
 }

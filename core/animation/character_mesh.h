@@ -1,8 +1,9 @@
 // A simple skinned body for the humanoid rig (humanoid_rig.h), in the rest
-// pose: one box per body bone, from the bone's head to its child's (or its
-// end), each vertex bound to that bone alone; and the bowl, an eight-sided
-// cup below the bowl bone's head (the rim marker), bound to the bowl bone.
-// Box sizes are fractions of the body height (character_mesh.cpp).
+// pose: one box per body bone (8 corners, 12 triangles), from the bone's
+// head to its child's (or its end), each vertex bound to that bone alone;
+// and the bowl, an eight-sided cup below the bowl bone's head (the rim
+// marker), bound to the bowl bone. Box sizes are fractions of the body
+// height (character_mesh.cpp). No normals: glTF readers compute flat ones.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,9 +16,8 @@ namespace motion {
 
 struct SkinnedMesh {
   std::vector<Eigen::Vector3f> positions;  // rest pose, metres, Y up
-  std::vector<Eigen::Vector3f> normals;    // unit
   std::vector<uint8_t> joints;             // one bone index per vertex
-  std::vector<uint32_t> indices;           // triangles, counter-clockwise seen from outside
+  std::vector<uint16_t> indices;           // triangles, counter-clockwise seen from outside
 };
 
 SkinnedMesh character_body_mesh(const HumanoidRig& rig);
