@@ -7,9 +7,11 @@
 //   sliding     toe speed while planted (the generator metric's detector,
 //               core/generate/generator_metrics.h) of the rig's toes, against
 //               the toe markers of real motions of the simulated corpus
-//   bowl-hand   bowl bone to the nearer rig hand while the bowl moves, against
-//               the bowl-hand distance of the real motions' markers, and
-//               against that of the clip's own markers scaled to the rig
+//               (scaled to the rig) and the clips' own toe markers
+//   bowl-hand   the bowl bone's distance from the nearer rig hand while the
+//               bowl moves faster than 0.15 m/s, against the BOWL marker's
+//               from the nearer hand marker (scaled and resampled as the rig's
+//               targets) of the clips themselves and of the real motions
 // With --out DIR every clip is also written as DIR/<cell>_<k>.bvh and .glb
 // with DIR/<cell>_<k>.expected.json for tests/exchange/character_import_check.py.
 //   motion-lab check-animation GENERATOR [--count 100] [--fps 60] [--height 1.75] [--real 60] [--out DIR]
@@ -47,8 +49,30 @@ struct ClipStats {
   int64_t clips = 0, rest_mismatches = 0;
   std::vector<double> hand_errors;
   std::vector<Trial> rig_markers;
-  std::vector<double> source_bowl_hand;  // of each clip's own markers, scaled to the rig
+  std::vector<Trial> sources;  // each clip's own markers, scaled to the rig
+  // Over the carried frames: the nearer hand's distance from the bowl, the rig's and the markers'.
+  double rig_bowl_hand = 0, marker_bowl_hand = 0;
+  int64_t carried_frames = 0;
 };
+
+// Frames where the bowl target (the BOWL marker, scaled and resampled) moves faster than the motion window's
+// 0.15 m/s: the bowl bone's distance from the nearer rig hand, and the BOWL marker's from the nearer hand marker.
+void add_carried_frames(const CharacterAnimation& a, ClipStats& s) {
+  for (int64_t f = 1; f < a.frames; ++f) {
+    const BodyTargets &t0 = a.targets[static_cast<std::size_t>(f - 1)], &t1 = a.targets[static_cast<std::size_t>(f)];
+    if ((t1.bowl - t0.bowl).norm() * a.frame_rate_hz <= 0.15) continue;
+    const BoneTransforms w = bone_world_transforms(a, f);
+    const Eigen::Vector3d& bowl = w[bone_index(HumanoidBone::kBowl)].position;
+    double rig = INFINITY, markers = INFINITY;
+    for (int side = 0; side < 2; ++side) {
+      rig = std::min(rig, (rig_hand_marker(a.rig, w, side) - bowl).norm());
+      markers = std::min(markers, (t1.hand[static_cast<std::size_t>(side)] - t1.bowl).norm());
+    }
+    s.rig_bowl_hand += rig;
+    s.marker_bowl_hand += markers;
+    ++s.carried_frames;
+  }
+}
 
 bool same_rest(const HumanoidRig& a, const HumanoidRig& b) {
   for (std::size_t i = 0; i < a.bones.size(); ++i)
@@ -86,8 +110,9 @@ nlohmann::json expected_of(const CharacterAnimation& a) {
 void add_clip(const CheckArgs& o, const Trial& source, const CharacterAnimation& a, const std::string& name,
               ClipStats& s) {
   ++s.clips;
-  const double source_bowl_hand = plausibility({source}).bowl_hand_distance_m;
-  if (std::isfinite(source_bowl_hand)) s.source_bowl_hand.push_back(a.scale * source_bowl_hand);
+  Trial scaled = source;
+  for (double& v : scaled.positions) v *= a.scale;  // distances and speeds as the rig's
+  s.sources.push_back(std::move(scaled));
   if (!same_rest(a.rig, make_humanoid_rig(o.height))) ++s.rest_mismatches;
   for (int64_t f = 0; f < a.frames; ++f) {
     const BoneTransforms w = bone_world_transforms(a, f);
@@ -96,6 +121,7 @@ void add_clip(const CheckArgs& o, const Trial& source, const CharacterAnimation&
           (rig_hand_marker(a.rig, w, side) - a.targets[static_cast<std::size_t>(f)].hand[side]).norm());
   }
   s.rig_markers.push_back(character_markers(a));
+  add_carried_frames(a, s);
   if (o.out.empty()) return;
   const std::filesystem::path stem = std::filesystem::path(o.out) / name;
   write_file_atomically(stem.string() + ".bvh", character_file_bytes(a, CharacterFileFormat::kBvh));
@@ -120,15 +146,15 @@ std::vector<Trial> real_motions(std::size_t wanted) {
   return out;
 }
 
-void print_row(const std::string& name, const ClipStats& s, const PlausibilityStats& real) {
-  const PlausibilityStats rig = plausibility(s.rig_markers);
-  double source = 0;
-  for (const double d : s.source_bowl_hand) source += d / static_cast<double>(s.source_bowl_hand.size());
-  std::printf("%-20s %5lld %9lld %11.2f %11.4f %7.3f %11.4f %+8.1f%% %11.4f %+8.1f%%\n", name.c_str(),
+// `real` is the real motions' clips (their sliding at native rate, their bowl-hand on their markers as the rig's).
+void print_row(const std::string& name, const ClipStats& s, double real_sliding, double real_bowl_hand) {
+  const PlausibilityStats rig = plausibility(s.rig_markers), own = plausibility(s.sources);
+  const auto frames = static_cast<double>(std::max<int64_t>(1, s.carried_frames));
+  const double rig_bowl = s.rig_bowl_hand / frames, own_bowl = s.marker_bowl_hand / frames;
+  std::printf("%-20s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%%\n", name.c_str(),
               static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches), 1000 * median(s.hand_errors),
-              rig.foot_sliding_mps, rig.foot_sliding_mps / real.foot_sliding_mps, rig.bowl_hand_distance_m,
-              100 * (rig.bowl_hand_distance_m / real.bowl_hand_distance_m - 1), source,
-              100 * (rig.bowl_hand_distance_m / source - 1));
+              rig.foot_sliding_mps, own.foot_sliding_mps, rig.foot_sliding_mps / real_sliding, rig_bowl, own_bowl,
+              100 * (rig_bowl / own_bowl - 1), 100 * (rig_bowl / real_bowl_hand - 1));
 }
 
 void check_animation(const CheckArgs& o) {
@@ -136,15 +162,17 @@ void check_animation(const CheckArgs& o) {
   const CharacterAnimationOptions options{o.fps, RootMotion::kWorld, o.height};
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
   const std::vector<Trial> real = real_motions(o.real);
-  const PlausibilityStats real_markers = plausibility(real);
-  ClipStats real_rig, all;
-  for (std::size_t i = 0; i < real.size(); ++i)
-    add_clip({}, real[i], animate_character(real[i], options), "", real_rig);
-  std::printf("%zu real motions of the simulated corpus (markers): toe sliding %.4f m/s, bowl-hand %.4f m\n",
-              real.size(), real_markers.foot_sliding_mps, real_markers.bowl_hand_distance_m);
-  std::printf("%-20s %5s %9s %11s %11s %7s %11s %9s %11s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
-              "slide_m/s", "x_real", "bowl_hand_m", "vs_real", "own_mark_m", "vs_own");
-  print_row("real (rig)", real_rig, real_markers);
+  ClipStats real_clips, all;
+  for (const Trial& t : real) add_clip({}, t, animate_character(t, options), "", real_clips);
+  const double real_sliding = plausibility(real_clips.sources).foot_sliding_mps;
+  const double real_bowl_hand = real_clips.marker_bowl_hand / static_cast<double>(real_clips.carried_frames);
+  std::printf(
+      "%zu real motions of the simulated corpus: toe sliding %.4f m/s (markers, native rate, scaled), "
+      "bowl-hand while carried %.4f m (markers, scaled, at %g fps)\n",
+      real.size(), real_sliding, real_bowl_hand, o.fps);
+  std::printf("%-20s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
+              "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real");
+  print_row("real (rig)", real_clips, real_sliding, real_bowl_hand);
   for (const std::string weight : {"heavy", "heavier", "heaviest"}) {
     for (const std::string balance : {"balanced", "unbalanced"}) {
       ClipStats cell;
@@ -154,10 +182,10 @@ void check_animation(const CheckArgs& o) {
         add_clip(o, motions[k].trial, a, weight + "_" + balance + "_" + std::to_string(k), cell);
         add_clip({}, motions[k].trial, a, "", all);
       }
-      print_row(weight + " " + balance, cell, real_markers);
+      print_row(weight + " " + balance, cell, real_sliding, real_bowl_hand);
     }
   }
-  print_row("all generated", all, real_markers);
+  print_row("all generated", all, real_sliding, real_bowl_hand);
 }
 
 }  // namespace
