@@ -1,5 +1,6 @@
 #include "core/animation/character_bvh.h"
 
+#include <charconv>
 #include <cstdio>
 #include <vector>
 
@@ -42,6 +43,15 @@ void write_bone(const HumanoidRig& rig, std::size_t bone, int depth, std::string
   out += indent + "}\n";
 }
 
+// Appends `v` with 6 decimals and a separator (std::to_chars: no locale, no allocation).
+void append_number(std::string& out, double v, char separator) {
+  char text[48];
+  const auto [end, error] = std::to_chars(text, text + sizeof text - 1, v == 0 ? 0.0 : v, std::chars_format::fixed, 6);
+  std::size_t n = error == std::errc() ? static_cast<std::size_t>(end - text) : 0;
+  text[n++] = separator;
+  out.append(text, n);
+}
+
 }  // namespace
 
 std::string write_character_bvh(const CharacterAnimation& a) {
@@ -53,20 +63,17 @@ std::string write_character_bvh(const CharacterAnimation& a) {
                 1.0 / a.frame_rate_hz);
   out += header;
   std::vector<Eigen::Vector3d> previous(a.rig.bones.size(), Eigen::Vector3d::Zero());
+  out.reserve(out.size() + a.poses.size() * (order.size() + 3) * 3 * 12);
   for (const CharacterPose& pose : a.poses) {
-    std::string line;
     for (const std::size_t b : order) {
-      if (a.rig.bones[b].translates) {
-        const Eigen::Vector3d& t = pose.translation[b];
-        line += formatted("%.6f %.6f %.6f ", t.x(), t.y(), t.z());
-      }
+      if (a.rig.bones[b].translates)
+        for (int i = 0; i < 3; ++i) append_number(out, pose.translation[b][i], ' ');
       Eigen::Vector3d angles = zxy_euler_degrees(pose.rotation[b]);
       for (int i = 0; i < 3; ++i) angles[i] = continued_angle_degrees(angles[i], previous[b][i]);
       previous[b] = angles;
-      line += formatted("%.6f %.6f %.6f ", angles[0], angles[1], angles[2]);
+      for (int i = 0; i < 3; ++i) append_number(out, angles[i], ' ');
     }
-    line.back() = '\n';
-    out += line;
+    out.back() = '\n';
   }
   return out;
 }
