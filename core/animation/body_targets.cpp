@@ -123,32 +123,34 @@ int64_t resampled_frame_count(const BodyTargetTrack& track, double frame_rate_hz
 std::vector<BodyTargets> resample_body_targets(const BodyTargetTrack& track, double frame_rate_hz, int64_t frames) {
   const double step = 1.0 / track.frame_rate_hz;
   std::vector<BodyTargets> out(static_cast<std::size_t>(frames));
-  const auto resample_position = [&](const std::function<Vector3d&(BodyTargets&)>& field) {
+  std::vector<double> samples(track.frames.size());
+  // `field` picks one member of a BodyTargets (const or not).
+  const auto resample_position = [&](auto field) {
     for (int a = 0; a < 3; ++a) {
-      std::vector<double> samples;
-      for (BodyTargets b : track.frames) samples.push_back(field(b)[a]);
-      const NaturalCubicSpline spline(std::move(samples), step);
+      for (std::size_t f = 0; f < samples.size(); ++f) samples[f] = field(track.frames[f])[a];
+      const NaturalCubicSpline spline(samples, step);
       for (std::size_t k = 0; k < out.size(); ++k) field(out[k])[a] = spline(static_cast<double>(k) / frame_rate_hz);
     }
   };
-  const auto resample_rotation = [&](const std::function<Quaterniond&(BodyTargets&)>& field) {
+  const auto resample_rotation = [&](auto field) {
     std::vector<Quaterniond> keys;
-    for (BodyTargets b : track.frames) keys.push_back(field(b));
+    keys.reserve(track.frames.size());
+    for (const BodyTargets& b : track.frames) keys.push_back(field(b));
     const RotationTrack rotation(std::move(keys), step);
     for (std::size_t k = 0; k < out.size(); ++k) field(out[k]) = rotation(static_cast<double>(k) / frame_rate_hz);
   };
-  resample_position([](BodyTargets& b) -> Vector3d& { return b.hip_centre; });
-  resample_position([](BodyTargets& b) -> Vector3d& { return b.bowl; });
+  resample_position([](auto& b) -> auto& { return b.hip_centre; });
+  resample_position([](auto& b) -> auto& { return b.bowl; });
   for (std::size_t side = 0; side < 2; ++side) {
-    resample_position([side](BodyTargets& b) -> Vector3d& { return b.shoulder[side]; });
-    resample_position([side](BodyTargets& b) -> Vector3d& { return b.elbow[side]; });
-    resample_position([side](BodyTargets& b) -> Vector3d& { return b.hand[side]; });
-    resample_position([side](BodyTargets& b) -> Vector3d& { return b.knee[side]; });
-    resample_position([side](BodyTargets& b) -> Vector3d& { return b.toe[side]; });
+    resample_position([side](auto& b) -> auto& { return b.shoulder[side]; });
+    resample_position([side](auto& b) -> auto& { return b.elbow[side]; });
+    resample_position([side](auto& b) -> auto& { return b.hand[side]; });
+    resample_position([side](auto& b) -> auto& { return b.knee[side]; });
+    resample_position([side](auto& b) -> auto& { return b.toe[side]; });
   }
-  resample_rotation([](BodyTargets& b) -> Quaterniond& { return b.pelvis; });
-  resample_rotation([](BodyTargets& b) -> Quaterniond& { return b.thorax; });
-  resample_rotation([](BodyTargets& b) -> Quaterniond& { return b.head; });
+  resample_rotation([](auto& b) -> auto& { return b.pelvis; });
+  resample_rotation([](auto& b) -> auto& { return b.thorax; });
+  resample_rotation([](auto& b) -> auto& { return b.head; });
   return out;
 }
 

@@ -82,7 +82,7 @@ void solve_trunk(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
     const B clavicle = kClavicles[s];
     w.at(clavicle) = w.at(B::kChest) + w.turn(B::kChest) * rig.bone(clavicle).rest_offset;
     const Vector3d rest = rig.bone(kArms[s].upper).rest_offset.normalized();
-    const Vector3d wanted = w.turn(B::kChest).inverse() * (t.shoulder[s] - w.at(clavicle));
+    const Vector3d wanted = w.turn(B::kChest).conjugate() * (t.shoulder[s] - w.at(clavicle));
     const Quaterniond turn = wanted.norm() > 1e-9 ? Quaterniond::FromTwoVectors(rest, wanted) : Quaterniond::Identity();
     w.turn(clavicle) = (w.turn(B::kChest) * limited(turn, kClavicleLimitRad)).normalized();
   }
@@ -103,7 +103,8 @@ void solve_arm(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, Worl
   attach(rig, w, arm.end, pose.lower);
 }
 
-void solve_leg(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, const Vector3d& ankle, WorldPose& w) {
+void solve_leg(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, const Vector3d& ankle,
+               const Quaterniond& heading, WorldPose& w) {
   const Limb& leg = kLegs[s];
   attach(rig, w, leg.upper, w.turn(B::kHips));
   const Vector3d hip = w.at(leg.upper);
@@ -113,7 +114,6 @@ void solve_leg(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, cons
   w.turn(leg.upper) = pose.upper;
   attach(rig, w, leg.lower, pose.lower);
   w.at(leg.end) = pose.end;
-  const Quaterniond heading = heading_of(t.pelvis);
   const Vector3d rest = heading * rig.bone(kToes[s]).rest_offset;
   const Vector3d wanted = t.toe[s] - pose.end;
   const Quaterniond aim = wanted.norm() > 1e-9 ? Quaterniond::FromTwoVectors(rest, wanted) : Quaterniond::Identity();
@@ -147,19 +147,19 @@ CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& t,
   w.turn(B::kRoot) = heading;
   solve_trunk(rig, t, w);
   for (std::size_t s = 0; s < 2; ++s) solve_arm(rig, t, s, w);
-  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, t, s, ankles[s], w);
+  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, t, s, ankles[s], heading, w);
   CharacterPose pose;
   for (std::size_t b = 0; b < pose.rotation.size(); ++b) {
     pose.translation[b] = rig.bones[b].rest_offset;
     const int parent = rig.bones[b].parent;
     pose.rotation[b] = parent < 0
                            ? w.rotation[b]
-                           : (w.rotation[static_cast<std::size_t>(parent)].inverse() * w.rotation[b]).normalized();
+                           : (w.rotation[static_cast<std::size_t>(parent)].conjugate() * w.rotation[b]).normalized();
   }
   pose.translation[bone_index(B::kRoot)] = w.at(B::kRoot);
-  pose.translation[bone_index(B::kHips)] = heading.inverse() * (w.at(B::kHips) - w.at(B::kRoot));
+  pose.translation[bone_index(B::kHips)] = heading.conjugate() * (w.at(B::kHips) - w.at(B::kRoot));
   pose.rotation[bone_index(B::kBowl)] = Quaterniond::Identity();
-  if (has_bowl) pose.translation[bone_index(B::kBowl)] = heading.inverse() * (held_bowl(rig, t, w) - w.at(B::kRoot));
+  if (has_bowl) pose.translation[bone_index(B::kBowl)] = heading.conjugate() * (held_bowl(rig, t, w) - w.at(B::kRoot));
   return pose;
 }
 

@@ -73,12 +73,24 @@ Vector3d HumanoidRig::rest_position(std::size_t b) const {
 
 Vector3d HumanoidRig::rest_position(HumanoidBone b) const { return rest_position(bone_index(b)); }
 
-double HumanoidRig::length(HumanoidBone b) const {
-  const std::size_t i = bone_index(b);
-  for (std::size_t c = i + 1; c < bones.size(); ++c)
-    if (bones[c].parent == static_cast<int>(i)) return bones[c].rest_offset.norm();
-  return bones[i].end_offset.norm();
+namespace {
+
+// The distance from each bone's head to its first child's (or to its end).
+std::array<double, kHumanoidBoneCount> bone_lengths(const std::array<RigBone, kHumanoidBoneCount>& bones) {
+  std::array<double, kHumanoidBoneCount> lengths{};
+  for (std::size_t i = 0; i < bones.size(); ++i) {
+    lengths[i] = bones[i].end_offset.norm();
+    for (std::size_t c = i + 1; c < bones.size(); ++c) {
+      if (bones[c].parent == static_cast<int>(i)) {
+        lengths[i] = bones[c].rest_offset.norm();
+        break;
+      }
+    }
+  }
+  return lengths;
 }
+
+}  // namespace
 
 HumanoidRig make_humanoid_rig(double h) {
   if (!std::isfinite(h) || h < kMinBodyHeightM || h > kMaxBodyHeightM) {
@@ -102,6 +114,7 @@ HumanoidRig make_humanoid_rig(double h) {
   set_leg(rig, h, -1, {B::kRightUpperLeg, B::kRightLowerLeg, B::kRightFoot, B::kRightToes});
   set(rig, B::kBowl, B::kRoot, {0, P::kBowlHeight * h, P::kBowlForward * h}, true);
   rig.bones[bone_index(B::kBowl)].end_offset = {0, kBowlRimM, 0};
+  rig.lengths = bone_lengths(rig.bones);
   return rig;
 }
 

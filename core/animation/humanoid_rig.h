@@ -74,13 +74,15 @@ struct RigBone {
 struct HumanoidRig {
   double body_height_m = kDefaultBodyHeightM;
   std::array<RigBone, kHumanoidBoneCount> bones;  // HumanoidBone order, parents first
+  // Each bone's length (length()), filled by make_humanoid_rig.
+  std::array<double, kHumanoidBoneCount> lengths{};
 
   const RigBone& bone(HumanoidBone b) const { return bones[bone_index(b)]; }
   // The rest position of a bone's head (world, the T-pose).
   Eigen::Vector3d rest_position(HumanoidBone b) const;
   Eigen::Vector3d rest_position(std::size_t bone) const;
-  // Length of a limb bone: the distance to its one child (or its end).
-  double length(HumanoidBone b) const;
+  // A bone's length: the distance to its first child (or to its end).
+  double length(HumanoidBone b) const { return lengths[bone_index(b)]; }
 };
 
 // The rig for a body of `body_height_m`. Throws std::invalid_argument
