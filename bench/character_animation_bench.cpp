@@ -1,7 +1,8 @@
 // The work Generate adds for a character animation of one motion, on the
-// engine alone: animating a generator-sized motion (32 frames over 1.55 s)
-// at 60 fps on the humanoid rig (fit, targets, resampling, foot locking, IK),
-// and writing the result as glb and BVH. docs/character-rig.md has the
+// engine alone: animating a generator-sized motion (32 frames over 5.17 s,
+// the length of the motion `motionctl bench --method generate` asks for) at
+// 60 fps on the humanoid rig (fit, targets, resampling, foot locking, IK),
+// and writing the result as glb and BVH. docs/benchmarks.md has the
 // measured numbers.
 //
 //   build/ci/bench/motion_bench --benchmark_filter='Character'
@@ -15,13 +16,13 @@
 namespace motion {
 namespace {
 
-// 32 frames at 20 Hz, the bowl moving from 0.2 s to 1.4 s: a generated motion's size.
+// 32 frames at 31 / 5.17 Hz, the bowl moving from 0.5 s to 4.5 s: a generated motion's size.
 Trial generator_sized_motion() {
   SyntheticCarryOptions o;
-  o.rate_hz = 20;
-  o.duration_s = 1.6;
-  o.move_start_s = 0.2;
-  o.move_end_s = 1.4;
+  o.rate_hz = 31 / 5.17;
+  o.duration_s = 32 / o.rate_hz;
+  o.move_start_s = 0.5;
+  o.move_end_s = 4.5;
   o.bowl_end = Eigen::Vector3d(1.4, 0.2, 0.75);
   return make_synthetic_carry(o);
 }
