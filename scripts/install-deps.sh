@@ -3,8 +3,12 @@
 # Used by the README, .ci/run and the Dockerfile's build stage. prometheus (promtool and the
 # server), curl and python3-yaml are for the deployment tests in tests/deploy/; python3-pip,
 # -setuptools, -venv, -grpcio, -protobuf and -numpy install and run clients/python; clang and
-# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; libassimp-dev writes
-# glTF animation files (core/export/), blender imports them in tests/exchange/; ccache serves
+# libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; blender (with
+# python3-numpy, which its glTF importer needs) imports the character animations in
+# tests/exchange/; Node.js and npm (Debian's nodejs and npm unless a Node.js with npm is already
+# installed) run the Khronos glTF validator there and build and test the browser playground,
+# whose npm packages (`npm ci` below, from each folder's package-lock.json) are three.js and
+# playwright-core, driving Debian's chromium; ccache serves
 # rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
@@ -18,7 +22,7 @@ packages=(
   prometheus-cpp-dev libcpp-httplib-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
-  libassimp-dev blender
+  blender chromium
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format ccache
   clang libclang-rt-14-dev
@@ -30,12 +34,32 @@ if [[ "${1:-}" == "--bench" ]]; then
   packages+=(python3 python3-torch)
 fi
 
+# Node.js with npm: Debian's, unless one is installed (a nodejs package of another origin
+# that carries npm conflicts with Debian's npm package).
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+
+# The npm packages of the glTF validator (tests/gltf_validator) and of the playground
+# (clients/playground), pinned by their package-lock.json files.
+install_npm_packages() {
+  local root dir
+  root="$(dirname "${BASH_SOURCE[0]}")/.."
+  for dir in "$root/tests/gltf_validator" "$root/clients/playground"; do
+    # Not in a checkout (the Dockerfile copies this script alone): nothing to install.
+    [[ -f $dir/package-lock.json ]] || continue
+    if [[ -d $dir/node_modules ]] && [[ $dir/node_modules/.package-lock.json -nt $dir/package-lock.json ]]; then
+      continue
+    fi
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  done
+}
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
+  install_npm_packages
   exit 0
 fi
 echo "install-deps: installing ${missing[*]}"
@@ -44,3 +68,4 @@ SUDO=""
 [[ $(id -u) -eq 0 ]] || SUDO=sudo
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_npm_packages

@@ -62,6 +62,19 @@ TEST(ProtoJsonTest, ProtobufReadsBackAnEqualMessage) {
   EXPECT_THAT(listed, HasSubstr("\"failedVersions\":{\"3\":\"version 3 failed to load\"}"));
 }
 
+TEST(ProtoJsonTest, BytesAreBase64) {
+  for (const std::string& bytes :
+       {std::string(""), std::string("g"), std::string("gl"), std::string("glT"), std::string("glTF\x02\0\xff", 7)}) {
+    v1::Animation a;
+    a.set_glb(bytes);
+    const std::string text = to_canonical_json(a);
+    EXPECT_EQ(read_back<v1::Animation>(text).glb(), bytes) << text;
+  }
+  v1::Animation a;
+  a.set_glb("glTF");
+  EXPECT_EQ(to_canonical_json(a), R"({"glb":"Z2xURg=="})");
+}
+
 TEST(ProtoJsonTest, SpecialFloatsAndOptionalFields) {
   v1::GenerateRequest r;
   r.set_truncation(0.0);  // proto3 optional: printed although 0
