@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <future>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -550,6 +551,54 @@ TEST_F(HardeningTest, VersionChangesThatCannotServeAreRefused) {
   ASSERT_EQ(models.models_size(), 1);
   EXPECT_EQ(models.models(0).state(), v1::MODEL_STATE_FAILED);
   EXPECT_THAT(models.models(0).error(), HasSubstr("versions.json: version policy latest serves none of the versions"));
+}
+
+// The integer fields of Classify, Generate and UpdateModelVersions at their types' limits: each
+// answers a status of the client's (or OK), never INTERNAL, and a refusal names the field.
+TEST_F(HardeningTest, RequestIntegersAtTheirTypesLimits) {
+  publish_model_version((root_ / "models" / "generator").string(),
+                        testing_support::untrained_generator_model().to_checkpoint());
+  start(options());
+  const auto expect_client_status = [](const grpc::Status& s, const std::string& field, const std::string& what) {
+    EXPECT_NE(s.error_code(), grpc::StatusCode::INTERNAL) << what << ": " << s.error_message();
+    EXPECT_NE(s.error_code(), grpc::StatusCode::UNKNOWN) << what << ": " << s.error_message();
+    if (!s.ok() && !field.empty()) {
+      EXPECT_THAT(s.error_message(), HasSubstr(field)) << what;
+    }
+  };
+  for (const int64_t number :
+       {std::numeric_limits<int64_t>::min(), int64_t{-1}, int64_t{0}, std::numeric_limits<int64_t>::max()}) {
+    v1::ClassifyRequest c = carry();
+    c.mutable_version()->set_number(number);
+    expect_client_status(classify(c), number < 1 ? "version.number" : "version", "version.number");
+    v1::GenerateRequest g = heavy(1, 0);
+    g.mutable_version()->set_number(number);
+    expect_client_status(generate(g), number < 1 ? "version.number" : "version", "generate version.number");
+  }
+  for (const uint32_t frames : {uint32_t{0}, uint32_t{1}, std::numeric_limits<uint32_t>::max()}) {
+    v1::ClassifyRequest c = carry();
+    c.mutable_sequences(0)->set_frames(frames);
+    expect_client_status(classify(c), "sequences[0]", "frames " + std::to_string(frames));
+  }
+  for (const uint32_t count : {uint32_t{0}, uint32_t{9}, std::numeric_limits<uint32_t>::max()}) {
+    expect_client_status(generate(heavy(count, 0)), "count", "count " + std::to_string(count));
+  }
+  v1::GenerateRequest seeded = heavy(2, 0);
+  seeded.set_seed(std::numeric_limits<uint64_t>::max());  // seed + i wraps as unsigned: defined, and OK
+  EXPECT_TRUE(generate(seeded).ok());
+  for (const int64_t version :
+       {std::numeric_limits<int64_t>::min(), int64_t{-1}, std::numeric_limits<int64_t>::max()}) {
+    grpc::ClientContext ctx;
+    deadline(ctx);
+    v1::UpdateModelVersionsRequest u;
+    u.set_model("classifier-balance");
+    (*u.mutable_set_labels())["stable"] = version;
+    u.add_unserve(version);
+    v1::UpdateModelVersionsResponse response;
+    const grpc::Status s = stub_->UpdateModelVersions(&ctx, u, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << version;
+    expect_client_status(s, version < 0 ? "set_labels[stable]" : "", "set_labels " + std::to_string(version));
+  }
 }
 
 TEST_F(HardeningTest, GenerateRefusesARateTooLowForAMotion) {
