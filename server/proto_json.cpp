@@ -5,8 +5,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <vector>
+
+#include "server/json_log_format.h"
 
 namespace motion::server {
 namespace {
@@ -17,34 +18,7 @@ using google::protobuf::Reflection;
 
 void append_string(std::string_view text, std::string& out) {
   out += '"';
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char escaped[8];
-          std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
-          out += escaped;
-        } else {
-          out += ch;  // UTF-8 as it is
-        }
-    }
-  }
+  append_json_escaped(text, out);
   out += '"';
 }
 

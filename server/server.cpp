@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -118,6 +119,23 @@ void MotionServer::start() {
                where(options_.http_listen, http_port_), options_.service.model_root);
 }
 
+namespace {
+
+// An endpoint with its routes, started; throws std::runtime_error naming what it serves.
+std::unique_ptr<HttpEndpoint> started_endpoint(const HttpEndpointOptions& options, const std::string& what,
+                                               const std::function<void(HttpEndpoint&)>& add_routes) {
+  auto endpoint = std::make_unique<HttpEndpoint>(options);
+  add_routes(*endpoint);
+  try {
+    endpoint->start();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot serve " + what + " on '" + options.listen + "': " + e.what());
+  }
+  return endpoint;
+}
+
+}  // namespace
+
 // GET /metrics in the Prometheus text format; every other request is answered by the endpoint (404, 405, ...).
 void MotionServer::start_metrics_endpoint() {
   HttpEndpointOptions o;
@@ -125,19 +143,14 @@ void MotionServer::start_metrics_endpoint() {
   o.threads = options_.metrics_threads;
   o.request_timeout_ms = options_.metrics_request_timeout_ms;
   o.max_body_bytes = 64 << 10;
-  metrics_endpoint_ = std::make_unique<HttpEndpoint>(o);
-  metrics_endpoint_->route("GET", "/metrics", [metrics = metrics_](const HttpRequest&) {
-    HttpResponse r;
-    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
-    r.body = metrics->serialize();
-    return r;
+  metrics_endpoint_ = started_endpoint(o, "metrics", [metrics = metrics_](HttpEndpoint& endpoint) {
+    endpoint.route("GET", "/metrics", [metrics](const HttpRequest&) {
+      HttpResponse r;
+      r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+      r.body = metrics->serialize();
+      return r;
+    });
   });
-  try {
-    metrics_endpoint_->start();
-  } catch (const std::exception& e) {
-    metrics_endpoint_.reset();
-    throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
-  }
   metrics_port_ = metrics_endpoint_->port();
 }
 
@@ -147,14 +160,8 @@ void MotionServer::start_http_gateway() {
   o.threads = options_.http_threads;
   o.request_timeout_ms = options_.http_request_timeout_ms;
   o.max_body_bytes = std::size_t{4} * static_cast<std::size_t>(options_.max_message_bytes);
-  http_endpoint_ = std::make_unique<HttpEndpoint>(o);
-  HttpGateway(in_process_channel(), metrics_).add_routes(*http_endpoint_);
-  try {
-    http_endpoint_->start();
-  } catch (const std::exception& e) {
-    http_endpoint_.reset();
-    throw std::runtime_error("cannot serve HTTP on '" + options_.http_listen + "': " + e.what());
-  }
+  HttpGateway gateway(in_process_channel(), metrics_);
+  http_endpoint_ = started_endpoint(o, "HTTP", [&gateway](HttpEndpoint& endpoint) { gateway.add_routes(endpoint); });
   http_port_ = http_endpoint_->port();
 }
 

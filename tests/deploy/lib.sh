@@ -107,7 +107,7 @@ start_motiond() {
     t0=$SECONDS
     while ((SECONDS - t0 < 60)); do
       if ! kill -0 "$MOTIOND_PID" 2>/dev/null; then
-        if grep -q "cannot listen\|cannot serve metrics" "$MOTIOND_LOG"; then
+        if grep -q "cannot listen\|cannot serve" "$MOTIOND_LOG"; then
           say "port $g or $m was taken; retrying with others"
           continue 2
         fi
