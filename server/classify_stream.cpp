@@ -24,14 +24,26 @@ int64_t nanoseconds(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
 }
 
+PointSet parse_point_set_or_refuse(const std::string& name, const std::string& field) {
+  try {
+    return parse_point_set(name);
+  } catch (const std::invalid_argument&) {
+    throw invalid_argument(field + ": '" + client_text(name) +
+                           "' is not a point set (markers, kinect-v2, mediapipe-pose)");
+  }
+}
+
 // The stream's rate and marker names from the first chunk's sequence (which may hold no frames).
 Trial stream_header(const v1::Sequence& s, const std::string& field, const Limits& limits) {
   v1::Sequence names_only;
   names_only.set_frame_rate_hz(s.frame_rate_hz());
   *names_only.mutable_marker_names() = s.marker_names();
   names_only.set_id(s.id());
+  names_only.set_point_set(s.point_set());
   names_only.set_frames(1);
-  const int markers = s.marker_names_size() == 0 ? kMarkerCount : s.marker_names_size();
+  const PointSet set = parse_point_set_or_refuse(s.point_set(), field + ".point_set");
+  const int unnamed = set == PointSet::kMarkers ? kMarkerCount : static_cast<int>(point_set_names(set).size());
+  const int markers = s.marker_names_size() == 0 ? unnamed : s.marker_names_size();
   names_only.mutable_positions()->Resize(std::min(markers, static_cast<int>(limits.max_markers) + 1) * 3, 0.0f);
   Trial header = to_trial(names_only, field, limits);
   header.frames = 0;
@@ -158,15 +170,28 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
     check_later_chunk(request_, field);
   }
   const v1::Sequence& sequence = request_.sequence();
+  if (sequence.timestamps_s_size() != 0) {
+    throw invalid_argument(field +
+                           ".sequence.timestamps_s: not taken by ClassifyStream (send frames at the nominal "
+                           "rate; Classify resamples irregular times)");
+  }
   const SerialRegion serial;
   uint64_t first = 0;
   do {
     const Trial slice = to_stream_chunk(sequence, field + ".sequence", services_.limits, header_, first,
                                         static_cast<uint64_t>(kChunkSliceFrames));
     if (slice.frames == 0) return;
-    send_events(detector_->push(map_to_canonical_markers(slice, aliases_).trial), received);
+    send_events(detector_->push(point_set_ == PointSet::kMarkers ? map_to_canonical_markers(slice, aliases_).trial
+                                                                 : canonical_from_joints(slice, point_set_, aliases_)),
+                received);
     first += static_cast<uint64_t>(slice.frames);
   } while (first < sequence.frames() && !stopping());
+}
+
+// The header as the canonical 16 when the stream is a tracker's (its joints become virtual markers).
+Trial ClassifyStreamReactor::canonical_header() const {
+  if (point_set_ == PointSet::kMarkers) return header_;
+  return canonical_from_joints(header_, point_set_, aliases_);
 }
 
 void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first) {
@@ -174,8 +199,16 @@ void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first)
   header_ = stream_header(first.sequence(), field + ".sequence", services_.limits);
   served_ = served_classifiers(services_.models, first.tasks(), {}, field + ".tasks");
   aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");
+  point_set_ = parse_point_set_or_refuse(first.sequence().point_set(), field + ".sequence.point_set");
+  if (point_set_ != PointSet::kMarkers) {
+    try {
+      (void)canonical_from_joints(header_, point_set_, aliases_);  // the names: every point known, BOWL there
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(field + ".sequence." + e.what());
+    }
+  }
   try {
-    const MarkerMappingReport report = map_to_canonical_markers(header_, aliases_).report;
+    const MarkerMappingReport report = map_to_canonical_markers(canonical_header(), aliases_).report;
     if (report.sources.back().empty()) {
       throw invalid_argument(field + ".sequence.marker_names: no marker maps onto BOWL (the carry is found from it)");
     }
@@ -208,6 +241,7 @@ void ClassifyStreamReactor::check_later_chunk(const v1::ClassifyStreamRequest& c
                            " differs from the stream's " + number_text(header_.frame_rate_hz) +
                            " Hz (later chunks: 0 or the same)");
   }
+  if (!s.point_set().empty()) throw invalid_argument(field + ".sequence.point_set: only the first message sets it");
   if (chunk.tasks_size() != 0) throw invalid_argument(field + ".tasks: only the first message names the tasks");
   if (!chunk.marker_aliases().empty()) {
     throw invalid_argument(field + ".marker_aliases: only the first message has marker aliases");

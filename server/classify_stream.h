@@ -31,6 +31,7 @@
 
 #include "core/mocap/marker_mapping.h"
 #include "core/mocap/online_carry_detector.h"
+#include "core/mocap/point_sets.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/limits.h"
 #include "server/metrics.h"
@@ -88,6 +89,7 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   void take_chunk(Clock::time_point received);
   void start_stream(const v1::ClassifyStreamRequest& first);
   void check_later_chunk(const v1::ClassifyStreamRequest& chunk, const std::string& field) const;
+  Trial canonical_header() const;
   void send_events(const std::vector<CarryEvent>& events, Clock::time_point received);
   v1::ClassifyStreamEvent finished_event(const CarryEvent& e);
   void queue(Outgoing outgoing);
@@ -105,6 +107,7 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   uint32_t carries_ = 0;
   Trial header_;  // the stream's rate and raw marker names (no frames)
   MarkerAliases aliases_;
+  PointSet point_set_ = PointSet::kMarkers;
   ServedClassifiers served_;
   std::optional<OnlineCarryDetector> detector_;
   std::deque<Outgoing> outgoing_;

@@ -19,6 +19,7 @@
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
+#include "tests/support/tracker_fixtures.h"
 
 namespace motion::server {
 namespace {
@@ -413,6 +414,31 @@ TEST_F(ClassifyStreamTest, ASlowReaderPastTheUnsentLimitIsResourceExhausted) {
   EXPECT_THAT(status.error_message(), HasSubstr("2048 bytes is the limit of a stream's unsent events"));
   EXPECT_LT(events, 40);
   wait_for_open_streams(0);
+}
+
+TEST_F(ClassifyStreamTest, ATrackersJointsStreamAsItsVirtualMarkers) {
+  start(options());
+  const Trial t = testing_support::kinect_joints_from_markers(three_carries());
+  auto chunks = chunks_of(t, 40);
+  chunks[0].mutable_sequence()->set_point_set("kinect-v2");
+  const StreamResult r = run(chunks);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  int finished = 0;
+  for (const auto& e : r.events) finished += e.has_carry_finished() && e.carry_finished().error().empty();
+  EXPECT_EQ(finished, 3);
+
+  auto timed = chunks_of(slice(t, 0, 100), 50);
+  timed[0].mutable_sequence()->set_point_set("kinect-v2");
+  for (int f = 0; f < 50; ++f) timed[1].mutable_sequence()->add_timestamps_s(f);
+  const StreamResult refused = run(timed);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.status.error_message(), HasSubstr("chunk[1].sequence.timestamps_s: not taken by ClassifyStream"));
+  auto unknown = chunks_of(slice(t, 0, 100), 50);
+  unknown[0].mutable_sequence()->set_point_set("kinect-v2");
+  unknown[0].mutable_sequence()->set_marker_names(0, "Pelvis");
+  const StreamResult bad = run(unknown);
+  EXPECT_EQ(bad.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(bad.status.error_message(), HasSubstr("'Pelvis' is not a point of kinect-v2"));
 }
 
 TEST_F(ClassifyStreamTest, ShutdownEndsOpenStreamsAfterTheirEvents) {

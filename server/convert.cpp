@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
 #include "server/client_text.h"
@@ -15,6 +16,15 @@ namespace {
 constexpr std::size_t kMaxMarkerNameBytes = 128;
 
 std::vector<std::string> canonical_names() { return {kMarkerNames.begin(), kMarkerNames.end()}; }
+
+PointSet point_set_of(const v1::Sequence& s, const std::string& field) {
+  try {
+    return parse_point_set(s.point_set());
+  } catch (const std::invalid_argument&) {
+    throw invalid_argument(field + ".point_set: unknown point set '" + client_text(s.point_set()) +
+                           "' (markers, kinect-v2, mediapipe-pose)");
+  }
+}
 
 // Frames [first_frame, first_frame + t.frames) of a sequence's positions into t
 // (markers set): the sequence holds exactly frames x markers x 3 values, each
@@ -65,8 +75,9 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
   t.id = s.id().empty() ? field : client_text(s.id());
   t.frame_rate_hz = s.frame_rate_hz();
   t.frames = s.frames();
+  const PointSet set = point_set_of(s, field);
   if (s.marker_names_size() == 0) {
-    t.marker_names = canonical_names();
+    t.marker_names = set == PointSet::kMarkers ? canonical_names() : point_set_names(set);
   } else {
     std::set<std::string> seen;
     for (int i = 0; i < s.marker_names_size(); ++i) {
@@ -85,6 +96,29 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
   }
   read_positions(s, field, limits, 0, t);
   return t;
+}
+
+RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Limits& limits,
+                      const MarkerAliases& aliases) {
+  RawInput in{to_trial(s, field, limits), aliases};
+  if (s.timestamps_s_size() != 0) {
+    IrregularSamplingOptions o;
+    o.max_frames = static_cast<int64_t>(limits.max_frames);
+    try {
+      in.trial = resample_to_nominal_rate(in.trial, {s.timestamps_s().begin(), s.timestamps_s().end()}, o);
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(field + "." + e.what());
+    }
+  }
+  const PointSet set = point_set_of(s, field);
+  if (set == PointSet::kMarkers) return in;
+  try {
+    in.trial = canonical_from_joints(in.trial, set, aliases);
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(field + "." + e.what());
+  }
+  in.aliases.clear();  // applied: the trial is on the canonical 16
+  return in;
 }
 
 Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Limits& limits, const Trial& header,

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/mocap/marker_mapping.h"
+#include "core/mocap/point_sets.h"
 #include "core/mocap/trial.h"
 #include "motion/v1/motion.pb.h"
 #include "server/limits.h"
@@ -13,8 +15,19 @@
 namespace motion::server {
 
 // A raw trial: any canonical markers in any order (subject prefixes
-// stripped), NaN gaps allowed.
+// stripped), NaN gaps allowed; a tracker's points (point_set) by their names.
 Trial to_trial(const v1::Sequence& sequence, const std::string& field, const Limits& limits);
+
+// What Classify classifies of a raw sequence: markers as they come with the
+// aliases to map them by, or a tracker's joints already turned into the
+// canonical 16 (point_sets.h; the aliases applied, none left); resampled to
+// the nominal rate first when the sequence has timestamps_s.
+struct RawInput {
+  Trial trial;
+  MarkerAliases aliases;
+};
+RawInput to_raw_input(const v1::Sequence& sequence, const std::string& field, const Limits& limits,
+                      const MarkerAliases& aliases);
 
 // Frames [first_frame, first_frame + max_frames) (cut at its end) of a
 // stream's chunk, whose first message fixed the rate and the marker names

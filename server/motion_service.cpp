@@ -264,7 +264,8 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
         const FeatureMatrix features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
         for (const auto& c : served) fill_task_result(*c, c->model->classify_features(features), out->add_results());
       } else {
-        classify_raw_trial(to_trial(s, field, limits), served, aliases, out->mutable_results());
+        const RawInput input = to_raw_input(s, field, limits, aliases);
+        classify_raw_trial(input.trial, served, input.aliases, out->mutable_results());
       }
     } catch (const RequestError&) {
       throw;

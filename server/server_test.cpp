@@ -30,6 +30,7 @@
 #include "tests/support/classifier_fixtures.h"
 #include "tests/support/generator_fixtures.h"
 #include "tests/support/loopback_http.h"
+#include "tests/support/tracker_fixtures.h"
 
 namespace motion::server {
 namespace {
@@ -250,24 +251,74 @@ TEST_F(ServerTest, ClassifyMapsLabMarkerNamesThroughTheRequestsAliases) {
   v1::ClassifyResponse expected;
   ASSERT_TRUE(classify(canonical, &expected).ok());
 
-  // The lab calls the right hand "RFIN" and prefixes the subject.
+  // The lab calls the right hand "RHAND" and prefixes the subject.
   v1::ClassifyRequest lab = canonical;
   v1::Sequence& s = *lab.mutable_sequences(0);
   ASSERT_EQ(s.marker_names_size(), kMarkerCount);
   for (int i = 0; i < kMarkerCount; ++i) s.set_marker_names(i, "P07:" + s.marker_names(i));
   const auto rhnd = std::find(kMarkerNames.begin(), kMarkerNames.end(), "RHND") - kMarkerNames.begin();
-  s.set_marker_names(static_cast<int>(rhnd), "P07:RFIN");
+  s.set_marker_names(static_cast<int>(rhnd), "P07:RHAND");
   expect_status(classify(lab), grpc::StatusCode::INVALID_ARGUMENT, "RHND");
 
-  (*lab.mutable_marker_aliases())["RFIN"] = "RHND";
+  (*lab.mutable_marker_aliases())["RHAND"] = "RHND";
   v1::ClassifyResponse mapped;
   ASSERT_TRUE(classify(lab, &mapped).ok());
   EXPECT_EQ(mapped.results(0).results(0).label(), expected.results(0).results(0).label());
   EXPECT_NEAR(mapped.results(0).results(0).probabilities(0), expected.results(0).results(0).probabilities(0), 1e-6);
 
-  (*lab.mutable_marker_aliases())["RFIN"] = "FINGER";
+  // Plug-in Gait's finger marker stands in for the hand with no alias at all.
+  v1::ClassifyRequest plug_in_gait = canonical;
+  plug_in_gait.mutable_sequences(0)->set_marker_names(static_cast<int>(rhnd), "P07:RFIN");
+  v1::ClassifyResponse from_finger;
+  ASSERT_TRUE(classify(plug_in_gait, &from_finger).ok());
+  EXPECT_EQ(from_finger.SerializeAsString(), expected.SerializeAsString());
+
+  (*lab.mutable_marker_aliases())["RHAND"] = "FINGER";
   expect_status(classify(lab), grpc::StatusCode::INVALID_ARGUMENT,
-                "marker_aliases['RFIN']: 'FINGER' is not one of the canonical 16");
+                "marker_aliases['RHAND']: 'FINGER' is not one of the canonical 16");
+}
+
+TEST_F(ServerTest, ClassifyTakesTrackerPointSetsAndIrregularTimes) {
+  start();
+  const Trial markers = make_synthetic_carry();
+  v1::ClassifyRequest request;
+  v1::Sequence& tracker = *request.add_sequences();
+  tracker = to_sequence(testing_support::kinect_joints_from_markers(markers));
+  tracker.set_point_set("kinect-v2");
+  tracker.clear_marker_names();  // the set's 25 joints and BOWL, in order
+  v1::ClassifyResponse response;
+  ASSERT_TRUE(classify(request, &response).ok());
+  ASSERT_EQ(response.results(0).results_size(), 1);
+  const double sum = response.results(0).results(0).probabilities(0) + response.results(0).results(0).probabilities(1);
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+
+  // Irregular times: jitter of +-4 ms around 119.88 Hz, resampled to it.
+  v1::ClassifyRequest jittered;
+  *jittered.add_sequences() = carry_sequence();
+  for (uint32_t f = 0; f < jittered.sequences(0).frames(); ++f)
+    jittered.mutable_sequences(0)->add_timestamps_s(f / 119.88 + (f % 2 ? 0.004 : -0.004));
+  v1::ClassifyResponse from_jitter, uniform;
+  ASSERT_TRUE(classify(jittered, &from_jitter).ok());
+  v1::ClassifyRequest plain;
+  *plain.add_sequences() = carry_sequence();
+  ASSERT_TRUE(classify(plain, &uniform).ok());
+  EXPECT_EQ(from_jitter.results(0).results(0).label(), uniform.results(0).results(0).label());
+
+  // Malformed point sets and times: INVALID_ARGUMENT naming the field.
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  v1::ClassifyRequest bad = request;
+  bad.mutable_sequences(0)->set_point_set("openpose");
+  expect_status(classify(bad), invalid, "sequences[0].point_set: unknown point set 'openpose'");
+  bad = request;
+  for (const std::string& name : point_set_names(PointSet::kKinectV2)) bad.mutable_sequences(0)->add_marker_names(name);
+  bad.mutable_sequences(0)->set_marker_names(3, "Skull");
+  expect_status(classify(bad), invalid, "sequences[0].marker_names[3]: 'Skull' is not a point of kinect-v2");
+  bad = jittered;
+  bad.mutable_sequences(0)->set_timestamps_s(5, 0.0);
+  expect_status(classify(bad), invalid, "sequences[0].timestamps_s[5]: not after");
+  bad = jittered;
+  bad.mutable_sequences(0)->add_timestamps_s(1e9);
+  expect_status(classify(bad), invalid, "sequences[0].timestamps_s: ");
 }
 
 TEST_F(ServerTest, ClassifyRejectsBadInputNamingTheFieldAndLimit) {

@@ -1,6 +1,7 @@
 #include "core/mocap/marker_mapping.h"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string_view>
 
@@ -93,6 +94,32 @@ MarkerAliases read_marker_aliases_file(const std::string& path) {
   return parse_marker_aliases(in, path);
 }
 
+namespace {
+
+// Vicon's Plug-in Gait full-body set has no hand marker of the study's: where
+// nothing maps onto LHND / RHND, its finger marker stands in (LFIN / RFIN),
+// else the little-finger-side wrist marker (LWRB / RWRB), else the thumb-side
+// one (LWRA / RWRA), when that marker maps nowhere else.
+void use_plug_in_gait_hands(const Trial& raw, std::vector<int64_t>& source_column, MarkerMappingReport& report) {
+  static const std::array<std::pair<int, std::array<const char*, 3>>, 2> kStandIns = {
+      {{canonical_index("LHND"), {"LFIN", "LWRB", "LWRA"}}, {canonical_index("RHND"), {"RFIN", "RWRB", "RWRA"}}}};
+  for (const auto& [hand, candidates] : kStandIns) {
+    const auto h = static_cast<std::size_t>(hand);
+    if (source_column[h] >= 0) continue;
+    for (const char* candidate : candidates) {
+      const auto unused = std::find_if(report.unused.begin(), report.unused.end(),
+                                       [&](const std::string& n) { return strip_subject_prefix(n) == candidate; });
+      if (unused == report.unused.end()) continue;
+      source_column[h] = raw.marker_index(*unused);
+      report.sources[h] = *unused;
+      report.unused.erase(unused);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
 MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& aliases) {
   if (raw.frames < 0 || static_cast<int64_t>(raw.positions.size()) != raw.frames * raw.markers() * 3) {
     throw InvalidTrial("trial '" + raw.id + "': positions has " + std::to_string(raw.positions.size()) +
@@ -141,6 +168,7 @@ MappedTrial map_to_canonical_markers(const Trial& raw, const MarkerAliases& alia
     source_column[t] = m;
     report.sources[t] = name;
   }
+  use_plug_in_gait_hands(raw, source_column, report);
 
   std::vector<std::string> names(kMarkerNames.begin(), kMarkerNames.end());
   out.trial = Trial::empty(std::move(names), raw.frames, raw.frame_rate_hz);

@@ -4,8 +4,11 @@
 // A source marker's name is first stripped of a subject prefix ("P01:LFHD"
 // -> "LFHD"), then looked up in the alias table (lab name -> canonical name,
 // e.g. RFIN -> RHND); a name not in the table maps to itself if it is a
-// canonical name. Everything else is unused. Canonical markers no source
-// marker maps onto are all NaN (gaps) in the result.
+// canonical name. Vicon's Plug-in Gait full-body set maps as it comes: where
+// nothing maps onto LHND / RHND, its finger marker (LFIN / RFIN) stands in,
+// else a wrist marker (LWRB, then LWRA; the same on the right). Everything
+// else is unused. Canonical markers no source marker maps onto are all NaN
+// (gaps) in the result.
 //
 // Alias files: one "lab_name,canonical_name" per line; '#' starts a comment
 // (to the end of the line); blank lines, white space around names, a UTF-8

@@ -126,6 +126,22 @@ TEST(MarkerMappingTest, TwoSourcesOntoOneCanonicalMarkerIsAnError) {
   EXPECT_NO_THROW(map_to_canonical_markers(labelled_trial({"A1", "X"}), {{"A1", "C7"}, {"A2", "C7"}}));
 }
 
+TEST(MarkerMappingTest, PlugInGaitFingerOrWristMarkersStandInForTheHands) {
+  // Plug-in Gait full body (a part): no LHND / RHND; fingers and wrists instead.
+  const Trial t = labelled_trial({"LFHD", "C7", "LWRA", "LWRB", "LFIN", "RWRA", "RWRB", "BOWL"});
+  const MappedTrial mapped = map_to_canonical_markers(t);
+  EXPECT_EQ(mapped.report.sources[11], "LFIN");  // LHND
+  EXPECT_EQ(mapped.report.sources[12], "RWRB");  // RHND: no RFIN
+  EXPECT_EQ(std::count(mapped.report.unused.begin(), mapped.report.unused.end(), "LFIN"), 0);
+  EXPECT_EQ(std::count(mapped.report.unused.begin(), mapped.report.unused.end(), "LWRA"), 1);
+  for (int64_t f = 0; f < t.frames; ++f) EXPECT_EQ(mapped.trial.at(f, 11, 0), t.at(f, t.marker_index("LFIN"), 0));
+  // A real hand marker (or an alias onto it) wins.
+  const Trial with_hand = labelled_trial({"LHND", "LFIN", "BOWL"});
+  EXPECT_EQ(map_to_canonical_markers(with_hand).report.sources[11], "LHND");
+  EXPECT_EQ(map_to_canonical_markers(labelled_trial({"LFIN", "LHAND"}), {{"LHAND", "LHND"}}).report.sources[11],
+            "LHAND");
+}
+
 TEST(MarkerMappingTest, UnknownCanonicalNamesAndBadTrialsAreErrors) {
   EXPECT_THROW(map_to_canonical_markers(labelled_trial({"RFIN"}), {{"RFIN", "RFIN"}}), std::invalid_argument);
   EXPECT_THROW(map_to_canonical_markers(labelled_trial({"X"}), {{"X", "rhnd"}}), std::invalid_argument);

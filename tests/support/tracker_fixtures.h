@@ -1,0 +1,13 @@
+// Tracker recordings for tests: the joint centres a body tracker would report
+// on a marker trial's stick figure (centres between its markers).
+#pragma once
+
+#include "core/mocap/trial.h"
+
+namespace motion::testing_support {
+
+// Kinect v2's 25 joints (in JointType order) and BOWL from a trial on the
+// canonical 16; joints the markers do not place (elbows, knees, thumbs) are gaps.
+Trial kinect_joints_from_markers(const Trial& markers);
+
+}  // namespace motion::testing_support
