@@ -31,7 +31,7 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libre2-9 libc-ares2 libssl3 \
-      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libcivetweb1 \
+      libprometheus-cpp-core1.0 libcpp-httplib0.11 \
       libspdlog1.10 libfmt9 libopenblas0-pthread libgfortran5 libquadmath0 \
       libcairo2 libgif7 libpixman-1-0 libpng16-16 libfreetype6 libfontconfig1 libexpat1 libbrotli1 \
       libx11-6 libxau6 libxcb1 libxcb-render0 libxcb-shm0 libxdmcp6 libxext6 libxrender1 libbsd0 libmd0 \
@@ -48,10 +48,11 @@ COPY --from=build /out/bin/ /usr/local/bin/
 COPY models/ /opt/motion/models/
 ENV MOTIOND_LISTEN=0.0.0.0:50051 \
     MOTIOND_METRICS_LISTEN=0.0.0.0:9090 \
+    MOTIOND_HTTP_LISTEN=0.0.0.0:8080 \
     MOTIOND_MODEL_ROOT=/opt/motion/models
 USER 10001:10001
-# gRPC (motion.v1.MotionService, grpc.health.v1.Health, reflection) and Prometheus /metrics.
-EXPOSE 50051 9090
+# gRPC (motion.v1.MotionService, grpc.health.v1.Health, reflection), Prometheus /metrics and the HTTP/JSON API.
+EXPOSE 50051 9090 8080
 # SERVING once a model is loaded; NOT_SERVING (exit 10) while none is or while draining.
 HEALTHCHECK --interval=15s --timeout=5s --start-period=30s --retries=3 \
   CMD ["/usr/local/bin/motionctl", "--addr", "127.0.0.1:50051", "--deadline", "3", "health"]

@@ -32,10 +32,9 @@ void check_count_and_rate(const v1::GenerateRequest& request, const Limits& limi
                            std::to_string(limits.max_count) + " per request");
   }
   const double rate = request.output_frame_rate_hz();
-  if (!std::isfinite(rate) || rate < 0 || rate > limits.max_output_rate_hz) {
-    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in (0, " +
-                           std::to_string(static_cast<int>(limits.max_output_rate_hz)) + "] Hz (got " +
-                           std::to_string(rate) + ")");
+  if (!std::isfinite(rate) || (rate != 0 && (rate < limits.min_output_rate_hz || rate > limits.max_output_rate_hz))) {
+    throw invalid_argument("output_frame_rate_hz: must be 0 (native) or in [" + number_text(limits.min_output_rate_hz) +
+                           ", " + number_text(limits.max_output_rate_hz) + "] Hz (got " + number_text(rate) + ")");
   }
   if (request.has_truncation()) {
     try {

@@ -1,9 +1,10 @@
 #include "server/server.h"
 
+#include "server/http_gateway.h"
+
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
-#include <prometheus/exposer.h>
 #include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
@@ -107,26 +108,54 @@ void MotionServer::start() {
     throw std::runtime_error("cannot listen on '" + options_.listen + "'");
   }
   update_health();
-  if (!options_.metrics_listen.empty()) {
-    try {
-      // civetweb options (prometheus-cpp's Exposer(options)): a scrape thread waits at most
-      // request_timeout_ms for a connection's request, so idle connections cannot stall scrapes.
-      exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
-          "listening_ports", options_.metrics_listen, "num_threads", std::to_string(options_.metrics_threads),
-          "request_timeout_ms", std::to_string(options_.metrics_request_timeout_ms)});
-    } catch (const std::exception& e) {
-      throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
-    }
-    exposer_->RegisterCollectable(metrics_->registry());
-    const auto ports = exposer_->GetListeningPorts();
-    metrics_port_ = ports.empty() ? 0 : ports.front();
+  if (!options_.metrics_listen.empty()) start_metrics_endpoint();
+  if (!options_.http_listen.empty()) start_http_gateway();
+  const auto where = [](const std::string& listen, int port) {
+    return listen.empty() ? std::string("off") : listen + " (port " + std::to_string(port) + ")";
+  };
+  spdlog::info("motiond listening on {} (port {}){}, metrics {}, http {}, model root '{}'", options_.listen, port_,
+               options_.tls_cert_pem.empty() ? "" : " with TLS", where(options_.metrics_listen, metrics_port_),
+               where(options_.http_listen, http_port_), options_.service.model_root);
+}
+
+// GET /metrics in the Prometheus text format; every other request is answered by the endpoint (404, 405, ...).
+void MotionServer::start_metrics_endpoint() {
+  HttpEndpointOptions o;
+  o.listen = options_.metrics_listen;
+  o.threads = options_.metrics_threads;
+  o.request_timeout_ms = options_.metrics_request_timeout_ms;
+  o.max_body_bytes = 64 << 10;
+  metrics_endpoint_ = std::make_unique<HttpEndpoint>(o);
+  metrics_endpoint_->route("GET", "/metrics", [metrics = metrics_](const HttpRequest&) {
+    HttpResponse r;
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    r.body = metrics->serialize();
+    return r;
+  });
+  try {
+    metrics_endpoint_->start();
+  } catch (const std::exception& e) {
+    metrics_endpoint_.reset();
+    throw std::runtime_error("cannot serve metrics on '" + options_.metrics_listen + "': " + e.what());
   }
-  spdlog::info("motiond listening on {} (port {}){}, metrics {}, model root '{}'", options_.listen, port_,
-               options_.tls_cert_pem.empty() ? "" : " with TLS",
-               options_.metrics_listen.empty()
-                   ? "off"
-                   : options_.metrics_listen + " (port " + std::to_string(metrics_port_) + ")",
-               options_.service.model_root);
+  metrics_port_ = metrics_endpoint_->port();
+}
+
+void MotionServer::start_http_gateway() {
+  HttpEndpointOptions o;
+  o.listen = options_.http_listen;
+  o.threads = options_.http_threads;
+  o.request_timeout_ms = options_.http_request_timeout_ms;
+  o.max_body_bytes = std::size_t{4} * static_cast<std::size_t>(options_.max_message_bytes);
+  http_endpoint_ = std::make_unique<HttpEndpoint>(o);
+  HttpGateway(in_process_channel(), metrics_).add_routes(*http_endpoint_);
+  try {
+    http_endpoint_->start();
+  } catch (const std::exception& e) {
+    http_endpoint_.reset();
+    throw std::runtime_error("cannot serve HTTP on '" + options_.http_listen + "': " + e.what());
+  }
+  http_port_ = http_endpoint_->port();
 }
 
 std::shared_ptr<grpc::Channel> MotionServer::in_process_channel() {
@@ -141,6 +170,7 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
   spdlog::info("shutting down: draining in-flight requests for up to {} ms", grace.count());
   if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) health->Shutdown();
   const auto deadline = std::chrono::steady_clock::now() + grace;
+  if (http_endpoint_) http_endpoint_->stop();  // its requests in flight finish over the still-serving channel
   service_->begin_shutdown();
   // Open streams have been told to end: let them send their last events and status
   // before the transports close (within the grace).
@@ -150,7 +180,8 @@ void MotionServer::shutdown(std::chrono::milliseconds grace) {
                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   server_->Wait();
   server_.reset();
-  exposer_.reset();
+  metrics_endpoint_.reset();
+  http_endpoint_.reset();
   spdlog::info("motiond stopped");
 }
 
