@@ -114,10 +114,11 @@ json primitive(const SkinnedMesh& mesh, int material, GltfBuffer& buffer) {
   return {{"attributes", attributes}, {"indices", indices}, {"material", material}, {"mode", 4}};
 }
 
-// A bone whose rotation stays the identity (to 1e-9 rad) needs no rotation channel: its node has none.
+// A bone whose rotation stays the identity (to 1e-9 rad: the quaternion's vector part, sin(angle / 2), below
+// 5e-10) needs no rotation channel: its node has none.
 bool rotates(const CharacterAnimation& a, std::size_t bone) {
   for (const CharacterPose& pose : a.poses)
-    if (pose.rotation[bone].angularDistance(Eigen::Quaterniond::Identity()) > 1e-9) return true;
+    if (pose.rotation[bone].normalized().vec().squaredNorm() > 2.5e-19) return true;
   return false;
 }
 
