@@ -5,8 +5,10 @@
 # -setuptools, -venv, -grpcio, -protobuf and -numpy install and run clients/python; clang and
 # libclang-rt-14-dev (libFuzzer, the sanitizer runtimes) for scripts/fuzz.sh; blender (with
 # python3-numpy, which its glTF importer needs) imports the character animations in
-# tests/exchange/, and nodejs + npm run the Khronos glTF validator there (tests/gltf_validator,
-# `npm ci` below from its package-lock.json); ccache serves
+# tests/exchange/; Node.js and npm (Debian's nodejs and npm unless a Node.js with npm is already
+# installed) run the Khronos glTF validator there and build and test the browser playground,
+# whose npm packages (`npm ci` below, from each folder's package-lock.json) are three.js and
+# playwright-core, driving Debian's chromium; ccache serves
 # rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
 #   scripts/install-deps.sh          build + test dependencies
 #   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
@@ -20,7 +22,7 @@ packages=(
   prometheus-cpp-dev libcpp-httplib-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
-  blender nodejs npm
+  blender chromium
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format ccache
   clang libclang-rt-14-dev
@@ -32,14 +34,23 @@ if [[ "${1:-}" == "--bench" ]]; then
   packages+=(python3 python3-torch)
 fi
 
-# The glTF validator of tests/exchange/, pinned by tests/gltf_validator/package-lock.json.
-install_gltf_validator() {
-  local dir
-  dir="$(dirname "${BASH_SOURCE[0]}")/../tests/gltf_validator"
-  # Not in a checkout (the Dockerfile copies this script alone): nothing to install.
-  [[ -f $dir/package-lock.json ]] || return 0
-  [[ -d $dir/node_modules/gltf-validator ]] && return 0
-  (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+# Node.js with npm: Debian's, unless one is installed (a nodejs package of another origin
+# that carries npm conflicts with Debian's npm package).
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+
+# The npm packages of the glTF validator (tests/gltf_validator) and of the playground
+# (clients/playground), pinned by their package-lock.json files.
+install_npm_packages() {
+  local root dir
+  root="$(dirname "${BASH_SOURCE[0]}")/.."
+  for dir in "$root/tests/gltf_validator" "$root/clients/playground"; do
+    # Not in a checkout (the Dockerfile copies this script alone): nothing to install.
+    [[ -f $dir/package-lock.json ]] || continue
+    if [[ -d $dir/node_modules ]] && [[ $dir/node_modules/.package-lock.json -nt $dir/package-lock.json ]]; then
+      continue
+    fi
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  done
 }
 
 missing=()
@@ -48,7 +59,7 @@ for p in "${packages[@]}"; do
 done
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
-  install_gltf_validator
+  install_npm_packages
   exit 0
 fi
 echo "install-deps: installing ${missing[*]}"
@@ -57,4 +68,4 @@ SUDO=""
 [[ $(id -u) -eq 0 ]] || SUDO=sudo
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
-install_gltf_validator
+install_npm_packages

@@ -12,6 +12,8 @@
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/client_text.h"
 #include "server/openapi_document.h"
+#include "server/playground_assets.h"
+#include "server/proto_json.h"
 #include "server/status_code_name.h"
 
 namespace motion::server {
@@ -39,13 +41,7 @@ HttpResponse status_reply(const grpc::Status& s) {
 }
 
 HttpResponse message_reply(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  const auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
-  if (!status.ok()) {
-    return status_reply(grpc::Status(grpc::StatusCode::INTERNAL, "the response could not be written as JSON"));
-  }
-  return json_reply(200, std::move(out));
+  return json_reply(200, to_canonical_json(message));
 }
 
 // The request's body into `message`; an error reply when it is not JSON of that message.
@@ -227,6 +223,14 @@ void HttpGateway::add_routes(HttpEndpoint& endpoint) {
   });
   add("GET", "/v1/health", [impl](const HttpRequest&) { return impl->check_health(); });
   add("GET", "/v1/openapi.json", [](const HttpRequest&) { return json_reply(200, openapi_document()); });
+  for (const PlaygroundAsset& asset : playground_assets()) {
+    endpoint.route("GET", std::string(asset.path), [asset](const HttpRequest&) {
+      HttpResponse r;
+      r.content_type = std::string(asset.content_type);
+      r.body = std::string(asset.body);
+      return r;
+    });
+  }
 }
 
 }  // namespace motion::server

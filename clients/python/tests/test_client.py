@@ -48,6 +48,19 @@ class ClientTest(unittest.TestCase):
             self.assertTrue(np.isfinite(g.motions[i, :g.frames[i]]).all())
             self.assertAlmostEqual(g.frame_rate_hz[i], 30)
 
+    def test_generate_with_a_character_animation(self):
+        g = self.client.generate(weight="heavy", balance="unbalanced", seed=3, count=2,
+                                 animation={"formats": ["glb", "bvh"], "frame_rate_hz": 60, "body_height_m": 1.8})
+        self.assertEqual(len(g.animations), 2)
+        for clip in g.animations:
+            self.assertEqual(clip["glb"][:4], b"glTF")
+            self.assertTrue(clip["bvh"].startswith("HIERARCHY"))
+            self.assertIn("leftHand", clip["bvh"])
+        with self.assertRaises(ValueError):
+            self.client.generate(weight="heavy", balance="balanced", animation={"formats": ["fbx"]})
+        with self.assertRaises(motion_client.InvalidArgument):
+            self.client.generate(weight="heavy", balance="balanced", animation={"formats": ["glb"], "frame_rate_hz": 5})
+
     def test_classify_a_csv_file_and_an_array(self):
         [from_file] = self.client.classify(TRIAL)
         self.assertEqual(set(from_file), {"weight", "balance", "strategy"})
