@@ -2,20 +2,14 @@
 
 #include <cmath>
 #include <set>
-#include <sstream>
 
 #include "core/animation/character_bvh.h"
 #include "core/animation/character_gltf.h"
+#include "server/client_text.h"
 #include "server/request_error.h"
 
 namespace motion::server {
 namespace {
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 void check_formats(const v1::AnimationRequest& request, const std::string& field) {
   if (request.formats_size() == 0) {
@@ -39,7 +33,7 @@ void check_animation_request(const v1::AnimationRequest& request, const std::str
   if (request.has_frame_rate_hz()) {
     const double r = request.frame_rate_hz();
     if (!std::isfinite(r) || r < kMinAnimationRateHz || r > kMaxAnimationRateHz) {
-      throw invalid_argument(field + ".frame_rate_hz: must be in [24, 240] Hz (got " + number(r) + ")");
+      throw invalid_argument(field + ".frame_rate_hz: must be in [24, 240] Hz (got " + number_text(r) + ")");
     }
   }
   if (!v1::RootMotion_IsValid(request.root_motion())) {
@@ -49,7 +43,7 @@ void check_animation_request(const v1::AnimationRequest& request, const std::str
   if (request.has_body_height_m()) {
     const double h = request.body_height_m();
     if (!std::isfinite(h) || h < kMinBodyHeightM || h > kMaxBodyHeightM) {
-      throw invalid_argument(field + ".body_height_m: must be in [1.45, 2.05] m (got " + number(h) + ")");
+      throw invalid_argument(field + ".body_height_m: must be in [1.45, 2.05] m (got " + number_text(h) + ")");
     }
   }
 }
