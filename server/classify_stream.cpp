@@ -368,11 +368,11 @@ void ClassifyStreamReactor::OnCancel() {
 }
 
 void ClassifyStreamReactor::OnDone() {
-  services_.registry.remove(this);
   const double seconds = std::chrono::duration<double>(Clock::now() - opened_).count();
   const char* code = status_code_name(status_.error_code());
   services_.metrics.handled("ClassifyStream", "bidi_stream", code, seconds);
   if (registered_) services_.metrics.open_streams().Decrement();
+  services_.registry.remove(this);  // after the metrics: a stream the registry no longer counts is counted done
   if (status_.ok()) {
     spdlog::info("rpc id={} method=ClassifyStream status={} latency_ms={:.3f} chunks={} carries={} peer={}", id_, code,
                  seconds * 1e3, chunks_, carries_, context_->peer());

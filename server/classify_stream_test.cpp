@@ -193,6 +193,7 @@ TEST_F(ClassifyStreamTest, SeveralCarriesInOrderWithFinalResultsEqualToClassify)
     EXPECT_NEAR(f.end_s(), static_cast<double>(i) * 6.0 + 3.5, 0.3);
     expect_equal_to_classify(session, f);
   }
+  wait_for_open_streams(0);  // the stream leaves the registry (and the gauge) just after its status
   const std::string metrics = server_->metrics().serialize();
   EXPECT_THAT(metrics, HasSubstr("motion_stream_carries_detected_total 3"));
   EXPECT_THAT(metrics, HasSubstr("motion_stream_final_result_seconds_count 3"));
