@@ -55,9 +55,11 @@ RigidPose BodyKinematics::bowl(double t) const {
   const double sl = plan_.lift.value(t), scar = plan_.carry.value(t), sp = plan_.place.value(t);
   const double alpha = sc.alpha_start + sc.turn * scar;
   const double rho = sc.rho_start + (sc.rho_end - sc.rho_start) * scar - plan_.closeness * 4.0 * scar * (1.0 - scar);
+  const Vector2d centre = sc.walk_m() > 0 ? Vector2d(sc.pivot + scar * (sc.pivot_end - sc.pivot)) : sc.pivot;
+  const double table = sc.start_height + (sc.end_height - sc.start_height) * scar;
   RigidPose pose;
-  pose.origin = Vector3d(sc.pivot.x() + rho * std::cos(alpha), sc.pivot.y() + rho * std::sin(alpha),
-                         sc.table_height + plan_.lift_height * (sl - sp));
+  pose.origin = Vector3d(centre.x() + rho * std::cos(alpha), centre.y() + rho * std::sin(alpha),
+                         table + plan_.lift_height * (sl - sp));
   const double tilt = plan_.tilt * 4.0 * scar * (1.0 - scar);
   const Vector3d axis(std::cos(plan_.tilt_axis_angle), std::sin(plan_.tilt_axis_angle), 0.0);
   pose.rotation = rot_z(plan_.bowl_yaw0 + sc.turn * scar) * Eigen::AngleAxisd(tilt, axis).toRotationMatrix();
@@ -75,6 +77,12 @@ Vector3d BodyKinematics::grasp_point(Hand h, double t) const { return bowl(t).ap
 bool BodyKinematics::holds(Hand h, double t) const {
   const HandPlan& hp = plan_.hands[static_cast<std::size_t>(hand_index(h))];
   return hp.used && t >= hp.contact && t <= hp.release;
+}
+
+Vector2d BodyKinematics::pivot(double t) const {
+  const Scene& sc = plan_.scene;
+  if (!(sc.walk_m() > 0)) return sc.pivot;
+  return sc.pivot + plan_.pelvis_carry.value(t) * (sc.pivot_end - sc.pivot);
 }
 
 double BodyKinematics::trunk_yaw(double t) const {
@@ -133,8 +141,8 @@ Vector3d BodyKinematics::toe(int f, double t) const {
 RigidPose BodyKinematics::pelvis(double t, double flex) const {
   const Anthropometry& b = p_.body;
   const double yaw = pelvis_yaw(t);
-  Vector2d xy =
-      plan_.scene.pivot + sway(t) - 0.06 * b.stature * std::sin(flex) * Vector2d(std::cos(yaw), std::sin(yaw));
+  const Vector2d stand = pivot(t);
+  Vector2d xy = stand + sway(t) - 0.06 * b.stature * std::sin(flex) * Vector2d(std::cos(yaw), std::sin(yaw));
   double z = b.hip_height - 0.15 * b.stature * (1.0 - std::cos(flex));
   // Weight shift over the stance foot and a slight dip while a foot swings.
   for (const FootStep& s : plan_.steps) {
@@ -143,7 +151,7 @@ RigidPose BodyKinematics::pelvis(double t, double flex) const {
     Vector2d stance;
     double yaw_unused = 0, lift_unused = 0;
     foot(1 - s.foot, t, stance, yaw_unused, lift_unused);
-    xy += 0.3 * (stance - plan_.scene.pivot) * bump(u);
+    xy += 0.3 * (stance - stand) * bump(u);
     z -= 0.008 * bump(u);
   }
   RigidPose pose;

@@ -1,7 +1,7 @@
 // The kinematic body model: marker positions of a planned trial at any time.
 //
 // Segments (all rigid, x forward, y left, z up in their own frames):
-//  - pelvis: origin at hip-joint height above the pivot, yaw pelvis_yaw(t),
+//  - pelvis: origin at hip-joint height above the pivot (pivot(t)), yaw pelvis_yaw(t),
 //    anterior tilt 0.3 x trunk flexion (lumbo-pelvic rhythm), shifted back and
 //    down a little as the trunk flexes (the hips move back to keep the centre
 //    of mass over the feet, the knees bend), swaying by a few mm in quiet
@@ -22,7 +22,9 @@
 //    upwards. Markers LHND RHND.
 //  - feet: planted (exactly still) or swinging in a step. Markers LTOE RTOE.
 //  - bowl: rigid, its pose follows the lift / carry / place profiles about
-//    the pivot; level on the tables, tilted during the carry. Marker BOWL.
+//    the pivot (moving from the start pivot to the end pivot with the carry
+//    when the participant walks), its height from the first table's to the
+//    second's; level on the tables, tilted during the carry. Marker BOWL.
 #pragma once
 
 #include <Eigen/Core>
@@ -58,6 +60,9 @@ class BodyKinematics {
   Eigen::Vector3d hand(Hand h, double t) const;
   Eigen::Vector3d rest_hand(Hand h, double t) const;
 
+  // Where the participant stands at time t: the pivot, moving to the end
+  // pivot with the pelvis during the carry when the scene has a walk.
+  Eigen::Vector2d pivot(double t) const;
   double trunk_yaw(double t) const;
   double pelvis_yaw(double t) const;
   double flexion(double t) const;  // trunk flexion (rad)

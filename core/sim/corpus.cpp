@@ -6,10 +6,13 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <iomanip>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "core/io/atomic_file.h"
 #include "core/mocap/dataset.h"
 #include "core/mocap/vicon_csv.h"
 #include "core/parallel/thread_pool.h"
@@ -114,6 +117,27 @@ std::size_t trial_count(const CorpusPlan& plan) {
   return limit > 0 ? std::min(limit, n) : n;
 }
 
+// One scenes.csv row (corpus.h) of a trial's scene.
+std::string scene_row(const std::string& id, const Scene& sc) {
+  const Eigen::Vector2d u = (sc.bowl_start - sc.pivot).normalized(), d = sc.bowl_end - sc.bowl_start;
+  const double values[] = {sc.bowl_start.x(), sc.bowl_start.y(), sc.bowl_end.x(),
+                           sc.bowl_end.y(),   u.dot(d),          u.x() * d.y() - u.y() * d.x(),
+                           sc.start_height,   sc.end_height,     sc.walk_m()};
+  std::ostringstream row;
+  row << id << std::fixed << std::setprecision(4);
+  for (double v : values) row << ',' << v;
+  return row.str() + "\n";
+}
+
+void write_scene_table(const std::string& dir, const CorpusPlan& plan) {
+  std::string text =
+      "trial_id,bowl_start_x_m,bowl_start_y_m,bowl_end_x_m,bowl_end_y_m,end_forward_m,end_left_m,"
+      "start_table_height_m,end_table_height_m,walk_m\n";
+  for (std::size_t i = 0; i < trial_count(plan); ++i)
+    text += scene_row(plan.trial_id(i), plan_corpus_trial(plan, i).scene);
+  write_file_atomically((std::filesystem::path(dir) / "scenes.csv").string(), text);
+}
+
 }  // namespace
 
 uint64_t named_corpus_seed(const std::string& name) {
@@ -193,11 +217,18 @@ SimulationOptions simulation_options(const SimulatorConfig& config) {
   p.cues = config.cues;
   p.label_noise = config.label_noise;
   p.ambiguous_label_rate = config.ambiguous_label_rate;
+  p.scenes = config.scenes;
   return options;
 }
 
 std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan) {
   return annotated_counts_of(annotation_flows(plan));
+}
+
+TrialPlan plan_corpus_trial(const CorpusPlan& plan, std::size_t i) {
+  const TrialCondition& c = plan.trials.at(i);
+  RandomStream rng(c.seed);
+  return plan_trial(plan.participant_of(c), c, rng, simulation_options(plan.config).plan);
 }
 
 Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
@@ -241,6 +272,7 @@ void write_corpus(const std::string& dir, const SimulatorConfig& config, const C
       },
       progress);
   write_manifest(dir, entries);
+  if (config.scenes.mode == SceneMode::kVaried) write_scene_table(dir, plan);
 }
 
 }  // namespace motion::sim

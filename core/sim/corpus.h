@@ -52,6 +52,7 @@ struct SimulatorConfig {
   std::size_t trial_limit = 0;  // 0: every trial; else only the first ones of the design (previews, tests)
   int threads = 0;              // 0: motion::num_threads()
   int csv_decimals = 3;         // digits after the decimal point, in millimetres
+  SceneOptions scenes;          // the study's layout (default) or varied scenes (scene_layout.h)
 };
 
 // Everything about the corpus except the marker positions (cheap).
@@ -93,8 +94,17 @@ using CorpusProgress = std::function<void(std::size_t done, std::size_t total)>;
 // config.trial_limit of them.
 std::vector<SimulatedTrial> simulate_corpus(const SimulatorConfig& config, const CorpusProgress& progress = {});
 
+// The plan of trial i (its scene, timeline and recording faults), as
+// simulate_corpus_trial draws it.
+TrialPlan plan_corpus_trial(const CorpusPlan& plan, std::size_t i);
+
 // Creates `dir` if needed and writes the trial files and manifest.csv (of
-// the first config.trial_limit trials when set).
+// the first config.trial_limit trials when set). With varied scenes also
+// scenes.csv, one row per trial (lab coordinates of the bowl spots' centres,
+// metres; the end spot relative to the start one in the participant's frame
+// at the start: x towards the start spot as seen from the pivot, y to the left):
+//   trial_id,bowl_start_x_m,bowl_start_y_m,bowl_end_x_m,bowl_end_y_m,end_forward_m,end_left_m,
+//   start_table_height_m,end_table_height_m,walk_m
 void write_corpus(const std::string& dir, const SimulatorConfig& config, const CorpusProgress& progress = {});
 
 }  // namespace motion::sim

@@ -60,9 +60,9 @@ double wrap_angle(double a) {
   return a;
 }
 
-Eigen::Vector2d foot_nominal(const Scene& sc, const Anthropometry& b, int foot, double pelvis_yaw) {
+Eigen::Vector2d foot_nominal(const Eigen::Vector2d& pivot, const Anthropometry& b, int foot, double pelvis_yaw) {
   const double side = foot == 0 ? 0.5 : -0.5;
-  return sc.pivot + side * b.stance_width * Eigen::Vector2d(-std::sin(pelvis_yaw), std::cos(pelvis_yaw));
+  return pivot + side * b.stance_width * Eigen::Vector2d(-std::sin(pelvis_yaw), std::cos(pelvis_yaw));
 }
 
 constexpr double kToeOut = 6.0 * kDeg;
@@ -152,16 +152,36 @@ void plan_tempo(PlanContext& cx) {
   cx.transport = cx.tempo * weight_factor * balance_factor;
 }
 
+// A varied layout (scene_layout.h): the end spot at the layout's distance and
+// bearing from the start spot; when it is not within a comfortable reach of
+// the pivot (0.45-0.85 m), the participant puts the bowl down standing at
+// their personal distance `rho` from it, on the line from the pivot.
+void place_varied_end(Scene& sc, const SceneLayout& layout, double rho) {
+  sc.start_height = layout.start_height_m;
+  sc.end_height = layout.end_height_m;
+  const Eigen::Vector2d u = (sc.bowl_start - sc.pivot).normalized();
+  const double c = std::cos(layout.bearing_rad), s = std::sin(layout.bearing_rad);
+  sc.bowl_end = sc.bowl_start + layout.distance_m * Eigen::Vector2d(c * u.x() - s * u.y(), s * u.x() + c * u.y());
+  const Eigen::Vector2d from_end = sc.pivot - sc.bowl_end;
+  const double reach = from_end.norm();
+  if (reach >= 0.45 && reach <= 0.85) return;
+  const Eigen::Vector2d away = reach > 1e-6 ? Eigen::Vector2d(from_end / reach) : Eigen::Vector2d(-u);
+  sc.pivot_end = sc.bowl_end + rho * away;
+}
+
 void plan_scene(PlanContext& cx) {
   RandomStream& rng = cx.rng;
   Scene& sc = cx.plan.scene;
-  sc.table_height = 0.75;
+  sc.start_height = sc.end_height = 0.75;
   sc.bowl_start = Eigen::Vector2d(-0.5 + rng.normal(0.0, 0.01), rng.normal(0.0, 0.01));
   sc.bowl_end = Eigen::Vector2d(0.5 + rng.normal(0.0, 0.01), rng.normal(0.0, 0.01));
   const double rho =
       std::clamp(cx.st.stand_distance * cx.body.stature + 0.125 * cx.diameter + rng.normal(0.0, 0.015), 0.56, 0.80);
   sc.pivot = Eigen::Vector2d(rng.normal(0.0, 0.02), -std::sqrt(rho * rho - 0.25));
-  const Eigen::Vector2d to_start = sc.bowl_start - sc.pivot, to_end = sc.bowl_end - sc.pivot;
+  sc.pivot_end = sc.pivot;
+  const SceneLayout layout = draw_scene_layout(cx.condition.seed, cx.options.scenes);
+  if (!layout.study) place_varied_end(sc, layout, rho);
+  const Eigen::Vector2d to_start = sc.bowl_start - sc.pivot, to_end = sc.bowl_end - sc.pivot_end;
   sc.alpha_start = std::atan2(to_start.y(), to_start.x());
   sc.alpha_end = std::atan2(to_end.y(), to_end.x());
   sc.rho_start = to_start.norm();
@@ -225,6 +245,19 @@ double handoff_fraction(PlanContext& cx) {
   return std::clamp(mean + cx.rng.normal(0.0, 0.06), 0.12, 0.85);
 }
 
+// Steps of at most kWalkStride of pivot travel each.
+constexpr double kWalkStride = 0.45;
+int walk_steps(const Scene& sc) { return static_cast<int>(std::ceil(sc.walk_m() / kWalkStride)); }
+
+// Walking from the pivot to the end pivot adds to the carry the time of its
+// steps, slowed like the rest of the transport by the weight and the balance.
+double walk_time(const PlanContext& cx) {
+  const int steps = walk_steps(cx.plan.scene);
+  if (steps == 0) return 0.0;
+  const double step = cx.st.step_duration_s * std::sqrt(cx.tempo) + 0.08;
+  return steps * step * cx.transport / cx.tempo;
+}
+
 // Lift, carry (one movement, or two overlapping ones around a hand-off, or
 // with a hesitation) and place: the bowl's timeline.
 void plan_transport(PlanContext& cx) {
@@ -236,7 +269,7 @@ void plan_transport(PlanContext& cx) {
   // Now and then a person slows down mid-carry (re-adjusting the grip, checking the target).
   const double hesitation = cx.rng.bernoulli(0.25) ? cx.rng.uniform(0.3, 1.2) * cx.tempo : 0.0;
   cx.carry_time = cx.transport * (1.0 + 0.6 * std::abs(plan.scene.turn)) * cx.rng.log_normal_factor(0.08) +
-                  (cx.grip.changes() ? 0.25 * cx.tempo : 0.0) + hesitation;
+                  (cx.grip.changes() ? 0.25 * cx.tempo : 0.0) + hesitation + walk_time(cx);
   const double T = cx.carry_time;
   if (cx.grip.changes()) {
     const double h = handoff_fraction(cx);
@@ -388,13 +421,15 @@ void plan_trunk(PlanContext& cx) {
 
 // Feet: pivot steps. The reach turn needs two steps when the pelvis turns by
 // more than 10 deg; the carry turn alternating steps of at most
-// step_turn_deg each, the last two bringing both feet to the final heading.
+// step_turn_deg each and, when walking, of at most kWalkStride of the pivot's
+// travel, each landing beside where the pivot then is, the last two bringing
+// both feet to the final heading at the end pivot.
 void plan_feet(PlanContext& cx, const BodyKinematics& kin) {
   TrialPlan& plan = cx.plan;
   const Scene& sc = plan.scene;
   RandomStream& rng = cx.rng;
   for (std::size_t f = 0; f < 2; ++f) {
-    plan.foot_start[f] = foot_nominal(sc, cx.body, static_cast<int>(f), sc.heading0) +
+    plan.foot_start[f] = foot_nominal(sc.pivot, cx.body, static_cast<int>(f), sc.heading0) +
                          Eigen::Vector2d(rng.normal(0.0, 0.008), rng.normal(0.0, 0.008));
     plan.foot_yaw_start[f] = foot_yaw(static_cast<int>(f), sc.heading0) + rng.normal(0.0, 3.0 * kDeg);
   }
@@ -402,7 +437,7 @@ void plan_feet(PlanContext& cx, const BodyKinematics& kin) {
   std::array<double, 2> yaw_now = plan.foot_yaw_start;
   const double step_time = cx.st.step_duration_s * std::sqrt(cx.tempo) * rng.log_normal_factor(0.05);
   double last_step_end = 0.0;
-  auto add_step = [&](int f, double start, double pelvis_heading) {
+  auto add_step = [&](int f, double start, double pelvis_heading, const Eigen::Vector2d& pivot) {
     const auto fi = static_cast<std::size_t>(f);
     FootStep s;
     s.foot = f;
@@ -410,8 +445,8 @@ void plan_feet(PlanContext& cx, const BodyKinematics& kin) {
     s.end = start + step_time;
     s.from = foot_now[fi];
     s.yaw_from = yaw_now[fi];
-    s.to =
-        foot_nominal(sc, cx.body, f, pelvis_heading) + Eigen::Vector2d(rng.normal(0.0, 0.006), rng.normal(0.0, 0.006));
+    s.to = foot_nominal(pivot, cx.body, f, pelvis_heading) +
+           Eigen::Vector2d(rng.normal(0.0, 0.006), rng.normal(0.0, 0.006));
     s.yaw_to = foot_yaw(f, pelvis_heading) + rng.normal(0.0, 2.0 * kDeg);
     s.height = rng.uniform(0.025, 0.05);
     foot_now[fi] = s.to;
@@ -424,21 +459,22 @@ void plan_feet(PlanContext& cx, const BodyKinematics& kin) {
   if (std::abs(reach_pelvis_turn) > 10.0 * kDeg) {
     const bool turning_left = reach_pelvis_turn > 0;
     const int lead = (turning_left == cx.st.lead_with_turn_side_foot) ? 0 : 1;
-    add_step(lead, plan.reach_start + 0.08, pelvis_at_grasp);
-    add_step(1 - lead, last_step_end + rng.uniform(0.04, 0.08), pelvis_at_grasp);
+    add_step(lead, plan.reach_start + 0.08, pelvis_at_grasp, sc.pivot);
+    add_step(1 - lead, last_step_end + rng.uniform(0.04, 0.08), pelvis_at_grasp, sc.pivot);
   }
   const double final_heading = sc.alpha_start + sc.turn;
   const double carry_pelvis_turn = final_heading - pelvis_at_grasp;
-  const int n_steps =
-      std::max(2, static_cast<int>(std::ceil(std::abs(carry_pelvis_turn) / (cx.st.step_turn_deg * kDeg))));
+  const int n_steps = std::max(
+      {2, static_cast<int>(std::ceil(std::abs(carry_pelvis_turn) / (cx.st.step_turn_deg * kDeg))), walk_steps(sc) + 1});
   const double pc0 = plan.pelvis_carry.start(), pc1 = plan.pelvis_carry.end();
   const double first_step = std::max(pc0 - 0.05, last_step_end + 0.05);
   const double spacing = std::max(step_time + 0.06, (pc1 + 0.1 - first_step) / n_steps);
   int foot = ((carry_pelvis_turn > 0) == cx.st.lead_with_turn_side_foot) ? 0 : 1;
   for (int i = 0; i < n_steps; ++i) {
     const double start = first_step + i * spacing;
-    const double heading = i >= n_steps - 2 ? final_heading : kin.pelvis_yaw(std::min(start + step_time + 0.2, pc1));
-    add_step(foot, start, heading);
+    const double landing = std::min(start + step_time + 0.2, pc1);
+    const bool last = i >= n_steps - 2;
+    add_step(foot, start, last ? final_heading : kin.pelvis_yaw(landing), last ? sc.pivot_end : kin.pivot(landing));
     foot = 1 - foot;
   }
 }

@@ -3,13 +3,21 @@
 // posture key values, the noise stream and the gaps. body_kinematics.h turns
 // a plan into marker positions at any time without further randomness.
 //
-// The scene (world frame, z up, metres): two tables 0.75 m high whose bowl
-// spots are 1 m apart along x, the first (start) at x = -0.5, the second at
-// x = +0.5. The participant stands on the perpendicular bisector, behind the
-// tables (y < 0), at a personal distance from both bowl spots, so carrying the
-// bowl means turning to the right by roughly 100-130 degrees about a fixed
+// The study's scene (world frame, z up, metres): two tables 0.75 m high whose
+// bowl spots are 1 m apart along x, the first (start) at x = -0.5, the second
+// at x = +0.5. The participant stands on the perpendicular bisector, behind
+// the tables (y < 0), at a personal distance from both bowl spots, so carrying
+// the bowl means turning to the right by roughly 100-130 degrees about a fixed
 // pivot with pivot steps. The start orientation (facing the bowl, facing left
 // of it, facing right of it) is the initial heading relative to the bowl.
+//
+// Varied scenes (PlanOptions::scenes, scene_layout.h): the first table as in
+// the study, the second anywhere a person could use it: the bowl's end 0.4 to
+// 3.0 m from its start, in any direction relative to the direction in which
+// the participant faces the first bowl spot, each table 0.55-1.05 m high. An
+// end within reach of the pivot is reached by turning about it; otherwise the
+// participant walks during the carry from the pivot to a second one in front
+// of the end spot, stepping as the pivot moves.
 //
 // Timeline of a trial:
 //   still  |  reach (and turn to the bowl) | load | lift > carry [hand-off] > place |
@@ -27,20 +35,23 @@
 
 #include "core/random/random.h"
 #include "core/sim/participant.h"
+#include "core/sim/scene_layout.h"
 #include "core/sim/speed_profile.h"
 #include "core/sim/study_design.h"
 
 namespace motion::sim {
 
 struct Scene {
-  double table_height = 0.75;
-  Eigen::Vector2d pivot{0, 0};            // where the participant stands and turns
-  Eigen::Vector2d bowl_start{0, 0};       // bowl centre on the first table
-  Eigen::Vector2d bowl_end{0, 0};         // on the second table
-  double alpha_start = 0, alpha_end = 0;  // bearings of the bowl spots from the pivot (rad)
-  double rho_start = 0, rho_end = 0;      // their distances
-  double turn = 0;                        // alpha_end - alpha_start, wrapped (negative: to the right)
-  double heading0 = 0;                    // initial facing direction (rad)
+  double start_height = 0.75, end_height = 0.75;  // the tables under the two bowl spots
+  Eigen::Vector2d pivot{0, 0};                    // where the participant stands and turns at the start
+  Eigen::Vector2d pivot_end{0, 0};                // where they stand to put the bowl down (the pivot when within reach)
+  Eigen::Vector2d bowl_start{0, 0};               // bowl centre on the first table
+  Eigen::Vector2d bowl_end{0, 0};                 // on the second table
+  double alpha_start = 0, alpha_end = 0;          // bearings of the bowl spots from the pivot (rad)
+  double rho_start = 0, rho_end = 0;              // their distances
+  double turn = 0;                                // alpha_end - alpha_start, wrapped (negative: to the right)
+  double heading0 = 0;                            // initial facing direction (rad)
+  double walk_m() const { return (pivot_end - pivot).norm(); }
 };
 
 // One hand's part in the transport: it reaches for the bowl, holds it from
@@ -149,6 +160,7 @@ struct PlanOptions {
   CueSwitches cues;                       // which label effects are simulated
   double label_noise = 0.05;              // annotation.h: random neighbouring labels
   double ambiguous_label_rate = 0.4;      // annotation.h: ambiguous trials annotated as they look
+  SceneOptions scenes;                    // the study's layout, or varied scenes (scene_layout.h)
 };
 
 TrialPlan plan_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,

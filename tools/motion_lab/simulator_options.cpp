@@ -36,6 +36,18 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
         }
       },
       "simulate without this label effect (repeatable; the cue ablation of docs/results.md)");
+  cmd.add_option_function<std::string>(
+         "--scenes",
+         [&config](const std::string& name) {
+           try {
+             config.scenes.mode = sim::parse_scene_mode(name);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--scenes", e.what());
+           }
+         },
+         "study (the study's two tables, the default) or varied (the second table anywhere within 0.4-3 m, "
+         "tables 0.55-1.05 m high; scene_layout.h)")
+      ->default_str("study");
   cmd.add_option("--label-noise", config.label_noise,
                  "share of strategy labels annotated as a random neighbouring strategy")
       ->check(CLI::Range(0.0, 1.0))
@@ -51,6 +63,7 @@ std::string describe_simulation(const sim::SimulatorConfig& config) {
   s << "seed " << config.seed << " (" << config.participants << " participants)";
   if (config.seed == sim::kTestCorpusSeed) s << ", the test corpus";
   const std::string off = config.cues.disabled_names();
+  if (config.scenes.mode != sim::SceneMode::kStudy) s << ", " << sim::to_string(config.scenes.mode) << " scenes";
   if (!off.empty()) s << ", without " << off;
   const sim::SimulatorConfig defaults;
   if (config.label_noise != defaults.label_noise) s << ", label noise " << config.label_noise;
