@@ -7,11 +7,20 @@
 // future work). An empty schema is the unconditional model (c = 0).
 //
 // Field names are the TrialLabels fields (size, weight, balance, orientation,
-// strategy); their values default to the label vocabulary. The schema travels
-// in the checkpoint's metadata:
+// strategy); their values default to the label vocabulary.
+//
+// Scene inputs (optional): continuous inputs after the one-hot blocks, one
+// value each, 2 (v - lo) / (hi - lo) - 1 for the range [lo, hi] the model was
+// trained on (scene_condition.h names them). Their values travel in
+// ConditionLabels as decimal text under their names; a missing one takes the
+// input's default. They are not part of the cells.
+//
+// The schema travels in the checkpoint's metadata:
 //   condition.fields = weight,balance
 //   condition.values.weight = heavy,heavier,heaviest
 //   condition.values.balance = balanced,unbalanced
+//   condition.scene = bowl_end_x_m,...             (absent: no scene inputs)
+//   condition.scene.<name> = lo,hi,default
 #pragma once
 
 #include <cstdint>
@@ -31,20 +40,36 @@ struct ConditionField {
   bool operator==(const ConditionField&) const = default;
 };
 
+struct SceneInput {
+  std::string name;
+  double lo = 0, hi = 1;     // the trained range
+  double default_value = 0;  // when a request gives none
+  bool operator==(const SceneInput&) const = default;
+};
+
 class ConditionSchema {
  public:
   ConditionSchema() = default;  // unconditional
   // Throws std::invalid_argument for an empty or duplicate field name, a field
-  // that is not a trial label, or an empty / duplicate value.
-  explicit ConditionSchema(std::vector<ConditionField> fields);
+  // that is not a trial label, or an empty / duplicate value, and for a scene
+  // input whose name is taken or whose range is empty or not finite.
+  explicit ConditionSchema(std::vector<ConditionField> fields, std::vector<SceneInput> scene = {});
 
   static ConditionSchema study();  // weight ++ balance, c = 5
   // Fields by name with the vocabulary's values, e.g. {"weight", "balance", "size"}.
   static ConditionSchema from_field_names(const std::vector<std::string>& names);
 
   const std::vector<ConditionField>& fields() const { return fields_; }
-  bool empty() const { return fields_.empty(); }
+  const std::vector<SceneInput>& scene_inputs() const { return scene_; }
+  bool empty() const { return fields_.empty() && scene_.empty(); }
   int64_t dim() const;  // length of the condition vector
+
+  // Scene input i's value in `labels` (its default when absent); throws
+  // std::invalid_argument naming the input for text that is not a finite number.
+  double scene_value(const ConditionLabels& labels, std::size_t i) const;
+  // Throws std::invalid_argument "<name> = v is outside the trained range
+  // [lo, hi]" for the first scene value outside its range.
+  void check_scene_ranges(const ConditionLabels& labels) const;
 
   // The condition vector. Throws std::invalid_argument naming the field and
   // the allowed values for a missing field or an unknown value, and naming
@@ -71,8 +96,14 @@ class ConditionSchema {
   bool operator==(const ConditionSchema&) const = default;
 
  private:
+  void check_scene_inputs() const;
+
   std::vector<ConditionField> fields_;
+  std::vector<SceneInput> scene_;
 };
+
+// A number as condition-label text (shortest round trip).
+std::string scene_value_text(double v);
 
 // The value of a TrialLabels field by name (size, weight, balance,
 // orientation, strategy, participant); std::invalid_argument otherwise.

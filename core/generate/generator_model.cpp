@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/autograd/grad_mode.h"
+#include "core/generate/scene_condition.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/sampling.h"
 
@@ -188,20 +189,30 @@ double DurationModel::mean_log(int64_t cell) const {
   return mean_log_[static_cast<std::size_t>(cell)];
 }
 
-double DurationModel::predicted_log(int64_t cell, const float* motion) const {
-  const double m = mean_log(cell);
+double DurationModel::predicted_log(int64_t cell, const float* motion, double distance_m) const {
+  const double m = mean_log(cell) + (distance_m > 0 ? distance_.offset_log(distance_m) : 0.0);
   return motion_.active() && motion ? m + motion_.offset_log(motion) : m;
 }
 
-double DurationModel::sample(int64_t cell, double normal, const float* generated_motion) const {
-  const double m = mean_log(cell);  // checks the cell
+double DurationModel::sample(int64_t cell, double normal, const float* generated_motion, double distance_m) const {
+  const bool by_distance = distance_.fitted && distance_m > 0;
+  const double m = mean_log(cell) + (by_distance ? distance_.offset_log(distance_m) : 0.0);  // checks the cell
   const auto c = static_cast<std::size_t>(cell);
   if (motion_.active() && generated_motion) {
     return std::clamp(
         std::exp(m + motion_.generated_offset(generated_motion, cell) + motion_.residual_std_log * normal), min_s_,
         max_s_);
   }
-  return std::clamp(std::exp(m + std_log_[c] * normal), min_s_, max_s_);
+  const double spread = by_distance ? distance_.residual_std_log : std_log_[c];
+  return std::clamp(std::exp(m + spread * normal), min_s_, max_s_);
+}
+
+void DurationModel::set_distance_term(DurationDistanceTerm term) {
+  if (term.fitted && (!std::isfinite(term.slope) || !std::isfinite(term.intercept_log) ||
+                      !std::isfinite(term.ref_log_m) || !(term.residual_std_log >= 0))) {
+    throw std::invalid_argument("duration distance term: needs a finite slope and reference, a non-negative spread");
+  }
+  distance_ = term;
 }
 
 void DurationModel::set_motion_term(DurationRegression term) {
@@ -227,6 +238,12 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
   metadata["duration.count"] = join_numbers(count_);
   metadata["duration.min_s"] = format_double(min_s_);
   metadata["duration.max_s"] = format_double(max_s_);
+  if (distance_.fitted) {
+    metadata["duration.distance.slope"] = format_double(distance_.slope);
+    metadata["duration.distance.intercept_log"] = format_double(distance_.intercept_log);
+    metadata["duration.distance.ref_log_m"] = format_double(distance_.ref_log_m);
+    metadata["duration.distance.residual_std_log"] = format_double(distance_.residual_std_log);
+  }
   if (motion_.active()) {
     metadata["duration.motion.model"] = "ridge-on-normalised-features";
     metadata["duration.motion.weights"] = join_numbers(motion_.weights);
@@ -280,6 +297,18 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
     }
     m.set_motion_term(std::move(r));
   }
+  if (metadata.count("duration.distance.slope")) {
+    DurationDistanceTerm d;
+    d.slope = parse_double(metadata.at("duration.distance.slope"), "duration.distance.slope");
+    if (metadata.count("duration.distance.intercept_log")) {
+      d.intercept_log = parse_double(metadata.at("duration.distance.intercept_log"), "duration.distance.intercept_log");
+    }
+    d.ref_log_m = parse_double(required(metadata, "duration.distance.ref_log_m"), "duration.distance.ref_log_m");
+    d.residual_std_log =
+        parse_double(required(metadata, "duration.distance.residual_std_log"), "duration.distance.residual_std_log");
+    d.fitted = true;
+    m.set_distance_term(d);
+  }
   return m;
 }
 
@@ -321,6 +350,7 @@ std::vector<GeneratedMotion> GeneratorModel::generate(const ConditionLabels& lab
                                                       double output_rate_hz, std::optional<double> truncation) const {
   if (count < 0) throw std::invalid_argument("generate: count must be >= 0");
   schema_.encode(labels);  // validate before any work
+  schema_.check_scene_ranges(labels);
   std::vector<ConditionLabels> all(static_cast<std::size_t>(count), labels);
   std::vector<uint64_t> seeds;
   for (int64_t i = 0; i < count; ++i) seeds.push_back(derive_seed(seed, static_cast<uint64_t>(i)));
@@ -361,12 +391,13 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
       const float* motion = x.data() + i * frames * kFeatureCount;
       // The duration follows the motion (normalised, before it is undone) when the model has a motion term.
       const double d = durations.sample(schema_.cell_index(labels[k]), normals[static_cast<std::size_t>(i)],
-                                        frames * kFeatureCount == kDurationMotionValues ? motion : nullptr);
+                                        frames * kFeatureCount == kDurationMotionValues ? motion : nullptr,
+                                        carry_distance_m(labels[k]));
       FeatureMatrix f(frames, kFeatureCount);
       std::copy_n(motion, frames * kFeatureCount, f.data());
       normalization.invert(f);
       Trial t = from_feature_matrix(f, static_cast<double>(frames - 1) / d, "generated-" + std::to_string(k));
-      for (const auto& [field, value] : labels[k]) trial_label(t.labels, field) = value;
+      for (const ConditionField& field : schema_.fields()) trial_label(t.labels, field.name) = labels[k].at(field.name);
       if (output_rate_hz > 0) {
         std::vector<double> times;
         const auto count = static_cast<int64_t>(std::floor(d * output_rate_hz)) + 1;
@@ -380,6 +411,14 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     }
   }
   return out;
+}
+
+double GeneratorModel::carry_distance_m(const ConditionLabels& labels) const {
+  const auto& inputs = schema_.scene_inputs();
+  if (inputs.size() < 2 || inputs[0].name != scene_input_names()[0] || inputs[1].name != scene_input_names()[1]) {
+    return 0.0;
+  }
+  return std::hypot(schema_.scene_value(labels, 0), schema_.scene_value(labels, 1));
 }
 
 TensorF GeneratorModel::forward_chunk(const std::vector<ConditionLabels>& labels, const std::vector<uint64_t>& seeds,

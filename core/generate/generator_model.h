@@ -56,6 +56,7 @@
 #include <vector>
 
 #include "core/generate/condition_schema.h"
+#include "core/generate/duration_distance.h"
 #include "core/generate/duration_regression.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/normalization.h"
@@ -118,8 +119,10 @@ class DurationModel {
   // exp(mean_log + std_log * normal), clamped to [min_s, max_s]. With an
   // active motion term and a generated motion (kDurationMotionValues
   // normalised values): exp(mean_log + generated_offset + residual_std_log *
-  // normal).
-  double sample(int64_t cell, double normal, const float* generated_motion = nullptr) const;
+  // normal). With a distance term and a carry distance > 0 (metres) its
+  // offset is added too, and without a motion term the distance term's
+  // residual spread replaces std_log.
+  double sample(int64_t cell, double normal, const float* generated_motion = nullptr, double distance_m = 0) const;
   double median_s(int64_t cell) const;
   // The longest duration sample() returns (its clamp; 0 when not fitted).
   double max_s() const { return max_s_; }
@@ -127,7 +130,12 @@ class DurationModel {
   double mean_log(int64_t cell) const;
   // The expected log-duration of a real, normalised motion: the cell mean plus
   // the motion term's offset_log (when active and a motion is given).
-  double predicted_log(int64_t cell, const float* motion) const;
+  // Plus the distance term's offset for a distance > 0.
+  double predicted_log(int64_t cell, const float* motion, double distance_m = 0) const;
+
+  // The distance term (duration_distance.h); unfitted: none, as in older checkpoints.
+  void set_distance_term(DurationDistanceTerm term);
+  const DurationDistanceTerm& distance_term() const { return distance_; }
 
   // The motion term (duration_regression.h); an inactive one leaves the
   // cell model as it is.
@@ -143,6 +151,7 @@ class DurationModel {
   std::vector<int64_t> count_;
   double min_s_ = 0, max_s_ = 0;
   DurationRegression motion_;
+  DurationDistanceTerm distance_;
 };
 
 struct GeneratedMotion {
@@ -175,7 +184,12 @@ class GeneratorModel {
   // [kMinTruncation, kMaxTruncation]; checked by to_checkpoint/from_checkpoint).
   double default_truncation = 0;
 
-  // `count` motions for `labels` (empty for an unconditional model). With
+  // The carry distance a request's scene inputs ask for (bowl_end_x_m,
+  // bowl_end_y_m; their defaults when absent); 0 for a model without them.
+  double carry_distance_m(const ConditionLabels& labels) const;
+
+  // `count` motions for `labels` (empty for an unconditional model; scene
+  // inputs as decimal text, condition_schema.h, refused outside their range). With
   // output_rate_hz > 0 the 32 frames are resampled over duration_s at that
   // rate (linear interpolation, floor(duration * rate) + 1 frames), so the
   // motion plays back in real time; otherwise the trial holds the 32 frames

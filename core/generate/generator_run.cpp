@@ -20,6 +20,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["seed"] = std::to_string(o.seed);
   p["variant"] = to_string(o.variant);
   p["condition"] = model.schema().describe();
+  p["scene_inputs"] = model.schema().scene_inputs().empty() ? "none" : "bowl end (start frame), table heights";
   p["held_out_participants"] = join_list(s.split.held_out);
   p["train_trials"] = std::to_string(s.split.train.size());
   p["test_trials"] = std::to_string(s.split.test.size());
@@ -72,8 +73,13 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
     throw std::invalid_argument(std::string("scale spread: ") + e.what());
   }
   SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
-  const ConditionSchema schema =
+  ConditionSchema schema =
       options.condition.empty() ? ConditionSchema() : ConditionSchema::from_field_names(options.condition);
+  if (resume && !resume->model.schema().scene_inputs().empty()) {
+    schema = resume->model.schema();  // the ranges it was trained on
+  } else if (options.scene_inputs) {
+    schema = with_scene_inputs(schema, split.train);
+  }
   GeneratorModel model(schema, options.variant, derive_seed(options.seed, 2), options.output);
   if (resume) {
     model.load_weights(resume->model);

@@ -36,6 +36,9 @@ void check_scale_spread(double spread);
 struct GeneratorRunOptions {
   GanVariant variant = GanVariant::kWganGp;
   std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional
+  // The scene as continuous inputs beside the condition (scene_condition.h),
+  // their ranges and defaults from the training trials (with_scene_inputs).
+  bool scene_inputs = false;
   GeneratorOutput output = GeneratorOutput::kMarkers;
   int augment_factor = 27;           // copies per training trial (the original is one)
   bool scale_about_floor = false;    // augmentation scales about the trunk centre's floor point (augmentation.h)

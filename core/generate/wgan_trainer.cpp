@@ -1,5 +1,6 @@
 #include "core/generate/wgan_trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classification_preprocessing.h"
 #include "core/generate/foot_contact_loss.h"
+#include "core/generate/scene_condition.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
 #include "core/models/critic_passes.h"
@@ -61,6 +63,59 @@ SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, int held_ou
   return split_synthesis_corpus(corpus, chosen);
 }
 
+ConditionLabels synthesis_condition(const ConditionSchema& schema, const TrialLabels& labels,
+                                    const FeatureMatrix& features) {
+  ConditionLabels out = schema.labels_of(labels);
+  if (schema.scene_inputs().empty()) return out;
+  const SceneValues scene = measure_scene(features, bowl_marker_above_table_m(labels.size));
+  for (std::size_t i = 0; i < schema.scene_inputs().size(); ++i) {
+    const auto at = std::find(scene_input_names().begin(), scene_input_names().end(), schema.scene_inputs()[i].name);
+    if (at == scene_input_names().end()) {
+      throw std::invalid_argument("unknown scene input '" + schema.scene_inputs()[i].name + "'");
+    }
+    out[*at] = scene_value_text(scene[static_cast<std::size_t>(at - scene_input_names().begin())]);
+  }
+  return out;
+}
+
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+bool study_layout(const SceneValues& v) {
+  const double d = scene_distance_m(v);
+  return std::abs(v[2] - 0.75) < 0.01 && std::abs(v[3] - 0.75) < 0.01 && d > 0.8 && d < 1.2;
+}
+
+}  // namespace
+
+ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train) {
+  if (train.empty()) throw std::invalid_argument("with_scene_inputs: no training trials");
+  std::vector<SceneValues> all, study;
+  for (const SynthesisTrial* t : train) {
+    all.push_back(measure_scene(t->features, bowl_marker_above_table_m(t->labels.size)));
+    if (study_layout(all.back())) study.push_back(all.back());
+  }
+  const std::vector<SceneValues>& reference = study.empty() ? all : study;
+  std::vector<SceneInput> inputs;
+  for (std::size_t i = 0; i < kSceneInputs; ++i) {
+    std::vector<double> values, defaults;
+    for (const SceneValues& v : all) values.push_back(v[i]);
+    for (const SceneValues& v : reference) defaults.push_back(v[i]);
+    std::sort(values.begin(), values.end());
+    const auto quantile = [&values](double q) {
+      return values[static_cast<std::size_t>(std::lround(q * static_cast<double>(values.size() - 1)))];
+    };
+    const double lo = quantile(0.005), spread = std::max(quantile(0.995) - lo, 1e-3);  // a constant one gets a range
+    inputs.push_back({scene_input_names()[i], lo, lo + spread, median_of(defaults)});
+  }
+  return ConditionSchema(base.fields(), std::move(inputs));
+}
+
 GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
                                       const AugmentationOptions& augmentation, uint64_t seed,
                                       FeatureNormalization& normalization) {
@@ -76,7 +131,6 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("trial '" + t.id + "': " + e.what());
     }
-    const std::vector<float> y = schema.encode(labels);
     const int64_t cell = schema.cell_index(labels);
     const Trial window =
         from_feature_matrix(t.features, static_cast<double>(t.features.rows() - 1) / t.duration_s, t.id);
@@ -89,7 +143,7 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
       } else {
         features.push_back(to_feature_matrix(apply_augmentation(window, params, t.rotation_pivot)));
       }
-      conditions.push_back(y);
+      conditions.push_back(schema.encode(synthesis_condition(schema, t.labels, features.back())));
       set.cells.push_back(cell);
     }
   }
@@ -123,6 +177,19 @@ DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trial
     participants.insert(t->labels.participant);
   }
   DurationModel model = DurationModel::fit(cells, durations, schema.cell_count());
+  if (!schema.scene_inputs().empty()) {
+    std::vector<double> residuals, distances;
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      residuals.push_back(std::log(durations[i]) - model.mean_log(cells[i]));
+      distances.push_back(
+          scene_distance_m(measure_scene(trials[i]->features, bowl_marker_above_table_m(trials[i]->labels.size))));
+    }
+    model.set_distance_term(fit_duration_distance(residuals, distances));
+    // The motion term learns what the distance leaves.
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      durations[i] *= std::exp(-model.distance_term().offset_log(distances[i]));
+    }
+  }
   if (!normalization || participants.size() < 2) return model;
   std::vector<FeatureMatrix> normalised;
   normalised.reserve(trials.size());

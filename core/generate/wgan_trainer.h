@@ -100,6 +100,19 @@ SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, int held_ou
 // The split with the given held-out participants (as stored in a model's provenance).
 SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, const std::vector<std::string>& held_out);
 
+// The condition labels of a motion (32 x 48, metres) of a trial with these
+// labels: the schema's fields and, when it has scene inputs, the scene the
+// motion shows (measure_scene, the bowl's height from the size label) as text.
+ConditionLabels synthesis_condition(const ConditionSchema& schema, const TrialLabels& labels,
+                                    const FeatureMatrix& features);
+
+// `base` with the four scene inputs (scene_condition.h), each with the range
+// of the training trials' scenes (their 0.5 % to 99.5 % quantiles: a window
+// that ends before the bowl is down does not widen it) and, as its default, the median over the
+// trials in the study's layout (both tables 0.75 m within 1 cm, the carry
+// 0.8-1.2 m; every trial when none is).
+ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train);
+
 // Normalised model inputs.
 struct GanTrainingSet {
   TensorF x;                   // (N, 32, 48), normalised
@@ -115,8 +128,10 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
                                       const AugmentationOptions& augmentation, uint64_t seed,
                                       FeatureNormalization& normalization);
 
-// The per-cell log-normal duration model of the (genuine) training trials.
-// With `normalization` (the model's), also its motion term
+// The per-cell log-normal duration model of the (genuine) training trials;
+// for a schema with scene inputs also its distance term (duration_distance.h)
+// on the trials' carry distances, the motion term then fitted on what the
+// distance leaves. With `normalization` (the model's), also its motion term
 // (duration_regression.h), cross-validated over the trials' participants
 // (left inactive with fewer than two participants).
 DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,

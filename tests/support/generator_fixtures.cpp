@@ -43,4 +43,27 @@ GeneratorModel untrained_generator_model(GanVariant variant, uint64_t init_seed,
   return model;
 }
 
+GeneratorModel untrained_scene_generator_model(uint64_t init_seed) {
+  const SynthesisCorpus corpus = prepare_synthesis_corpus(labelled_synthetic_carries());
+  std::vector<const SynthesisTrial*> train;
+  for (const auto& t : corpus.trials) train.push_back(&t);
+  const ConditionSchema study = ConditionSchema::study();
+  const ConditionSchema schema(study.fields(), {{"bowl_end_x_m", -3, 3, 1},
+                                                {"bowl_end_y_m", -3, 3, 0},
+                                                {"start_table_height_m", 0.55, 1.05, 0.75},
+                                                {"end_table_height_m", 0.55, 1.05, 0.75}});
+  GeneratorModel model(schema, GanVariant::kWganGp, init_seed);
+  AugmentationOptions a;
+  a.copies = 2;
+  build_gan_training_set(train, model.schema(), a, 1, model.normalization);
+  model.durations = fit_duration_model(train, ConditionSchema::study());
+  DurationDistanceTerm distance;
+  distance.slope = 0.5;
+  distance.residual_std_log = 0.1;
+  distance.fitted = true;
+  model.durations.set_distance_term(distance);
+  model.provenance["corpus"] = "test";
+  return model;
+}
+
 }  // namespace motion::testing_support

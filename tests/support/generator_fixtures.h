@@ -23,4 +23,10 @@ std::vector<Trial> labelled_synthetic_carries();
 GeneratorModel untrained_generator_model(GanVariant variant = GanVariant::kWganGp, uint64_t init_seed = 5,
                                          int augment_copies = 2);
 
+// The same with the four scene inputs (scene_condition.h) beside the study's
+// schema: bowl_end_x_m and bowl_end_y_m in [-3, 3] (defaults 1, 0), both
+// table heights in [0.55, 1.05] (defaults 0.75), and a duration distance term
+// of slope 0.5 (durations grow with the square root of the carry distance).
+GeneratorModel untrained_scene_generator_model(uint64_t init_seed = 5);
+
 }  // namespace motion::testing_support

@@ -273,6 +273,7 @@ struct TrainOptions {
   double learning_rate = 1e-4;
   std::string variant = "wgan-gp";
   bool unconditional = false;
+  bool scene_inputs = false;
   std::string condition = "weight,balance";
   int held_out = 3;
   uint64_t seed = 1;
@@ -298,6 +299,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.scale_about_floor = parse_scale_centre(o.scale_centre);
   r.scale_spread = o.scale_spread;
   r.held_out_participants = o.held_out;
+  r.scene_inputs = o.scene_inputs;
   r.seed = o.seed;
   r.truncation = o.truncation;
   GanTrainingOptions& t = r.training;
@@ -420,6 +422,9 @@ void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
       ->check(CLI::IsMember({"wgan-gp", "wgan-gp-bn", "dcgan"}))
       ->capture_default_str();
   cmd->add_flag("--unconditional", o->unconditional, "no condition vector");
+  cmd->add_flag("--scene-inputs", o->scene_inputs,
+                "also condition on the scene: the bowl's end relative to its start in the person's start frame and "
+                "both table heights (scene_condition.h; train on a corpus with --scenes varied)");
   cmd->add_option("--condition", o->condition, "condition fields in order, e.g. weight,balance,size")
       ->capture_default_str();
   cmd->add_option("--held-out", o->held_out, "participants held out for evaluation (0: none)")
