@@ -31,6 +31,7 @@ struct GenerateOptions {
   uint32_t count = 1;
   double rate = 0;
   std::optional<double> bowl_x, bowl_y, facing, truncation;
+  std::vector<double> to, heights;  // scene: the bowl's end (lab x, y) and both table heights
   ModelVersionFlags version;
   std::string render_format, render_view = "three-quarter";
 };
@@ -48,7 +49,15 @@ void add_options(CLI::App& generate, GenerateOptions& o) {
   o.version.add_options(generate);
   generate.add_option("--bowl-x", o.bowl_x, "placement: lab x (m) of the bowl's first sample");
   generate.add_option("--bowl-y", o.bowl_y, "placement: lab y (m) of the bowl's first sample");
-  generate.add_option("--facing", o.facing, "placement: rotation about z of the carry direction (rad)");
+  generate.add_option("--facing", o.facing,
+                      "placement: rotation about z of the carry direction (rad); with --to the direction the person "
+                      "faces at the start");
+  generate.add_option("--to", o.to, "scene: X,Y lab position (m) where the bowl ends (a generator with scene inputs)")
+      ->expected(2)
+      ->delimiter(',');
+  generate.add_option("--heights", o.heights, "scene: A,B heights (m) of the start and end tables")
+      ->expected(2)
+      ->delimiter(',');
   generate.add_option("--out", o.out_dir, "output folder")->required();
   generate
       .add_option("--format", o.format,
@@ -72,10 +81,19 @@ v1::GenerateRequest generate_request(const GenerateOptions& o) {
   request.set_model(o.model);
   o.version.fill(*request.mutable_version());
   if (o.truncation) request.set_truncation(*o.truncation);
-  if (o.bowl_x || o.bowl_y || o.facing) {
-    request.mutable_placement()->set_bowl_start_x_m(o.bowl_x.value_or(0));
-    request.mutable_placement()->set_bowl_start_y_m(o.bowl_y.value_or(0));
-    request.mutable_placement()->set_facing_rad(o.facing.value_or(0));
+  if (o.bowl_x || o.bowl_y || o.facing || !o.to.empty() || !o.heights.empty()) {
+    v1::Placement& p = *request.mutable_placement();
+    p.set_bowl_start_x_m(o.bowl_x.value_or(0));
+    p.set_bowl_start_y_m(o.bowl_y.value_or(0));
+    p.set_facing_rad(o.facing.value_or(0));
+    if (o.to.size() == 2) {
+      p.set_bowl_end_x_m(o.to[0]);
+      p.set_bowl_end_y_m(o.to[1]);
+    }
+    if (o.heights.size() == 2) {
+      p.set_start_table_height_m(o.heights[0]);
+      p.set_end_table_height_m(o.heights[1]);
+    }
   }
   return request;
 }

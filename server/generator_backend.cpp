@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/generate/scene_condition.h"
 #include "core/mocap/sampling.h"
 
 namespace motion::server {
@@ -39,6 +40,7 @@ class ModelGeneratorBackend final : public GeneratorBackend {
     if (output_rate_hz <= 0) return kStudySequenceFrames;
     return static_cast<int64_t>(std::floor(model_->durations.max_s() * output_rate_hz)) + 1;
   }
+  std::vector<SceneInput> scene_inputs() const override { return model_->schema().scene_inputs(); }
   std::map<std::string, std::string> provenance() const override {
     std::map<std::string, std::string> p = model_->provenance;
     p["variant"] = to_string(model_->variant());
@@ -50,12 +52,15 @@ class ModelGeneratorBackend final : public GeneratorBackend {
   }
 
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
+    std::map<std::string, std::string> labels = r.labels;
+    labels.insert(r.scene.begin(), r.scene.end());
     std::vector<GeneratedMotion> motions =
-        model_->generate(r.labels, r.seed, static_cast<int64_t>(r.count), r.output_rate_hz, r.truncation);
+        model_->generate(labels, r.seed, static_cast<int64_t>(r.count), r.output_rate_hz, r.truncation);
     std::vector<GeneratedSequence> out;
     out.reserve(motions.size());
     for (GeneratedMotion& m : motions) {
-      if (r.place) apply_placement(m.trial, r.bowl_start_x_m, r.bowl_start_y_m, r.facing_rad);
+      const double turn = r.face_heading ? r.facing_rad - pelvis_heading(m.trial, 0) : r.facing_rad;
+      if (r.place) apply_placement(m.trial, r.bowl_start_x_m, r.bowl_start_y_m, turn);
       out.push_back({std::move(m.trial), m.duration_s});
     }
     return out;

@@ -34,6 +34,11 @@ struct GenerationRequest {
   // Placement (see apply_placement); ignored unless `place`.
   bool place = false;
   double bowl_start_x_m = 0, bowl_start_y_m = 0, facing_rad = 0;
+  // Scene inputs (scene_placement.h), merged into the labels. With bowl_end
+  // set (`face_heading`), each motion is placed so that its pelvis faces
+  // facing_rad at the first frame rather than turned by it.
+  std::map<std::string, std::string> scene;
+  bool face_heading = false;
 };
 
 struct GeneratedSequence {
@@ -48,6 +53,8 @@ class GeneratorBackend {
   virtual int64_t version() const = 0;
   virtual std::vector<LabelSchemaEntry> label_schema() const = 0;
   virtual std::map<std::string, std::string> provenance() const { return {}; }
+  // Continuous scene inputs with their trained ranges (none by default).
+  virtual std::vector<SceneInput> scene_inputs() const { return {}; }
   // The most frames one generated motion can have at `output_rate_hz` (0:
   // native frames), so a request's cost is known before any work.
   virtual int64_t max_frames(double output_rate_hz) const = 0;

@@ -27,6 +27,7 @@
 #include "server/convert.h"
 #include "server/request_cost.h"
 #include "server/request_error.h"
+#include "server/scene_placement.h"
 #include "server/status_code_name.h"
 #include "server/train_job.h"
 #include "server/trial_classification.h"
@@ -392,6 +393,8 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   g.bowl_start_x_m = p.bowl_start_x_m();
   g.bowl_start_y_m = p.bowl_start_y_m();
   g.facing_rad = p.facing_rad();
+  g.scene = scene_labels(p, generator->scene_inputs(), generator->name(), limits.max_abs_position_m);
+  g.face_heading = p.has_bowl_end_x_m();
   // The labels are checked against the schema above: what the generator throws is internal.
   const std::vector<GeneratedSequence> generated = generator->generate(g);
   for (const GeneratedSequence& m : generated) {
