@@ -414,9 +414,11 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   // Generated motions, labels drawn from the training trials.
   Rng rng(derive_seed(options.seed, 7));
   std::vector<ConditionLabels> labels;
+  std::vector<const SynthesisTrial*> requested_trials;
   for (int64_t i = 0; i < options.count; ++i) {
     const SynthesisTrial* t = split.train[static_cast<std::size_t>(uniform_index(rng, split.train.size()))];
-    labels.push_back(model.schema().labels_of(t->labels));
+    labels.push_back(synthesis_condition(model.schema(), t->labels, t->features));
+    requested_trials.push_back(t);
     sets.generated_cells.push_back(sets.schema.cell_index(sets.schema.labels_of(t->labels)));
   }
   for (std::size_t i = 0; i < split.test.size(); ++i) {
@@ -447,6 +449,18 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   }
   average_runs(e);
   e.durations = duration_metrics(model, generated, split.test);
+  if (model.schema().scene_inputs().size() == kSceneInputs) {
+    std::vector<SceneValues> requested, measured;
+    for (std::size_t i = 0; i < generated.size(); ++i) {
+      SceneValues r{};
+      for (std::size_t k = 0; k < kSceneInputs; ++k) r[k] = model.schema().scene_value(labels[i], k);
+      requested.push_back(r);
+      measured.push_back(measure_scene(sets.generated[i], bowl_marker_above_table_m(requested_trials[i]->labels.size)));
+    }
+    e.scene_train = scene_error_stats(requested, measured);
+    if (!split.test.empty())
+      e.scene_held_out = scene_errors(model, split.test, derive_seed(options.seed, 11), options.truncation);
+  }
   return e;
 }
 

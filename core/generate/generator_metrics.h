@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "core/generate/motion_recognizer.h"
+#include "core/generate/scene_accuracy.h"
 #include "core/generate/strict_plausibility.h"
 #include "core/generate/wgan_trainer.h"
 
@@ -143,8 +144,9 @@ struct GeneratorEvaluationOptions {
   int recognizer_seeds = 3;
 };
 
-// generated: `count` motions conditioned on the labels of randomly drawn
-// training trials (so the label mix is the training set's); fid_train / fid_test
+// generated: `count` motions conditioned on the labels (and, for a generator
+// with scene inputs, the scenes) of randomly drawn training trials (so the
+// label mix is the training set's); fid_train / fid_test
 // against the real training / held-out motions (fid_test NaN without held-out).
 // real: the held-out real motions in place of the generated ones; its
 // fid_train is FID(held-out, train) and its fid_test the FID between two
@@ -186,6 +188,10 @@ struct GeneratorEvaluation {
   int64_t matched_n = 0;
   MemorisationStats memorisation;
   int64_t train_trials = 0, test_trials = 0;
+  // For a generator with scene inputs (scene_accuracy.h): the generated
+  // motions against the training trials' scenes they were asked for, and one
+  // motion per held-out trial against its scene (n = 0 otherwise).
+  SceneErrorStats scene_train, scene_held_out;
 };
 GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,
                                        const GeneratorEvaluationOptions& options,

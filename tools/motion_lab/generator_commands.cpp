@@ -81,6 +81,16 @@ json set_json(const MotionSetMetrics& m) {
   return o;
 }
 
+json scene_json(const SceneErrorStats& s) {
+  return {{"n", s.n},
+          {"end_error_median_m", number(s.end_error_median_m)},
+          {"end_error_p95_m", number(s.end_error_p95_m)},
+          {"end_error_mean_m", number(s.end_error_mean_m)},
+          {"start_height_error_median_m", number(s.start_height_error_median_m)},
+          {"end_height_error_median_m", number(s.end_height_error_median_m)},
+          {"requested_distance_median_m", number(s.requested_distance_median_m)}};
+}
+
 // Population standard deviation of one number over the recognizer runs.
 double spread_of(const std::vector<RecognizerRun>& runs, double RecognizerRun::*field) {
   double sum = 0, sum_sq = 0;
@@ -257,7 +267,10 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
     durations["cv_rmse_log_cell_only"] = term.cv_rmse_log_cell_only;
     durations["lambda"] = term.lambda;
   }
+  if (model.durations.distance_term().fitted) durations["distance_slope"] = model.durations.distance_term().slope;
   out["durations"] = durations;
+  if (r.scene_train.n > 0)
+    out["scene"] = {{"train", scene_json(r.scene_train)}, {"held_out", scene_json(r.scene_held_out)}};
   return out;
 }
 
@@ -545,6 +558,48 @@ void run_eval_recognizer(const CorpusSource& source, const std::string& model_pa
   std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
 }
 
+// motion-lab eval scene: does a generator with scene inputs put the bowl where
+// it is asked, for the scenes of its held-out participants (scene_accuracy.h)?
+void run_eval_scene(const CorpusSource& source, const std::string& model_path, uint64_t seed, bool as_json,
+                    int threads) {
+  if (threads > 0) set_num_threads(threads);
+  const std::string path = resolve_model_path(model_path);
+  const GeneratorModel model = GeneratorModel::load(path);
+  const std::unique_ptr<ModelCorpus> data = corpus_of(model, source);
+  if (data->split.test.empty()) throw CLI::ValidationError("--model", "the model has no held-out participants");
+  json out{{"model", path},
+           {"data", source.describe()},
+           {"held_out_participants", data->split.held_out},
+           {"seed", seed},
+           {"condition", model.schema().describe()}};
+  try {
+    out["held_out"] = scene_json(scene_errors(model, data->split.test, seed));
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--model", e.what());
+  }
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
+void add_eval_scene_command(CLI::App& eval) {
+  auto source = std::make_shared<CorpusSource>();
+  auto model_path = std::make_shared<std::string>();
+  auto seed = std::make_shared<uint64_t>(1);
+  auto as_json = std::make_shared<bool>(false);
+  auto threads = std::make_shared<int>(0);
+  CLI::App* cmd = eval.add_subcommand(
+      "scene",
+      "the bowl's end and table heights of generated motions against the scenes they were asked for: one motion per "
+      "trial of the model's held-out participants (a generator with scene inputs; train it on --scenes varied)");
+  source->add_options(*cmd);
+  cmd->add_option("--model", *model_path, "a generator checkpoint or model folder (its split and schema)")->required();
+  cmd->add_option("--seed", *seed, "seed of the generated motions")->capture_default_str();
+  cmd->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_flag("--json", *as_json, "print one JSON object on one line");
+  cmd->callback([source, model_path, seed, as_json, threads] {
+    run_eval_scene(*source, *model_path, *seed, *as_json, *threads);
+  });
+}
+
 void add_eval_recognizer_command(CLI::App& eval) {
   auto source = std::make_shared<CorpusSource>();
   auto model_path = std::make_shared<std::string>();
@@ -623,6 +678,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     run_eval_generator(*source, *model_path, *e, *as_json, *threads, *unseen, *strategy);
   });
   add_eval_recognizer_command(eval);
+  add_eval_scene_command(eval);
 }
 
 namespace {

@@ -1,0 +1,65 @@
+#include "core/generate/scene_accuracy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace motion {
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+SceneErrorStats scene_error_stats(const std::vector<SceneValues>& requested, const std::vector<SceneValues>& measured) {
+  if (requested.size() != measured.size())
+    throw std::invalid_argument("scene_error_stats: one measurement per request");
+  std::vector<double> end, start_height, end_height, distance;
+  double sum = 0;
+  for (std::size_t i = 0; i < requested.size(); ++i) {
+    const SceneValues& r = requested[i];
+    const SceneValues& m = measured[i];
+    end.push_back(std::hypot(m[0] - r[0], m[1] - r[1]));
+    sum += end.back();
+    start_height.push_back(std::abs(m[2] - r[2]));
+    end_height.push_back(std::abs(m[3] - r[3]));
+    distance.push_back(scene_distance_m(r));
+  }
+  SceneErrorStats s;
+  s.n = static_cast<int64_t>(requested.size());
+  s.end_error_median_m = quantile(end, 0.5);
+  s.end_error_p95_m = quantile(end, 0.95);
+  s.end_error_mean_m = end.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(end.size());
+  s.start_height_error_median_m = quantile(start_height, 0.5);
+  s.end_height_error_median_m = quantile(end_height, 0.5);
+  s.requested_distance_median_m = quantile(distance, 0.5);
+  return s;
+}
+
+SceneErrorStats scene_errors(const GeneratorModel& model, const std::vector<const SynthesisTrial*>& trials,
+                             uint64_t seed, std::optional<double> truncation) {
+  if (model.schema().scene_inputs().size() != kSceneInputs) {
+    throw std::invalid_argument("scene_errors: the generator has no scene inputs");
+  }
+  std::vector<ConditionLabels> labels;
+  std::vector<SceneValues> requested, measured;
+  for (const SynthesisTrial* t : trials) {
+    labels.push_back(synthesis_condition(model.schema(), t->labels, t->features));
+    SceneValues r{};
+    for (std::size_t i = 0; i < kSceneInputs; ++i) r[i] = model.schema().scene_value(labels.back(), i);
+    requested.push_back(r);
+  }
+  const std::vector<GeneratedMotion> generated = model.generate_each(labels, seed, truncation);
+  for (std::size_t i = 0; i < generated.size(); ++i) {
+    measured.push_back(
+        measure_scene(to_feature_matrix(generated[i].trial), bowl_marker_above_table_m(trials[i]->labels.size)));
+  }
+  return scene_error_stats(requested, measured);
+}
+
+}  // namespace motion
