@@ -14,6 +14,7 @@
 #include "core/classify/classification_preprocessing.h"
 #include "core/generate/foot_contact_loss.h"
 #include "core/generate/scene_condition.h"
+#include "core/generate/scene_loss.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
 #include "core/models/critic_passes.h"
@@ -268,8 +269,8 @@ struct EvalModeOnExit {
 
 // The loss terms train_gan uses, checked once.
 struct GanSettings {
-  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false;
-  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, lambda = 0;
+  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false, scene = false;
+  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, w_scene = 0, lambda = 0;
 };
 
 GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet& data,
@@ -316,6 +317,15 @@ GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet&
     throw std::invalid_argument("train_gan: foot_contact_weight needs the model's normalisation");
   }
   s.w_foot = static_cast<float>(options.foot_contact_weight);
+  if (!(options.scene_weight >= 0) || !std::isfinite(options.scene_weight)) {
+    throw std::invalid_argument("train_gan: scene_weight must be a finite number >= 0");
+  }
+  s.scene = options.scene_weight > 0;
+  if (s.scene &&
+      (model.schema().scene_inputs().size() != kSceneInputs || model.normalization.features() != kFeatureCount)) {
+    throw std::invalid_argument("train_gan: scene_weight needs a generator with scene inputs and its normalisation");
+  }
+  s.w_scene = static_cast<float>(options.scene_weight);
   s.lambda = static_cast<float>(options.gp_lambda);
   return s;
 }
@@ -337,7 +347,7 @@ struct GanRun {
 
 // Sums over one epoch's steps, for its progress report.
 struct EpochSums {
-  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0;
+  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0, scene = 0;
   int64_t critic_steps = 0, generator_steps = 0;
 };
 
@@ -431,6 +441,11 @@ void generator_step(GanRun& run, EpochSums& sums) {
     g_loss = add(g_loss, mul_scalar(sliding, s.w_foot));
     sums.foot += static_cast<double>(sliding.item());
   }
+  if (s.scene) {
+    const TensorF off = scene_end_loss(generated, gy, run.model.schema(), run.model.normalization);
+    g_loss = add(g_loss, mul_scalar(off, s.w_scene));
+    sums.scene += static_cast<double>(off.item());
+  }
   run.g_opt.zero_grad();
   backward_into(g_loss, run.g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
   run.g_opt.step();
@@ -458,6 +473,7 @@ TrainingProgress epoch_progress(int epoch, const GanTrainingOptions& options, co
   p.metrics["aux_loss_real"] = sums.aux_real / k;
   p.metrics["aux_accuracy_fake"] = !s.auxiliary ? 0.0 : g > 0 ? sums.aux_fake / g : kNaN;
   p.metrics["foot_contact_loss"] = g > 0 ? sums.foot / g : kNaN;
+  p.metrics["scene_end_loss"] = g > 0 ? sums.scene / g : kNaN;
   p.metrics["generator_loss"] = g > 0 ? sums.g / g : kNaN;
   p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
   p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start_s) / k;

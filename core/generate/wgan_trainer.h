@@ -45,6 +45,9 @@
 //   Foot contact (foot_contact_weight f > 0): the generator's loss gains
 //     f * foot_contact_loss(G(z, y)) (foot_contact_loss.h): planted toes
 //     should not slide. f = 0 (the default, the study's loss) skips it.
+//   Scene (scene_weight s > 0, a generator with scene inputs): the generator's
+//     loss gains s * scene_end_loss(G(z, y), y) (scene_loss.h): the bowl
+//     should end where the condition asks. s = 0 (the default) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -151,6 +154,7 @@ struct GanTrainingOptions {
   double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
   double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
   double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
+  double scene_weight = 0;           // generator loss + w * scene_end_loss (scene_loss.h), >= 0; needs scene inputs
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -172,7 +176,8 @@ struct GanTrainingResult {
 // classifier's cross-entropy on real batches) and aux_accuracy_fake (how often it
 // names the requested cell of the generator's batches; both 0 when
 // aux_classifier_weight is 0), foot_contact_loss (cm^2 per planted step of the
-// generator's batches, 0 when foot_contact_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
+// generator's batches, 0 when foot_contact_weight is 0), scene_end_loss (m^2, 0
+// when scene_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
 // are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
 // can resume). `stop` is checked before every

@@ -296,6 +296,7 @@ struct TrainOptions {
   double mismatch_margin = 0;
   double aux_weight = 0;
   double foot_contact_weight = 0;
+  double scene_weight = 0;
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
@@ -326,6 +327,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   t.mismatch_margin = o.mismatch_margin;
   t.aux_classifier_weight = o.aux_weight;
   t.foot_contact_weight = o.foot_contact_weight;
+  t.scene_weight = o.scene_weight;
   return r;
 }
 
@@ -465,6 +467,11 @@ void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
                   "weight of an auxiliary classifier's cross-entropy on generated motions against the cell "
                   "they were asked for (trained on real motions; 0: the study's loss)")
       ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--scene-weight", o->scene_weight,
+                  "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs "
+                  "--scene-inputs; 0: off)")
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--foot-contact-weight", o->foot_contact_weight,
                   "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; "
