@@ -14,3 +14,6 @@ add_subdirectory(deploy)
 
 # Exchange with animation software (issue 18): exported files opened in Blender.
 add_subdirectory(exchange)
+
+# Scripts that compute reported figures, on fixed inputs.
+add_subdirectory(scripts)

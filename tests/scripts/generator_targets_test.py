@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""scripts/generator-targets.py on a small fixed evaluation whose answers are known."""
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "generator-targets.py")
+spec = importlib.util.spec_from_file_location("generator_targets", SCRIPT)
+targets_module = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(targets_module)
+
+
+def evaluation():
+    """Generated against real: every figure chosen so each target's answer is known."""
+    strict = {"impossible_rate": 0.005, "overreach": 0.005, "hand_through_torso": 0.0, "bowl_through_body": 0.0,
+              "planted_toe_height_m": 0.04}
+    real = {"head_rigid_std_m": 0.001, "shoulder_rigid_std_m": 0.002, "waist_rigid_std_m": 0.001,
+            "foot_sliding_mps": 0.02, "bowl_hand_distance_m": 0.10, "accuracy_weight": 0.40,
+            "accuracy_balance": 0.80, "multimodality": 4.0,
+            "strict": dict(strict, planted_toe_height_m=0.03)}
+    return {"head_rigid_std_m": 0.002, "shoulder_rigid_std_m": 0.002, "waist_rigid_std_m": 0.003,  # 2x, 1x, 3x
+            "foot_sliding_mps": 0.03,  # 1.5x: met (at most)
+            "bowl_hand_distance_m": 0.125,  # +25 %: missed
+            "accuracy_weight": 0.43, "accuracy_balance": 0.90,  # +3 met, +10 missed
+            "fid_matched": 3.0, "fid_matched_floor": 1.5,  # 2x: met
+            "diversity": 10.5, "real_train": {"diversity": 10.0},  # +5 %: met
+            "multimodality": 3.0,  # -25 %: missed
+            "memorisation": {"generated_nn_median": 0.5, "real_unseen_nn_median": 0.4},  # met
+            "strict": strict,  # toe height +1 cm: met; strict 0.005: met
+            "real": real}
+
+
+class GeneratorTargetsTest(unittest.TestCase):
+    def test_each_target_on_known_figures(self):
+        got = {name: (met, figure) for name, met, figure in targets_module.targets(evaluation())}
+        expected = {"rigid": False, "sliding": True, "toe height": True, "bowl-hand": False, "strict": True,
+                    "weight": True, "balance": False, "fid": True, "diversity": True, "multimodality": False,
+                    "nearest": True}
+        self.assertEqual({k: v[0] for k, v in got.items()}, expected)
+        self.assertEqual(got["rigid"][1], "3.00x")
+        self.assertEqual(got["bowl-hand"][1], "+25.0%")
+        self.assertEqual(got["balance"][1], "0.900 vs 0.800 (+10.0 points)")
+        self.assertEqual(got["multimodality"][1], "3.00 vs 4.00 (-25.0%)")
+
+    def test_the_command_counts_the_targets_met(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(evaluation(), f)
+        try:
+            out = subprocess.run([sys.executable, SCRIPT, f.name], capture_output=True, text=True, check=True).stdout
+        finally:
+            os.unlink(f.name)
+        self.assertIn("7 of 11 targets met", out)
+        self.assertIn("missed rigid", out)
+
+
+if __name__ == "__main__":
+    unittest.main()
