@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iomanip>
@@ -142,11 +143,25 @@ void write_scene_table(const std::string& dir, const CorpusPlan& plan) {
 
 uint64_t named_corpus_seed(const std::string& name) {
   if (name == "default") return kDefaultCorpusSeed;
-  if (name == "test") return kTestCorpusSeed;
-  throw std::invalid_argument("unknown corpus '" + name + "' (default, test)");
+  if (name == "validation-2" || name == "test") return kTestCorpusSeed;
+  if (name == "sealed") return kSealedTestCorpusSeed;
+  throw std::invalid_argument("unknown corpus '" + name + "' (default, validation-2 or test, sealed)");
+}
+
+void check_sealed_corpus(const SimulatorConfig& config) {
+  if (config.seed != kSealedTestCorpusSeed) return;
+  const char* release = std::getenv("MOTION_RELEASE_EVAL");
+  if (!release || std::string(release) != "1") {
+    throw std::invalid_argument("the sealed test corpus (seed " + std::to_string(kSealedTestCorpusSeed) +
+                                ") is evaluated only by scripts/release-eval.sh");
+  }
+  if (config.scenes.mode != SceneMode::kVaried) {
+    throw std::invalid_argument("the sealed test corpus has varied scenes (--scenes varied)");
+  }
 }
 
 CorpusPlan plan_corpus(const SimulatorConfig& config) {
+  check_sealed_corpus(config);
   if (config.participants < 1) throw std::invalid_argument("SimulatorConfig: participants must be >= 1");
   if (!(config.rate_hz > 0)) throw std::invalid_argument("SimulatorConfig: rate_hz must be positive");
   if (!(config.label_noise >= 0 && config.label_noise <= 1) ||

@@ -26,12 +26,17 @@
 
 namespace motion::sim {
 
-// The named corpora. "default" is the project's training corpus; "test" has
-// its own seed and so 13 other participants, and is used only for final
-// reporting (docs/results.md): never to choose epochs, settings, versions or
-// truncations.
+// The named corpora. "default" is the project's training corpus.
+// "validation-2" (also "test", its earlier name) has its own seed and so 13
+// other participants: a second validation corpus (it was the test corpus, and
+// its figures were read too often to test anything). "sealed" is the test
+// corpus: its own seed, 13 more participants, varied scenes, evaluated only
+// by scripts/release-eval.sh (once per shipped model, after every choice);
+// plan_corpus refuses its seed unless the environment variable
+// MOTION_RELEASE_EVAL is 1, which only that script sets.
 inline constexpr uint64_t kDefaultCorpusSeed = 20190901;
 inline constexpr uint64_t kTestCorpusSeed = 27182818;
+inline constexpr uint64_t kSealedTestCorpusSeed = 16180339;
 // The seed of a named corpus; throws std::invalid_argument naming the known ones.
 uint64_t named_corpus_seed(const std::string& name);
 
@@ -54,6 +59,10 @@ struct SimulatorConfig {
   int csv_decimals = 3;         // digits after the decimal point, in millimetres
   SceneOptions scenes;          // the study's layout (default) or varied scenes (scene_layout.h)
 };
+
+// Throws std::invalid_argument for the sealed corpus's seed unless
+// MOTION_RELEASE_EVAL=1, and for it with the study's scenes.
+void check_sealed_corpus(const SimulatorConfig& config);
 
 // Everything about the corpus except the marker positions (cheap).
 struct CorpusPlan {

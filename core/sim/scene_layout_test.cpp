@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "core/mocap/markers.h"
@@ -112,6 +113,19 @@ TEST(SceneLayoutTest, TheBowlIsPutDownOnTheSecondTableAndFarEndsAreWalkedTo) {
     }
   }
   EXPECT_GT(walks, 20);
+}
+
+TEST(SceneLayoutTest, TheSealedTestCorpusIsForTheReleaseEvaluationOnly) {
+  SimulatorConfig config = varied_config(1);
+  config.seed = named_corpus_seed("sealed");
+  EXPECT_EQ(named_corpus_seed("validation-2"), named_corpus_seed("test"));
+  ::unsetenv("MOTION_RELEASE_EVAL");
+  EXPECT_THROW(plan_corpus(config), std::invalid_argument);
+  ::setenv("MOTION_RELEASE_EVAL", "1", 1);
+  EXPECT_NO_THROW(check_sealed_corpus(config));
+  config.scenes.mode = SceneMode::kStudy;
+  EXPECT_THROW(check_sealed_corpus(config), std::invalid_argument);
+  ::unsetenv("MOTION_RELEASE_EVAL");
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ SynthesisCorpus prepare(const std::vector<Trial>& trials) {
   return corpus;
 }
 
-// A named simulated corpus (default, test) or a seed.
+// A named simulated corpus (default, validation-2, sealed) or a seed.
 uint64_t parse_corpus_name_or_seed(const std::string& text, const std::string& option) {
   if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 19) {
     return std::stoull(text);
@@ -674,8 +674,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   ev->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   auto unseen = std::make_shared<std::string>();
   ev->add_option("--unseen-corpus", *unseen,
-                 "compare with every participant of this simulated corpus (a name: default, test; or a seed) in "
-                 "place of the model's held-out participants: the final figures on people nobody tuned on");
+                 "compare with every participant of this simulated corpus (a name: default, validation-2, sealed; or "
+                 "a seed) in place of the model's held-out participants (sealed: scripts/release-eval.sh only)");
   auto strategy = std::make_shared<std::string>();
   ev->add_option("--strategy-model", *strategy,
                  "also measure the study's conditional claims (strategy mix per condition through this strategy "

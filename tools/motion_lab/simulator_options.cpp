@@ -19,7 +19,8 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
              throw CLI::ValidationError("--corpus", e.what());
            }
          },
-         "a named corpus instead of a seed: default, or test (its own participants; for final reporting only)")
+         "a named corpus instead of a seed: default, validation-2 (13 other participants; also named test, its "
+         "earlier name), or sealed (the test corpus, scripts/release-eval.sh only)")
       ->excludes(seed);
   cmd.add_option("--participants", config.participants, "participants of the simulated corpus")
       ->check(CLI::Range(1, 1000))
@@ -61,7 +62,8 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
 std::string describe_simulation(const sim::SimulatorConfig& config) {
   std::ostringstream s;
   s << "seed " << config.seed << " (" << config.participants << " participants)";
-  if (config.seed == sim::kTestCorpusSeed) s << ", the test corpus";
+  if (config.seed == sim::kTestCorpusSeed) s << ", the second validation corpus (formerly the test corpus)";
+  if (config.seed == sim::kSealedTestCorpusSeed) s << ", the sealed test corpus";
   const std::string off = config.cues.disabled_names();
   if (config.scenes.mode != sim::SceneMode::kStudy) s << ", " << sim::to_string(config.scenes.mode) << " scenes";
   if (!off.empty()) s << ", without " << off;
