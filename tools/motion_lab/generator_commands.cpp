@@ -711,9 +711,15 @@ std::string refit_durations(GeneratorModel& model, const ModelCorpus& data) {
          << (term.active() ? "active" : "inactive") << " (cross-validated log-duration RMSE " << term.cv_rmse_log
          << " against " << term.cv_rmse_log_cell_only << " for the cell means alone, " << term.folds
          << " participant folds)";
+  const DurationDistanceTerm& distance = model.durations.distance_term();
+  if (distance.fitted) {
+    change << "; distance term: log-duration slope " << distance.slope << " per log metre of carry (residual "
+           << distance.residual_std_log << ")";
+  }
   model.provenance["duration_model"] =
       term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
                     : "lognormal per condition cell, fitted on the training trials";
+  if (distance.fitted) model.provenance["duration_model"] += ", with a carry-distance term";
   return change.str();
 }
 
