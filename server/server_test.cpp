@@ -19,6 +19,7 @@
 
 #include "core/classify/promotion_gate.h"
 #include "core/generate/generator_model.h"
+#include "core/generate/scene_condition.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/io/model_repository.h"
 #include "core/io/version_policy.h"
@@ -1289,6 +1290,42 @@ TEST_F(ServerTest, MetricsAreScrapedOverHttp) {
   EXPECT_EQ(sample(body, "motion_train_progress_ratio"), 0);
   EXPECT_EQ(sample(body, "motion_model_info{model=\"classifier-balance\",version=\"1\"}"), 1);
   EXPECT_EQ(sample(body, "motion_train_jobs_total{result=\"failed\"}"), 0);
+}
+
+TEST_F(ServerTest, GenerateTakesTheSceneWithinTheGeneratorsTrainedRange) {
+  publish_model_version(generator_dir(), testing_support::untrained_scene_generator_model().to_checkpoint());
+  publish_model_version((root_ / "models" / "generator-plain").string(), test_generator_model().to_checkpoint());
+  start();
+  v1::GenerateRequest r;
+  (*r.mutable_labels())["weight"] = "heavy";
+  (*r.mutable_labels())["balance"] = "balanced";
+  r.set_model("generator-cond");
+  r.set_count(1);
+  v1::Placement& p = *r.mutable_placement();
+  p.set_bowl_start_x_m(0.5);
+  p.set_facing_rad(1.0);
+  p.set_bowl_end_x_m(0.5 + 2 * std::cos(1.0));  // 2 m straight ahead of the person
+  p.set_bowl_end_y_m(2 * std::sin(1.0));
+  p.set_end_table_height_m(0.9);
+  v1::GenerateResponse ok;
+  const grpc::Status status = generate(r, &ok);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const Trial t = to_trial(ok.sequences(0), "sequences[0]", Limits{});
+  EXPECT_NEAR(pelvis_heading(t, 0), 1.0, 1e-4);
+  EXPECT_NEAR(t.at(0, t.marker_index("BOWL"), 0), 0.5, 1e-5);
+  v1::GenerateRequest far = r;
+  far.mutable_placement()->set_bowl_end_x_m(0.5 + 4 * std::cos(1.0));
+  far.mutable_placement()->set_bowl_end_y_m(4 * std::sin(1.0));
+  expect_status(generate(far), grpc::StatusCode::INVALID_ARGUMENT,
+                "placement.bowl_end_x_m: the end's distance ahead of the start 4 m is outside generator "
+                "generator-cond's trained range [-3, 3] m");
+  v1::GenerateRequest low = r;
+  low.mutable_placement()->set_end_table_height_m(0.3);
+  expect_status(generate(low), grpc::StatusCode::INVALID_ARGUMENT, "placement.end_table_height_m");
+  v1::GenerateRequest plain = r;
+  plain.set_model("generator-plain");
+  expect_status(generate(plain), grpc::StatusCode::FAILED_PRECONDITION,
+                "generator generator-plain has no scene inputs");
 }
 
 }  // namespace
