@@ -5,22 +5,22 @@
 # auxiliary cell classifier 0.5, rigid-reach output, foot-contact loss 5,
 # scale augmentation about the floor, 0.95-1.05) plus the scene inputs
 # (--scene-inputs) and the scene loss (--scene-weight 20), 110 epochs, two
-# threads. Then publishes it into models/generator-cond as a candidate (a
-# new version that serves only when labelled or asked for by number) with
-# its duration model refitted on the training split and evaluated on the
-# held-out participants, and measures the bowl's end against the scenes of
-# the held-out participants (motion-lab eval scene).
+# threads. Then publishes it into a work folder, build/gen-scene-run/candidate,
+# with its duration model refitted on the training split and evaluated on the
+# held-out participants (evaluation.json, training.log), and measures the
+# bowl's end against the scenes of the held-out participants (motion-lab eval
+# scene). The model it made missed the publishing rule of docs/results.md
+# ("Generator with scene inputs") and is not in models/generator-cond.
 #   scripts/train-scene-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/lab-options.sh
-out=models/generator-cond
+out=build/gen-scene-run/candidate
 work=build/gen-scene-run/out
-rm -rf "$work"
+rm -rf "$work" "$out"
 "$lab" train generator --scenes varied --scene-inputs --scene-weight 20 --epochs 110 --n-critic 5 \
   --mismatch-weight 0 --aux-classifier-weight 0.5 --output rigid-reach --foot-contact-weight 5 --scale-centre floor \
   --scale-spread 0.05 --seed 1 --threads "$threads" --out "$work"
 "$lab" publish generator --model "$work" --scenes varied --refit-durations --count 600 --threads "$threads" \
   --out "$out"
-"$lab" eval scene --model "$out/$(find "$out" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' |
-  sort -n | tail -1)" --scenes varied --threads "$threads" --json
+"$lab" eval scene --model "$out" --scenes varied --threads "$threads" --json
