@@ -31,7 +31,7 @@ if [[ -z "$version" ]]; then
   version=$(find "$model" -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -1)
 fi
 [[ -f "$model/$version/model.ckpt" ]] || { echo "release-eval: no $model/$version/model.ckpt" >&2; exit 2; }
-log=docs/results/release-log.jsonl
+log=${MOTION_RELEASE_LOG:-docs/results/release-log.jsonl}  # the variable is for the script's own test
 touch "$log"
 if python3 - "$log" "$model" "$version" <<'PY'
 import json, sys
