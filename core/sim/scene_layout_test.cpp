@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "core/mocap/markers.h"
 #include "core/sim/body_kinematics.h"
@@ -113,6 +117,40 @@ TEST(SceneLayoutTest, TheBowlIsPutDownOnTheSecondTableAndFarEndsAreWalkedTo) {
     }
   }
   EXPECT_GT(walks, 20);
+}
+
+TEST(SceneLayoutTest, AVariedCorpusFolderRecordsEachTrialsScene) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("motion_scene_table_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  SimulatorConfig config = varied_config(1);
+  config.trial_limit = 3;
+  write_corpus(dir.string(), config);
+  std::ifstream in(dir / "scenes.csv");
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "trial_id,bowl_start_x_m,bowl_start_y_m,bowl_end_x_m,bowl_end_y_m,end_forward_m,end_left_m,"
+            "start_table_height_m,end_table_height_m,walk_m");
+  const CorpusPlan plan = plan_corpus(config);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(std::getline(in, row));
+    EXPECT_EQ(row.substr(0, row.find(',')), plan.trial_id(i));
+    const Scene sc = plan_corpus_trial(plan, i).scene;
+    std::istringstream fields(row.substr(row.find(',') + 1));
+    std::vector<double> v;
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 9u);
+    EXPECT_NEAR(std::hypot(v[4], v[5]), (sc.bowl_end - sc.bowl_start).norm(), 2e-4);
+    EXPECT_NEAR(v[6], sc.start_height, 1e-4);
+    EXPECT_NEAR(v[7], sc.end_height, 1e-4);
+  }
+  EXPECT_FALSE(std::getline(in, row));
+  config.scenes.mode = SceneMode::kStudy;
+  std::filesystem::remove_all(dir);
+  write_corpus(dir.string(), config);
+  EXPECT_FALSE(std::filesystem::exists(dir / "scenes.csv"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SceneLayoutTest, TheSealedTestCorpusIsForTheReleaseEvaluationOnly) {
