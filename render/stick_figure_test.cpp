@@ -57,13 +57,13 @@ TEST(StickFigureTest, AGapRemovesTheBonesAndPointsThatNeedTheMarker) {
 TEST(StickFigureTest, LabNamesMapThroughPrefixesAndAliases) {
   Trial t = test::standing_figure();
   for (auto& n : t.marker_names) n = "P07:" + n;
-  t.marker_names[12] = "P07:RFIN";  // RHND under a lab name
+  t.marker_names[12] = "P07:RHAND";  // RHND under a lab name (not Plug-in Gait's RFIN, which maps itself)
   const FigureSource plain = figure_source(t);
   EXPECT_EQ(plain.drawn.size(), 15u);
   EXPECT_EQ(plain.missing, std::vector<std::string>{"RHND"});
   EXPECT_THAT(plain.summary(), HasSubstr("missing RHND"));
-  EXPECT_THAT(plain.summary(), HasSubstr("RFIN"));
-  const FigureSource aliased = figure_source(t, {{"RFIN", "RHND"}});
+  EXPECT_THAT(plain.summary(), HasSubstr("RHAND"));
+  const FigureSource aliased = figure_source(t, {{"RHAND", "RHND"}});
   EXPECT_EQ(aliased.drawn.size(), 16u);
   EXPECT_EQ(stick_figure(aliased, 0).markers.size(), 16u);
 }

@@ -29,6 +29,7 @@
 #include "server/generated_animation.h"
 #include "server/request_cost.h"
 #include "server/request_error.h"
+#include "server/scene_placement.h"
 #include "server/status_code_name.h"
 #include "server/train_job.h"
 #include "server/trial_classification.h"
@@ -328,7 +329,10 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
                          animation_cost(request.count(), generator->max_frames(animation_rate), request.animation()));
   }
   check_cost(cost, limits);
-  const GenerationRequest g = generation_request(request, *generator);
+  GenerationRequest g = generation_request(request, *generator);
+  const v1::Placement& p = request.placement();
+  g.scene = scene_labels(p, generator->scene_inputs(), generator->name(), limits.max_abs_position_m);
+  g.face_heading = p.has_bowl_end_x_m();
   // The labels are checked against the schema above: what the generator throws is internal.
   const std::vector<GeneratedSequence> generated = generator->generate(g);
   for (const GeneratedSequence& m : generated) {

@@ -64,9 +64,9 @@ TEST(ClassifierModelTest, SameMotionAtAnotherRateGetsNearlyTheSameAnswer) {
 TEST(ClassifierModelTest, LabMarkerNamesMapThroughAliases) {
   const ClassifierModel model = fitted_model();
   Trial lab = make_synthetic_carry();
-  for (auto& name : lab.marker_names) name = "P07:" + (name == "RHND" ? std::string("RFIN") : name);
+  for (auto& name : lab.marker_names) name = "P07:" + (name == "RHND" ? std::string("RHAND") : name);
   EXPECT_THROW(model.classify_trial(lab), RejectedTrial);  // RHND missing without the alias
-  const Classification c = model.classify_trial(lab, {{"RFIN", "RHND"}});
+  const Classification c = model.classify_trial(lab, {{"RHAND", "RHND"}});
   EXPECT_EQ(c.probabilities, model.classify_trial(make_synthetic_carry()).probabilities);
 }
 

@@ -20,6 +20,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["seed"] = std::to_string(o.seed);
   p["variant"] = to_string(o.variant);
   p["condition"] = model.schema().describe();
+  p["scene_inputs"] = model.schema().scene_inputs().empty() ? "none" : "bowl end (start frame), table heights";
   p["held_out_participants"] = join_list(s.split.held_out);
   p["train_trials"] = std::to_string(s.split.train.size());
   p["test_trials"] = std::to_string(s.split.test.size());
@@ -36,6 +37,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["mismatch_margin"] = std::to_string(t.mismatch_margin);
   p["aux_classifier_weight"] = std::to_string(t.aux_classifier_weight);
   p["foot_contact_weight"] = std::to_string(t.foot_contact_weight);
+  p["scene_weight"] = std::to_string(t.scene_weight);
   p["output"] = to_string(o.output);
   p["rejected_trials"] = std::to_string(rejected);
   p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
@@ -72,8 +74,13 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
     throw std::invalid_argument(std::string("scale spread: ") + e.what());
   }
   SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
-  const ConditionSchema schema =
+  ConditionSchema schema =
       options.condition.empty() ? ConditionSchema() : ConditionSchema::from_field_names(options.condition);
+  if (resume && !resume->model.schema().scene_inputs().empty()) {
+    schema = resume->model.schema();  // the ranges it was trained on
+  } else if (options.scene_inputs) {
+    schema = with_scene_inputs(schema, split.train);
+  }
   GeneratorModel model(schema, options.variant, derive_seed(options.seed, 2), options.output);
   if (resume) {
     model.load_weights(resume->model);
@@ -121,7 +128,7 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
 
 std::string generator_training_log_header() {
   return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
-         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss\n";
+         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
@@ -129,7 +136,8 @@ std::string generator_training_log_row(const TrainingProgress& e) {
   const auto m = [&e](const char* key) { return e.metrics.at(key); };
   row << e.epoch << "," << m("critic_loss") << "," << m("wasserstein") << "," << m("gradient_penalty") << ","
       << m("generator_loss") << "," << m("mismatch_gap") << "," << m("aux_loss_real") << "," << m("aux_accuracy_fake")
-      << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << "\n";
+      << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << ","
+      << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << "\n";
   return row.str();
 }
 

@@ -45,6 +45,9 @@
 //   Foot contact (foot_contact_weight f > 0): the generator's loss gains
 //     f * foot_contact_loss(G(z, y)) (foot_contact_loss.h): planted toes
 //     should not slide. f = 0 (the default, the study's loss) skips it.
+//   Scene (scene_weight s > 0, a generator with scene inputs): the generator's
+//     loss gains s * scene_end_loss(G(z, y), y) (scene_loss.h): the bowl
+//     should end where the condition asks. s = 0 (the default) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -100,6 +103,19 @@ SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, int held_ou
 // The split with the given held-out participants (as stored in a model's provenance).
 SynthesisSplit split_synthesis_corpus(const SynthesisCorpus& corpus, const std::vector<std::string>& held_out);
 
+// The condition labels of a motion (32 x 48, metres) of a trial with these
+// labels: the schema's fields and, when it has scene inputs, the scene the
+// motion shows (measure_scene, the bowl's height from the size label) as text.
+ConditionLabels synthesis_condition(const ConditionSchema& schema, const TrialLabels& labels,
+                                    const FeatureMatrix& features);
+
+// `base` with the four scene inputs (scene_condition.h), each with the range
+// of the training trials' scenes (their 0.5 % to 99.5 % quantiles: a window
+// that ends before the bowl is down does not widen it) and, as its default, the median over the
+// trials in the study's layout (both tables 0.75 m within 1 cm, the carry
+// 0.8-1.2 m; every trial when none is).
+ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train);
+
 // Normalised model inputs.
 struct GanTrainingSet {
   TensorF x;                   // (N, 32, 48), normalised
@@ -115,8 +131,10 @@ GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& 
                                       const AugmentationOptions& augmentation, uint64_t seed,
                                       FeatureNormalization& normalization);
 
-// The per-cell log-normal duration model of the (genuine) training trials.
-// With `normalization` (the model's), also its motion term
+// The per-cell log-normal duration model of the (genuine) training trials;
+// for a schema with scene inputs also its distance term (duration_distance.h)
+// on the trials' carry distances, the motion term then fitted on what the
+// distance leaves. With `normalization` (the model's), also its motion term
 // (duration_regression.h), cross-validated over the trials' participants
 // (left inactive with fewer than two participants).
 DurationModel fit_duration_model(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
@@ -136,6 +154,7 @@ struct GanTrainingOptions {
   double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
   double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
   double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
+  double scene_weight = 0;           // generator loss + w * scene_end_loss (scene_loss.h), >= 0; needs scene inputs
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -157,7 +176,8 @@ struct GanTrainingResult {
 // classifier's cross-entropy on real batches) and aux_accuracy_fake (how often it
 // names the requested cell of the generator's batches; both 0 when
 // aux_classifier_weight is 0), foot_contact_loss (cm^2 per planted step of the
-// generator's batches, 0 when foot_contact_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
+// generator's batches, 0 when foot_contact_weight is 0), scene_end_loss (m^2, 0
+// when scene_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
 // are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
 // can resume). `stop` is checked before every

@@ -4,12 +4,16 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <iomanip>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "core/io/atomic_file.h"
 #include "core/mocap/dataset.h"
 #include "core/mocap/vicon_csv.h"
 #include "core/parallel/thread_pool.h"
@@ -114,15 +118,50 @@ std::size_t trial_count(const CorpusPlan& plan) {
   return limit > 0 ? std::min(limit, n) : n;
 }
 
+// One scenes.csv row (corpus.h) of a trial's scene.
+std::string scene_row(const std::string& id, const Scene& sc) {
+  const Eigen::Vector2d u = (sc.bowl_start - sc.pivot).normalized(), d = sc.bowl_end - sc.bowl_start;
+  const double values[] = {sc.bowl_start.x(), sc.bowl_start.y(), sc.bowl_end.x(),
+                           sc.bowl_end.y(),   u.dot(d),          u.x() * d.y() - u.y() * d.x(),
+                           sc.start_height,   sc.end_height,     sc.walk_m()};
+  std::ostringstream row;
+  row << id << std::fixed << std::setprecision(4);
+  for (double v : values) row << ',' << v;
+  return row.str() + "\n";
+}
+
+void write_scene_table(const std::string& dir, const CorpusPlan& plan) {
+  std::string text =
+      "trial_id,bowl_start_x_m,bowl_start_y_m,bowl_end_x_m,bowl_end_y_m,end_forward_m,end_left_m,"
+      "start_table_height_m,end_table_height_m,walk_m\n";
+  for (std::size_t i = 0; i < trial_count(plan); ++i)
+    text += scene_row(plan.trial_id(i), plan_corpus_trial(plan, i).scene);
+  write_file_atomically((std::filesystem::path(dir) / "scenes.csv").string(), text);
+}
+
 }  // namespace
 
 uint64_t named_corpus_seed(const std::string& name) {
   if (name == "default") return kDefaultCorpusSeed;
-  if (name == "test") return kTestCorpusSeed;
-  throw std::invalid_argument("unknown corpus '" + name + "' (default, test)");
+  if (name == "validation-2" || name == "test") return kTestCorpusSeed;
+  if (name == "sealed") return kSealedTestCorpusSeed;
+  throw std::invalid_argument("unknown corpus '" + name + "' (default, validation-2 or test, sealed)");
+}
+
+void check_sealed_corpus(const SimulatorConfig& config) {
+  if (config.seed != kSealedTestCorpusSeed) return;
+  const char* release = std::getenv("MOTION_RELEASE_EVAL");
+  if (!release || std::string(release) != "1") {
+    throw std::invalid_argument("the sealed test corpus (seed " + std::to_string(kSealedTestCorpusSeed) +
+                                ") is evaluated only by scripts/release-eval.sh");
+  }
+  if (config.scenes.mode != SceneMode::kVaried) {
+    throw std::invalid_argument("the sealed test corpus has varied scenes (--scenes varied)");
+  }
 }
 
 CorpusPlan plan_corpus(const SimulatorConfig& config) {
+  check_sealed_corpus(config);
   if (config.participants < 1) throw std::invalid_argument("SimulatorConfig: participants must be >= 1");
   if (!(config.rate_hz > 0)) throw std::invalid_argument("SimulatorConfig: rate_hz must be positive");
   if (!(config.label_noise >= 0 && config.label_noise <= 1) ||
@@ -193,11 +232,18 @@ SimulationOptions simulation_options(const SimulatorConfig& config) {
   p.cues = config.cues;
   p.label_noise = config.label_noise;
   p.ambiguous_label_rate = config.ambiguous_label_rate;
+  p.scenes = config.scenes;
   return options;
 }
 
 std::array<int, kStrategyCount> annotated_strategy_counts(const CorpusPlan& plan) {
   return annotated_counts_of(annotation_flows(plan));
+}
+
+TrialPlan plan_corpus_trial(const CorpusPlan& plan, std::size_t i) {
+  const TrialCondition& c = plan.trials.at(i);
+  RandomStream rng(c.seed);
+  return plan_trial(plan.participant_of(c), c, rng, simulation_options(plan.config).plan);
 }
 
 Trial simulate_corpus_trial(const CorpusPlan& plan, std::size_t i) {
@@ -241,6 +287,7 @@ void write_corpus(const std::string& dir, const SimulatorConfig& config, const C
       },
       progress);
   write_manifest(dir, entries);
+  if (config.scenes.mode == SceneMode::kVaried) write_scene_table(dir, plan);
 }
 
 }  // namespace motion::sim

@@ -26,12 +26,17 @@
 
 namespace motion::sim {
 
-// The named corpora. "default" is the project's training corpus; "test" has
-// its own seed and so 13 other participants, and is used only for final
-// reporting (docs/results.md): never to choose epochs, settings, versions or
-// truncations.
+// The named corpora. "default" is the project's training corpus.
+// "validation-2" (also "test", its earlier name) has its own seed and so 13
+// other participants: a second validation corpus (it was the test corpus, and
+// its figures were read too often to test anything). "sealed" is the test
+// corpus: its own seed, 13 more participants, varied scenes, evaluated only
+// by scripts/release-eval.sh (once per shipped model, after every choice);
+// plan_corpus refuses its seed unless the environment variable
+// MOTION_RELEASE_EVAL is 1, which only that script sets.
 inline constexpr uint64_t kDefaultCorpusSeed = 20190901;
 inline constexpr uint64_t kTestCorpusSeed = 27182818;
+inline constexpr uint64_t kSealedTestCorpusSeed = 16180339;
 // The seed of a named corpus; throws std::invalid_argument naming the known ones.
 uint64_t named_corpus_seed(const std::string& name);
 
@@ -52,7 +57,12 @@ struct SimulatorConfig {
   std::size_t trial_limit = 0;  // 0: every trial; else only the first ones of the design (previews, tests)
   int threads = 0;              // 0: motion::num_threads()
   int csv_decimals = 3;         // digits after the decimal point, in millimetres
+  SceneOptions scenes;          // the study's layout (default) or varied scenes (scene_layout.h)
 };
+
+// Throws std::invalid_argument for the sealed corpus's seed unless
+// MOTION_RELEASE_EVAL=1, and for it with the study's scenes.
+void check_sealed_corpus(const SimulatorConfig& config);
 
 // Everything about the corpus except the marker positions (cheap).
 struct CorpusPlan {
@@ -93,8 +103,17 @@ using CorpusProgress = std::function<void(std::size_t done, std::size_t total)>;
 // config.trial_limit of them.
 std::vector<SimulatedTrial> simulate_corpus(const SimulatorConfig& config, const CorpusProgress& progress = {});
 
+// The plan of trial i (its scene, timeline and recording faults), as
+// simulate_corpus_trial draws it.
+TrialPlan plan_corpus_trial(const CorpusPlan& plan, std::size_t i);
+
 // Creates `dir` if needed and writes the trial files and manifest.csv (of
-// the first config.trial_limit trials when set).
+// the first config.trial_limit trials when set). With varied scenes also
+// scenes.csv, one row per trial (lab coordinates of the bowl spots' centres,
+// metres; the end spot relative to the start one in the participant's frame
+// at the start: x towards the start spot as seen from the pivot, y to the left):
+//   trial_id,bowl_start_x_m,bowl_start_y_m,bowl_end_x_m,bowl_end_y_m,end_forward_m,end_left_m,
+//   start_table_height_m,end_table_height_m,walk_m
 void write_corpus(const std::string& dir, const SimulatorConfig& config, const CorpusProgress& progress = {});
 
 }  // namespace motion::sim

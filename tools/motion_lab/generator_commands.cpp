@@ -42,7 +42,7 @@ SynthesisCorpus prepare(const std::vector<Trial>& trials) {
   return corpus;
 }
 
-// A named simulated corpus (default, test) or a seed.
+// A named simulated corpus (default, validation-2, sealed) or a seed.
 uint64_t parse_corpus_name_or_seed(const std::string& text, const std::string& option) {
   if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 19) {
     return std::stoull(text);
@@ -79,6 +79,16 @@ json set_json(const MotionSetMetrics& m) {
                  {"overreach", number(s.overreach)},
                  {"planted_toe_height_m", number(s.planted_toe_height_m)}};
   return o;
+}
+
+json scene_json(const SceneErrorStats& s) {
+  return {{"n", s.n},
+          {"end_error_median_m", number(s.end_error_median_m)},
+          {"end_error_p95_m", number(s.end_error_p95_m)},
+          {"end_error_mean_m", number(s.end_error_mean_m)},
+          {"start_height_error_median_m", number(s.start_height_error_median_m)},
+          {"end_height_error_median_m", number(s.end_height_error_median_m)},
+          {"requested_distance_median_m", number(s.requested_distance_median_m)}};
 }
 
 // Population standard deviation of one number over the recognizer runs.
@@ -257,7 +267,10 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
     durations["cv_rmse_log_cell_only"] = term.cv_rmse_log_cell_only;
     durations["lambda"] = term.lambda;
   }
+  if (model.durations.distance_term().fitted) durations["distance_slope"] = model.durations.distance_term().slope;
   out["durations"] = durations;
+  if (r.scene_train.n > 0)
+    out["scene"] = {{"train", scene_json(r.scene_train)}, {"held_out", scene_json(r.scene_held_out)}};
   return out;
 }
 
@@ -273,6 +286,7 @@ struct TrainOptions {
   double learning_rate = 1e-4;
   std::string variant = "wgan-gp";
   bool unconditional = false;
+  bool scene_inputs = false;
   std::string condition = "weight,balance";
   int held_out = 3;
   uint64_t seed = 1;
@@ -282,6 +296,7 @@ struct TrainOptions {
   double mismatch_margin = 0;
   double aux_weight = 0;
   double foot_contact_weight = 0;
+  double scene_weight = 0;
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
@@ -298,6 +313,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.scale_about_floor = parse_scale_centre(o.scale_centre);
   r.scale_spread = o.scale_spread;
   r.held_out_participants = o.held_out;
+  r.scene_inputs = o.scene_inputs;
   r.seed = o.seed;
   r.truncation = o.truncation;
   GanTrainingOptions& t = r.training;
@@ -311,6 +327,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   t.mismatch_margin = o.mismatch_margin;
   t.aux_classifier_weight = o.aux_weight;
   t.foot_contact_weight = o.foot_contact_weight;
+  t.scene_weight = o.scene_weight;
   return r;
 }
 
@@ -420,6 +437,9 @@ void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
       ->check(CLI::IsMember({"wgan-gp", "wgan-gp-bn", "dcgan"}))
       ->capture_default_str();
   cmd->add_flag("--unconditional", o->unconditional, "no condition vector");
+  cmd->add_flag("--scene-inputs", o->scene_inputs,
+                "also condition on the scene: the bowl's end relative to its start in the person's start frame and "
+                "both table heights (scene_condition.h; train on a corpus with --scenes varied)");
   cmd->add_option("--condition", o->condition, "condition fields in order, e.g. weight,balance,size")
       ->capture_default_str();
   cmd->add_option("--held-out", o->held_out, "participants held out for evaluation (0: none)")
@@ -447,6 +467,11 @@ void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
                   "weight of an auxiliary classifier's cross-entropy on generated motions against the cell "
                   "they were asked for (trained on real motions; 0: the study's loss)")
       ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--scene-weight", o->scene_weight,
+                  "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs "
+                  "--scene-inputs; 0: off)")
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--foot-contact-weight", o->foot_contact_weight,
                   "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; "
@@ -540,6 +565,48 @@ void run_eval_recognizer(const CorpusSource& source, const std::string& model_pa
   std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
 }
 
+// motion-lab eval scene: does a generator with scene inputs put the bowl where
+// it is asked, for the scenes of its held-out participants (scene_accuracy.h)?
+void run_eval_scene(const CorpusSource& source, const std::string& model_path, uint64_t seed, bool as_json,
+                    int threads) {
+  if (threads > 0) set_num_threads(threads);
+  const std::string path = resolve_model_path(model_path);
+  const GeneratorModel model = GeneratorModel::load(path);
+  const std::unique_ptr<ModelCorpus> data = corpus_of(model, source);
+  if (data->split.test.empty()) throw CLI::ValidationError("--model", "the model has no held-out participants");
+  json out{{"model", path},
+           {"data", source.describe()},
+           {"held_out_participants", data->split.held_out},
+           {"seed", seed},
+           {"condition", model.schema().describe()}};
+  try {
+    out["held_out"] = scene_json(scene_errors(model, data->split.test, seed));
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--model", e.what());
+  }
+  std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
+}
+
+void add_eval_scene_command(CLI::App& eval) {
+  auto source = std::make_shared<CorpusSource>();
+  auto model_path = std::make_shared<std::string>();
+  auto seed = std::make_shared<uint64_t>(1);
+  auto as_json = std::make_shared<bool>(false);
+  auto threads = std::make_shared<int>(0);
+  CLI::App* cmd = eval.add_subcommand(
+      "scene",
+      "the bowl's end and table heights of generated motions against the scenes they were asked for: one motion per "
+      "trial of the model's held-out participants (a generator with scene inputs; train it on --scenes varied)");
+  source->add_options(*cmd);
+  cmd->add_option("--model", *model_path, "a generator checkpoint or model folder (its split and schema)")->required();
+  cmd->add_option("--seed", *seed, "seed of the generated motions")->capture_default_str();
+  cmd->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_flag("--json", *as_json, "print one JSON object on one line");
+  cmd->callback([source, model_path, seed, as_json, threads] {
+    run_eval_scene(*source, *model_path, *seed, *as_json, *threads);
+  });
+}
+
 void add_eval_recognizer_command(CLI::App& eval) {
   auto source = std::make_shared<CorpusSource>();
   auto model_path = std::make_shared<std::string>();
@@ -607,8 +674,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   ev->add_option("--threads", *threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
   auto unseen = std::make_shared<std::string>();
   ev->add_option("--unseen-corpus", *unseen,
-                 "compare with every participant of this simulated corpus (a name: default, test; or a seed) in "
-                 "place of the model's held-out participants: the final figures on people nobody tuned on");
+                 "compare with every participant of this simulated corpus (a name: default, validation-2, sealed; or "
+                 "a seed) in place of the model's held-out participants (sealed: scripts/release-eval.sh only)");
   auto strategy = std::make_shared<std::string>();
   ev->add_option("--strategy-model", *strategy,
                  "also measure the study's conditional claims (strategy mix per condition through this strategy "
@@ -618,6 +685,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
     run_eval_generator(*source, *model_path, *e, *as_json, *threads, *unseen, *strategy);
   });
   add_eval_recognizer_command(eval);
+  add_eval_scene_command(eval);
 }
 
 namespace {
@@ -643,9 +711,15 @@ std::string refit_durations(GeneratorModel& model, const ModelCorpus& data) {
          << (term.active() ? "active" : "inactive") << " (cross-validated log-duration RMSE " << term.cv_rmse_log
          << " against " << term.cv_rmse_log_cell_only << " for the cell means alone, " << term.folds
          << " participant folds)";
+  const DurationDistanceTerm& distance = model.durations.distance_term();
+  if (distance.fitted) {
+    change << "; distance term: log-duration slope " << distance.slope << " per log metre of carry (residual "
+           << distance.residual_std_log << ")";
+  }
   model.provenance["duration_model"] =
       term.active() ? "lognormal per condition cell plus a ridge motion term, fitted on the training trials"
                     : "lognormal per condition cell, fitted on the training trials";
+  if (distance.fitted) model.provenance["duration_model"] += ", with a carry-distance term";
   return change.str();
 }
 

@@ -19,7 +19,8 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
              throw CLI::ValidationError("--corpus", e.what());
            }
          },
-         "a named corpus instead of a seed: default, or test (its own participants; for final reporting only)")
+         "a named corpus instead of a seed: default, validation-2 (13 other participants; also named test, its "
+         "earlier name), or sealed (the test corpus, scripts/release-eval.sh only)")
       ->excludes(seed);
   cmd.add_option("--participants", config.participants, "participants of the simulated corpus")
       ->check(CLI::Range(1, 1000))
@@ -36,6 +37,18 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
         }
       },
       "simulate without this label effect (repeatable; the cue ablation of docs/results.md)");
+  cmd.add_option_function<std::string>(
+         "--scenes",
+         [&config](const std::string& name) {
+           try {
+             config.scenes.mode = sim::parse_scene_mode(name);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--scenes", e.what());
+           }
+         },
+         "study (the study's two tables, the default) or varied (the second table anywhere within 0.4-3 m, "
+         "tables 0.55-1.05 m high; scene_layout.h)")
+      ->default_str("study");
   cmd.add_option("--label-noise", config.label_noise,
                  "share of strategy labels annotated as a random neighbouring strategy")
       ->check(CLI::Range(0.0, 1.0))
@@ -49,8 +62,10 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
 std::string describe_simulation(const sim::SimulatorConfig& config) {
   std::ostringstream s;
   s << "seed " << config.seed << " (" << config.participants << " participants)";
-  if (config.seed == sim::kTestCorpusSeed) s << ", the test corpus";
+  if (config.seed == sim::kTestCorpusSeed) s << ", the second validation corpus (formerly the test corpus)";
+  if (config.seed == sim::kSealedTestCorpusSeed) s << ", the sealed test corpus";
   const std::string off = config.cues.disabled_names();
+  if (config.scenes.mode != sim::SceneMode::kStudy) s << ", " << sim::to_string(config.scenes.mode) << " scenes";
   if (!off.empty()) s << ", without " << off;
   const sim::SimulatorConfig defaults;
   if (config.label_noise != defaults.label_noise) s << ", label noise " << config.label_noise;
