@@ -146,12 +146,22 @@ class Client:
         return [_task_results(r.results) for r in response.results]
 
     def generate(self, weight, balance, seed=0, count=1, frame_rate_hz=0.0, animation=None, model="",
-                 truncation=None):
+                 truncation=None, bowl_start=None, facing_rad=None, to=None, heights=None):
         """Generates `count` motions of a carry (weight: heavy | heavier | heaviest, balance: balanced |
         unbalanced); the same seed gives the same motions. frame_rate_hz 0 keeps the native 32 frames.
         animation: None, or a dict {"formats": ["glb", "bvh", "skeleton"], "frame_rate_hz": 30,
-        "in_place": False, "body_height_m": 1.75} for a character animation of each motion."""
+        "in_place": False, "body_height_m": 1.75} for a character animation of each motion.
+        Placement (lab coordinates, metres): bowl_start (x, y), facing_rad; for a generator conditioned
+        on the scene, to (the bowl's end x, y) and heights (start and end table heights)."""
         request = pb.GenerateRequest(seed=seed, count=count, output_frame_rate_hz=frame_rate_hz, model=model)
+        if bowl_start is not None or facing_rad is not None or to is not None or heights is not None:
+            p = request.placement
+            p.bowl_start_x_m, p.bowl_start_y_m = bowl_start if bowl_start is not None else (0.0, 0.0)
+            p.facing_rad = facing_rad or 0.0
+            if to is not None:
+                p.bowl_end_x_m, p.bowl_end_y_m = to
+            if heights is not None:
+                p.start_table_height_m, p.end_table_height_m = heights
         request.labels["weight"] = weight
         request.labels["balance"] = balance
         if truncation is not None:
