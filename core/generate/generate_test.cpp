@@ -20,6 +20,7 @@
 #include "core/mocap/markers.h"
 #include "core/mocap/synthetic_carry.h"
 #include "core/parallel/thread_pool.h"
+#include "tests/support/error_of.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion {
@@ -28,15 +29,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_support::error_of;
 
 // ---- schema
 

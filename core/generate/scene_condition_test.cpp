@@ -15,6 +15,7 @@
 #include "core/generate/generator_model.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/sim/corpus.h"
+#include "tests/support/error_of.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion {
@@ -22,15 +23,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_support::error_of;
 
 // Two frames: the pelvis faces `heading` (waist markers 0.1 m to either side),
 // the BOWL marker moves from `from` to `to`.
