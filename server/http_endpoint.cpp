@@ -170,12 +170,13 @@ std::string HttpRequest::header(const std::string& lower_case_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
-HttpResponse http_error(int status, const std::string& message) {
+HttpResponse http_error(int status, const std::string& message, const std::string& grpc_status) {
   HttpResponse r;
   r.status = status;
   r.content_type = "application/json";
-  r.body = nlohmann::json{{"code", status}, {"message", message}}.dump(-1, ' ', false,
-                                                                       nlohmann::json::error_handler_t::replace);
+  nlohmann::json body{{"code", status}, {"message", message}};
+  if (!grpc_status.empty()) body["status"] = grpc_status;
+  r.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return r;
 }
 

@@ -60,8 +60,9 @@ struct HttpResponse {
 
 using HttpHandler = std::function<HttpResponse(const HttpRequest&)>;
 
-// The JSON error body for `status` with `message` (the message is stored as given: escape client text first).
-HttpResponse http_error(int status, const std::string& message);
+// The JSON error body for `status` with `message` (the message is stored as given: escape client text
+// first), and the gRPC status's name as "status" when the service answered.
+HttpResponse http_error(int status, const std::string& message, const std::string& grpc_status = "");
 
 class HttpEndpoint {
  public:

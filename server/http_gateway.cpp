@@ -33,11 +33,7 @@ HttpResponse json_reply(int status, std::string body) {
 }
 
 HttpResponse status_reply(const grpc::Status& s) {
-  const int http = http_status_for(s.error_code());
-  HttpResponse r = http_error(http, s.error_message());
-  // {"code":..,"message":..} -> with the gRPC code's name beside them.
-  r.body.insert(r.body.size() - 1, std::string(",\"status\":\"") + status_code_enum_name(s.error_code()) + "\"");
-  return r;
+  return http_error(http_status_for(s.error_code()), s.error_message(), status_code_enum_name(s.error_code()));
 }
 
 HttpResponse message_reply(const google::protobuf::Message& message) {

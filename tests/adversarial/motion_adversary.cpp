@@ -25,6 +25,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/convert.h"
+#include "server/status_code_name.h"
 #include "tests/support/loopback_http.h"
 #include "tests/support/random_http_request.h"
 
@@ -74,13 +75,7 @@ bool has_control_bytes(const std::string& s) {
 }
 
 std::string status_text(const grpc::Status& s) {
-  static const char* names[] = {
-      "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
-      "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
-      "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
-      "DATA_LOSS", "UNAUTHENTICATED"};
-  const int code = s.error_code();
-  std::string out = code >= 0 && code <= 16 ? names[code] : std::to_string(code);
+  std::string out = server::status_code_enum_name(s.error_code());
   if (!s.error_message().empty()) out += " '" + s.error_message() + "'";
   return out;
 }
