@@ -110,7 +110,8 @@ async function characterPlayer(glbBase64, offsetX) {
   const root = gltf.scene;
   root.position.x = offsetX;
   shown.add(root);
-  root.add(new THREE.SkeletonHelper(root));
+  // The helper draws the bones where they are in the world: a child of the scene, not of the offset root.
+  shown.add(new THREE.SkeletonHelper(root));
   const mixer = new THREE.AnimationMixer(root);
   for (const clip of gltf.animations) mixer.clipAction(clip).play();
   mixers.push(mixer);
