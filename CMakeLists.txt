@@ -60,6 +60,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenBLAS 0.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# motionctl bench --http parses the answers with simdjson (docs/benchmarks.md, HTTP/JSON).
+find_package(simdjson 3 REQUIRED)
 
 # Where the read-only reference material lives (goldens, spec, sample data).
 # Default: $MOTION_SHARED_DIR at configure time, else ../shared beside the checkout.

@@ -16,7 +16,8 @@ add_library(motion_client STATIC
   bench_command.cpp watch_command.cpp)
 target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_render motion_proto
-                                           gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+                                           gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
+                                    PRIVATE simdjson::simdjson)
 
 add_executable(motionctl motionctl.cpp)
 target_link_libraries(motionctl PRIVATE motion_client)

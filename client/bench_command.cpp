@@ -1,8 +1,8 @@
 // motionctl bench: N concurrent workers for a duration (closed loop, or open
 // loop at --rate calls/s) on classify, generate or health, each on its own
 // channel (or, with --http, its own keep-alive connection to the HTTP/JSON
-// API: the same requests as JSON, each answer parsed as JSON, as a generic
-// JSON client does);
+// API: the same requests as JSON, each answer parsed into a JSON document with
+// simdjson, as a client that reads the numbers does);
 // prints throughput and p50/p90/p99 latency (client/load_test.h).
 #include <algorithm>
 #include <cstdio>
@@ -11,7 +11,7 @@
 #include <string>
 
 #include <google/protobuf/util/json_util.h>
-#include <nlohmann/json.hpp>
+#include <simdjson.h>
 
 #include "client/commands.h"
 #include "client/exit_codes.h"
@@ -106,7 +106,8 @@ std::string unary_call(const Connection& connection, Stub& stub, Method method, 
 }
 
 // Worker w's call over HTTP/JSON on a keep-alive connection of its own: the request as JSON, the answer
-// parsed (nlohmann::json), as a generic JSON client does.
+// parsed into a document (simdjson's DOM, every number converted) as the gRPC worker parses its
+// answer into a message.
 LoadTestCall http_worker_call(const BenchOptions& o, const BenchRequests& requests) {
   const std::size_t colon = o.http.rfind(':');
   auto http = std::make_shared<httplib::Client>(o.http.substr(0, colon), std::stoi(o.http.substr(colon + 1)));
@@ -121,11 +122,13 @@ LoadTestCall http_worker_call(const BenchOptions& o, const BenchRequests& reques
   const std::string path = o.method == "health" ? "/v1/health" : "/v1/" + o.method;
   const std::string body = o.method == "classify" ? json(requests.classify) : json(requests.generate);
   const std::string method = o.method;
-  return [http, path, body, method]() -> std::string {
+  auto parser = std::make_shared<simdjson::dom::parser>();
+  return [http, path, body, method, parser]() -> std::string {
     auto r = method == "health" ? http->Get(path.c_str()) : http->Post(path.c_str(), body, "application/json");
     if (!r) return "HTTP: " + httplib::to_string(r.error());
     if (r->status != 200) return "HTTP " + std::to_string(r->status) + ": " + r->body.substr(0, 200);
-    if (!nlohmann::json::accept(r->body)) return "HTTP: the answer is not JSON";
+    simdjson::dom::element document;
+    if (parser->parse(r->body).get(document) != simdjson::SUCCESS) return "HTTP: the answer is not JSON";
     return "";
   };
 }

@@ -20,7 +20,7 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libspdlog-dev libfmt-dev
   prometheus-cpp-dev libcpp-httplib-dev
-  nlohmann-json3-dev libcli11-dev
+  nlohmann-json3-dev libcli11-dev libsimdjson-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
   blender chromium
   libgtest-dev libgmock-dev libbenchmark-dev

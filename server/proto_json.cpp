@@ -98,6 +98,33 @@ void append_value(const Message& m, const FieldDescriptor* f, int index, std::st
   }
 }
 
+// The elements of a repeated float, double, int32 or uint32 field, comma-separated, read
+// through one RepeatedFieldRef (the per-element reflection lookups cost as much as the
+// formatting for a marker array); false for other types.
+template <class Number>
+void append_numbers(const Message& m, const FieldDescriptor* f, std::string& out) {
+  const auto values = m.GetReflection()->GetRepeatedFieldRef<Number>(m, f);
+  for (int i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    append_number(values.Get(i), out);
+  }
+}
+
+bool append_packed_numbers(const Message& m, const FieldDescriptor* f, std::string& out) {
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return append_numbers<float>(m, f, out), true;
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return append_numbers<double>(m, f, out), true;
+    case FieldDescriptor::CPPTYPE_INT32:
+      return append_numbers<int32_t>(m, f, out), true;
+    case FieldDescriptor::CPPTYPE_UINT32:
+      return append_numbers<uint32_t>(m, f, out), true;
+    default:
+      return false;
+  }
+}
+
 // A map entry's key as a JSON object key (always a string).
 void append_map_key(const Message& entry, const FieldDescriptor* key, std::string& out) {
   if (key->cpp_type() == FieldDescriptor::CPPTYPE_STRING) return append_value(entry, key, -1, out);
@@ -126,9 +153,11 @@ void append_field(const Message& m, const FieldDescriptor* f, std::string& out) 
   }
   if (f->is_repeated()) {
     out += '[';
-    for (int i = 0; i < r->FieldSize(m, f); ++i) {
-      if (i) out += ',';
-      append_value(m, f, i, out);
+    if (!append_packed_numbers(m, f, out)) {
+      for (int i = 0; i < r->FieldSize(m, f); ++i) {
+        if (i) out += ',';
+        append_value(m, f, i, out);
+      }
     }
     return void(out += ']');
   }
