@@ -1,6 +1,6 @@
 # motion_server: the gRPC service on the engine (proto -> server -> core);
 # motiond: its executable.
-add_library(motion_server STATIC classify_stream.cpp client_text.cpp convert.cpp generator_backend.cpp http_endpoint.cpp http_gateway.cpp json_log_format.cpp openapi_document.cpp proto_json.cpp metrics.cpp
+add_library(motion_server STATIC capture_file.cpp classify_stream.cpp client_text.cpp convert.cpp generator_backend.cpp http_endpoint.cpp http_gateway.cpp json_log_format.cpp openapi_document.cpp proto_json.cpp metrics.cpp
                                  model_registry.cpp request_cost.cpp request_queue.cpp scene_placement.cpp text_log_format.cpp
                                  generate_request.cpp generated_animation.cpp
                                  motion_service.cpp server.cpp stream_registry.cpp train_job.cpp
@@ -45,7 +45,7 @@ target_link_libraries(motion_server PUBLIC motion_core motion_proto gRPC::grpc++
 add_executable(motiond main.cpp)
 target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11)
 
-motion_add_test(motion_server_tests server_test.cpp classify_stream_test.cpp stream_registry_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp http_endpoint_test.cpp http_gateway_test.cpp proto_json_test.cpp
+motion_add_test(motion_server_tests server_test.cpp capture_file_test.cpp classify_stream_test.cpp stream_registry_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp http_endpoint_test.cpp http_gateway_test.cpp proto_json_test.cpp
                 client_text_test.cpp request_cost_test.cpp text_log_format_test.cpp hardening_test.cpp
                 generator_train_job_test.cpp generate_animation_test.cpp scene_placement_test.cpp)
 if(TARGET motion_server_tests)

@@ -175,6 +175,9 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
                            ".sequence.timestamps_s: not taken by ClassifyStream (send frames at the nominal "
                            "rate; Classify resamples irregular times)");
   }
+  if (sequence.has_file()) {
+    throw invalid_argument(field + ".sequence.file: not taken by ClassifyStream (send frames; Classify reads files)");
+  }
   const SerialRegion serial;
   uint64_t first = 0;
   do {

@@ -255,6 +255,15 @@ TEST_F(ClassifyStreamTest, MalformedChunksNameTheChunkAndTheField) {
   r = run(chunks);
   EXPECT_THAT(r.status.error_message(), HasSubstr("chunk[0].sequence.frame_rate_hz"));
 
+  for (int chunk : {0, 1}) {
+    chunks = chunks_of(slice(t, 0, 400), 100);
+    chunks[static_cast<std::size_t>(chunk)].mutable_sequence()->mutable_file()->set_format("c3d");
+    r = run(chunks);
+    EXPECT_EQ(r.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(r.status.error_message(),
+                HasSubstr("chunk[" + std::to_string(chunk) + "].sequence.file: not taken by ClassifyStream"));
+  }
+
   chunks = chunks_of(slice(t, 0, 400), 100);
   chunks[0].add_tasks("colour");
   r = run(chunks);

@@ -7,6 +7,7 @@
 #include "core/mocap/irregular_sampling.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
+#include "server/capture_file.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
 
@@ -100,6 +101,7 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
 
 RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Limits& limits,
                       const MarkerAliases& aliases) {
+  if (has_capture_file(s)) return {trial_from_capture_file(s, field, limits), aliases};
   RawInput in{to_trial(s, field, limits), aliases};
   if (s.timestamps_s_size() != 0) {
     IrregularSamplingOptions o;
@@ -135,6 +137,9 @@ Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Lim
 }
 
 Trial to_sampled_window(const v1::Sequence& s, const std::string& field, const Limits& limits, int64_t frames) {
+  if (has_capture_file(s)) {
+    throw invalid_argument(field + ".file: a sampled window is sent as positions (files are read as raw trials)");
+  }
   if (s.frames() != static_cast<uint64_t>(frames)) {
     throw invalid_argument(field + ".frames: a sampled window has exactly " + std::to_string(frames) + " frames (got " +
                            std::to_string(s.frames()) + ")");

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/mocap/markers.h"
+#include "server/capture_file.h"
 #include "server/request_error.h"
 
 namespace motion::server {
@@ -85,8 +86,11 @@ RequestCost classify_cost(const v1::ClassifyRequest& request) {
   int which = 0;
   for (int i = 0; i < request.sequences_size(); ++i) {
     const v1::Sequence& s = request.sequences(i);
-    // The trial as doubles, its canonical copy and two working copies (spikes, gaps).
-    const uint64_t bytes = uint64_t(s.positions_size()) * 8 + uint64_t{s.frames()} * kCoordinates * 8 * 3;
+    // The trial as doubles, its canonical copy and two working copies (spikes, gaps); a
+    // file's decoded trial and copies are bounded by its size (capture_file.h).
+    const uint64_t bytes = s.has_file()
+                               ? uint64_t(s.file().content().size()) * kCaptureFileMemoryPerByte
+                               : uint64_t(s.positions_size()) * 8 + uint64_t{s.frames()} * kCoordinates * 8 * 3;
     if (bytes > largest) {
       largest = bytes;
       which = i;
@@ -96,7 +100,8 @@ RequestCost classify_cost(const v1::ClassifyRequest& request) {
   // Per sequence and task: id, label, classes and probabilities, model name.
   c.response_bytes =
       kResponseOverhead + uint64_t(request.sequences_size()) * (uint64_t(std::max(1, request.tasks_size())) * 256 + 64);
-  c.fields = "sequences[" + std::to_string(which) + "].frames";
+  c.fields = "sequences[" + std::to_string(which) + "]" +
+             (request.sequences_size() && request.sequences(which).has_file() ? ".file.content" : ".frames");
   c.how = "its largest sequence, sequences[" + std::to_string(which) + "]";
   return c;
 }

@@ -1,10 +1,10 @@
 // The playground: generates carries through motiond's HTTP/JSON API and plays
 // them in 3D (three.js) as markers and as the rigged character of their GLB;
-// classifies a dropped Vicon CSV; offers CSV, BVH and GLB downloads.
+// classifies a dropped C3D or Vicon CSV; offers CSV, BVH and GLB downloads.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { sequenceToViconCsv, viconCsvToSequence } from '/static/vicon_csv.js';
+import { sequenceToViconCsv } from '/static/vicon_csv.js';
 
 const $ = (id) => document.getElementById(id);
 const BONES = [['LFHD', 'RFHD'], ['RFHD', 'RBHD'], ['RBHD', 'LBHD'], ['LBHD', 'LFHD'], ['C7', 'LSHO'], ['C7', 'RSHO'],
@@ -176,12 +176,28 @@ function showLabels(results) {
   $('labels').innerHTML = rows.join('');
 }
 
+// A file's bytes as base64 (a JSON bytes field), in slices that String.fromCharCode can take.
+function base64Of(buffer) {
+  const bytes = new Uint8Array(buffer);
+  let text = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(text);
+}
+
+// The capture file's format by its extension: .c3d as C3D, anything else as a Vicon CSV.
+function captureFormat(name) {
+  return /\.c3d$/i.test(name) ? 'c3d' : 'vicon-csv';
+}
+
+// The dropped file goes to the server as it is (Sequence.file): the server reads C3D and Vicon
+// CSV with the readers the lab's tools use.
 async function classifyFile(file) {
   status(`classifying ${file.name} ...`);
-  const sequence = viconCsvToSequence(await file.text(), file.name);
-  const answer = await api('/v1/classify', { sequences: [sequence] });
+  const format = captureFormat(file.name);
+  const content = base64Of(await file.arrayBuffer());
+  const answer = await api('/v1/classify', { sequences: [{ id: file.name, file: { format, content } }] });
   showLabels(answer.results[0].results);
-  status(`${file.name}: ${sequence.frames} frames at ${sequence.frameRateHz} Hz`);
+  status(`${file.name} (${format === 'c3d' ? 'C3D' : 'Vicon CSV'}, ${file.size} bytes) classified`);
   document.body.dataset.classified = file.name;
 }
 

@@ -19,5 +19,8 @@ curl -sf "http://127.0.0.1:$http_port/" | grep -q "motion playground" ||
   fail "motiond does not serve the playground at / (was it built without clients/playground/node_modules?)"
 "$lab" synth --out "$WORK/corpus" --participants 1 --seed 4242 >/dev/null
 trial=$(awk -F, 'NR > 1 && $4 == "heavy" {print $NF; exit}' "$WORK/corpus/manifest.csv")
+trial_c3d="$WORK/$(basename "${trial%.*}").c3d"
+"$lab" convert "$WORK/corpus/$trial" "$trial_c3d" --c3d-integer >/dev/null
 cd "$repo_root/clients/playground"
-MOTION_HTTP="http://127.0.0.1:$http_port" MOTION_TRIAL="$WORK/corpus/$trial" node --test tests/playground.test.mjs
+MOTION_HTTP="http://127.0.0.1:$http_port" MOTION_TRIAL="$WORK/corpus/$trial" MOTION_TRIAL_C3D="$trial_c3d" \
+  node --test tests/playground.test.mjs

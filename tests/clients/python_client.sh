@@ -20,6 +20,8 @@ echo "python-client-token" >"$WORK/token"
 start_motiond "$motiond" "$motionctl" "$WORK/models" --auth-token-file "$WORK/token"
 "$lab" synth --out "$WORK/corpus" --participants 1 --seed 4242 >/dev/null
 trial=$(awk -F, 'NR > 1 && $4 == "heavy" {print $NF; exit}' "$WORK/corpus/manifest.csv")
+trial_c3d="$WORK/$(basename "${trial%.*}").c3d"
+"$lab" convert "$WORK/corpus/$trial" "$trial_c3d" >/dev/null
 cd "$WORK"
-MOTION_ADDR=$GRPC_ADDR MOTION_TOKEN=python-client-token MOTION_TRIAL="$WORK/corpus/$trial" \
+MOTION_ADDR=$GRPC_ADDR MOTION_TOKEN=python-client-token MOTION_TRIAL="$WORK/corpus/$trial" MOTION_TRIAL_C3D="$trial_c3d" \
   "$WORK/venv/bin/python" -m unittest discover -v -s "$repo_root/clients/python/tests"

@@ -1,14 +1,16 @@
 // The playground in headless Chromium (Debian's chromium, driven by
 // playwright-core) against a live motiond: the page loads with no console
 // error, Generate renders a canvas that changes between frames, and a dropped
-// Vicon CSV is classified with its labels shown.
-//   MOTION_HTTP=http://127.0.0.1:PORT MOTION_TRIAL=trial.csv node --test tests/playground.test.mjs
+// Vicon CSV and the same trial as C3D are classified with the same labels shown.
+//   MOTION_HTTP=http://127.0.0.1:PORT MOTION_TRIAL=trial.csv MOTION_TRIAL_C3D=trial.c3d \
+//     node --test tests/playground.test.mjs
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { chromium } from 'playwright-core';
 
 const base = process.env.MOTION_HTTP;
 const trial = process.env.MOTION_TRIAL;
+const trialC3d = process.env.MOTION_TRIAL_C3D;
 
 test('generate plays and a dropped trial is classified', async () => {
   const browser = await chromium.launch({
@@ -37,12 +39,17 @@ test('generate plays and a dropped trial is classified', async () => {
     const downloads = await page.$$eval('#downloads a', (as) => as.map((a) => a.textContent));
     assert.ok(downloads.some((d) => d.endsWith('.csv')), 'no CSV download: ' + downloads);
 
-    await page.setInputFiles('#file', trial);
-    await page.waitForSelector('body[data-classified], #status.error', { timeout: 60000 });
-    assert.ok(await page.getAttribute('body', 'data-classified'), await page.textContent('#status'));
-    const labels = await page.$$eval('.label', (ls) => Object.fromEntries(ls.map((l) => [l.dataset.task, l.textContent])));
+    const classify = async (path) => {
+      const name = path.split('/').pop();
+      await page.setInputFiles('#file', path);
+      await page.waitForSelector(`body[data-classified="${name}"], #status.error`, { timeout: 60000 });
+      assert.equal(await page.getAttribute('body', 'data-classified'), name, await page.textContent('#status'));
+      return page.$$eval('.label', (ls) => Object.fromEntries(ls.map((l) => [l.dataset.task, l.textContent])));
+    };
+    const labels = await classify(trial);
     assert.deepEqual(Object.keys(labels).sort(), ['balance', 'strategy', 'weight']);
     assert.ok(['heavy', 'heavier', 'heaviest'].includes(labels.weight), JSON.stringify(labels));
+    assert.deepEqual(await classify(trialC3d), labels, 'the C3D of the trial is classified otherwise');
     assert.deepEqual(problems, [], 'console errors');
   } finally {
     await browser.close();

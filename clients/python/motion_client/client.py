@@ -62,6 +62,13 @@ def _event(e):
             "classified_from_s": m.classified_from_s, "classified_to_s": m.classified_to_s}
 
 
+def _capture_file(path, file_format):
+    """A Sequence holding a capture file's bytes (the server reads it)."""
+    with open(path, "rb") as f:
+        content = f.read()
+    return pb.Sequence(id=os.path.basename(str(path)), file=pb.CaptureFile(format=file_format, content=content))
+
+
 def _sequence(positions, rate_hz, names=None, sequence_id=""):
     p = np.asarray(positions, dtype=np.float32)
     if p.ndim != 3 or p.shape[2] != 3:
@@ -127,7 +134,8 @@ class Client:
                  "error": m.error} for m in response.models]
 
     def classify(self, array_or_path, tasks=None, frame_rate_hz=None, marker_names=None, marker_aliases=None):
-        """Classifies trials: a path to a Vicon CSV, an array (frames, markers, 3) in metres (with
+        """Classifies trials: a path to a Vicon CSV (read here) or a C3D file (sent as it is, read by the
+        server), an array (frames, markers, 3) in metres (with
         frame_rate_hz; marker_names unless the 16 are in canonical order), or a list of those. Returns one
         dict per trial: {task: {"label", "probabilities": {class: p}, "model", "version"}}."""
         items = array_or_path if isinstance(array_or_path, list) else [array_or_path]
@@ -135,7 +143,9 @@ class Client:
         for name, lab in (marker_aliases or {}).items():
             request.marker_aliases[name] = lab
         for i, item in enumerate(items):
-            if isinstance(item, (str, os.PathLike)):
+            if isinstance(item, (str, os.PathLike)) and str(item).lower().endswith(".c3d"):
+                request.sequences.append(_capture_file(item, "c3d"))
+            elif isinstance(item, (str, os.PathLike)):
                 positions, rate, names = read_vicon_csv(item)
                 request.sequences.append(_sequence(positions, rate, names, os.path.basename(str(item))))
             else:

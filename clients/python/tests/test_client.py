@@ -1,7 +1,7 @@
 """motion_client against a live motiond (tests/clients/python_client.sh starts one).
 
 Environment: MOTION_ADDR (HOST:PORT of its gRPC port), MOTION_TOKEN (its bearer token),
-MOTION_TRIAL (a Vicon CSV of a simulated carry).
+MOTION_TRIAL (a Vicon CSV of a simulated carry), MOTION_TRIAL_C3D (the same trial as C3D).
 """
 import os
 import unittest
@@ -14,6 +14,7 @@ from motion_client import Client
 ADDR = os.environ["MOTION_ADDR"]
 TOKEN = os.environ["MOTION_TOKEN"]
 TRIAL = os.environ["MOTION_TRIAL"]
+TRIAL_C3D = os.environ["MOTION_TRIAL_C3D"]
 
 
 class ClientTest(unittest.TestCase):
@@ -71,6 +72,14 @@ class ClientTest(unittest.TestCase):
         [from_array] = self.client.classify(positions, frame_rate_hz=rate, marker_names=names, tasks=["balance"])
         self.assertEqual(set(from_array), {"balance"})
         self.assertEqual(from_array["balance"], from_file["balance"])
+
+    def test_classify_a_c3d_file(self):
+        [from_c3d] = self.client.classify(TRIAL_C3D)
+        [from_csv] = self.client.classify(TRIAL)
+        self.assertEqual({t: r["label"] for t, r in from_c3d.items()}, {t: r["label"] for t, r in from_csv.items()})
+        for task, result in from_c3d.items():
+            for label, p in result["probabilities"].items():
+                self.assertAlmostEqual(p, from_csv[task]["probabilities"][label], places=3)
 
     def test_stream_yields_the_carry(self):
         positions, rate, names = motion_client.read_vicon_csv(TRIAL)
