@@ -9,7 +9,7 @@
 //               the toe markers of real motions of the simulated corpus
 //               (scaled to the rig) and the clips' own toe markers
 //   bowl-hand   the bowl bone's distance from the nearer rig hand while the
-//               bowl moves faster than 0.15 m/s, against the BOWL marker's
+//               bowl moves faster than 0.15 m/s (over +-0.1 s), against the BOWL marker's
 //               from the nearer hand marker (scaled and resampled as the rig's
 //               targets) of the clips themselves and of the real motions
 // With --out DIR every clip is also written as DIR/<cell>_<k>.bvh and .glb
@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -42,7 +43,7 @@ struct CheckArgs {
   std::string generator, out;
   int64_t count = 100;
   double fps = 60, height = kDefaultBodyHeightM;
-  std::size_t real = 60;
+  std::size_t real = 300;
 };
 
 struct ClipStats {
@@ -55,18 +56,31 @@ struct ClipStats {
   int64_t carried_frames = 0;
 };
 
-// Frames where the bowl target (the BOWL marker, scaled and resampled) moves faster than the motion window's
-// 0.15 m/s: the bowl bone's distance from the nearer rig hand, and the BOWL marker's from the nearer hand marker.
+// The bowl is carried where the bowl target (the BOWL marker, scaled and resampled) moves faster than the
+// motion window's 0.15 m/s, its speed taken over +-0.1 s: from one frame to the next at 60 fps, a real
+// capture's 1 mm marker noise alone moves a resting bowl at about 0.15 m/s (sqrt(6) mm x 60), so the
+// bowl on the table while the hands are elsewhere would count as carried; over 0.2 s the noise adds
+// about 0.01 m/s.
+constexpr double kCarrySpeedMps = 0.15;
+constexpr double kCarrySpeedHalfWindowS = 0.1;
+
+// Over the carried frames: the bowl bone's distance from the nearer rig hand, and the BOWL marker's from
+// the nearer hand marker.
 void add_carried_frames(const CharacterAnimation& a, ClipStats& s) {
-  for (int64_t f = 1; f < a.frames; ++f) {
-    const BodyTargets &t0 = a.targets[static_cast<std::size_t>(f - 1)], &t1 = a.targets[static_cast<std::size_t>(f)];
-    if ((t1.bowl - t0.bowl).norm() * a.frame_rate_hz <= 0.15) continue;
+  const int64_t k = std::max<int64_t>(1, std::llround(kCarrySpeedHalfWindowS * a.frame_rate_hz));
+  for (int64_t f = 0; f < a.frames; ++f) {
+    const int64_t before = std::max<int64_t>(0, f - k), after = std::min(a.frames - 1, f + k);
+    if (after == before) continue;
+    const BodyTargets &t0 = a.targets[static_cast<std::size_t>(before)],
+                      &t1 = a.targets[static_cast<std::size_t>(after)];
+    const BodyTargets& t = a.targets[static_cast<std::size_t>(f)];
+    if ((t1.bowl - t0.bowl).norm() * a.frame_rate_hz / static_cast<double>(after - before) <= kCarrySpeedMps) continue;
     const BoneTransforms w = bone_world_transforms(a, f);
     const Eigen::Vector3d& bowl = w[bone_index(HumanoidBone::kBowl)].position;
     double rig = INFINITY, markers = INFINITY;
     for (int side = 0; side < 2; ++side) {
       rig = std::min(rig, (rig_hand_marker(a.rig, w, side) - bowl).norm());
-      markers = std::min(markers, (t1.hand[static_cast<std::size_t>(side)] - t1.bowl).norm());
+      markers = std::min(markers, (t.hand[static_cast<std::size_t>(side)] - t.bowl).norm());
     }
     s.rig_bowl_hand += rig;
     s.marker_bowl_hand += markers;
@@ -146,15 +160,27 @@ std::vector<Trial> real_motions(std::size_t wanted) {
   return out;
 }
 
-// `real` is the real motions' clips (their sliding at native rate, their bowl-hand on their markers as the rig's).
-void print_row(const std::string& name, const ClipStats& s, double real_sliding, double real_bowl_hand) {
+// The weight x balance cells, in the order of the study's tables.
+const std::vector<std::pair<std::string, std::string>> kCells = {{"heavy", "balanced"},    {"heavy", "unbalanced"},
+                                                                 {"heavier", "balanced"},  {"heavier", "unbalanced"},
+                                                                 {"heaviest", "balanced"}, {"heaviest", "unbalanced"}};
+
+double bowl_hand(const ClipStats& s) {
+  return s.marker_bowl_hand / static_cast<double>(std::max<int64_t>(1, s.carried_frames));
+}
+
+// One row: a set of clips against the real motions' sliding, and its bowl-hand distance against the real
+// motions' over all cells (vs_real) and over its own cell's (vs_cell; the pooled figure for the real rows).
+void print_row(const std::string& name, const ClipStats& s, double real_sliding, double real_bowl_hand,
+               double cell_bowl_hand) {
   const PlausibilityStats rig = plausibility(s.rig_markers), own = plausibility(s.sources);
   const auto frames = static_cast<double>(std::max<int64_t>(1, s.carried_frames));
   const double rig_bowl = s.rig_bowl_hand / frames, own_bowl = s.marker_bowl_hand / frames;
-  std::printf("%-20s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%%\n", name.c_str(),
+  std::printf("%-24s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%% %+8.1f%%\n", name.c_str(),
               static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches), 1000 * median(s.hand_errors),
               rig.foot_sliding_mps, own.foot_sliding_mps, rig.foot_sliding_mps / real_sliding, rig_bowl, own_bowl,
-              100 * (rig_bowl / own_bowl - 1), 100 * (rig_bowl / real_bowl_hand - 1));
+              100 * (rig_bowl / own_bowl - 1), 100 * (rig_bowl / real_bowl_hand - 1),
+              100 * (rig_bowl / cell_bowl_hand - 1));
 }
 
 void check_animation(const CheckArgs& o) {
@@ -163,29 +189,39 @@ void check_animation(const CheckArgs& o) {
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
   const std::vector<Trial> real = real_motions(o.real);
   ClipStats real_clips, all;
-  for (const Trial& t : real) add_clip({}, t, animate_character(t, options), "", real_clips);
+  std::map<std::string, ClipStats> real_cells;  // "weight balance" -> that cell's real clips
+  for (const Trial& t : real) {
+    const CharacterAnimation a = animate_character(t, options);
+    add_clip({}, t, a, "", real_clips);
+    add_clip({}, t, a, "", real_cells[t.labels.weight + " " + t.labels.balance]);
+  }
   const double real_sliding = plausibility(real_clips.sources).foot_sliding_mps;
-  const double real_bowl_hand = real_clips.marker_bowl_hand / static_cast<double>(real_clips.carried_frames);
+  const double real_bowl_hand = bowl_hand(real_clips);
   std::printf(
       "%zu real motions of the simulated corpus: toe sliding %.4f m/s (markers, native rate, scaled), "
       "bowl-hand while carried %.4f m (markers, scaled, at %g fps)\n",
       real.size(), real_sliding, real_bowl_hand, o.fps);
-  std::printf("%-20s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
-              "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real");
-  print_row("real (rig)", real_clips, real_sliding, real_bowl_hand);
-  for (const std::string weight : {"heavy", "heavier", "heaviest"}) {
-    for (const std::string balance : {"balanced", "unbalanced"}) {
-      ClipStats cell;
-      const auto motions = model.generate({{"weight", weight}, {"balance", balance}}, 1, o.count, 0);
-      for (std::size_t k = 0; k < motions.size(); ++k) {
-        const CharacterAnimation a = animate_character(motions[k].trial, options);
-        add_clip(o, motions[k].trial, a, weight + "_" + balance + "_" + std::to_string(k), cell);
-        add_clip({}, motions[k].trial, a, "", all);
-      }
-      print_row(weight + " " + balance, cell, real_sliding, real_bowl_hand);
-    }
+  std::printf("%-24s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
+              "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real", "vs_cell");
+  print_row("real (rig)", real_clips, real_sliding, real_bowl_hand, real_bowl_hand);
+  for (const auto& [weight, balance] : kCells) {
+    const auto cell = real_cells.find(weight + " " + balance);
+    if (cell != real_cells.end())
+      print_row("real " + cell->first, cell->second, real_sliding, real_bowl_hand, real_bowl_hand);
   }
-  print_row("all generated", all, real_sliding, real_bowl_hand);
+  for (const auto& [weight, balance] : kCells) {
+    ClipStats cell;
+    const auto motions = model.generate({{"weight", weight}, {"balance", balance}}, 1, o.count, 0);
+    for (std::size_t k = 0; k < motions.size(); ++k) {
+      const CharacterAnimation a = animate_character(motions[k].trial, options);
+      add_clip(o, motions[k].trial, a, weight + "_" + balance + "_" + std::to_string(k), cell);
+      add_clip({}, motions[k].trial, a, "", all);
+    }
+    const auto same = real_cells.find(weight + " " + balance);
+    print_row(weight + " " + balance, cell, real_sliding, real_bowl_hand,
+              same == real_cells.end() ? NAN : bowl_hand(same->second));
+  }
+  print_row("all generated", all, real_sliding, real_bowl_hand, real_bowl_hand);
 }
 
 }  // namespace
