@@ -47,6 +47,7 @@ class GltfBuffer {
     doc["bufferViews"] = views_;
     doc["accessors"] = accessors_;
   }
+  void reserve(std::size_t bytes) { bin_.reserve(bytes); }
   void set_normalized(int accessor) { accessors_[static_cast<std::size_t>(accessor)]["normalized"] = true; }
   const std::vector<uint8_t>& bin() const { return bin_; }
 
@@ -132,8 +133,12 @@ json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
     samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
     channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bone}, {"path", path}}}});
   };
+  std::vector<float> rotations, translations;
+  rotations.reserve(a.poses.size() * 4);
+  translations.reserve(a.poses.size() * 3);
   for (std::size_t b = 0; b < a.rig.bones.size(); ++b) {
-    std::vector<float> rotations, translations;
+    rotations.clear();
+    translations.clear();
     for (const CharacterPose& pose : a.poses) {
       const Eigen::Vector4f q = pose.rotation[b].normalized().coeffs().cast<float>();  // x y z w, as glTF
       rotations.insert(rotations.end(), q.data(), q.data() + 4);
@@ -146,22 +151,23 @@ json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
   return {{"name", "motion"}, {"samplers", samplers}, {"channels", channels}};
 }
 
-void append_chunk(std::string& out, uint32_t type, const std::string& data) {
-  const auto length = static_cast<uint32_t>(data.size());
+void append_chunk(std::string& out, uint32_t type, const void* data, std::size_t bytes) {
+  const auto length = static_cast<uint32_t>(bytes);
   out.append(reinterpret_cast<const char*>(&length), 4);
   out.append(reinterpret_cast<const char*>(&type), 4);
-  out += data;
+  out.append(static_cast<const char*>(data), bytes);
 }
 
 std::string glb_container(const json& doc, const std::vector<uint8_t>& bin) {
   std::string text = doc.dump();
   while (text.size() % 4 != 0) text += ' ';
-  const std::string binary(bin.begin(), bin.end());
   std::string out;
-  const uint32_t header[3] = {0x46546C67u, 2u, static_cast<uint32_t>(12 + 8 + text.size() + 8 + binary.size())};
+  const std::size_t total = 12 + 8 + text.size() + 8 + bin.size();
+  out.reserve(total);
+  const uint32_t header[3] = {0x46546C67u, 2u, static_cast<uint32_t>(total)};
   out.append(reinterpret_cast<const char*>(header), sizeof header);
-  append_chunk(out, 0x4E4F534Au, text);
-  append_chunk(out, 0x004E4942u, binary);
+  append_chunk(out, 0x4E4F534Au, text.data(), text.size());
+  append_chunk(out, 0x004E4942u, bin.data(), bin.size());
   return out;
 }
 
@@ -172,6 +178,8 @@ std::string write_character_glb(const CharacterAnimation& a) {
     throw std::invalid_argument("write_character_glb: the animation has no frames");
   }
   GltfBuffer buffer;
+  // The channels' keys (at most a rotation and a translation per bone) and the times, besides the meshes.
+  buffer.reserve(a.poses.size() * (a.rig.bones.size() * 7 + 1) * sizeof(float) + (std::size_t{64} << 10));
   json doc = {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}};
   json nodes = bone_nodes(a.rig);
   const std::size_t body = nodes.size();

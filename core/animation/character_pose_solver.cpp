@@ -39,10 +39,22 @@ struct WorldPose {
   Quaterniond& turn(B b) { return rotation[bone_index(b)]; }
 };
 
+// The turn about +Y by the pelvis's yaw (the heading of its +Z on the floor), w >= 0 as an angle in (-pi, pi]
+// gives it: (1 + cos yaw, 0, sin yaw, 0) normalised is (cos yaw/2, 0, sin yaw/2, 0) without a trigonometric
+// call; near yaw = pi, where both vanish, the half-angle cosines are taken instead.
 Quaterniond heading_of(const Quaterniond& pelvis) {
   const Vector3d forward = pelvis * Vector3d::UnitZ();
-  const double yaw = std::atan2(forward.x(), forward.z());
-  return Quaterniond(Eigen::AngleAxisd(yaw, Vector3d::UnitY()));
+  const double n = std::hypot(forward.x(), forward.z());
+  if (!(n > 0)) return Quaterniond::Identity();
+  const double c = forward.z() / n, s = forward.x() / n;
+  if (c > -0.5) return Quaterniond(1 + c, 0, s, 0).normalized();
+  return Quaterniond(std::sqrt((1 + c) / 2), 0, std::copysign(std::sqrt((1 - c) / 2), s), 0);
+}
+
+// Halfway between two rotations: slerp at 1/2 is the normalised sum of the two (the nearer of +-b).
+Quaterniond halfway(const Quaterniond& a, const Quaterniond& b) {
+  const double sign = a.dot(b) < 0 ? -1.0 : 1.0;
+  return Quaterniond(a.coeffs() + sign * b.coeffs()).normalized();
 }
 
 // Places `child` at its rest offset in `parent`'s frame and gives it `rotation`.
@@ -67,16 +79,18 @@ double hip_drop(const HumanoidRig& rig, const Vector3d& hips, const Quaterniond&
   return drop;
 }
 
+// `q` (unit) turned back to at most `limit_rad` about its own axis. Its angle is 2 atan2(|v|, |w|), within
+// the limit exactly when |v| cos(limit / 2) <= |w| sin(limit / 2): the angle is taken only past it.
 Quaterniond limited(const Quaterniond& q, double limit_rad) {
+  if (q.vec().norm() * std::cos(limit_rad / 2) <= std::abs(q.w()) * std::sin(limit_rad / 2)) return q;
   const Eigen::AngleAxisd aa(q);
-  if (aa.angle() <= limit_rad) return q;
   return Quaterniond::Identity().slerp(limit_rad / aa.angle(), q);
 }
 
 void solve_trunk(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
-  attach(rig, w, B::kSpine, t.pelvis.slerp(0.5, t.thorax));
+  attach(rig, w, B::kSpine, halfway(t.pelvis, t.thorax));
   attach(rig, w, B::kChest, t.thorax);
-  attach(rig, w, B::kNeck, t.thorax.slerp(0.5, t.head));
+  attach(rig, w, B::kNeck, halfway(t.thorax, t.head));
   attach(rig, w, B::kHead, t.head);
   for (std::size_t s = 0; s < 2; ++s) {
     const B clavicle = kClavicles[s];
