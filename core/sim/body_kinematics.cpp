@@ -225,15 +225,10 @@ double BodyKinematics::required_flexion(Hand h, double t, const Vector3d& target
   return hi;
 }
 
-MarkerFrame BodyKinematics::markers(double t) const {
+// Yaw leads the trunk towards the gaze direction (at most ~55 deg relative
+// to the trunk), pitch looks down at the bowl.
+RigidPose BodyKinematics::head(double t, double flex) const {
   const Anthropometry& b = p_.body;
-  MarkerFrame m;
-  const double flex = flexion(t);
-  const RigidPose pel = pelvis(t, flex);
-  const RigidPose tr = trunk(t, flex);
-
-  // Head: yaw leads the trunk towards the gaze direction (at most ~55 deg
-  // relative to the trunk), pitch looks down at the bowl.
   const Scene& sc = plan_.scene;
   const double trunk_heading = trunk_yaw(t);
   const double gaze =
@@ -242,8 +237,18 @@ MarkerFrame BodyKinematics::markers(double t) const {
   const double head_yaw = trunk_heading + limit * std::tanh((gaze - trunk_heading) / limit);
   const double head_pitch = plan_.head_pitch0 + plan_.head_pitch.value(t) + 0.35 * flex;
   RigidPose head;
-  head.origin = tr.apply(Vector3d(-0.01 * b.stature, 0.0, b.neck_height - b.lumbar_height));
+  head.origin = trunk(t, flex).apply(Vector3d(-0.01 * b.stature, 0.0, b.neck_height - b.lumbar_height));
   head.rotation = rot_z(head_yaw) * rot_y(head_pitch);
+  return head;
+}
+
+MarkerFrame BodyKinematics::markers(double t) const {
+  const Anthropometry& b = p_.body;
+  MarkerFrame m;
+  const double flex = flexion(t);
+  const RigidPose pel = pelvis(t, flex);
+  const RigidPose tr = trunk(t, flex);
+  const RigidPose head = this->head(t, flex);
   m[0] = head.apply(Vector3d(b.head_front, b.head_half_width, b.head_up));                // LFHD
   m[1] = head.apply(Vector3d(b.head_front, -b.head_half_width, b.head_up));               // RFHD
   m[2] = head.apply(Vector3d(-b.head_back, 0.9 * b.head_half_width, 0.95 * b.head_up));   // LBHD

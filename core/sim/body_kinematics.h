@@ -68,6 +68,7 @@ class BodyKinematics {
   double flexion(double t) const;  // trunk flexion (rad)
   RigidPose pelvis(double t, double flexion) const;
   RigidPose trunk(double t, double flexion) const;  // origin at the lumbar joint
+  RigidPose head(double t, double flexion) const;   // origin at the head-on-neck joint
   Eigen::Vector3d shoulder(Hand h, double t, double flexion) const;
   Eigen::Vector3d shoulder(Hand h, double t) const { return shoulder(h, t, flexion(t)); }
   // Foot position on the floor (ankle centre) and yaw; planted unless inside a step.

@@ -233,6 +233,7 @@ SimulationOptions simulation_options(const SimulatorConfig& config) {
   p.label_noise = config.label_noise;
   p.ambiguous_label_rate = config.ambiguous_label_rate;
   p.scenes = config.scenes;
+  options.tracker = config.tracker;
   return options;
 }
 

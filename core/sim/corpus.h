@@ -58,6 +58,7 @@ struct SimulatorConfig {
   int threads = 0;              // 0: motion::num_threads()
   int csv_decimals = 3;         // digits after the decimal point, in millimetres
   SceneOptions scenes;          // the study's layout (default) or varied scenes (scene_layout.h)
+  TrackerOptions tracker;       // markers (default) or a body tracker's joints (tracker_trial.h)
 };
 
 // Throws std::invalid_argument for the sealed corpus's seed unless

@@ -51,6 +51,8 @@ Trial render_trial(const Participant& participant, const TrialCondition& conditi
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
                      const SimulationOptions& options) {
   const TrialPlan plan = plan_trial(participant, condition, rng, options.plan);
+  if (options.tracker.point_set != PointSet::kMarkers)
+    return render_tracker_trial(participant, condition, plan, options.tracker);
   return render_trial(participant, condition, plan, options.noise_m);
 }
 

@@ -6,6 +6,7 @@
 #include "core/random/random.h"
 #include "core/sim/participant.h"
 #include "core/sim/study_design.h"
+#include "core/sim/tracker_trial.h"
 #include "core/sim/trial_plan.h"
 
 namespace motion::sim {
@@ -13,6 +14,7 @@ namespace motion::sim {
 struct SimulationOptions {
   PlanOptions plan;        // rate, recording faults, cues, annotation (trial_plan.h)
   double noise_m = 0.001;  // sd of the Gaussian noise on every coordinate
+  TrackerOptions tracker;  // a tracker's point set instead of the markers (tracker_trial.h)
 };
 
 // The markers of a plan at frames t = f / rate (canonical order, metres), with
@@ -23,7 +25,8 @@ struct SimulationOptions {
 Trial render_trial(const Participant& participant, const TrialCondition& condition, const TrialPlan& plan,
                    double noise_m);
 
-// plan_trial + render_trial. The trial's randomness comes from `rng` only.
+// plan_trial + render_trial (render_tracker_trial with a tracker's point set).
+// The trial's randomness comes from `rng` only.
 Trial simulate_trial(const Participant& participant, const TrialCondition& condition, RandomStream& rng,
                      const SimulationOptions& options = {});
 

@@ -1,6 +1,9 @@
 #include "tools/motion_lab/corpus_source.h"
 
+#include <utility>
+
 #include "core/mocap/dataset.h"
+#include "core/mocap/point_sets.h"
 #include "core/sim/corpus.h"
 #include "tools/motion_lab/progress_bar.h"
 #include "tools/motion_lab/simulator_options.h"
@@ -18,6 +21,21 @@ std::string CorpusSource::describe() const {
   return "simulated corpus " + describe_simulation(simulation);
 }
 
+namespace {
+
+// A tracker's trials as the canonical 16 virtual markers (point_sets.h), so the models read them as markers.
+void to_virtual_markers(std::vector<Trial>& trials, PointSet set) {
+  if (set == PointSet::kMarkers) return;
+  for (Trial& t : trials) {
+    Trial markers = canonical_from_joints(t, set);
+    markers.id = t.id;
+    markers.labels = t.labels;
+    t = std::move(markers);
+  }
+}
+
+}  // namespace
+
 std::vector<Trial> CorpusSource::load() const {
   std::vector<Trial> trials;
   if (!data_dir.empty()) {
@@ -25,15 +43,15 @@ std::vector<Trial> CorpusSource::load() const {
     ProgressBar bar("load " + data_dir);
     trials = dataset.load_all([&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
     bar.finish();
-    return trials;
+  } else {
+    ProgressBar bar("simulate corpus");
+    for (auto& s :
+         sim::simulate_corpus(simulation, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); })) {
+      trials.push_back(std::move(s.trial));
+    }
+    bar.finish();
   }
-  const sim::SimulatorConfig& config = simulation;
-  ProgressBar bar("simulate corpus");
-  for (auto& s :
-       sim::simulate_corpus(config, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); })) {
-    trials.push_back(std::move(s.trial));
-  }
-  bar.finish();
+  to_virtual_markers(trials, simulation.tracker.point_set);
   return trials;
 }
 

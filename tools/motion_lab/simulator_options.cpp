@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/sim/label_effects.h"
+#include "tools/motion_lab/tracker_options.h"
 
 namespace motion::lab {
 
@@ -57,6 +58,7 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
                  "chance an ambiguous trial's strategy is annotated as it looks, not as performed")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  add_tracker_options(cmd, config.tracker);
 }
 
 std::string describe_simulation(const sim::SimulatorConfig& config) {
@@ -67,6 +69,8 @@ std::string describe_simulation(const sim::SimulatorConfig& config) {
   const std::string off = config.cues.disabled_names();
   if (config.scenes.mode != sim::SceneMode::kStudy) s << ", " << sim::to_string(config.scenes.mode) << " scenes";
   if (!off.empty()) s << ", without " << off;
+  if (config.tracker.point_set != PointSet::kMarkers)
+    s << ", as " << to_string(config.tracker.point_set) << " at " << config.tracker.rate_hz << " Hz";
   const sim::SimulatorConfig defaults;
   if (config.label_noise != defaults.label_noise) s << ", label noise " << config.label_noise;
   if (config.ambiguous_label_rate != defaults.ambiguous_label_rate)
