@@ -106,9 +106,18 @@ class C3dParser {
       return;
     }
     parameters_end_ = parameters_offset_ + blocks * kBlockBytes;
-    need(parameters_offset_, blocks * kBlockBytes,
-         "the parameter section (" + std::to_string(blocks) + " blocks from block " + std::to_string(parameter_block) +
-             ")");
+    const std::size_t data_block = header_u16(kHeaderDataStart);
+    const std::size_t data_at = data_block < 2 ? 0 : (data_block - 1) * kBlockBytes;
+    if (data_at > parameters_offset_ && data_at < parameters_end_) {
+      // As BTK and ezc3d read it: the header's data start is trusted and the parameters end before it.
+      warn(parameters_offset_ + 2, "the parameter section header gives " + std::to_string(blocks) +
+                                       " blocks, which run into the data section at block " +
+                                       std::to_string(data_block) + " (header byte 16); the parameters end there");
+      parameters_end_ = data_at;
+    }
+    need(parameters_offset_, parameters_end_ - parameters_offset_,
+         "the parameter section (" + std::to_string((parameters_end_ - parameters_offset_) / kBlockBytes) +
+             " blocks from block " + std::to_string(parameter_block) + ")");
   }
 
   // Where a section that gives 0 blocks ends: at the data the header points
@@ -271,14 +280,19 @@ class C3dParser {
   }
 
   // The byte where the point data starts, checked against the sections.
-  std::size_t data_offset() const {
+  std::size_t data_offset() {
     const uint16_t header_start = header_u16(kHeaderDataStart);
     std::size_t data_block = header_start;
     std::size_t at = kHeaderDataStart;
     if (const Parameter* p = find("POINT", "DATA_START")) {
       data_block = parameters_->count_value(*p);
       at = p->data_offset;
-      if (data_block != header_start) {
+      if (data_block == 0 && header_start >= 2) {
+        // Blocks count from 1: a 0 is an unset parameter, and BTK and ezc3d read the header's block.
+        warn(at, "POINT:DATA_START is 0; the header's data block " + std::to_string(header_start) + " is read");
+        data_block = header_start;
+        at = kHeaderDataStart;
+      } else if (data_block != header_start) {
         fail(at, "POINT:DATA_START is block " + std::to_string(data_block) + " but the header (byte 16) says block " +
                      std::to_string(header_start));
       }

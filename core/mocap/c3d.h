@@ -32,6 +32,9 @@
 //   - a parameter section header giving 0 blocks (parameters looked for up to
 //     the data), or a section without parameters: the header alone gives
 //     points, frames, rate and scale;
+//   - a parameter section whose stated block count runs into the data block
+//     the header names: the parameters end where the data starts;
+//   - POINT:DATA_START of 0 (unset): the header's data block is read;
 //   - broken next-item offsets and damaged parameters (c3d_parameters.h);
 //   - empty, missing or duplicate labels (c3d_labels.h);
 //   - POINT:FRAMES (or LONG_FRAMES) disagreeing with the header's frame

@@ -448,6 +448,10 @@ std::vector<ToleratedC3d> tolerated_c3d_cases(const std::string& good, const Tri
       {"too many dimensions", [&good](std::string& s) { s[find_item(good, "POINT", "USED").offset_word + 3] = 9; },
        "9 dimensions", same},
       {"parameter block count 0", [](std::string& s) { s[514] = 0; }, "gives 0 blocks", same},
+      {"parameter block count running into the data: the header's data start wins",
+       [](std::string& s) { s[514] = static_cast<char>(200); }, "run into the data section at block", same},
+      {"POINT:DATA_START 0: the header's data block",
+       [&good](std::string& s) { set_u16(s, data_of(good, "POINT", "DATA_START"), 0); }, "POINT:DATA_START is 0", same},
       {"frame count disagrees: the header wins",
        [&good](std::string& s) { set_u16(s, data_of(good, "POINT", "FRAMES"), 5); },
        "POINT:FRAMES is 5 frames but the header's frames 1 to 10 are 10", same},
@@ -572,7 +576,11 @@ std::vector<MalformedC3d> malformed_c3d_cases(const std::string& good) {
       {"parameter pointer 1", [](std::string& s) { s[0] = 1; }, "parameter section pointer", 0},
       {"parameter pointer past the end", [](std::string& s) { s[0] = static_cast<char>(200); },
        "parameter section header", -2},
-      {"parameter block count past the end", [](std::string& s) { s[514] = static_cast<char>(200); },
+      {"parameter block count past the end, no data block in the header",
+       [](std::string& s) {
+         s[514] = static_cast<char>(200);
+         set_u16(s, 16, 0);
+       },
        "parameter section (200 blocks", -2},
       {"no points", [=](std::string& s) { set_points(s, 0); }, "no 3-D points (POINT:USED is 0)", 2},
       {"analog only",
