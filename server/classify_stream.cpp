@@ -200,9 +200,9 @@ Trial ClassifyStreamReactor::canonical_header() const {
 void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first) {
   const std::string field = "chunk[0]";
   header_ = stream_header(first.sequence(), field + ".sequence", services_.limits);
-  served_ = served_classifiers(services_.models, first.tasks(), {}, field + ".tasks");
-  aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");
   point_set_ = parse_point_set_or_refuse(first.sequence().point_set(), field + ".sequence.point_set");
+  served_ = served_classifiers(services_.models, first.tasks(), {}, field + ".tasks", point_set_);
+  aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");
   if (point_set_ != PointSet::kMarkers) {
     try {
       (void)canonical_from_joints(header_, point_set_, aliases_);  // the names: every point known, BOWL there

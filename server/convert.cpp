@@ -120,6 +120,7 @@ RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Lim
     throw invalid_argument(field + "." + e.what());
   }
   in.aliases.clear();  // applied: the trial is on the canonical 16
+  in.point_set = set;
   return in;
 }
 

@@ -25,6 +25,7 @@ Trial to_trial(const v1::Sequence& sequence, const std::string& field, const Lim
 struct RawInput {
   Trial trial;
   MarkerAliases aliases;
+  PointSet point_set = PointSet::kMarkers;  // what the sequence came as
 };
 RawInput to_raw_input(const v1::Sequence& sequence, const std::string& field, const Limits& limits,
                       const MarkerAliases& aliases);

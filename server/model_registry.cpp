@@ -291,16 +291,19 @@ ModelStatus ModelRegistry::update_config(
   throw std::out_of_range("model: '" + client_text(name) + "' has no version that serves");
 }
 
-std::shared_ptr<const ServedClassifier> ModelRegistry::classifier(Task task, const VersionSelector& selector) const {
+std::shared_ptr<const ServedClassifier> ModelRegistry::classifier(Task task, const VersionSelector& selector,
+                                                                  PointSet point_set) const {
   std::shared_ptr<const Entry> found;
   std::string name;
   {
     std::lock_guard lock(mutex_);
-    const auto serves_task = [task](const Entry& e) {
+    const auto serves_task = [task, point_set](const Entry& e) {
       const auto it = e.classifiers.find(e.default_version);
-      return it != e.classifiers.end() && it->second->model->task() == task;
+      return it != e.classifiers.end() && it->second->model->task() == task &&
+             it->second->model->preprocessing.point_set == point_set;
     };
-    const auto preferred = entries_.find("classifier-" + to_string(task));
+    const std::string suffix = point_set == PointSet::kMarkers ? "" : "-" + to_string(point_set);
+    const auto preferred = entries_.find("classifier-" + to_string(task) + suffix);
     if (preferred != entries_.end() && serves_task(*preferred->second)) {
       found = preferred->second;
       name = preferred->first;
@@ -308,7 +311,7 @@ std::shared_ptr<const ServedClassifier> ModelRegistry::classifier(Task task, con
     for (auto it = entries_.begin(); !found && it != entries_.end(); ++it)
       if (serves_task(*it->second)) found = it->second, name = it->first;
   }
-  if (!found) return nullptr;
+  if (!found) return point_set == PointSet::kMarkers ? nullptr : classifier(task, selector, PointSet::kMarkers);
   const int64_t v = resolve(name, *found, selector);
   return found->classifiers.at(v);
 }

@@ -18,6 +18,10 @@
 // classifier-weight, classifier-balance and classifier-strategy by
 // convention; a task is served by the folder classifier-<task> when it
 // exists, else by the first folder (by name) serving a model of that task.
+// A model trained on a tracker's point set (its preprocessing.point_set)
+// serves that set only, from classifier-<task>-<set> (classifier-balance-
+// kinect-v2) by convention; a set without a model of its own is served by the
+// markers' model, through the set's virtual markers.
 // Generator folders (model.kind = generator) serve through
 // make_generator_backend. Generate without a model name uses the generator
 // plugged in with set_generator if any, else the folder "generator", else
@@ -120,9 +124,11 @@ class ModelRegistry {
   // Removes the staging folders publishes left behind (at start, before serving).
   std::vector<std::string> remove_abandoned_staging();
 
-  // The classifier serving `task` (the version `selector` asks for), or null
-  // when no model serves the task. Throws VersionNotServing.
-  std::shared_ptr<const ServedClassifier> classifier(Task task, const VersionSelector& selector = {}) const;
+  // The classifier serving `task` for input of `point_set` (the version
+  // `selector` asks for), or null when no model serves the task. Throws
+  // VersionNotServing.
+  std::shared_ptr<const ServedClassifier> classifier(Task task, const VersionSelector& selector = {},
+                                                     PointSet point_set = PointSet::kMarkers) const;
   // The generator named `name` (empty: the default generator), or null. Throws VersionNotServing.
   std::shared_ptr<const GeneratorBackend> generator(const std::string& name = "",
                                                     const VersionSelector& selector = {}) const;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -42,6 +43,15 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
   unsigned char diff = 0;
   for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
   return diff == 0;
+}
+
+// The point set of a request's first sequence; markers when it names an unknown one (its conversion says so).
+PointSet first_point_set(const v1::ClassifyRequest& request) {
+  try {
+    return parse_point_set(request.sequences(0).point_set());
+  } catch (const std::invalid_argument&) {
+    return PointSet::kMarkers;
+  }
 }
 
 grpc::Status interrupted(grpc::ServerContextBase* context) {
@@ -247,11 +257,13 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
   if (request.input_kind() != v1::INPUT_KIND_RAW_TRIAL && request.input_kind() != v1::INPUT_KIND_SAMPLED_WINDOW) {
     throw invalid_argument("input_kind: unknown value " + std::to_string(request.input_kind()));
   }
+  const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
   // One snapshot of the served models for the whole request.
   const VersionSelector selector = version_selector(request.version(), "version");
-  const ServedClassifiers served = served_classifiers(*models_, request.tasks(), selector);
+  // Each point set's models looked up once (the first sequence's now: an unknown task fails before the work).
+  RequestClassifiers served(*models_, request.tasks(), selector);
+  (void)served.of(windows ? PointSet::kMarkers : first_point_set(request));
   check_cost(classify_cost(request), limits);
-  const bool windows = request.input_kind() == v1::INPUT_KIND_SAMPLED_WINDOW;
   const MarkerAliases aliases = overlay_marker_aliases(options_.marker_aliases, request.marker_aliases());
   for (int i = 0; i < request.sequences_size(); ++i) {
     if (context->IsCancelled()) return interrupted(context);
@@ -261,12 +273,13 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
     out->set_id(s.id());
     try {
       if (windows) {
-        const int64_t frames = served.front()->model->preprocessing.sampling.frames;
+        const ServedClassifiers& markers = served.of(PointSet::kMarkers);
+        const int64_t frames = markers.front()->model->preprocessing.sampling.frames;
         const FeatureMatrix features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
-        for (const auto& c : served) fill_task_result(*c, c->model->classify_features(features), out->add_results());
+        for (const auto& c : markers) fill_task_result(*c, c->model->classify_features(features), out->add_results());
       } else {
         const RawInput input = to_raw_input(s, field, limits, aliases);
-        classify_raw_trial(input.trial, served, input.aliases, out->mutable_results());
+        classify_raw_trial(input.trial, served.of(input.point_set), input.aliases, out->mutable_results());
       }
     } catch (const RequestError&) {
       throw;
@@ -279,7 +292,7 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
     }  // anything else is the engine's fault: INTERNAL (failure_status)
   }
   metrics_->classified(request.sequences_size());
-  for (const auto& c : served) metrics_->model_request(c->name, c->version);
+  for (const auto& c : served.used()) metrics_->model_request(c->name, c->version);
   return grpc::Status::OK;
 }
 

@@ -322,6 +322,43 @@ TEST_F(ServerTest, ClassifyTakesTrackerPointSetsAndIrregularTimes) {
   expect_status(classify(bad), invalid, "sequences[0].timestamps_s: ");
 }
 
+TEST_F(ServerTest, ATrackersSequencesTakeTheModelOfTheirPointSet) {
+  ClassifierModel kinect = fitted_model(Task::kBalance, 11);
+  kinect.preprocessing.point_set = PointSet::kKinectV2;
+  publish_model_version((root_ / "models" / "classifier-balance-kinect-v2").string(), kinect.to_checkpoint());
+  start();
+  const Trial markers = make_synthetic_carry();
+  const auto model_of = [&](const v1::Sequence& s) {
+    v1::ClassifyRequest request;
+    *request.add_sequences() = s;
+    v1::ClassifyResponse response;
+    const grpc::Status status = classify(request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return status.ok() ? response.results(0).results(0).model_name() : std::string();
+  };
+  v1::Sequence tracker = to_sequence(testing_support::kinect_joints_from_markers(markers));
+  tracker.set_point_set("kinect-v2");
+  tracker.clear_marker_names();
+  EXPECT_EQ(model_of(tracker), "classifier-balance-kinect-v2");
+  EXPECT_EQ(model_of(to_sequence(markers)), "classifier-balance");  // a tracker's model never answers markers
+  // MediaPipe has no model of its own: the markers' model reads its virtual markers.
+  v1::Sequence pose = to_sequence(testing_support::mediapipe_landmarks_from_markers(markers));
+  pose.set_point_set("mediapipe-pose");
+  pose.clear_marker_names();
+  EXPECT_EQ(model_of(pose), "classifier-balance");
+
+  // Without a markers' model, markers have no classifier; the tracker's still serves its set.
+  fs::remove_all(model_dir());
+  v1::ReloadModelsResponse reloaded;
+  grpc::ClientContext ctx;
+  deadline(ctx);
+  ASSERT_TRUE(stub_->ReloadModels(&ctx, {}, &reloaded).ok());
+  v1::ClassifyRequest plain;
+  *plain.add_sequences() = to_sequence(markers);
+  expect_status(classify(plain), grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
+  EXPECT_EQ(model_of(tracker), "classifier-balance-kinect-v2");
+}
+
 TEST_F(ServerTest, ClassifyRejectsBadInputNamingTheFieldAndLimit) {
   start();
   const auto with = [](const std::function<void(v1::Sequence&)>& change) {

@@ -20,11 +20,11 @@ std::map<std::string, std::string> preprocessing_key(const ClassificationPreproc
 
 ServedClassifiers served_classifiers(const ModelRegistry& models,
                                      const google::protobuf::RepeatedPtrField<std::string>& tasks,
-                                     const VersionSelector& selector, const std::string& field) {
+                                     const VersionSelector& selector, const std::string& field, PointSet point_set) {
   ServedClassifiers served;
   if (tasks.empty()) {
     for (Task task : {Task::kWeight, Task::kBalance, Task::kStrategy})
-      if (auto c = models.classifier(task, selector)) served.push_back(std::move(c));
+      if (auto c = models.classifier(task, selector, point_set)) served.push_back(std::move(c));
     if (served.empty()) throw RequestError(grpc::StatusCode::FAILED_PRECONDITION, "no classifier model is loaded");
     return served;
   }
@@ -47,7 +47,7 @@ ServedClassifiers served_classifiers(const ModelRegistry& models,
                              "' is listed twice (each task at most once)");
     }
     seen.push_back(task);
-    auto c = models.classifier(task, selector);
+    auto c = models.classifier(task, selector, point_set);
     if (!c) {
       throw RequestError(grpc::StatusCode::FAILED_PRECONDITION,
                          "no classifier model is loaded for task " + tasks.Get(i));
@@ -55,6 +55,19 @@ ServedClassifiers served_classifiers(const ModelRegistry& models,
     served.push_back(std::move(c));
   }
   return served;
+}
+
+const ServedClassifiers& RequestClassifiers::of(PointSet set) {
+  auto it = by_set_.find(set);
+  if (it == by_set_.end())
+    it = by_set_.emplace(set, served_classifiers(models_, tasks_, selector_, "tasks", set)).first;
+  return it->second;
+}
+
+std::vector<std::shared_ptr<const ServedClassifier>> RequestClassifiers::used() const {
+  std::vector<std::shared_ptr<const ServedClassifier>> out;
+  for (const auto& [set, served] : by_set_) out.insert(out.end(), served.begin(), served.end());
+  return out;
 }
 
 MarkerAliases overlay_marker_aliases(const MarkerAliases& server,

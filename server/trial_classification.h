@@ -6,6 +6,7 @@
 #include <google/protobuf/map.h>
 #include <google/protobuf/repeated_field.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,9 +24,30 @@ using ServedClassifiers = std::vector<std::shared_ptr<const ServedClassifier>>;
 // The classifiers for `tasks` (empty: every task with a loaded classifier).
 // An unknown task is INVALID_ARGUMENT naming `field`[i]; a known one without
 // a model, or no model at all, FAILED_PRECONDITION.
+// `point_set` picks each task's model for input of that set (model_registry.h).
 ServedClassifiers served_classifiers(const ModelRegistry& models,
                                      const google::protobuf::RepeatedPtrField<std::string>& tasks,
-                                     const VersionSelector& selector, const std::string& field = "tasks");
+                                     const VersionSelector& selector, const std::string& field = "tasks",
+                                     PointSet point_set = PointSet::kMarkers);
+
+// One request's classifiers per point set: each set's looked up once, at its
+// first use, so every sequence of a set answers from the same snapshot.
+class RequestClassifiers {
+ public:
+  RequestClassifiers(const ModelRegistry& models, const google::protobuf::RepeatedPtrField<std::string>& tasks,
+                     VersionSelector selector)
+      : models_(models), tasks_(tasks), selector_(std::move(selector)) {}
+  // Throws as served_classifiers.
+  const ServedClassifiers& of(PointSet set);
+  // Every classifier a sequence was answered with, once per set looked up.
+  std::vector<std::shared_ptr<const ServedClassifier>> used() const;
+
+ private:
+  const ModelRegistry& models_;
+  const google::protobuf::RepeatedPtrField<std::string>& tasks_;
+  VersionSelector selector_;
+  std::map<PointSet, ServedClassifiers> by_set_;
+};
 
 // The server's alias table overlaid with a request's (which wins); at most 64
 // entries, every target canonical (INVALID_ARGUMENT naming `field`).

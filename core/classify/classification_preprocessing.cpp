@@ -49,6 +49,7 @@ void ClassificationPreprocessing::write_metadata(std::map<std::string, std::stri
   m["preprocessing.window_merge_gap_s"] = number(window.merge_gap_s);
   m["preprocessing.sampling_frames"] = std::to_string(sampling.frames);
   m["preprocessing.sampling_step_s"] = number(sampling.step_s);
+  if (point_set != PointSet::kMarkers) m["preprocessing.point_set"] = to_string(point_set);
 }
 
 ClassificationPreprocessing ClassificationPreprocessing::from_metadata(const std::map<std::string, std::string>& m) {
@@ -85,6 +86,13 @@ ClassificationPreprocessing ClassificationPreprocessing::from_metadata(const std
   p.sampling.frames = static_cast<int64_t>(frames);
   p.sampling.step_s = read_number(m, "preprocessing.sampling_step_s", p.sampling.step_s);
   if (!(p.sampling.step_s > 0)) throw std::invalid_argument("metadata 'preprocessing.sampling_step_s' must be > 0");
+  if (auto it = m.find("preprocessing.point_set"); it != m.end()) {
+    try {
+      p.point_set = parse_point_set(it->second);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("metadata 'preprocessing.point_set': ") + e.what());
+    }
+  }
   return p;
 }
 

@@ -10,7 +10,10 @@
 //      any frame rate gives the same result; a window shorter than 3.2 s
 //      extends into the still phases, see sampling.h).
 // The settings are stored in the model's checkpoint so the server applies
-// exactly what the model was trained with.
+// exactly what the model was trained with. `point_set` says what the model
+// was trained on: skin markers, or a body tracker's joints read through their
+// virtual markers (point_sets.h); the server picks a model by the point set of
+// the sequence it classifies.
 #pragma once
 
 #include <map>
@@ -19,6 +22,7 @@
 #include "core/mocap/gap_filling.h"
 #include "core/mocap/marker_mapping.h"
 #include "core/mocap/motion_window.h"
+#include "core/mocap/point_sets.h"
 #include "core/mocap/sample_spikes.h"
 #include "core/mocap/sampling.h"
 #include "core/mocap/trial.h"
@@ -30,6 +34,7 @@ struct ClassificationPreprocessing {
   GapFillOptions gaps;
   MotionWindowOptions window;
   ClassificationSampling sampling;
+  PointSet point_set = PointSet::kMarkers;
 
   void write_metadata(std::map<std::string, std::string>& metadata) const;  // keys "preprocessing.*"
   // Missing keys keep their defaults; malformed values throw std::invalid_argument naming the key.

@@ -37,6 +37,14 @@ TEST(ClassifierModelTest, CheckpointRoundTripKeepsEverything) {
   EXPECT_EQ(loaded.provenance.at("corpus"), "test");
   const Trial trial = make_synthetic_carry();
   EXPECT_EQ(loaded.classify_trial(trial).probabilities, model.classify_trial(trial).probabilities);
+  EXPECT_EQ(loaded.preprocessing.point_set, PointSet::kMarkers);
+  EXPECT_EQ(model.to_checkpoint().metadata.count("preprocessing.point_set"), 0u);  // markers' checkpoints unchanged
+
+  model.preprocessing.point_set = PointSet::kMediaPipePose;
+  Checkpoint tracker = model.to_checkpoint();
+  EXPECT_EQ(ClassifierModel::from_checkpoint(tracker, "memory").preprocessing.point_set, PointSet::kMediaPipePose);
+  tracker.metadata["preprocessing.point_set"] = "openpose";
+  EXPECT_THROW(ClassifierModel::from_checkpoint(tracker, "memory"), std::exception);
 }
 
 TEST(ClassifierModelTest, ProbabilitiesSumToOneAndLabelIsTheArgmax) {

@@ -10,6 +10,7 @@
 #include "core/eval/classification_metrics.h"
 #include "core/io/atomic_file.h"
 #include "core/io/model_repository.h"
+#include "core/mocap/point_sets.h"
 #include "core/mocap/splits.h"
 #include "core/sim/corpus.h"
 
@@ -70,15 +71,17 @@ std::optional<ReferenceSet> read_reference_set(const std::string& model_dir) {
   return parse_reference(j, path.string());
 }
 
-std::vector<Trial> reference_trials(const ReferenceSet& reference, std::stop_token stop) {
+std::vector<Trial> reference_trials(const ReferenceSet& reference, std::stop_token stop, PointSet point_set) {
   sim::SimulatorConfig config;
   config.seed = reference.seed;
   config.participants = reference.participants;
+  config.tracker.point_set = point_set;
   const sim::CorpusPlan plan = sim::plan_corpus(config);
   std::vector<Trial> trials;
   trials.reserve(plan.trials.size());
   for (std::size_t i = 0; i < plan.trials.size() && !stop.stop_requested(); ++i) {
-    trials.push_back(sim::simulate_corpus_trial(plan, i));
+    Trial t = sim::simulate_corpus_trial(plan, i);
+    trials.push_back(point_set == PointSet::kMarkers ? std::move(t) : canonical_from_joints(t, point_set));
   }
   return trials;
 }
@@ -117,7 +120,7 @@ PromotionDecision decide_promotion(const GateInput& input, std::vector<Trial> tr
   } else {
     d.reference = reference->describe();
     d.tolerance = reference->tolerance;
-    if (trials.empty()) trials = reference_trials(*reference);
+    if (trials.empty()) trials = reference_trials(*reference, {}, input.candidate->preprocessing.point_set);
     d.candidate_accuracy = reference_accuracy(*input.candidate, trials);
     d.serving_accuracy = reference_accuracy(*input.serving, trials);
     d.serve = d.candidate_accuracy >= d.serving_accuracy - d.tolerance;

@@ -41,8 +41,11 @@ struct ReferenceSet {
 // std::invalid_argument naming the file and key when it is malformed.
 std::optional<ReferenceSet> read_reference_set(const std::string& model_dir);
 
-// The reference corpus's raw trials (simulated from its seed).
-std::vector<Trial> reference_trials(const ReferenceSet& reference, std::stop_token stop = {});
+// The reference corpus's raw trials (simulated from its seed); for a model of a
+// tracker's point set, as that tracker records them (the default effects of
+// tracker_trial.h) and read through their virtual markers.
+std::vector<Trial> reference_trials(const ReferenceSet& reference, std::stop_token stop = {},
+                                    PointSet point_set = PointSet::kMarkers);
 
 // Share of the trials (that the model's preprocessing accepts and that carry
 // a label of its task) classified correctly.

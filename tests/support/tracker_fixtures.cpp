@@ -39,4 +39,37 @@ Trial kinect_joints_from_markers(const Trial& m) {
   return t;
 }
 
+Trial mediapipe_landmarks_from_markers(const Trial& m) {
+  const Trial k = kinect_joints_from_markers(m);
+  const std::vector<std::string>& names = point_set_names(PointSet::kMediaPipePose);
+  Trial t = Trial::empty(names, m.frames, m.frame_rate_hz);
+  t.id = m.id;
+  t.labels = m.labels;
+  for (int64_t f = 0; f < m.frames; ++f) {
+    const auto joint = [&](const char* n) {
+      const int64_t i = k.required_marker_index(n);
+      return Eigen::Vector3d(k.at(f, i, 0), k.at(f, i, 1), k.at(f, i, 2));
+    };
+    const Eigen::Vector3d left = (joint("ShoulderLeft") - joint("ShoulderRight")).normalized();
+    const std::vector<std::pair<const char*, Eigen::Vector3d>> landmarks = {{"left_ear", joint("Head") + 0.07 * left},
+                                                                            {"right_ear", joint("Head") - 0.07 * left},
+                                                                            {"left_shoulder", joint("ShoulderLeft")},
+                                                                            {"right_shoulder", joint("ShoulderRight")},
+                                                                            {"left_hip", joint("HipLeft")},
+                                                                            {"right_hip", joint("HipRight")},
+                                                                            {"left_wrist", joint("HandLeft")},
+                                                                            {"right_wrist", joint("HandRight")},
+                                                                            {"left_index", joint("HandLeft")},
+                                                                            {"right_index", joint("HandRight")},
+                                                                            {"left_pinky", joint("HandLeft")},
+                                                                            {"right_pinky", joint("HandRight")},
+                                                                            {"left_foot_index", joint("FootLeft")},
+                                                                            {"right_foot_index", joint("FootRight")},
+                                                                            {"BOWL", joint("BOWL")}};
+    for (const auto& [name, p] : landmarks)
+      for (int a = 0; a < 3; ++a) t.at(f, t.required_marker_index(name), a) = p[a];
+  }
+  return t;
+}
+
 }  // namespace motion::testing_support

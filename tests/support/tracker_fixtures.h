@@ -10,4 +10,9 @@ namespace motion::testing_support {
 // canonical 16; joints the markers do not place (elbows, knees, thumbs) are gaps.
 Trial kinect_joints_from_markers(const Trial& markers);
 
+// BlazePose's 33 landmarks and BOWL the same way: ears either side of the head
+// centre, shoulders, hips, the hand's wrist, index and pinky at the hand marker,
+// the foot index at the toe; the other landmarks are gaps.
+Trial mediapipe_landmarks_from_markers(const Trial& markers);
+
 }  // namespace motion::testing_support

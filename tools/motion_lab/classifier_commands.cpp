@@ -157,6 +157,7 @@ void train_classifier(const ClassifierCommandOptions& options, const PublishTarg
       run_classifier(corpus, options.run_options(options.seed), epoch_progress(bar), interrupt.token());
   bar.finish("best epoch " + std::to_string(r.training.best_epoch) + ", validation accuracy " +
              std::to_string(r.validation.accuracy));
+  r.model.preprocessing.point_set = options.source.simulation.tracker.point_set;  // the trials' virtual markers
   r.model.provenance["corpus"] = options.source.describe();
   r.model.provenance["seed"] = std::to_string(options.seed);
   r.model.provenance["epochs"] = std::to_string(options.epochs);

@@ -1,7 +1,5 @@
 #include "tools/motion_lab/corpus_source.h"
 
-#include <utility>
-
 #include "core/mocap/dataset.h"
 #include "core/mocap/point_sets.h"
 #include "core/sim/corpus.h"
@@ -26,12 +24,7 @@ namespace {
 // A tracker's trials as the canonical 16 virtual markers (point_sets.h), so the models read them as markers.
 void to_virtual_markers(std::vector<Trial>& trials, PointSet set) {
   if (set == PointSet::kMarkers) return;
-  for (Trial& t : trials) {
-    Trial markers = canonical_from_joints(t, set);
-    markers.id = t.id;
-    markers.labels = t.labels;
-    t = std::move(markers);
-  }
+  for (Trial& t : trials) t = canonical_from_joints(t, set);
 }
 
 }  // namespace
