@@ -23,7 +23,6 @@ void check_no_inline_fields(const v1::Sequence& s, const std::string& field) {
   if (s.marker_names_size() != 0) refuse("marker_names");
   if (s.frames() != 0) refuse("frames");
   if (s.positions_size() != 0) refuse("positions");
-  if (!s.point_set().empty() && s.point_set() != "markers") refuse("point_set");
   if (s.timestamps_s_size() != 0) refuse("timestamps_s");
 }
 

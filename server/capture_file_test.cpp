@@ -20,6 +20,7 @@
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
+#include "tests/support/tracker_fixtures.h"
 
 namespace motion::server {
 namespace {
@@ -107,6 +108,17 @@ TEST_F(CaptureFileTest, FilesAnswerAsTheirPositionsDo) {
     EXPECT_EQ(answer.results(0).results(0).label(), expected.results(0).results(0).label()) << name;
     EXPECT_NEAR(answer.results(0).results(0).probabilities(0), p, 1e-3) << name;
   }
+  // A tracker's file, its points named by the set: read as the tracker's sequence is.
+  v1::Sequence tracker = to_sequence(testing_support::kinect_joints_from_markers(carry));
+  tracker.set_point_set("kinect-v2");
+  v1::ClassifyResponse from_positions, from_file;
+  ASSERT_TRUE(classify_one(tracker, &from_positions).ok());
+  v1::Sequence file = file_sequence("c3d", c3d_of(testing_support::kinect_joints_from_markers(carry), C3dStorage::kFloat));
+  file.set_point_set("kinect-v2");
+  const grpc::Status s = classify_one(file, &from_file);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_NEAR(from_file.results(0).results(0).probabilities(0), from_positions.results(0).results(0).probabilities(0),
+              1e-3);
 }
 
 TEST_F(CaptureFileTest, MalformedFilesAndFieldsAreRefusedNamingTheField) {
@@ -128,8 +140,8 @@ TEST_F(CaptureFileTest, MalformedFilesAndFieldsAreRefusedNamingTheField) {
   both.add_positions(0.0f);
   expect_invalid(classify_one(both), "sequences[0].positions: must be unset");
   both = file_sequence("c3d", c3d);
-  both.set_point_set("kinect-v2");
-  expect_invalid(classify_one(both), "sequences[0].point_set: must be unset");
+  both.set_point_set("kinect-v2");  // a markers file is not a tracker's: its points are not the set's
+  expect_invalid(classify_one(both), "sequences[0]");
 
   v1::ClassifyRequest window;
   window.set_input_kind(v1::INPUT_KIND_SAMPLED_WINDOW);

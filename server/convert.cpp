@@ -101,9 +101,9 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
 
 RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Limits& limits,
                       const MarkerAliases& aliases) {
-  if (has_capture_file(s)) return {trial_from_capture_file(s, field, limits), aliases};
-  RawInput in{to_trial(s, field, limits), aliases};
-  if (s.timestamps_s_size() != 0) {
+  const bool file = has_capture_file(s);
+  RawInput in{file ? trial_from_capture_file(s, field, limits) : to_trial(s, field, limits), aliases};
+  if (!file && s.timestamps_s_size() != 0) {
     IrregularSamplingOptions o;
     o.max_frames = static_cast<int64_t>(limits.max_frames);
     try {
