@@ -15,6 +15,7 @@ option(MOTION_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(MOTION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOTION_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(MOTION_CLIENT_RENDER "motionctl generate --render draws (links cairo); OFF: the server image's motionctl" ON)
 # The libFuzzer harnesses (fuzz/, clang only; the `fuzz` preset, scripts/fuzz.sh): the engine,
 # the proto code and the harnesses, nothing else.
 option(MOTION_FUZZ "Build the libFuzzer harnesses instead of the project" OFF)

@@ -15,11 +15,23 @@ add_library(motion_client STATIC
   classify_command.cpp generate_command.cpp train_command.cpp models_command.cpp health_command.cpp
   bench_command.cpp watch_command.cpp)
 target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_render motion_proto
+target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_proto
                                            gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 
+# generate --render: drawn with render/ (cairo, giflib, their X11 and font libraries), or, with
+# MOTION_CLIENT_RENDER=OFF, refused, so that motionctl loads none of those (the server image's motionctl;
+# the motion-tools image has the drawing one: Dockerfile).
+add_library(motion_picture STATIC motion_picture.cpp)
+target_link_libraries(motion_picture PUBLIC motion_core motion_render)
+add_library(motion_picture_none STATIC motion_picture_none.cpp)
+target_link_libraries(motion_picture_none PUBLIC motion_core)
+
 add_executable(motionctl motionctl.cpp)
-target_link_libraries(motionctl PRIVATE motion_client)
+if(MOTION_CLIENT_RENDER)
+  target_link_libraries(motionctl PRIVATE motion_client motion_picture)
+else()
+  target_link_libraries(motionctl PRIVATE motion_client motion_picture_none)
+endif()
 
 motion_add_test(motion_client_tests connection_test.cpp exit_codes_test.cpp wire_sequence_test.cpp
                 model_listing_test.cpp train_progress_test.cpp)

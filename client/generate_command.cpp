@@ -16,13 +16,13 @@
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/model_version_flags.h"
+#include "client/motion_picture.h"
 #include "client/wire_sequence.h"
 #include "core/io/atomic_file.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/trial_json.h"
 #include "core/mocap/vicon_csv.h"
 #include "motion/v1/motion.grpc.pb.h"
-#include "render/trial_render.h"
 
 namespace motion::client {
 namespace {
@@ -166,18 +166,17 @@ void write_motion(const GenerateOptions& o, const v1::GenerateRequest& request, 
                 static_cast<long long>(t.frames), static_cast<long long>(t.markers()), t.frame_rate_hz, duration);
   }
   if (o.render_format.empty()) return;
-  render::RenderOptions picture;
-  picture.view = render::parse_view(o.render_view);
-  if (o.render_format == "gif") {
-    picture.width = 360;
-    picture.height = 270;
-  }
   const std::string picture_path = stem + "." + o.render_format;
-  const render::RenderResult r = render::render_trial_file(picture_path, t, picture);
-  std::printf("drew %s (%zu frames)\n", picture_path.c_str(), r.frames.size());
+  const std::size_t frames = draw_motion(picture_path, o.render_format, o.render_view, t);
+  std::printf("drew %s (%zu frames)\n", picture_path.c_str(), frames);
 }
 
 int generate(const Connection& connection, const GenerateOptions& o) {
+  if (!o.render_format.empty() && !can_draw_motions()) {
+    std::cerr << "motionctl: --render: this motionctl was built without drawing (MOTION_CLIENT_RENDER=OFF); "
+                 "the motion-tools image has one that draws\n";
+    return kLocalInput;
+  }
   const v1::GenerateRequest request = generate_request(o);
   auto stub = v1::MotionService::NewStub(connection.channel());
   grpc::ClientContext ctx;
