@@ -9,12 +9,16 @@
 # installed) run the Khronos glTF validator there and build and test the browser playground,
 # whose npm packages (`npm ci` below, from each folder's package-lock.json) are three.js and
 # playwright-core, driving Debian's chromium; ccache serves
-# rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE).
-#   scripts/install-deps.sh          build + test dependencies
-#   scripts/install-deps.sh --bench  also python3-torch (the PyTorch peer for bench/)
+# rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE). podman, runc, debootstrap and
+# haproxy build and run the service images for scripts/image-check.sh and scripts/replicas-check.sh.
+#   scripts/install-deps.sh                build + test dependencies
+#   scripts/install-deps.sh --bench        also python3-torch (the PyTorch peer for bench/)
+#   scripts/install-deps.sh --image-check  also podman, runc, debootstrap, haproxy
+#   scripts/install-deps.sh --build-only   only what compiles motiond, motionctl and motion-lab
+#                                          (the Dockerfile's build stage)
 set -euo pipefail
 
-packages=(
+build_packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libopenblas-pthread-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
@@ -22,21 +26,37 @@ packages=(
   prometheus-cpp-dev libcpp-httplib-dev
   nlohmann-json3-dev libcli11-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
+  ccache
+)
+test_packages=(
   blender chromium
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format ccache
+  clang-format
   clang libclang-rt-14-dev
   prometheus curl python3 python3-yaml
   python3-pip python3-setuptools python3-venv python3-grpcio python3-protobuf python3-numpy
   openssl
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(python3 python3-torch)
-fi
+image_check_packages=(podman runc debootstrap haproxy curl)
+
+with_tests=1 with_node=1 extra=()
+for option in "$@"; do
+  case $option in
+    --bench) extra+=(python3 python3-torch) ;;
+    --image-check) extra+=("${image_check_packages[@]}") ;;
+    --build-only) with_tests=0 with_node=0 ;;
+    *)
+      echo "install-deps: unknown option '$option' (--bench, --image-check, --build-only)" >&2
+      exit 2
+      ;;
+  esac
+done
+packages=("${build_packages[@]}" "${extra[@]}")
+((with_tests == 0)) || packages+=("${test_packages[@]}")
 
 # Node.js with npm: Debian's, unless one is installed (a nodejs package of another origin
 # that carries npm conflicts with Debian's npm package).
-command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+((with_node == 0)) || command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 # The npm packages of the glTF validator (tests/gltf_validator) and of the playground
 # (clients/playground), pinned by their package-lock.json files.
@@ -59,7 +79,7 @@ for p in "${packages[@]}"; do
 done
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
-  install_npm_packages
+  ((with_node == 0)) || install_npm_packages
   exit 0
 fi
 echo "install-deps: installing ${missing[*]}"
@@ -68,4 +88,4 @@ SUDO=""
 [[ $(id -u) -eq 0 ]] || SUDO=sudo
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
-install_npm_packages
+((with_node == 0)) || install_npm_packages
