@@ -8,6 +8,25 @@
 
 namespace motion::client {
 
+const std::string& retry_service_config() {
+  static const std::string config = R"({
+  "methodConfig": [
+    {
+      "name": [{"service": "motion.v1.MotionService"}],
+      "retryPolicy": {
+        "maxAttempts": 5,
+        "initialBackoff": "0.05s",
+        "maxBackoff": "1s",
+        "backoffMultiplier": 2,
+        "retryableStatusCodes": ["UNAVAILABLE"]
+      }
+    },
+    {"name": [{"service": "motion.v1.MotionService", "method": "Train"}]}
+  ]
+})";
+  return config;
+}
+
 void Connection::add_options(CLI::App& app) {
   app.add_option("--addr", addr_, "server HOST:PORT")->envname("MOTION_ADDR")->capture_default_str();
   deadline_option_ = app.add_option("--deadline", deadline_s_, "seconds per call (train: 24 h unless given)")
@@ -38,6 +57,7 @@ std::shared_ptr<grpc::Channel> Connection::channel(int index) const {
   args.SetMaxReceiveMessageSize(64 << 20);
   args.SetMaxSendMessageSize(64 << 20);
   if (index >= 0) args.SetInt("motionctl.channel_index", index);
+  args.SetServiceConfigJSON(retry_service_config());
   return grpc::CreateCustomChannel(addr_, creds, args);
 }
 

@@ -11,13 +11,21 @@
 
 namespace motion::client {
 
+// The gRPC service config of motionctl's channels: motion.v1.MotionService's
+// calls that end UNAVAILABLE (a replica stopping or restarting behind a load
+// balancer, a connection refused) are sent again, up to 5 attempts in all
+// with exponential backoff from 50 ms to 1 s. Train is not retried (it starts
+// a job); the health check is not either (it reports the state as it is).
+const std::string& retry_service_config();
+
 class Connection {
  public:
   // --addr, --deadline, --token, --token-file, --tls, --ca on the app.
   void add_options(CLI::App& app);
 
   // A channel to the server; index >= 0: a channel of its own (its own
-  // connection), for concurrent streams and load-test workers.
+  // connection), for concurrent streams and load-test workers. Its service
+  // config (retry_service_config) retries calls that end UNAVAILABLE.
   std::shared_ptr<grpc::Channel> channel(int index = -1) const;
 
   // The token (--token, or the first line of --token-file, read once: bench

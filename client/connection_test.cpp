@@ -1,10 +1,15 @@
 #include "client/connection.h"
 
+#include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "motion/v1/motion.grpc.pb.h"
 
 namespace motion::client {
 namespace {
@@ -63,6 +68,64 @@ TEST(Connection, AMissingCaFileIsAnError) {
   c.add_options(app);
   parse(app, {"--ca", "/nonexistent/ca.pem"});
   EXPECT_THROW(c.channel(), std::runtime_error);
+}
+
+TEST(Connection, RetryServiceConfigRetriesUnavailableButNotTrain) {
+  const nlohmann::json config = nlohmann::json::parse(retry_service_config());
+  const nlohmann::json& all = config.at("methodConfig").at(0);
+  EXPECT_EQ(all.at("name").at(0).at("service"), "motion.v1.MotionService");
+  EXPECT_FALSE(all.at("name").at(0).contains("method"));
+  EXPECT_EQ(all.at("retryPolicy").at("retryableStatusCodes"), nlohmann::json::array({"UNAVAILABLE"}));
+  EXPECT_GE(all.at("retryPolicy").at("maxAttempts"), 2);
+  const nlohmann::json& train = config.at("methodConfig").at(1);
+  EXPECT_EQ(train.at("name").at(0).at("method"), "Train");
+  EXPECT_FALSE(train.contains("retryPolicy"));
+}
+
+// Generate answers UNAVAILABLE `failures` times, then OK; counts the calls it got.
+class FlakyService final : public motion::v1::MotionService::Service {
+ public:
+  explicit FlakyService(int failures) : failures_(failures) {}
+  grpc::Status Generate(grpc::ServerContext*, const motion::v1::GenerateRequest*,
+                        motion::v1::GenerateResponse* response) override {
+    if (calls_++ < failures_) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "replica stopping");
+    response->set_model_name("flaky");
+    return grpc::Status::OK;
+  }
+  int calls() const { return calls_; }
+
+ private:
+  const int failures_;
+  std::atomic<int> calls_{0};
+};
+
+// Calls Generate once through motionctl's channel on a server that fails `failures` times first.
+grpc::Status generate_once(FlakyService& service) {
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&service);
+  const std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  CLI::App app;
+  Connection c;
+  c.add_options(app);
+  parse(app, {"--addr", "127.0.0.1:" + std::to_string(port), "--deadline", "20"});
+  auto stub = motion::v1::MotionService::NewStub(c.channel());
+  grpc::ClientContext ctx;
+  c.prepare(ctx);
+  motion::v1::GenerateResponse response;
+  const grpc::Status status = stub->Generate(&ctx, motion::v1::GenerateRequest(), &response);
+  server->Shutdown();
+  return status;
+}
+
+TEST(Connection, ACallThatEndsUnavailableIsRetried) {
+  FlakyService twice(2);
+  EXPECT_TRUE(generate_once(twice).ok());
+  EXPECT_EQ(twice.calls(), 3);
+  FlakyService always(100);
+  EXPECT_EQ(generate_once(always).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(always.calls(), 5);  // maxAttempts
 }
 
 }  // namespace
