@@ -9,11 +9,12 @@
 # installed) run the Khronos glTF validator there and build and test the browser playground,
 # whose npm packages (`npm ci` below, from each folder's package-lock.json) are three.js and
 # playwright-core, driving Debian's chromium; ccache serves
-# rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE). podman, runc, debootstrap and
-# haproxy build and run the service images for scripts/image-check.sh and scripts/replicas-check.sh.
+# rebuilds of unchanged sources (CMakeLists.txt, MOTION_CCACHE). podman, runc, catatonit (a pod's
+# infra process), debootstrap and haproxy build and run the service images for
+# scripts/image-check.sh and scripts/replicas-check.sh.
 #   scripts/install-deps.sh                build + test dependencies
 #   scripts/install-deps.sh --bench        also python3-torch (the PyTorch peer for bench/)
-#   scripts/install-deps.sh --image-check  also podman, runc, debootstrap, haproxy
+#   scripts/install-deps.sh --image-check  also podman, runc, catatonit, debootstrap, haproxy
 #   scripts/install-deps.sh --build-only   only what compiles motiond, motionctl and motion-lab
 #                                          (the Dockerfile's build stage)
 set -euo pipefail
@@ -37,7 +38,7 @@ test_packages=(
   python3-pip python3-setuptools python3-venv python3-grpcio python3-protobuf python3-numpy
   openssl
 )
-image_check_packages=(podman runc debootstrap haproxy curl)
+image_check_packages=(podman runc catatonit debootstrap haproxy curl)
 
 with_tests=1 with_node=1 extra=()
 for option in "$@"; do
