@@ -1,8 +1,7 @@
 # The load balancer of two motiond replicas behind one address: Debian 12's HAProxy with
 # haproxy.cfg (gRPC over h2c on :50051, statistics on :8404/stats).
 #   podman build -t motion/balancer:0.1.0 deploy/haproxy
-# scripts/replicas-check.sh runs it in a pod with two replicas; deploy/compose.yaml's
-# `replicas` profile runs it beside them.
+# scripts/replicas-check.sh runs it in a podman pod with two replicas (docs/operations.md).
 FROM debian:bookworm-slim
 RUN apt-get update \
  && apt-get install -y --no-install-recommends haproxy \

@@ -20,8 +20,8 @@ add_test(NAME DeployManifests
          COMMAND ${MOTION_DEPLOY_TESTS}/manifests_check.py $<TARGET_FILE:motiond> $<TARGET_FILE:motionctl>
                  ${PROJECT_SOURCE_DIR})
 add_test(NAME DeployDockerfileLibs
-         COMMAND ${MOTION_DEPLOY_TESTS}/dockerfile_libs.sh ${PROJECT_SOURCE_DIR}/Dockerfile $<TARGET_FILE:motiond>
-                 $<TARGET_FILE:motionctl>)
+         COMMAND ${MOTION_DEPLOY_TESTS}/dockerfile_libs.sh ${PROJECT_SOURCE_DIR}/Dockerfile $<TARGET_FILE:motiond> --
+                 $<TARGET_FILE:motionctl> $<TARGET_FILE:motion-lab>)
 # Each takes well under a minute; the margin is for ASan builds on a loaded machine.
 # The scripts stop themselves (and their servers) after 110 s.
 set_tests_properties(DeployPromtoolRules DeployMotiondMetrics DeployPrometheusScrape DeployModelUpgrade

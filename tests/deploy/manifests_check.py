@@ -106,15 +106,35 @@ metrics_default = port_of(flags["metrics-listen"]["default"])
 # ---- Dockerfile ---------------------------------------------------------------
 dockerfile = open(os.path.join(root, "Dockerfile")).read()
 stages = re.split(r"(?m)^FROM\s+", dockerfile)
-runtime = [s for s in stages if s.startswith("debian:bookworm-slim")]
-check(any(s.startswith("debian:bookworm ") or s.startswith("debian:bookworm\n") for s in stages),
+slim = [st for st in stages if st.startswith("debian:bookworm-slim")]
+check(any(st.startswith("debian:bookworm ") or st.startswith("debian:bookworm\n") for st in stages),
       "Dockerfile: no build stage FROM debian:bookworm")
-check(len(runtime) == 1, "Dockerfile: no runtime stage FROM debian:bookworm-slim")
-runtime = runtime[0] if runtime else ""
-check("scripts/install-deps.sh" in dockerfile, "Dockerfile: the build stage does not run scripts/install-deps.sh")
-for opt in ("-DMOTION_NATIVE=OFF", "-DMOTION_CCACHE=OFF", "-DMOTION_BUILD_TESTS=OFF", "-DMOTION_BUILD_BENCH=OFF"):
-    check(opt in dockerfile, "Dockerfile: the build does not pass " + opt)
-check(re.search(r"--target\s+motiond\s+motionctl", dockerfile), "Dockerfile: does not build --target motiond motionctl")
+check(len(slim) == 1 and slim[0].startswith("debian:bookworm-slim AS motiond-runtime\n"),
+      "Dockerfile: no one runtime stage `FROM debian:bookworm-slim AS motiond-runtime`")
+check(re.search(r"useradd [^\n]*--uid 10001", slim[0] if slim else ""),
+      "Dockerfile: the runtime stage does not create the uid 10001 the images run as")
+# The server image is the last stage (what `docker build .` makes); the tools image is a stage of its own.
+runtime = stages[-1]
+check(runtime.startswith("motiond-runtime AS motiond\n"),
+      "Dockerfile: the last stage is not `FROM motiond-runtime AS motiond` (the server image)")
+tools = [st for st in stages if st.startswith("motiond-runtime AS motion-tools\n")]
+check(len(tools) == 1, "Dockerfile: no stage `FROM motiond-runtime AS motion-tools`")
+check("scripts/install-deps.sh --build-only" in dockerfile,
+      "Dockerfile: the build stage does not run scripts/install-deps.sh --build-only")
+for tree, render in (("server", "OFF"), ("tools", "ON")):
+    configure = re.search(r"cmake -S \. -B build/%s (.*?)&&" % tree, dockerfile, re.S)
+    flags_of_tree = configure.group(1) if configure else ""
+    for opt in ("-DMOTION_NATIVE=OFF", "-DMOTION_BUILD_TESTS=OFF", "-DMOTION_BUILD_BENCH=OFF",
+                "-DMOTION_CLIENT_RENDER=" + render):
+        check(opt in flags_of_tree, "Dockerfile: build/%s is not configured with %s" % (tree, opt))
+    check(re.search(r"-t /out/%s build/%s/" % (tree, tree), dockerfile),
+          "Dockerfile: /out/%s is not installed from build/%s" % (tree, tree))
+check(re.search(r"--build build/server --target\s+motiond\s+motionctl", dockerfile),
+      "Dockerfile: build/server does not build --target motiond motionctl")
+check(re.search(r"(?m)^COPY --from=build /out/server/ /usr/local/bin/", runtime),
+      "Dockerfile: the server image does not copy /out/server (motionctl without drawing)")
+check(tools and re.search(r"(?m)^COPY --from=build /out/tools/ /usr/local/bin/", tools[0]),
+      "Dockerfile: the tools image does not copy /out/tools")
 exposed = sorted(int(p) for line in re.findall(r"(?m)^EXPOSE\s+(.+)$", runtime) for p in re.findall(r"\d+", line))
 docker_env = dict(re.findall(r"(MOTIOND_\w+)=(\S+)", " ".join(re.findall(r"(?ms)^ENV\s+(.*?)(?<!\\)$", runtime))))
 check_env(docker_env, "Dockerfile ENV")
@@ -125,7 +145,9 @@ check(d_http is not None, "Dockerfile: the image does not serve the HTTP/JSON AP
 check(exposed == sorted([d_grpc, d_metrics, d_http]), "Dockerfile: EXPOSE %s, but motiond listens on %s, %s and %s"
       % (exposed, d_grpc, d_metrics, d_http))
 hc = re.search(r"(?ms)^HEALTHCHECK\s.*?CMD\s+(.*?)(?<!\\)$", runtime)
-check(hc and "motionctl" in hc.group(1) and '"health"' in hc.group(1) and (":%d" % d_grpc) in hc.group(1),
+# The port: MOTIOND_LISTEN's, written out or taken from the variable by the shell.
+check(hc and "motionctl" in hc.group(1) and re.search(r"\bhealth\b", hc.group(1))
+      and ((":%d" % d_grpc) in hc.group(1) or "${MOTIOND_LISTEN##*:}" in hc.group(1)),
       "Dockerfile: HEALTHCHECK is not `motionctl --addr ...:%s health`" % d_grpc)
 user = re.findall(r"(?m)^USER\s+(\S+)", runtime)
 docker_uid = int(user[-1].split(":")[0]) if user and user[-1].split(":")[0].isdigit() else None
@@ -176,6 +198,31 @@ check(any(str(v).split(":")[1] == dash_path for v in svc.get("grafana", {}).get(
       "compose.yaml: grafana does not mount the dashboards at %s" % dash_path)
 dashboard = json.load(open(os.path.join(deploy, "grafana", "dashboards", "motion.json")))
 check(dashboard.get("uid") and dashboard.get("panels"), "motion.json: no uid or no panels")
+
+# ---- the balancer of two replicas (deploy/haproxy, scripts/replicas-check.sh) ------
+hap_dir = os.path.join(deploy, "haproxy")
+hap = open(os.path.join(hap_dir, "haproxy.cfg")).read()
+hap_docker = open(os.path.join(hap_dir, "Dockerfile")).read()
+hap_binds = {m.group(1): int(m.group(2)) for m in re.finditer(r"(?ms)^frontend (\S+)\n.*?^\s+bind :(\d+)", hap)}
+check(re.search(r"(?m)^\s+bind :%d proto h2$" % hap_binds.get("grpc", -1), hap),
+      "haproxy.cfg: frontend grpc does not bind a port with proto h2 (gRPC over h2c)")
+hap_servers = re.findall(r"(?m)^\s+server (\S+) (.*)$", hap)
+check(len(hap_servers) == 2, "haproxy.cfg: %d servers, not the two replicas" % len(hap_servers))
+check(re.search(r"(?m)^\s+default-server .*\bproto h2\b", hap), "haproxy.cfg: the replicas are not reached over h2")
+chk = re.search(r"(?m)^\s+option httpchk GET (\S+)$", hap)
+gateway = open(os.path.join(root, "server", "http_gateway.cpp")).read()
+check(chk and ('"%s"' % chk.group(1)) in gateway,
+      "haproxy.cfg: the replicas' check %s is not a path of motiond's HTTP/JSON API" % (chk.group(1) if chk else None))
+hap_vars = set(re.findall(r"\$\{(\w+)\}", hap))
+replicas_script = open(os.path.join(root, "scripts", "replicas-check.sh")).read()
+given = set(re.findall(r"-e (MOTION_REPLICA_\w+)=", replicas_script))
+check(hap_vars == given, "haproxy.cfg reads %s, scripts/replicas-check.sh sets %s" % (sorted(hap_vars), sorted(given)))
+check(hap_docker.startswith("#") and re.search(r"(?m)^FROM debian:bookworm-slim$", hap_docker)
+      and re.search(r"(?m)^COPY haproxy.cfg /etc/haproxy/haproxy.cfg$", hap_docker),
+      "deploy/haproxy/Dockerfile: not Debian's haproxy on bookworm-slim with haproxy.cfg")
+hap_exposed = sorted(int(p) for line in re.findall(r"(?m)^EXPOSE\s+(.+)$", hap_docker) for p in line.split())
+check(hap_exposed == sorted(hap_binds.values()),
+      "deploy/haproxy/Dockerfile: EXPOSE %s, haproxy.cfg binds %s" % (hap_exposed, sorted(hap_binds.values())))
 
 # ---- Kubernetes -----------------------------------------------------------------
 kust = yaml.safe_load(open(os.path.join(k8s_dir, "kustomization.yaml")))
