@@ -43,7 +43,7 @@ RUN apt-get update \
       libspdlog1.10 libfmt9 libopenblas0-pthread libgfortran5 libquadmath0 \
       libstdc++6 libgcc-s1 zlib1g \
       ca-certificates \
- && rm -rf /var/lib/apt/lists/* /var/cache/debconf/*-old /var/log/apt /var/log/dpkg.log
+ && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/cache/debconf/*-old /var/log/apt /var/log/dpkg.log
 # A fixed numeric uid/gid so Kubernetes' runAsNonRoot can verify it (deploy/k8s uses 10001).
 RUN groupadd --system --gid 10001 motion \
  && useradd --system --uid 10001 --gid motion --home-dir /nonexistent --no-create-home \
@@ -58,7 +58,7 @@ RUN apt-get update \
       libcairo2 libgif7 libpixman-1-0 libpng16-16 libfreetype6 libfontconfig1 libexpat1 \
       libx11-6 libxau6 libxcb1 libxcb-render0 libxcb-shm0 libxdmcp6 libxext6 libxrender1 libbsd0 libmd0 \
       fonts-dejavu-core \
- && rm -rf /var/lib/apt/lists/* /var/cache/debconf/*-old /var/log/apt /var/log/dpkg.log
+ && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/cache/debconf/*-old /var/log/apt /var/log/dpkg.log
 COPY --from=build /out/tools/ /usr/local/bin/
 USER 10001:10001
 WORKDIR /tmp

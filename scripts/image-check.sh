@@ -1,0 +1,232 @@
+#!/usr/bin/env bash
+# The service images, built and run as an operator runs them: makes the local debian:bookworm and
+# debian:bookworm-slim base images (debootstrap, cached), builds the server image (motiond) and
+# the tools image (motion-tools) from the repository's Dockerfile with podman, and runs the server
+# with a read-only root filesystem as user 10001, the model repository mounted as a volume and its
+# gRPC, HTTP and metrics ports on the loopback. From the host, with the tools image's motionctl
+# and motion-lab: the standard health check, ListModels, Classify of a simulated trial, Generate,
+# the HTTP/JSON health, a metrics scrape checked by promtool, the image's own HEALTHCHECK, a hot
+# reload of a version copied into the mounted repository, and `podman stop` draining a call in
+# flight. Prints the image's size above its base (per layer and per Debian package) and the time
+# from start to SERVING; then runs scripts/replicas-check.sh. Root, podman, runc, debootstrap and
+# haproxy (scripts/install-deps.sh --image-check), and promtool and curl (the main group).
+#   scripts/image-check.sh                  everything (about 25 min on 2 cores from a cold cache)
+#   scripts/image-check.sh --no-build       the images as they are in local storage
+#   scripts/image-check.sh --no-replicas    without scripts/replicas-check.sh
+#   KEEP=1 scripts/image-check.sh           keep the work folder and the containers on failure
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
+
+SERVER=motion-check-server
+MODEL_ROOT=/var/lib/motion/models
+GRACE_S=20
+STOP_TIMEOUT_S=30
+
+parse_args() {
+  BUILD=1 REPLICAS=1
+  for a in "$@"; do
+    case $a in
+      --no-build) BUILD=0 ;;
+      --no-replicas) REPLICAS=0 ;;
+      *) fail "unknown option '$a' (--no-build, --no-replicas)" ;;
+    esac
+  done
+}
+
+cleanup() {
+  local rc=$?
+  trap - EXIT
+  if ((rc != 0)) && [[ -n ${KEEP:-} ]]; then
+    echo "[$CHECK_NAME] kept $WORK and container $SERVER" >&2
+    exit "$rc"
+  fi
+  pm rm -f -t 0 "$SERVER" >/dev/null 2>&1 || true
+  rm -rf "$WORK"
+  exit "$rc"
+}
+
+preflight() {
+  (($(id -u) == 0)) || fail "run as root (podman build --isolation=chroot and debootstrap need it)"
+  local tool
+  for tool in podman runc debootstrap promtool curl python3; do need "$tool"; done
+}
+
+build_images() {
+  local log=$WORK/build.log t0=$SECONDS
+  build_image motiond "$SERVER_IMAGE" "$log"
+  build_image motion-tools "$TOOLS_IMAGE" "$log"
+  BUILD_S=$((SECONDS - t0))
+  say "built both images in ${BUILD_S} s"
+}
+
+# The image's own layers (all but the bottom one, the base's import) over 0.1 MB, and the MB above the base.
+report_layers() {
+  local image=$1 base=$2 above
+  above=$((($(image_bytes "$image") - $(image_bytes "$base")) / 1000000))
+  say "$image: $(image_mb "$image") MB, $above MB above $base; its own layers:"
+  pm history --human=false --format '{{.Size}}\t{{.CreatedBy}}' "$image" |
+    awk -F'\t' '
+      { size[NR] = $1; what[NR] = $2 }
+      END {
+        for (i = 1; i < NR; i++) if (size[i] >= 100000)
+          printf "    %7.1f MB  %s\n", size[i] / 1e6, substr(what[i], 1, 110)
+      }'
+  echo "$above"
+}
+
+# run_once ARGS...: a throwaway container as root, from local storage only, without its HEALTHCHECK.
+run_once() { pm run --rm --pull=never --no-healthcheck --user 0 "$@" 2>>"$WORK/podman.log"; }
+
+# What each Debian package added to the base weighs (its files as installed, in MB): the packages
+# of IMAGE that BASE lacks, largest first.
+report_packages() {
+  local image=$1 base=$2
+  say "$image: Debian packages beyond $base (MB of their files as installed)"
+  comm -13 <(run_once --entrypoint dpkg-query "$base" -W -f '${Package}\n' | sort) \
+    <(run_once --entrypoint dpkg-query "$image" -W -f '${Package}\n' | sort) >"$WORK/added"
+  run_once -i --entrypoint /bin/sh "$image" -c '
+    while read -r p; do
+      bytes=$(dpkg -L "$p" | while read -r f; do [ -f "$f" ] && [ ! -L "$f" ] && stat -c %s "$f"; done |
+        awk "{ s += \$1 } END { print s + 0 }")
+      echo "$bytes $p"
+    done' <"$WORK/added" | sort -rn | awk '{ t += $1; printf "    %6.1f MB  %s\n", $1 / 1e6, $2 } END { printf "    %6.1f MB  in all\n", t / 1e6 }'
+}
+
+run_server() {
+  read -r GRPC_PORT HTTP_PORT METRICS_PORT < <(python3 -c '
+import socket
+s = [socket.socket() for _ in range(3)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])')
+  ADDR=127.0.0.1:$GRPC_PORT
+  pm create --pull=never --name "$SERVER" --read-only --user 10001:10001 --stop-timeout "$STOP_TIMEOUT_S" \
+    -v "$WORK/models:$MODEL_ROOT:ro" -v "$WORK/token:/etc/motion/token:ro" \
+    -e MOTIOND_MODEL_ROOT="$MODEL_ROOT" -e MOTIOND_AUTH_TOKEN_FILE=/etc/motion/token \
+    -p "127.0.0.1:$GRPC_PORT:50051" -p "127.0.0.1:$HTTP_PORT:8080" -p "127.0.0.1:$METRICS_PORT:9090" \
+    "$SERVER_IMAGE" --max-in-flight=64 --grace="$GRACE_S" >/dev/null
+  local t0
+  t0=$(date +%s.%N)
+  # (podman logs that it cannot reach systemd to time the HEALTHCHECK: podman healthcheck run below runs it.)
+  pm start "$SERVER" >/dev/null 2>>"$WORK/podman.log"
+  START_S=$(serving_after "$t0" "$CTL" "$ADDR" 30) || fail "not SERVING 30 s after start: $(pm logs --tail 20 "$SERVER" 2>&1)"
+  say "start to SERVING: $START_S s (podman start included)"
+}
+
+check_container() {
+  [[ $(pm exec "$SERVER" id -u) == 10001 ]] || fail "motiond does not run as uid 10001"
+  ! pm exec "$SERVER" touch /usr/local/bin/x 2>/dev/null || fail "the root filesystem is writable"
+  if pm exec "$SERVER" sh -c 'ldd /usr/local/bin/motiond /usr/local/bin/motionctl' | grep "not found"; then
+    fail "the server image lacks libraries its binaries load"
+  fi
+  say "runs as uid 10001 on a read-only root; every library of motiond and motionctl resolves"
+}
+
+check_calls() {
+  local out
+  out=$("$CTL" --addr "$ADDR" health) || fail "health: $out"
+  [[ $out == *SERVING* ]] || fail "health: $out"
+  local served
+  served=$(served_versions "$CTL" --addr "$ADDR") || fail "ListModels failed"
+  local model
+  for model in generator-cond classifier-weight classifier-balance classifier-strategy; do
+    grep -q "^$model " <<<"$served" || fail "ListModels does not list $model: $served"
+  done
+  "$LAB" synth --out "$WORK/corpus" --participants 1 --seed 5 >/dev/null 2>&1 || fail "motion-lab synth"
+  local trials=("$WORK"/corpus/P*.csv)
+  "$CTL" --addr "$ADDR" classify "${trials[0]}" >"$WORK/classify.txt" || fail "Classify failed"
+  grep -q weight "$WORK/classify.txt" && grep -q balance "$WORK/classify.txt" ||
+    fail "Classify: $(cat "$WORK/classify.txt")"
+  "$CTL" --addr "$ADDR" generate --weight heavy --balance balanced --seed 7 --count 2 --out "$WORK/gen" \
+    >"$WORK/generate.txt" || fail "Generate failed"
+  [[ -s $WORK/gen/motion_0001.csv ]] || fail "Generate wrote no motions: $(cat "$WORK/generate.txt")"
+  curl -sf "http://127.0.0.1:$HTTP_PORT/v1/health" | grep -q '"SERVING"' || fail "HTTP /v1/health is not SERVING"
+  say "health SERVING, ListModels ($(tr '\n' ' ' <<<"$served")), Classify of a simulated trial, Generate, HTTP /v1/health: passed"
+}
+
+check_metrics() {
+  curl -sf "http://127.0.0.1:$METRICS_PORT/metrics" >"$WORK/metrics.txt" || fail "no /metrics on the metrics port"
+  promtool check metrics <"$WORK/metrics.txt" || fail "promtool check metrics found problems"
+  grep -q '^motion_generated_sequences_total' "$WORK/metrics.txt" || fail "/metrics lacks motion_generated_sequences_total"
+  say "metrics scrape: $(grep -c '^motion_' "$WORK/metrics.txt") motion_ samples; promtool check metrics: passed"
+}
+
+check_healthcheck() {
+  local hc
+  hc=$(pm image inspect --format '{{json .Config.Healthcheck}}' "$SERVER_IMAGE")
+  [[ $hc == *motionctl*health* ]] || fail "the image has no motionctl health HEALTHCHECK: $hc"
+  pm healthcheck run "$SERVER" >/dev/null || fail "podman healthcheck run: unhealthy"
+  say "the image's HEALTHCHECK (podman healthcheck run): healthy"
+}
+
+# generated_version ADDR: the generator version Generate answers from.
+generated_version() {
+  "$CTL" --addr "$1" generate --weight heavy --balance balanced --seed 1 --count 1 --out "$WORK/gen-v" |
+    sed -n 's/.* from generator-cond version \([0-9]*\),.*/\1/p'
+}
+
+# Publishes a new generator version into the mounted repository (copied under another name,
+# then renamed into place) and reloads through ReloadModels with the token.
+check_hot_reload() {
+  local before after dir=$WORK/models/generator-cond
+  before=$(generated_version "$ADDR")
+  [[ -n $before ]] || fail "cannot tell which generator version Generate serves"
+  local next=$((before + 1))
+  cp -r "$dir/$before" "$dir/.incoming-$next"
+  chmod -R a+rX "$dir/.incoming-$next"
+  mv "$dir/.incoming-$next" "$dir/$next"
+  "$CTL" --addr "$ADDR" --token-file "$WORK/token" reload >/dev/null || fail "reload refused"
+  after=$(generated_version "$ADDR")
+  [[ $after == "$next" ]] || fail "after the reload Generate serves version '$after', not $next"
+  say "hot reload: generator-cond $before -> $after from the mounted repository"
+}
+
+# A large Generate in flight when `podman stop` sends SIGTERM completes; motiond exits 0 within
+# its grace period.
+check_drain() {
+  "$CTL" --addr "$ADDR" --deadline 60 generate --weight heavy --balance balanced --count 1024 \
+    --out "$WORK/gen-drain" >"$WORK/drain.txt" 2>&1 &
+  local call=$! t0 stop_s code
+  sleep 0.3
+  kill -0 "$call" 2>/dev/null || fail "the drain call ended before the stop; make it larger"
+  t0=$SECONDS
+  pm stop -t "$STOP_TIMEOUT_S" "$SERVER" >/dev/null
+  stop_s=$((SECONDS - t0))
+  wait "$call" || fail "the call in flight at podman stop failed: $(tail -3 "$WORK/drain.txt")"
+  code=$(pm inspect --format '{{.State.ExitCode}}' "$SERVER")
+  [[ $code == 0 ]] || fail "motiond exited $code on SIGTERM"
+  ((stop_s < GRACE_S)) || fail "podman stop took $stop_s s (grace $GRACE_S s)"
+  pm logs "$SERVER" 2>&1 | grep -q 'SIGTERM' || fail "the log does not show the SIGTERM"
+  say "podman stop: the 1024-motion Generate in flight completed, exit 0 after ${stop_s} s (grace ${GRACE_S} s)"
+}
+
+main() {
+  parse_args "$@"
+  preflight
+  WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
+  trap cleanup EXIT
+  write_containers_conf "$WORK/containers.conf"
+  pm rm -f -t 0 "$SERVER" >/dev/null 2>&1 || true
+  make_base_images
+  BUILD_S=0
+  ((BUILD == 0)) || build_images
+  pm image exists "$SERVER_IMAGE" && pm image exists "$TOOLS_IMAGE" || fail "no $SERVER_IMAGE or $TOOLS_IMAGE to check"
+  local above tools_above
+  above=$(report_layers "$SERVER_IMAGE" "$BASE_SLIM" | tee /dev/stderr | tail -1)
+  report_packages "$SERVER_IMAGE" "$BASE_SLIM"
+  tools_above=$(report_layers "$TOOLS_IMAGE" "$BASE_SLIM" | tee /dev/stderr | tail -1)
+  report_packages "$TOOLS_IMAGE" "$SERVER_IMAGE"
+  host_clients
+  prepare_volume
+  run_server
+  check_container
+  check_calls
+  check_metrics
+  check_healthcheck
+  check_hot_reload
+  check_drain
+  if ((REPLICAS == 1)); then "$REPO_ROOT/scripts/replicas-check.sh" --no-build; fi
+  say "passed: commit $(git -C "$REPO_ROOT" rev-parse --short HEAD), server image ${above} MB above $BASE_SLIM" \
+    "(tools ${tools_above} MB), start to SERVING ${START_S} s, build ${BUILD_S} s"
+}
+
+main "$@"
