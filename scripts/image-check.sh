@@ -118,7 +118,17 @@ check_container() {
   if pm exec "$SERVER" sh -c 'ldd /usr/local/bin/motiond /usr/local/bin/motionctl' | grep "not found"; then
     fail "the server image lacks libraries its binaries load"
   fi
-  say "runs as uid 10001 on a read-only root; every library of motiond and motionctl resolves"
+  # The preStop command of deploy/k8s/deployment.yaml runs in the image as it is run there.
+  local pre_stop=()
+  mapfile -t pre_stop < <(python3 -c '
+import sys, yaml
+for doc in yaml.safe_load_all(open(sys.argv[1])):
+    for c in doc["spec"]["template"]["spec"]["containers"]:
+        print("\n".join(c["lifecycle"]["preStop"]["exec"]["command"]))' "$REPO_ROOT/deploy/k8s/deployment.yaml")
+  ((${#pre_stop[@]} > 0)) || fail "deploy/k8s/deployment.yaml has no preStop command"
+  pm exec "$SERVER" "${pre_stop[@]}" || fail "the Deployment's preStop command '${pre_stop[*]}' fails in the image"
+  say "runs as uid 10001 on a read-only root; every library of motiond and motionctl resolves;" \
+    "the Deployment's preStop '${pre_stop[*]}' runs"
 }
 
 check_calls() {
@@ -141,6 +151,19 @@ check_calls() {
   [[ -s $WORK/gen/motion_0001.csv ]] || fail "Generate wrote no motions: $(cat "$WORK/generate.txt")"
   curl -sf "http://127.0.0.1:$HTTP_PORT/v1/health" | grep -q '"SERVING"' || fail "HTTP /v1/health is not SERVING"
   say "health SERVING, ListModels ($(tr '\n' ' ' <<<"$served")), Classify of a simulated trial, Generate, HTTP /v1/health: passed"
+}
+
+# The tools image as docs/operations.md runs it: generate --render into a mounted folder.
+check_tools_image() {
+  mkdir -p "$WORK/render"
+  run_once --network host --user "$(id -u):$(id -g)" -v "$WORK/render:/out" "$TOOLS_IMAGE" --addr "$ADDR" \
+    generate --weight heavy --balance balanced --seed 3 --out /out --render png >/dev/null ||
+    fail "the tools image's generate --render failed: $(tail -3 "$WORK/podman.log")"
+  [[ $(head -c 8 "$WORK/render/motion_0000.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
+    fail "the tools image's generate --render wrote no PNG"
+  ! pm exec "$SERVER" motionctl --addr 127.0.0.1:50051 generate --weight heavy --balance balanced \
+    --out /tmp/render --render png >/dev/null 2>&1 || fail "the server image's motionctl draws; it should refuse"
+  say "tools image: generate --render png drew a PNG; the server image's motionctl refuses --render"
 }
 
 check_metrics() {
@@ -220,6 +243,7 @@ main() {
   run_server
   check_container
   check_calls
+  check_tools_image
   check_metrics
   check_healthcheck
   check_hot_reload

@@ -145,7 +145,7 @@ build_image() {
   say "building $tag (--target $target; log $log)"
   nice -n 10 podman --runtime runc --cgroup-manager=cgroupfs build --isolation=chroot --pull=never \
     --format docker --layers --target "$target" -t "$tag" -f "$REPO_ROOT/Dockerfile" "$REPO_ROOT" 2>&1 |
-    tee -a "$log" | grep --line-buffered -E '^(STEP [0-9]+|\[[0-9]+/[0-9]+\] Linking|COMMIT|Error|error)' |
+    tee -a "$log" | grep --line-buffered -E '^\[[0-9]+/[0-9]+\] (STEP|Linking)|^COMMIT|^Error|error:' |
     sed -u "s/^/[$CHECK_NAME]   /" || true
   pm image exists "$tag" || fail "podman build --target $target failed: $(tail -20 "$log")"
 }

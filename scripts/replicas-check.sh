@@ -136,6 +136,13 @@ check_failover() {
   say "failover: $FAILOVER"
 }
 
+# Each replica's memory (podman stats: its cgroup's usage) after the load.
+report_memory() {
+  MEMORY=$(pm stats --no-stream --format '{{.Name}} {{.MemUsage}}' motion-replica-a motion-replica-b 2>/dev/null |
+    tr '\n' ';' | sed 's/;$//')
+  say "memory after the load: ${MEMORY:-podman stats gave nothing}"
+}
+
 # Publishes generator version N+1 into the shared repository and reloads each replica.
 check_publish() {
   local dir=$WORK/models/generator-cond before next name versions v
@@ -172,6 +179,7 @@ main() {
   prepare_volume
   start_pod
   check_failover
+  report_memory
   check_publish
   say "passed: commit $(git -C "$REPO_ROOT" rev-parse --short HEAD); $FAILOVER"
 }

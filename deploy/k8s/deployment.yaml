@@ -71,12 +71,14 @@ spec:
               protocol: TCP
           # Native gRPC probes on grpc.health.v1.Health, which motiond answers
           # SERVING once a model is loaded (for "" and "motion.v1.MotionService")
-          # and NOT_SERVING while it drains on SIGTERM.
+          # and NOT_SERVING while it drains on SIGTERM. The image is SERVING well
+          # under a second after its start (scripts/image-check.sh), so the startup
+          # probe asks every second, for up to 120 s of a slow model volume.
           startupProbe:
             grpc:
               port: 50051
-            periodSeconds: 2
-            failureThreshold: 60
+            periodSeconds: 1
+            failureThreshold: 120
           readinessProbe:
             grpc:
               port: 50051
@@ -103,6 +105,8 @@ spec:
             limits:
               cpu: "2"
               memory: 1Gi
+          # scripts/image-check.sh runs the image this way (podman --read-only, uid
+          # 10001, the models a read-only volume): motiond writes only under /tmp.
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
