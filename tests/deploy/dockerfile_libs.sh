@@ -43,9 +43,10 @@ packages_of() {
 # stage_packages NAME: the packages of the apt-get install in the stage `FROM ... AS NAME`.
 stage_packages() {
   local listed
+  # The stage's lines joined, then the words from `apt-get install` to the next `&&`.
   listed=$(awk -v name="$1" 'toupper($1) == "FROM" {rt = (tolower($3) == "as" && $4 == name); next} rt' "$dockerfile" |
-    sed -n '/apt-get install/,/&&\|[^\\]$/p' | tr -s ' \\\t' '\n' |
-    grep -E '^[a-z0-9][a-z0-9.+-]+$' | grep -vxE 'apt-get|install|rm' | sort -u)
+    sed -e ':a' -e '/\\$/N; s/\\\n/ /; ta' | grep -o 'apt-get install[^&]*' | tr -s ' \t' '\n' |
+    grep -E '^[a-z0-9][a-z0-9.+-]+$' | grep -vxE 'apt-get|install' | sort -u)
   [[ -n $listed ]] || fail "no apt-get install in the stage $1 of $dockerfile"
   echo "$listed"
 }
