@@ -33,24 +33,6 @@ parse_args() {
   done
 }
 
-cleanup() {
-  local rc=$?
-  trap - EXIT
-  if ((rc != 0)) && [[ -n ${KEEP:-} ]]; then
-    echo "[$CHECK_NAME] kept $WORK and container $SERVER" >&2
-    exit "$rc"
-  fi
-  pm rm -f -t 0 "$SERVER" >/dev/null 2>&1 || true
-  rm -rf "$WORK"
-  exit "$rc"
-}
-
-preflight() {
-  (($(id -u) == 0)) || fail "run as root (podman build --isolation=chroot and debootstrap need it)"
-  local tool
-  for tool in podman runc debootstrap promtool curl python3; do need "$tool"; done
-}
-
 build_images() {
   local log=$WORK/build.log t0=$SECONDS
   build_image motiond "$SERVER_IMAGE" "$log"
@@ -224,9 +206,9 @@ check_drain() {
 
 main() {
   parse_args "$@"
-  preflight
+  need_root_and podman runc debootstrap promtool curl python3
   WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
-  trap cleanup EXIT
+  remove_at_exit "container $SERVER" pm rm -f -t 0 "$SERVER"
   write_containers_conf "$WORK/containers.conf"
   pm rm -f -t 0 "$SERVER" >/dev/null 2>&1 || true
   make_base_images

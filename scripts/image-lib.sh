@@ -20,6 +20,34 @@ fail() {
 }
 need() { command -v "$1" >/dev/null 2>&1 || fail "'$1' is not installed; scripts/install-deps.sh --image-check"; }
 
+# need_root_and TOOL...: the scripts run as root (podman build --isolation=chroot and
+# debootstrap need it) with TOOL... installed.
+need_root_and() {
+  (($(id -u) == 0)) || fail "run as root (podman build --isolation=chroot and debootstrap need it)"
+  local tool
+  for tool in "$@"; do need "$tool"; done
+}
+
+# remove_at_exit WHAT COMMAND...: on exit, COMMAND (it removes WHAT) and the folder WORK; after a
+# failure with KEEP set, both are kept and named.
+remove_at_exit() {
+  KEPT=$1
+  shift
+  AT_EXIT=("$@")
+  trap finish EXIT
+}
+finish() {
+  local rc=$?
+  trap - EXIT
+  if ((rc != 0)) && [[ -n ${KEEP:-} ]]; then
+    echo "[$CHECK_NAME] kept $WORK and $KEPT" >&2
+    exit "$rc"
+  fi
+  "${AT_EXIT[@]}" >/dev/null 2>&1 || true
+  rm -rf "$WORK"
+  exit "$rc"
+}
+
 # podman with the runtime and cgroup manager these machines need; CONTAINERS_CONF is the file
 # write_containers_conf wrote (no default ulimits: the runtime may not raise them here).
 pm() { podman --runtime runc --cgroup-manager=cgroupfs "$@"; }

@@ -15,6 +15,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
 POD=motion-replicas
 MODEL_ROOT=/var/lib/motion/models
 WORKERS=16
+# Where the balancer finds the replicas (deploy/haproxy/haproxy.cfg reads these).
+BALANCER_ENV=(
+  MOTION_REPLICA_A=127.0.0.1:50061 MOTION_REPLICA_A_HTTP_HOST=127.0.0.1 MOTION_REPLICA_A_HTTP_PORT=8081
+  MOTION_REPLICA_B=127.0.0.1:50062 MOTION_REPLICA_B_HTTP_HOST=127.0.0.1 MOTION_REPLICA_B_HTTP_PORT=8082
+)
 
 parse_args() {
   BUILD=1 RATE=200 DOWN_S=10
@@ -29,30 +34,14 @@ parse_args() {
   done
 }
 
-cleanup() {
-  local rc=$?
-  trap - EXIT
-  if ((rc != 0)) && [[ -n ${KEEP:-} ]]; then
-    echo "[$CHECK_NAME] kept $WORK and pod $POD" >&2
-    exit "$rc"
-  fi
-  pm pod rm -f "$POD" >/dev/null 2>&1 || true
-  rm -rf "$WORK"
-  exit "$rc"
-}
-
-preflight() {
-  (($(id -u) == 0)) || fail "run as root (podman build --isolation=chroot and debootstrap need it)"
-  local tool
-  for tool in podman runc catatonit debootstrap curl python3; do need "$tool"; done
-}
-
 build_images() {
   if ((BUILD == 1)); then
     build_image motiond "$SERVER_IMAGE" "$WORK/build.log"
     build_image motion-tools "$TOOLS_IMAGE" "$WORK/build.log"
   fi
   pm image exists "$SERVER_IMAGE" || fail "no $SERVER_IMAGE (run without --no-build)"
+  env "${BALANCER_ENV[@]}" haproxy -c -q -f "$REPO_ROOT/deploy/haproxy/haproxy.cfg" ||
+    fail "haproxy -c: deploy/haproxy/haproxy.cfg is not valid"
   say "building $BALANCER_IMAGE (deploy/haproxy)"
   nice -n 10 podman --runtime runc --cgroup-manager=cgroupfs build --isolation=chroot --pull=never --format docker \
     --layers -t "$BALANCER_IMAGE" "$REPO_ROOT/deploy/haproxy" >>"$WORK/build.log" 2>&1 ||
@@ -81,10 +70,9 @@ print(*[x.getsockname()[1] for x in s])')
   pm pod create --name "$POD" -p "127.0.0.1:$PORT:50051" -p "127.0.0.1:$STATS_PORT:8404" >/dev/null
   replica motion-replica-a 1
   replica motion-replica-b 2
-  pm run -d --pull=never --pod "$POD" --name motion-balancer --read-only \
-    -e MOTION_REPLICA_A=127.0.0.1:50061 -e MOTION_REPLICA_A_HTTP_HOST=127.0.0.1 -e MOTION_REPLICA_A_HTTP_PORT=8081 \
-    -e MOTION_REPLICA_B=127.0.0.1:50062 -e MOTION_REPLICA_B_HTTP_HOST=127.0.0.1 -e MOTION_REPLICA_B_HTTP_PORT=8082 \
-    "$BALANCER_IMAGE" >/dev/null
+  local e env=()
+  for e in "${BALANCER_ENV[@]}"; do env+=(-e "$e"); done
+  pm run -d --pull=never --pod "$POD" --name motion-balancer --read-only "${env[@]}" "$BALANCER_IMAGE" >/dev/null
   serving_after "$(date +%s.%N)" "$CTL" "$ADDR" 30 >/dev/null || fail "the balancer is not SERVING: $(pm logs motion-balancer 2>&1 | tail -5)"
   wait_up a 20 && wait_up b 20 || fail "HAProxy does not see both replicas up: $(stats)"
   say "pod $POD: balancer on $ADDR, replicas a and b up"
@@ -169,9 +157,9 @@ check_publish() {
 
 main() {
   parse_args "$@"
-  preflight
+  need_root_and podman runc catatonit debootstrap haproxy curl python3
   WORK=$(mktemp -d /tmp/motion-replicas-check.XXXXXX)
-  trap cleanup EXIT
+  remove_at_exit "pod $POD" pm pod rm -f "$POD"
   write_containers_conf "$WORK/containers.conf"
   make_base_images
   build_images

@@ -215,7 +215,7 @@ check(chk and ('"%s"' % chk.group(1)) in gateway,
       "haproxy.cfg: the replicas' check %s is not a path of motiond's HTTP/JSON API" % (chk.group(1) if chk else None))
 hap_vars = set(re.findall(r"\$\{(\w+)\}", hap))
 replicas_script = open(os.path.join(root, "scripts", "replicas-check.sh")).read()
-given = set(re.findall(r"-e (MOTION_REPLICA_\w+)=", replicas_script))
+given = set(re.findall(r"\b(MOTION_REPLICA_\w+)=", replicas_script))
 check(hap_vars == given, "haproxy.cfg reads %s, scripts/replicas-check.sh sets %s" % (sorted(hap_vars), sorted(given)))
 check(hap_docker.startswith("#") and re.search(r"(?m)^FROM debian:bookworm-slim$", hap_docker)
       and re.search(r"(?m)^COPY haproxy.cfg /etc/haproxy/haproxy.cfg$", hap_docker),
