@@ -34,9 +34,8 @@ parse_args() {
 }
 
 build_images() {
-  local log=$WORK/build.log t0=$SECONDS
-  build_image motiond "$SERVER_IMAGE" "$log"
-  build_image motion-tools "$TOOLS_IMAGE" "$log"
+  local t0=$SECONDS
+  build_server_and_tools
   BUILD_S=$((SECONDS - t0))
   say "built both images in ${BUILD_S} s"
 }

@@ -166,13 +166,23 @@ make_base_images() {
 image_bytes() { pm image inspect --format '{{.Size}}' "$1"; }
 image_mb() { echo $(($(image_bytes "$1") / 1000000)); }
 
-# build_image TARGET TAG LOG: podman build of one Dockerfile stage (docker format: OCI images
-# drop HEALTHCHECK), showing the steps and ninja's progress as it goes.
+# build_context DIR: the committed HEAD of the checkout, as a clean clone has it, in DIR (so the
+# two builds of one run see the same sources, and the image is that of a commit).
+build_context() {
+  mkdir -p "$1"
+  git -C "$REPO_ROOT" archive --format=tar HEAD | tar -x -C "$1"
+  if [[ -n $(git -C "$REPO_ROOT" status --porcelain --untracked-files=no) ]]; then
+    say "note: uncommitted changes are not in the images (they are built from HEAD)"
+  fi
+}
+
+# build_image CONTEXT TARGET TAG LOG: podman build of one stage of CONTEXT's Dockerfile (docker
+# format: OCI images drop HEALTHCHECK), showing the steps and ninja's progress as it goes.
 build_image() {
-  local target=$1 tag=$2 log=$3
+  local context=$1 target=$2 tag=$3 log=$4
   say "building $tag (--target $target; log $log)"
   nice -n 10 podman --runtime runc --cgroup-manager=cgroupfs build --isolation=chroot --pull=never \
-    --format docker --layers --target "$target" -t "$tag" -f "$REPO_ROOT/Dockerfile" "$REPO_ROOT" 2>&1 |
+    --format docker --layers --target "$target" -t "$tag" -f "$context/Dockerfile" "$context" 2>&1 |
     tee -a "$log" | grep --line-buffered -E '^\[[0-9]+/[0-9]+\] (STEP|Linking)|^COMMIT|^Error|error:' |
     sed -u "s/^/[$CHECK_NAME]   /" || true
   pm image exists "$tag" || fail "podman build --target $target failed: $(tail -20 "$log")"
@@ -221,4 +231,11 @@ for line in sys.stdin:
     if line.strip():
         m = json.loads(line)
         print(m["name"], m.get("version", 0))'
+}
+
+# build_server_and_tools: both images from HEAD (in WORK/context), logging to WORK/build.log.
+build_server_and_tools() {
+  build_context "$WORK/context"
+  build_image "$WORK/context" motiond "$SERVER_IMAGE" "$WORK/build.log"
+  build_image "$WORK/context" motion-tools "$TOOLS_IMAGE" "$WORK/build.log"
 }

@@ -36,8 +36,7 @@ parse_args() {
 
 build_images() {
   if ((BUILD == 1)); then
-    build_image motiond "$SERVER_IMAGE" "$WORK/build.log"
-    build_image motion-tools "$TOOLS_IMAGE" "$WORK/build.log"
+    build_server_and_tools
   fi
   pm image exists "$SERVER_IMAGE" || fail "no $SERVER_IMAGE (run without --no-build)"
   env "${BALANCER_ENV[@]}" haproxy -c -q -f "$REPO_ROOT/deploy/haproxy/haproxy.cfg" ||
