@@ -205,6 +205,7 @@ check_drain() {
 
 main() {
   parse_args "$@"
+  COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
   need_root_and podman runc debootstrap promtool curl python3
   WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
   remove_at_exit "container $SERVER" pm rm -f -t 0 "$SERVER"
@@ -230,7 +231,7 @@ main() {
   check_hot_reload
   check_drain
   if ((REPLICAS == 1)); then "$REPO_ROOT/scripts/replicas-check.sh" --no-build; fi
-  say "passed: commit $(git -C "$REPO_ROOT" rev-parse --short HEAD), server image ${above} MB above $BASE_SLIM" \
+  say "passed: commit $COMMIT, server image ${above} MB above $BASE_SLIM" \
     "(tools ${tools_above} MB), start to SERVING ${START_S} s, build ${BUILD_S} s"
 }
 
