@@ -205,7 +205,8 @@ check_drain() {
 
 main() {
   parse_args "$@"
-  COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
+  # The commit checked (replicas-check.sh, run at the end, reports the same one).
+  export COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
   need_root_and podman runc debootstrap promtool curl python3
   WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
   remove_at_exit "container $SERVER" pm rm -f -t 0 "$SERVER"

@@ -156,7 +156,7 @@ check_publish() {
 
 main() {
   parse_args "$@"
-  COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
+  COMMIT=${COMMIT:-$(git -C "$REPO_ROOT" rev-parse --short HEAD)}
   need_root_and podman runc catatonit debootstrap haproxy curl python3
   WORK=$(mktemp -d /tmp/motion-replicas-check.XXXXXX)
   remove_at_exit "pod $POD" pm pod rm -f "$POD"
