@@ -15,6 +15,7 @@
 #   scripts/image-check.sh --no-replicas    without scripts/replicas-check.sh
 #   KEEP=1 scripts/image-check.sh           keep the work folder and the containers on failure
 set -euo pipefail
+# shellcheck source=scripts/image-lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
 
 SERVER=motion-check-server
@@ -125,7 +126,7 @@ check_calls() {
   "$LAB" synth --out "$WORK/corpus" --participants 1 --seed 5 >/dev/null 2>&1 || fail "motion-lab synth"
   local trials=("$WORK"/corpus/P*.csv)
   "$CTL" --addr "$ADDR" classify "${trials[0]}" >"$WORK/classify.txt" || fail "Classify failed"
-  grep -q weight "$WORK/classify.txt" && grep -q balance "$WORK/classify.txt" ||
+  { grep -q weight "$WORK/classify.txt" && grep -q balance "$WORK/classify.txt"; } ||
     fail "Classify: $(cat "$WORK/classify.txt")"
   "$CTL" --addr "$ADDR" generate --weight heavy --balance balanced --seed 7 --count 2 --out "$WORK/gen" \
     >"$WORK/generate.txt" || fail "Generate failed"
@@ -206,7 +207,8 @@ check_drain() {
 main() {
   parse_args "$@"
   # The commit checked (replicas-check.sh, run at the end, reports the same one).
-  export COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
+  COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
+  export COMMIT
   need_root_and podman runc debootstrap promtool curl python3
   WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
   remove_at_exit "container $SERVER" pm rm -f -t 0 "$SERVER"
@@ -215,7 +217,7 @@ main() {
   make_base_images
   BUILD_S=0
   ((BUILD == 0)) || build_images
-  pm image exists "$SERVER_IMAGE" && pm image exists "$TOOLS_IMAGE" || fail "no $SERVER_IMAGE or $TOOLS_IMAGE to check"
+  { pm image exists "$SERVER_IMAGE" && pm image exists "$TOOLS_IMAGE"; } || fail "no $SERVER_IMAGE or $TOOLS_IMAGE to check"
   local above tools_above
   above=$(report_layers "$SERVER_IMAGE" "$BASE_SLIM" | tee /dev/stderr | tail -1)
   report_packages "$SERVER_IMAGE" "$BASE_SLIM"

@@ -10,6 +10,7 @@
 # balancer. Needs what scripts/image-check.sh needs; it runs this script at its end.
 #   scripts/replicas-check.sh [--no-build] [--rate 200] [--down 10]
 set -euo pipefail
+# shellcheck source=scripts/image-lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
 
 POD=motion-replicas
@@ -73,7 +74,7 @@ print(*[x.getsockname()[1] for x in s])')
   for e in "${BALANCER_ENV[@]}"; do env+=(-e "$e"); done
   pm run -d --pull=never --pod "$POD" --name motion-balancer --read-only "${env[@]}" "$BALANCER_IMAGE" >/dev/null
   serving_after "$(date +%s.%N)" "$CTL" "$ADDR" 30 >/dev/null || fail "the balancer is not SERVING: $(pm logs motion-balancer 2>&1 | tail -5)"
-  wait_up a 20 && wait_up b 20 || fail "HAProxy does not see both replicas up: $(stats)"
+  { wait_up a 20 && wait_up b 20; } || fail "HAProxy does not see both replicas up: $(stats)"
   say "pod $POD: balancer on $ADDR, replicas a and b up"
 }
 
@@ -138,8 +139,9 @@ check_publish() {
   cp -r "$dir/$before" "$dir/.incoming-$next"
   chmod -R a+rX "$dir/.incoming-$next"
   mv "$dir/.incoming-$next" "$dir/$next"
+  local n=0
   for name in a b; do
-    local n=$([[ $name == a ]] && echo 1 || echo 2)
+    n=$((n + 1))
     pm exec "motion-replica-$name" motionctl --addr "127.0.0.1:5006$n" --token-file /etc/motion/token reload \
       >/dev/null || fail "reload on replica $name refused"
     v=$(served_versions pm exec "motion-replica-$name" motionctl --addr "127.0.0.1:5006$n" |

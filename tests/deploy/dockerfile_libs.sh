@@ -51,16 +51,16 @@ stage_packages() {
   echo "$listed"
 }
 
-# compare STAGE NEEDED LISTED ALLOWED...: the stage installs NEEDED, plus at most ALLOWED.
+# compare STAGE WANT HAVE ALLOWED...: the stage installs (HAVE) the packages WANT, plus at most ALLOWED.
 compare() {
-  local stage=$1 needed=$2 listed=$3 missing extra allowed=()
+  local stage=$1 want=$2 have=$3 missing extra allowed=() a
   shift 3
   for a in "$@"; do allowed+=(-e "$a"); done
-  missing=$(comm -23 <(echo "$needed") <(echo "$listed"))
-  extra=$(comm -13 <(echo "$needed") <(echo "$listed") | grep -vx "${allowed[@]}" || true)
+  missing=$(comm -23 <(echo "$want") <(echo "$have"))
+  extra=$(comm -13 <(echo "$want") <(echo "$have") | grep -vx "${allowed[@]}" || true)
   [[ -z $missing ]] || fail "the stage $stage of $dockerfile lacks packages the binaries load: ${missing//$'\n'/ }"
   [[ -z $extra ]] || fail "the stage $stage of $dockerfile installs packages the binaries do not load: ${extra//$'\n'/ }"
-  say "$stage installs the $(wc -l <<<"$needed") library packages its binaries load (+ $*)"
+  say "$stage installs the $(wc -l <<<"$want") library packages its binaries load (+ $*)"
 }
 
 server_bins=() tools_bins=()
