@@ -36,6 +36,7 @@ void Connection::add_options(CLI::App& app) {
   app.add_option("--token-file", token_file_, "file holding the bearer token");
   app.add_flag("--tls", tls_, "use TLS (system roots unless --ca)");
   app.add_option("--ca", ca_file_, "PEM root certificates (implies --tls)");
+  app.add_flag("--no-retry", no_retry_, "send each call once (no retry of UNAVAILABLE)");
 }
 
 std::shared_ptr<grpc::Channel> Connection::channel(int index) const {
@@ -57,7 +58,7 @@ std::shared_ptr<grpc::Channel> Connection::channel(int index) const {
   args.SetMaxReceiveMessageSize(64 << 20);
   args.SetMaxSendMessageSize(64 << 20);
   if (index >= 0) args.SetInt("motionctl.channel_index", index);
-  args.SetServiceConfigJSON(retry_service_config());
+  if (!no_retry_) args.SetServiceConfigJSON(retry_service_config());
   return grpc::CreateCustomChannel(addr_, creds, args);
 }
 

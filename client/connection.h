@@ -20,12 +20,13 @@ const std::string& retry_service_config();
 
 class Connection {
  public:
-  // --addr, --deadline, --token, --token-file, --tls, --ca on the app.
+  // --addr, --deadline, --token, --token-file, --tls, --ca, --no-retry on the app.
   void add_options(CLI::App& app);
 
   // A channel to the server; index >= 0: a channel of its own (its own
   // connection), for concurrent streams and load-test workers. Its service
-  // config (retry_service_config) retries calls that end UNAVAILABLE.
+  // config (retry_service_config) retries calls that end UNAVAILABLE, unless
+  // --no-retry.
   std::shared_ptr<grpc::Channel> channel(int index = -1) const;
 
   // The token (--token, or the first line of --token-file, read once: bench
@@ -44,6 +45,7 @@ class Connection {
   double deadline_s_ = 30;
   std::string token_, token_file_;
   bool tls_ = false;
+  bool no_retry_ = false;
   std::string ca_file_;
   const CLI::Option* deadline_option_ = nullptr;
   mutable std::once_flag token_file_read_;

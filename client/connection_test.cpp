@@ -99,8 +99,8 @@ class FlakyService final : public motion::v1::MotionService::Service {
   std::atomic<int> calls_{0};
 };
 
-// Calls Generate once through motionctl's channel on a server that fails `failures` times first.
-grpc::Status generate_once(FlakyService& service) {
+// Calls Generate once through motionctl's channel (with `extra` global options) on `service`.
+grpc::Status generate_once(FlakyService& service, const std::vector<std::string>& extra = {}) {
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
@@ -109,7 +109,9 @@ grpc::Status generate_once(FlakyService& service) {
   CLI::App app;
   Connection c;
   c.add_options(app);
-  parse(app, {"--addr", "127.0.0.1:" + std::to_string(port), "--deadline", "20"});
+  std::vector<std::string> args = {"--addr", "127.0.0.1:" + std::to_string(port), "--deadline", "20"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  parse(app, args);
   auto stub = motion::v1::MotionService::NewStub(c.channel());
   grpc::ClientContext ctx;
   c.prepare(ctx);
@@ -126,6 +128,9 @@ TEST(Connection, ACallThatEndsUnavailableIsRetried) {
   FlakyService always(100);
   EXPECT_EQ(generate_once(always).error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_EQ(always.calls(), 5);  // maxAttempts
+  FlakyService once(1);
+  EXPECT_EQ(generate_once(once, {"--no-retry"}).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(once.calls(), 1);
 }
 
 }  // namespace
