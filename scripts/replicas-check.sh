@@ -9,6 +9,8 @@
 # repository and reloaded on each replica: both serve it, and so does every call through the
 # balancer. Needs what scripts/image-check.sh needs; it runs this script at its end.
 #   scripts/replicas-check.sh [--no-build] [--rate 200] [--down 10]
+#   scripts/replicas-check.sh --no-build --no-retry   the load without client retries (motionctl
+#                                                     --no-retry): what reaches callers then
 set -euo pipefail
 # shellcheck source=scripts/image-lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
@@ -23,13 +25,14 @@ BALANCER_ENV=(
 )
 
 parse_args() {
-  BUILD=1 RATE=200 DOWN_S=10
+  BUILD=1 RATE=200 DOWN_S=10 RETRY=()
   while (($# > 0)); do
     case $1 in
       --no-build) BUILD=0 ;;
+      --no-retry) RETRY=(--no-retry) ;;
       --rate) RATE=${2:?--rate CALLS_PER_S} && shift ;;
       --down) DOWN_S=${2:?--down SECONDS} && shift ;;
-      *) fail "unknown option '$1' (--no-build, --rate N, --down S)" ;;
+      *) fail "unknown option '$1' (--no-build, --no-retry, --rate N, --down S)" ;;
     esac
     shift
   done
@@ -98,8 +101,9 @@ sessions() { stats | awk -v s="$1" '$1 == s { print $3 }'; }
 # Generate at RATE calls/s through the balancer while replica a is stopped for DOWN_S s.
 check_failover() {
   local duration=$((DOWN_S + 25)) load t0 stop_s back_s a_before
-  say "Generate at $RATE calls/s through the balancer for $duration s; replica a stopped at 5 s for $DOWN_S s"
-  "$CTL" --addr "$ADDR" bench --method generate --rate "$RATE" --workers "$WORKERS" --duration "$duration" \
+  say "Generate at $RATE calls/s through the balancer for $duration s${RETRY:+ (${RETRY[*]})};" \
+    "replica a stopped at 5 s for $DOWN_S s"
+  "$CTL" --addr "$ADDR" "${RETRY[@]}" bench --method generate --rate "$RATE" --workers "$WORKERS" --duration "$duration" \
     >"$WORK/bench.txt" 2>&1 &
   load=$!
   sleep 5
