@@ -22,6 +22,10 @@ SERVER=motion-check-server
 MODEL_ROOT=/var/lib/motion/models
 GRACE_S=20
 STOP_TIMEOUT_S=30
+# The server image's own layers may weigh this much (MB) above debian:bookworm-slim.
+MAX_ABOVE_MB=150
+# ... and be SERVING within this many seconds of podman start.
+MAX_START_S=2
 
 parse_args() {
   BUILD=1 REPLICAS=1
@@ -41,19 +45,18 @@ build_images() {
   say "built both images in ${BUILD_S} s"
 }
 
-# The image's own layers (all but the bottom one, the base's import) over 0.1 MB, and the MB above the base.
+# report_layers IMAGE BASE: the image's own layers (all but the bottom one, the base's import)
+# over 0.1 MB, from podman history; sets ABOVE_MB, the MB above BASE.
 report_layers() {
-  local image=$1 base=$2 above
-  above=$((($(image_bytes "$image") - $(image_bytes "$base")) / 1000000))
-  say "$image: $(image_mb "$image") MB, $above MB above $base; its own layers:"
-  pm history --human=false --format '{{.Size}}\t{{.CreatedBy}}' "$image" |
-    awk -F'\t' '
-      { size[NR] = $1; what[NR] = $2 }
-      END {
-        for (i = 1; i < NR; i++) if (size[i] >= 100000)
-          printf "    %7.1f MB  %s\n", size[i] / 1e6, substr(what[i], 1, 110)
-      }'
-  echo "$above"
+  local image=$1 base=$2
+  ABOVE_MB=$((($(image_bytes "$image") - $(image_bytes "$base")) / 1000000))
+  say "$image: $(image_mb "$image") MB, $ABOVE_MB MB above $base; its own layers:"
+  pm history --format json "$image" | python3 -c '
+import json, sys
+layers = json.load(sys.stdin)[:-1]
+for layer in layers:
+    if layer["size"] >= 100000:
+        print("    %7.1f MB  %s" % (layer["size"] / 1e6, layer["CreatedBy"].replace("/bin/sh -c ", "")[:100]))'
 }
 
 # run_once ARGS...: a throwaway container as root, from local storage only, without its HEALTHCHECK.
@@ -92,6 +95,8 @@ print(*[x.getsockname()[1] for x in s])')
   pm start "$SERVER" >/dev/null 2>>"$WORK/podman.log"
   START_S=$(serving_after "$t0" "$CTL" "$ADDR" 30) || fail "not SERVING 30 s after start: $(pm logs --tail 20 "$SERVER" 2>&1)"
   say "start to SERVING: $START_S s (podman start included)"
+  awk -v s="$START_S" -v max="$MAX_START_S" 'BEGIN { exit !(s < max) }' ||
+    fail "SERVING $START_S s after start (at most $MAX_START_S s)"
 }
 
 check_container() {
@@ -194,7 +199,7 @@ check_drain() {
   sleep 0.3
   kill -0 "$call" 2>/dev/null || fail "the drain call ended before the stop; make it larger"
   t0=$SECONDS
-  pm stop -t "$STOP_TIMEOUT_S" "$SERVER" >/dev/null
+  pm stop -t "$STOP_TIMEOUT_S" "$SERVER" >/dev/null 2>>"$WORK/podman.log"
   stop_s=$((SECONDS - t0))
   wait "$call" || fail "the call in flight at podman stop failed: $(tail -3 "$WORK/drain.txt")"
   code=$(pm inspect --format '{{.State.ExitCode}}' "$SERVER")
@@ -219,10 +224,13 @@ main() {
   ((BUILD == 0)) || build_images
   { pm image exists "$SERVER_IMAGE" && pm image exists "$TOOLS_IMAGE"; } || fail "no $SERVER_IMAGE or $TOOLS_IMAGE to check"
   local above tools_above
-  above=$(report_layers "$SERVER_IMAGE" "$BASE_SLIM" | tee /dev/stderr | tail -1)
+  report_layers "$SERVER_IMAGE" "$BASE_SLIM"
+  above=$ABOVE_MB
   report_packages "$SERVER_IMAGE" "$BASE_SLIM"
-  tools_above=$(report_layers "$TOOLS_IMAGE" "$BASE_SLIM" | tee /dev/stderr | tail -1)
+  report_layers "$TOOLS_IMAGE" "$BASE_SLIM"
+  tools_above=$ABOVE_MB
   report_packages "$TOOLS_IMAGE" "$SERVER_IMAGE"
+  ((above <= MAX_ABOVE_MB)) || fail "the server image is $above MB above its base (at most $MAX_ABOVE_MB)"
   host_clients
   prepare_volume
   run_server

@@ -108,7 +108,7 @@ check_failover() {
   load=$!
   sleep 5
   t0=$SECONDS
-  pm stop -t 30 motion-replica-a >/dev/null
+  pm stop -t 30 motion-replica-a >/dev/null 2>>"$WORK/podman.log"
   stop_s=$((SECONDS - t0))
   sleep "$DOWN_S"
   a_before=$(sessions a)
