@@ -190,6 +190,18 @@ check_hot_reload() {
   say "hot reload: generator-cond $before -> $after from the mounted repository"
 }
 
+# The container's peak memory (its cgroup's high-water mark, v1 or v2) after the checks and a
+# 1024-motion Generate, the largest request motiond takes.
+report_peak_memory() {
+  "$CTL" --addr "$ADDR" --deadline 60 generate --weight heavy --balance balanced --count 1024 \
+    --out "$WORK/gen-peak" >/dev/null || fail "a 1024-motion Generate failed"
+  local bytes
+  bytes=$(pm exec "$SERVER" sh -c 'cat /sys/fs/cgroup/memory/memory.max_usage_in_bytes 2>/dev/null ||
+    cat /sys/fs/cgroup/memory.peak') || fail "cannot read the container's peak memory"
+  PEAK_MB=$((bytes / 1000000))
+  say "peak memory of the container after the checks and a 1024-motion Generate: $PEAK_MB MB"
+}
+
 # A large Generate in flight when `podman stop` sends SIGTERM completes; motiond exits 0 within
 # its grace period.
 check_drain() {
@@ -240,10 +252,11 @@ main() {
   check_metrics
   check_healthcheck
   check_hot_reload
+  report_peak_memory
   check_drain
   if ((REPLICAS == 1)); then "$REPO_ROOT/scripts/replicas-check.sh" --no-build; fi
   say "passed: commit $COMMIT, server image ${above} MB above $BASE_SLIM" \
-    "(tools ${tools_above} MB), start to SERVING ${START_S} s, build ${BUILD_S} s"
+    "(tools ${tools_above} MB), start to SERVING ${START_S} s, peak memory ${PEAK_MB} MB, build ${BUILD_S} s"
 }
 
 main "$@"
