@@ -223,9 +223,6 @@ check_drain() {
 
 main() {
   parse_args "$@"
-  # The commit checked (replicas-check.sh, run at the end, reports the same one).
-  COMMIT=$(git -C "$REPO_ROOT" rev-parse --short HEAD)
-  export COMMIT
   need_root_and podman runc debootstrap promtool curl python3
   WORK=$(mktemp -d /tmp/motion-image-check.XXXXXX)
   remove_at_exit "container $SERVER" pm rm -f -t 0 "$SERVER"
@@ -255,7 +252,7 @@ main() {
   report_peak_memory
   check_drain
   if ((REPLICAS == 1)); then "$REPO_ROOT/scripts/replicas-check.sh" --no-build; fi
-  say "passed: commit $COMMIT, server image ${above} MB above $BASE_SLIM" \
+  say "passed: images of commit $(image_commit "$SERVER_IMAGE"), server image ${above} MB above $BASE_SLIM" \
     "(tools ${tools_above} MB), start to SERVING ${START_S} s, peak memory ${PEAK_MB} MB, build ${BUILD_S} s"
 }
 

@@ -182,7 +182,8 @@ build_image() {
   local context=$1 target=$2 tag=$3 log=$4
   say "building $tag (--target $target; log $log)"
   nice -n 10 podman --runtime runc --cgroup-manager=cgroupfs build --isolation=chroot --pull=never \
-    --format docker --layers --target "$target" -t "$tag" -f "$context/Dockerfile" "$context" 2>&1 |
+    --format docker --layers --label "motion.commit=$(git -C "$REPO_ROOT" rev-parse HEAD)" \
+    --target "$target" -t "$tag" -f "$context/Dockerfile" "$context" 2>&1 |
     tee -a "$log" | grep --line-buffered -E '^\[[0-9]+/[0-9]+\] (STEP|Linking)|^COMMIT|^Error|error:' |
     sed -u "s/^/[$CHECK_NAME]   /" || true
   pm image exists "$tag" || fail "podman build --target $target failed: $(tail -20 "$log")"
@@ -238,4 +239,11 @@ build_server_and_tools() {
   build_context "$WORK/context"
   build_image "$WORK/context" motiond "$SERVER_IMAGE" "$WORK/build.log"
   build_image "$WORK/context" motion-tools "$TOOLS_IMAGE" "$WORK/build.log"
+}
+
+# image_commit IMAGE: the commit an image was built from (its label motion.commit), short.
+image_commit() {
+  local c
+  c=$(pm image inspect --format '{{index .Labels "motion.commit"}}' "$1" 2>/dev/null)
+  echo "${c:0:7}"
 }

@@ -162,7 +162,6 @@ check_publish() {
 
 main() {
   parse_args "$@"
-  COMMIT=${COMMIT:-$(git -C "$REPO_ROOT" rev-parse --short HEAD)}
   need_root_and podman runc catatonit debootstrap haproxy curl python3
   WORK=$(mktemp -d /tmp/motion-replicas-check.XXXXXX)
   remove_at_exit "pod $POD" pm pod rm -f "$POD"
@@ -175,7 +174,7 @@ main() {
   check_failover
   report_memory
   check_publish
-  say "passed: commit $COMMIT; $FAILOVER"
+  say "passed: images of commit $(image_commit "$SERVER_IMAGE"); $FAILOVER"
 }
 
 main "$@"

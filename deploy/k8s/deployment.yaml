@@ -98,13 +98,18 @@ spec:
             preStop:
               exec:
                 command: ["sleep", "5"]
+          # Memory: the image's container peaked at 57 MB after a 1024-motion
+          # Generate (the largest request) and 17 MB under 200 Generate calls/s
+          # (scripts/image-check.sh, replicas-check.sh; docs/operations.md); the
+          # request keeps twice the peak, the limit room for both engine workers
+          # running 1024-motion requests at once.
           resources:
             requests:
               cpu: "1"
-              memory: 256Mi
+              memory: 128Mi
             limits:
               cpu: "2"
-              memory: 1Gi
+              memory: 512Mi
           # scripts/image-check.sh runs the image this way (podman --read-only, uid
           # 10001, the models a read-only volume): motiond writes only under /tmp.
           securityContext:
