@@ -11,6 +11,8 @@
 #   scripts/replicas-check.sh [--no-build] [--rate 200] [--down 10]
 #   scripts/replicas-check.sh --no-build --no-retry   the load without client retries (motionctl
 #                                                     --no-retry): what reaches callers then
+#   scripts/replicas-check.sh --no-build --kill       replica a killed (SIGKILL, calls in flight
+#                                                     lost) instead of stopped
 set -euo pipefail
 # shellcheck source=scripts/image-lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/image-lib.sh"
@@ -25,14 +27,15 @@ BALANCER_ENV=(
 )
 
 parse_args() {
-  BUILD=1 RATE=200 DOWN_S=10 RETRY=()
+  BUILD=1 RATE=200 DOWN_S=10 RETRY=() STOP=(stop -t 30) STOPPED="drained and stopped"
   while (($# > 0)); do
     case $1 in
       --no-build) BUILD=0 ;;
       --no-retry) RETRY=(--no-retry) ;;
+      --kill) STOP=(kill --signal KILL) STOPPED=killed ;;
       --rate) RATE=${2:?--rate CALLS_PER_S} && shift ;;
       --down) DOWN_S=${2:?--down SECONDS} && shift ;;
-      *) fail "unknown option '$1' (--no-build, --no-retry, --rate N, --down S)" ;;
+      *) fail "unknown option '$1' (--no-build, --no-retry, --kill, --rate N, --down S)" ;;
     esac
     shift
   done
@@ -102,13 +105,13 @@ sessions() { stats | awk -v s="$1" '$1 == s { print $3 }'; }
 check_failover() {
   local duration=$((DOWN_S + 25)) load t0 stop_s back_s a_before
   say "Generate at $RATE calls/s through the balancer for $duration s${RETRY:+ (${RETRY[*]})};" \
-    "replica a stopped at 5 s for $DOWN_S s"
+    "replica a ${STOPPED#drained and } at 5 s for $DOWN_S s"
   "$CTL" --addr "$ADDR" "${RETRY[@]}" bench --method generate --rate "$RATE" --workers "$WORKERS" --duration "$duration" \
     >"$WORK/bench.txt" 2>&1 &
   load=$!
   sleep 5
   t0=$SECONDS
-  pm stop -t 30 motion-replica-a >/dev/null 2>>"$WORK/podman.log"
+  pm "${STOP[@]}" motion-replica-a >/dev/null 2>>"$WORK/podman.log"
   stop_s=$((SECONDS - t0))
   sleep "$DOWN_S"
   a_before=$(sessions a)
@@ -124,7 +127,7 @@ check_failover() {
   ((failed == 0)) || fail "$failed of $((ok + failed)) calls reached the caller as failures"
   ((ok >= RATE * duration * 95 / 100)) || fail "only $ok calls in $duration s at $RATE/s"
   (($(sessions a) > a_before)) || fail "replica a took no calls after its restart: $(stats)"
-  FAILOVER="$ok calls at $RATE/s, $failed failed; a drained and stopped in $stop_s s, down $DOWN_S s, in HAProxy again ${back_s} s after its start"
+  FAILOVER="$ok calls at $RATE/s, $failed failed; a $STOPPED in $stop_s s, down $DOWN_S s, in HAProxy again ${back_s} s after its start"
   say "failover: $FAILOVER"
 }
 
