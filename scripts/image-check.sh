@@ -136,7 +136,7 @@ check_calls() {
   "$CTL" --addr "$ADDR" generate --weight heavy --balance balanced --seed 7 --count 2 --out "$WORK/gen" \
     >"$WORK/generate.txt" || fail "Generate failed"
   [[ -s $WORK/gen/motion_0001.csv ]] || fail "Generate wrote no motions: $(cat "$WORK/generate.txt")"
-  curl -sf "http://127.0.0.1:$HTTP_PORT/v1/health" | grep -q '"SERVING"' || fail "HTTP /v1/health is not SERVING"
+  [[ $(curl -sf "http://127.0.0.1:$HTTP_PORT/v1/health") == *'"SERVING"'* ]] || fail "HTTP /v1/health is not SERVING"
   say "health SERVING, ListModels ($(tr '\n' ' ' <<<"$served")), Classify of a simulated trial, Generate, HTTP /v1/health: passed"
 }
 
@@ -217,7 +217,9 @@ check_drain() {
   code=$(pm inspect --format '{{.State.ExitCode}}' "$SERVER")
   [[ $code == 0 ]] || fail "motiond exited $code on SIGTERM"
   ((stop_s < GRACE_S)) || fail "podman stop took $stop_s s (grace $GRACE_S s)"
-  pm logs "$SERVER" 2>&1 | grep -q 'SIGTERM' || fail "the log does not show the SIGTERM"
+  # (To a file first: grep -q would stop reading early, and podman logs fail on the broken pipe.)
+  pm logs "$SERVER" >"$WORK/server.log" 2>&1
+  grep -q 'SIGTERM' "$WORK/server.log" || fail "the log does not show the SIGTERM"
   say "podman stop: the 1024-motion Generate in flight completed, exit 0 after ${stop_s} s (grace ${GRACE_S} s)"
 }
 
