@@ -7,10 +7,13 @@
 # and motion-lab: the standard health check, ListModels, Classify of a simulated trial, Generate,
 # the HTTP/JSON health, a metrics scrape checked by promtool, the image's own HEALTHCHECK, a hot
 # reload of a version copied into the mounted repository, and `podman stop` draining a call in
-# flight. Prints the image's size above its base (per layer and per Debian package) and the time
-# from start to SERVING; then runs scripts/replicas-check.sh. Root, podman, runc, debootstrap and
-# haproxy (scripts/install-deps.sh --image-check), and promtool and curl (the main group).
-#   scripts/image-check.sh                  everything (about 25 min on 2 cores from a cold cache)
+# flight; also the tools image's generate --render and the container's peak memory. Prints the
+# image's size above its base (per layer and per Debian package) and the time from start to
+# SERVING, and fails above 150 MB or 2 s; then runs scripts/replicas-check.sh. Root, podman, runc,
+# debootstrap and haproxy (scripts/install-deps.sh --image-check), and promtool and curl (the
+# main group).
+#   scripts/image-check.sh                  everything (about 10 min on 2 cores from a cold cache,
+#                                           about 1 min when the build is cached)
 #   scripts/image-check.sh --no-build       the images as they are in local storage
 #   scripts/image-check.sh --no-replicas    without scripts/replicas-check.sh
 #   KEEP=1 scripts/image-check.sh           keep the work folder and the containers on failure
@@ -78,11 +81,7 @@ report_packages() {
 }
 
 run_server() {
-  read -r GRPC_PORT HTTP_PORT METRICS_PORT < <(python3 -c '
-import socket
-s = [socket.socket() for _ in range(3)]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])')
+  read -r GRPC_PORT HTTP_PORT METRICS_PORT < <(free_ports 3)
   ADDR=127.0.0.1:$GRPC_PORT
   pm create --pull=never --name "$SERVER" --read-only --user 10001:10001 --stop-timeout "$STOP_TIMEOUT_S" \
     -v "$WORK/models:$MODEL_ROOT:ro" -v "$WORK/token:/etc/motion/token:ro" \

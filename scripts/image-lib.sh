@@ -247,3 +247,12 @@ image_commit() {
   c=$(pm image inspect --format '{{index .Labels "motion.commit"}}' "$1" 2>/dev/null)
   echo "${c:0:7}"
 }
+
+# free_ports N: N loopback TCP ports that were free a moment ago, on one line.
+free_ports() {
+  python3 -c '
+import socket, sys
+s = [socket.socket() for _ in range(int(sys.argv[1]))]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])' "$1"
+}

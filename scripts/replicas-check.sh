@@ -66,11 +66,7 @@ replica() {
 }
 
 start_pod() {
-  read -r PORT STATS_PORT < <(python3 -c '
-import socket
-s = [socket.socket() for _ in range(2)]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])')
+  read -r PORT STATS_PORT < <(free_ports 2)
   ADDR=127.0.0.1:$PORT
   pm pod rm -f "$POD" >/dev/null 2>&1 || true
   pm pod create --name "$POD" -p "127.0.0.1:$PORT:50051" -p "127.0.0.1:$STATS_PORT:8404" >/dev/null
