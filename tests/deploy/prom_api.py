@@ -2,7 +2,7 @@
 """The Prometheus HTTP API checks of DeployPrometheusScrape (prometheus_scrape.sh),
 in one process per phase so polling stays cheap on a loaded machine.
    prom_api.py URL round1   target up; the first round of calls scraped
-   prom_api.py URL final    the request, latency and model series; rules loaded and evaluated
+   prom_api.py URL final N  the request, latency and model series (N model folders); rules loaded and evaluated
 Each check is retried for up to 30 s; exit 1 with the last answer when one never holds."""
 import json
 import sys
@@ -11,6 +11,7 @@ import urllib.parse
 import urllib.request
 
 url, phase = sys.argv[1], sys.argv[2]
+BUNDLED_MODELS = int(sys.argv[3]) if len(sys.argv) > 3 else 0
 t_start = time.monotonic()
 
 
@@ -102,7 +103,8 @@ elif phase == "scraped1":
 elif phase == "final":
     poll("grpc_server_handled_total: Generate OK 2, Classify OK 3, Generate InvalidArgument 1", handled)
     poll("grpc_server_handling_seconds_bucket series for Classify and Generate", buckets)
-    poll("motion_model_info: the 4 bundled models", value_is('count(count by (model) (motion_model_info{job="motiond"} == 1))', 4))
+    poll("motion_model_info: the %d bundled models" % BUNDLED_MODELS,
+         value_is('count(count by (model) (motion_model_info{job="motiond"} == 1))', BUNDLED_MODELS))
     poll("alerts.yml rule groups loaded and evaluated without errors", rules)
     poll("recording rule job_method_code:grpc_server_handled:rate5m > 0", recorded)
     poll("p99 from the scraped buckets is a latency", p99)

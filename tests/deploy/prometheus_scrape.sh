@@ -82,5 +82,7 @@ python3 "$here/prom_api.py" "$PROM" scraped1 || fail "the first round of calls d
 ctl generate --weight heavy --balance balanced --seed 2 --count 1 --out "$WORK/gen2" --format json >/dev/null ||
   fail "motionctl generate exited $?"
 ctl classify "$WORK"/gen/motion_0000.csv >/dev/null || fail "motionctl classify exited $?"
-python3 "$here/prom_api.py" "$PROM" final || { tail_log "$PROM_LOG"; fail "Prometheus API checks (above)"; }
+# The model folders of the repository (each with a numbered version) are the models motiond serves.
+bundled=$(find "$models" -mindepth 2 -maxdepth 2 -type d -regex '.*/[0-9]+' -printf '%h\n' | sort -u | wc -l)
+python3 "$here/prom_api.py" "$PROM" final "$bundled" || { tail_log "$PROM_LOG"; fail "Prometheus API checks (above)"; }
 say "passed"
