@@ -123,8 +123,10 @@ check_calls() {
   [[ $out == *SERVING* ]] || fail "health: $out"
   local served
   served=$(served_versions "$CTL" --addr "$ADDR") || fail "ListModels failed"
-  local model
-  for model in generator-cond classifier-weight classifier-balance classifier-strategy; do
+  local folder model
+  for folder in "$WORK"/models/*/; do  # every model folder of the mounted repository
+    model=$(basename "$folder")
+    compgen -G "$folder[0-9]*" >/dev/null || continue
     grep -q "^$model " <<<"$served" || fail "ListModels does not list $model: $served"
   done
   "$LAB" synth --out "$WORK/corpus" --participants 1 --seed 5 >/dev/null 2>&1 || fail "motion-lab synth"
