@@ -341,6 +341,27 @@ TEST_F(ServerTest, ATrackersSequencesTakeTheModelOfTheirPointSet) {
   tracker.clear_marker_names();
   EXPECT_EQ(model_of(tracker), "classifier-balance-kinect-v2");
   EXPECT_EQ(model_of(to_sequence(markers)), "classifier-balance");  // a tracker's model never answers markers
+  // A joint that jumps more than 1 m for one frame and back is a spike (sample_spikes.h): removed and filled,
+  // here on every other frame through the carry, so that every sampled frame would see one.
+  const auto balanced_p = [&](const v1::Sequence& s) {
+    v1::ClassifyRequest request;
+    *request.add_sequences() = s;
+    v1::ClassifyResponse response;
+    EXPECT_TRUE(classify(request, &response).ok());
+    return response.results(0).results(0).probabilities(0);
+  };
+  const auto moved = [&](float by) {
+    v1::Sequence s = tracker;
+    const int hand = 7;  // HandLeft, in Kinect's order
+    for (uint32_t f = 1; f + 1 < s.frames(); f += 2)
+      s.set_positions(static_cast<int>((f * 26 + hand) * 3), s.positions(static_cast<int>((f * 26 + hand) * 3)) + by);
+    return s;
+  };
+  // Removed, the 1.2 m spikes move the answer less than a 3 cm shift of the same frames does (no spike: it counts).
+  const double base = balanced_p(tracker);
+  const double spiked = std::abs(balanced_p(moved(1.2f)) - base), shifted = std::abs(balanced_p(moved(0.03f)) - base);
+  EXPECT_GT(shifted, 0.0);
+  EXPECT_LT(spiked, shifted) << "1.2 m spikes: " << spiked << ", 3 cm: " << shifted;
   // MediaPipe has no model of its own: the markers' model reads its virtual markers.
   v1::Sequence pose = to_sequence(testing_support::mediapipe_landmarks_from_markers(markers));
   pose.set_point_set("mediapipe-pose");
