@@ -6,7 +6,8 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 # The server's wire checks (proto -> Trial), for the ClassifyRequest harness.
-add_library(motion_fuzz_convert STATIC ${PROJECT_SOURCE_DIR}/server/convert.cpp ${PROJECT_SOURCE_DIR}/server/client_text.cpp)
+add_library(motion_fuzz_convert STATIC ${PROJECT_SOURCE_DIR}/server/convert.cpp ${PROJECT_SOURCE_DIR}/server/capture_file.cpp
+                                       ${PROJECT_SOURCE_DIR}/server/client_text.cpp)
 target_include_directories(motion_fuzz_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(motion_fuzz_convert PUBLIC motion_core motion_proto)
 
