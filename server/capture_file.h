@@ -1,9 +1,10 @@
 // A Sequence given as a capture file (motion.v1.CaptureFile): checked, then
 // read with core's readers (C3D, Vicon Nexus Trajectories CSV) into a raw
-// trial (of the sequence's point_set: a tracker's file holds its points). Errors are RequestError INVALID_ARGUMENT naming the field: a field
-// set beside the file, an unknown format, a malformed file (the reader's
-// message with its byte or line), or a trial past the frame, rate or
-// coordinate limits.
+// trial (of the sequence's point_set: a tracker's file holds its points).
+// Errors are RequestError INVALID_ARGUMENT naming the field: a field set
+// beside the file, an unknown format, a malformed file (the reader's message
+// with its byte or line), or a trial past the frame, rate or coordinate
+// limits.
 #pragma once
 
 #include <cstdint>
