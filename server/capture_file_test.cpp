@@ -113,7 +113,8 @@ TEST_F(CaptureFileTest, FilesAnswerAsTheirPositionsDo) {
   tracker.set_point_set("kinect-v2");
   v1::ClassifyResponse from_positions, from_file;
   ASSERT_TRUE(classify_one(tracker, &from_positions).ok());
-  v1::Sequence file = file_sequence("c3d", c3d_of(testing_support::kinect_joints_from_markers(carry), C3dStorage::kFloat));
+  v1::Sequence file =
+      file_sequence("c3d", c3d_of(testing_support::kinect_joints_from_markers(carry), C3dStorage::kFloat));
   file.set_point_set("kinect-v2");
   const grpc::Status s = classify_one(file, &from_file);
   ASSERT_TRUE(s.ok()) << s.error_message();
