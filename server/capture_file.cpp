@@ -63,8 +63,6 @@ void check_limits(const Trial& t, const std::string& field, const Limits& limits
 
 }  // namespace
 
-bool has_capture_file(const v1::Sequence& sequence) { return sequence.has_file(); }
-
 Trial trial_from_capture_file(const v1::Sequence& s, const std::string& field, const Limits& limits) {
   check_no_inline_fields(s, field);
   const std::string id = s.id().empty() ? field : client_text(s.id());

@@ -21,8 +21,6 @@ namespace motion::server {
 // the reader's growing copy and the canonical and working copies after it.
 inline constexpr uint64_t kCaptureFileMemoryPerByte = 24;
 
-bool has_capture_file(const v1::Sequence& sequence);
-
 // The file of `sequence` (`field` its path, e.g. "sequences[0]") as a trial;
 // its id is the sequence's id, else the field.
 Trial trial_from_capture_file(const v1::Sequence& sequence, const std::string& field, const Limits& limits);

@@ -101,7 +101,7 @@ Trial to_trial(const v1::Sequence& s, const std::string& field, const Limits& li
 
 RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Limits& limits,
                       const MarkerAliases& aliases) {
-  const bool file = has_capture_file(s);
+  const bool file = s.has_file();
   RawInput in{file ? trial_from_capture_file(s, field, limits) : to_trial(s, field, limits), aliases};
   if (!file && s.timestamps_s_size() != 0) {
     IrregularSamplingOptions o;
@@ -138,7 +138,7 @@ Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Lim
 }
 
 Trial to_sampled_window(const v1::Sequence& s, const std::string& field, const Limits& limits, int64_t frames) {
-  if (has_capture_file(s)) {
+  if (s.has_file()) {
     throw invalid_argument(field + ".file: a sampled window is sent as positions (files are read as raw trials)");
   }
   if (s.frames() != static_cast<uint64_t>(frames)) {

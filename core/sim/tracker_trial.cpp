@@ -107,10 +107,10 @@ void maybe_start(Episode& e, double rate_hz, double frame_rate, double lo, doubl
 
 struct TrackerFrameContext {
   const TrackerOptions& o;
-  PointSet set;
   PointIndex index;
-  std::vector<int> mirror;   // point -> its left/right counterpart (itself when central)
-  std::array<int, 4> torso;  // left hip, right hip, left shoulder, right shoulder
+  std::vector<int> mirror;                // point -> its left/right counterpart (itself when central)
+  std::array<int, 4> torso;               // left hip, right hip, left shoulder, right shoulder
+  std::array<std::vector<int>, 4> limbs;  // the points each limb takes with it when it is lost
   Vector3d camera;
 };
 
@@ -133,7 +133,9 @@ void add_noise(const TrackerFrameContext& c, std::vector<Vector3d>& points, Rand
 }
 
 TrackerFrameContext frame_context(const TrackerOptions& o, const BodyKinematics& body) {
-  TrackerFrameContext c{o, o.point_set, {point_set_names(o.point_set)}, {}, {}, {}};
+  TrackerFrameContext c{o, {point_set_names(o.point_set)}, {}, {}, {}, {}};
+  for (int limb = 0; limb < 4; ++limb)
+    c.limbs[static_cast<std::size_t>(limb)] = limb_points(c.index, o.point_set, limb);
   for (const std::string& n : c.index.names) c.mirror.push_back(c.index.find(PointIndex::mirrored(n)));
   const bool kinect = o.point_set == PointSet::kKinectV2;
   c.torso = {c.index.find(kinect ? "HipLeft" : "left_hip"), c.index.find(kinect ? "HipRight" : "right_hip"),
@@ -195,7 +197,7 @@ Trial render_tracker_trial(const Participant& participant, const TrialCondition&
       --swap.frames_left;
     }
     if (lost.frames_left > 0) {
-      for (const int j : limb_points(c.index, o.point_set, lost.limb))
+      for (const int j : c.limbs[static_cast<std::size_t>(lost.limb)])
         points[static_cast<std::size_t>(j)].setConstant(nan);
       --lost.frames_left;
     }
