@@ -549,6 +549,26 @@ TEST(WganTrainerTest, AuxiliaryClassifierWeightIsValidated) {
   EXPECT_THROW(train_gan(unconditional, plain, o), std::invalid_argument);
 }
 
+// The torso clearance term runs in a training step, reports its epoch mean,
+// and its weight is checked.
+TEST(WganTrainerTest, ClearanceTermIsReportedAndItsWeightValidated) {
+  GeneratorModel model = fitted_model();
+  const GanTrainingSet set = tiny_set(model, 1);
+  GanTrainingOptions o;
+  o.epochs = 1;
+  o.batch_size = 4;
+  o.n_critic = 1;
+  o.clearance_weight = 0.5;
+  const GanTrainingResult r = train_gan(model, set, o);
+  const double clearance = r.history.back().metrics.at("torso_clearance_loss");
+  EXPECT_TRUE(std::isfinite(clearance));
+  EXPECT_GE(clearance, 0.0);
+  for (double w : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o.clearance_weight = w;
+    EXPECT_THROW(train_gan(model, set, o), std::invalid_argument) << w;
+  }
+}
+
 TEST(WganTrainerTest, MismatchWeightIsValidated) {
   GeneratorModel model = fitted_model();
   const GanTrainingSet set = tiny_set(model, 1);

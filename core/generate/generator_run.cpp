@@ -38,6 +38,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["aux_classifier_weight"] = std::to_string(t.aux_classifier_weight);
   p["foot_contact_weight"] = std::to_string(t.foot_contact_weight);
   p["scene_weight"] = std::to_string(t.scene_weight);
+  p["clearance_weight"] = std::to_string(t.clearance_weight);
   p["output"] = to_string(o.output);
   p["rejected_trials"] = std::to_string(rejected);
   p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
@@ -128,7 +129,8 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
 
 std::string generator_training_log_header() {
   return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
-         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss\n";
+         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,"
+         "torso_clearance_loss\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
@@ -137,7 +139,8 @@ std::string generator_training_log_row(const TrainingProgress& e) {
   row << e.epoch << "," << m("critic_loss") << "," << m("wasserstein") << "," << m("gradient_penalty") << ","
       << m("generator_loss") << "," << m("mismatch_gap") << "," << m("aux_loss_real") << "," << m("aux_accuracy_fake")
       << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << ","
-      << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << "\n";
+      << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << ","
+      << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << "\n";
   return row.str();
 }
 

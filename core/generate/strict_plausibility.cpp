@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/generate/foot_contact_loss.h"
+#include "core/generate/torso_box.h"
 
 namespace motion {
 namespace {
@@ -41,46 +42,8 @@ class Pose {
   double w_;
 };
 
-struct TorsoBox {
-  Eigen::Vector3d hip, up, lateral, depth;
-  double length = 0, half_width = 0, half_depth = 0;
-  bool valid = false;
-  // Distance from p to the box, 0 inside.
-  double distance(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d r = p - hip;
-    const double along = r.dot(up);
-    const double du = std::max({0.0, -along, along - length});
-    const double dl = std::max(0.0, std::abs(r.dot(lateral)) - half_width);
-    const double dd = std::max(0.0, std::abs(r.dot(depth)) - half_depth);
-    return std::sqrt(du * du + dl * dl + dd * dd);
-  }
-  bool contains(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d r = p - hip;
-    const double along = r.dot(up);
-    return along >= 0 && along <= length && std::abs(r.dot(lateral)) <= half_width &&
-           std::abs(r.dot(depth)) <= half_depth;
-  }
-};
-
 TorsoBox torso_box(const Pose& p, const Markers& m) {
-  TorsoBox box;
-  const Eigen::Vector3d front = 0.5 * (p(m.lasi) + p(m.rasi));
-  const Eigen::Vector3d back = 0.5 * (p(m.lpsi) + p(m.rpsi));
-  box.hip = 0.5 * (front + back);
-  const Eigen::Vector3d axis = 0.5 * (p(m.lsho) + p(m.rsho)) - box.hip;
-  box.length = axis.norm();
-  if (!(box.length > 1e-6)) return box;
-  box.up = axis / box.length;
-  Eigen::Vector3d lateral = p(m.rsho) - p(m.lsho);
-  lateral -= lateral.dot(box.up) * box.up;
-  const double width = lateral.norm();
-  if (!(width > 1e-6)) return box;
-  box.lateral = lateral / width;
-  box.half_width = 0.5 * width;
-  box.depth = box.up.cross(box.lateral);
-  box.half_depth = 0.5 * std::abs((front - back).dot(box.depth));
-  box.valid = true;
-  return box;
+  return torso_box(TorsoMarkers{p(m.lsho), p(m.rsho), p(m.lasi), p(m.rasi), p(m.lpsi), p(m.rpsi)});
 }
 
 double mean_shoulder_width(const Trial& t, const Markers& m) {

@@ -1,5 +1,5 @@
-// A strict impossible-motion check of marker trajectories (issue 16,
-// evaluation v2), stricter than plausibility()'s bowl-in-torso test
+// A strict impossible-motion check of marker trajectories (evaluation v2),
+// stricter than plausibility()'s bowl-in-torso test
 // (generator_metrics.h). A motion is impossible when, at a frame or at any of
 // kSubsteps linear in-between positions of two frames (so a fast pass
 // between samples is caught):
@@ -13,11 +13,7 @@
 //                          mean shoulder width (LSHO-RSHO), plus 20 % (people's
 //                          proportions differ: at 10 % the check flagged 3 % of
 //                          the real motions of the default corpus's held-out people).
-// The torso box (the same as plausibility()'s): base at the hip centre (mean
-// of the 4 waist markers), top at the shoulder centre, half-width half the
-// shoulder width along the shoulder line, half-depth half the distance
-// between the front (ASI) and back (PSI) waist-marker pairs. The markers sit
-// on the skin, so the box lies inside the body.
+// The torso box is torso_box.h's (the same as plausibility()'s).
 // The bowl's ball: the smallest bowl of the study (S) is 12.2 cm across and
 // 6.1 cm high; a ball of 3 cm about a point of its rim lies within the space
 // the bowl itself takes, whichever way it is held.

@@ -15,6 +15,7 @@
 #include "core/generate/foot_contact_loss.h"
 #include "core/generate/scene_condition.h"
 #include "core/generate/scene_loss.h"
+#include "core/generate/torso_clearance_loss.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/splits.h"
 #include "core/models/critic_passes.h"
@@ -269,8 +270,8 @@ struct EvalModeOnExit {
 
 // The loss terms train_gan uses, checked once.
 struct GanSettings {
-  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false, scene = false;
-  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, w_scene = 0, lambda = 0;
+  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false, scene = false, clearance = false;
+  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, w_scene = 0, w_clearance = 0, lambda = 0;
 };
 
 GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet& data,
@@ -326,6 +327,14 @@ GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet&
     throw std::invalid_argument("train_gan: scene_weight needs a generator with scene inputs and its normalisation");
   }
   s.w_scene = static_cast<float>(options.scene_weight);
+  if (!(options.clearance_weight >= 0) || !std::isfinite(options.clearance_weight)) {
+    throw std::invalid_argument("train_gan: clearance_weight must be a finite number >= 0");
+  }
+  s.clearance = options.clearance_weight > 0;
+  if (s.clearance && model.normalization.features() != kFeatureCount) {
+    throw std::invalid_argument("train_gan: clearance_weight needs the model's normalisation");
+  }
+  s.w_clearance = static_cast<float>(options.clearance_weight);
   s.lambda = static_cast<float>(options.gp_lambda);
   return s;
 }
@@ -347,7 +356,7 @@ struct GanRun {
 
 // Sums over one epoch's steps, for its progress report.
 struct EpochSums {
-  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0, scene = 0;
+  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0, scene = 0, clearance = 0;
   int64_t critic_steps = 0, generator_steps = 0;
 };
 
@@ -446,6 +455,11 @@ void generator_step(GanRun& run, EpochSums& sums) {
     g_loss = add(g_loss, mul_scalar(off, s.w_scene));
     sums.scene += static_cast<double>(off.item());
   }
+  if (s.clearance) {
+    const TensorF inside = torso_clearance_loss(generated, run.model.normalization);
+    g_loss = add(g_loss, mul_scalar(inside, s.w_clearance));
+    sums.clearance += static_cast<double>(inside.item());
+  }
   run.g_opt.zero_grad();
   backward_into(g_loss, run.g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
   run.g_opt.step();
@@ -474,6 +488,7 @@ TrainingProgress epoch_progress(int epoch, const GanTrainingOptions& options, co
   p.metrics["aux_accuracy_fake"] = !s.auxiliary ? 0.0 : g > 0 ? sums.aux_fake / g : kNaN;
   p.metrics["foot_contact_loss"] = g > 0 ? sums.foot / g : kNaN;
   p.metrics["scene_end_loss"] = g > 0 ? sums.scene / g : kNaN;
+  p.metrics["torso_clearance_loss"] = g > 0 ? sums.clearance / g : kNaN;
   p.metrics["generator_loss"] = g > 0 ? sums.g / g : kNaN;
   p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
   p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start_s) / k;

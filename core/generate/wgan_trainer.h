@@ -48,6 +48,9 @@
 //   Scene (scene_weight s > 0, a generator with scene inputs): the generator's
 //     loss gains s * scene_end_loss(G(z, y), y) (scene_loss.h): the bowl
 //     should end where the condition asks. s = 0 (the default) skips it.
+//   Torso clearance (clearance_weight k > 0): the generator's loss gains
+//     k * torso_clearance_loss(G(z, y)) (torso_clearance_loss.h): hands and
+//     bowl stay out of the torso. k = 0 (the default) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -155,6 +158,7 @@ struct GanTrainingOptions {
   double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
   double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
   double scene_weight = 0;           // generator loss + w * scene_end_loss (scene_loss.h), >= 0; needs scene inputs
+  double clearance_weight = 0;       // generator loss + w * torso_clearance_loss (torso_clearance_loss.h), >= 0
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -177,7 +181,8 @@ struct GanTrainingResult {
 // names the requested cell of the generator's batches; both 0 when
 // aux_classifier_weight is 0), foot_contact_loss (cm^2 per planted step of the
 // generator's batches, 0 when foot_contact_weight is 0), scene_end_loss (m^2, 0
-// when scene_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
+// when scene_weight is 0), torso_clearance_loss (cm^2 per motion, 0 when
+// clearance_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
 // are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
 // then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
 // can resume). `stop` is checked before every

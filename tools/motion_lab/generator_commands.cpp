@@ -297,6 +297,7 @@ struct TrainOptions {
   double aux_weight = 0;
   double foot_contact_weight = 0;
   double scene_weight = 0;
+  double clearance_weight = 0;
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
@@ -328,6 +329,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   t.aux_classifier_weight = o.aux_weight;
   t.foot_contact_weight = o.foot_contact_weight;
   t.scene_weight = o.scene_weight;
+  t.clearance_weight = o.clearance_weight;
   return r;
 }
 
@@ -472,6 +474,11 @@ void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
                   "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs "
                   "--scene-inputs; 0: off)")
       ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--clearance-weight", o->clearance_weight,
+                  "weight of the torso clearance loss: hands and bowl kept out of the torso (cm^2 per motion; "
+                  "torso_clearance_loss.h; 0: off)")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--foot-contact-weight", o->foot_contact_weight,
                   "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; "
