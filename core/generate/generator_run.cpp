@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/generate/held_out_scene_grid.h"
 #include "core/io/checkpoint.h"
 #include "core/io/comma_list.h"
 #include "core/io/utc_time.h"
@@ -75,6 +76,11 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
     throw std::invalid_argument(std::string("scale spread: ") + e.what());
   }
   SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
+  const std::size_t before_grid = split.train.size();
+  if (options.scene_inputs || (resume && !resume->model.schema().scene_inputs().empty())) {
+    split.train = without_held_out_scenes(split.train);
+  }
+  const std::size_t near_grid = before_grid - split.train.size();
   ConditionSchema schema =
       options.condition.empty() ? ConditionSchema() : ConditionSchema::from_field_names(options.condition);
   if (resume && !resume->model.schema().scene_inputs().empty()) {
@@ -104,6 +110,10 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
   training.initial_optimizer = resume ? resume->optimizer : GanOptimizerState{};
   GeneratorRunSetup setup{std::move(split), std::move(model), std::move(data), std::move(training)};
   record_settings(setup.model, options, setup, corpus_description, corpus.rejected.size());
+  if (!setup.model.schema().scene_inputs().empty()) {
+    setup.model.provenance["held_out_scene_grid"] = std::to_string(held_out_scene_grid().size()) + " scenes, " +
+                                                    std::to_string(near_grid) + " training trials near them dropped";
+  }
   if (resume) {
     setup.model.provenance["resumed_from"] =
         resume->path + (resume->optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");

@@ -13,6 +13,7 @@
 
 #include "core/generate/generator_metrics.h"
 #include "core/generate/generator_run.h"
+#include "core/generate/held_out_scene_grid.h"
 #include "core/generate/recognizer_cross_validation.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/io/comma_list.h"
@@ -204,6 +205,7 @@ std::unique_ptr<ModelCorpus> corpus_of(const GeneratorModel& model, const Corpus
   c->split =
       split_synthesis_corpus(c->corpus, held == model.provenance.end() ? std::vector<std::string>{}
                                                                        : split_commas(held->second, EmptyItems::kSkip));
+  if (model.provenance.count("held_out_scene_grid")) c->split.train = without_held_out_scenes(c->split.train);
   if (unseen) {
     c->unseen = prepare(unseen->load());
     c->unseen_source = unseen->describe();
