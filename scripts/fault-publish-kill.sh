@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 19, item 10: SIGKILL during a publish, scripted (docs/reliability.md).
+# SIGKILL during a publish, scripted (docs/reliability.md).
 #   scripts/fault-publish-kill.sh --mode train|lab [--rounds N] [--build DIR] [--seed S]
 # --mode train  motiond runs `motionctl train --target balance --publish` (every
 #               other round with --force, else through the promotion gate, which

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 19, item 10: a reload loop under Generate load (docs/reliability.md).
+# A reload loop under Generate load (docs/reliability.md).
 #   scripts/fault-reload-under-load.sh [--duration S] [--workers N] [--build DIR] [-- MOTIOND FLAGS...]
 # motiond (by default with --max-in-flight 4, so that 8 workers overrun its
 # queue) serves a copy of generator-cond while `motionctl bench --method

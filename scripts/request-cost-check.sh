@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 19's Generate requests against a built motiond on the bundled models:
+# The hostile Generate requests of docs/reliability.md against a built motiond on the bundled models:
 # status, wall time and motiond's peak RSS (VmHWM) after each (docs/reliability.md).
 #   scripts/request-cost-check.sh [BUILD_DIR]     default build/ci (targets motiond, motionctl)
 set -euo pipefail

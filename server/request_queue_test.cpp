@@ -72,7 +72,7 @@ TEST(RequestQueue, RefusesBadSizes) {
   EXPECT_THROW(RequestQueue(1, 0), std::invalid_argument);
 }
 
-// Issue 19: the queue bounded calls, not bytes (64 queued 16 MiB requests are 1 GiB).
+// The queue once bounded calls, not bytes (64 queued 16 MiB requests are 1 GiB).
 TEST(RequestQueue, RefusesWorkThatWouldTakeTheBytesInFlightPastTheBudget) {
   RequestQueue queue(1, 100, 1000);
   std::promise<void> release;

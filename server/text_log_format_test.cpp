@@ -10,7 +10,7 @@
 namespace motion::server {
 namespace {
 
-// Issue 19: a label value with a newline wrote a second, forged line into the text log.
+// A label value with a newline wrote a second, forged line into the text log.
 TEST(TextLogFormatTest, AMessageWithNewlinesIsOneLine) {
   std::ostringstream stream;
   auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(stream);

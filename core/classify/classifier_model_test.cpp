@@ -122,7 +122,7 @@ TEST(ModelRepositoryTest, PublishesVersionsAndResolvesTheLatest) {
   std::filesystem::remove_all(dir);
 }
 
-// Issue 19: features of 3e38 gave probabilities (nan, nan) and the label of the first class.
+// Features of 3e38 gave probabilities (nan, nan) and the label of the first class.
 TEST(ClassifierModelTest, NonFiniteNetworkOutputIsAnErrorNeverALabel) {
   const ClassifierModel model = fitted_model();
   FeatureMatrix huge(32, 48);

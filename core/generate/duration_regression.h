@@ -1,5 +1,5 @@
 // The part of a carry's duration that its motion explains beyond its
-// condition cell (issue 5: "the duration is learned too").
+// condition cell (the duration is learned too).
 //
 // The generator produces 32 frames spread evenly over the carry, so the
 // frames themselves carry no speed. Yet the path of the bowl says much about

@@ -9,6 +9,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classifier_model.h"
 #include "core/generate/foot_contact_loss.h"
+#include "core/generate/generator_run.h"
 #include "core/ops/ops.h"
 #include "core/train/classifier_trainer.h"
 
@@ -199,14 +200,18 @@ std::vector<double> nearest_neighbour_distances(const Eigen::MatrixXf& queries, 
   }
   const Eigen::VectorXf reference_norms = references.rowwise().squaredNorm();
   std::vector<double> out;
-  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
-    const Eigen::VectorXf cross = references * queries.row(i).transpose();
-    const double q = queries.row(i).squaredNorm();
-    double best = std::numeric_limits<double>::infinity();
-    for (Eigen::Index j = 0; j < references.rows(); ++j) {
-      best = std::min(best, q + static_cast<double>(reference_norms[j]) - 2.0 * static_cast<double>(cross[j]));
+  constexpr Eigen::Index kBlock = 64;  // queries per product with the references
+  for (Eigen::Index begin = 0; begin < queries.rows(); begin += kBlock) {
+    const Eigen::Index count = std::min(kBlock, queries.rows() - begin);
+    const Eigen::MatrixXf cross = references * queries.middleRows(begin, count).transpose();
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const double q = queries.row(begin + i).squaredNorm();
+      double best = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < references.rows(); ++j) {
+        best = std::min(best, q + static_cast<double>(reference_norms[j]) - 2.0 * static_cast<double>(cross(j, i)));
+      }
+      out.push_back(std::sqrt(std::max(0.0, best) / static_cast<double>(queries.cols())));
     }
-    out.push_back(std::sqrt(std::max(0.0, best) / static_cast<double>(queries.cols())));
   }
   return out;
 }
@@ -238,10 +243,9 @@ double mean_of(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
-MemorisationStats memorisation(const std::vector<FeatureMatrix>& generated, const std::vector<FeatureMatrix>& train,
-                               const std::vector<FeatureMatrix>& unseen, const FeatureNormalization& n) {
+MemorisationStats memorisation_against(const Eigen::MatrixXf& references, const std::vector<FeatureMatrix>& generated,
+                                       const std::vector<FeatureMatrix>& unseen, const FeatureNormalization& n) {
   MemorisationStats m;
-  const Eigen::MatrixXf references = normalised_rows(train, n);
   const std::vector<double> g = nearest_neighbour_distances(normalised_rows(generated, n), references);
   const std::vector<double> r =
       unseen.empty() ? std::vector<double>{} : nearest_neighbour_distances(normalised_rows(unseen, n), references);
@@ -262,6 +266,56 @@ MemorisationStats memorisation(const std::vector<FeatureMatrix>& generated, cons
         static_cast<double>(g.size());
   }
   return m;
+}
+
+MemorisationStats memorisation(const std::vector<FeatureMatrix>& generated, const std::vector<FeatureMatrix>& train,
+                               const std::vector<FeatureMatrix>& unseen, const FeatureNormalization& n) {
+  return memorisation_against(normalised_rows(train, n), generated, unseen, n);
+}
+
+// Against the augmented training set the model was trained on, when its
+// provenance allows rebuilding it (generated = 0 otherwise).
+MemorisationStats augmented_memorisation(const GeneratorModel& model, const SynthesisSplit& split,
+                                         const std::vector<FeatureMatrix>& generated,
+                                         const std::vector<FeatureMatrix>& unseen) {
+  GanTrainingSet augmented;
+  try {
+    augmented = training_set_of(model, split.train);
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+  const int64_t rows = augmented.x.size(0), values = augmented.x.numel() / std::max<int64_t>(1, rows);
+  const Eigen::MatrixXf references =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(augmented.x.data(), rows,
+                                                                                              values);
+  return memorisation_against(references, generated, unseen, model.normalization);
+}
+
+// Timed motions of trials (their weight label) and of generated motions.
+std::vector<TimedMotion> timed(const std::vector<const SynthesisTrial*>& trials) {
+  std::vector<TimedMotion> out;
+  for (const SynthesisTrial* t : trials) out.push_back({t->features, t->duration_s, t->labels.weight});
+  return out;
+}
+
+// The kinematic FID and the weight effects of the generated motions (and the real training ones).
+void kinematic_figures(const GeneratorModel& model, const SynthesisSplit& split,
+                       const std::vector<GeneratedMotion>& generated, const std::vector<int64_t>& reference_rows,
+                       GeneratorEvaluation& e) {
+  std::vector<TimedMotion> made;
+  for (const GeneratedMotion& g : generated) {
+    const auto w = g.labels.find("weight");
+    made.push_back({to_feature_matrix(g.trial), g.duration_s, w == g.labels.end() ? std::string() : w->second});
+  }
+  const std::vector<TimedMotion> train = timed(split.train), held_out = timed(split.test);
+  std::vector<TimedMotion> reference;
+  for (int64_t r : reference_rows) reference.push_back(train[static_cast<std::size_t>(r)]);
+  e.kinematic = kinematic_fid(made, train, held_out, reference);
+  for (const ConditionField& field : model.schema().fields()) {
+    if (field.name != "weight") continue;
+    e.weight_generated = weight_effects(made, field.values);
+    e.weight_real_train = weight_effects(train, field.values);
+  }
 }
 
 // The motions an evaluation compares, prepared once for every recognizer.
@@ -441,6 +495,8 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   }
   e.matched_n = std::min<int64_t>(options.count, e.real.n);
   e.memorisation = memorisation(sets.generated, sets.train, sets.test, model.normalization);
+  e.memorisation_augmented = augmented_memorisation(model, split, sets.generated, sets.test);
+  kinematic_figures(model, split, generated, sets.reference_rows, e);
   for (int s = 0; s < options.recognizer_seeds; ++s) {
     const uint64_t seed =
         s == 0 ? options.recognizer.seed : derive_seed(options.recognizer.seed, static_cast<uint64_t>(s));
@@ -460,6 +516,12 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
     e.scene_train = scene_error_stats(requested, measured);
     if (!split.test.empty())
       e.scene_held_out = scene_errors(model, split.test, derive_seed(options.seed, 11), options.truncation);
+    e.scene_grid = scene_grid_errors(model, derive_seed(options.seed, 12), kGridMotionsPerCell);
+    if (model.bowl_end_warp && !split.test.empty()) {
+      GeneratorModel network = model;
+      network.bowl_end_warp = false;
+      e.scene_held_out_network = scene_errors(network, split.test, derive_seed(options.seed, 11), options.truncation);
+    }
   }
   return e;
 }

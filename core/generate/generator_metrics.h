@@ -53,6 +53,7 @@
 #include <string>
 #include <vector>
 
+#include "core/generate/kinematic_metrics.h"
 #include "core/generate/motion_recognizer.h"
 #include "core/generate/scene_accuracy.h"
 #include "core/generate/strict_plausibility.h"
@@ -187,12 +188,23 @@ struct GeneratorEvaluation {
   double fid_matched = 0, fid_matched_floor = 0;  // means over the recognizers
   int64_t matched_n = 0;
   MemorisationStats memorisation;
+  // The same against the augmented training set as the generator saw it
+  // (training_set_of; generated = 0 when the provenance cannot rebuild it).
+  MemorisationStats memorisation_augmented;
+  // FID in the kinematic feature space (kinematic_metrics.h), and what weight
+  // does to the body in the generated and in the real training motions.
+  KinematicFid kinematic;
+  WeightEffects weight_generated, weight_real_train;
   int64_t train_trials = 0, test_trials = 0;
   // For a generator with scene inputs (scene_accuracy.h): the generated
   // motions against the training trials' scenes they were asked for, and one
-  // motion per held-out trial against its scene (n = 0 otherwise).
-  SceneErrorStats scene_train, scene_held_out;
+  // motion per held-out trial against its scene (n = 0 otherwise);
+  // kGridMotionsPerCell motions per held-out grid scene and cell
+  // (scene_grid_errors); and, for a model with the bowl-end warp, the
+  // held-out requests again with the warp off: the network's own error.
+  SceneErrorStats scene_train, scene_held_out, scene_grid, scene_held_out_network;
 };
+inline constexpr int kGridMotionsPerCell = 4;
 GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const SynthesisSplit& split,
                                        const GeneratorEvaluationOptions& options,
                                        const TrainingCallback& recognizer_progress = {});

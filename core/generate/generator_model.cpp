@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/autograd/grad_mode.h"
+#include "core/generate/bowl_end_warp.h"
 #include "core/generate/scene_condition.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/sampling.h"
@@ -396,6 +397,7 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
       FeatureMatrix f(frames, kFeatureCount);
       std::copy_n(motion, frames * kFeatureCount, f.data());
       normalization.invert(f);
+      if (bowl_end_warp) warp_bowl_end(f, requested_scene(labels[k]));
       Trial t = from_feature_matrix(f, static_cast<double>(frames - 1) / d, "generated-" + std::to_string(k));
       for (const ConditionField& field : schema_.fields()) trial_label(t.labels, field.name) = labels[k].at(field.name);
       if (output_rate_hz > 0) {
@@ -411,6 +413,12 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     }
   }
   return out;
+}
+
+SceneValues GeneratorModel::requested_scene(const ConditionLabels& labels) const {
+  SceneValues v{};
+  for (std::size_t i = 0; i < kSceneInputs; ++i) v[i] = schema_.scene_value(labels, i);
+  return v;
 }
 
 double GeneratorModel::carry_distance_m(const ConditionLabels& labels) const {
@@ -486,6 +494,12 @@ Checkpoint GeneratorModel::to_checkpoint() const {
   c.metadata["generator.frames"] = std::to_string(kStudySequenceFrames);
   check_truncation(default_truncation, "generator.truncation");
   c.metadata["generator.truncation"] = format_double(default_truncation);
+  if (bowl_end_warp) {
+    if (schema_.scene_inputs().size() != kSceneInputs) {
+      throw std::logic_error("generator.bowl_end_warp needs the scene inputs");
+    }
+    c.metadata["generator.bowl_end_warp"] = "on";
+  }
   schema_.write_metadata(c.metadata);
   if (normalization.features() > 0) normalization.write_metadata(c.metadata);
   if (durations.fitted()) durations.write_metadata(c.metadata);
@@ -511,6 +525,12 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
     if (const auto t = c.metadata.find("generator.truncation"); t != c.metadata.end()) {
       model.default_truncation = parse_double(t->second, "generator.truncation");
       check_truncation(model.default_truncation, "generator.truncation");
+    }
+    if (const auto w = c.metadata.find("generator.bowl_end_warp"); w != c.metadata.end()) {
+      if (w->second != "on" || model.schema_.scene_inputs().size() != kSceneInputs) {
+        throw std::invalid_argument("generator.bowl_end_warp must be 'on', on a generator with scene inputs");
+      }
+      model.bowl_end_warp = true;
     }
     if (c.metadata.count("normalization.features")) {
       model.normalization = FeatureNormalization::from_metadata(c.metadata);

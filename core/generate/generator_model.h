@@ -58,6 +58,7 @@
 #include "core/generate/condition_schema.h"
 #include "core/generate/duration_distance.h"
 #include "core/generate/duration_regression.h"
+#include "core/generate/scene_condition.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/normalization.h"
 #include "core/models/critic.h"
@@ -183,10 +184,17 @@ class GeneratorModel {
   // The truncation generate() uses when the caller gives none (0 or within
   // [kMinTruncation, kMaxTruncation]; checked by to_checkpoint/from_checkpoint).
   double default_truncation = 0;
+  // With scene inputs: generate() moves each motion's bowl and hands so the
+  // bowl ends where the request asks (bowl_end_warp.h); metadata
+  // generator.bowl_end_warp. Off: the network's motions as they are.
+  bool bowl_end_warp = false;
 
   // The carry distance a request's scene inputs ask for (bowl_end_x_m,
   // bowl_end_y_m; their defaults when absent); 0 for a model without them.
   double carry_distance_m(const ConditionLabels& labels) const;
+  // The scene inputs of a request (their defaults when absent), in the
+  // schema's order; for a model with scene inputs.
+  SceneValues requested_scene(const ConditionLabels& labels) const;
 
   // `count` motions for `labels` (empty for an unconditional model; scene
   // inputs as decimal text, condition_schema.h, refused outside their range). With

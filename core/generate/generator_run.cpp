@@ -14,6 +14,23 @@ namespace motion {
 
 namespace {
 
+AugmentationOptions run_augmentation(int copies, bool about_floor, double spread) {
+  AugmentationOptions augmentation = AugmentationOptions::synthesis();
+  augmentation.copies = copies;
+  augmentation.scale_about_floor = about_floor;
+  augmentation.scale_min = 1 - spread;
+  augmentation.scale_max = 1 + spread;
+  return augmentation;
+}
+
+const std::string& provenance_of(const GeneratorModel& model, const char* key) {
+  const auto it = model.provenance.find(key);
+  if (it == model.provenance.end()) {
+    throw std::invalid_argument(std::string("the model's provenance has no '") + key + "'");
+  }
+  return it->second;
+}
+
 void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const GeneratorRunSetup& s,
                      const std::string& corpus_description, std::size_t rejected) {
   auto& p = model.provenance;
@@ -95,11 +112,8 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
     model.default_truncation = resume->model.default_truncation;
   }
   if (options.truncation) model.default_truncation = *options.truncation;
-  AugmentationOptions augmentation = AugmentationOptions::synthesis();
-  augmentation.copies = options.augment_factor;
-  augmentation.scale_about_floor = options.scale_about_floor;
-  augmentation.scale_min = 1 - options.scale_spread;
-  augmentation.scale_max = 1 + options.scale_spread;
+  const AugmentationOptions augmentation =
+      run_augmentation(options.augment_factor, options.scale_about_floor, options.scale_spread);
   GanTrainingSet data =
       build_gan_training_set(split.train, schema, augmentation, derive_seed(options.seed, 1), model.normalization);
   if (model.output() != GeneratorOutput::kMarkers && !resume) model.fit_rigid_output(data.x);
@@ -119,6 +133,21 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
         resume->path + (resume->optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");
   }
   return setup;
+}
+
+GanTrainingSet training_set_of(const GeneratorModel& model, const std::vector<const SynthesisTrial*>& train) {
+  const std::string& copies = provenance_of(model, "augmentation");
+  std::size_t end = 0;
+  const int factor = std::stoi(copies, &end);
+  if (end + 1 != copies.size() || copies.back() != 'x' || factor < 1) {
+    throw std::invalid_argument("the model's provenance 'augmentation' is not '<copies>x' (got '" + copies + "')");
+  }
+  const uint64_t seed = std::stoull(provenance_of(model, "seed"));
+  const AugmentationOptions augmentation =
+      run_augmentation(factor, parse_scale_centre(provenance_of(model, "scale_centre")),
+                       std::stod(provenance_of(model, "scale_spread")));
+  FeatureNormalization normalization = model.normalization;
+  return build_gan_training_set(train, model.schema(), augmentation, derive_seed(seed, 1), normalization);
 }
 
 void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int epochs_requested, bool interrupted) {

@@ -75,6 +75,12 @@ struct GeneratorRunSetup {
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
                                        const std::string& corpus_description, const GeneratorResume* resume = nullptr);
 
+// The augmented training set the run that made `model` trained on, rebuilt
+// from its training trials `train` and its provenance (augmentation,
+// scale_centre, scale_spread, seed), normalised with the model's statistics.
+// Throws std::invalid_argument when the provenance lacks them.
+GanTrainingSet training_set_of(const GeneratorModel& model, const std::vector<const SynthesisTrial*>& train);
+
 // After train_gan: calibrates the duration motion term on the trained
 // generator and records the run (epochs_run, critic and generator steps,
 // seconds, seconds_per_critic_step, trained_at; "stopped" when interrupted)

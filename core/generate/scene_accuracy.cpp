@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/generate/held_out_scene_grid.h"
+
 namespace motion {
 
 double quantile(std::vector<double> values, double q) {
@@ -59,6 +61,30 @@ SceneErrorStats scene_errors(const GeneratorModel& model, const std::vector<cons
     measured.push_back(
         measure_scene(to_feature_matrix(generated[i].trial), bowl_marker_above_table_m(trials[i]->labels.size)));
   }
+  return scene_error_stats(requested, measured);
+}
+
+SceneErrorStats scene_grid_errors(const GeneratorModel& model, uint64_t seed, int per_cell, const std::string& size) {
+  const ConditionSchema& schema = model.schema();
+  if (schema.scene_inputs().size() != kSceneInputs) {
+    throw std::invalid_argument("scene_grid_errors: the generator has no scene inputs");
+  }
+  std::vector<ConditionLabels> labels;
+  std::vector<SceneValues> requested, measured;
+  for (const SceneGridPoint& p : held_out_scene_grid()) {
+    const SceneValues scene = scene_values(p);
+    for (int64_t cell = 0; cell < schema.cell_count(); ++cell) {
+      ConditionLabels l = schema.cell_labels(cell);
+      for (std::size_t i = 0; i < kSceneInputs; ++i) l[schema.scene_inputs()[i].name] = scene_value_text(scene[i]);
+      for (int k = 0; k < per_cell; ++k) {
+        labels.push_back(l);
+        requested.push_back(scene);
+      }
+    }
+  }
+  const std::vector<GeneratedMotion> generated = model.generate_each(labels, seed);
+  const double above = bowl_marker_above_table_m(size);
+  for (const GeneratedMotion& g : generated) measured.push_back(measure_scene(to_feature_matrix(g.trial), above));
   return scene_error_stats(requested, measured);
 }
 

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/generate/generator_model.h"
@@ -38,5 +39,13 @@ SceneErrorStats scene_error_stats(const std::vector<SceneValues>& requested, con
 // scene inputs.
 SceneErrorStats scene_errors(const GeneratorModel& model, const std::vector<const SynthesisTrial*>& trials,
                              uint64_t seed, std::optional<double> truncation = std::nullopt);
+
+// The held-out grid (held_out_scene_grid.h): `per_cell` motions for every
+// grid scene and schema cell (motion i from derive_seed(seed, i)), measured
+// as if the bowl were of size `size` (the grid has no trials to take it from;
+// only the height errors depend on it). Throws std::invalid_argument for a
+// model without scene inputs.
+SceneErrorStats scene_grid_errors(const GeneratorModel& model, uint64_t seed, int per_cell,
+                                  const std::string& size = "M");
 
 }  // namespace motion

@@ -141,6 +141,31 @@ TEST(SceneConditionTest, AThreeMetreCarryLastsLongerThanAHalfMetreOne) {
   EXPECT_EQ(loaded.generate(request("3"), 7, 1)[0].duration_s, far[0].duration_s);
 }
 
+// With the bowl-end warp on, an (untrained) generator's bowl ends where it
+// is asked; the setting survives a checkpoint, and a model without scene
+// inputs cannot carry it.
+TEST(SceneConditionTest, TheBowlEndWarpPutsTheBowlWhereItIsAsked) {
+  GeneratorModel model = testing_support::untrained_scene_generator_model();
+  const ConditionLabels request{
+      {"weight", "heavy"}, {"balance", "balanced"}, {"bowl_end_x_m", "1.25"}, {"bowl_end_y_m", "-0.5"}};
+  const SceneValues unwarped = measure_scene(to_feature_matrix(model.generate(request, 3, 1)[0].trial), 0);
+  EXPECT_GT(std::hypot(unwarped[0] - 1.25, unwarped[1] + 0.5), 0.05);
+  model.bowl_end_warp = true;
+  const GeneratorModel loaded = GeneratorModel::from_checkpoint(model.to_checkpoint(), "test");
+  EXPECT_TRUE(loaded.bowl_end_warp);
+  for (const GeneratedMotion& g : loaded.generate(request, 3, 4)) {
+    const SceneValues v = measure_scene(to_feature_matrix(g.trial), 0);
+    EXPECT_NEAR(v[0], 1.25, 1e-4);
+    EXPECT_NEAR(v[1], -0.5, 1e-4);
+  }
+  Checkpoint plain = testing_support::untrained_generator_model().to_checkpoint();
+  plain.metadata["generator.bowl_end_warp"] = "on";
+  EXPECT_THAT(error_of([&] { GeneratorModel::from_checkpoint(plain, "x.ckpt"); }), HasSubstr("bowl_end_warp"));
+  GeneratorModel study = testing_support::untrained_generator_model();
+  study.bowl_end_warp = true;
+  EXPECT_THROW(study.to_checkpoint(), std::logic_error);
+}
+
 TEST(SceneConditionTest, FittedOnVariedScenesTheDurationGrowsWithTheDistance) {
   sim::SimulatorConfig config;
   config.participants = 1;

@@ -207,7 +207,7 @@ TEST_F(DatasetTest, LoadsTrialsWithIdAndLabels) {
   EXPECT_EQ(progress, (std::vector<std::pair<std::size_t, std::size_t>>{{1, 2}, {2, 2}}));
 }
 
-// Issue 19: with a confining folder (the server's --data-root) no entry is read from outside it,
+// With a confining folder (the server's --data-root) no entry is read from outside it,
 // neither through `..` nor through a symlink; entries in a sibling folder under it are fine.
 TEST_F(DatasetTest, ConfinedManifestEntriesMustResolveUnderTheDataRoot) {
   const fs::path data = root_ / "data";

@@ -163,7 +163,7 @@ TEST(MotionWindowTest, InvalidThresholdsThrow) {
   EXPECT_THROW(find_motion_window(carry(100.0, 1), o), std::invalid_argument);
 }
 
-// Issue 19: a rate of 1.8e20 Hz (or more) turned seconds into more frames than int64 holds
+// A rate of 1.8e20 Hz (or more) turned seconds into more frames than int64 holds
 // (undefined behaviour; UBSan aborted). Now every conversion saturates and the answer is clean.
 TEST(MotionWindowTest, AbsurdFrameRatesGiveACleanAnswer) {
   for (const double rate : {1.8e20, 1e30, 1e300}) {

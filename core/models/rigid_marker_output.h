@@ -1,5 +1,5 @@
 // An output layer that keeps the body's rigid marker groups rigid by
-// construction (issue 16, "bodies that hold together"; the kinematic route,
+// construction (the kinematic route,
 // reduced to the groups whose markers sit on one bone).
 //
 // Groups (spec/markers.md indices):

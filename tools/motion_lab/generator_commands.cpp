@@ -1,4 +1,4 @@
-// motion-lab train generator / eval generator / eval recognizer / publish generator (study chapter 6; issue 5).
+// motion-lab train generator / eval generator / eval recognizer / publish generator (study chapter 6).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +80,24 @@ json set_json(const MotionSetMetrics& m) {
                  {"overreach", number(s.overreach)},
                  {"planted_toe_height_m", number(s.planted_toe_height_m)}};
   return o;
+}
+
+json memorisation_json(const MemorisationStats& m) {
+  return {{"generated_nn_median", number(m.generated_median)},
+          {"real_unseen_nn_median", number(m.real_median)},
+          {"generated_nn_mean", number(m.generated_mean)},
+          {"real_unseen_nn_mean", number(m.real_mean)},
+          {"generated_below_real_p5", number(m.generated_below_real_p5)}};
+}
+
+json weight_effects_json(const WeightEffects& w) {
+  json tempo, flexion;
+  for (const auto& [label, v] : w.tempo_mps) tempo[label] = number(v);
+  for (const auto& [label, v] : w.flexion_deg) flexion[label] = number(v);
+  return {{"tempo_mps", tempo},
+          {"flexion_deg", flexion},
+          {"tempo_effect_mps", number(w.tempo_effect_mps)},
+          {"flexion_effect_deg", number(w.flexion_effect_deg)}};
 }
 
 json scene_json(const SceneErrorStats& s) {
@@ -230,12 +248,16 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   out["fid_matched"] = number(r.fid_matched);
   out["fid_matched_floor"] = number(r.fid_matched_floor);
   out["matched_n"] = r.matched_n;
-  const MemorisationStats& mem = r.memorisation;
-  out["memorisation"] = {{"generated_nn_median", number(mem.generated_median)},
-                         {"real_unseen_nn_median", number(mem.real_median)},
-                         {"generated_nn_mean", number(mem.generated_mean)},
-                         {"real_unseen_nn_mean", number(mem.real_mean)},
-                         {"generated_below_real_p5", number(mem.generated_below_real_p5)}};
+  out["memorisation"] = memorisation_json(r.memorisation);
+  if (r.memorisation_augmented.generated > 0)
+    out["memorisation_augmented"] = memorisation_json(r.memorisation_augmented);
+  out["kinematic"] = {{"fid_train", number(r.kinematic.fid_train)},
+                      {"fid_matched", number(r.kinematic.fid_matched)},
+                      {"fid_matched_floor", number(r.kinematic.fid_matched_floor)}};
+  if (!r.weight_generated.tempo_mps.empty()) {
+    out["weight_effects"] = {{"generated", weight_effects_json(r.weight_generated)},
+                             {"real_train", weight_effects_json(r.weight_real_train)}};
+  }
   out["recognizers"] = recognizers_json(r);
   out["real_train"] = {{"n", r.train_trials},
                        {"diversity", number(r.real_train_diversity)},
@@ -271,8 +293,12 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   }
   if (model.durations.distance_term().fitted) durations["distance_slope"] = model.durations.distance_term().slope;
   out["durations"] = durations;
-  if (r.scene_train.n > 0)
-    out["scene"] = {{"train", scene_json(r.scene_train)}, {"held_out", scene_json(r.scene_held_out)}};
+  if (r.scene_train.n > 0) {
+    out["scene"] = {{"train", scene_json(r.scene_train)},
+                    {"held_out", scene_json(r.scene_held_out)},
+                    {"grid", scene_json(r.scene_grid)}};
+    if (r.scene_held_out_network.n > 0) out["scene"]["held_out_network"] = scene_json(r.scene_held_out_network);
+  }
   return out;
 }
 
@@ -590,6 +616,13 @@ void run_eval_scene(const CorpusSource& source, const std::string& model_path, u
            {"condition", model.schema().describe()}};
   try {
     out["held_out"] = scene_json(scene_errors(model, data->split.test, seed));
+    out["grid"] = scene_json(scene_grid_errors(model, seed, kGridMotionsPerCell));
+    if (model.bowl_end_warp) {
+      GeneratorModel network = model;
+      network.bowl_end_warp = false;
+      out["held_out_network"] = scene_json(scene_errors(network, data->split.test, seed));
+      out["grid_network"] = scene_json(scene_grid_errors(network, seed, kGridMotionsPerCell));
+    }
   } catch (const std::invalid_argument& e) {
     throw CLI::ValidationError("--model", e.what());
   }
@@ -706,6 +739,7 @@ struct PublishOptions {
   PublishTarget target;
   std::optional<double> truncation;  // unset: keep the model's
   bool refit_durations = false;
+  bool bowl_end_warp = false;
   bool evaluate = true;
   GeneratorEvaluationOptions evaluation;
   int threads = 0;
@@ -766,11 +800,15 @@ void append_source_training_log(const std::string& path, std::ostream& log) {
 void publish_generator(PublishOptions& o, const CLI::App& cmd) {
   if (o.threads > 0) set_num_threads(o.threads);
   if (o.truncation) check_truncation(*o.truncation, "--truncation");
-  if (!o.truncation && !o.refit_durations) {
-    throw CLI::ValidationError("publish generator", "nothing to change: give --truncation and/or --refit-durations");
+  if (!o.truncation && !o.refit_durations && !o.bowl_end_warp) {
+    throw CLI::ValidationError("publish generator",
+                               "nothing to change: give --truncation, --refit-durations and/or --bowl-end-warp");
   }
   const std::string path = resolve_model_path(o.model);
   GeneratorModel model = GeneratorModel::load(path);
+  if (o.bowl_end_warp && model.schema().scene_inputs().size() != kSceneInputs) {
+    throw CLI::ValidationError("--bowl-end-warp", "the generator has no scene inputs");
+  }
   const double previous = model.default_truncation;
   model.default_truncation = o.truncation.value_or(previous);
   for (auto it = model.provenance.begin(); it != model.provenance.end();) {
@@ -783,6 +821,10 @@ void publish_generator(PublishOptions& o, const CLI::App& cmd) {
   std::unique_ptr<ModelCorpus> data;
   if (o.refit_durations || o.evaluate) data = corpus_of(model, o.source);
   if (o.refit_durations) changes.push_back(refit_durations(model, *data));
+  if (o.bowl_end_warp && !model.bowl_end_warp) {
+    model.bowl_end_warp = true;
+    changes.push_back("bowl-end warp on (bowl_end_warp.h)");
+  }
   // Centre a (new or kept) motion term on the generator's motions at the new default truncation.
   model.calibrate_duration_motion_term(kDurationCalibrationSeed);
   model.provenance["derived_from"] = path;
@@ -827,6 +869,9 @@ void add_publish_generator_command(CLI::App& publish) {
   cmd->add_flag("--refit-durations", o->refit_durations,
                 "refit the duration model on the model's training split, with its motion term "
                 "(duration_regression.h)");
+  cmd->add_flag("--bowl-end-warp", o->bowl_end_warp,
+                "move each generated motion's bowl and hands so the bowl ends where the request asks "
+                "(bowl_end_warp.h; a generator with scene inputs)");
   cmd->add_flag("!--no-eval", o->evaluate, "skip the evaluation (the version then carries no measured numbers)");
   add_evaluation_options(*cmd, o->evaluation);
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));

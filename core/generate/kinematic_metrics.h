@@ -1,0 +1,59 @@
+// Motion figures read off the markers themselves, with no learned network:
+// a second feature space for FID (so a weak recognizer cannot hide a bad
+// generator), and what weight does to the body.
+//
+// Kinematic features of one motion (32 frames over its duration, metres), 22
+// values: for each of LHND, RHND, BOWL, the pelvis centre (mean of the 4
+// waist markers) and the head centre (mean of the 4 head markers) the mean
+// and the largest speed over the frame steps (m/s); the mean height of both
+// hands, the bowl and the head centre, the bowl's lowest and highest height;
+// the mean hand-to-hand distance, each hand's mean distance to the bowl, the
+// bowl's mean horizontal distance from the pelvis centre; the mean trunk
+// flexion (conditional_claims.h, in radians); the duration (s). Each feature
+// is z-scored with the real training motions' statistics before FID, so
+// metres, seconds and radians weigh alike.
+//
+// Weight through the body, per weight label: the mean transport tempo (the
+// bowl's horizontal path length over the motion's duration, m/s) and the
+// mean trunk flexion (degrees). A weight's effect is the last weight label's
+// mean minus the first's (heaviest minus heavy in the study's schema).
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/mocap/sampling.h"
+
+namespace motion {
+
+inline constexpr int kKinematicFeatures = 22;
+
+struct TimedMotion {
+  FeatureMatrix features;  // frames x 48, metres
+  double duration_s = 0;
+  std::string weight;  // its weight label
+};
+
+// Throws std::invalid_argument for fewer than 2 frames or a duration that is not positive.
+Eigen::VectorXd kinematic_features(const FeatureMatrix& motion, double duration_s);
+
+// FID in the kinematic space: generated against the real training motions,
+// and size-matched (the first reference.size() generated motions, and the
+// held-out real ones, each against `reference`, a same-size draw of real
+// training motions). NaN where a set has fewer than 2 motions.
+struct KinematicFid {
+  double fid_train = 0, fid_matched = 0, fid_matched_floor = 0;
+};
+KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std::vector<TimedMotion>& train,
+                           const std::vector<TimedMotion>& held_out, const std::vector<TimedMotion>& reference);
+
+struct WeightEffects {
+  std::map<std::string, double> tempo_mps, flexion_deg;  // per weight label
+  double tempo_effect_mps = 0, flexion_effect_deg = 0;   // last label minus first
+};
+// `weights`: the labels in order (the schema's). NaN effects when either end has no motion.
+WeightEffects weight_effects(const std::vector<TimedMotion>& motions, const std::vector<std::string>& weights);
+
+}  // namespace motion

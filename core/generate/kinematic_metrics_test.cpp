@@ -1,0 +1,89 @@
+// Kinematic features, their FID and the weight effects, on small motions
+// whose answers are known.
+#include "core/generate/kinematic_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace motion {
+namespace {
+
+constexpr int kLhnd = 11, kRhnd = 12, kBowl = 15;
+
+// An upright body (C7 above the waist) standing still, hands 0.4 m apart at
+// 1 m, the bowl between them carried `carry_m` along +x over the frames.
+TimedMotion carry(double carry_m, double duration_s, const std::string& weight, double bowl_z = 1.0) {
+  TimedMotion m;
+  m.features = FeatureMatrix::Zero(5, 48);
+  m.duration_s = duration_s;
+  m.weight = weight;
+  for (int t = 0; t < 5; ++t) {
+    for (int k = 0; k < 4; ++k) m.features(t, 3 * k + 2) = 1.7f;    // head
+    m.features(t, 3 * 4 + 2) = 1.5f;                                // C7
+    for (int k = 7; k <= 10; ++k) m.features(t, 3 * k + 2) = 1.0f;  // waist
+    const auto x = static_cast<float>(carry_m * t / 4.0);
+    m.features(t, 3 * kBowl) = x;
+    m.features(t, 3 * kBowl + 2) = static_cast<float>(bowl_z);
+    m.features(t, 3 * kLhnd) = x;
+    m.features(t, 3 * kLhnd + 1) = 0.2f;
+    m.features(t, 3 * kLhnd + 2) = 1.0f;
+    m.features(t, 3 * kRhnd) = x;
+    m.features(t, 3 * kRhnd + 1) = -0.2f;
+    m.features(t, 3 * kRhnd + 2) = 1.0f;
+  }
+  return m;
+}
+
+TEST(KinematicMetricsTest, FeaturesOfAKnownCarry) {
+  const TimedMotion m = carry(2.0, 4.0, "heavy");
+  const Eigen::VectorXd f = kinematic_features(m.features, m.duration_s);
+  ASSERT_EQ(f.size(), kKinematicFeatures);
+  EXPECT_NEAR(f[0], 0.5, 1e-6);   // left hand: 0.5 m per 1 s step
+  EXPECT_NEAR(f[5], 0.5, 1e-6);   // bowl, largest
+  EXPECT_NEAR(f[6], 0.0, 1e-6);   // pelvis still
+  EXPECT_NEAR(f[12], 1.0, 1e-6);  // bowl height
+  EXPECT_NEAR(f[13], 1.7, 1e-6);  // head height
+  EXPECT_NEAR(f[16], 0.4, 1e-6);  // hand to hand
+  EXPECT_NEAR(f[17], 0.2, 1e-6);  // left hand to bowl
+  EXPECT_NEAR(f[20], 0.0, 1e-6);  // upright
+  EXPECT_DOUBLE_EQ(f[21], 4.0);
+  EXPECT_THROW(kinematic_features(m.features, 0.0), std::invalid_argument);
+  EXPECT_THROW(kinematic_features(FeatureMatrix::Zero(1, 48), 1.0), std::invalid_argument);
+}
+
+TEST(KinematicMetricsTest, FidIsSmallForTheSameMotionsAndGrowsWithADifference) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.8, 1.2);
+  std::vector<TimedMotion> train, same, higher;
+  for (int i = 0; i < 200; ++i) {
+    const double d = u(rng), z = u(rng);
+    train.push_back(carry(d, 2 * u(rng), "heavy", z));
+    same.push_back(carry(u(rng), 2 * u(rng), "heavy", u(rng)));
+    higher.push_back(carry(u(rng), 2 * u(rng), "heavy", u(rng) + 0.3));
+  }
+  const std::vector<TimedMotion> reference(train.begin(), train.begin() + 50);
+  const std::vector<TimedMotion> held_out(same.begin(), same.begin() + 50);
+  const KinematicFid a = kinematic_fid(same, train, held_out, reference);
+  const KinematicFid b = kinematic_fid(higher, train, held_out, reference);
+  EXPECT_LT(a.fid_train, 0.5);
+  EXPECT_GT(b.fid_train, 10 * a.fid_train + 1.0);
+  EXPECT_GT(b.fid_matched, a.fid_matched);
+  EXPECT_DOUBLE_EQ(a.fid_matched_floor, b.fid_matched_floor);
+  EXPECT_TRUE(std::isnan(kinematic_fid(same, {train[0]}, held_out, reference).fid_train));
+}
+
+TEST(KinematicMetricsTest, WeightEffectsAreTheLastLabelsMeanMinusTheFirsts) {
+  const std::vector<TimedMotion> motions{carry(2.0, 4.0, "heavy"), carry(1.0, 4.0, "heavy"),
+                                         carry(1.0, 4.0, "heaviest"), carry(1.0, 1.0, "heavier")};
+  const WeightEffects e = weight_effects(motions, {"heavy", "heavier", "heaviest"});
+  EXPECT_NEAR(e.tempo_mps.at("heavy"), 0.375, 1e-6);
+  EXPECT_NEAR(e.tempo_mps.at("heavier"), 1.0, 1e-6);
+  EXPECT_NEAR(e.tempo_effect_mps, 0.25 - 0.375, 1e-6);
+  EXPECT_NEAR(e.flexion_effect_deg, 0.0, 1e-6);
+  EXPECT_TRUE(std::isnan(weight_effects({motions[0]}, {"heavy", "heaviest"}).tempo_effect_mps));
+}
+
+}  // namespace
+}  // namespace motion
