@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The classifier experiments of docs/results.md: every table there comes from
+# The classifier experiments of docs/results-history.md: every table there comes from
 # one line of this script. Each run trains --seeds models from scratch on a
 # simulated corpus and reports the validation metrics' mean and spread
 # (motion-lab eval classifier, experiment mode), one JSON object per line.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The study's generator experiments (report 6.2-6.3; docs/results.md,
+# The study's generator experiments (report 6.2-6.3; docs/results-history.md,
 # "The study's generator experiments"), on the default simulated corpus with
 # participants P03, P05 and P08 held out, the reference networks and the
 # study's losses (no matching-aware critic, auxiliary classifier or foot
@@ -14,7 +14,7 @@
 # participants (docs/results/experiment-<name>.json; 300 motions, 1
 # recognizer seed; the conditional run also the study's conditional claims
 # through models/classifier-strategy). Runs go two at a time, each with
-# --threads (default 0: all cores; the figures in docs/results.md ran so).
+# --threads (default 0: all cores; the figures in docs/results-history.md ran so).
 #   scripts/generator-experiments.sh [--threads N] [--build DIR] [--epochs E] [--only NAME]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

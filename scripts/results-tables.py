@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Markdown tables for docs/results.md from the JSON lines of
+"""Markdown tables for docs/results-history.md from the JSON lines of
 scripts/eval-classifiers.sh (experiments: mean and spread over runs) and
 scripts/test-classifiers.sh (a shipped model on another corpus), standard
 library only.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Trains the generator with scene inputs (docs/results.md, "Generator with
+# Trains the generator with scene inputs (docs/results-history.md, "Generator with
 # scene inputs") on the default corpus with varied scenes, participants P03,
 # P05 and P08 held out for validation: the served recipe (n_critic 5,
 # auxiliary cell classifier 0.5, rigid-reach output, foot-contact loss 5,
@@ -9,7 +9,7 @@
 # with its duration model refitted on the training split and evaluated on the
 # held-out participants (evaluation.json, training.log), and measures the
 # bowl's end against the scenes of the held-out participants (motion-lab eval
-# scene). The model it made missed the publishing rule of docs/results.md
+# scene). The model it made missed the publishing rule of docs/results-history.md
 # ("Generator with scene inputs") and is not in models/generator-cond.
 #   scripts/train-scene-generator.sh [--threads N] [--build DIR]
 set -euo pipefail

@@ -14,7 +14,7 @@
 // undone). Only the bowl: with all 16 markers the fit also read the
 // participants' bodies, and a lambda that cross-validated well on the
 // training participants made predictions for new people worse than the cell
-// means alone (docs/results.md). w is ridge regression on the residuals
+// means alone (docs/results-history.md). w is ridge regression on the residuals
 // r = log d - m[cell]:
 //   w = (Xc^T Xc + lambda I)^-1 Xc^T (r - b),  b = mean(r)
 // with Xc the centred features (one eigendecomposition of Xc^T Xc per fold

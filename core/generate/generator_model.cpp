@@ -397,7 +397,7 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
       FeatureMatrix f(frames, kFeatureCount);
       std::copy_n(motion, frames * kFeatureCount, f.data());
       normalization.invert(f);
-      if (bowl_end_warp) warp_bowl_end(f, requested_scene(labels[k]));
+      if (bowl_end_warp) warp_bowl_end(f, requested_scene(labels[k]), hand_reach());
       Trial t = from_feature_matrix(f, static_cast<double>(frames - 1) / d, "generated-" + std::to_string(k));
       for (const ConditionField& field : schema_.fields()) trial_label(t.labels, field.name) = labels[k].at(field.name);
       if (output_rate_hz > 0) {
@@ -413,6 +413,13 @@ std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<Con
     }
   }
   return out;
+}
+
+std::optional<std::array<double, 2>> GeneratorModel::hand_reach() const {
+  const auto& rigid = generator_->rigid;
+  if (!rigid || !rigid->hands_within_reach()) return std::nullopt;
+  return std::array<double, 2>{static_cast<double>(rigid->reach_limit.data()[0]),
+                               static_cast<double>(rigid->reach_limit.data()[1])};
 }
 
 SceneValues GeneratorModel::requested_scene(const ConditionLabels& labels) const {

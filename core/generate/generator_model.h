@@ -48,6 +48,7 @@
 // published, 0 when absent); a caller may override it per call.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -195,6 +196,8 @@ class GeneratorModel {
   // The scene inputs of a request (their defaults when absent), in the
   // schema's order; for a model with scene inputs.
   SceneValues requested_scene(const ConditionLabels& labels) const;
+  // The rigid-reach output layer's hand reaches (LHND, RHND; metres), if it has them.
+  std::optional<std::array<double, 2>> hand_reach() const;
 
   // `count` motions for `labels` (empty for an unconditional model; scene
   // inputs as decimal text, condition_schema.h, refused outside their range). With

@@ -57,6 +57,7 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["foot_contact_weight"] = std::to_string(t.foot_contact_weight);
   p["scene_weight"] = std::to_string(t.scene_weight);
   p["clearance_weight"] = std::to_string(t.clearance_weight);
+  p["roughness_weight"] = std::to_string(t.roughness_weight);
   p["output"] = to_string(o.output);
   p["rejected_trials"] = std::to_string(rejected);
   p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
@@ -169,7 +170,7 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
 std::string generator_training_log_header() {
   return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
          "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,"
-         "torso_clearance_loss\n";
+         "torso_clearance_loss,roughness_excess\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
@@ -179,7 +180,8 @@ std::string generator_training_log_row(const TrainingProgress& e) {
       << m("generator_loss") << "," << m("mismatch_gap") << "," << m("aux_loss_real") << "," << m("aux_accuracy_fake")
       << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << ","
       << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << ","
-      << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << "\n";
+      << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << ","
+      << (e.metrics.count("roughness_excess") ? m("roughness_excess") : 0.0) << "\n";
   return row.str();
 }
 

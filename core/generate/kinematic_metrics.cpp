@@ -67,6 +67,15 @@ double tempo_mps(const TimedMotion& m) {
 
 }  // namespace
 
+const std::array<const char*, kKinematicFeatures>& kinematic_feature_names() {
+  static const std::array<const char*, kKinematicFeatures> names{
+      "LHND mean speed",   "LHND top speed",   "RHND mean speed", "RHND top speed", "BOWL mean speed", "BOWL top speed",
+      "pelvis mean speed", "pelvis top speed", "head mean speed", "head top speed", "LHND height",     "RHND height",
+      "BOWL height",       "head height",      "BOWL lowest",     "BOWL highest",   "hand to hand",    "LHND to BOWL",
+      "RHND to BOWL",      "BOWL from pelvis", "trunk flexion",   "duration"};
+  return names;
+}
+
 Eigen::VectorXd kinematic_features(const FeatureMatrix& m, double duration_s) {
   if (m.rows() < 2 || m.cols() != 48 || !(duration_s > 0)) {
     throw std::invalid_argument("kinematic_features: a motion of at least 2 frames x 48 over a positive duration");
@@ -109,7 +118,7 @@ Eigen::VectorXd kinematic_features(const FeatureMatrix& m, double duration_s) {
 
 KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std::vector<TimedMotion>& train,
                            const std::vector<TimedMotion>& held_out, const std::vector<TimedMotion>& reference) {
-  KinematicFid k{kNaN, kNaN, kNaN};
+  KinematicFid k{kNaN, kNaN, kNaN, {}};
   if (train.size() < 2) return k;
   Eigen::MatrixXd raw(static_cast<Eigen::Index>(train.size()), kKinematicFeatures);
   for (std::size_t i = 0; i < train.size(); ++i) {
@@ -120,7 +129,12 @@ KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std:
       ((raw.rowwise() - mean.transpose()).array().square().colwise().mean().sqrt().transpose()).max(1e-9).matrix();
   const Eigen::MatrixXd train_rows = scored_rows(train, train.size(), mean, sd);
   const Eigen::MatrixXd reference_rows = scored_rows(reference, reference.size(), mean, sd);
-  k.fid_train = fid_or_nan(scored_rows(generated, generated.size(), mean, sd), train_rows);
+  const Eigen::MatrixXd generated_rows = scored_rows(generated, generated.size(), mean, sd);
+  k.fid_train = fid_or_nan(generated_rows, train_rows);
+  if (generated_rows.rows() > 0) {
+    const Eigen::VectorXd gap = generated_rows.colwise().mean().transpose();
+    k.mean_gap_sd.assign(gap.data(), gap.data() + gap.size());
+  }
   k.fid_matched =
       fid_or_nan(scored_rows(generated, std::min(generated.size(), reference.size()), mean, sd), reference_rows);
   k.fid_matched_floor = fid_or_nan(scored_rows(held_out, held_out.size(), mean, sd), reference_rows);

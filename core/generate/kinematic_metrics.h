@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@
 namespace motion {
 
 inline constexpr int kKinematicFeatures = 22;
+// The features' names, in order (e.g. "LHND mean speed").
+const std::array<const char*, kKinematicFeatures>& kinematic_feature_names();
 
 struct TimedMotion {
   FeatureMatrix features;  // frames x 48, metres
@@ -43,8 +46,12 @@ Eigen::VectorXd kinematic_features(const FeatureMatrix& motion, double duration_
 // and size-matched (the first reference.size() generated motions, and the
 // held-out real ones, each against `reference`, a same-size draw of real
 // training motions). NaN where a set has fewer than 2 motions.
+// mean_gap_sd: per feature, the generated motions' mean minus the real
+// training motions', in the training motions' standard deviations (what
+// drives fid_train).
 struct KinematicFid {
   double fid_train = 0, fid_matched = 0, fid_matched_floor = 0;
+  std::vector<double> mean_gap_sd;
 };
 KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std::vector<TimedMotion>& train,
                            const std::vector<TimedMotion>& held_out, const std::vector<TimedMotion>& reference);

@@ -71,6 +71,11 @@ TEST(KinematicMetricsTest, FidIsSmallForTheSameMotionsAndGrowsWithADifference) {
   EXPECT_GT(b.fid_train, 10 * a.fid_train + 1.0);
   EXPECT_GT(b.fid_matched, a.fid_matched);
   EXPECT_DOUBLE_EQ(a.fid_matched_floor, b.fid_matched_floor);
+  // The bowl 0.3 m higher: its height features stand out, the hands' speeds do not.
+  ASSERT_EQ(b.mean_gap_sd.size(), static_cast<std::size_t>(kKinematicFeatures));
+  EXPECT_STREQ(kinematic_feature_names()[12], "BOWL height");
+  EXPECT_GT(b.mean_gap_sd[12], 2.0);
+  EXPECT_LT(std::abs(b.mean_gap_sd[0]), 0.5);
   EXPECT_TRUE(std::isnan(kinematic_fid(same, {train[0]}, held_out, reference).fid_train));
 }
 

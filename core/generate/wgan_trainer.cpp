@@ -13,6 +13,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classification_preprocessing.h"
 #include "core/generate/foot_contact_loss.h"
+#include "core/generate/roughness_loss.h"
 #include "core/generate/scene_condition.h"
 #include "core/generate/scene_loss.h"
 #include "core/generate/torso_clearance_loss.h"
@@ -270,8 +271,10 @@ struct EvalModeOnExit {
 
 // The loss terms train_gan uses, checked once.
 struct GanSettings {
-  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false, scene = false, clearance = false;
-  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, w_scene = 0, w_clearance = 0, lambda = 0;
+  bool dcgan = false, mismatch = false, auxiliary = false, foot_contact = false, scene = false, clearance = false,
+       roughness = false;
+  float w_mismatch = 0, margin = 0, w_aux = 0, w_foot = 0, w_scene = 0, w_clearance = 0, w_roughness = 0, lambda = 0;
+  MarkerRoughness real_roughness{};
 };
 
 GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet& data,
@@ -335,6 +338,18 @@ GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet&
     throw std::invalid_argument("train_gan: clearance_weight needs the model's normalisation");
   }
   s.w_clearance = static_cast<float>(options.clearance_weight);
+  if (!(options.roughness_weight >= 0) || !std::isfinite(options.roughness_weight)) {
+    throw std::invalid_argument("train_gan: roughness_weight must be a finite number >= 0");
+  }
+  s.roughness = options.roughness_weight > 0;
+  if (s.roughness) {
+    if (model.normalization.features() != kFeatureCount || data.x.size(1) < 3) {
+      throw std::invalid_argument("train_gan: roughness_weight needs the model's normalisation and 3 frames or more");
+    }
+    s.real_roughness = marker_roughness(data.x, model.normalization);
+    for (double& r : s.real_roughness) r = std::max(r, 1e-6);
+  }
+  s.w_roughness = static_cast<float>(options.roughness_weight);
   s.lambda = static_cast<float>(options.gp_lambda);
   return s;
 }
@@ -356,7 +371,8 @@ struct GanRun {
 
 // Sums over one epoch's steps, for its progress report.
 struct EpochSums {
-  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0, scene = 0, clearance = 0;
+  double loss = 0, w = 0, gp = 0, g = 0, mismatch = 0, aux_real = 0, aux_fake = 0, foot = 0, scene = 0, clearance = 0,
+         roughness = 0;
   int64_t critic_steps = 0, generator_steps = 0;
 };
 
@@ -460,6 +476,11 @@ void generator_step(GanRun& run, EpochSums& sums) {
     g_loss = add(g_loss, mul_scalar(inside, s.w_clearance));
     sums.clearance += static_cast<double>(inside.item());
   }
+  if (s.roughness) {
+    const TensorF excess = roughness_excess_loss(generated, run.model.normalization, s.real_roughness);
+    g_loss = add(g_loss, mul_scalar(excess, s.w_roughness));
+    sums.roughness += static_cast<double>(excess.item());
+  }
   run.g_opt.zero_grad();
   backward_into(g_loss, run.g.parameters());  // the critic's (and auxiliary's) weight gradients would go unused
   run.g_opt.step();
@@ -489,6 +510,7 @@ TrainingProgress epoch_progress(int epoch, const GanTrainingOptions& options, co
   p.metrics["foot_contact_loss"] = g > 0 ? sums.foot / g : kNaN;
   p.metrics["scene_end_loss"] = g > 0 ? sums.scene / g : kNaN;
   p.metrics["torso_clearance_loss"] = g > 0 ? sums.clearance / g : kNaN;
+  p.metrics["roughness_excess"] = g > 0 ? sums.roughness / g : kNaN;
   p.metrics["generator_loss"] = g > 0 ? sums.g / g : kNaN;
   p.metrics["critic_steps"] = static_cast<double>(result.critic_steps);
   p.metrics["seconds_per_critic_step"] = (p.elapsed_s - epoch_start_s) / k;

@@ -26,7 +26,7 @@
 //     default, the study's loss) skips the extra critic pass. The linear
 //     WGAN form is unbounded: the gradient penalty constrains the critic's
 //     slope in x, not in y, so the critic can widen the gap without limit
-//     (measured: it diverged after ~55 epochs, docs/results.md). With
+//     (measured: it diverged after ~55 epochs, docs/results-history.md). With
 //     mismatch_margin m > 0 the term is a hinge instead, added to the WGAN-GP
 //     loss: + w mean(relu(m - (D(real, y) - D(real, y')))), which stops
 //     pushing once right labels score m above wrong ones.
@@ -51,6 +51,10 @@
 //   Torso clearance (clearance_weight k > 0): the generator's loss gains
 //     k * torso_clearance_loss(G(z, y)) (torso_clearance_loss.h): hands and
 //     bowl stay out of the torso. k = 0 (the default) skips it.
+//   Roughness (roughness_weight r > 0): the generator's loss gains
+//     r * roughness_excess_loss(G(z, y), real) (roughness_loss.h), real the
+//     training set's marker roughness: no more jitter than real motions.
+//     r = 0 (the default) skips it.
 //   DCGAN (kDcgan): discriminator loss BCE(D(real), real_label) +
 //     BCE(D(fake), 0) on the logits (bce_with_logits, i.e. a sigmoid output),
 //     generator loss BCE(D(G(z, y)), 1) (the non-saturating form); GP = 0.
@@ -159,6 +163,7 @@ struct GanTrainingOptions {
   double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
   double scene_weight = 0;           // generator loss + w * scene_end_loss (scene_loss.h), >= 0; needs scene inputs
   double clearance_weight = 0;       // generator loss + w * torso_clearance_loss (torso_clearance_loss.h), >= 0
+  double roughness_weight = 0;       // generator loss + w * roughness_excess_loss (roughness_loss.h), >= 0
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -182,10 +187,9 @@ struct GanTrainingResult {
 // aux_classifier_weight is 0), foot_contact_loss (cm^2 per planted step of the
 // generator's batches, 0 when foot_contact_weight is 0), scene_end_loss (m^2, 0
 // when scene_weight is 0), torso_clearance_loss (cm^2 per motion, 0 when
-// clearance_weight is 0) (epoch means; generator_loss and aux_accuracy_fake
-// are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step;
-// then `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that
-// can resume). `stop` is checked before every
+// clearance_weight is 0), roughness_excess (0 when roughness_weight is 0) (epoch means; generator_loss and
+// aux_accuracy_fake are NaN in an epoch without a generator step), critic_steps, seconds_per_critic_step; then
+// `on_epoch` with the optimizers' state (e.g. an atomic checkpoint that can resume). `stop` is checked before every
 // critic step. Both networks are left in eval mode.
 GanTrainingResult train_gan(
     GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,

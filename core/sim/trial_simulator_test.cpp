@@ -413,7 +413,7 @@ double ks_distance_at_quantiles(const std::vector<double>& values, const std::ve
 
 // Statistics of hand-speed movements over a whole corpus, the way the
 // README of ../shared/data/vicon-ue-adl measures real drinking movements:
-// on the default corpus and on the two other seeds of docs/results.md.
+// on the default corpus and on the two other seeds of docs/results-history.md.
 class SimHandSpeedTest : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(SimHandSpeedTest, HandSpeedProfilesLookHuman) {
@@ -461,7 +461,7 @@ TEST_P(SimHandSpeedTest, HandSpeedProfilesLookHuman) {
   EXPECT_GT(quantile(time_to_peak, 0.9) - quantile(time_to_peak, 0.1), 0.2);
   // KS distance at most 0.25 against the real p10, median and p90 (the README's table).
   // Duration misses 0.25 on the two other seeds (0.255 and 0.276 against
-  // 0.245 on the default corpus: docs/results.md, "The kept statistics on
+  // 0.245 on the default corpus: docs/results-history.md, "The kept statistics on
   // other seeds"); there it is held to 0.30, so that it does not drift further.
   const double duration_limit = GetParam() == 0 ? 0.25 : 0.30;
   EXPECT_LE(ks_distance_at_quantiles(duration, {{0.45, 0.1}, {0.81, 0.5}, {1.61, 0.9}}), duration_limit);

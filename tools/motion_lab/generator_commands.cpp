@@ -254,6 +254,9 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   out["kinematic"] = {{"fid_train", number(r.kinematic.fid_train)},
                       {"fid_matched", number(r.kinematic.fid_matched)},
                       {"fid_matched_floor", number(r.kinematic.fid_matched_floor)}};
+  for (std::size_t i = 0; i < r.kinematic.mean_gap_sd.size(); ++i) {
+    out["kinematic"]["mean_gap_sd"][kinematic_feature_names()[i]] = number(r.kinematic.mean_gap_sd[i]);
+  }
   if (!r.weight_generated.tempo_mps.empty()) {
     out["weight_effects"] = {{"generated", weight_effects_json(r.weight_generated)},
                              {"real_train", weight_effects_json(r.weight_real_train)}};
@@ -326,6 +329,7 @@ struct TrainOptions {
   double foot_contact_weight = 0;
   double scene_weight = 0;
   double clearance_weight = 0;
+  double roughness_weight = 0;
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
@@ -358,6 +362,7 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   t.foot_contact_weight = o.foot_contact_weight;
   t.scene_weight = o.scene_weight;
   t.clearance_weight = o.clearance_weight;
+  t.roughness_weight = o.roughness_weight;
   return r;
 }
 
@@ -506,6 +511,11 @@ void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
   cmd->add_option("--clearance-weight", o->clearance_weight,
                   "weight of the torso clearance loss: hands and bowl kept out of the torso (cm^2 per motion; "
                   "torso_clearance_loss.h; 0: off)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--roughness-weight", o->roughness_weight,
+                  "weight of the roughness loss: no more frame-to-frame jitter than the real training motions "
+                  "(roughness_loss.h; 0: off)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--foot-contact-weight", o->foot_contact_weight,

@@ -37,7 +37,7 @@ void add_simulator_options(CLI::App& cmd, sim::SimulatorConfig& config, const st
           }
         }
       },
-      "simulate without this label effect (repeatable; the cue ablation of docs/results.md)");
+      "simulate without this label effect (repeatable; the cue ablation of docs/results-history.md)");
   cmd.add_option_function<std::string>(
          "--scenes",
          [&config](const std::string& name) {

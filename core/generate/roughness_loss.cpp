@@ -1,0 +1,81 @@
+#include "core/generate/roughness_loss.h"
+
+#include <stdexcept>
+
+#include "core/ops/activation.h"
+#include "core/ops/elementwise.h"
+#include "core/ops/reduction.h"
+#include "core/ops/shape_ops.h"
+
+namespace motion {
+namespace {
+
+constexpr double kMetresToCm = 100.0;
+
+void check_motions(int64_t dim, int64_t frames, int64_t features, const FeatureNormalization& n) {
+  if (dim != 3 || frames < 3 || features != kFeatureCount) {
+    throw std::invalid_argument("roughness: motions must be (B, T >= 3, 48)");
+  }
+  if (n.features() != kFeatureCount) throw std::invalid_argument("roughness: the normalisation must have 48 features");
+}
+
+// Marker m's squared second differences summed over the axes, in cm^2: (B, T - 2, 1).
+template <typename T>
+Tensor<T> squared_second_difference(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
+  const int64_t frames = motions.size(1);
+  Tensor<T> total;
+  for (int a = 0; a < 3; ++a) {
+    const auto column = static_cast<std::size_t>(3 * m + a);
+    const Tensor<T> x = mul_scalar(slice(motions, 2, static_cast<int64_t>(column), 1),
+                                   static_cast<T>(n.stddev()[column] * kMetresToCm));
+    const Tensor<T> d2 =
+        add(sub(slice(x, 1, 2, frames - 2), mul_scalar(slice(x, 1, 1, frames - 2), T(2))), slice(x, 1, 0, frames - 2));
+    total = total.defined() ? add(total, square(d2)) : square(d2);
+  }
+  return total;
+}
+
+}  // namespace
+
+MarkerRoughness marker_roughness(const TensorF& motions, const FeatureNormalization& n) {
+  check_motions(motions.dim(), motions.dim() == 3 ? motions.size(1) : 0, motions.dim() == 3 ? motions.size(2) : 0, n);
+  const int64_t count = motions.size(0), frames = motions.size(1);
+  MarkerRoughness r{};
+  for (int m = 0; m < kMarkerCount; ++m) {
+    double sum = 0;
+    for (int64_t b = 0; b < count; ++b) {
+      for (int64_t t = 1; t + 1 < frames; ++t) {
+        for (int a = 0; a < 3; ++a) {
+          const int column = 3 * m + a;
+          const float* p = motions.data() + (b * frames + t) * kFeatureCount + column;
+          const double d2 = (static_cast<double>(p[kFeatureCount]) - 2.0 * p[0] + p[-kFeatureCount]) *
+                            n.stddev()[static_cast<std::size_t>(column)] * kMetresToCm;
+          sum += d2 * d2;
+        }
+      }
+    }
+    r[static_cast<std::size_t>(m)] = sum / static_cast<double>(count * (frames - 2));
+  }
+  return r;
+}
+
+template <typename T>
+Tensor<T> roughness_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerRoughness& real) {
+  check_motions(motions.dim(), motions.dim() == 3 ? motions.size(1) : 0, motions.dim() == 3 ? motions.size(2) : 0, n);
+  for (double r : real) {
+    if (!(r > 0)) throw std::invalid_argument("roughness_excess_loss: every real roughness must be > 0");
+  }
+  Tensor<T> total;
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const Tensor<T> r = mean(squared_second_difference(motions, n, m));
+    const Tensor<T> excess =
+        relu(add_scalar(mul_scalar(r, static_cast<T>(1.0 / real[static_cast<std::size_t>(m)])), T(-1)));
+    total = total.defined() ? add(total, excess) : excess;
+  }
+  return total;
+}
+
+template TensorF roughness_excess_loss(const TensorF&, const FeatureNormalization&, const MarkerRoughness&);
+template TensorD roughness_excess_loss(const TensorD&, const FeatureNormalization&, const MarkerRoughness&);
+
+}  // namespace motion
