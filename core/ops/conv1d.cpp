@@ -7,6 +7,7 @@
 
 #include "core/autograd/node.h"
 #include "core/ops/gemm.h"
+#include "core/ops/gemm_invariant.h"
 #include "core/parallel/run_concurrently.h"
 #include "core/parallel/thread_pool.h"
 
@@ -249,7 +250,8 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
   }
   const ConvGeometry g = geometry(x.size(0), x.size(1), w.size(0), w.size(2), x.size(2), options);
   Tensor<T> y2 = Tensor<T>::empty({g.out_channels, g.columns()});
-  if (kNarrowKernelPays && g.columns() <= kNarrowConvColumns && g.patch() >= kNarrowConvPatch) {
+  if (kNarrowKernelPays && !batch_invariant_gemm_active() && g.columns() <= kNarrowConvColumns &&
+      g.patch() >= kNarrowConvPatch) {
     Tensor<T> rows = Tensor<T>::empty({g.columns(), g.patch()});
     im2row(x.data(), g, rows.data());
     gemm_nt_narrow<T>(w.data(), g.out_channels, g.patch(), rows.data(), g.columns(), y2.data());

@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "core/ops/gemm_block.h"
+#include "core/ops/gemm_invariant.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {
@@ -169,6 +170,10 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
   count_flops(m, k, n);
+  if (batch_invariant_gemm_active()) {
+    gemm_batch_invariant<T>(m, n, k, {a, a_cols, transpose_a}, {b, b_cols, transpose_b}, c, n, 1, accumulate);
+    return;
+  }
   if (m < kMinBlockedSide || n < kMinBlockedSide || k == 0) {
     thin_product(a, a_rows, a_cols, transpose_a, b, b_rows, b_cols, transpose_b, c, accumulate);
     return;

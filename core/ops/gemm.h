@@ -10,6 +10,9 @@ namespace motion {
 // The rows or the columns of C (whichever makes the threads copy less of the
 // operands) are split over the engine's threads; the split depends only on
 // the shapes and the thread count, so results are deterministic for both.
+// While a BatchInvariantGemm is alive on the calling thread, the product is
+// gemm_batch_invariant's instead (gemm_invariant.h): every value then depends
+// only on its row of op(A) and its column of op(B).
 template <typename T>
 void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T* b, int64_t b_rows, int64_t b_cols,
           bool transpose_b, T* c, bool accumulate);
