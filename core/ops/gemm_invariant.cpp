@@ -11,6 +11,9 @@
 #include <immintrin.h>
 #define MOTION_INVARIANT_AVX2 1
 #endif
+#if defined(__AVX512F__)
+#define MOTION_INVARIANT_AVX512 1
+#endif
 
 namespace motion {
 namespace {
@@ -41,7 +44,12 @@ struct Output {
 // Products with fewer output columns than this (after the choice of roles) go to chains_product.
 constexpr int64_t kMinLanes = 4;
 // Rows of a register tile, k per packed block, columns per packed block.
-constexpr int64_t kTileRows = 6, kDepthBlock = 256, kColumnBlock = 256;
+#ifdef MOTION_INVARIANT_AVX512
+constexpr int64_t kTileRows = 8;
+#else
+constexpr int64_t kTileRows = 6;
+#endif
+constexpr int64_t kMaxLanes = 32, kDepthBlock = 256, kColumnBlock = 256;
 // Products of at least this many flops go to more than one thread.
 constexpr int64_t kMinFlopsPerChunk = 2'000'000;
 
@@ -66,6 +74,70 @@ void chains_product(int64_t m, int64_t n, int64_t k, const GemmOperand<T>& a, co
   }
 }
 
+#ifdef MOTION_INVARIANT_AVX2
+// The 8 x 8 block rows[r][0..8) transposed: out[q] holds rows[0..8)[q].
+void transpose_8x8(const float* const* rows, __m256* out) {
+  __m256 r[8], t[8];
+  for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(rows[i]);
+  for (int i = 0; i < 8; i += 2) {
+    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]);
+    t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 8; i += 4) {
+    r[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+    r[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+    r[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+    r[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+  }
+  for (int i = 0; i < 4; ++i) {
+    out[i] = _mm256_permute2f128_ps(r[i], r[i + 4], 0x20);
+    out[i + 4] = _mm256_permute2f128_ps(r[i], r[i + 4], 0x31);
+  }
+}
+
+// chains_product for a row-major op(A) and one to three columns: eight rows'
+// chains in the lanes of one register, A read eight steps of k at a time and
+// transposed in registers, the steps in order, the rest of k one by one.
+void transposed_chains_product(int64_t m, int64_t n, int64_t k, const GemmOperand<float>& a,
+                               const GemmOperand<float>& b, Output<float> c, bool accumulate) {
+  constexpr int64_t kMaxColumns = 3;
+  std::vector<float> bk(static_cast<std::size_t>(n * k));
+  for (int64_t j = 0; j < n; ++j)
+    for (int64_t p = 0; p < k; ++p) bk[static_cast<std::size_t>(j * k + p)] = element(b, p, j);
+  int64_t i0 = 0;
+  for (; i0 + 8 <= m; i0 += 8) {
+    alignas(32) float lanes[kMaxColumns][8] = {};
+    __m256 acc[kMaxColumns];
+    for (int64_t j = 0; j < n; ++j) {
+      for (int64_t r = 0; r < 8; ++r) lanes[j][r] = accumulate ? c.at(i0 + r, j) : 0.0F;
+      acc[j] = _mm256_load_ps(lanes[j]);
+    }
+    const float* rows[8];
+    for (int64_t r = 0; r < 8; ++r) rows[r] = a.data + (i0 + r) * a.stride;
+    int64_t p = 0;
+    for (; p + 8 <= k; p += 8) {
+      __m256 columns[8];
+      transpose_8x8(rows, columns);
+      for (int64_t r = 0; r < 8; ++r) rows[r] += 8;
+      for (int64_t j = 0; j < n; ++j)
+        for (int q = 0; q < 8; ++q) acc[j] = _mm256_fmadd_ps(columns[q], _mm256_set1_ps(bk[j * k + p + q]), acc[j]);
+    }
+    for (int64_t j = 0; j < n; ++j) {
+      _mm256_store_ps(lanes[j], acc[j]);
+      for (int64_t r = 0; r < 8; ++r) {
+        float s = lanes[j][r];
+        for (int64_t q = p; q < k; ++q) s = std::fma(rows[r][q - p], bk[j * k + q], s);
+        c.at(i0 + r, j) = s;
+      }
+    }
+  }
+  if (i0 < m) {
+    const GemmOperand<float> rest{a.data + i0 * a.stride, a.stride, false};
+    chains_product<float>(m - i0, n, k, rest, b, {&c.at(i0, 0), c.row_stride, c.column_stride}, accumulate);
+  }
+}
+#endif
+
 // op(B)[p0, p0 + depth) x [j0, j0 + width) as one panel of `lanes` columns per
 // row p (columns past `width` zero), for the tile kernels.
 template <typename T>
@@ -82,40 +154,79 @@ void pack_panel(const GemmOperand<T>& b, int64_t p0, int64_t depth, int64_t j0, 
   }
 }
 
+// One SIMD register's worth of lanes: loads, stores, a broadcast and the fused multiply-add.
+#ifdef MOTION_INVARIANT_AVX2
+struct Lanes8 {
+  static constexpr int kWidth = 8;
+  using Register = __m256;
+  static Register load(const float* p) { return _mm256_loadu_ps(p); }
+  static void store(float* p, Register v) { _mm256_storeu_ps(p, v); }
+  static Register broadcast(const float* p) { return _mm256_broadcast_ss(p); }
+  static Register fma(Register a, Register b, Register c) { return _mm256_fmadd_ps(a, b, c); }
+};
+#endif
+#ifdef MOTION_INVARIANT_AVX512
+struct Lanes16 {
+  static constexpr int kWidth = 16;
+  using Register = __m512;
+  static Register load(const float* p) { return _mm512_loadu_ps(p); }
+  static void store(float* p, Register v) { _mm512_storeu_ps(p, v); }
+  static Register broadcast(const float* p) { return _mm512_set1_ps(*p); }
+  static Register fma(Register a, Register b, Register c) { return _mm512_fmadd_ps(a, b, c); }
+};
+#endif
+
 // tile (kTileRows x Lanes, row-major) += the rows' A values times the panel, one
 // fused multiply-add per element and step p, p in order. rows[r] points at
-// A(i0 + r, p0); a_step is the distance between A(i, p) and A(i, p + 1).
-template <int Lanes>
+// A(i0 + r, p0); A(i, p + 1) is `a_step` values after A(i, p) (1 when
+// UnitStep: a row-major A).
+template <class L, int Vectors, bool UnitStep>
 void tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
-#ifdef MOTION_INVARIANT_AVX2
-  constexpr int kVectors = Lanes / 8;
-  __m256 acc[kTileRows][kVectors];
+  if constexpr (UnitStep) a_step = 1;
+  constexpr int kLanes = L::kWidth * Vectors;
+  typename L::Register acc[kTileRows][Vectors];
   for (int r = 0; r < kTileRows; ++r)
-    for (int v = 0; v < kVectors; ++v) acc[r][v] = _mm256_loadu_ps(tile + r * Lanes + v * 8);
-  const float* a0 = rows[0];
-  const float* a1 = rows[1];
-  const float* a2 = rows[2];
-  const float* a3 = rows[3];
-  const float* a4 = rows[4];
-  const float* a5 = rows[5];
-  for (int64_t p = 0; p < depth; ++p, panel += Lanes) {
-    __m256 bv[kVectors];
-    for (int v = 0; v < kVectors; ++v) bv[v] = _mm256_loadu_ps(panel + v * 8);
-    const int64_t o = p * a_step;
-    const __m256 w[kTileRows] = {_mm256_broadcast_ss(a0 + o), _mm256_broadcast_ss(a1 + o), _mm256_broadcast_ss(a2 + o),
-                                 _mm256_broadcast_ss(a3 + o), _mm256_broadcast_ss(a4 + o), _mm256_broadcast_ss(a5 + o)};
-    for (int r = 0; r < kTileRows; ++r)
-      for (int v = 0; v < kVectors; ++v) acc[r][v] = _mm256_fmadd_ps(w[r], bv[v], acc[r][v]);
+    for (int v = 0; v < Vectors; ++v) acc[r][v] = L::load(tile + r * kLanes + v * L::kWidth);
+  const float* a[kTileRows];
+  for (int r = 0; r < kTileRows; ++r) a[r] = rows[r];
+  for (int64_t p = 0; p < depth; ++p, panel += kLanes) {
+    typename L::Register b[Vectors];
+    for (int v = 0; v < Vectors; ++v) b[v] = L::load(panel + v * L::kWidth);
+    for (int r = 0; r < kTileRows; ++r) {
+      const typename L::Register w = L::broadcast(a[r]);
+      a[r] += a_step;
+      for (int v = 0; v < Vectors; ++v) acc[r][v] = L::fma(w, b[v], acc[r][v]);
+    }
   }
   for (int r = 0; r < kTileRows; ++r)
-    for (int v = 0; v < kVectors; ++v) _mm256_storeu_ps(tile + r * Lanes + v * 8, acc[r][v]);
-#else
+    for (int v = 0; v < Vectors; ++v) L::store(tile + r * kLanes + v * L::kWidth, acc[r][v]);
+}
+
+// The same without SIMD: std::fma, the same chain per value.
+template <int Lanes>
+void portable_tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
   for (int64_t p = 0; p < depth; ++p, panel += Lanes) {
     for (int r = 0; r < kTileRows; ++r) {
       const float w = rows[r][p * a_step];
       for (int j = 0; j < Lanes; ++j) tile[r * Lanes + j] = std::fma(w, panel[j], tile[r * Lanes + j]);
     }
   }
+}
+
+// The kernel for a panel of `Lanes` columns.
+template <int Lanes>
+void run_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
+#if defined(MOTION_INVARIANT_AVX512)
+  if constexpr (Lanes >= 16) {
+    if (a_step == 1) return tile_kernel<Lanes16, Lanes / 16, true>(depth, rows, a_step, panel, tile);
+    return tile_kernel<Lanes16, Lanes / 16, false>(depth, rows, a_step, panel, tile);
+  }
+#endif
+#if defined(MOTION_INVARIANT_AVX2)
+  if (a_step == 1) return tile_kernel<Lanes8, Lanes / 8, true>(depth, rows, a_step, panel, tile);
+  return tile_kernel<Lanes8, Lanes / 8, false>(depth, rows, a_step, panel, tile);
+#else
+  portable_tile_kernel<Lanes>(depth, rows, a_step, panel, tile);
 #endif
 }
 
@@ -124,7 +235,7 @@ void tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const 
 template <int Lanes>
 void run_tile(int64_t i0, int64_t height, int64_t j0, int64_t width, int64_t p0, int64_t depth,
               const GemmOperand<float>& a, const float* panel, Output<float> c, bool fresh) {
-  alignas(32) float tile[kTileRows * Lanes] = {};
+  alignas(64) float tile[kTileRows * Lanes] = {};
   if (!fresh) {
     for (int64_t r = 0; r < height; ++r)
       for (int64_t j = 0; j < width; ++j) tile[r * Lanes + j] = c.at(i0 + r, j0 + j);
@@ -135,33 +246,39 @@ void run_tile(int64_t i0, int64_t height, int64_t j0, int64_t width, int64_t p0,
     const int64_t i = i0 + std::min(r, height - 1);  // rows past the product repeat its last one (discarded)
     rows[r] = a.data + i * row_step + p0 * a_step;
   }
-  tile_kernel<Lanes>(depth, rows, a_step, panel, tile);
+  run_kernel<Lanes>(depth, rows, a_step, panel, tile);
   for (int64_t r = 0; r < height; ++r)
     for (int64_t j = 0; j < width; ++j) c.at(i0 + r, j0 + j) = tile[r * Lanes + j];
 }
 
-// Columns [j0, j0 + width) of C: per block of k, each panel of 16 columns (8
-// for a last one of at most 8) packed once and run against every tile of rows.
+// The panel width for `width` columns left: 32, 16 or 8 lanes.
+int64_t panel_lanes(int64_t width) { return width > 16 ? kMaxLanes : width > 8 ? 16 : 8; }
+
+// Columns [j0, j0 + width) of C: per block of k, each panel packed once and
+// run against every tile of rows.
 void tiled_columns(int64_t m, int64_t k, const GemmOperand<float>& a, const GemmOperand<float>& b, Output<float> c,
                    bool accumulate, int64_t j0, int64_t width) {
   thread_local std::vector<float> panel;
-  panel.resize(static_cast<std::size_t>(kDepthBlock * 16));
+  panel.resize(static_cast<std::size_t>(kDepthBlock * kMaxLanes));
   for (int64_t jc = j0; jc < j0 + width; jc += kColumnBlock) {
     const int64_t block_width = std::min(kColumnBlock, j0 + width - jc);
     for (int64_t p0 = 0; p0 < k; p0 += kDepthBlock) {
       const int64_t depth = std::min(kDepthBlock, k - p0);
       const bool fresh = p0 == 0 && !accumulate;
-      for (int64_t jp = jc; jp < jc + block_width; jp += 16) {
-        const int64_t panel_width = std::min<int64_t>(16, jc + block_width - jp);
-        const int64_t lanes = panel_width <= 8 ? 8 : 16;
+      for (int64_t jp = jc; jp < jc + block_width;) {
+        const int64_t lanes = panel_lanes(jc + block_width - jp);
+        const int64_t panel_width = std::min(lanes, jc + block_width - jp);
         pack_panel(b, p0, depth, jp, panel_width, lanes, panel.data());
         for (int64_t i0 = 0; i0 < m; i0 += kTileRows) {
           const int64_t height = std::min(kTileRows, m - i0);
           if (lanes == 8)
             run_tile<8>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
-          else
+          else if (lanes == 16)
             run_tile<16>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
+          else
+            run_tile<kMaxLanes>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
         }
+        jp += panel_width;
       }
     }
   }
@@ -169,11 +286,11 @@ void tiled_columns(int64_t m, int64_t k, const GemmOperand<float>& a, const Gemm
 
 void tiled_product(int64_t m, int64_t n, int64_t k, const GemmOperand<float>& a, const GemmOperand<float>& b,
                    Output<float> c, bool accumulate) {
-  const int64_t panels = (n + 15) / 16;
-  const int64_t min_panels = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * m * k * 16));
+  const int64_t panels = (n + kMaxLanes - 1) / kMaxLanes;
+  const int64_t min_panels = std::max<int64_t>(1, kMinFlopsPerChunk / std::max<int64_t>(1, 2 * m * k * kMaxLanes));
   parallel_for(panels, min_panels, [&](int64_t begin, int64_t end) {
-    const int64_t j0 = begin * 16;
-    tiled_columns(m, k, a, b, c, accumulate, j0, std::min(n, end * 16) - j0);
+    const int64_t j0 = begin * kMaxLanes;
+    tiled_columns(m, k, a, b, c, accumulate, j0, std::min(n, end * kMaxLanes) - j0);
   });
 }
 
@@ -201,7 +318,12 @@ void gemm_batch_invariant<float>(int64_t m, int64_t n, int64_t k, GemmOperand<fl
     std::swap(c_row_stride, c_column_stride);
   }
   const Output<float> out{c, c_row_stride, c_column_stride};
-  if (n < kMinLanes || k == 0) return chains_product<float>(m, n, k, a, b, out, accumulate);
+  if (n < kMinLanes || k == 0) {
+#ifdef MOTION_INVARIANT_AVX2
+    if (!a.column_major && k > 0) return transposed_chains_product(m, n, k, a, b, out, accumulate);
+#endif
+    return chains_product<float>(m, n, k, a, b, out, accumulate);
+  }
   tiled_product(m, n, k, a, b, out, accumulate);
 }
 
