@@ -6,6 +6,8 @@
 
 #include "core/generate/scene_condition.h"
 #include "core/mocap/sampling.h"
+#include "core/ops/gemm_invariant.h"
+#include "core/random/random.h"
 
 namespace motion::server {
 
@@ -22,6 +24,14 @@ void apply_placement(Trial& trial, double x, double y, double facing_rad) {
     trial.positions[i] = c * px - s * py + x;
     trial.positions[i + 1] = s * px + c * py + y;
   }
+}
+
+std::vector<std::vector<GeneratedSequence>> GeneratorBackend::generate_batch(
+    const std::vector<const GenerationRequest*>& requests) const {
+  std::vector<std::vector<GeneratedSequence>> out;
+  out.reserve(requests.size());
+  for (const GenerationRequest* r : requests) out.push_back(generate(*r));
+  return out;
 }
 
 namespace {
@@ -52,16 +62,41 @@ class ModelGeneratorBackend final : public GeneratorBackend {
   }
 
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
-    std::map<std::string, std::string> labels = r.labels;
-    labels.insert(r.scene.begin(), r.scene.end());
-    std::vector<GeneratedMotion> motions =
-        model_->generate(labels, r.seed, static_cast<int64_t>(r.count), r.output_rate_hz, r.truncation);
-    std::vector<GeneratedSequence> out;
-    out.reserve(motions.size());
-    for (GeneratedMotion& m : motions) {
-      const double turn = r.face_heading ? r.facing_rad - pelvis_heading(m.trial, 0) : r.facing_rad;
-      if (r.place) apply_placement(m.trial, r.bowl_start_x_m, r.bowl_start_y_m, turn);
-      out.push_back({std::move(m.trial), m.duration_s});
+    return std::move(generate_batch({&r}).front());
+  }
+
+  // Every request's motions in one call of the network, with the
+  // batch-invariant GEMM (so a motion's bits do not depend on its batch),
+  // then split back, each request's motions named and placed as its own.
+  std::vector<std::vector<GeneratedSequence>> generate_batch(
+      const std::vector<const GenerationRequest*>& requests) const override {
+    std::vector<ConditionLabels> labels;
+    std::vector<uint64_t> seeds;
+    for (const GenerationRequest* r : requests) {
+      ConditionLabels l = r->labels;
+      l.insert(r->scene.begin(), r->scene.end());
+      for (uint32_t i = 0; i < r->count; ++i) {
+        labels.push_back(l);
+        seeds.push_back(derive_seed(r->seed, i));
+      }
+    }
+    std::vector<GeneratedMotion> motions;
+    {
+      const BatchInvariantGemm invariant;
+      const GenerationRequest& first = *requests.front();
+      motions = model_->generate_seeded(labels, seeds, first.output_rate_hz, first.truncation);
+    }
+    std::vector<std::vector<GeneratedSequence>> out(requests.size());
+    std::size_t next = 0;
+    for (std::size_t q = 0; q < requests.size(); ++q) {
+      const GenerationRequest& r = *requests[q];
+      for (uint32_t i = 0; i < r.count; ++i) {
+        GeneratedMotion& m = motions[next++];
+        m.trial.id = "generated-" + std::to_string(i);
+        const double turn = r.face_heading ? r.facing_rad - pelvis_heading(m.trial, 0) : r.facing_rad;
+        if (r.place) apply_placement(m.trial, r.bowl_start_x_m, r.bowl_start_y_m, turn);
+        out[q].push_back({std::move(m.trial), m.duration_s});
+      }
     }
     return out;
   }

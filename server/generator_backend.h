@@ -3,8 +3,8 @@
 // latest version has model.kind = generator) in make_generator_backend; tests
 // may plug in their own with ModelRegistry::set_generator. Without any
 // generator, Generate validates its request and answers FAILED_PRECONDITION.
-// A backend must be deterministic (same request and version, same output)
-// and thread-safe.
+// A backend must be deterministic (same request and version, same output,
+// whether the request runs alone or in a batch) and thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +60,11 @@ class GeneratorBackend {
   virtual int64_t max_frames(double output_rate_hz) const = 0;
   // `count` motions on the canonical markers.
   virtual std::vector<GeneratedSequence> generate(const GenerationRequest& request) const = 0;
+  // The motions of several requests (with the same output_rate_hz and
+  // truncation) in one batch: result[r] is, bit for bit, what
+  // generate(*requests[r]) returns. The default runs them one by one.
+  virtual std::vector<std::vector<GeneratedSequence>> generate_batch(
+      const std::vector<const GenerationRequest*>& requests) const;
 };
 
 // The rigid transform of a placement, in place: every sample p becomes

@@ -51,6 +51,7 @@ struct CommandLine {
   double stream_idle_s = 30, max_connection_age_s = 0, keepalive_s = 60, idle_s = 300;
   double http_request_timeout_s = 10;
   int malloc_arenas = 2;
+  int64_t max_batch = 1, max_batch_delay_us = 500;
   CommandLine() { options.metrics_listen = "0.0.0.0:9090"; }
 };
 
@@ -99,6 +100,17 @@ void add_serving_options(CLI::App& app, CommandLine& c) {
                  "(0: as many as engine threads)")
       ->envname("MOTIOND_REQUEST_WORKERS")
       ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  app.add_option("--max-batch", c.max_batch,
+                 "Generate: motions of concurrent requests for the same model and version run as one batch, up "
+                 "to this many (1: every request alone); a model's versions.json \"batching\" overrides it")
+      ->envname("MOTIOND_MAX_BATCH")
+      ->check(CLI::Range(int64_t{1}, motion::kMaxBatchSetting))
+      ->capture_default_str();
+  app.add_option("--max-batch-delay-us", c.max_batch_delay_us,
+                 "microseconds a batch waits for more requests once its first has arrived (with --max-batch > 1)")
+      ->envname("MOTIOND_MAX_BATCH_DELAY_US")
+      ->check(CLI::Range(int64_t{0}, motion::kMaxBatchDelaySettingUs))
       ->capture_default_str();
   app.add_flag("--inline-requests", options.service.inline_requests,
                "run Classify and Generate on gRPC's own callback threads instead of the queue: no hand-off "
@@ -277,6 +289,8 @@ motion::server::ServerOptions server_options(const CommandLine& c) {
   options.keepalive_time_ms = static_cast<int64_t>(c.keepalive_s * 1000);
   options.max_connection_idle_ms = static_cast<int64_t>(c.idle_s * 1000);
   options.service.max_in_flight_bytes = std::size_t{c.in_flight_mib} << 20;
+  options.service.batching.max_batch = static_cast<uint32_t>(c.max_batch);
+  options.service.batching.max_delay = std::chrono::microseconds(c.max_batch_delay_us);
   options.service.stream_idle_timeout_ms = static_cast<int64_t>(c.stream_idle_s * 1000);
   options.http_request_timeout_ms = static_cast<int>(c.http_request_timeout_s * 1000);
   return options;

@@ -44,6 +44,22 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry
                               .Name("motion_http_request_seconds")
                               .Help("Latency of HTTP/JSON API requests, in seconds.")
                               .Register(*registry_);
+  batch_size_family_ = &BuildHistogram()
+                            .Name("motion_batch_size")
+                            .Help("Motions (Generate) or sequences (Classify) per batch the engine ran.")
+                            .Register(*registry_);
+  queue_seconds_family_ = &BuildHistogram()
+                               .Name("motion_request_queue_seconds")
+                               .Help(
+                                   "Classify and Generate: from arrival to the start of the request's engine "
+                                   "work (its batch's), in seconds.")
+                               .Register(*registry_);
+  compute_seconds_family_ = &BuildHistogram()
+                                 .Name("motion_request_compute_seconds")
+                                 .Help(
+                                     "Classify and Generate: the request's engine work (its whole batch's when "
+                                     "batched), in seconds.")
+                                 .Register(*registry_);
   in_flight_ = &BuildGauge()
                     .Name("motion_requests_in_flight")
                     .Help("RPCs being handled right now, queued Classify and Generate calls included.")
@@ -141,6 +157,18 @@ void ServerMetrics::http_request(const std::string& method, const std::string& r
   static const prometheus::Histogram::BucketBoundaries buckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
                                                                   0.1,    0.25,  0.5,    1,     2.5,  5,     10};
   http_seconds_family_->Add({{"method", method}, {"route", route}}, buckets).Observe(seconds);
+}
+
+void ServerMetrics::batch(const std::string& method, double units) {
+  static const prometheus::Histogram::BucketBoundaries buckets = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
+  batch_size_family_->Add({{"method", method}}, buckets).Observe(units);
+}
+
+void ServerMetrics::request_phases(const std::string& method, double queue_seconds, double compute_seconds) {
+  static const prometheus::Histogram::BucketBoundaries buckets = {
+      0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 10};
+  queue_seconds_family_->Add({{"method", method}}, buckets).Observe(queue_seconds);
+  compute_seconds_family_->Add({{"method", method}}, buckets).Observe(compute_seconds);
 }
 
 void ServerMetrics::train_job(const std::string& result) { train_jobs_family_->Add({{"result", result}}).Increment(); }

@@ -27,6 +27,11 @@ class ServerMetrics {
   void started(const std::string& method, const std::string& type);
   void handled(const std::string& method, const std::string& type, const std::string& code, double seconds);
   prometheus::Gauge& in_flight() { return *in_flight_; }
+  // motion_batch_size{method}: units (motions, sequences) per batch the engine ran.
+  void batch(const std::string& method, double units);
+  // motion_request_queue_seconds{method} (arrival to the start of its engine work) and
+  // motion_request_compute_seconds{method} (its engine work: its batch's, when batched).
+  void request_phases(const std::string& method, double queue_seconds, double compute_seconds);
   void classified(double sequences) { classified_->Increment(sequences); }
   void generated(double sequences) { generated_->Increment(sequences); }
   // motion_model_info{model, version} = 1 for every serving version, and
@@ -58,6 +63,9 @@ class ServerMetrics {
   prometheus::Family<prometheus::Counter>* train_jobs_family_;
   prometheus::Family<prometheus::Counter>* http_requests_family_;
   prometheus::Family<prometheus::Histogram>* http_seconds_family_;
+  prometheus::Family<prometheus::Histogram>* batch_size_family_;
+  prometheus::Family<prometheus::Histogram>* queue_seconds_family_;
+  prometheus::Family<prometheus::Histogram>* compute_seconds_family_;
   prometheus::Gauge* in_flight_;
   prometheus::Counter* classified_;
   prometheus::Counter* generated_;

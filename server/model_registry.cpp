@@ -327,6 +327,12 @@ std::shared_ptr<const GeneratorBackend> ModelRegistry::default_generator_locked(
   return nullptr;
 }
 
+BatchingConfig ModelRegistry::batching(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  const auto it = entries_.find(name);
+  return it == entries_.end() ? BatchingConfig{} : it->second->config.batching;
+}
+
 std::shared_ptr<const GeneratorBackend> ModelRegistry::generator(const std::string& name,
                                                                  const VersionSelector& selector) const {
   std::shared_ptr<const Entry> found;

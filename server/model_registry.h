@@ -132,6 +132,8 @@ class ModelRegistry {
   // The generator named `name` (empty: the default generator), or null. Throws VersionNotServing.
   std::shared_ptr<const GeneratorBackend> generator(const std::string& name = "",
                                                     const VersionSelector& selector = {}) const;
+  // The batching settings of model `name`'s versions.json (each absent: the server's default).
+  BatchingConfig batching(const std::string& name) const;
   // Plugs in a generator outside the model root (null removes it).
   void set_generator(std::shared_ptr<const GeneratorBackend> generator);
 

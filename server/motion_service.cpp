@@ -11,6 +11,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "core/io/atomic_file.h"
@@ -52,6 +53,10 @@ PointSet first_point_set(const v1::ClassifyRequest& request) {
   } catch (const std::invalid_argument&) {
     return PointSet::kMarkers;
   }
+}
+
+double seconds_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
 }
 
 grpc::Status interrupted(grpc::ServerContextBase* context) {
@@ -149,6 +154,12 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   } catch (...) {
     status = failure_status(method, id, std::current_exception());
   }
+  return conclude(method, type, context, id, status, arrival, response);
+}
+
+grpc::Status MotionServiceImpl::conclude(const char* method, const char* type, grpc::ServerContextBase* context,
+                                         uint64_t id, grpc::Status status, Arrival arrival,
+                                         const google::protobuf::Message* response) {
   if (status.ok() && response) status = response_size_status(*response, options_.limits);
   status = grpc::Status(status.error_code(), bounded_status_message(status.error_message()));
   if (!arrival.queued) {
@@ -158,6 +169,12 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   metrics_->buffer_cache_bytes().Set(static_cast<double>(storage_cache_bytes()));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - arrival.at).count();
   metrics_->handled(method, type, status_code_name(status.error_code()), seconds);
+  log_call(method, context, id, status, seconds);
+  return status;
+}
+
+void MotionServiceImpl::log_call(const char* method, grpc::ServerContextBase* context, uint64_t id,
+                                 const grpc::Status& status, double seconds) const {
   std::string request_id;
   const auto meta = context->client_metadata().find("x-request-id");
   if (meta != context->client_metadata().end()) {
@@ -171,18 +188,33 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
                  status_code_name(status.error_code()), seconds * 1e3, context->peer(), request_id,
                  status.error_message());
   }
-  return status;
 }
 
 template <class Body>
 grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::CallbackServerContext* context,
                                                      const google::protobuf::Message& request,
                                                      const google::protobuf::Message* response, Body&& body) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (!queue_) {
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     reactor->Finish(handle(method, "unary", context, body, Arrival{}, response));
     return reactor;
   }
+  return submit(method, context, request,
+                [this, method, context, response, body = std::forward<Body>(body)](grpc::ServerUnaryReactor* reactor,
+                                                                                   Arrival arrival) mutable {
+                  const auto started = std::chrono::steady_clock::now();
+                  const grpc::Status status = handle(method, "unary", context, body, arrival, response);
+                  metrics_->request_phases(method, seconds_between(arrival.at, started),
+                                           seconds_between(started, std::chrono::steady_clock::now()));
+                  metrics_->in_flight().Decrement();  // before the client can see the answer
+                  reactor->Finish(status);
+                });
+}
+
+template <class Work>
+grpc::ServerUnaryReactor* MotionServiceImpl::submit(const char* method, grpc::CallbackServerContext* context,
+                                                    const google::protobuf::Message& request, Work&& work) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   // Counted from arrival: the latency histogram and the in-flight gauge include the wait.
   const Arrival arrival{std::chrono::steady_clock::now(), true};
   metrics_->started(method, "unary");
@@ -191,12 +223,7 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
   const std::size_t bytes = request.ByteSizeLong();
   RequestQueue::Refusal why = RequestQueue::Refusal::kNone;
   const bool queued = queue_->submit(
-      [this, method, context, reactor, arrival, response, body = std::forward<Body>(body)]() mutable {
-        const grpc::Status status = handle(method, "unary", context, body, arrival, response);
-        metrics_->in_flight().Decrement();  // before the client can see the answer
-        reactor->Finish(status);
-      },
-      bytes, &why);
+      [reactor, arrival, work = std::forward<Work>(work)]() mutable { work(reactor, arrival); }, bytes, &why);
   if (!queued) {
     const grpc::Status status = handle(
         method, "unary", context,
@@ -317,15 +344,27 @@ grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>* Mot
 grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContext* context,
                                                       const v1::GenerateRequest* request,
                                                       v1::GenerateResponse* response) {
-  return enqueue("Generate", context, *request, response,
-                 [this, request, response] { return generate(*request, *response); });
+  if (!queue_) {
+    return enqueue("Generate", context, *request, response,
+                   [this, request, response] { return generate(*request, *response); });
+  }
+  return submit("Generate", context, *request,
+                [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
+                  start_generate(PendingGenerate{context, request, response, reactor, arrival, 0, {}});
+                });
 }
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {
+  const PreparedGenerate prepared = prepare_generate(request);
+  answer_generate(request, *prepared.generator, prepared.generator->generate(prepared.request), response);
+  return grpc::Status::OK;
+}
+
+MotionServiceImpl::PreparedGenerate MotionServiceImpl::prepare_generate(const v1::GenerateRequest& request) const {
   const Limits& limits = options_.limits;
   check_generate_request(request, limits);
   // One snapshot of the generator for the whole request.
-  const std::shared_ptr<const GeneratorBackend> generator =
+  std::shared_ptr<const GeneratorBackend> generator =
       models_->generator(request.model(), version_selector(request.version(), "version"));
   if (!generator) {
     if (request.model().empty() || !models_->generator()) {
@@ -346,22 +385,107 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   const v1::Placement& p = request.placement();
   g.scene = scene_labels(p, generator->scene_inputs(), generator->name(), limits.max_abs_position_m);
   g.face_heading = p.has_bowl_end_x_m();
-  // The labels are checked against the schema above: what the generator throws is internal.
-  const std::vector<GeneratedSequence> generated = generator->generate(g);
+  return {std::move(generator), std::move(g)};
+}
+
+void MotionServiceImpl::answer_generate(const v1::GenerateRequest& request, const GeneratorBackend& generator,
+                                        const std::vector<GeneratedSequence>& generated,
+                                        v1::GenerateResponse& response) {
+  // The labels are checked against the schema: what the generator throws is internal.
   for (const GeneratedSequence& m : generated) {
     if (!std::all_of(m.trial.positions.begin(), m.trial.positions.end(), [](double v) { return std::isfinite(v); })) {
-      throw std::runtime_error("generator " + generator->name() + " version " + std::to_string(generator->version()) +
+      throw std::runtime_error("generator " + generator.name() + " version " + std::to_string(generator.version()) +
                                ": motion " + m.trial.id + " has a non-finite position");
     }
     *response.add_sequences() = to_sequence(m.trial);
     response.add_durations_s(m.duration_s);
     if (request.has_animation()) *response.add_animations() = generated_animation(m.trial, request.animation());
   }
-  response.set_model_name(generator->name());
-  response.set_model_version(generator->version());
+  response.set_model_name(generator.name());
+  response.set_model_version(generator.version());
   metrics_->generated(static_cast<double>(generated.size()));
-  metrics_->model_request(generator->name(), generator->version());
-  return grpc::Status::OK;
+  metrics_->model_request(generator.name(), generator.version());
+}
+
+BatchSettings MotionServiceImpl::batch_settings(const std::string& model) const {
+  const BatchingConfig configured = models_->batching(model);
+  BatchSettings settings = options_.batching;
+  if (configured.max_batch) settings.max_batch = static_cast<uint32_t>(*configured.max_batch);
+  if (configured.max_delay_us) settings.max_delay = std::chrono::microseconds(*configured.max_delay_us);
+  return settings;
+}
+
+// On a request worker: the checks, then the request joins (or opens) its batch.
+void MotionServiceImpl::start_generate(PendingGenerate call) {
+  call.id = next_request_id_++;
+  grpc::Status status;
+  try {
+    if (call.context->IsCancelled()) {
+      status = interrupted(call.context);
+    } else {
+      call.prepared = prepare_generate(*call.request);
+    }
+  } catch (...) {
+    status = failure_status("Generate", call.id, std::current_exception());
+  }
+  if (!status.ok()) return finish_generate(call, status);
+  const GenerationRequest& g = call.prepared.request;
+  // Motions batch together when they come from the same generator snapshot (model and version) and
+  // share the settings the network's call takes whole: the output rate and the truncation.
+  std::ostringstream key;
+  key << static_cast<const void*>(call.prepared.generator.get()) << '/' << g.output_rate_hz << '/'
+      << (g.truncation ? std::to_string(*g.truncation) : "default");
+  const BatchSettings settings = batch_settings(call.prepared.generator->name());
+  const uint32_t units = g.count;
+  generate_batcher_.add(key.str(), std::move(call), units, settings,
+                        [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); });
+}
+
+// A closed batch: its cancelled and expired calls answered at once, the rest in one call of the network.
+void MotionServiceImpl::run_generate_batch(std::vector<PendingGenerate>& batch) {
+  std::vector<PendingGenerate*> live;
+  std::vector<const GenerationRequest*> requests;
+  uint32_t motions = 0;
+  for (PendingGenerate& call : batch) {
+    if (call.context->IsCancelled()) {
+      finish_generate(call, interrupted(call.context));
+      continue;
+    }
+    live.push_back(&call);
+    requests.push_back(&call.prepared.request);
+    motions += call.prepared.request.count;
+  }
+  if (live.empty()) return;
+  metrics_->batch("Generate", motions);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::vector<GeneratedSequence>> generated;
+  std::exception_ptr failure;
+  try {
+    const SerialRegion serial;  // the batch's engine work stays on this worker
+    generated = live.front()->prepared.generator->generate_batch(requests);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const double compute = seconds_between(started, std::chrono::steady_clock::now());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    PendingGenerate& call = *live[i];
+    grpc::Status status;
+    try {
+      if (failure) std::rethrow_exception(failure);
+      answer_generate(*call.request, *call.prepared.generator, generated[i], *call.response);
+    } catch (...) {
+      status = failure_status("Generate", call.id, std::current_exception());
+    }
+    metrics_->request_phases("Generate", seconds_between(call.arrival.at, started), compute);
+    finish_generate(call, status);
+  }
+}
+
+void MotionServiceImpl::finish_generate(PendingGenerate& call, const grpc::Status& status) {
+  const grpc::Status answered =
+      conclude("Generate", "unary", call.context, call.id, status, call.arrival, call.response);
+  metrics_->in_flight().Decrement();  // before the client can see the answer
+  call.reactor->Finish(answered);
 }
 
 // ------------------------------------------------------------------ Train

@@ -15,6 +15,8 @@
 #include "core/mocap/marker_mapping.h"
 
 #include "motion/v1/motion.grpc.pb.h"
+#include "server/dynamic_batcher.h"
+#include "server/generator_backend.h"
 #include "server/limits.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
@@ -34,6 +36,9 @@ struct ServiceOptions {
   std::size_t max_in_flight_bytes = std::size_t{256} << 20;
   int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
   bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
+  // Generate's dynamic batching for models whose versions.json sets none (--max-batch,
+  // --max-batch-delay-us); with inline_requests every request runs alone.
+  BatchSettings batching;
   MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
   // ClassifyStream: streams open at once, frames one stream may buffer (a carry
   // with its pre-roll), and how long a stream may go without a chunk.
@@ -102,13 +107,45 @@ class MotionServiceImpl final
   grpc::ServerUnaryReactor* enqueue(const char* method, grpc::CallbackServerContext* context,
                                     const google::protobuf::Message& request, const google::protobuf::Message* response,
                                     Body&& body);
+  // Queues work(reactor, arrival) for the request workers; the work answers the call
+  // (RESOURCE_EXHAUSTED here when the queue is full).
+  template <class Work>
+  grpc::ServerUnaryReactor* submit(const char* method, grpc::CallbackServerContext* context,
+                                   const google::protobuf::Message& request, Work&& work);
+  // The end of every call: the response size limit, metrics and the log line; returns the client's status.
+  grpc::Status conclude(const char* method, const char* type, grpc::ServerContextBase* context, uint64_t id,
+                        grpc::Status status, Arrival arrival, const google::protobuf::Message* response);
+  void log_call(const char* method, grpc::ServerContextBase* context, uint64_t id, const grpc::Status& status,
+                double seconds) const;
   // Maps what body threw to the client's status (internal failures: INTERNAL with the request id).
   grpc::Status failure_status(const char* method, uint64_t id, std::exception_ptr error) const;
   void require_token(grpc::ServerContextBase* context) const;
 
   grpc::Status classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                         v1::ClassifyResponse& response);
+  // Generate: the checks and the engine's request (prepare), the answer from the motions.
+  struct PreparedGenerate {
+    std::shared_ptr<const GeneratorBackend> generator;
+    GenerationRequest request;
+  };
+  // A queued Generate call on its way through the batcher.
+  struct PendingGenerate {
+    grpc::CallbackServerContext* context;
+    const v1::GenerateRequest* request;
+    v1::GenerateResponse* response;
+    grpc::ServerUnaryReactor* reactor;
+    Arrival arrival;
+    uint64_t id = 0;
+    PreparedGenerate prepared;
+  };
   grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse& response);
+  PreparedGenerate prepare_generate(const v1::GenerateRequest& request) const;
+  void answer_generate(const v1::GenerateRequest& request, const GeneratorBackend& generator,
+                       const std::vector<GeneratedSequence>& generated, v1::GenerateResponse& response);
+  BatchSettings batch_settings(const std::string& model) const;
+  void start_generate(PendingGenerate call);
+  void run_generate_batch(std::vector<PendingGenerate>& batch);
+  void finish_generate(PendingGenerate& call, const grpc::Status& status);
   grpc::Status train(grpc::ServerContext* context, const v1::TrainRequest& request,
                      grpc::ServerWriter<v1::TrainEvent>& writer);
 
@@ -120,6 +157,7 @@ class MotionServiceImpl final
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
+  DynamicBatcher<PendingGenerate> generate_batcher_;
   RequestQueue stream_workers_;  // before streams_: the registry's watchdog hands them work
   StreamRegistry streams_;
   std::unique_ptr<RequestQueue>

@@ -364,6 +364,17 @@ std::vector<GeneratedMotion> GeneratorModel::generate_each(const std::vector<Con
   return generate_from(labels, seeds, 0, truncation);
 }
 
+std::vector<GeneratedMotion> GeneratorModel::generate_seeded(const std::vector<ConditionLabels>& labels,
+                                                             const std::vector<uint64_t>& seeds, double output_rate_hz,
+                                                             std::optional<double> truncation) const {
+  if (labels.size() != seeds.size()) throw std::invalid_argument("generate: one seed per motion");
+  for (const ConditionLabels& l : labels) {
+    schema_.encode(l);
+    schema_.check_scene_ranges(l);
+  }
+  return generate_from(labels, seeds, output_rate_hz, truncation);
+}
+
 std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& labels,
                                                            const std::vector<uint64_t>& seeds, double output_rate_hz,
                                                            std::optional<double> truncation) const {

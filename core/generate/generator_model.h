@@ -204,6 +204,13 @@ class GeneratorModel {
   // motion i from derive_seed(seed, i); used by the evaluation.
   std::vector<GeneratedMotion> generate_each(const std::vector<ConditionLabels>& labels, uint64_t seed,
                                              std::optional<double> truncation = std::nullopt) const;
+  // One motion per entry, motion i of labels[i] from the Rng seeded with
+  // seeds[i] (generate(labels, seed, count) is this with derive_seed(seed, i)):
+  // a server batching the requests of many callers. Validates every entry
+  // first, as generate().
+  std::vector<GeneratedMotion> generate_seeded(const std::vector<ConditionLabels>& labels,
+                                               const std::vector<uint64_t>& seeds, double output_rate_hz = 0,
+                                               std::optional<double> truncation = std::nullopt) const;
 
   Checkpoint to_checkpoint() const;
   // Throws CheckpointError (naming `source`) for a checkpoint that is not a

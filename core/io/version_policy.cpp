@@ -112,6 +112,33 @@ void check_config_size(const VersionConfig& config) {
   }
 }
 
+namespace {
+
+int64_t batching_number(const json& value, const std::string& where, int64_t min, int64_t max) {
+  if (!value.is_number_integer() || value.get<int64_t>() < min || value.get<int64_t>() > max) {
+    throw std::invalid_argument(where + ": " + value.dump() + " is not an integer in " + std::to_string(min) + ".." +
+                                std::to_string(max));
+  }
+  return value.get<int64_t>();
+}
+
+BatchingConfig parse_batching(const json& value, const std::string& where) {
+  if (!value.is_object()) throw std::invalid_argument(where + ": must be an object (max_batch, max_delay_us)");
+  BatchingConfig b;
+  for (const auto& [key, v] : value.items()) {
+    if (key == "max_batch") {
+      b.max_batch = batching_number(v, where + ".max_batch", 1, kMaxBatchSetting);
+    } else if (key == "max_delay_us") {
+      b.max_delay_us = batching_number(v, where + ".max_delay_us", 0, kMaxBatchDelaySettingUs);
+    } else {
+      throw std::invalid_argument(where + "." + key + ": unknown key (max_batch, max_delay_us)");
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
 VersionConfig parse_version_config(const std::string& text, const std::string& source) {
   json j;
   try {
@@ -145,8 +172,10 @@ VersionConfig parse_version_config(const std::string& text, const std::string& s
       }
     } else if (key == "unserved") {
       config.unserved = version_list(value, where);
+    } else if (key == "batching") {
+      config.batching = parse_batching(value, where);
     } else {
-      throw std::invalid_argument(where + ": unknown key (policy, labels, unserved)");
+      throw std::invalid_argument(where + ": unknown key (policy, labels, unserved, batching)");
     }
   }
   try {
@@ -162,6 +191,8 @@ std::string version_config_json(const VersionConfig& config) {
   if (config.policy) j["policy"] = config.policy->to_string();
   if (!config.labels.empty()) j["labels"] = config.labels;
   if (!config.unserved.empty()) j["unserved"] = config.unserved;
+  if (config.batching.max_batch) j["batching"]["max_batch"] = *config.batching.max_batch;
+  if (config.batching.max_delay_us) j["batching"]["max_delay_us"] = *config.batching.max_delay_us;
   return j.dump(2) + "\n";
 }
 

@@ -3,7 +3,8 @@
 // version folders; every key optional):
 //   {"policy": "latest" | "latest:N" | "specific:V[,V...]",
 //    "labels": {"stable": 2, "canary": 4},
-//    "unserved": [5]}
+//    "unserved": [5],
+//    "batching": {"max_batch": 32, "max_delay_us": 500}}
 // - policy: "latest" serves the newest version, "latest:N" the newest N, and
 //   "specific:2,4" exactly those. Absent: the server's default
 //   (motiond --version-policy, itself "latest" by default).
@@ -11,6 +12,7 @@
 //   '-', '_' and '.'). A label names a version; it does not make it serve.
 // - unserved: versions a latest policy skips (the promotion gate puts the
 //   versions it refuses here; a specific policy that lists one serves it).
+// - batching: BatchingConfig below.
 #pragma once
 
 #include <cstddef>
@@ -40,10 +42,22 @@ struct VersionPolicy {
   bool operator==(const VersionPolicy&) const = default;
 };
 
+// How a server batches the model's requests ("batching": {"max_batch": 32,
+// "max_delay_us": 500}); each key absent: the server's default
+// (motiond --max-batch, --max-batch-delay-us).
+inline constexpr int64_t kMaxBatchSetting = 1024;           // max_batch: 1..1024 (1: batching off)
+inline constexpr int64_t kMaxBatchDelaySettingUs = 100000;  // max_delay_us: 0..100000
+struct BatchingConfig {
+  std::optional<int64_t> max_batch;     // motions (Generate) or sequences (Classify) per batch
+  std::optional<int64_t> max_delay_us;  // how long a batch waits for more requests
+  bool operator==(const BatchingConfig&) const = default;
+};
+
 struct VersionConfig {
   std::optional<VersionPolicy> policy;  // none: the server's default
   std::map<std::string, int64_t> labels;
   std::vector<int64_t> unserved;  // ascending, no duplicates
+  BatchingConfig batching;
   bool operator==(const VersionConfig&) const = default;
 };
 

@@ -73,6 +73,23 @@ TEST(VersionConfig, MalformedFilesNameTheKey) {
   EXPECT_THAT(parse_error(R"({"colour": 1})"), HasSubstr("colour: unknown key"));
 }
 
+TEST(VersionConfig, BatchingSettingsRoundTripAndAreBounded) {
+  VersionConfig c;
+  c.batching.max_batch = 32;
+  c.batching.max_delay_us = 500;
+  EXPECT_EQ(parse_version_config(version_config_json(c), "x"), c);
+  const VersionConfig only_batch = parse_version_config(R"({"batching": {"max_batch": 8}})", "x");
+  EXPECT_EQ(only_batch.batching.max_batch, 8);
+  EXPECT_FALSE(only_batch.batching.max_delay_us.has_value());
+  EXPECT_THAT(parse_error(R"({"batching": 8})"), HasSubstr("batching: must be an object"));
+  EXPECT_THAT(parse_error(R"({"batching": {"max_batch": 0}})"),
+              HasSubstr("batching.max_batch: 0 is not an integer in 1..1024"));
+  EXPECT_THAT(parse_error(R"({"batching": {"max_batch": 1025}})"), HasSubstr("1..1024"));
+  EXPECT_THAT(parse_error(R"({"batching": {"max_delay_us": -1}})"),
+              HasSubstr("max_delay_us: -1 is not an integer in 0..100000"));
+  EXPECT_THAT(parse_error(R"({"batching": {"max_delay": 5}})"), HasSubstr("batching.max_delay: unknown key"));
+}
+
 TEST(VersionConfig, LabelNamesAreBounded) {
   EXPECT_NO_THROW(check_label_name("canary-2.b_c"));
   EXPECT_THROW(check_label_name(""), std::invalid_argument);
