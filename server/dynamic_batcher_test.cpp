@@ -1,0 +1,106 @@
+// DynamicBatcher: requests under one key join the open batch until it is
+// full or its delay has passed; the opener runs it; a request that does not
+// fit closes it and opens the next; keys never mix; max_batch 1 runs alone.
+#include "server/dynamic_batcher.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+#include <thread>
+
+namespace motion::server {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Ran {
+  std::mutex mutex;
+  std::vector<std::vector<int>> batches;
+  DynamicBatcher<int>::RunBatch run() {
+    return [this](std::vector<int>& items) {
+      std::lock_guard lock(mutex);
+      batches.push_back(items);
+    };
+  }
+  std::size_t count() {
+    std::lock_guard lock(mutex);
+    return batches.size();
+  }
+};
+
+void wait_for_open_batches(const DynamicBatcher<int>& batcher, std::size_t n) {
+  while (batcher.open_batches() != n) std::this_thread::yield();
+}
+
+TEST(DynamicBatcherTest, AFullBatchRunsAtOnceOnTheOpenersThread) {
+  DynamicBatcher<int> batcher;
+  Ran ran;
+  const BatchSettings settings{3, 10s};
+  std::thread::id runner;
+  auto opener = std::async(std::launch::async, [&] {
+    batcher.add("k", 1, 1, settings, [&](std::vector<int>& items) {
+      runner = std::this_thread::get_id();
+      ran.run()(items);
+    });
+    return std::this_thread::get_id();
+  });
+  wait_for_open_batches(batcher, 1);
+  const auto start = std::chrono::steady_clock::now();
+  batcher.add("k", 2, 1, settings, ran.run());  // joins and returns at once
+  EXPECT_EQ(ran.count(), 0u);
+  batcher.add("k", 3, 1, settings, ran.run());  // fills it
+  EXPECT_EQ(opener.get(), runner);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+  ASSERT_EQ(ran.batches.size(), 1u);
+  EXPECT_EQ(ran.batches[0], (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(batcher.open_batches(), 0u);
+}
+
+TEST(DynamicBatcherTest, AnOpenBatchRunsWhenItsDelayHasPassed) {
+  DynamicBatcher<int> batcher;
+  Ran ran;
+  const auto start = std::chrono::steady_clock::now();
+  batcher.add("k", 1, 1, {8, 30ms}, ran.run());
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 30ms);
+  ASSERT_EQ(ran.batches.size(), 1u);
+  EXPECT_EQ(ran.batches[0], std::vector<int>{1});
+}
+
+TEST(DynamicBatcherTest, ARequestThatDoesNotFitClosesTheBatchAndOpensTheNext) {
+  DynamicBatcher<int> batcher;
+  Ran ran;
+  const BatchSettings settings{4, 10s};
+  auto first = std::async(std::launch::async, [&] { batcher.add("k", 1, 3, settings, ran.run()); });
+  wait_for_open_batches(batcher, 1);
+  auto second = std::async(std::launch::async, [&] { batcher.add("k", 2, 2, settings, ran.run()); });
+  first.get();  // closed by the second, which did not fit
+  EXPECT_EQ(ran.batches.at(0), std::vector<int>{1});
+  wait_for_open_batches(batcher, 1);
+  batcher.add("k", 3, 2, settings, ran.run());  // fills the second's batch
+  second.get();
+  EXPECT_EQ(ran.batches.at(1), (std::vector<int>{2, 3}));
+}
+
+TEST(DynamicBatcherTest, KeysDoNotMixAndMaxBatchOneRunsAlone) {
+  DynamicBatcher<int> batcher;
+  Ran ran;
+  auto a = std::async(std::launch::async, [&] { batcher.add("a", 1, 1, {2, 10s}, ran.run()); });
+  wait_for_open_batches(batcher, 1);
+  auto b = std::async(std::launch::async, [&] { batcher.add("b", 2, 1, {2, 10s}, ran.run()); });
+  wait_for_open_batches(batcher, 2);
+  batcher.add("c", 5, 1, {1, 10s}, ran.run());  // alone, at once
+  EXPECT_EQ(ran.batches.at(0), std::vector<int>{5});
+  batcher.add("b", 3, 1, {2, 10s}, ran.run());
+  b.get();
+  batcher.add("a", 4, 1, {2, 10s}, ran.run());
+  a.get();
+  EXPECT_EQ(ran.batches.at(1), (std::vector<int>{2, 3}));
+  EXPECT_EQ(ran.batches.at(2), (std::vector<int>{1, 4}));
+  // A request larger than max_batch runs alone too.
+  batcher.add("a", 6, 5, {2, 10s}, ran.run());
+  EXPECT_EQ(ran.batches.at(3), std::vector<int>{6});
+}
+
+}  // namespace
+}  // namespace motion::server
