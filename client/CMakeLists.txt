@@ -13,7 +13,7 @@ endif()
 add_library(motion_client STATIC
   connection.cpp exit_codes.cpp wire_sequence.cpp model_version_flags.cpp model_listing.cpp train_progress.cpp
   classify_command.cpp generate_command.cpp train_command.cpp models_command.cpp health_command.cpp
-  bench_command.cpp watch_command.cpp)
+  bench_command.cpp server_phases.cpp watch_command.cpp)
 target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(motion_client PUBLIC motion_load_test motion_core motion_proto
                                            gRPC::grpc++ CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
@@ -35,7 +35,7 @@ else()
 endif()
 
 motion_add_test(motion_client_tests connection_test.cpp exit_codes_test.cpp wire_sequence_test.cpp
-                model_listing_test.cpp train_progress_test.cpp)
+                model_listing_test.cpp train_progress_test.cpp server_phases_test.cpp)
 if(TARGET motion_client_tests)
   target_link_libraries(motion_client_tests PRIVATE motion_client)
 endif()

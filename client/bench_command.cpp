@@ -3,7 +3,10 @@
 // channel (or, with --http, its own keep-alive connection to the HTTP/JSON
 // API: the same requests as JSON, each answer parsed into a JSON document with
 // simdjson, as a client that reads the numbers does);
-// prints throughput and p50/p90/p99 latency (client/load_test.h).
+// prints throughput (calls/s, and motions or sequences/s) and p50/p90/p99
+// latency (client/load_test.h), and with --metrics the server's own split of
+// each request's time into queue and compute and its batch sizes, from
+// motiond's metrics scraped before and after (client/server_phases.h).
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -16,6 +19,7 @@
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/load_test.h"
+#include "client/server_phases.h"
 #include "client/wire_sequence.h"
 #include "core/mocap/synthetic_carry.h"
 #include "core/mocap/trial_file.h"
@@ -37,7 +41,9 @@ struct BenchOptions {
   double rate = 0;
   std::string method = "classify", file, animation;
   double fps = 0;
-  std::string http;  // HOST:PORT of the HTTP/JSON API; empty: gRPC
+  std::string http;     // HOST:PORT of the HTTP/JSON API; empty: gRPC
+  std::string metrics;  // HOST:PORT of motiond's metrics; empty: not scraped
+  uint32_t count = 1;   // generate: motions per call
 };
 
 void add_options(CLI::App& bench, BenchOptions& o) {
@@ -61,6 +67,12 @@ void add_options(CLI::App& bench, BenchOptions& o) {
       ->check(CLI::IsMember({"skeleton", "bvh", "glb"}));
   bench.add_option("--fps", o.fps, "generate --animation: its frame rate (default: the server's, 30)");
   bench.add_option("--http", o.http, "HOST:PORT: call the HTTP/JSON API (motiond --http-listen) instead of gRPC");
+  bench.add_option("--count", o.count, "generate: motions per call (each call its own seed)")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
+  bench.add_option("--metrics", o.metrics,
+                   "HOST:PORT of motiond's metrics (--metrics-listen): scraped before and after, for the server's "
+                   "queue and compute time per request and its batch sizes");
 }
 
 // The requests every worker sends (one of them, by --method).
@@ -84,7 +96,7 @@ BenchRequests bench_requests(const BenchOptions& o) {
   }
   (*r.generate.mutable_labels())["weight"] = "heavy";
   (*r.generate.mutable_labels())["balance"] = "balanced";
-  r.generate.set_count(1);
+  r.generate.set_count(o.count);
   if (!o.animation.empty()) {
     v1::AnimationRequest& a = *r.generate.mutable_animation();
     a.add_formats(o.animation == "glb"   ? v1::ANIMATION_FORMAT_GLB
@@ -150,9 +162,29 @@ LoadTestCall worker_call(const Connection& connection, const BenchOptions& o, co
       return unary_call(*c, *stub, &v1::MotionService::Stub::Classify, requests.classify, v1::ClassifyResponse());
     };
   }
-  return [c, stub, &requests] {
-    return unary_call(*c, *stub, &v1::MotionService::Stub::Generate, requests.generate, v1::GenerateResponse());
+  // Every call its own seed (worker w's i-th: w * 2^32 + i), as many players' requests are.
+  auto request = std::make_shared<v1::GenerateRequest>(requests.generate);
+  request->set_seed(static_cast<uint64_t>(w) << 32);
+  return [c, stub, request] {
+    const std::string error =
+        unary_call(*c, *stub, &v1::MotionService::Stub::Generate, *request, v1::GenerateResponse());
+    request->set_seed(request->seed() + 1);
+    return error;
   };
+}
+
+// motiond's metrics at HOST:PORT (empty when they cannot be read: the bench still runs).
+MetricSamples scrape(const std::string& address) {
+  const std::size_t colon = address.rfind(':');
+  if (colon == std::string::npos) return {};
+  httplib::Client http(address.substr(0, colon), std::atoi(address.c_str() + colon + 1));
+  http.set_read_timeout(5, 0);
+  const auto r = http.Get("/metrics");
+  if (!r || r->status != 200) {
+    std::fprintf(stderr, "motionctl: cannot read the metrics at %s\n", address.c_str());
+    return {};
+  }
+  return parse_metric_samples(r->body);
 }
 
 void print_result(const BenchOptions& o, LoadTestResult& r) {
@@ -160,8 +192,11 @@ void print_result(const BenchOptions& o, LoadTestResult& r) {
   const std::string loop =
       o.rate > 0 ? "open loop at " + std::to_string(static_cast<int64_t>(o.rate)) + " /s" : "closed loop";
   const std::string method = o.method + (o.animation.empty() ? "" : " + " + o.animation + " animation");
+  const double calls_per_s = static_cast<double>(latencies.size()) / r.elapsed_s;
   std::printf("%s: %d workers, %s, %.1f s: %zu ok, %d failed, %.1f req/s\n", method.c_str(), o.workers, loop.c_str(),
-              r.elapsed_s, latencies.size(), r.failed(), static_cast<double>(latencies.size()) / r.elapsed_s);
+              r.elapsed_s, latencies.size(), r.failed(), calls_per_s);
+  if (o.method == "generate") std::printf("  %.1f motions/s (%u per call)\n", calls_per_s * o.count, o.count);
+  if (o.method == "classify") std::printf("  %.1f sequences/s (1 per call)\n", calls_per_s);
   if (!latencies.empty()) {
     std::printf("latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(latencies, 0.5),
                 percentile(latencies, 0.9), percentile(latencies, 0.99),
@@ -187,8 +222,15 @@ int bench(const Connection& connection, const BenchOptions& o) {
   load.workers = o.workers;
   load.duration_s = o.duration_s;
   load.rate_per_s = o.rate;
+  const MetricSamples before = o.metrics.empty() ? MetricSamples{} : scrape(o.metrics);
   LoadTestResult r = run_load_test(load, [&](int w) { return worker_call(connection, o, requests, w); });
   print_result(o, r);
+  if (!o.metrics.empty() && o.method != "health") {
+    const std::string method = o.method == "generate" ? "Generate" : "Classify";
+    const std::string phases =
+        describe(server_phases(before, scrape(o.metrics), method), o.method == "generate" ? "motions" : "sequences");
+    std::printf("%s", phases.empty() ? "server: no requests in its metrics\n" : phases.c_str());
+  }
   if (r.latencies_ms.empty()) return r.failed() ? kUnavailable : kInternal;
   return kOk;
 }
