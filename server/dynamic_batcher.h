@@ -7,8 +7,14 @@
 // their requests answered when the batch has run. A request whose units
 // would take the open batch past max_batch closes it (its worker runs it
 // now) and opens the next. With max_batch 1 every request runs alone, at once.
+// A batch also closes as soon as `more_coming` says no request is on its way
+// that could join it (none waits in the request queue or is being checked),
+// so a lone request does not wait out the delay: it bounds the wait when
+// requests are coming but slow to join. The opener asks at every join and
+// every kPoll.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -33,6 +39,11 @@ class DynamicBatcher {
  public:
   // Runs a closed batch: the items in arrival order.
   using RunBatch = std::function<void(std::vector<Item>& items)>;
+  static constexpr std::chrono::microseconds kPoll{100};
+
+  // more_coming: whether a request that could join may still arrive (always, by default).
+  explicit DynamicBatcher(std::function<bool()> more_coming = [] { return true; })
+      : more_coming_(std::move(more_coming)) {}
 
   // Adds `item` (of `units` >= 1) to the open batch of `key`; see the header comment.
   void add(const std::string& key, Item item, uint32_t units, const BatchSettings& settings, const RunBatch& run) {
@@ -43,7 +54,7 @@ class DynamicBatcher {
       if (open.units + units <= open.max_units) {
         open.items.push_back(std::move(item));
         open.units += units;
-        if (open.units >= open.max_units) close(it);
+        if (open.units >= open.max_units || !more_coming_()) close(it);
         return;
       }
       close(it);
@@ -52,10 +63,9 @@ class DynamicBatcher {
     batch->items.push_back(std::move(item));
     batch->units = units;
     batch->max_units = settings.max_batch;
-    if (units < settings.max_batch && settings.max_delay.count() > 0) {
+    if (units < settings.max_batch && settings.max_delay.count() > 0 && more_coming_()) {
       open_[key] = batch;
-      batch->ready.wait_until(lock, std::chrono::steady_clock::now() + settings.max_delay,
-                              [&] { return batch->closed; });
+      hold_open(lock, *batch, std::chrono::steady_clock::now() + settings.max_delay);
       if (!batch->closed) close(open_.find(key));
     }
     std::vector<Item> items = std::move(batch->items);
@@ -78,6 +88,16 @@ class DynamicBatcher {
   };
   using Open = typename std::map<std::string, std::shared_ptr<Batch>>::iterator;
 
+  // Under `lock`: until the batch is closed, `until` has passed or nothing more is coming.
+  void hold_open(std::unique_lock<std::mutex>& lock, Batch& batch, std::chrono::steady_clock::time_point until) {
+    for (;;) {
+      const auto now = std::chrono::steady_clock::now();
+      if (batch.closed || now >= until) return;
+      batch.ready.wait_until(lock, std::min(until, now + kPoll), [&] { return batch.closed; });
+      if (!batch.closed && !more_coming_()) return;
+    }
+  }
+
   // Under mutex_: no more items join; its worker runs it.
   void close(Open it) {
     it->second->closed = true;
@@ -85,6 +105,7 @@ class DynamicBatcher {
     open_.erase(it);
   }
 
+  std::function<bool()> more_coming_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Batch>> open_;
 };

@@ -67,6 +67,33 @@ TEST(DynamicBatcherTest, AnOpenBatchRunsWhenItsDelayHasPassed) {
   EXPECT_EQ(ran.batches[0], std::vector<int>{1});
 }
 
+TEST(DynamicBatcherTest, ABatchDoesNotWaitWhenNothingMoreIsComing) {
+  std::atomic<bool> coming{false};
+  DynamicBatcher<int> batcher([&] { return coming.load(); });
+  Ran ran;
+  const auto start = std::chrono::steady_clock::now();
+  batcher.add("k", 1, 1, {8, 10s}, ran.run());  // alone at once
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+  EXPECT_EQ(ran.batches.at(0), std::vector<int>{1});
+  // Opened while more were coming, closed when a join finds none left (the last one joined).
+  coming = true;
+  auto opener = std::async(std::launch::async, [&] { batcher.add("k", 2, 1, {8, 10s}, ran.run()); });
+  wait_for_open_batches(batcher, 1);
+  coming = false;
+  batcher.add("k", 3, 1, {8, 10s}, ran.run());
+  opener.get();
+  EXPECT_EQ(ran.batches.at(1), (std::vector<int>{2, 3}));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+  // And by the opener's own poll, with no join.
+  coming = true;
+  auto polled = std::async(std::launch::async, [&] { batcher.add("k", 4, 1, {8, 10s}, ran.run()); });
+  wait_for_open_batches(batcher, 1);
+  coming = false;
+  polled.get();
+  EXPECT_EQ(ran.batches.at(2), std::vector<int>{4});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+}
+
 TEST(DynamicBatcherTest, ARequestThatDoesNotFitClosesTheBatchAndOpensTheNext) {
   DynamicBatcher<int> batcher;
   Ran ran;

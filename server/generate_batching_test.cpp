@@ -109,6 +109,32 @@ struct AsyncGenerate {
   grpc::Status wait() { return done.get(); }
 };
 
+// Occupies every request worker of the server's queue until release().
+class QueueBlocker {
+ public:
+  explicit QueueBlocker(RequestQueue& queue) {
+    for (int w = 0; w < queue.workers(); ++w) {
+      std::promise<void> started;
+      std::future<void> running = started.get_future();
+      EXPECT_TRUE(queue.submit([released = released_, &started] {
+        started.set_value();
+        released.wait();
+      }));
+      running.wait();
+    }
+  }
+  ~QueueBlocker() { release(); }
+  void release() {
+    if (!done_) release_.set_value();
+    done_ = true;
+  }
+
+ private:
+  std::promise<void> release_;
+  std::shared_future<void> released_ = release_.get_future().share();
+  bool done_ = false;
+};
+
 class GenerateBatchingTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -124,13 +150,14 @@ class GenerateBatchingTest : public ::testing::Test {
   }
   std::string generator_dir() const { return (root_ / "generator-cond").string(); }
 
-  void start(uint32_t max_batch, std::chrono::microseconds delay) {
+  void start(uint32_t max_batch, std::chrono::microseconds delay, std::function<bool()> more_coming = {}) {
     server_.reset();
     ServerOptions o;
     o.listen = "";
     o.service.model_root = root_.string();
     o.service.request_workers = 2;  // one holds a batch open, the other adds to it
     o.service.batching = {max_batch, delay};
+    o.service.batch_more_coming_for_testing = std::move(more_coming);
     server_ = std::make_unique<MotionServer>(std::move(o));
     server_->start();
     stub_ = v1::MotionService::NewStub(server_->in_process_channel());
@@ -149,10 +176,13 @@ TEST_F(GenerateBatchingTest, ConcurrentCallsRunAsOneBatchAndAnswerWhatTheyWouldA
   config.batching.max_delay_us = 100000;
   write_version_config(generator_dir(), config);
   start(1, 0us);
+  QueueBlocker blocker(*server_->service().request_queue());  // until all three wait in the queue
   std::vector<std::unique_ptr<AsyncGenerate>> calls;
   calls.push_back(std::make_unique<AsyncGenerate>(*stub_, heavy_balanced(1, 2)));
   calls.push_back(std::make_unique<AsyncGenerate>(*stub_, heavy_balanced(2)));
   calls.push_back(std::make_unique<AsyncGenerate>(*stub_, heavy_balanced(3)));
+  while (server_->service().request_queue()->waiting() < 3) std::this_thread::yield();
+  blocker.release();
   for (auto& c : calls) ASSERT_TRUE(c->wait().ok());
   const std::string batched = metrics();
   EXPECT_EQ(sample(batched, "motion_batch_size_count{method=\"Generate\"}"), 1);
@@ -182,11 +212,16 @@ TEST_F(GenerateBatchingTest, BadInputIsRefusedBeforeItJoinsABatch) {
 }
 
 TEST_F(GenerateBatchingTest, CancelledAndExpiredCallsLeaveTheirBatchWithoutHarmingTheOthers) {
-  start(8, 400000us);
+  // As if more requests were always on their way: the batch of the three waits out its delay.
+  start(8, 400000us, [] { return true; });
+  QueueBlocker blocker(*server_->service().request_queue());
   AsyncGenerate kept(*stub_, heavy_balanced(1));
   AsyncGenerate cancelled(*stub_, heavy_balanced(2));
   AsyncGenerate expired(*stub_, heavy_balanced(3), 100ms);
-  std::this_thread::sleep_for(50ms);  // all three wait in the open batch
+  while (server_->service().request_queue()->waiting() < 3) std::this_thread::yield();
+  blocker.release();
+  while (server_->service().request_queue()->waiting() > 0) std::this_thread::yield();
+  std::this_thread::sleep_for(20ms);  // all three wait in the open batch
   cancelled.ctx.TryCancel();
   EXPECT_EQ(cancelled.wait().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_EQ(expired.wait().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);

@@ -350,6 +350,7 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContex
   }
   return submit("Generate", context, *request,
                 [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
+                  ++generate_preparing_;
                   start_generate(PendingGenerate{context, request, response, reactor, arrival, 0, {}});
                 });
 }
@@ -428,7 +429,10 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
   } catch (...) {
     status = failure_status("Generate", call.id, std::current_exception());
   }
-  if (!status.ok()) return finish_generate(call, status);
+  if (!status.ok()) {
+    --generate_preparing_;
+    return finish_generate(call, status);
+  }
   const GenerationRequest& g = call.prepared.request;
   // Motions batch together when they come from the same generator snapshot (model and version) and
   // share the settings the network's call takes whole: the output rate and the truncation.
@@ -437,6 +441,7 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
       << (g.truncation ? std::to_string(*g.truncation) : "default");
   const BatchSettings settings = batch_settings(call.prepared.generator->name());
   const uint32_t units = g.count;
+  --generate_preparing_;  // this call is no longer on its way: it joins or opens a batch now
   generate_batcher_.add(key.str(), std::move(call), units, settings,
                         [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); });
 }

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -39,6 +40,8 @@ struct ServiceOptions {
   // Generate's dynamic batching for models whose versions.json sets none (--max-batch,
   // --max-batch-delay-us); with inline_requests every request runs alone.
   BatchSettings batching;
+  // Tests only: replaces the batcher's "more requests are coming" (see DynamicBatcher).
+  std::function<bool()> batch_more_coming_for_testing;
   MarkerAliases marker_aliases;  // lab name -> canonical name for Classify (--marker-aliases)
   // ClassifyStream: streams open at once, frames one stream may buffer (a carry
   // with its pre-roll), and how long a stream may go without a chunk.
@@ -157,7 +160,12 @@ class MotionServiceImpl final
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
-  DynamicBatcher<PendingGenerate> generate_batcher_;
+  // Generate calls a request worker has taken and not yet added to a batch.
+  std::atomic<int> generate_preparing_{0};
+  DynamicBatcher<PendingGenerate> generate_batcher_{[this] {
+    if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
+    return generate_preparing_ > 0 || (queue_ && queue_->waiting() > 0);
+  }};
   RequestQueue stream_workers_;  // before streams_: the registry's watchdog hands them work
   StreamRegistry streams_;
   std::unique_ptr<RequestQueue>
