@@ -4,7 +4,7 @@ add_library(motion_server STATIC capture_file.cpp classify_stream.cpp client_tex
                                  model_registry.cpp request_cost.cpp request_queue.cpp scene_placement.cpp text_log_format.cpp
                                  generate_request.cpp generated_animation.cpp
                                  motion_service.cpp server.cpp stream_registry.cpp train_job.cpp
-                                 generator_train_job.cpp trial_classification.cpp)
+                                 generator_train_job.cpp trial_classification.cpp classify_batch.cpp)
 target_include_directories(motion_server PUBLIC ${PROJECT_SOURCE_DIR})
 
 # The browser playground (clients/playground), assembled into motiond when three.js is installed there.
@@ -48,7 +48,7 @@ target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11)
 motion_add_test(motion_server_tests server_test.cpp capture_file_test.cpp classify_stream_test.cpp stream_registry_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp http_endpoint_test.cpp http_gateway_test.cpp proto_json_test.cpp
                 client_text_test.cpp request_cost_test.cpp text_log_format_test.cpp hardening_test.cpp
                 generator_train_job_test.cpp generate_animation_test.cpp scene_placement_test.cpp
-                dynamic_batcher_test.cpp generate_batching_test.cpp)
+                dynamic_batcher_test.cpp generate_batching_test.cpp classify_batching_test.cpp)
 if(TARGET motion_server_tests)
   target_link_libraries(motion_server_tests PRIVATE motion_server)
 endif()

@@ -269,12 +269,28 @@ void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
 grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContext* context,
                                                       const v1::ClassifyRequest* request,
                                                       v1::ClassifyResponse* response) {
-  return enqueue("Classify", context, *request, response,
-                 [this, context, request, response] { return classify(context, *request, *response); });
+  if (!queue_) {
+    return enqueue("Classify", context, *request, response,
+                   [this, context, request, response] { return classify(context, *request, *response); });
+  }
+  return submit("Classify", context, *request,
+                [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
+                  ++batch_preparing_;
+                  start_classify(PendingClassify{context, request, response, reactor, arrival, 0, {}});
+                });
 }
 
 grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                                          v1::ClassifyResponse& response) {
+  const PreparedClassify prepared = prepare_classify(context, request);
+  answer_classify(request, prepared, classify_windows({&prepared}).front(), response);
+  metrics_->classified(request.sequences_size());
+  for (const auto& c : prepared.used) metrics_->model_request(c->name, c->version);
+  return grpc::Status::OK;
+}
+
+PreparedClassify MotionServiceImpl::prepare_classify(grpc::ServerContextBase* context,
+                                                     const v1::ClassifyRequest& request) const {
   const Limits& limits = options_.limits;
   if (request.sequences_size() == 0) throw invalid_argument("sequences: at least one sequence is required");
   if (static_cast<uint32_t>(request.sequences_size()) > limits.max_sequences) {
@@ -292,21 +308,26 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
   (void)served.of(windows ? PointSet::kMarkers : first_point_set(request));
   check_cost(classify_cost(request), limits);
   const MarkerAliases aliases = overlay_marker_aliases(options_.marker_aliases, request.marker_aliases());
+  PreparedClassify prepared;
   for (int i = 0; i < request.sequences_size(); ++i) {
-    if (context->IsCancelled()) return interrupted(context);
+    if (context->IsCancelled()) {
+      const grpc::Status status = interrupted(context);
+      throw RequestError(status.error_code(), status.error_message());
+    }
     const std::string field = "sequences[" + std::to_string(i) + "]";
     const v1::Sequence& s = request.sequences(i);
-    v1::SequenceResult* out = response.add_results();
-    out->set_id(s.id());
+    auto& sequence = prepared.sequences.emplace_back();
     try {
       if (windows) {
         const ServedClassifiers& markers = served.of(PointSet::kMarkers);
         const int64_t frames = markers.front()->model->preprocessing.sampling.frames;
         const FeatureMatrix features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
-        for (const auto& c : markers) fill_task_result(*c, c->model->classify_features(features), out->add_results());
+        for (const auto& c : markers) sequence.push_back({c, features});
       } else {
         const RawInput input = to_raw_input(s, field, limits, aliases);
-        classify_raw_trial(input.trial, served.of(input.point_set), input.aliases, out->mutable_results());
+        const ServedClassifiers& set = served.of(input.point_set);
+        std::vector<FeatureMatrix> w = raw_trial_windows(input.trial, set, input.aliases);
+        for (std::size_t k = 0; k < set.size(); ++k) sequence.push_back({set[k], std::move(w[k])});
       }
     } catch (const RequestError&) {
       throw;
@@ -318,9 +339,75 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
       throw invalid_argument(field + ": " + e.what());
     }  // anything else is the engine's fault: INTERNAL (failure_status)
   }
-  metrics_->classified(request.sequences_size());
-  for (const auto& c : served.used()) metrics_->model_request(c->name, c->version);
-  return grpc::Status::OK;
+  prepared.used = served.used();
+  return prepared;
+}
+
+// On a request worker: the checks and the preprocessing, then the request joins (or opens) its batch.
+void MotionServiceImpl::start_classify(PendingClassify call) {
+  call.id = next_request_id_++;
+  grpc::Status status;
+  try {
+    if (call.context->IsCancelled()) {
+      status = interrupted(call.context);
+    } else {
+      const SerialRegion serial;  // the preprocessing stays on this worker
+      call.prepared = prepare_classify(call.context, *call.request);
+    }
+  } catch (...) {
+    status = failure_status("Classify", call.id, std::current_exception());
+  }
+  --batch_preparing_;  // this call is no longer on its way: it is answered, or joins or opens a batch now
+  if (!status.ok()) return finish("Classify", call, status);
+  // Requests for the same models batch together (their versions may differ: each classifier runs its own windows).
+  std::string key;
+  for (const auto& c : call.prepared.used) key += c->name + ",";
+  const BatchSettings settings = batch_settings(call.prepared.used.front()->name);
+  const auto units = static_cast<uint32_t>(call.request->sequences_size());
+  classify_batcher_.add(key, std::move(call), units, settings,
+                        [this](std::vector<PendingClassify>& batch) { run_classify_batch(batch); });
+}
+
+// A closed batch: its cancelled and expired calls answered at once, the rest's windows one forward pass per model.
+void MotionServiceImpl::run_classify_batch(std::vector<PendingClassify>& batch) {
+  std::vector<PendingClassify*> live;
+  std::vector<const PreparedClassify*> requests;
+  uint32_t sequences = 0;
+  for (PendingClassify& call : batch) {
+    if (call.context->IsCancelled()) {
+      finish("Classify", call, interrupted(call.context));
+      continue;
+    }
+    live.push_back(&call);
+    requests.push_back(&call.prepared);
+    sequences += static_cast<uint32_t>(call.request->sequences_size());
+  }
+  if (live.empty()) return;
+  metrics_->batch("Classify", sequences);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<RequestProbabilities> probabilities;
+  std::exception_ptr failure;
+  try {
+    const SerialRegion serial;  // the batch's engine work stays on this worker
+    probabilities = classify_windows(requests);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const double compute = seconds_between(started, std::chrono::steady_clock::now());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    PendingClassify& call = *live[i];
+    grpc::Status status;
+    try {
+      if (failure) std::rethrow_exception(failure);
+      answer_classify(*call.request, call.prepared, probabilities[i], *call.response);
+      metrics_->classified(call.request->sequences_size());
+      for (const auto& c : call.prepared.used) metrics_->model_request(c->name, c->version);
+    } catch (...) {
+      status = failure_status("Classify", call.id, std::current_exception());
+    }
+    metrics_->request_phases("Classify", seconds_between(call.arrival.at, started), compute);
+    finish("Classify", call, status);
+  }
 }
 
 // ------------------------------------------------------------------ ClassifyStream
@@ -350,7 +437,7 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContex
   }
   return submit("Generate", context, *request,
                 [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
-                  ++generate_preparing_;
+                  ++batch_preparing_;
                   start_generate(PendingGenerate{context, request, response, reactor, arrival, 0, {}});
                 });
 }
@@ -430,8 +517,8 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
     status = failure_status("Generate", call.id, std::current_exception());
   }
   if (!status.ok()) {
-    --generate_preparing_;
-    return finish_generate(call, status);
+    --batch_preparing_;
+    return finish("Generate", call, status);
   }
   const GenerationRequest& g = call.prepared.request;
   // Motions batch together when they come from the same generator snapshot (model and version) and
@@ -441,7 +528,7 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
       << (g.truncation ? std::to_string(*g.truncation) : "default");
   const BatchSettings settings = batch_settings(call.prepared.generator->name());
   const uint32_t units = g.count;
-  --generate_preparing_;  // this call is no longer on its way: it joins or opens a batch now
+  --batch_preparing_;  // this call is no longer on its way: it joins or opens a batch now
   generate_batcher_.add(key.str(), std::move(call), units, settings,
                         [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); });
 }
@@ -453,7 +540,7 @@ void MotionServiceImpl::run_generate_batch(std::vector<PendingGenerate>& batch) 
   uint32_t motions = 0;
   for (PendingGenerate& call : batch) {
     if (call.context->IsCancelled()) {
-      finish_generate(call, interrupted(call.context));
+      finish("Generate", call, interrupted(call.context));
       continue;
     }
     live.push_back(&call);
@@ -482,15 +569,20 @@ void MotionServiceImpl::run_generate_batch(std::vector<PendingGenerate>& batch) 
       status = failure_status("Generate", call.id, std::current_exception());
     }
     metrics_->request_phases("Generate", seconds_between(call.arrival.at, started), compute);
-    finish_generate(call, status);
+    finish("Generate", call, status);
   }
 }
 
-void MotionServiceImpl::finish_generate(PendingGenerate& call, const grpc::Status& status) {
-  const grpc::Status answered =
-      conclude("Generate", "unary", call.context, call.id, status, call.arrival, call.response);
+template <class Call>
+void MotionServiceImpl::finish(const char* method, Call& call, const grpc::Status& status) {
+  const grpc::Status answered = conclude(method, "unary", call.context, call.id, status, call.arrival, call.response);
   metrics_->in_flight().Decrement();  // before the client can see the answer
   call.reactor->Finish(answered);
+}
+
+bool MotionServiceImpl::batch_more_coming() const {
+  if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
+  return batch_preparing_ > 0 || (queue_ && queue_->waiting() > 0);
 }
 
 // ------------------------------------------------------------------ Train

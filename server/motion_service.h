@@ -16,6 +16,7 @@
 #include "core/mocap/marker_mapping.h"
 
 #include "motion/v1/motion.grpc.pb.h"
+#include "server/classify_batch.h"
 #include "server/dynamic_batcher.h"
 #include "server/generator_backend.h"
 #include "server/limits.h"
@@ -37,8 +38,8 @@ struct ServiceOptions {
   std::size_t max_in_flight_bytes = std::size_t{256} << 20;
   int request_workers = 0;       // threads running Classify and Generate (0: the engine's thread count)
   bool inline_requests = false;  // run them on gRPC's callback threads instead (no queue, no hand-off)
-  // Generate's dynamic batching for models whose versions.json sets none (--max-batch,
-  // --max-batch-delay-us); with inline_requests every request runs alone.
+  // Dynamic batching of Classify and Generate for models whose versions.json sets none
+  // (--max-batch, --max-batch-delay-us); with inline_requests every request runs alone.
   BatchSettings batching;
   // Tests only: replaces the batcher's "more requests are coming" (see DynamicBatcher).
   std::function<bool()> batch_more_coming_for_testing;
@@ -131,16 +132,22 @@ class MotionServiceImpl final
     std::shared_ptr<const GeneratorBackend> generator;
     GenerationRequest request;
   };
-  // A queued Generate call on its way through the batcher.
-  struct PendingGenerate {
+  // A queued call on its way through a batcher.
+  template <class Request, class Response, class Prepared>
+  struct PendingCall {
     grpc::CallbackServerContext* context;
-    const v1::GenerateRequest* request;
-    v1::GenerateResponse* response;
+    const Request* request;
+    Response* response;
     grpc::ServerUnaryReactor* reactor;
     Arrival arrival;
     uint64_t id = 0;
-    PreparedGenerate prepared;
+    Prepared prepared;
   };
+  using PendingGenerate = PendingCall<v1::GenerateRequest, v1::GenerateResponse, PreparedGenerate>;
+  using PendingClassify = PendingCall<v1::ClassifyRequest, v1::ClassifyResponse, PreparedClassify>;
+  // Answers a queued call: conclude, the in-flight gauge, Finish.
+  template <class Call>
+  void finish(const char* method, Call& call, const grpc::Status& status);
   grpc::Status generate(const v1::GenerateRequest& request, v1::GenerateResponse& response);
   PreparedGenerate prepare_generate(const v1::GenerateRequest& request) const;
   void answer_generate(const v1::GenerateRequest& request, const GeneratorBackend& generator,
@@ -148,7 +155,9 @@ class MotionServiceImpl final
   BatchSettings batch_settings(const std::string& model) const;
   void start_generate(PendingGenerate call);
   void run_generate_batch(std::vector<PendingGenerate>& batch);
-  void finish_generate(PendingGenerate& call, const grpc::Status& status);
+  PreparedClassify prepare_classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request) const;
+  void start_classify(PendingClassify call);
+  void run_classify_batch(std::vector<PendingClassify>& batch);
   grpc::Status train(grpc::ServerContext* context, const v1::TrainRequest& request,
                      grpc::ServerWriter<v1::TrainEvent>& writer);
 
@@ -160,12 +169,12 @@ class MotionServiceImpl final
   std::atomic<uint64_t> next_job_id_{1};
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
-  // Generate calls a request worker has taken and not yet added to a batch.
-  std::atomic<int> generate_preparing_{0};
-  DynamicBatcher<PendingGenerate> generate_batcher_{[this] {
-    if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
-    return generate_preparing_ > 0 || (queue_ && queue_->waiting() > 0);
-  }};
+  // Whether a request that could join an open batch may still come: one waits in the queue or a
+  // request worker has taken one and not yet added it to a batch (batch_preparing_).
+  bool batch_more_coming() const;
+  std::atomic<int> batch_preparing_{0};
+  DynamicBatcher<PendingGenerate> generate_batcher_{[this] { return batch_more_coming(); }};
+  DynamicBatcher<PendingClassify> classify_batcher_{[this] { return batch_more_coming(); }};
   RequestQueue stream_workers_;  // before streams_: the registry's watchdog hands them work
   StreamRegistry streams_;
   std::unique_ptr<RequestQueue>

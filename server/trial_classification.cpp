@@ -4,6 +4,7 @@
 
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
+#include "core/ops/gemm_invariant.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
 
@@ -100,17 +101,28 @@ void fill_task_result(const ServedClassifier& served, const Classification& resu
   r->set_model_version(served.version);
 }
 
-void classify_raw_trial(const Trial& trial, const ServedClassifiers& served, const MarkerAliases& aliases,
-                        google::protobuf::RepeatedPtrField<v1::TaskResult>* results) {
+std::vector<FeatureMatrix> raw_trial_windows(const Trial& trial, const ServedClassifiers& served,
+                                             const MarkerAliases& aliases) {
+  std::vector<FeatureMatrix> windows;
   std::map<std::string, std::string> last_key;
-  std::optional<FeatureMatrix> features;
   for (const auto& c : served) {
     auto key = preprocessing_key(c->model->preprocessing);
-    if (!features || key != last_key) {
-      features = prepare_for_classification(trial, c->model->preprocessing, aliases).features;
+    if (windows.empty() || key != last_key) {
+      windows.push_back(prepare_for_classification(trial, c->model->preprocessing, aliases).features);
       last_key = std::move(key);
+    } else {
+      windows.push_back(windows.back());
     }
-    fill_task_result(*c, c->model->classify_features(*features), results->Add());
+  }
+  return windows;
+}
+
+void classify_raw_trial(const Trial& trial, const ServedClassifiers& served, const MarkerAliases& aliases,
+                        google::protobuf::RepeatedPtrField<v1::TaskResult>* results) {
+  const std::vector<FeatureMatrix> windows = raw_trial_windows(trial, served, aliases);
+  const BatchInvariantGemm invariant;
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    fill_task_result(*served[i], served[i]->model->classify_features(windows[i]), results->Add());
   }
 }
 

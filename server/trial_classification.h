@@ -55,10 +55,17 @@ MarkerAliases overlay_marker_aliases(const MarkerAliases& server,
                                      const google::protobuf::Map<std::string, std::string>& request,
                                      const std::string& field = "marker_aliases");
 
+// The window each served classifier reads from a raw trial (the model's stored
+// preprocessing; models with the same preprocessing share it). Throws as
+// classify_raw_trial.
+std::vector<FeatureMatrix> raw_trial_windows(const Trial& trial, const ServedClassifiers& served,
+                                             const MarkerAliases& aliases);
+
 // One TaskResult per served classifier for a raw trial (the model's stored
 // preprocessing; models with the same preprocessing share the features).
 // Throws what prepare_for_classification throws (RejectedTrial, NoMotionError,
-// InvalidTrial, std::invalid_argument).
+// InvalidTrial, std::invalid_argument). With the batch-invariant GEMM, as
+// Classify's batches (the same window, the same bits).
 void classify_raw_trial(const Trial& trial, const ServedClassifiers& served, const MarkerAliases& aliases,
                         google::protobuf::RepeatedPtrField<v1::TaskResult>* results);
 

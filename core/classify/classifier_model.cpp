@@ -98,7 +98,15 @@ TensorF normalized_batch(const std::vector<FeatureMatrix>& features, const Featu
 }
 
 Classification ClassifierModel::classify_features(const FeatureMatrix& features) const {
-  const std::vector<double> p = probabilities_normalized(normalized_batch({features}, normalization)).front();
+  return classification(window_probabilities({features}).front());
+}
+
+std::vector<std::vector<double>> ClassifierModel::window_probabilities(
+    const std::vector<FeatureMatrix>& windows) const {
+  return probabilities_normalized(normalized_batch(windows, normalization));
+}
+
+Classification ClassifierModel::classification(std::vector<double> p) const {
   if (!std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); })) {
     std::string values;
     for (const double v : p) values += (values.empty() ? "" : ", ") + std::to_string(v);
@@ -107,8 +115,8 @@ Classification ClassifierModel::classify_features(const FeatureMatrix& features)
   }
   Classification c;
   c.classes = classes_;
-  c.probabilities = p;
   c.label = classes_[static_cast<std::size_t>(std::max_element(p.begin(), p.end()) - p.begin())];
+  c.probabilities = std::move(p);
   return c;
 }
 

@@ -64,6 +64,11 @@ class ClassifierModel {
   std::vector<std::vector<double>> probabilities_normalized(const TensorF& x) const;
   // One already-sampled window in metres (32 x 48).
   Classification classify_features(const FeatureMatrix& features) const;
+  // The class probabilities of several such windows in one forward pass (a
+  // server batching many callers' sequences), in order.
+  std::vector<std::vector<double>> window_probabilities(const std::vector<FeatureMatrix>& windows) const;
+  // A window's probabilities as its Classification; throws NonFiniteOutputError when one is not finite.
+  Classification classification(std::vector<double> probabilities) const;
   // A raw trial of any length, rate and marker naming: preprocess as stored, classify.
   Classification classify_trial(const Trial& raw, const MarkerAliases& aliases = {}) const;
 

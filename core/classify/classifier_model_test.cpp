@@ -12,6 +12,7 @@
 
 #include "core/io/model_repository.h"
 #include "core/mocap/synthetic_carry.h"
+#include "core/ops/gemm_invariant.h"
 
 namespace motion {
 namespace {
@@ -45,6 +46,25 @@ TEST(ClassifierModelTest, CheckpointRoundTripKeepsEverything) {
   EXPECT_EQ(ClassifierModel::from_checkpoint(tracker, "memory").preprocessing.point_set, PointSet::kMediaPipePose);
   tracker.metadata["preprocessing.point_set"] = "openpose";
   EXPECT_THROW(ClassifierModel::from_checkpoint(tracker, "memory"), std::exception);
+}
+
+// With the batch-invariant GEMM a window classified among many gets the bits it gets alone.
+TEST(ClassifierModelTest, AWindowInABatchIsBitIdenticalToItAloneWithTheBatchInvariantGemm) {
+  const ClassifierModel model = fitted_model(Task::kStrategy);
+  std::vector<FeatureMatrix> windows;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    SyntheticCarryOptions o;
+    o.seed = seed;
+    o.noise_m = 0.02;
+    windows.push_back(prepare_for_classification(make_synthetic_carry(o), model.preprocessing).features);
+  }
+  const BatchInvariantGemm invariant;
+  const std::vector<std::vector<double>> batched = model.window_probabilities(windows);
+  ASSERT_EQ(batched.size(), windows.size());
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    EXPECT_EQ(model.window_probabilities({windows[i]}).front(), batched[i]) << "window " << i;
+    EXPECT_EQ(model.classify_features(windows[i]).probabilities, batched[i]) << "window " << i;
+  }
 }
 
 TEST(ClassifierModelTest, ProbabilitiesSumToOneAndLabelIsTheArgmax) {
