@@ -78,15 +78,19 @@ void im2col_any_length(const T* x, const ConvGeometry& g, T* cols) {
   });
 }
 
-// x with `padding` zeros on each side of every (b, c) row: (B*C) x (L + 2p).
-// Every index t*s + k*d - p of a patch lies in [-p, L + p), so every copy
-// of im2col_fixed_length reads inside it.
+// x with `padding` zeros on each side of every (b, c) row: (B*C) x (L + 2p),
+// in a tensor buffer (the buffer cache's, not malloc's, once warm). Every
+// index t*s + k*d - p of a patch lies in [-p, L + p), so every copy of
+// im2col_fixed_length reads inside it.
 template <typename T>
-std::vector<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
-  const int64_t padded_length = g.in_length + 2 * g.options.padding;
-  std::vector<T> padded(static_cast<std::size_t>(g.batch * g.in_channels * padded_length), T(0));
-  for (int64_t row = 0; row < g.batch * g.in_channels; ++row) {
-    std::copy_n(x + row * g.in_length, g.in_length, padded.data() + row * padded_length + g.options.padding);
+Tensor<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
+  const int64_t p = g.options.padding, padded_length = g.in_length + 2 * p;
+  Tensor<T> padded = Tensor<T>::empty({g.batch * g.in_channels, padded_length});
+  T* out = padded.data();
+  for (int64_t row = 0; row < g.batch * g.in_channels; ++row, out += padded_length) {
+    std::fill_n(out, p, T(0));
+    std::copy_n(x + row * g.in_length, g.in_length, out + p);
+    std::fill_n(out + p + g.in_length, p, T(0));
   }
   return padded;
 }
@@ -97,7 +101,7 @@ std::vector<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
 // general loop an eighth of a critic step at batch 64, one thread).
 template <typename T, int64_t OutLength, int64_t Stride>
 void im2col_fixed_length(const T* x, const ConvGeometry& g, T* cols) {
-  const std::vector<T> padded = zero_padded_rows(x, g);
+  const Tensor<T> padded = zero_padded_rows(x, g);
   const int64_t padded_length = g.in_length + 2 * g.options.padding, ncols = g.columns();
   const int64_t sample_stride = g.in_channels * padded_length;
   const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
