@@ -5,7 +5,9 @@
 # --max-batch-delay-us DELAY, each under `motionctl bench --method generate`
 # (closed loop, one motion per call, each call its own seed, --metrics for the
 # server's queue/compute split and batch sizes). Prints one line per run:
-#   round clients batching motions/s p50_ms p99_ms batch_mean queue_ms compute_ms
+#   round clients batching motions/s p50_ms p99_ms batch_mean queue_ms compute_ms server_cpu_ms
+# server_cpu_ms: motiond's CPU time (user + system, /proc) per motion over the
+# run, which a loaded machine disturbs less than the throughput.
 #   scripts/batching-bench.sh [--build DIR] [--port P] [--rounds N] [--duration S]
 #                             [--clients "1 4 16 32"] [--max-batch 64] [--delay-us 500] [--method generate|classify]
 set -euo pipefail
@@ -27,13 +29,20 @@ done
 mport=$((port + 1))
 ctl=("$build/client/motionctl" --addr "127.0.0.1:$port")
 
-# run CLIENTS MAX_BATCH: one motiond, one bench; prints the bench's output.
+# A process's user + system time in clock ticks (/proc/PID/stat fields 14 and 15).
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+
+# run CLIENTS MAX_BATCH: one motiond, one bench; prints the bench's output and its CPU ticks.
 run() {
   "$build/server/motiond" --listen "127.0.0.1:$port" --metrics-listen "127.0.0.1:$mport" --model-root models \
     --threads 2 --log-level warn --max-batch "$2" --max-batch-delay-us "$delay" >"/tmp/motiond-batching-$port.log" 2>&1 &
   local server=$!
   for _ in $(seq 100); do "${ctl[@]}" health >/dev/null 2>&1 && break; sleep 0.1; done
+  local before after
+  before=$(cpu_ticks "$server")
   "${ctl[@]}" bench --method "$method" --workers "$1" --duration "$duration" --metrics "127.0.0.1:$mport"
+  after=$(cpu_ticks "$server")
+  echo "server cpu ticks $((after - before)) at $(getconf CLK_TCK) per second"
   kill "$server"
   wait "$server" 2>/dev/null || true
 }
@@ -44,10 +53,12 @@ summarise() {
        /^latency ms/ {p50=$4; p99=$8}
        /^server, per request/ {queue=$6; compute=$14}
        /^server: [0-9]+ batches/ {batch=$5}
-       END {printf "%s %s %s %s %s %s\n", rate, p50, p99, batch, queue, compute}'
+       /ok, .* failed/ {calls=$(NF-5)}
+       /^server cpu ticks/ {ticks=$4; hz=$6}
+       END {printf "%s %s %s %s %s %s %.3f\n", rate, p50, p99, batch, queue, compute, 1e3 * ticks / hz / calls}'
 }
 
-echo "round clients batching motions/s p50_ms p99_ms batch_mean queue_ms compute_ms (load $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "round clients batching motions/s p50_ms p99_ms batch_mean queue_ms compute_ms server_cpu_ms (load $(cut -d' ' -f1-3 /proc/loadavg))"
 for r in $(seq "$rounds"); do
   for c in $clients; do
     for mb in 1 "$max_batch"; do
