@@ -582,7 +582,9 @@ void MotionServiceImpl::finish(const char* method, Call& call, const grpc::Statu
 
 bool MotionServiceImpl::batch_more_coming() const {
   if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
-  return batch_preparing_ > 0 || (queue_ && queue_->waiting() > 0);
+  // Calls join a batch through the other request workers: with one, none can.
+  if (!queue_ || queue_->workers() < 2) return false;
+  return batch_preparing_ > 0 || queue_->waiting() > 0;
 }
 
 // ------------------------------------------------------------------ Train
