@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -65,6 +66,7 @@ class DynamicBatcher {
     batch->max_units = settings.max_batch;
     if (units < settings.max_batch && settings.max_delay.count() > 0 && more_coming_()) {
       open_[key] = batch;
+      open_count_ = open_.size();
       hold_open(lock, *batch, std::chrono::steady_clock::now() + settings.max_delay);
       if (!batch->closed) close(open_.find(key));
     }
@@ -73,11 +75,8 @@ class DynamicBatcher {
     run(items);
   }
 
-  // Batches open right now (for tests and metrics).
-  std::size_t open_batches() const {
-    std::lock_guard lock(mutex_);
-    return open_.size();
-  }
+  // Batches open right now, each holding its opener's thread (lock-free: more_coming may ask).
+  std::size_t open_batches() const { return open_count_; }
 
  private:
   struct Batch {
@@ -103,11 +102,13 @@ class DynamicBatcher {
     it->second->closed = true;
     it->second->ready.notify_one();
     open_.erase(it);
+    open_count_ = open_.size();
   }
 
   std::function<bool()> more_coming_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Batch>> open_;
+  std::atomic<std::size_t> open_count_{0};  // open_.size(), written under mutex_
 };
 
 }  // namespace motion::server

@@ -200,6 +200,29 @@ TEST_F(GenerateBatchingTest, ConcurrentCallsRunAsOneBatchAndAnswerWhatTheyWouldA
   EXPECT_EQ(sample(metrics(), "motion_batch_size_count{method=\"Generate\"}"), 3);
 }
 
+TEST_F(GenerateBatchingTest, CallsWithAnotherRateOrTruncationRunInTheirOwnBatch) {
+  start(8, 100000us);
+  QueueBlocker blocker(*server_->service().request_queue());
+  v1::GenerateRequest truncated = heavy_balanced(2);
+  truncated.set_truncation(0.5000001);
+  v1::GenerateRequest other_truncation = heavy_balanced(3);
+  other_truncation.set_truncation(0.5);
+  v1::GenerateRequest resampled = heavy_balanced(4);
+  resampled.set_output_frame_rate_hz(60);
+  AsyncGenerate a(*stub_, heavy_balanced(1)), b(*stub_, truncated), c(*stub_, other_truncation), d(*stub_, resampled);
+  while (server_->service().request_queue()->waiting() < 4) std::this_thread::yield();
+  blocker.release();
+  for (AsyncGenerate* call : {&a, &b, &c, &d}) ASSERT_TRUE(call->wait().ok());
+  EXPECT_EQ(sample(metrics(), "motion_batch_size_count{method=\"Generate\"}"), 4);
+  // Each as it is alone.
+  start(1, 0us);
+  for (AsyncGenerate* call : {&a, &b, &c, &d}) {
+    AsyncGenerate alone(*stub_, call->request);
+    ASSERT_TRUE(alone.wait().ok());
+    EXPECT_EQ(alone.response.SerializeAsString(), call->response.SerializeAsString());
+  }
+}
+
 TEST_F(GenerateBatchingTest, BadInputIsRefusedBeforeItJoinsABatch) {
   start(8, 100000us);
   v1::GenerateRequest bad = heavy_balanced(1);

@@ -524,8 +524,12 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
   // Motions batch together when they come from the same generator snapshot (model and version) and
   // share the settings the network's call takes whole: the output rate and the truncation.
   std::ostringstream key;
-  key << static_cast<const void*>(call.prepared.generator.get()) << '/' << g.output_rate_hz << '/'
-      << (g.truncation ? std::to_string(*g.truncation) : "default");
+  // Exact values (hexadecimal floats): two settings that differ in any bit never share a batch.
+  key << static_cast<const void*>(call.prepared.generator.get()) << '/' << std::hexfloat << g.output_rate_hz << '/';
+  if (g.truncation)
+    key << *g.truncation;
+  else
+    key << "default";
   const BatchSettings settings = batch_settings(call.prepared.generator->name());
   const uint32_t units = g.count;
   --batch_preparing_;  // this call is no longer on its way: it joins or opens a batch now
@@ -582,8 +586,11 @@ void MotionServiceImpl::finish(const char* method, Call& call, const grpc::Statu
 
 bool MotionServiceImpl::batch_more_coming() const {
   if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
-  // Calls join a batch through the other request workers: with one, none can.
-  if (!queue_ || queue_->workers() < 2) return false;
+  // Calls join a batch through the request workers that hold none open: with one worker, or
+  // every worker holding a batch, none can.
+  if (!queue_) return false;
+  const std::size_t holding = generate_batcher_.open_batches() + classify_batcher_.open_batches();
+  if (holding >= static_cast<std::size_t>(queue_->workers())) return false;
   return batch_preparing_ > 0 || queue_->waiting() > 0;
 }
 

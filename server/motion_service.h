@@ -170,8 +170,8 @@ class MotionServiceImpl final
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
   // Whether a request that could join an open batch may still come: one waits in the queue or a
-  // request worker has taken one and not yet added it to a batch (batch_preparing_). Never with
-  // fewer than two request workers (the opener's is the only one).
+  // request worker has taken one and not yet added it to a batch (batch_preparing_). Never when
+  // every request worker holds a batch open (with one worker: always), since none is left to add.
   bool batch_more_coming() const;
   std::atomic<int> batch_preparing_{0};
   DynamicBatcher<PendingGenerate> generate_batcher_{[this] { return batch_more_coming(); }};
