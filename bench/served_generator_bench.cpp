@@ -1,6 +1,7 @@
 // The generator's forward pass as motiond runs it: on one thread (a request
-// worker inside a SerialRegion), per batch size, with the engine's GEMM
-// (kernel:0) and with the batch-invariant one every served request uses
+// worker inside a SerialRegion), per batch size, with the engine's default
+// GEMM (kernel:0: OpenBLAS, or in an AVX-512 build the batch-invariant one
+// itself) and inside a BatchInvariantGemm as every served request runs
 // (kernel:1, gemm_invariant.h). Items are motions, so items/s compares
 // batch sizes directly. docs/benchmarks.md ("Dynamic batching") has the numbers.
 //

@@ -254,7 +254,7 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
   }
   const ConvGeometry g = geometry(x.size(0), x.size(1), w.size(0), w.size(2), x.size(2), options);
   Tensor<T> y2 = Tensor<T>::empty({g.out_channels, g.columns()});
-  if (kNarrowKernelPays && !batch_invariant_gemm_active() && g.columns() <= kNarrowConvColumns &&
+  if (kNarrowKernelPays && !uses_batch_invariant_gemm<T>() && g.columns() <= kNarrowConvColumns &&
       g.patch() >= kNarrowConvPatch) {
     Tensor<T> rows = Tensor<T>::empty({g.columns(), g.patch()});
     im2row(x.data(), g, rows.data());

@@ -170,7 +170,7 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
   count_flops(m, k, n);
-  if (batch_invariant_gemm_active()) {
+  if (uses_batch_invariant_gemm<T>()) {
     gemm_batch_invariant<T>(m, n, k, {a, a_cols, transpose_a}, {b, b_cols, transpose_b}, c, n, 1, accumulate);
     return;
   }

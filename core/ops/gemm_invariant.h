@@ -21,6 +21,16 @@ template <typename T>
 void gemm_batch_invariant(int64_t m, int64_t n, int64_t k, GemmOperand<T> a, GemmOperand<T> b, T* c,
                           int64_t c_row_stride, int64_t c_column_stride, bool accumulate);
 
+// Whether float products use gemm_batch_invariant everywhere, not only inside
+// a BatchInvariantGemm: in AVX-512 builds, where its tiles of 8 x 32 lanes
+// run at about twice the speed of Debian's OpenBLAS 0.3.21 on the project's
+// machine (docs/benchmarks.md, "The batch-invariant GEMM for training").
+#ifdef __AVX512F__
+inline constexpr bool kInvariantFloatGemmEverywhere = true;
+#else
+inline constexpr bool kInvariantFloatGemmEverywhere = false;
+#endif
+
 // While one is alive, gemm() calls made on this thread (core/ops/gemm.h) use
 // gemm_batch_invariant, and conv1d does not take the narrow kernel. Servers
 // hold one around every inference request, batched or not. Nests.
@@ -37,5 +47,12 @@ class BatchInvariantGemm {
 
 // Whether a BatchInvariantGemm is alive on this thread.
 bool batch_invariant_gemm_active();
+
+// Whether products of T on this thread use gemm_batch_invariant: floats in an
+// AVX-512 build (kInvariantFloatGemmEverywhere), else inside a BatchInvariantGemm.
+template <typename T>
+bool uses_batch_invariant_gemm() {
+  return batch_invariant_gemm_active() || (kInvariantFloatGemmEverywhere && sizeof(T) == sizeof(float));
+}
 
 }  // namespace motion
