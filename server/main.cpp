@@ -102,13 +102,15 @@ void add_serving_options(CLI::App& app, CommandLine& c) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   app.add_option("--max-batch", c.max_batch,
-                 "Generate: motions of concurrent requests for the same model and version run as one batch, up "
-                 "to this many (1: every request alone); a model's versions.json \"batching\" overrides it")
+                 "Classify and Generate: concurrent requests for the same models and version run as one batch "
+                 "of up to this many sequences or motions (1: every request alone); a model's versions.json "
+                 "\"batching\" overrides it")
       ->envname("MOTIOND_MAX_BATCH")
       ->check(CLI::Range(int64_t{1}, motion::kMaxBatchSetting))
       ->capture_default_str();
   app.add_option("--max-batch-delay-us", c.max_batch_delay_us,
-                 "microseconds a batch waits for more requests once its first has arrived (with --max-batch > 1)")
+                 "the longest a batch waits for more requests once its first has arrived (with --max-batch > 1; it "
+                 "stops waiting as soon as none is on its way), in microseconds")
       ->envname("MOTIOND_MAX_BATCH_DELAY_US")
       ->check(CLI::Range(int64_t{0}, motion::kMaxBatchDelaySettingUs))
       ->capture_default_str();
