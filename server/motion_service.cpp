@@ -11,6 +11,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "core/io/atomic_file.h"
@@ -52,6 +53,10 @@ PointSet first_point_set(const v1::ClassifyRequest& request) {
   } catch (const std::invalid_argument&) {
     return PointSet::kMarkers;
   }
+}
+
+double seconds_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
 }
 
 grpc::Status interrupted(grpc::ServerContextBase* context) {
@@ -149,6 +154,12 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   } catch (...) {
     status = failure_status(method, id, std::current_exception());
   }
+  return conclude(method, type, context, id, status, arrival, response);
+}
+
+grpc::Status MotionServiceImpl::conclude(const char* method, const char* type, grpc::ServerContextBase* context,
+                                         uint64_t id, grpc::Status status, Arrival arrival,
+                                         const google::protobuf::Message* response) {
   if (status.ok() && response) status = response_size_status(*response, options_.limits);
   status = grpc::Status(status.error_code(), bounded_status_message(status.error_message()));
   if (!arrival.queued) {
@@ -158,6 +169,12 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
   metrics_->buffer_cache_bytes().Set(static_cast<double>(storage_cache_bytes()));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - arrival.at).count();
   metrics_->handled(method, type, status_code_name(status.error_code()), seconds);
+  log_call(method, context, id, status, seconds);
+  return status;
+}
+
+void MotionServiceImpl::log_call(const char* method, grpc::ServerContextBase* context, uint64_t id,
+                                 const grpc::Status& status, double seconds) const {
   std::string request_id;
   const auto meta = context->client_metadata().find("x-request-id");
   if (meta != context->client_metadata().end()) {
@@ -171,18 +188,33 @@ grpc::Status MotionServiceImpl::handle(const char* method, const char* type, grp
                  status_code_name(status.error_code()), seconds * 1e3, context->peer(), request_id,
                  status.error_message());
   }
-  return status;
 }
 
 template <class Body>
 grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::CallbackServerContext* context,
                                                      const google::protobuf::Message& request,
                                                      const google::protobuf::Message* response, Body&& body) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (!queue_) {
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     reactor->Finish(handle(method, "unary", context, body, Arrival{}, response));
     return reactor;
   }
+  return submit(method, context, request,
+                [this, method, context, response, body = std::forward<Body>(body)](grpc::ServerUnaryReactor* reactor,
+                                                                                   Arrival arrival) mutable {
+                  const auto started = std::chrono::steady_clock::now();
+                  const grpc::Status status = handle(method, "unary", context, body, arrival, response);
+                  metrics_->request_phases(method, seconds_between(arrival.at, started),
+                                           seconds_between(started, std::chrono::steady_clock::now()));
+                  metrics_->in_flight().Decrement();  // before the client can see the answer
+                  reactor->Finish(status);
+                });
+}
+
+template <class Work>
+grpc::ServerUnaryReactor* MotionServiceImpl::submit(const char* method, grpc::CallbackServerContext* context,
+                                                    const google::protobuf::Message& request, Work&& work) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   // Counted from arrival: the latency histogram and the in-flight gauge include the wait.
   const Arrival arrival{std::chrono::steady_clock::now(), true};
   metrics_->started(method, "unary");
@@ -191,12 +223,7 @@ grpc::ServerUnaryReactor* MotionServiceImpl::enqueue(const char* method, grpc::C
   const std::size_t bytes = request.ByteSizeLong();
   RequestQueue::Refusal why = RequestQueue::Refusal::kNone;
   const bool queued = queue_->submit(
-      [this, method, context, reactor, arrival, response, body = std::forward<Body>(body)]() mutable {
-        const grpc::Status status = handle(method, "unary", context, body, arrival, response);
-        metrics_->in_flight().Decrement();  // before the client can see the answer
-        reactor->Finish(status);
-      },
-      bytes, &why);
+      [reactor, arrival, work = std::forward<Work>(work)]() mutable { work(reactor, arrival); }, bytes, &why);
   if (!queued) {
     const grpc::Status status = handle(
         method, "unary", context,
@@ -242,12 +269,28 @@ void MotionServiceImpl::require_token(grpc::ServerContextBase* context) const {
 grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContext* context,
                                                       const v1::ClassifyRequest* request,
                                                       v1::ClassifyResponse* response) {
-  return enqueue("Classify", context, *request, response,
-                 [this, context, request, response] { return classify(context, *request, *response); });
+  if (!queue_) {
+    return enqueue("Classify", context, *request, response,
+                   [this, context, request, response] { return classify(context, *request, *response); });
+  }
+  return submit("Classify", context, *request,
+                [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
+                  ++batch_preparing_;
+                  start_classify(PendingClassify{context, request, response, reactor, arrival, 0, {}});
+                });
 }
 
 grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const v1::ClassifyRequest& request,
                                          v1::ClassifyResponse& response) {
+  const PreparedClassify prepared = prepare_classify(context, request);
+  answer_classify(request, prepared, classify_windows({&prepared}).front(), response);
+  metrics_->classified(request.sequences_size());
+  for (const auto& c : prepared.used) metrics_->model_request(c->name, c->version);
+  return grpc::Status::OK;
+}
+
+PreparedClassify MotionServiceImpl::prepare_classify(grpc::ServerContextBase* context,
+                                                     const v1::ClassifyRequest& request) const {
   const Limits& limits = options_.limits;
   if (request.sequences_size() == 0) throw invalid_argument("sequences: at least one sequence is required");
   if (static_cast<uint32_t>(request.sequences_size()) > limits.max_sequences) {
@@ -265,21 +308,26 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
   (void)served.of(windows ? PointSet::kMarkers : first_point_set(request));
   check_cost(classify_cost(request), limits);
   const MarkerAliases aliases = overlay_marker_aliases(options_.marker_aliases, request.marker_aliases());
+  PreparedClassify prepared;
   for (int i = 0; i < request.sequences_size(); ++i) {
-    if (context->IsCancelled()) return interrupted(context);
+    if (context->IsCancelled()) {
+      const grpc::Status status = interrupted(context);
+      throw RequestError(status.error_code(), status.error_message());
+    }
     const std::string field = "sequences[" + std::to_string(i) + "]";
     const v1::Sequence& s = request.sequences(i);
-    v1::SequenceResult* out = response.add_results();
-    out->set_id(s.id());
+    auto& sequence = prepared.sequences.emplace_back();
     try {
       if (windows) {
         const ServedClassifiers& markers = served.of(PointSet::kMarkers);
         const int64_t frames = markers.front()->model->preprocessing.sampling.frames;
         const FeatureMatrix features = sampled_window_features(to_sampled_window(s, field, limits, frames), frames);
-        for (const auto& c : markers) fill_task_result(*c, c->model->classify_features(features), out->add_results());
+        for (const auto& c : markers) sequence.push_back({c, features});
       } else {
         const RawInput input = to_raw_input(s, field, limits, aliases);
-        classify_raw_trial(input.trial, served.of(input.point_set), input.aliases, out->mutable_results());
+        const ServedClassifiers& set = served.of(input.point_set);
+        std::vector<FeatureMatrix> w = raw_trial_windows(input.trial, set, input.aliases);
+        for (std::size_t k = 0; k < set.size(); ++k) sequence.push_back({set[k], std::move(w[k])});
       }
     } catch (const RequestError&) {
       throw;
@@ -291,9 +339,75 @@ grpc::Status MotionServiceImpl::classify(grpc::ServerContextBase* context, const
       throw invalid_argument(field + ": " + e.what());
     }  // anything else is the engine's fault: INTERNAL (failure_status)
   }
-  metrics_->classified(request.sequences_size());
-  for (const auto& c : served.used()) metrics_->model_request(c->name, c->version);
-  return grpc::Status::OK;
+  prepared.used = served.used();
+  return prepared;
+}
+
+// On a request worker: the checks and the preprocessing, then the request joins (or opens) its batch.
+void MotionServiceImpl::start_classify(PendingClassify call) {
+  call.id = next_request_id_++;
+  grpc::Status status;
+  try {
+    if (call.context->IsCancelled()) {
+      status = interrupted(call.context);
+    } else {
+      const SerialRegion serial;  // the preprocessing stays on this worker
+      call.prepared = prepare_classify(call.context, *call.request);
+    }
+  } catch (...) {
+    status = failure_status("Classify", call.id, std::current_exception());
+  }
+  --batch_preparing_;  // this call is no longer on its way: it is answered, or joins or opens a batch now
+  if (!status.ok()) return finish("Classify", call, status);
+  // Requests for the same models batch together (their versions may differ: each classifier runs its own windows).
+  std::string key;
+  for (const auto& c : call.prepared.used) key += c->name + ",";
+  const BatchSettings settings = batch_settings(call.prepared.used.front()->name);
+  const auto units = static_cast<uint32_t>(call.request->sequences_size());
+  classify_batcher_.add(key, std::move(call), units, settings,
+                        [this](std::vector<PendingClassify>& batch) { run_classify_batch(batch); });
+}
+
+// A closed batch: its cancelled and expired calls answered at once, the rest's windows one forward pass per model.
+void MotionServiceImpl::run_classify_batch(std::vector<PendingClassify>& batch) {
+  std::vector<PendingClassify*> live;
+  std::vector<const PreparedClassify*> requests;
+  uint32_t sequences = 0;
+  for (PendingClassify& call : batch) {
+    if (call.context->IsCancelled()) {
+      finish("Classify", call, interrupted(call.context));
+      continue;
+    }
+    live.push_back(&call);
+    requests.push_back(&call.prepared);
+    sequences += static_cast<uint32_t>(call.request->sequences_size());
+  }
+  if (live.empty()) return;
+  metrics_->batch("Classify", sequences);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<RequestProbabilities> probabilities;
+  std::exception_ptr failure;
+  try {
+    const SerialRegion serial;  // the batch's engine work stays on this worker
+    probabilities = classify_windows(requests);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const double compute = seconds_between(started, std::chrono::steady_clock::now());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    PendingClassify& call = *live[i];
+    grpc::Status status;
+    try {
+      if (failure) std::rethrow_exception(failure);
+      answer_classify(*call.request, call.prepared, probabilities[i], *call.response);
+      metrics_->classified(call.request->sequences_size());
+      for (const auto& c : call.prepared.used) metrics_->model_request(c->name, c->version);
+    } catch (...) {
+      status = failure_status("Classify", call.id, std::current_exception());
+    }
+    metrics_->request_phases("Classify", seconds_between(call.arrival.at, started), compute);
+    finish("Classify", call, status);
+  }
 }
 
 // ------------------------------------------------------------------ ClassifyStream
@@ -317,15 +431,28 @@ grpc::ServerBidiReactor<v1::ClassifyStreamRequest, v1::ClassifyStreamEvent>* Mot
 grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContext* context,
                                                       const v1::GenerateRequest* request,
                                                       v1::GenerateResponse* response) {
-  return enqueue("Generate", context, *request, response,
-                 [this, request, response] { return generate(*request, *response); });
+  if (!queue_) {
+    return enqueue("Generate", context, *request, response,
+                   [this, request, response] { return generate(*request, *response); });
+  }
+  return submit("Generate", context, *request,
+                [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
+                  ++batch_preparing_;
+                  start_generate(PendingGenerate{context, request, response, reactor, arrival, 0, {}});
+                });
 }
 
 grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1::GenerateResponse& response) {
+  const PreparedGenerate prepared = prepare_generate(request);
+  answer_generate(request, *prepared.generator, prepared.generator->generate(prepared.request), response);
+  return grpc::Status::OK;
+}
+
+MotionServiceImpl::PreparedGenerate MotionServiceImpl::prepare_generate(const v1::GenerateRequest& request) const {
   const Limits& limits = options_.limits;
   check_generate_request(request, limits);
   // One snapshot of the generator for the whole request.
-  const std::shared_ptr<const GeneratorBackend> generator =
+  std::shared_ptr<const GeneratorBackend> generator =
       models_->generator(request.model(), version_selector(request.version(), "version"));
   if (!generator) {
     if (request.model().empty() || !models_->generator()) {
@@ -346,22 +473,125 @@ grpc::Status MotionServiceImpl::generate(const v1::GenerateRequest& request, v1:
   const v1::Placement& p = request.placement();
   g.scene = scene_labels(p, generator->scene_inputs(), generator->name(), limits.max_abs_position_m);
   g.face_heading = p.has_bowl_end_x_m();
-  // The labels are checked against the schema above: what the generator throws is internal.
-  const std::vector<GeneratedSequence> generated = generator->generate(g);
+  return {std::move(generator), std::move(g)};
+}
+
+void MotionServiceImpl::answer_generate(const v1::GenerateRequest& request, const GeneratorBackend& generator,
+                                        const std::vector<GeneratedSequence>& generated,
+                                        v1::GenerateResponse& response) {
+  // The labels are checked against the schema: what the generator throws is internal.
   for (const GeneratedSequence& m : generated) {
     if (!std::all_of(m.trial.positions.begin(), m.trial.positions.end(), [](double v) { return std::isfinite(v); })) {
-      throw std::runtime_error("generator " + generator->name() + " version " + std::to_string(generator->version()) +
+      throw std::runtime_error("generator " + generator.name() + " version " + std::to_string(generator.version()) +
                                ": motion " + m.trial.id + " has a non-finite position");
     }
     *response.add_sequences() = to_sequence(m.trial);
     response.add_durations_s(m.duration_s);
     if (request.has_animation()) *response.add_animations() = generated_animation(m.trial, request.animation());
   }
-  response.set_model_name(generator->name());
-  response.set_model_version(generator->version());
+  response.set_model_name(generator.name());
+  response.set_model_version(generator.version());
   metrics_->generated(static_cast<double>(generated.size()));
-  metrics_->model_request(generator->name(), generator->version());
-  return grpc::Status::OK;
+  metrics_->model_request(generator.name(), generator.version());
+}
+
+BatchSettings MotionServiceImpl::batch_settings(const std::string& model) const {
+  const BatchingConfig configured = models_->batching(model);
+  BatchSettings settings = options_.batching;
+  if (configured.max_batch) settings.max_batch = static_cast<uint32_t>(*configured.max_batch);
+  if (configured.max_delay_us) settings.max_delay = std::chrono::microseconds(*configured.max_delay_us);
+  return settings;
+}
+
+// On a request worker: the checks, then the request joins (or opens) its batch.
+void MotionServiceImpl::start_generate(PendingGenerate call) {
+  call.id = next_request_id_++;
+  grpc::Status status;
+  try {
+    if (call.context->IsCancelled()) {
+      status = interrupted(call.context);
+    } else {
+      call.prepared = prepare_generate(*call.request);
+    }
+  } catch (...) {
+    status = failure_status("Generate", call.id, std::current_exception());
+  }
+  if (!status.ok()) {
+    --batch_preparing_;
+    return finish("Generate", call, status);
+  }
+  const GenerationRequest& g = call.prepared.request;
+  // Motions batch together when they come from the same generator snapshot (model and version) and
+  // share the settings the network's call takes whole: the output rate and the truncation.
+  std::ostringstream key;
+  // Exact values (hexadecimal floats): two settings that differ in any bit never share a batch.
+  key << static_cast<const void*>(call.prepared.generator.get()) << '/' << std::hexfloat << g.output_rate_hz << '/';
+  if (g.truncation)
+    key << *g.truncation;
+  else
+    key << "default";
+  const BatchSettings settings = batch_settings(call.prepared.generator->name());
+  const uint32_t units = g.count;
+  --batch_preparing_;  // this call is no longer on its way: it joins or opens a batch now
+  generate_batcher_.add(key.str(), std::move(call), units, settings,
+                        [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); });
+}
+
+// A closed batch: its cancelled and expired calls answered at once, the rest in one call of the network.
+void MotionServiceImpl::run_generate_batch(std::vector<PendingGenerate>& batch) {
+  std::vector<PendingGenerate*> live;
+  std::vector<const GenerationRequest*> requests;
+  uint32_t motions = 0;
+  for (PendingGenerate& call : batch) {
+    if (call.context->IsCancelled()) {
+      finish("Generate", call, interrupted(call.context));
+      continue;
+    }
+    live.push_back(&call);
+    requests.push_back(&call.prepared.request);
+    motions += call.prepared.request.count;
+  }
+  if (live.empty()) return;
+  metrics_->batch("Generate", motions);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::vector<GeneratedSequence>> generated;
+  std::exception_ptr failure;
+  try {
+    const SerialRegion serial;  // the batch's engine work stays on this worker
+    generated = live.front()->prepared.generator->generate_batch(requests);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const double compute = seconds_between(started, std::chrono::steady_clock::now());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    PendingGenerate& call = *live[i];
+    grpc::Status status;
+    try {
+      if (failure) std::rethrow_exception(failure);
+      answer_generate(*call.request, *call.prepared.generator, generated[i], *call.response);
+    } catch (...) {
+      status = failure_status("Generate", call.id, std::current_exception());
+    }
+    metrics_->request_phases("Generate", seconds_between(call.arrival.at, started), compute);
+    finish("Generate", call, status);
+  }
+}
+
+template <class Call>
+void MotionServiceImpl::finish(const char* method, Call& call, const grpc::Status& status) {
+  const grpc::Status answered = conclude(method, "unary", call.context, call.id, status, call.arrival, call.response);
+  metrics_->in_flight().Decrement();  // before the client can see the answer
+  call.reactor->Finish(answered);
+}
+
+bool MotionServiceImpl::batch_more_coming() const {
+  if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
+  // Calls join a batch through the request workers that hold none open: with one worker, or
+  // every worker holding a batch, none can.
+  if (!queue_) return false;
+  const std::size_t holding = generate_batcher_.open_batches() + classify_batcher_.open_batches();
+  if (holding >= static_cast<std::size_t>(queue_->workers())) return false;
+  return batch_preparing_ > 0 || queue_->waiting() > 0;
 }
 
 // ------------------------------------------------------------------ Train

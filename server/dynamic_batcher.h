@@ -1,0 +1,114 @@
+// DynamicBatcher: requests for the same model, version and settings that
+// arrive within a short window run as one batch (as Triton's dynamic
+// batcher). Nothing of its own runs: the request worker that opens a batch
+// (the first to add a request under a key) holds it open until it is full
+// (max_batch units: motions or sequences) or max_delay has passed since it
+// opened, then runs it; workers that add to an open batch return at once,
+// their requests answered when the batch has run. A request whose units
+// would take the open batch past max_batch closes it (its worker runs it
+// now) and opens the next. With max_batch 1 every request runs alone, at once.
+// A batch also closes as soon as `more_coming` says no request is on its way
+// that could join it (none waits in the request queue or is being checked),
+// so a lone request does not wait out the delay: it bounds the wait when
+// requests are coming but slow to join. The opener asks at every join and
+// every kPoll.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace motion::server {
+
+struct BatchSettings {
+  uint32_t max_batch = 1;                  // units per batch; 1: batching off
+  std::chrono::microseconds max_delay{0};  // how long an open batch waits for more
+  bool operator==(const BatchSettings&) const = default;
+};
+
+template <class Item>
+class DynamicBatcher {
+ public:
+  // Runs a closed batch: the items in arrival order.
+  using RunBatch = std::function<void(std::vector<Item>& items)>;
+  static constexpr std::chrono::microseconds kPoll{100};
+
+  // more_coming: whether a request that could join may still arrive (always, by default).
+  explicit DynamicBatcher(std::function<bool()> more_coming = [] { return true; })
+      : more_coming_(std::move(more_coming)) {}
+
+  // Adds `item` (of `units` >= 1) to the open batch of `key`; see the header comment.
+  void add(const std::string& key, Item item, uint32_t units, const BatchSettings& settings, const RunBatch& run) {
+    std::unique_lock lock(mutex_);
+    const auto it = open_.find(key);
+    if (it != open_.end()) {
+      Batch& open = *it->second;
+      if (open.units + units <= open.max_units) {
+        open.items.push_back(std::move(item));
+        open.units += units;
+        if (open.units >= open.max_units || !more_coming_()) close(it);
+        return;
+      }
+      close(it);
+    }
+    auto batch = std::make_shared<Batch>();
+    batch->items.push_back(std::move(item));
+    batch->units = units;
+    batch->max_units = settings.max_batch;
+    if (units < settings.max_batch && settings.max_delay.count() > 0 && more_coming_()) {
+      open_[key] = batch;
+      open_count_ = open_.size();
+      hold_open(lock, *batch, std::chrono::steady_clock::now() + settings.max_delay);
+      if (!batch->closed) close(open_.find(key));
+    }
+    std::vector<Item> items = std::move(batch->items);
+    lock.unlock();
+    run(items);
+  }
+
+  // Batches open right now, each holding its opener's thread (lock-free: more_coming may ask).
+  std::size_t open_batches() const { return open_count_; }
+
+ private:
+  struct Batch {
+    std::vector<Item> items;
+    uint32_t units = 0, max_units = 1;
+    bool closed = false;
+    std::condition_variable ready;
+  };
+  using Open = typename std::map<std::string, std::shared_ptr<Batch>>::iterator;
+
+  // Under `lock`: until the batch is closed, `until` has passed or nothing more is coming.
+  void hold_open(std::unique_lock<std::mutex>& lock, Batch& batch, std::chrono::steady_clock::time_point until) {
+    for (;;) {
+      const auto now = std::chrono::steady_clock::now();
+      if (batch.closed || now >= until) return;
+      batch.ready.wait_until(lock, std::min(until, now + kPoll), [&] { return batch.closed; });
+      if (!batch.closed && !more_coming_()) return;
+    }
+  }
+
+  // Under mutex_: no more items join; its worker runs it.
+  void close(Open it) {
+    it->second->closed = true;
+    it->second->ready.notify_one();
+    open_.erase(it);
+    open_count_ = open_.size();
+  }
+
+  std::function<bool()> more_coming_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Batch>> open_;
+  std::atomic<std::size_t> open_count_{0};  // open_.size(), written under mutex_
+};
+
+}  // namespace motion::server
