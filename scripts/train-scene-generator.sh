@@ -1,26 +1,25 @@
 #!/usr/bin/env bash
-# Trains the generator with scene inputs (docs/results-history.md, "Generator with
-# scene inputs") on the default corpus with varied scenes, participants P03,
-# P05 and P08 held out for validation: the served recipe (n_critic 5,
-# auxiliary cell classifier 0.5, rigid-reach output, foot-contact loss 5,
-# scale augmentation about the floor, 0.95-1.05) plus the scene inputs
-# (--scene-inputs) and the scene loss (--scene-weight 20), 110 epochs, two
-# threads. Then publishes it into a work folder, build/gen-scene-run/candidate,
-# with its duration model refitted on the training split and evaluated on the
-# held-out participants (evaluation.json, training.log), and measures the
-# bowl's end against the scenes of the held-out participants (motion-lab eval
-# scene). The model it made missed the publishing rule of docs/results-history.md
-# ("Generator with scene inputs") and is not in models/generator-cond.
+# Trains the generator with scene inputs, models/generator-cond version 11
+# (docs/results-history.md, "Generator with scene inputs, round 3"), on the
+# default corpus with varied scenes, participants P03, P05 and P08 held out
+# for validation and the trials near the held-out scene grid dropped
+# (held_out_scene_grid.h): the study-layout recipe (n_critic 5, auxiliary
+# cell classifier 0.5, rigid-reach output, foot-contact loss 5, scale
+# augmentation about the floor, 0.95-1.05) plus the scene inputs, the scene
+# loss (40), the torso clearance loss (0.3) and the roughness loss (1), 100
+# epochs, one thread (44 minutes beside a second run). Then publishes it
+# into models/generator-cond with its duration model refitted and the
+# bowl-end warp on, evaluated on the held-out participants (evaluation.json);
+# a generator folder with versions takes it as a candidate
+# (docs/operations.md).
 #   scripts/train-scene-generator.sh [--threads N] [--build DIR]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/lab-options.sh
-out=build/gen-scene-run/candidate
-work=build/gen-scene-run/out
-rm -rf "$work" "$out"
-"$lab" train generator --scenes varied --scene-inputs --scene-weight 20 --epochs 110 --n-critic 5 \
-  --mismatch-weight 0 --aux-classifier-weight 0.5 --output rigid-reach --foot-contact-weight 5 --scale-centre floor \
-  --scale-spread 0.05 --seed 1 --threads "$threads" --out "$work"
-"$lab" publish generator --model "$work" --scenes varied --refit-durations --count 600 --threads "$threads" \
-  --out "$out"
-"$lab" eval scene --model "$out" --scenes varied --threads "$threads" --json
+work=build/gen-scene-run/c
+rm -rf "$work"
+"$lab" train generator --scenes varied --scene-inputs --scene-weight 40 --clearance-weight 0.3 --roughness-weight 1 \
+  --epochs 100 --n-critic 5 --mismatch-weight 0 --aux-classifier-weight 0.5 --output rigid-reach --foot-contact-weight 5 \
+  --scale-centre floor --scale-spread 0.05 --seed 1 --threads 1 --out "$work"  # one thread, as version 11 was trained
+"$lab" publish generator --model "$work" --scenes varied --refit-durations --bowl-end-warp --count 600 \
+  --threads "$threads" --out models/generator-cond
