@@ -7,7 +7,7 @@
 # cell classifier 0.5, rigid-reach output, foot-contact loss 5, scale
 # augmentation about the floor, 0.95-1.05) plus the scene inputs, the scene
 # loss (40), the torso clearance loss (0.3) and the roughness loss (1), 100
-# epochs, one thread (44 minutes beside a second run). Then publishes it
+# epochs, one thread (37 minutes beside a second run). Then publishes it
 # into models/generator-cond with its duration model refitted and the
 # bowl-end warp on, evaluated on the held-out participants (evaluation.json);
 # a generator folder with versions takes it as a candidate
