@@ -12,6 +12,7 @@
 #include "client/exit_codes.h"
 #include "client/model_version_flags.h"
 #include "client/wire_sequence.h"
+#include "core/mocap/point_sets.h"
 #include "core/mocap/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
@@ -24,6 +25,7 @@ struct ClassifyOptions {
   std::vector<std::string> files;
   std::vector<std::string> tasks;
   bool as_json = false;
+  std::string point_set;  // Sequence.point_set; empty: markers
   ModelVersionFlags version;
 };
 
@@ -54,7 +56,7 @@ int classify_file(v1::MotionService::Stub& stub, const Connection& connection, c
   v1::ClassifyRequest request;
   o.version.fill(*request.mutable_version());
   try {
-    *request.add_sequences() = to_sequence(read_trial_file(file));
+    *request.add_sequences() = to_sequence(read_trial_file(file), o.point_set);
   } catch (const std::exception& e) {
     std::cerr << "motionctl: " << e.what() << "\n";
     return kLocalInput;
@@ -80,6 +82,18 @@ void add_classify_command(CLI::App& app, const Connection& connection, int& resu
   classify->add_option("files", o->files, "trial files")->required();
   classify->add_option("--task", o->tasks, "weight, balance, strategy (default: all served)");
   classify->add_flag("--json", o->as_json, "one JSON object per file");
+  classify
+      ->add_option("--point-set", o->point_set,
+                   "what the files' points are: markers (the default), kinect-v2 or mediapipe-pose "
+                   "(docs/point-sets.md)")
+      ->check([](const std::string& name) {
+        try {
+          parse_point_set(name);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   o->version.add_options(*classify);
   classify->callback([o, &connection, &result] {
     auto stub = v1::MotionService::NewStub(connection.channel());

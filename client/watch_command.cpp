@@ -1,4 +1,4 @@
-// motionctl watch FILE [--speed X] [--chunk-ms MS] [--json] [--task T]... [--estimate-interval S]
+// motionctl watch FILE [--speed X] [--chunk-ms MS] [--json] [--task T]... [--estimate-interval S] [--point-set P]
 // motionctl watch --follow            frames from standard input
 // motionctl watch FILE --streams N    N concurrent real-time streams, a latency summary
 //
@@ -31,6 +31,7 @@
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/load_test.h"
+#include "core/mocap/point_sets.h"
 #include "core/mocap/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
@@ -53,6 +54,7 @@ struct WatchOptions {
   std::vector<std::string> tasks;
   double estimate_interval_s = 0;
   int streams = 1;
+  std::string point_set;  // Sequence.point_set; empty: markers
 };
 
 // When each frame was sent (wall), so a final result's latency can be measured at the client.
@@ -139,6 +141,7 @@ v1::ClassifyStreamRequest first_request(const Trial& header, const WatchOptions&
   r.mutable_sequence()->set_frame_rate_hz(header.frame_rate_hz);
   r.mutable_sequence()->set_id(header.id);
   for (const auto& n : header.marker_names) r.mutable_sequence()->add_marker_names(n);
+  r.mutable_sequence()->set_point_set(o.point_set);
   for (const auto& t : o.tasks) r.add_tasks(t);
   r.set_estimate_interval_s(o.estimate_interval_s);
   return r;
@@ -301,6 +304,17 @@ void add_watch_command(CLI::App& app, const Connection& connection, int& result)
   cmd->add_flag("--json", o->json_lines, "one JSON object per event");
   cmd->add_option("--task", o->tasks, "weight, balance, strategy (default: all served)");
   cmd->add_option("--estimate-interval", o->estimate_interval_s, "seconds of carry between estimates (0: 0.25)");
+  cmd->add_option("--point-set", o->point_set,
+                  "what the recording's points are: markers (the default), kinect-v2 or mediapipe-pose "
+                  "(docs/point-sets.md)")
+      ->check([](const std::string& name) {
+        try {
+          parse_point_set(name);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   cmd->add_option("--streams", o->streams, "replay the file on this many concurrent streams; print a summary")
       ->check(CLI::Range(1, 4096));
   cmd->callback([&connection, o, &result] {

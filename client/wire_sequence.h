@@ -1,16 +1,20 @@
 // Trials on the wire: a Trial as a motion.v1.Sequence and back.
 #pragma once
 
+#include <string>
+
 #include "core/mocap/trial.h"
 #include "motion/v1/motion.pb.h"
 
 namespace motion::client {
 
-// The canonical markers of the trial only (others dropped, subject prefixes
-// stripped, the first of duplicate names kept), as float32 metres in
-// frame-major x,y,z order. Throws std::runtime_error when the trial has none
-// of the canonical 16 markers.
-motion::v1::Sequence to_sequence(const Trial& trial);
+// The points of the trial that `point_set` names (markers, the default: the
+// canonical 16; a tracker's set: its joints and BOWL, point_sets.h), others
+// dropped, subject prefixes stripped, the first of duplicate names kept, as
+// float32 metres in frame-major x,y,z order, with Sequence.point_set set.
+// Throws std::runtime_error when the trial has none of them, and
+// std::invalid_argument for an unknown point set.
+motion::v1::Sequence to_sequence(const Trial& trial, const std::string& point_set = "");
 
 // A wire sequence as a trial (no marker names: the canonical 16).
 Trial to_trial(const motion::v1::Sequence& sequence);

@@ -46,6 +46,20 @@ TEST(WireSequence, RefusesATrialWithoutCanonicalMarkers) {
   EXPECT_THROW(to_sequence(two_frame_trial({"A", "B"})), std::runtime_error);
 }
 
+TEST(WireSequence, ATrackersPointSetKeepsItsJointsAndNamesTheSet) {
+  const Trial t = two_frame_trial({"P01:SpineBase", "LFHD", "P01:HandLeft", "P01:BOWL"});
+  const motion::v1::Sequence s = to_sequence(t, "kinect-v2");
+  EXPECT_EQ(s.point_set(), "kinect-v2");
+  ASSERT_EQ(s.marker_names_size(), 3);
+  EXPECT_EQ(s.marker_names(0), "SpineBase");
+  EXPECT_EQ(s.marker_names(1), "HandLeft");
+  EXPECT_EQ(s.marker_names(2), "BOWL");
+  EXPECT_EQ(to_sequence(t).point_set(), "");  // markers: LFHD and BOWL
+  EXPECT_EQ(to_sequence(t).marker_names_size(), 2);
+  EXPECT_THROW(to_sequence(two_frame_trial({"LFHD"}), "mediapipe-pose"), std::runtime_error);
+  EXPECT_THROW(to_sequence(t, "kinect"), std::invalid_argument);
+}
+
 TEST(WireSequence, RoundTripsAndDefaultsToTheCanonicalNames) {
   const Trial t = two_frame_trial({"LFHD", "C7"});
   const Trial back = to_trial(to_sequence(t));

@@ -172,6 +172,19 @@ PY
   fail "watch --follow: $(cat "$dir/err")"
 grep -q '"event":"finished"' "$dir/follow.jsonl" || fail "watch --follow found no carry: $(cat "$dir/follow.jsonl")"
 
+# ---- a body tracker's recording: classify and watch it as Kinect v2 joints (the kinect-v2 classifiers answer)
+"$lab" synth --out "$dir/kinect" --point-set kinect-v2 --participants 1 --seed 5 >/dev/null 2>&1 ||
+  fail "motion-lab synth --point-set kinect-v2"
+kinect=$(find "$dir/kinect" -name 'P01_*.csv' | sort | head -1)
+"${ctl[@]}" classify --point-set kinect-v2 --json "$kinect" >"$dir/kinect.json" 2>"$dir/err" ||
+  fail "classify --point-set kinect-v2: $(cat "$dir/err")"
+grep -q '"classifier-weight-kinect-v2"' "$dir/kinect.json" || fail "a Kinect recording was not read by the kinect-v2 models: $(cat "$dir/kinect.json")"
+"${ctl[@]}" watch --point-set kinect-v2 --speed 40 --json "$kinect" >"$dir/kinect-watch.jsonl" 2>"$dir/err" ||
+  fail "watch --point-set kinect-v2: $(cat "$dir/err")"
+grep -q '"event":"finished"' "$dir/kinect-watch.jsonl" || fail "watch --point-set found no carry: $(cat "$dir/kinect-watch.jsonl")"
+if "${ctl[@]}" classify --point-set kinect "$kinect" >/dev/null 2>"$dir/err"; then fail "an unknown point set was accepted"; fi
+grep -q "unknown point set 'kinect'" "$dir/err" || fail "unclear refusal of an unknown point set: $(cat "$dir/err")"
+
 # ---- bench: closed loop, open loop at a fixed rate (exactly the schedule), the transport alone
 for method in generate classify health; do
   "${ctl[@]}" bench --method "$method" --workers 2 --duration 0.5 >"$dir/bench.txt" 2>"$dir/err" ||
