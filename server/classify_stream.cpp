@@ -170,10 +170,19 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
     check_later_chunk(request_, field);
   }
   const v1::Sequence& sequence = request_.sequence();
-  if (sequence.timestamps_s_size() != 0) {
+  if (chunks_ == 0 && sequence.timestamps_s_size() != 0) {
+    resampler_.emplace(header_.marker_names, header_.frame_rate_hz, IrregularSamplingOptions{}.max_gap_s,
+                       static_cast<int64_t>(services_.limits.max_frames));
+  }
+  if (resampler_ && sequence.timestamps_s_size() != static_cast<int>(sequence.frames())) {
+    throw invalid_argument(field + ".sequence.timestamps_s: " + std::to_string(sequence.timestamps_s_size()) +
+                           " times for " + std::to_string(sequence.frames()) +
+                           " frames (the stream's first chunk had times: every chunk gives one per frame)");
+  }
+  if (!resampler_ && sequence.timestamps_s_size() != 0) {
     throw invalid_argument(field +
-                           ".sequence.timestamps_s: not taken by ClassifyStream (send frames at the nominal "
-                           "rate; Classify resamples irregular times)");
+                           ".sequence.timestamps_s: the stream's first chunk had no times (set them from "
+                           "the first chunk on, or in none)");
   }
   if (sequence.has_file()) {
     throw invalid_argument(field + ".sequence.file: not taken by ClassifyStream (send frames; Classify reads files)");
@@ -184,11 +193,25 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
     const Trial slice = to_stream_chunk(sequence, field + ".sequence", services_.limits, header_, first,
                                         static_cast<uint64_t>(kChunkSliceFrames));
     if (slice.frames == 0) return;
-    send_events(detector_->push(point_set_ == PointSet::kMarkers ? map_to_canonical_markers(slice, aliases_).trial
-                                                                 : canonical_from_joints(slice, point_set_, aliases_)),
-                received);
+    const Trial nominal = resampler_ ? resampled(sequence, slice, first, field) : slice;
+    send_events(
+        detector_->push(point_set_ == PointSet::kMarkers ? map_to_canonical_markers(nominal, aliases_).trial
+                                                         : canonical_from_joints(nominal, point_set_, aliases_)),
+        received);
     first += static_cast<uint64_t>(slice.frames);
   } while (first < sequence.frames() && !stopping());
+}
+
+// The slice of a timed chunk's frames from `first`, at the stream's nominal rate.
+Trial ClassifyStreamReactor::resampled(const v1::Sequence& sequence, const Trial& slice, uint64_t first,
+                                       const std::string& field) {
+  const auto begin = sequence.timestamps_s().begin() + static_cast<std::ptrdiff_t>(first);
+  const std::vector<double> times(begin, begin + slice.frames);
+  try {
+    return resampler_->push(slice, times, static_cast<int64_t>(first));
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(field + ".sequence." + e.what());
+  }
 }
 
 // The header as the canonical 16 when the stream is a tracker's (its joints become virtual markers).

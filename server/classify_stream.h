@@ -29,9 +29,11 @@
 #include <mutex>
 #include <optional>
 
+#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/marker_mapping.h"
 #include "core/mocap/online_carry_detector.h"
 #include "core/mocap/point_sets.h"
+#include "core/mocap/stream_resampler.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/limits.h"
 #include "server/metrics.h"
@@ -90,6 +92,7 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   void start_stream(const v1::ClassifyStreamRequest& first);
   void check_later_chunk(const v1::ClassifyStreamRequest& chunk, const std::string& field) const;
   Trial canonical_header() const;
+  Trial resampled(const v1::Sequence& sequence, const Trial& slice, uint64_t first, const std::string& field);
   void send_events(const std::vector<CarryEvent>& events, Clock::time_point received);
   v1::ClassifyStreamEvent finished_event(const CarryEvent& e);
   void queue(Outgoing outgoing);
@@ -110,6 +113,9 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   PointSet point_set_ = PointSet::kMarkers;
   ServedClassifiers served_;
   std::optional<OnlineCarryDetector> detector_;
+  // With timestamps_s in the first chunk, every chunk carries them and its
+  // frames are resampled to the nominal rate before the detector.
+  std::optional<StreamResampler> resampler_;
   std::deque<Outgoing> outgoing_;
   Outgoing current_;
   std::size_t unsent_bytes_ = 0;  // of outgoing_ and current_

@@ -442,13 +442,50 @@ TEST_F(ClassifyStreamTest, ATrackersJointsStreamAsItsVirtualMarkers) {
   for (int f = 0; f < 50; ++f) timed[1].mutable_sequence()->add_timestamps_s(f);
   const StreamResult refused = run(timed);
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(refused.status.error_message(), HasSubstr("chunk[1].sequence.timestamps_s: not taken by ClassifyStream"));
+  EXPECT_THAT(refused.status.error_message(),
+              HasSubstr("chunk[1].sequence.timestamps_s: the stream's first chunk had no times"));
   auto unknown = chunks_of(slice(t, 0, 100), 50);
   unknown[0].mutable_sequence()->set_point_set("kinect-v2");
   unknown[0].mutable_sequence()->set_marker_names(0, "Pelvis");
   const StreamResult bad = run(unknown);
   EXPECT_EQ(bad.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(bad.status.error_message(), HasSubstr("'Pelvis' is not a point of kinect-v2"));
+}
+
+// A tracker's irregular times: every chunk carries one time per frame, the
+// frames are resampled to the nominal rate across the chunks, and the carries
+// are found as at the regular rate; times that do not increase across chunks
+// are refused naming the chunk and the index.
+TEST_F(ClassifyStreamTest, TimedChunksAreResampledToTheNominalRate) {
+  start(options());
+  const Trial t = testing_support::kinect_joints_from_markers(three_carries());
+  auto chunks = chunks_of(t, 40);
+  chunks[0].mutable_sequence()->set_point_set("kinect-v2");
+  int64_t frame = 0;
+  for (auto& c : chunks) {
+    for (uint32_t f = 0; f < c.sequence().frames(); ++f, ++frame) {
+      const double jitter = 0.002 * std::sin(0.7 * static_cast<double>(frame));
+      c.mutable_sequence()->add_timestamps_s(static_cast<double>(frame) / t.frame_rate_hz + jitter);
+    }
+  }
+  const StreamResult r = run(chunks);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  int finished = 0;
+  for (const auto& e : r.events) finished += e.has_carry_finished() && e.carry_finished().error().empty();
+  EXPECT_EQ(finished, 3);
+
+  auto backwards = chunks_of(slice(t, 0, 100), 50);
+  backwards[0].mutable_sequence()->set_point_set("kinect-v2");
+  for (int f = 0; f < 50; ++f) backwards[0].mutable_sequence()->add_timestamps_s(0.1 * f);
+  for (int f = 0; f < 50; ++f) backwards[1].mutable_sequence()->add_timestamps_s(0.1 * f);
+  const StreamResult refused = run(backwards);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.status.error_message(), HasSubstr("chunk[1].sequence.timestamps_s[0]: not after the previous"));
+  auto missing = chunks_of(slice(t, 0, 100), 50);
+  for (int f = 0; f < 50; ++f) missing[0].mutable_sequence()->add_timestamps_s(0.1 * f);
+  const StreamResult short_times = run(missing);
+  EXPECT_EQ(short_times.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(short_times.status.error_message(), HasSubstr("chunk[1].sequence.timestamps_s: 0 times for 50 frames"));
 }
 
 TEST_F(ClassifyStreamTest, ShutdownEndsOpenStreamsAfterTheirEvents) {
