@@ -11,7 +11,8 @@ endif()
 
 # Everything of motionctl but main, so the tests link it.
 add_library(motion_client STATIC
-  connection.cpp exit_codes.cpp wire_sequence.cpp model_version_flags.cpp model_listing.cpp train_progress.cpp
+  connection.cpp exit_codes.cpp wire_sequence.cpp model_version_flags.cpp point_set_flag.cpp model_listing.cpp
+  train_progress.cpp
   classify_command.cpp generate_command.cpp train_command.cpp models_command.cpp health_command.cpp
   bench_command.cpp server_phases.cpp watch_command.cpp)
 target_include_directories(motion_client PUBLIC ${PROJECT_SOURCE_DIR})

@@ -11,8 +11,8 @@
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/model_version_flags.h"
+#include "client/point_set_flag.h"
 #include "client/wire_sequence.h"
-#include "core/mocap/point_sets.h"
 #include "core/mocap/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
@@ -82,18 +82,7 @@ void add_classify_command(CLI::App& app, const Connection& connection, int& resu
   classify->add_option("files", o->files, "trial files")->required();
   classify->add_option("--task", o->tasks, "weight, balance, strategy (default: all served)");
   classify->add_flag("--json", o->as_json, "one JSON object per file");
-  classify
-      ->add_option("--point-set", o->point_set,
-                   "what the files' points are: markers (the default), kinect-v2 or mediapipe-pose "
-                   "(docs/point-sets.md)")
-      ->check([](const std::string& name) {
-        try {
-          parse_point_set(name);
-          return std::string();
-        } catch (const std::invalid_argument& e) {
-          return std::string(e.what());
-        }
-      });
+  add_point_set_option(*classify, o->point_set, "the files'");
   o->version.add_options(*classify);
   classify->callback([o, &connection, &result] {
     auto stub = v1::MotionService::NewStub(connection.channel());

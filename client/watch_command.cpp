@@ -31,7 +31,7 @@
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/load_test.h"
-#include "core/mocap/point_sets.h"
+#include "client/point_set_flag.h"
 #include "core/mocap/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
@@ -304,17 +304,7 @@ void add_watch_command(CLI::App& app, const Connection& connection, int& result)
   cmd->add_flag("--json", o->json_lines, "one JSON object per event");
   cmd->add_option("--task", o->tasks, "weight, balance, strategy (default: all served)");
   cmd->add_option("--estimate-interval", o->estimate_interval_s, "seconds of carry between estimates (0: 0.25)");
-  cmd->add_option("--point-set", o->point_set,
-                  "what the recording's points are: markers (the default), kinect-v2 or mediapipe-pose "
-                  "(docs/point-sets.md)")
-      ->check([](const std::string& name) {
-        try {
-          parse_point_set(name);
-          return std::string();
-        } catch (const std::invalid_argument& e) {
-          return std::string(e.what());
-        }
-      });
+  add_point_set_option(*cmd, o->point_set, "the recording's");
   cmd->add_option("--streams", o->streams, "replay the file on this many concurrent streams; print a summary")
       ->check(CLI::Range(1, 4096));
   cmd->callback([&connection, o, &result] {

@@ -20,6 +20,6 @@ work=build/gen-scene-run/c
 rm -rf "$work"
 "$lab" train generator --scenes varied --scene-inputs --scene-weight 40 --clearance-weight 0.3 --roughness-weight 1 \
   --epochs 100 --n-critic 5 --mismatch-weight 0 --aux-classifier-weight 0.5 --output rigid-reach --foot-contact-weight 5 \
-  --scale-centre floor --scale-spread 0.05 --seed 1 --threads 1 --out "$work"  # one thread, as version 11 was trained
+  --scale-centre floor --scale-spread 0.05 --seed 1 --threads 1 --out "$work"  # the weights depend on the thread count
 "$lab" publish generator --model "$work" --scenes varied --refit-durations --bowl-end-warp --count 600 \
   --threads "$threads" --out models/generator-cond
