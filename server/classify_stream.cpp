@@ -171,8 +171,9 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
   }
   const v1::Sequence& sequence = request_.sequence();
   if (chunks_ == 0 && sequence.timestamps_s_size() != 0) {
-    resampler_.emplace(header_.marker_names, header_.frame_rate_hz, IrregularSamplingOptions{}.max_gap_s,
-                       static_cast<int64_t>(services_.limits.max_frames));
+    IrregularSamplingOptions sampling;
+    sampling.max_frames = static_cast<int64_t>(services_.limits.max_frames);
+    resampler_.emplace(header_.marker_names, header_.frame_rate_hz, sampling);
   }
   if (resampler_ && sequence.timestamps_s_size() != static_cast<int>(sequence.frames())) {
     throw invalid_argument(field + ".sequence.timestamps_s: " + std::to_string(sequence.timestamps_s_size()) +

@@ -29,7 +29,6 @@
 #include <mutex>
 #include <optional>
 
-#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/marker_mapping.h"
 #include "core/mocap/online_carry_detector.h"
 #include "core/mocap/point_sets.h"

@@ -480,7 +480,8 @@ TEST_F(ClassifyStreamTest, TimedChunksAreResampledToTheNominalRate) {
   for (int f = 0; f < 50; ++f) backwards[1].mutable_sequence()->add_timestamps_s(0.1 * f);
   const StreamResult refused = run(backwards);
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(refused.status.error_message(), HasSubstr("chunk[1].sequence.timestamps_s[0]: not after the previous"));
+  EXPECT_THAT(refused.status.error_message(),
+              HasSubstr("chunk[1].sequence.timestamps_s[0]: not after the previous chunk's last time"));
   auto missing = chunks_of(slice(t, 0, 100), 50);
   for (int f = 0; f < 50; ++f) missing[0].mutable_sequence()->add_timestamps_s(0.1 * f);
   const StreamResult short_times = run(missing);

@@ -12,9 +12,9 @@ constexpr double kFrameEpsilon = 1e-9;  // as resample_to_nominal_rate's frame c
 
 }  // namespace
 
-StreamResampler::StreamResampler(std::vector<std::string> names, double rate_hz, double max_gap_s,
-                                 int64_t max_frames_per_push)
-    : names_(std::move(names)), rate_(rate_hz), max_gap_s_(max_gap_s), max_frames_(max_frames_per_push) {
+StreamResampler::StreamResampler(std::vector<std::string> names, double rate_hz,
+                                 const IrregularSamplingOptions& options)
+    : names_(std::move(names)), rate_(rate_hz), max_gap_s_(options.max_gap_s), max_frames_(options.max_frames) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("frame_rate_hz: must be > 0");
 }
 
@@ -30,7 +30,8 @@ void StreamResampler::check(const std::vector<double>& times, int64_t frames, in
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!std::isfinite(times[i])) throw std::invalid_argument(at(i) + ": not finite");
     if ((started_ || i > 0) && !(times[i] > previous)) {
-      throw std::invalid_argument(at(i) + ": not after the previous sample's time (times must increase)");
+      throw std::invalid_argument(at(i) + ": not after " + (i > 0 ? at(i - 1) : "the previous chunk's last time") +
+                                  " (times must increase)");
     }
     previous = times[i];
   }
@@ -38,8 +39,8 @@ void StreamResampler::check(const std::vector<double>& times, int64_t frames, in
   const double t0 = started_ ? t0_ : times.front();
   const double due = std::floor((times.back() - t0) * rate_ + kFrameEpsilon) + 1 - static_cast<double>(next_frame_);
   if (!(due <= static_cast<double>(max_frames_))) {
-    throw std::invalid_argument(at(times.size() - 1) + ": at " + std::to_string(rate_) +
-                                " Hz this chunk would be more than " + std::to_string(max_frames_) +
+    throw std::invalid_argument("timestamps_s: " + std::to_string(times.back() - t0) + " s at " +
+                                std::to_string(rate_) + " Hz would be more than " + std::to_string(max_frames_) +
                                 " frames (the limit)");
   }
 }
@@ -48,6 +49,7 @@ Trial StreamResampler::push(const Trial& samples, const std::vector<double>& tim
   check(times, samples.frames, index_offset);
   const auto width = static_cast<std::size_t>(samples.markers() * 3);
   std::vector<double> out;
+  int64_t frames = 0;
   for (std::size_t j = 0; j < times.size(); ++j) {
     const double* b = &samples.positions[j * width];
     if (!started_) {
@@ -58,6 +60,7 @@ Trial StreamResampler::push(const Trial& samples, const std::vector<double>& tim
     for (;; ++next_frame_) {
       const double t = t0_ + static_cast<double>(next_frame_) / rate_;
       if (t > times[j] + kFrameEpsilon / rate_) break;
+      ++frames;
       const std::size_t o = out.size();
       out.resize(o + width, std::numeric_limits<double>::quiet_NaN());
       if (t >= times[j]) {
@@ -72,7 +75,7 @@ Trial StreamResampler::push(const Trial& samples, const std::vector<double>& tim
     last_t_ = times[j];
     last_.assign(b, b + width);
   }
-  Trial t = Trial::empty(names_, static_cast<int64_t>(width == 0 ? 0 : out.size() / width), rate_);
+  Trial t = Trial::empty(names_, frames, rate_);
   t.id = samples.id;
   t.positions = std::move(out);
   return t;

@@ -1,6 +1,7 @@
-// resample_to_nominal_rate (irregular_sampling.h) for a stream: samples come
-// in chunks, and each push returns the nominal-rate frames that are due, the
-// same frames the whole sequence would give at once. Frame k is at
+// Irregular sample times to the nominal rate, for a stream: samples come in
+// chunks, and each push returns the nominal-rate frames that are due, the
+// same frames the whole sequence gives at once (resample_to_nominal_rate,
+// irregular_sampling.h, is one push). Frame k is at
 // t0 + k / rate, t0 the first sample's time; a frame between two samples
 // further apart than max_gap_s is a gap (NaN). The last sample is kept, so
 // frames between chunks are interpolated across them.
@@ -10,20 +11,21 @@
 #include <string>
 #include <vector>
 
+#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/trial.h"
 
 namespace motion {
 
 class StreamResampler {
  public:
-  // Throws std::invalid_argument for a rate that is not positive and finite.
-  StreamResampler(std::vector<std::string> names, double rate_hz, double max_gap_s = 0.25,
-                  int64_t max_frames_per_push = 1000000);
+  // options.max_frames bounds the frames of one push. Throws
+  // std::invalid_argument for a rate that is not positive and finite.
+  StreamResampler(std::vector<std::string> names, double rate_hz, const IrregularSamplingOptions& options = {});
 
   // `samples` (the constructor's names) at `times_s`, one per frame, finite
   // and increasing, after every earlier push's. Throws std::invalid_argument
   // naming "timestamps_s[i]" (i + index_offset) for a bad time or for a jump
-  // that would be more than max_frames_per_push frames; the resampler is
+  // that would be more than options.max_frames frames; the resampler is
   // then unchanged.
   Trial push(const Trial& samples, const std::vector<double>& times_s, int64_t index_offset = 0);
 

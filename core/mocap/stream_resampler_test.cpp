@@ -58,14 +58,16 @@ TEST(StreamResamplerTest, ChunksGiveTheWholeSequencesFrames) {
 }
 
 TEST(StreamResamplerTest, TimesMustIncreaseAcrossChunksAndJumpsAreBounded) {
-  StreamResampler r({"A"}, 30, 0.25, 1000);
+  IrregularSamplingOptions options;
+  options.max_frames = 1000;
+  StreamResampler r({"A"}, 30, options);
   Trial one = Trial::empty({"A"}, 2, 30);
   EXPECT_EQ(r.push(one, {0.0, 0.1}).frames, 4);  // 0, 1/30, 2/30, 3/30
   try {
     r.push(one, {0.1, 0.2}, 2);
     FAIL() << "a time repeated across chunks was taken";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "timestamps_s[2]: not after the previous sample's time (times must increase)");
+    EXPECT_STREQ(e.what(), "timestamps_s[2]: not after the previous chunk's last time (times must increase)");
   }
   EXPECT_THROW(r.push(one, {0.2, 1e6}), std::invalid_argument);  // 3e7 frames
   EXPECT_THROW(r.push(one, {0.2, std::nan("")}), std::invalid_argument);
