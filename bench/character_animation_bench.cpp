@@ -11,7 +11,7 @@
 #include "core/animation/character_animation.h"
 #include "core/animation/character_bvh.h"
 #include "core/animation/character_gltf.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 
 namespace motion {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "core/classify/classification_preprocessing.h"
 #include "core/classify/classifier_model.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "core/parallel/thread_pool.h"
 
 namespace motion {

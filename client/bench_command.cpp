@@ -21,8 +21,8 @@
 #include "client/load_test.h"
 #include "client/server_phases.h"
 #include "client/wire_sequence.h"
-#include "core/mocap/synthetic_carry.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/formats/trial_file.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
 

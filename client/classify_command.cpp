@@ -13,7 +13,7 @@
 #include "client/model_version_flags.h"
 #include "client/point_set_flag.h"
 #include "client/wire_sequence.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
 namespace motion::client {

@@ -19,9 +19,9 @@
 #include "client/motion_picture.h"
 #include "client/wire_sequence.h"
 #include "core/io/atomic_file.h"
-#include "core/mocap/c3d.h"
-#include "core/mocap/trial_json.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/formats/c3d.h"
+#include "core/mocap/formats/trial_json.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "motion/v1/motion.grpc.pb.h"
 
 namespace motion::client {

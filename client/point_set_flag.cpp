@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/point_sets.h"
 
 namespace motion::client {
 

@@ -32,7 +32,7 @@
 #include "client/exit_codes.h"
 #include "client/load_test.h"
 #include "client/point_set_flag.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
 #include "motion/v1/motion.grpc.pb.h"
 
 namespace motion::client {

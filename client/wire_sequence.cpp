@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/markers.h"
-#include "core/mocap/point_sets.h"
-#include "core/mocap/subject_prefix.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/naming/point_sets.h"
+#include "core/mocap/naming/subject_prefix.h"
 
 namespace motion::client {
 

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion::client {
 namespace {

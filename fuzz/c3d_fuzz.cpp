@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "core/mocap/c3d.h"
+#include "core/mocap/formats/c3d.h"
 #include "fuzz/trial_invariants.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {

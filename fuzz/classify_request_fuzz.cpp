@@ -11,9 +11,9 @@
 #include <cstdint>
 
 #include "core/classify/classification_preprocessing.h"
-#include "core/mocap/gap_filling.h"
 #include "core/mocap/invalid_trial.h"
-#include "core/mocap/motion_window.h"
+#include "core/mocap/preprocessing/gap_filling.h"
+#include "core/mocap/preprocessing/motion_window.h"
 #include "fuzz/trial_invariants.h"
 #include "server/convert.h"
 #include "server/request_error.h"

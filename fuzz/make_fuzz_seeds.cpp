@@ -9,10 +9,10 @@
 
 #include "core/classify/classifier_model.h"
 #include "core/io/checkpoint.h"
-#include "core/mocap/c3d.h"
-#include "core/mocap/synthetic_carry.h"
-#include "core/mocap/trial_json.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/formats/c3d.h"
+#include "core/mocap/formats/trial_json.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "server/convert.h"
 
 namespace fs = std::filesystem;

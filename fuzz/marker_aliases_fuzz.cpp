@@ -6,8 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "fuzz/trial_invariants.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {

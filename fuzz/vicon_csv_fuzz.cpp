@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "fuzz/trial_invariants.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/mocap/trial.h"
 #include "render/colour.h"
 

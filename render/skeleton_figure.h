@@ -1,4 +1,4 @@
-// The solved skeleton (core/mocap/skeleton.h) as a figure to draw beside or
+// The solved skeleton (core/mocap/skeleton/skeleton.h) as a figure to draw beside or
 // instead of the marker stick figure: the 19 joints as dots and 18 bones
 // between them, with the elbows and knees the markers do not have:
 // pelvis to hips and to the lumbar joint, spine, neck, head; thorax to the
@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/mocap/skeleton.h"
+#include "core/mocap/skeleton/skeleton.h"
 #include "render/stick_figure.h"
 
 namespace motion::render {

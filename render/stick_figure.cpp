@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion::render {
 namespace {

@@ -7,7 +7,7 @@
 // measured.
 //
 // Any trial can be drawn. Its markers are first mapped onto the canonical 16
-// (core/mocap/marker_mapping.h: subject prefixes, an optional alias table);
+// (core/mocap/naming/marker_mapping.h: subject prefixes, an optional alias table);
 // only markers that map are drawn, and a bone or inferred point is drawn in
 // a frame only when all the markers it needs are present there. A trial none
 // of whose markers map (another lab's marker set) is drawn as plain dots of
@@ -20,8 +20,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/skeleton.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/skeleton/skeleton.h"
 #include "core/mocap/trial.h"
 
 namespace motion::render {

@@ -5,7 +5,7 @@
 
 #include <limits>
 
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
 #include "render/render_test_support.h"
 #include "tests/support/golden.h"
 

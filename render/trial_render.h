@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/marker_mapping.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "core/mocap/trial.h"
 #include "render/canvas.h"
 #include "render/projection.h"
@@ -42,7 +42,7 @@ struct RenderOptions {
   int64_t last_frame = -1;  // inclusive; -1: the trial's last frame
   bool captions = true;     // the time of each panel / frame, when there is room
   // The markers' stick figure, the skeleton solved from them
-  // (core/mocap/skeleton.h; the bowl ring stays), or both over each other.
+  // (core/mocap/skeleton/skeleton.h; the bowl ring stays), or both over each other.
   FigureDraw draw = FigureDraw::kMarkers;
   MarkerAliases aliases;
 };

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <functional>
 
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
 #include "core/sim/corpus.h"
 #include "render/render_test_support.h"
 #include "render/scene_painter.h"

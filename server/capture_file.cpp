@@ -4,9 +4,9 @@
 #include <sstream>
 #include <string_view>
 
-#include "core/mocap/c3d.h"
 #include "core/mocap/format_error.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/formats/c3d.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
 

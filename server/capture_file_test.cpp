@@ -14,9 +14,9 @@
 #include <sstream>
 
 #include "core/io/model_repository.h"
-#include "core/mocap/c3d.h"
-#include "core/mocap/synthetic_carry.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/formats/c3d.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "server/convert.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"

@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "motion/v1/motion.pb.h"
 #include "server/trial_classification.h"
 

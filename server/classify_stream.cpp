@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/mocap/invalid_trial.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/parallel/thread_pool.h"
 #include "server/client_text.h"
 #include "server/convert.h"

@@ -1,7 +1,7 @@
 // ClassifyStream: one call's reactor (gRPC's callback API). The first chunk
 // fixes the stream (rate, marker names mapped to the canonical 16, tasks
 // with one snapshot of their classifiers, the estimate interval); every chunk
-// goes through the online carry detector (core/mocap/online_carry_detector.h),
+// goes through the online carry detector (core/mocap/preprocessing/online_carry_detector.h),
 // whose events become CarryStarted / CarryEstimate / CarryFinished with the
 // results of classify_raw_trial (what Classify runs) on the carry's frames.
 // Events are written one at a time, in order; the call ends after the last
@@ -29,10 +29,10 @@
 #include <mutex>
 #include <optional>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/online_carry_detector.h"
-#include "core/mocap/point_sets.h"
-#include "core/mocap/stream_resampler.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/naming/point_sets.h"
+#include "core/mocap/preprocessing/online_carry_detector.h"
+#include "core/mocap/preprocessing/stream_resampler.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/limits.h"
 #include "server/metrics.h"

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "core/io/model_repository.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "core/sim/corpus.h"
 #include "core/sim/session.h"
 #include "server/classify_stream.h"

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <set>
 
-#include "core/mocap/irregular_sampling.h"
-#include "core/mocap/markers.h"
-#include "core/mocap/subject_prefix.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/naming/subject_prefix.h"
+#include "core/mocap/preprocessing/irregular_sampling.h"
 #include "server/capture_file.h"
 #include "server/client_text.h"
 #include "server/request_error.h"

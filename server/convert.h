@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/naming/point_sets.h"
 #include "core/mocap/trial.h"
 #include "motion/v1/motion.pb.h"
 #include "server/limits.h"

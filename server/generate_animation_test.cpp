@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "core/animation/humanoid_rig.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "server/generated_animation.h"
 #include "server/request_cost.h"
 #include "server/server.h"
@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// Synthetic carries (core/mocap/synthetic_carry.h) of 2 s at 100 Hz with the bowl moving from 0.5 s.
+// Synthetic carries (core/mocap/dataset/synthetic_carry.h) of 2 s at 100 Hz with the bowl moving from 0.5 s.
 class CarryGenerator : public GeneratorBackend {
  public:
   std::string name() const override { return "generator"; }

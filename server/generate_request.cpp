@@ -7,7 +7,7 @@
 
 #include "core/generate/generator_model.h"
 #include "core/io/comma_list.h"
-#include "core/mocap/label_vocabulary.h"
+#include "core/mocap/naming/label_vocabulary.h"
 #include "server/client_text.h"
 #include "server/generated_animation.h"
 #include "server/request_error.h"

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "core/generate/scene_condition.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "core/ops/gemm_invariant.h"
 #include "core/random/random.h"
 

@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "core/io/model_repository.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 #include "server/server.h"

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/mocap/marker_mapping.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "core/parallel/thread_pool.h"
 #include "core/tensor/storage.h"
 #include "server/json_log_format.h"

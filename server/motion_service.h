@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "core/mocap/marker_mapping.h"
+#include "core/mocap/naming/marker_mapping.h"
 
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/classify_batch.h"

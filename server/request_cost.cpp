@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "server/capture_file.h"
 #include "server/request_error.h"
 

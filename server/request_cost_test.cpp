@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "server/convert.h"
 #include "server/request_error.h"
 

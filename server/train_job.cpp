@@ -11,7 +11,7 @@
 #include "core/classify/promotion_gate.h"
 #include "core/io/model_repository.h"
 #include "core/io/utc_time.h"
-#include "core/mocap/dataset.h"
+#include "core/mocap/dataset/dataset.h"
 #include "core/mocap/format_error.h"
 #include "core/parallel/thread_pool.h"
 #include "server/client_text.h"

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "core/mocap/markers.h"
-#include "core/mocap/subject_prefix.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/naming/subject_prefix.h"
 #include "core/ops/gemm_invariant.h"
 #include "server/client_text.h"
 #include "server/request_error.h"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/classify/classifier_model.h"
-#include "core/mocap/marker_mapping.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "core/mocap/trial.h"
 #include "motion/v1/motion.pb.h"
 #include "server/model_registry.h"

@@ -1,5 +1,5 @@
 // Where a motion puts the character's body, frame by frame: the fitted
-// skeleton's joints and segment frames (core/mocap/skeleton.h) and the hand,
+// skeleton's joints and segment frames (core/mocap/skeleton/skeleton.h) and the hand,
 // toe and bowl markers, in the rig's axes (Y up, (X, Y, Z) = trial (x, z,
 // -y)) and scaled to the rig's size. The scale is the rig's leg length (hip
 // joint to ankle) over the skeleton's, about a point on the floor under the
@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/mocap/skeleton.h"
+#include "core/mocap/skeleton/skeleton.h"
 #include "core/mocap/trial.h"
 
 namespace motion {

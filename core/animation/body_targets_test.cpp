@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/mocap/gap_filling.h"
+#include "core/mocap/preprocessing/gap_filling.h"
 #include "tests/support/simulated_trials.h"
 
 namespace motion {

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/mocap/gap_filling.h"
-#include "core/mocap/skeleton.h"
+#include "core/mocap/preprocessing/gap_filling.h"
+#include "core/mocap/skeleton/skeleton.h"
 
 namespace motion {
 namespace {

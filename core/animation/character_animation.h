@@ -1,6 +1,6 @@
 // A motion on the canonical markers as a character animation on the
 // humanoid rig (humanoid_rig.h): the markers' skeleton is fitted
-// (core/mocap/skeleton.h), its joints and the markers become body targets
+// (core/mocap/skeleton/skeleton.h), its joints and the markers become body targets
 // scaled to the rig (body_targets.h), resampled to the requested rate
 // (natural cubic splines for positions, slerp for rotations), the planted
 // toes are locked (foot_locking.h), and every frame is solved on the rig's

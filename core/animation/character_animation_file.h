@@ -1,7 +1,7 @@
 // A trial's motion as a character animation file, chosen by the extension:
 // .bvh (character_bvh.h) or .glb (character_gltf.h). The trial's markers are
 // mapped onto the canonical 16 (subject prefixes stripped, an optional alias
-// table; core/mocap/marker_mapping.h) and animated on the humanoid rig
+// table; core/mocap/naming/marker_mapping.h) and animated on the humanoid rig
 // (character_animation.h) with the given options.
 #pragma once
 
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/animation/character_animation.h"
-#include "core/mocap/marker_mapping.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "core/mocap/trial.h"
 
 namespace motion {

@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

@@ -1,4 +1,4 @@
-// The canonical 16 markers (core/mocap/markers.h) as a character animation
+// The canonical 16 markers (core/mocap/naming/markers.h) as a character animation
 // places them, in trial axes (z up: trial (x, y, z) = rig (X, -Z, Y)), so the
 // measures of marker motions (core/generate/generator_metrics.h) read the
 // character: LHND and RHND at the rig's hand marker points

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "core/mocap/invalid_trial.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

@@ -19,12 +19,12 @@
 #include <map>
 #include <string>
 
-#include "core/mocap/gap_filling.h"
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/motion_window.h"
-#include "core/mocap/point_sets.h"
-#include "core/mocap/sample_spikes.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/naming/point_sets.h"
+#include "core/mocap/preprocessing/gap_filling.h"
+#include "core/mocap/preprocessing/motion_window.h"
+#include "core/mocap/preprocessing/sample_spikes.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "core/mocap/trial.h"
 
 namespace motion {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/autograd/grad_mode.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/loss.h"
 
 namespace motion {

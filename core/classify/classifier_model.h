@@ -17,8 +17,8 @@
 
 #include "core/classify/classification_preprocessing.h"
 #include "core/io/checkpoint.h"
-#include "core/mocap/normalization.h"
-#include "core/mocap/splits.h"
+#include "core/mocap/dataset/splits.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/models/classifier.h"
 #include "core/train/classifier_trainer.h"
 

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "core/io/model_repository.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "core/ops/gemm_invariant.h"
 
 namespace motion {

@@ -14,7 +14,7 @@
 
 #include "core/classify/classifier_model.h"
 #include "core/eval/classification_metrics.h"
-#include "core/mocap/augmentation.h"
+#include "core/mocap/dataset/augmentation.h"
 
 namespace motion {
 

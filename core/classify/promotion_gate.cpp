@@ -10,8 +10,8 @@
 #include "core/eval/classification_metrics.h"
 #include "core/io/atomic_file.h"
 #include "core/io/model_repository.h"
-#include "core/mocap/point_sets.h"
-#include "core/mocap/splits.h"
+#include "core/mocap/dataset/splits.h"
+#include "core/mocap/naming/point_sets.h"
 #include "core/sim/corpus.h"
 
 namespace motion {

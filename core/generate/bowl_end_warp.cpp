@@ -8,7 +8,7 @@
 
 #include "core/generate/strict_plausibility.h"
 #include "core/generate/torso_box.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

@@ -25,7 +25,7 @@
 #include <optional>
 
 #include "core/generate/scene_condition.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 

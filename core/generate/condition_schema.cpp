@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/mocap/label_vocabulary.h"
+#include "core/mocap/naming/label_vocabulary.h"
 
 namespace motion {
 namespace {

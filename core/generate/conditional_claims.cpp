@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "core/eval/classification_metrics.h"
-#include "core/mocap/gap_filling.h"
-#include "core/mocap/label_vocabulary.h"
-#include "core/mocap/motion_window.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/naming/label_vocabulary.h"
+#include "core/mocap/preprocessing/gap_filling.h"
+#include "core/mocap/preprocessing/motion_window.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/mocap/label_vocabulary.h"
-#include "core/mocap/markers.h"
-#include "core/mocap/motion_window.h"
-#include "core/mocap/sampling.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/naming/label_vocabulary.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/preprocessing/motion_window.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 namespace {

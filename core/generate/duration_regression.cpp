@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/generate/generator_model.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

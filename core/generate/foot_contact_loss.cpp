@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"

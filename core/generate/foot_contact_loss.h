@@ -15,7 +15,7 @@
 // z-scoring: dx = (x'_{t+1} - x'_t) std_column.
 #pragma once
 
-#include "core/mocap/normalization.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {

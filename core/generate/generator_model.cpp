@@ -10,8 +10,8 @@
 #include "core/autograd/grad_mode.h"
 #include "core/generate/bowl_end_warp.h"
 #include "core/generate/scene_condition.h"
-#include "core/mocap/markers.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 namespace {

@@ -61,7 +61,7 @@
 #include "core/generate/duration_regression.h"
 #include "core/generate/scene_condition.h"
 #include "core/io/checkpoint.h"
-#include "core/mocap/normalization.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/models/critic.h"
 #include "core/models/generator.h"
 #include "core/random/random.h"

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

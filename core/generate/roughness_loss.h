@@ -15,8 +15,8 @@
 
 #include <array>
 
-#include "core/mocap/markers.h"
-#include "core/mocap/normalization.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion {

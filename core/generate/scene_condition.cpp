@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/mocap/label_vocabulary.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/label_vocabulary.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

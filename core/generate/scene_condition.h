@@ -21,7 +21,7 @@
 #include <array>
 #include <string>
 
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "core/mocap/trial.h"
 
 namespace motion {

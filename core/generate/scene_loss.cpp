@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "core/generate/scene_condition.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"

@@ -15,7 +15,7 @@
 #pragma once
 
 #include "core/generate/condition_schema.h"
-#include "core/mocap/normalization.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {

@@ -9,7 +9,7 @@
 
 #include "core/autograd/engine.h"
 #include "core/generate/scene_condition.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/preprocessing/sampling.h"
 
 namespace motion {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

@@ -16,8 +16,8 @@
 
 #include "core/generate/condition_schema.h"
 #include "core/generate/generator_model.h"
-#include "core/mocap/augmentation.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/dataset/augmentation.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "core/mocap/trial.h"
 #include "core/tensor/tensor.h"
 

@@ -5,7 +5,7 @@
 
 #include "core/generate/strict_plausibility.h"
 #include "core/generate/torso_box.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"

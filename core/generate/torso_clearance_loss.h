@@ -17,7 +17,7 @@
 // and the bowl, not the torso.
 #pragma once
 
-#include "core/mocap/normalization.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/autograd/engine.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "tests/support/gradcheck.h"
 

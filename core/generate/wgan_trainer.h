@@ -69,8 +69,8 @@
 #include "core/generate/gan_optimizer_state.h"
 #include "core/generate/generator_model.h"
 #include "core/generate/synthesis_corpus.h"
-#include "core/mocap/augmentation.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/dataset/augmentation.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "core/train/training_progress.h"
 
 namespace motion {

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/activation.h"
 #include "core/ops/dropout.h"
 #include "core/ops/pooling.h"

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "core/autograd/grad_mode.h"
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/ops/activation.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"

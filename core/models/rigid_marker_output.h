@@ -35,7 +35,7 @@
 // (buffer reach_limit, per hand, fitted): hand' = hand for d below about
 // L - 3 s, never farther than L, the direction from the shoulder unchanged.
 // Output: (B, T, 48) canonical columns, normalised with the model's 48-column
-// statistics (core/mocap/normalization.h), as the reference generator's.
+// statistics (core/mocap/preprocessing/normalization.h), as the reference generator's.
 //
 // Jacobian: every step is a composition of differentiable engine ops (slice,
 // broadcast add/mul/div, sqrt, sum_dims, concat), so the backward is theirs:
@@ -54,7 +54,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/mocap/normalization.h"
+#include "core/mocap/preprocessing/normalization.h"
 #include "core/nn/module.h"
 
 namespace motion {

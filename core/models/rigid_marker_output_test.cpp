@@ -9,8 +9,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/mocap/markers.h"
-#include "core/mocap/sampling.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/preprocessing/sampling.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {

@@ -31,7 +31,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/sim/participant.h"
 #include "core/sim/trial_plan.h"
 

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "core/io/atomic_file.h"
-#include "core/mocap/dataset.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/dataset/dataset.h"
+#include "core/mocap/formats/vicon_csv.h"
 #include "core/parallel/thread_pool.h"
 #include "core/random/random.h"
 #include "core/sim/trial_simulator.h"

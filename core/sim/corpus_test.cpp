@@ -15,9 +15,9 @@
 
 #include <unistd.h>
 
-#include "core/mocap/dataset.h"
-#include "core/mocap/label_vocabulary.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/dataset/dataset.h"
+#include "core/mocap/formats/vicon_csv.h"
+#include "core/mocap/naming/label_vocabulary.h"
 
 namespace motion::sim {
 namespace {

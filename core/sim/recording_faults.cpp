@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 
 namespace motion::sim {
 namespace {

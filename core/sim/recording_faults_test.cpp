@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "core/mocap/sample_spikes.h"
+#include "core/mocap/preprocessing/sample_spikes.h"
 #include "core/sim/corpus.h"
 #include "core/sim/trial_simulator.h"
 

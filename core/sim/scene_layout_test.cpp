@@ -12,7 +12,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/sim/body_kinematics.h"
 #include "core/sim/corpus.h"
 

@@ -14,9 +14,9 @@
 #include <stdexcept>
 
 #include "core/io/atomic_file.h"
-#include "core/mocap/markers.h"
-#include "core/mocap/motion_window.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/formats/vicon_csv.h"
+#include "core/mocap/naming/markers.h"
+#include "core/mocap/preprocessing/motion_window.h"
 #include "core/parallel/thread_pool.h"
 #include "core/random/random.h"
 

@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/mocap/motion_window.h"
-#include "core/mocap/online_carry_detector.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
+#include "core/mocap/preprocessing/motion_window.h"
+#include "core/mocap/preprocessing/online_carry_detector.h"
 
 namespace motion::sim {
 namespace {

@@ -1,6 +1,6 @@
 #include "core/sim/study_design.h"
 
-#include "core/mocap/label_vocabulary.h"
+#include "core/mocap/naming/label_vocabulary.h"
 
 namespace motion::sim {
 

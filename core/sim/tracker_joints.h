@@ -25,7 +25,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/point_sets.h"
 #include "core/sim/body_kinematics.h"
 
 namespace motion::sim {

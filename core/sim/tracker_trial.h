@@ -32,7 +32,7 @@
 // docs/point-sets.md, not values taken from those papers.
 #pragma once
 
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/point_sets.h"
 #include "core/mocap/trial.h"
 #include "core/sim/participant.h"
 #include "core/sim/study_design.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/sim/corpus.h"
 #include "core/sim/trial_simulator.h"
 

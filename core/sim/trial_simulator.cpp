@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/mocap/markers.h"
+#include "core/mocap/naming/markers.h"
 #include "core/sim/body_kinematics.h"
 
 namespace motion::sim {

@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/convert.h"

@@ -19,8 +19,8 @@
 #include "core/generate/generator_model.h"
 #include "core/io/atomic_file.h"
 #include "core/io/model_repository.h"
-#include "core/mocap/trial_file.h"
-#include "core/mocap/trial_json.h"
+#include "core/mocap/formats/trial_file.h"
+#include "core/mocap/formats/trial_json.h"
 #include "tests/support/simulated_trials.h"
 
 namespace {

@@ -1,6 +1,6 @@
 #include "tests/support/classifier_fixtures.h"
 
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 
 namespace motion::testing_support {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/generate/wgan_trainer.h"
-#include "core/mocap/synthetic_carry.h"
+#include "core/mocap/dataset/synthetic_carry.h"
 
 namespace motion::testing_support {
 

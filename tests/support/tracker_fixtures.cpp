@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/point_sets.h"
 
 namespace motion::testing_support {
 

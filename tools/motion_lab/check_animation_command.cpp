@@ -32,7 +32,7 @@
 #include "core/generate/generator_model.h"
 #include "core/io/atomic_file.h"
 #include "core/io/model_repository.h"
-#include "core/mocap/gap_filling.h"
+#include "core/mocap/preprocessing/gap_filling.h"
 #include "core/sim/corpus.h"
 #include "tools/motion_lab/commands.h"
 

@@ -1,5 +1,5 @@
 // motion-lab convert: a trial file in another format, each by its extension
-// (core/mocap/trial_convert.h), or its motion as a character animation on
+// (core/mocap/formats/trial_convert.h), or its motion as a character animation on
 // the humanoid rig (.bvh, .glb: core/animation/character_animation_file.h,
 // the code the server's Generate animations come from).
 //   motion-lab convert IN OUT [--markers ALIASES] [--units mm|m] [--subject NAME] [--c3d-integer]
@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "core/animation/character_animation_file.h"
-#include "core/mocap/trial_convert.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_convert.h"
+#include "core/mocap/formats/trial_file.h"
 #include "tools/motion_lab/commands.h"
 
 namespace motion::lab {

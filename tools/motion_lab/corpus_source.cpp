@@ -1,7 +1,7 @@
 #include "tools/motion_lab/corpus_source.h"
 
-#include "core/mocap/dataset.h"
-#include "core/mocap/point_sets.h"
+#include "core/mocap/dataset/dataset.h"
+#include "core/mocap/naming/point_sets.h"
 #include "core/sim/corpus.h"
 #include "tools/motion_lab/progress_bar.h"
 #include "tools/motion_lab/simulator_options.h"

@@ -5,10 +5,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "core/mocap/gap_filling.h"
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/motion_window.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/preprocessing/gap_filling.h"
+#include "core/mocap/preprocessing/motion_window.h"
 #include "tools/motion_lab/commands.h"
 
 namespace motion::lab {

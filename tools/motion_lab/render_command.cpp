@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/trial_file.h"
+#include "core/mocap/formats/trial_file.h"
+#include "core/mocap/naming/marker_mapping.h"
 #include "render/projection.h"
 #include "render/trial_render.h"
 #include "tools/motion_lab/commands.h"
