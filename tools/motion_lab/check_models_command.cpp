@@ -1,5 +1,5 @@
 // motion-lab check-models ROOT: loads every version of every model folder as
-// motiond would (core/models/repository_check.h) and says which do not load,
+// motiond would (core/repository/repository_check.h) and says which do not load,
 // which version folders are incomplete and which staging folders are left,
 // and which version a motiond with the default options serves by default.
 // Exit 0 when every folder is sound (staging folders allowed), 1 otherwise.
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "core/models/repository_check.h"
+#include "core/repository/repository_check.h"
 #include "tools/motion_lab/commands.h"
 
 namespace motion::lab {

@@ -1,4 +1,4 @@
-#include "core/models/repository_check.h"
+#include "core/repository/repository_check.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,6 +1,6 @@
 // The repository check: loadable versions, broken and incomplete ones, staging folders, versions.json,
 // and the version a default motiond serves.
-#include "core/models/repository_check.h"
+#include "core/repository/repository_check.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
