@@ -21,7 +21,7 @@ namespace motion {
 
 struct BodyTargets {
   Eigen::Vector3d hip_centre = Eigen::Vector3d::Zero();  // midpoint of the hip joint centres
-  // Segment orientations; identity: upright, facing +Z, left on +X.
+  // Segment orientations (unit quaternions); identity: upright, facing +Z, left on +X.
   Eigen::Quaterniond pelvis = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond thorax = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond head = Eigen::Quaterniond::Identity();

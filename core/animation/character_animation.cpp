@@ -40,6 +40,18 @@ FootContacts ground_and_lock_toes(const HumanoidRig& rig, std::vector<BodyTarget
   return contacts;
 }
 
+// Each bone's rotation on the hemisphere of its previous frame's (q and -q are one rotation): the keys
+// interpolate the short way in players that interpolate components (Blender's curves) as in those that
+// slerp.
+void keep_rotations_continuous(std::vector<CharacterPose>& poses) {
+  for (std::size_t f = 1; f < poses.size(); ++f) {
+    for (std::size_t b = 0; b < poses[f].rotation.size(); ++b) {
+      Eigen::Quaterniond& q = poses[f].rotation[b];
+      if (poses[f - 1].rotation[b].dot(q) < 0) q.coeffs() = -q.coeffs();
+    }
+  }
+}
+
 }  // namespace
 
 BoneTransforms bone_world_transforms(const CharacterAnimation& a, int64_t frame) {
@@ -83,14 +95,16 @@ CharacterAnimation animate_character(const Trial& trial, const CharacterAnimatio
   a.targets = resample_body_targets(track, o.frame_rate_hz, a.frames);
   a.contacts = ground_and_lock_toes(a.rig, a.targets, o.frame_rate_hz);
   a.poses.reserve(a.targets.size());
+  const CharacterPoseSolver solver(a.rig);
   for (const BodyTargets& t : a.targets) {
-    CharacterPose pose = solve_character_pose(a.rig, t, a.has_bowl);
+    CharacterPose pose = solver.solve(t, a.has_bowl);
     if (o.root_motion == RootMotion::kInPlace) {
       pose.translation[bone_index(B::kRoot)].setZero();
       pose.rotation[bone_index(B::kRoot)].setIdentity();
     }
     a.poses.push_back(pose);
   }
+  keep_rotations_continuous(a.poses);
   return a;
 }
 

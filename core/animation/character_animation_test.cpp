@@ -1,5 +1,5 @@
 // Character animation of a simulated study trial: the rig's fixed lengths in
-// every frame, the hands on their markers, planted toes held, the bowl with
+// every frame, unit rotations without sign flips, the hands on their markers, planted toes held, the bowl with
 // the hands, root motion in place, and bad options refused.
 #include "core/animation/character_animation.h"
 
@@ -51,6 +51,19 @@ TEST(CharacterAnimationTest, EveryBoneKeepsTheRigsLengthInEveryFrame) {
     }
   }
   EXPECT_LT(worst, 1e-9);
+}
+
+TEST(CharacterAnimationTest, EveryRotationIsUnitAndOnItsPreviousFramesHemisphere) {
+  const CharacterAnimation& a = animation_at_60();
+  double worst_norm = 0, lowest_dot = 1;
+  for (std::size_t f = 0; f < a.poses.size(); ++f) {
+    for (std::size_t b = 0; b < a.poses[f].rotation.size(); ++b) {
+      worst_norm = std::max(worst_norm, std::abs(a.poses[f].rotation[b].norm() - 1));
+      if (f > 0) lowest_dot = std::min(lowest_dot, a.poses[f - 1].rotation[b].dot(a.poses[f].rotation[b]));
+    }
+  }
+  EXPECT_LT(worst_norm, 1e-12);
+  EXPECT_GE(lowest_dot, 0);
 }
 
 TEST(CharacterAnimationTest, TheHandsFollowTheHandMarkers) {

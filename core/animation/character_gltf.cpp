@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -115,11 +116,11 @@ json primitive(const SkinnedMesh& mesh, int material, GltfBuffer& buffer) {
   return {{"attributes", attributes}, {"indices", indices}, {"material", material}, {"mode", 4}};
 }
 
-// A bone whose rotation stays the identity (to 1e-9 rad: the quaternion's vector part, sin(angle / 2), below
-// 5e-10) needs no rotation channel: its node has none.
+// A bone whose rotation stays the identity (to 1e-9 rad: the unit quaternion's vector part, sin(angle / 2),
+// below 5e-10) needs no rotation channel: its node has none.
 bool rotates(const CharacterAnimation& a, std::size_t bone) {
   for (const CharacterPose& pose : a.poses)
-    if (pose.rotation[bone].normalized().vec().squaredNorm() > 2.5e-19) return true;
+    if (pose.rotation[bone].vec().squaredNorm() > 2.5e-19) return true;
   return false;
 }
 
@@ -171,37 +172,70 @@ std::string glb_container(const json& doc, const std::vector<uint8_t>& bin) {
   return out;
 }
 
-}  // namespace
-
-std::string write_character_glb(const CharacterAnimation& a) {
-  if (a.frames < 1 || a.poses.size() != static_cast<std::size_t>(a.frames)) {
-    throw std::invalid_argument("write_character_glb: the animation has no frames");
-  }
+// What depends on the rig alone (nodes, skin, materials, meshes and their bytes): everything but the animation.
+struct RigPart {
+  HumanoidRig rig;
+  json doc;
   GltfBuffer buffer;
-  // The channels' keys (at most a rotation and a translation per bone) and the times, besides the meshes.
-  buffer.reserve(a.poses.size() * (a.rig.bones.size() * 7 + 1) * sizeof(float) + (std::size_t{64} << 10));
-  json doc = {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}};
-  json nodes = bone_nodes(a.rig);
+};
+
+RigPart make_rig_part(const HumanoidRig& rig) {
+  RigPart part{rig, {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}}, {}};
+  json& doc = part.doc;
+  json nodes = bone_nodes(rig);
   const std::size_t body = nodes.size();
   nodes.push_back({{"name", "body"}, {"mesh", 0}, {"skin", 0}});
   doc["nodes"] = nodes;
   doc["scene"] = 0;
   doc["scenes"] = json::array({{{"name", "character"}, {"nodes", {0, body}}}});
   json joints = json::array();
-  for (std::size_t b = 0; b < a.rig.bones.size(); ++b) joints.push_back(b);
+  for (std::size_t b = 0; b < rig.bones.size(); ++b) joints.push_back(b);
   doc["skins"] = json::array({{{"name", "humanoid"},
                                {"joints", joints},
                                {"skeleton", 0},
-                               {"inverseBindMatrices", inverse_bind_matrices(a.rig, buffer)}}});
+                               {"inverseBindMatrices", inverse_bind_matrices(rig, part.buffer)}}});
   doc["materials"] = json::array({
       {{"name", "body"},
        {"pbrMetallicRoughness", {{"baseColorFactor", {0.62, 0.66, 0.72, 1.0}}, {"metallicFactor", 0.0}}}},
       {{"name", "bowl"},
        {"pbrMetallicRoughness", {{"baseColorFactor", {0.85, 0.45, 0.2, 1.0}}, {"metallicFactor", 0.0}}}},
   });
-  json primitives = json::array({primitive(character_body_mesh(a.rig), 0, buffer)});
-  primitives.push_back(primitive(character_bowl_mesh(a.rig), 1, buffer));
+  json primitives = json::array({primitive(character_body_mesh(rig), 0, part.buffer)});
+  primitives.push_back(primitive(character_bowl_mesh(rig), 1, part.buffer));
   doc["meshes"] = json::array({{{"name", "character"}, {"primitives", primitives}}});
+  return part;
+}
+
+bool same_rig(const HumanoidRig& a, const HumanoidRig& b) {
+  if (a.body_height_m != b.body_height_m) return false;
+  for (std::size_t i = 0; i < a.bones.size(); ++i) {
+    const RigBone &x = a.bones[i], &y = b.bones[i];
+    if (x.name != y.name || x.parent != y.parent || x.rest_offset != y.rest_offset || x.end_offset != y.end_offset ||
+        x.translates != y.translates) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The rig part of the last rig this thread wrote (a server writes many files of one body height).
+const RigPart& rig_part(const HumanoidRig& rig) {
+  thread_local std::optional<RigPart> last;
+  if (!last || !same_rig(last->rig, rig)) last = make_rig_part(rig);
+  return *last;
+}
+
+}  // namespace
+
+std::string write_character_glb(const CharacterAnimation& a) {
+  if (a.frames < 1 || a.poses.size() != static_cast<std::size_t>(a.frames)) {
+    throw std::invalid_argument("write_character_glb: the animation has no frames");
+  }
+  const RigPart& part = rig_part(a.rig);
+  GltfBuffer buffer = part.buffer;
+  // The channels' keys: at most a rotation and a translation per bone, and the times.
+  buffer.reserve(buffer.bin().size() + a.poses.size() * (a.rig.bones.size() * 7 + 1) * sizeof(float) + 64);
+  json doc = part.doc;
   doc["animations"] = json::array({animation(a, buffer)});
   buffer.finish(doc);
   return glb_container(doc, buffer.bin());

@@ -57,11 +57,12 @@ Quaterniond halfway(const Quaterniond& a, const Quaterniond& b) {
   return Quaterniond(a.coeffs() + sign * b.coeffs()).normalized();
 }
 
-// Places `child` at its rest offset in `parent`'s frame and gives it `rotation`.
+// Places `child` at its rest offset in `parent`'s frame and gives it `rotation` (unit: every rotation here
+// is a unit quaternion, the targets' orientations too).
 void attach(const HumanoidRig& rig, WorldPose& w, B child, const Quaterniond& rotation) {
   const B parent = static_cast<B>(rig.bone(child).parent);
   w.at(child) = w.at(parent) + w.turn(parent) * rig.bone(child).rest_offset;
-  w.turn(child) = rotation.normalized();
+  w.turn(child) = rotation;
 }
 
 // How far the hips must come down for both ankles to be within reach.
@@ -79,12 +80,15 @@ double hip_drop(const HumanoidRig& rig, const Vector3d& hips, const Quaterniond&
   return drop;
 }
 
-// `q` (unit) turned back to at most `limit_rad` about its own axis. Its angle is 2 atan2(|v|, |w|), within
-// the limit exactly when |v| cos(limit / 2) <= |w| sin(limit / 2): the angle is taken only past it.
-Quaterniond limited(const Quaterniond& q, double limit_rad) {
-  if (q.vec().norm() * std::cos(limit_rad / 2) <= std::abs(q.w()) * std::sin(limit_rad / 2)) return q;
-  const Eigen::AngleAxisd aa(q);
-  return Quaterniond::Identity().slerp(limit_rad / aa.angle(), q);
+// `q` (unit) turned back to at most kClavicleLimitRad about its own axis. Its angle is 2 atan2(|v|, |w|),
+// within the limit exactly when |v| cos(limit / 2) <= |w| sin(limit / 2); past it, the turn by the limit
+// about the same axis is (cos(limit / 2), sin(limit / 2) axis), with the axis of the nearer of +-q.
+Quaterniond clavicle_limited(const Quaterniond& q) {
+  static const double cos_half = std::cos(kClavicleLimitRad / 2), sin_half = std::sin(kClavicleLimitRad / 2);
+  const double v = q.vec().norm();
+  if (v * cos_half <= std::abs(q.w()) * sin_half) return q;
+  const Vector3d axis = (q.w() < 0 ? -sin_half : sin_half) / v * q.vec();
+  return Quaterniond(cos_half, axis.x(), axis.y(), axis.z());
 }
 
 void solve_trunk(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
@@ -98,11 +102,22 @@ void solve_trunk(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
     const Vector3d rest = rig.bone(kArms[s].upper).rest_offset.normalized();
     const Vector3d wanted = w.turn(B::kChest).conjugate() * (t.shoulder[s] - w.at(clavicle));
     const Quaterniond turn = wanted.norm() > 1e-9 ? Quaterniond::FromTwoVectors(rest, wanted) : Quaterniond::Identity();
-    w.turn(clavicle) = (w.turn(B::kChest) * limited(turn, kClavicleLimitRad)).normalized();
+    w.turn(clavicle) = (w.turn(B::kChest) * clavicle_limited(turn)).normalized();
   }
 }
 
-void solve_arm(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, WorldPose& w) {
+TwoBoneSolver arm_solver(const HumanoidRig& rig, std::size_t s) {
+  const Vector3d side = s == 0 ? Vector3d::UnitX() : Vector3d(-Vector3d::UnitX());
+  return TwoBoneSolver(
+      {rig.length(kArms[s].upper), rig.length(kArms[s].lower), kElbowMaxFlexionRad, side, -Vector3d::UnitZ()});
+}
+
+TwoBoneSolver leg_solver(const HumanoidRig& rig, std::size_t s) {
+  return TwoBoneSolver({rig.length(kLegs[s].upper), rig.length(kLegs[s].lower), kKneeMaxFlexionRad,
+                        -Vector3d::UnitY(), Vector3d::UnitZ()});
+}
+
+void solve_arm(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s, WorldPose& w) {
   const Limb& arm = kArms[s];
   attach(rig, w, arm.upper, w.turn(kClavicles[s]));
   const Vector3d shoulder = w.at(arm.upper);
@@ -110,21 +125,18 @@ void solve_arm(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, Worl
   const Vector3d forearm = t.hand[s] - t.elbow[s];
   const Vector3d along = forearm.norm() > 1e-9 ? Vector3d(forearm.normalized()) : Vector3d(w.turn(B::kChest) * side);
   const Vector3d wrist = t.hand[s] - along * (kHandMarkerAlongHand * rig.length(arm.end));
-  const TwoBoneChain chain{rig.length(arm.upper), rig.length(arm.lower), kElbowMaxFlexionRad, side, -Vector3d::UnitZ()};
-  const TwoBonePose pose = solve_two_bone(chain, shoulder, wrist, t.elbow[s] - shoulder);
+  const TwoBonePose pose = ik.solve(shoulder, wrist, t.elbow[s] - shoulder);
   w.turn(arm.upper) = pose.upper;
   attach(rig, w, arm.lower, pose.lower);
   attach(rig, w, arm.end, pose.lower);
 }
 
-void solve_leg(const HumanoidRig& rig, const BodyTargets& t, std::size_t s, const Vector3d& ankle,
-               const Quaterniond& heading, WorldPose& w) {
+void solve_leg(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s,
+               const Vector3d& ankle, const Quaterniond& heading, WorldPose& w) {
   const Limb& leg = kLegs[s];
   attach(rig, w, leg.upper, w.turn(B::kHips));
   const Vector3d hip = w.at(leg.upper);
-  const TwoBoneChain chain{rig.length(leg.upper), rig.length(leg.lower), kKneeMaxFlexionRad, -Vector3d::UnitY(),
-                           Vector3d::UnitZ()};
-  const TwoBonePose pose = solve_two_bone(chain, hip, ankle, t.knee[s] - hip);
+  const TwoBonePose pose = ik.solve(hip, ankle, t.knee[s] - hip);
   w.turn(leg.upper) = pose.upper;
   attach(rig, w, leg.lower, pose.lower);
   w.at(leg.end) = pose.end;
@@ -150,7 +162,13 @@ Vector3d held_bowl(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
 
 }  // namespace
 
-CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& t, bool has_bowl) {
+CharacterPoseSolver::CharacterPoseSolver(const HumanoidRig& rig)
+    : rig_(rig),
+      arms_{arm_solver(rig, 0), arm_solver(rig, 1)},
+      legs_{leg_solver(rig, 0), leg_solver(rig, 1)} {}
+
+CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl) const {
+  const HumanoidRig& rig = rig_;
   const Quaterniond heading = heading_of(t.pelvis);
   std::array<Vector3d, 2> ankles;
   for (std::size_t s = 0; s < 2; ++s) ankles[s] = t.toe[s] - heading * rig.bone(kToes[s]).rest_offset;
@@ -160,21 +178,25 @@ CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& t,
   w.at(B::kRoot) = {w.at(B::kHips).x(), 0, w.at(B::kHips).z()};
   w.turn(B::kRoot) = heading;
   solve_trunk(rig, t, w);
-  for (std::size_t s = 0; s < 2; ++s) solve_arm(rig, t, s, w);
-  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, t, s, ankles[s], heading, w);
+  for (std::size_t s = 0; s < 2; ++s) solve_arm(rig, arms_[s], t, s, w);
+  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, legs_[s], t, s, ankles[s], heading, w);
   CharacterPose pose;
   for (std::size_t b = 0; b < pose.rotation.size(); ++b) {
     pose.translation[b] = rig.bones[b].rest_offset;
     const int parent = rig.bones[b].parent;
     pose.rotation[b] = parent < 0
                            ? w.rotation[b]
-                           : (w.rotation[static_cast<std::size_t>(parent)].conjugate() * w.rotation[b]).normalized();
+                           : w.rotation[static_cast<std::size_t>(parent)].conjugate() * w.rotation[b];
   }
   pose.translation[bone_index(B::kRoot)] = w.at(B::kRoot);
   pose.translation[bone_index(B::kHips)] = heading.conjugate() * (w.at(B::kHips) - w.at(B::kRoot));
   pose.rotation[bone_index(B::kBowl)] = Quaterniond::Identity();
   if (has_bowl) pose.translation[bone_index(B::kBowl)] = heading.conjugate() * (held_bowl(rig, t, w) - w.at(B::kRoot));
   return pose;
+}
+
+CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& targets, bool has_bowl) {
+  return CharacterPoseSolver(rig).solve(targets, has_bowl);
 }
 
 }  // namespace motion

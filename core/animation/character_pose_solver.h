@@ -30,6 +30,7 @@
 
 #include "core/animation/body_targets.h"
 #include "core/animation/humanoid_rig.h"
+#include "core/animation/two_bone_ik.h"
 
 namespace motion {
 
@@ -37,12 +38,26 @@ inline constexpr double kClavicleLimitRad = 0.35;  // about 20 degrees
 inline constexpr double kHoldingHandM = 0.35;
 
 struct CharacterPose {
-  // Local to the parent bone; bones that do not translate keep their rest offset.
+  // Local to the parent bone (rotations are unit quaternions); bones that do not translate keep their rest
+  // offset.
   std::array<Eigen::Vector3d, kHumanoidBoneCount> translation;
   std::array<Eigen::Quaterniond, kHumanoidBoneCount> rotation;
 };
 
-// `targets.toe` are where the toes bones' heads go (already on the rig's
+// The solver of one rig: the rig's limbs are set up once, then solved frame by frame.
+class CharacterPoseSolver {
+ public:
+  explicit CharacterPoseSolver(const HumanoidRig& rig);
+  // `targets.toe` are where the toes bones' heads go (already on the rig's
+  // floor and locked when planted); `has_bowl` false leaves the bowl at rest.
+  CharacterPose solve(const BodyTargets& targets, bool has_bowl) const;
+
+ private:
+  HumanoidRig rig_;
+  std::array<TwoBoneSolver, 2> arms_, legs_;  // [left, right]
+};
+
+// CharacterPoseSolver(rig).solve(targets, has_bowl): `targets.toe` are where the toes bones' heads go (already on the rig's
 // floor and locked when planted); `has_bowl` false leaves the bowl at rest.
 CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& targets, bool has_bowl);
 

@@ -29,7 +29,22 @@ struct TwoBonePose {
   Eigen::Quaterniond upper, lower;
 };
 
-// Throws std::invalid_argument for non-positive lengths or a limit outside (0, pi).
+// A chain's solver: what depends on the chain alone is worked out once, so
+// a chain solved every frame pays only for the frame's targets.
+class TwoBoneSolver {
+ public:
+  // Throws std::invalid_argument for non-positive lengths or a limit outside (0, pi).
+  explicit TwoBoneSolver(const TwoBoneChain& chain);
+  TwoBonePose solve(const Eigen::Vector3d& start, const Eigen::Vector3d& target, const Eigen::Vector3d& pole) const;
+
+ private:
+  TwoBoneChain chain_;
+  double nearest_reach_ = 0;  // start to end with the hinge at its limit
+  Eigen::Vector3d rest_direction_, rest_pole_;
+  Eigen::Matrix3d rest_frame_transposed_;
+};
+
+// TwoBoneSolver(chain).solve(start, target, pole).
 TwoBonePose solve_two_bone(const TwoBoneChain& chain, const Eigen::Vector3d& start, const Eigen::Vector3d& target,
                            const Eigen::Vector3d& pole);
 
