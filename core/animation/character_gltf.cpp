@@ -19,22 +19,34 @@ using nlohmann::json;
 constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedShort = 5123;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
-// The binary chunk and the JSON arrays that describe it.
+// The binary chunk and the JSON arrays that describe it. A buffer may continue an earlier one: its bytes,
+// and accessor and view indices after the earlier's, so a file's fixed part is built once.
 class GltfBuffer {
  public:
+  GltfBuffer() = default;
+  static GltfBuffer continuing(const GltfBuffer& earlier, std::size_t more_bytes) {
+    GltfBuffer b;
+    b.bin_.reserve(earlier.bin_.size() + more_bytes);
+    b.bin_ = earlier.bin_;
+    b.accessor_base_ = earlier.accessor_base_ + earlier.accessors_.size();
+    b.view_base_ = earlier.view_base_ + earlier.views_.size();
+    return b;
+  }
   // Appends `count` elements of `type` ("SCALAR", "VEC3", ...) of `component`
   // bytes each; returns the accessor's index.
   int add(const void* data, std::size_t bytes, int component_type, const std::string& type, std::size_t count,
           int target = 0) {
-    while (bin_.size() % 4 != 0) bin_.push_back(0);
+    pad();
     json view = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", bytes}};
     if (target != 0) view["target"] = target;
     const auto* p = static_cast<const uint8_t*>(data);
     bin_.insert(bin_.end(), p, p + bytes);
     views_.push_back(view);
-    accessors_.push_back(
-        {{"bufferView", views_.size() - 1}, {"componentType", component_type}, {"count", count}, {"type", type}});
-    return static_cast<int>(accessors_.size() - 1);
+    accessors_.push_back({{"bufferView", view_base_ + views_.size() - 1},
+                          {"componentType", component_type},
+                          {"count", count},
+                          {"type", type}});
+    return static_cast<int>(accessor_base_ + accessors_.size() - 1);
   }
   int add_floats(const std::vector<float>& values, const std::string& type, int width, bool bounds, int target = 0) {
     const int a = add(values.data(), values.size() * sizeof(float), kFloat, type,
@@ -42,17 +54,21 @@ class GltfBuffer {
     if (bounds) set_bounds(a, values, width);
     return a;
   }
-  void finish(json& doc) {
+  void pad() {
     while (bin_.size() % 4 != 0) bin_.push_back(0);
-    doc["buffers"] = json::array({{{"byteLength", bin_.size()}}});
-    doc["bufferViews"] = views_;
-    doc["accessors"] = accessors_;
   }
-  void reserve(std::size_t bytes) { bin_.reserve(bytes); }
-  void set_normalized(int accessor) { accessors_[static_cast<std::size_t>(accessor)]["normalized"] = true; }
+  void set_normalized(int accessor) { own(accessor)["normalized"] = true; }
   const std::vector<uint8_t>& bin() const { return bin_; }
+  // This buffer's accessors and views (not the earlier's) as JSON array items, comma-separated.
+  std::string accessor_items() const { return items(accessors_); }
+  std::string view_items() const { return items(views_); }
 
  private:
+  static std::string items(const json& array) {
+    const std::string text = array.dump();
+    return text.substr(1, text.size() - 2);
+  }
+  json& own(int accessor) { return accessors_[static_cast<std::size_t>(accessor) - accessor_base_]; }
   void set_bounds(int accessor, const std::vector<float>& values, int width) {
     std::vector<float> lo(static_cast<std::size_t>(width), std::numeric_limits<float>::max());
     std::vector<float> hi(static_cast<std::size_t>(width), std::numeric_limits<float>::lowest());
@@ -61,12 +77,13 @@ class GltfBuffer {
       lo[c] = std::min(lo[c], values[i]);
       hi[c] = std::max(hi[c], values[i]);
     }
-    accessors_[static_cast<std::size_t>(accessor)]["min"] = lo;
-    accessors_[static_cast<std::size_t>(accessor)]["max"] = hi;
+    own(accessor)["min"] = lo;
+    own(accessor)["max"] = hi;
   }
 
   std::vector<uint8_t> bin_;
   json views_ = json::array(), accessors_ = json::array();
+  std::size_t accessor_base_ = 0, view_base_ = 0;
 };
 
 json bone_nodes(const HumanoidRig& rig) {
@@ -134,20 +151,25 @@ json animation(const CharacterAnimation& a, GltfBuffer& buffer) {
     samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
     channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bone}, {"path", path}}}});
   };
-  std::vector<float> rotations, translations;
-  rotations.reserve(a.poses.size() * 4);
-  translations.reserve(a.poses.size() * 3);
+  std::vector<float> keys;
+  keys.reserve(a.poses.size() * 4);
   for (std::size_t b = 0; b < a.rig.bones.size(); ++b) {
-    rotations.clear();
-    translations.clear();
-    for (const CharacterPose& pose : a.poses) {
-      const Eigen::Vector4f q = pose.rotation[b].normalized().coeffs().cast<float>();  // x y z w, as glTF
-      rotations.insert(rotations.end(), q.data(), q.data() + 4);
-      const Eigen::Vector3f t = pose.translation[b].cast<float>();
-      translations.insert(translations.end(), t.data(), t.data() + 3);
+    if (rotates(a, b)) {
+      keys.clear();
+      for (const CharacterPose& pose : a.poses) {
+        const Eigen::Vector4f q = pose.rotation[b].normalized().coeffs().cast<float>();  // x y z w, as glTF
+        keys.insert(keys.end(), q.data(), q.data() + 4);
+      }
+      add_channel(b, "rotation", keys, 4);
     }
-    if (rotates(a, b)) add_channel(b, "rotation", rotations, 4);
-    if (a.rig.bones[b].translates) add_channel(b, "translation", translations, 3);
+    if (a.rig.bones[b].translates) {
+      keys.clear();
+      for (const CharacterPose& pose : a.poses) {
+        const Eigen::Vector3f t = pose.translation[b].cast<float>();
+        keys.insert(keys.end(), t.data(), t.data() + 3);
+      }
+      add_channel(b, "translation", keys, 3);
+    }
   }
   return {{"name", "motion"}, {"samplers", samplers}, {"channels", channels}};
 }
@@ -159,8 +181,7 @@ void append_chunk(std::string& out, uint32_t type, const void* data, std::size_t
   out.append(static_cast<const char*>(data), bytes);
 }
 
-std::string glb_container(const json& doc, const std::vector<uint8_t>& bin) {
-  std::string text = doc.dump();
+std::string glb_container(std::string text, const std::vector<uint8_t>& bin) {
   while (text.size() % 4 != 0) text += ' ';
   std::string out;
   const std::size_t total = 12 + 8 + text.size() + 8 + bin.size();
@@ -175,13 +196,14 @@ std::string glb_container(const json& doc, const std::vector<uint8_t>& bin) {
 // What depends on the rig alone (nodes, skin, materials, meshes and their bytes): everything but the animation.
 struct RigPart {
   HumanoidRig rig;
-  json doc;
+  std::string head;              // the document's JSON up to its closing brace, without accessors and views
+  std::string accessors, views;  // the rig's accessors and buffer views, as array items
   GltfBuffer buffer;
 };
 
 RigPart make_rig_part(const HumanoidRig& rig) {
-  RigPart part{rig, {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}}, {}};
-  json& doc = part.doc;
+  RigPart part{rig, {}, {}, {}, {}};
+  json doc = {{"asset", {{"version", "2.0"}, {"generator", "motion character animation"}}}};
   json nodes = bone_nodes(rig);
   const std::size_t body = nodes.size();
   nodes.push_back({{"name", "body"}, {"mesh", 0}, {"skin", 0}});
@@ -203,6 +225,10 @@ RigPart make_rig_part(const HumanoidRig& rig) {
   json primitives = json::array({primitive(character_body_mesh(rig), 0, part.buffer)});
   primitives.push_back(primitive(character_bowl_mesh(rig), 1, part.buffer));
   doc["meshes"] = json::array({{{"name", "character"}, {"primitives", primitives}}});
+  part.head = doc.dump();
+  part.head.pop_back();
+  part.accessors = part.buffer.accessor_items();
+  part.views = part.buffer.view_items();
   return part;
 }
 
@@ -232,13 +258,21 @@ std::string write_character_glb(const CharacterAnimation& a) {
     throw std::invalid_argument("write_character_glb: the animation has no frames");
   }
   const RigPart& part = rig_part(a.rig);
-  GltfBuffer buffer = part.buffer;
   // The channels' keys: at most a rotation and a translation per bone, and the times.
-  buffer.reserve(buffer.bin().size() + a.poses.size() * (a.rig.bones.size() * 7 + 1) * sizeof(float) + 64);
-  json doc = part.doc;
-  doc["animations"] = json::array({animation(a, buffer)});
-  buffer.finish(doc);
-  return glb_container(doc, buffer.bin());
+  GltfBuffer buffer =
+      GltfBuffer::continuing(part.buffer, a.poses.size() * (a.rig.bones.size() * 7 + 1) * sizeof(float) + 64);
+  const json motion = animation(a, buffer);
+  buffer.pad();
+  std::string text = part.head;
+  text += R"(,"animations":[)" + motion.dump() + "]";
+  const auto append_array = [&text](const char* key, const std::string& rig_items, const std::string& items) {
+    text +=
+        std::string(",\"") + key + "\":[" + rig_items + (rig_items.empty() || items.empty() ? "" : ",") + items + "]";
+  };
+  append_array("accessors", part.accessors, buffer.accessor_items());
+  append_array("bufferViews", part.views, buffer.view_items());
+  text += R"(,"buffers":[{"byteLength":)" + std::to_string(buffer.bin().size()) + "}]}";
+  return glb_container(std::move(text), buffer.bin());
 }
 
 }  // namespace motion

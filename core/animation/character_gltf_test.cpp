@@ -69,6 +69,27 @@ TEST(CharacterGltfTest, WritesASkinnedAnimatedCharacter) {
   EXPECT_NEAR(times["max"][0].get<double>(), static_cast<double>(a.frames - 1) / 60, 1e-5);
 }
 
+json document_of(const std::string& glb) { return json::parse(glb.substr(20, word(glb, 12))); }
+
+// The rig part is built once per body height and thread: files of heights written in turn each hold
+// their own rig's rest offsets, and a file written again is the same bytes.
+TEST(CharacterGltfTest, FilesOfHeightsWrittenInTurnEachHoldTheirOwnRig) {
+  const Trial trial = test::simulated_study_trial();
+  const CharacterAnimation small = animate_character(trial, {30, RootMotion::kWorld, 1.55});
+  const CharacterAnimation tall = animate_character(trial, {30, RootMotion::kWorld, 1.95});
+  const std::string first = write_character_glb(small);
+  const std::string other = write_character_glb(tall);
+  EXPECT_EQ(write_character_glb(small), first);
+  for (const auto& [animation, glb] : {std::pair{&small, &first}, std::pair{&tall, &other}}) {
+    const json doc = document_of(*glb);
+    const Eigen::Vector3d& thigh = animation->rig.bone(HumanoidBone::kLeftLowerLeg).rest_offset;
+    const json& node = doc["nodes"][bone_index(HumanoidBone::kLeftLowerLeg)]["translation"];
+    EXPECT_DOUBLE_EQ(node[1].get<double>(), thigh.y()) << animation->rig.body_height_m;
+    EXPECT_EQ(doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<int>()]["count"], animation->frames);
+  }
+  EXPECT_NE(document_of(first)["nodes"][15]["translation"], document_of(other)["nodes"][15]["translation"]);
+}
+
 TEST(CharacterGltfTest, RefusesAnAnimationWithoutFrames) {
   CharacterAnimation empty;
   EXPECT_THROW(write_character_glb(empty), std::invalid_argument);

@@ -113,8 +113,8 @@ TwoBoneSolver arm_solver(const HumanoidRig& rig, std::size_t s) {
 }
 
 TwoBoneSolver leg_solver(const HumanoidRig& rig, std::size_t s) {
-  return TwoBoneSolver({rig.length(kLegs[s].upper), rig.length(kLegs[s].lower), kKneeMaxFlexionRad,
-                        -Vector3d::UnitY(), Vector3d::UnitZ()});
+  return TwoBoneSolver({rig.length(kLegs[s].upper), rig.length(kLegs[s].lower), kKneeMaxFlexionRad, -Vector3d::UnitY(),
+                        Vector3d::UnitZ()});
 }
 
 void solve_arm(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s, WorldPose& w) {
@@ -163,9 +163,7 @@ Vector3d held_bowl(const HumanoidRig& rig, const BodyTargets& t, WorldPose& w) {
 }  // namespace
 
 CharacterPoseSolver::CharacterPoseSolver(const HumanoidRig& rig)
-    : rig_(rig),
-      arms_{arm_solver(rig, 0), arm_solver(rig, 1)},
-      legs_{leg_solver(rig, 0), leg_solver(rig, 1)} {}
+    : rig_(rig), arms_{arm_solver(rig, 0), arm_solver(rig, 1)}, legs_{leg_solver(rig, 0), leg_solver(rig, 1)} {}
 
 CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl) const {
   const HumanoidRig& rig = rig_;
@@ -184,9 +182,8 @@ CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl) co
   for (std::size_t b = 0; b < pose.rotation.size(); ++b) {
     pose.translation[b] = rig.bones[b].rest_offset;
     const int parent = rig.bones[b].parent;
-    pose.rotation[b] = parent < 0
-                           ? w.rotation[b]
-                           : w.rotation[static_cast<std::size_t>(parent)].conjugate() * w.rotation[b];
+    pose.rotation[b] =
+        parent < 0 ? w.rotation[b] : w.rotation[static_cast<std::size_t>(parent)].conjugate() * w.rotation[b];
   }
   pose.translation[bone_index(B::kRoot)] = w.at(B::kRoot);
   pose.translation[bone_index(B::kHips)] = heading.conjugate() * (w.at(B::kHips) - w.at(B::kRoot));

@@ -57,8 +57,8 @@ class CharacterPoseSolver {
   std::array<TwoBoneSolver, 2> arms_, legs_;  // [left, right]
 };
 
-// CharacterPoseSolver(rig).solve(targets, has_bowl): `targets.toe` are where the toes bones' heads go (already on the rig's
-// floor and locked when planted); `has_bowl` false leaves the bowl at rest.
+// CharacterPoseSolver(rig).solve(targets, has_bowl): `targets.toe` are where the toes bones' heads go (already on the
+// rig's floor and locked when planted); `has_bowl` false leaves the bowl at rest.
 CharacterPose solve_character_pose(const HumanoidRig& rig, const BodyTargets& targets, bool has_bowl);
 
 }  // namespace motion
