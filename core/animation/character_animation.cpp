@@ -96,8 +96,9 @@ CharacterAnimation animate_character(const Trial& trial, const CharacterAnimatio
   a.contacts = ground_and_lock_toes(a.rig, a.targets, o.frame_rate_hz);
   a.poses.reserve(a.targets.size());
   const CharacterPoseSolver solver(a.rig);
+  LimbBends bends;
   for (const BodyTargets& t : a.targets) {
-    CharacterPose pose = solver.solve(t, a.has_bowl);
+    CharacterPose pose = solver.solve(t, a.has_bowl, bends);
     if (o.root_motion == RootMotion::kInPlace) {
       pose.translation[bone_index(B::kRoot)].setZero();
       pose.rotation[bone_index(B::kRoot)].setIdentity();

@@ -117,7 +117,8 @@ TwoBoneSolver leg_solver(const HumanoidRig& rig, std::size_t s) {
                         Vector3d::UnitZ()});
 }
 
-void solve_arm(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s, WorldPose& w) {
+void solve_arm(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s, Vector3d& bend,
+               WorldPose& w) {
   const Limb& arm = kArms[s];
   attach(rig, w, arm.upper, w.turn(kClavicles[s]));
   const Vector3d shoulder = w.at(arm.upper);
@@ -125,18 +126,20 @@ void solve_arm(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTarget
   const Vector3d forearm = t.hand[s] - t.elbow[s];
   const Vector3d along = forearm.norm() > 1e-9 ? Vector3d(forearm.normalized()) : Vector3d(w.turn(B::kChest) * side);
   const Vector3d wrist = t.hand[s] - along * (kHandMarkerAlongHand * rig.length(arm.end));
-  const TwoBonePose pose = ik.solve(shoulder, wrist, t.elbow[s] - shoulder);
+  const TwoBonePose pose = ik.solve(shoulder, wrist, t.elbow[s] - shoulder, bend);
+  bend = pose.bend;
   w.turn(arm.upper) = pose.upper;
   attach(rig, w, arm.lower, pose.lower);
   attach(rig, w, arm.end, pose.lower);
 }
 
 void solve_leg(const HumanoidRig& rig, const TwoBoneSolver& ik, const BodyTargets& t, std::size_t s,
-               const Vector3d& ankle, const Quaterniond& heading, WorldPose& w) {
+               const Vector3d& ankle, const Quaterniond& heading, Vector3d& bend, WorldPose& w) {
   const Limb& leg = kLegs[s];
   attach(rig, w, leg.upper, w.turn(B::kHips));
   const Vector3d hip = w.at(leg.upper);
-  const TwoBonePose pose = ik.solve(hip, ankle, t.knee[s] - hip);
+  const TwoBonePose pose = ik.solve(hip, ankle, t.knee[s] - hip, bend);
+  bend = pose.bend;
   w.turn(leg.upper) = pose.upper;
   attach(rig, w, leg.lower, pose.lower);
   w.at(leg.end) = pose.end;
@@ -166,6 +169,11 @@ CharacterPoseSolver::CharacterPoseSolver(const HumanoidRig& rig)
     : rig_(rig), arms_{arm_solver(rig, 0), arm_solver(rig, 1)}, legs_{leg_solver(rig, 0), leg_solver(rig, 1)} {}
 
 CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl) const {
+  LimbBends none;
+  return solve(t, has_bowl, none);
+}
+
+CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl, LimbBends& bends) const {
   const HumanoidRig& rig = rig_;
   const Quaterniond heading = heading_of(t.pelvis);
   std::array<Vector3d, 2> ankles;
@@ -176,8 +184,8 @@ CharacterPose CharacterPoseSolver::solve(const BodyTargets& t, bool has_bowl) co
   w.at(B::kRoot) = {w.at(B::kHips).x(), 0, w.at(B::kHips).z()};
   w.turn(B::kRoot) = heading;
   solve_trunk(rig, t, w);
-  for (std::size_t s = 0; s < 2; ++s) solve_arm(rig, arms_[s], t, s, w);
-  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, legs_[s], t, s, ankles[s], heading, w);
+  for (std::size_t s = 0; s < 2; ++s) solve_arm(rig, arms_[s], t, s, bends.arms[s], w);
+  for (std::size_t s = 0; s < 2; ++s) solve_leg(rig, legs_[s], t, s, ankles[s], heading, bends.legs[s], w);
   CharacterPose pose;
   for (std::size_t b = 0; b < pose.rotation.size(); ++b) {
     pose.translation[b] = rig.bones[b].rest_offset;

@@ -13,10 +13,13 @@
 //   arms    two-bone IK (two_bone_ik.h) from the rig's shoulder joint to the
 //           wrist that puts the hand marker's point of the hand bone at the
 //           hand marker; the elbow bends as the skeleton's does, at most
-//           150 degrees; the hand continues the forearm
+//           150 degrees (towards the side it bent in the previous frame
+//           when the skeleton's elbow is almost on the line); the hand
+//           continues the forearm
 //   legs    two-bone IK from the hip joint to the ankle kept level behind
 //           the toe target; the knee bends as the skeleton's does, at most
-//           135 degrees (AAOS normal ranges); the foot turns towards the toe
+//           135 degrees (AAOS normal ranges; the side kept as the elbow's);
+//           the foot turns towards the toe
 //           target; the toes continue the foot
 //   bowl    the bowl marker, moved with the rig's hand(s) holding it: each
 //           hand within kHoldingHandM of the bowl pulls it by the rig hand's
@@ -44,6 +47,13 @@ struct CharacterPose {
   std::array<Eigen::Quaterniond, kHumanoidBoneCount> rotation;
 };
 
+// The side each limb's elbow or knee bends to (two_bone_ik.h), carried from one frame to the next; zero
+// before the first frame.
+struct LimbBends {
+  std::array<Eigen::Vector3d, 2> arms{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 2> legs{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+};
+
 // The solver of one rig: the rig's limbs are set up once, then solved frame by frame.
 class CharacterPoseSolver {
  public:
@@ -51,6 +61,9 @@ class CharacterPoseSolver {
   // `targets.toe` are where the toes bones' heads go (already on the rig's
   // floor and locked when planted); `has_bowl` false leaves the bowl at rest.
   CharacterPose solve(const BodyTargets& targets, bool has_bowl) const;
+  // One frame of a sequence: `bends` holds the previous frame's limb bends and is given this frame's, so a
+  // nearly straight limb keeps its side (TwoBoneSolver::solve with a previous bend).
+  CharacterPose solve(const BodyTargets& targets, bool has_bowl, LimbBends& bends) const;
 
  private:
   HumanoidRig rig_;

@@ -46,6 +46,16 @@ TwoBoneSolver::TwoBoneSolver(const TwoBoneChain& c) : chain_(c) {
   rest_frame_transposed_ = hinge_frame(rest_direction_, rest_axis).transpose();
 }
 
+TwoBonePose TwoBoneSolver::solve(const Vector3d& start, const Vector3d& target, const Vector3d& pole,
+                                 const Vector3d& previous_bend) const {
+  const Vector3d to_target = target - start;
+  const double distance = to_target.norm();
+  const Vector3d u = distance > 1e-9 ? Vector3d(to_target / distance) : rest_direction_;
+  const Vector3d side = pole - pole.dot(u) * u;
+  const Vector3d previous_side = previous_bend - previous_bend.dot(u) * u;
+  return solve(start, target, side + kPreviousBendBlendM * previous_side);
+}
+
 TwoBonePose TwoBoneSolver::solve(const Vector3d& start, const Vector3d& target, const Vector3d& pole) const {
   const double l1 = chain_.upper_length, l2 = chain_.lower_length;
   const Vector3d to_target = target - start;
@@ -56,6 +66,7 @@ TwoBonePose TwoBoneSolver::solve(const Vector3d& start, const Vector3d& target, 
   const double cos_start = std::clamp((l1 * l1 + reach * reach - l2 * l2) / (2 * l1 * reach), -1.0, 1.0);
   const double sin_start = std::sqrt(1 - cos_start * cos_start);
   TwoBonePose pose;
+  pose.bend = bend;
   const Vector3d upper_direction = cos_start * u + sin_start * bend;
   pose.middle = start + l1 * upper_direction;
   pose.end = start + reach * u;

@@ -24,10 +24,13 @@ struct TwoBoneChain {
 struct TwoBonePose {
   Eigen::Vector3d middle, end;  // world positions of the middle joint and the chain's end
   double flexion_rad = 0;       // the hinge's bend, 0 = straight
+  Eigen::Vector3d bend;         // unit, orthogonal to start-end: the side the middle joint bends to
   // World rotations of the two bones from the rest pose: each turns the rest
   // direction onto its bone and the rest bend plane onto the solved one.
   Eigen::Quaterniond upper, lower;
 };
+
+inline constexpr double kPreviousBendBlendM = 0.03;
 
 // A chain's solver: what depends on the chain alone is worked out once, so
 // a chain solved every frame pays only for the frame's targets.
@@ -36,6 +39,12 @@ class TwoBoneSolver {
   // Throws std::invalid_argument for non-positive lengths or a limit outside (0, pi).
   explicit TwoBoneSolver(const TwoBoneChain& chain);
   TwoBonePose solve(const Eigen::Vector3d& start, const Eigen::Vector3d& target, const Eigen::Vector3d& pole) const;
+  // The same with the pole's offset from the start-target line (pole minus its part along the line) plus
+  // kPreviousBendBlendM of the previous frame's `bend` (unit, or zero for none): a middle joint measured
+  // almost on the line (a nearly straight limb, whose bend side the measurement's noise decides) keeps
+  // bending the way it did instead of turning the chain about the line.
+  TwoBonePose solve(const Eigen::Vector3d& start, const Eigen::Vector3d& target, const Eigen::Vector3d& pole,
+                    const Eigen::Vector3d& previous_bend) const;
 
  private:
   TwoBoneChain chain_;

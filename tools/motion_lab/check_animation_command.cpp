@@ -12,6 +12,9 @@
 //               bowl moves faster than 0.15 m/s (over +-0.1 s), against the BOWL marker's
 //               from the nearer hand marker (scaled and resampled as the rig's
 //               targets) of the clips themselves and of the real motions
+//   turns       each clip's largest turn of a bone (its local rotation)
+//               from one frame to the next, in degrees: the median and the
+//               largest over the clips (a limb that flips shows here)
 // With --out DIR every clip is also written as DIR/<cell>_<k>.bvh and .glb
 // with DIR/<cell>_<k>.expected.json for tests/exchange/character_import_check.py.
 //   motion-lab check-animation GENERATOR [--count 100] [--fps 60] [--height 1.75] [--real 60] [--out DIR]
@@ -22,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -54,7 +58,16 @@ struct ClipStats {
   // Over the carried frames: the nearer hand's distance from the bowl, the rig's and the markers'.
   double rig_bowl_hand = 0, marker_bowl_hand = 0;
   int64_t carried_frames = 0;
+  std::vector<double> largest_turns;  // [clip] degrees, one frame to the next
 };
+
+double largest_turn_deg(const CharacterAnimation& a) {
+  double smallest_dot = 1;
+  for (std::size_t f = 1; f < a.poses.size(); ++f)
+    for (std::size_t b = 0; b < a.poses[f].rotation.size(); ++b)
+      smallest_dot = std::min(smallest_dot, std::abs(a.poses[f - 1].rotation[b].dot(a.poses[f].rotation[b])));
+  return 2 * std::acos(std::min(1.0, smallest_dot)) * 180 / std::numbers::pi;
+}
 
 // The bowl is carried where the bowl target (the BOWL marker, scaled and resampled) moves faster than the
 // motion window's 0.15 m/s, its speed taken over +-0.1 s: from one frame to the next at 60 fps, a real
@@ -135,6 +148,7 @@ void add_clip(const CheckArgs& o, const Trial& source, const CharacterAnimation&
           (rig_hand_marker(a.rig, w, side) - a.targets[static_cast<std::size_t>(f)].hand[side]).norm());
   }
   s.rig_markers.push_back(character_markers(a));
+  s.largest_turns.push_back(largest_turn_deg(a));
   add_carried_frames(a, s);
   if (o.out.empty()) return;
   const std::filesystem::path stem = std::filesystem::path(o.out) / name;
@@ -176,11 +190,13 @@ void print_row(const std::string& name, const ClipStats& s, double real_sliding,
   const PlausibilityStats rig = plausibility(s.rig_markers), own = plausibility(s.sources);
   const auto frames = static_cast<double>(std::max<int64_t>(1, s.carried_frames));
   const double rig_bowl = s.rig_bowl_hand / frames, own_bowl = s.marker_bowl_hand / frames;
-  std::printf("%-24s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%% %+8.1f%%\n", name.c_str(),
-              static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches), 1000 * median(s.hand_errors),
-              rig.foot_sliding_mps, own.foot_sliding_mps, rig.foot_sliding_mps / real_sliding, rig_bowl, own_bowl,
-              100 * (rig_bowl / own_bowl - 1), 100 * (rig_bowl / real_bowl_hand - 1),
-              100 * (rig_bowl / cell_bowl_hand - 1));
+  const double turn_max = *std::max_element(s.largest_turns.begin(), s.largest_turns.end());
+  std::printf("%-24s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%% %+8.1f%% %9.1f %9.1f\n",
+              name.c_str(), static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches),
+              1000 * median(s.hand_errors), rig.foot_sliding_mps, own.foot_sliding_mps,
+              rig.foot_sliding_mps / real_sliding, rig_bowl, own_bowl, 100 * (rig_bowl / own_bowl - 1),
+              100 * (rig_bowl / real_bowl_hand - 1), 100 * (rig_bowl / cell_bowl_hand - 1), median(s.largest_turns),
+              turn_max);
 }
 
 void check_animation(const CheckArgs& o) {
@@ -201,8 +217,9 @@ void check_animation(const CheckArgs& o) {
       "%zu real motions of the simulated corpus: toe sliding %.4f m/s (markers, native rate, scaled), "
       "bowl-hand while carried %.4f m (markers, scaled, at %g fps)\n",
       real.size(), real_sliding, real_bowl_hand, o.fps);
-  std::printf("%-24s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s %9s\n", "cell", "clips", "rest!=rig", "hand_mm_p50",
-              "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real", "vs_cell");
+  std::printf("%-24s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s %9s %9s %9s\n", "cell", "clips", "rest!=rig",
+              "hand_mm_p50", "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real", "vs_cell",
+              "turn_p50", "turn_max");
   print_row("real (rig)", real_clips, real_sliding, real_bowl_hand, real_bowl_hand);
   for (const auto& [weight, balance] : kCells) {
     const auto cell = real_cells.find(weight + " " + balance);
