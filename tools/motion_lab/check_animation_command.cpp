@@ -14,7 +14,8 @@
 //               targets) of the clips themselves and of the real motions
 //   turns       each clip's largest turn of a bone (its local rotation)
 //               from one frame to the next, in degrees: the median and the
-//               largest over the clips (a limb that flips shows here)
+//               largest over the clips, and how many clips turn a bone by
+//               more than 45 degrees in one frame (a limb that flips)
 // With --out DIR every clip is also written as DIR/<cell>_<k>.bvh and .glb
 // with DIR/<cell>_<k>.expected.json for tests/exchange/character_import_check.py.
 //   motion-lab check-animation GENERATOR [--count 100] [--fps 60] [--height 1.75] [--real 60] [--out DIR]
@@ -191,12 +192,14 @@ void print_row(const std::string& name, const ClipStats& s, double real_sliding,
   const auto frames = static_cast<double>(std::max<int64_t>(1, s.carried_frames));
   const double rig_bowl = s.rig_bowl_hand / frames, own_bowl = s.marker_bowl_hand / frames;
   const double turn_max = *std::max_element(s.largest_turns.begin(), s.largest_turns.end());
-  std::printf("%-24s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%% %+8.1f%% %9.1f %9.1f\n",
-              name.c_str(), static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches),
-              1000 * median(s.hand_errors), rig.foot_sliding_mps, own.foot_sliding_mps,
-              rig.foot_sliding_mps / real_sliding, rig_bowl, own_bowl, 100 * (rig_bowl / own_bowl - 1),
-              100 * (rig_bowl / real_bowl_hand - 1), 100 * (rig_bowl / cell_bowl_hand - 1), median(s.largest_turns),
-              turn_max);
+  const auto turns_over_45 =
+      std::count_if(s.largest_turns.begin(), s.largest_turns.end(), [](double t) { return t > 45; });
+  std::printf(
+      "%-24s %5lld %9lld %11.2f %10.4f %10.4f %7.3f %10.4f %10.4f %+8.1f%% %+8.1f%% %+8.1f%% %9.1f %9.1f %9lld\n",
+      name.c_str(), static_cast<long long>(s.clips), static_cast<long long>(s.rest_mismatches),
+      1000 * median(s.hand_errors), rig.foot_sliding_mps, own.foot_sliding_mps, rig.foot_sliding_mps / real_sliding,
+      rig_bowl, own_bowl, 100 * (rig_bowl / own_bowl - 1), 100 * (rig_bowl / real_bowl_hand - 1),
+      100 * (rig_bowl / cell_bowl_hand - 1), median(s.largest_turns), turn_max, static_cast<long long>(turns_over_45));
 }
 
 void check_animation(const CheckArgs& o) {
@@ -217,9 +220,9 @@ void check_animation(const CheckArgs& o) {
       "%zu real motions of the simulated corpus: toe sliding %.4f m/s (markers, native rate, scaled), "
       "bowl-hand while carried %.4f m (markers, scaled, at %g fps)\n",
       real.size(), real_sliding, real_bowl_hand, o.fps);
-  std::printf("%-24s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s %9s %9s %9s\n", "cell", "clips", "rest!=rig",
+  std::printf("%-24s %5s %9s %11s %10s %10s %7s %10s %10s %9s %9s %9s %9s %9s %9s\n", "cell", "clips", "rest!=rig",
               "hand_mm_p50", "rig_slide", "own_slide", "x_real", "rig_bowl", "own_bowl", "vs_own", "vs_real", "vs_cell",
-              "turn_p50", "turn_max");
+              "turn_p50", "turn_max", "turns>45");
   print_row("real (rig)", real_clips, real_sliding, real_bowl_hand, real_bowl_hand);
   for (const auto& [weight, balance] : kCells) {
     const auto cell = real_cells.find(weight + " " + balance);
