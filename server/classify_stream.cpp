@@ -195,12 +195,20 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
                                         static_cast<uint64_t>(kChunkSliceFrames));
     if (slice.frames == 0) return;
     const Trial nominal = resampler_ ? resampled(sequence, slice, first, field) : slice;
-    send_events(
-        detector_->push(point_set_ == PointSet::kMarkers ? map_to_canonical_markers(nominal, aliases_).trial
-                                                         : canonical_from_joints(nominal, point_set_, aliases_)),
-        received);
+    send_events(detector_->push(canonical_chunk(nominal, field)), received);
     first += static_cast<uint64_t>(slice.frames);
   } while (first < sequence.frames() && !stopping());
+}
+
+// A slice of the stream's frames on the canonical 16: markers renamed, or a tracker's joints repaired
+// (swaps, jumps that stay: tracker_repair.h, its state carried from slice to slice) and made virtual markers.
+Trial ClassifyStreamReactor::canonical_chunk(const Trial& nominal, const std::string& field) {
+  if (point_set_ == PointSet::kMarkers) return map_to_canonical_markers(nominal, aliases_).trial;
+  try {
+    return canonical_from_joints(nominal, point_set_, aliases_, *repair_);
+  } catch (const std::invalid_argument& e) {
+    throw invalid_argument(field + ".sequence." + e.what());
+  }
 }
 
 // The slice of a timed chunk's frames from `first`, at the stream's nominal rate.
@@ -229,7 +237,8 @@ void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first)
   aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");
   if (point_set_ != PointSet::kMarkers) {
     try {
-      (void)canonical_from_joints(header_, point_set_, aliases_);  // the names: every point known, BOWL there
+      // The names: every point known, BOWL there.
+      repair_.emplace(point_set_, tracker_point_columns(header_, point_set_, aliases_));
     } catch (const std::invalid_argument& e) {
       throw invalid_argument(field + ".sequence." + e.what());
     }

@@ -33,6 +33,7 @@
 #include "core/mocap/online_carry_detector.h"
 #include "core/mocap/point_sets.h"
 #include "core/mocap/stream_resampler.h"
+#include "core/mocap/tracker_repair.h"
 #include "motion/v1/motion.grpc.pb.h"
 #include "server/limits.h"
 #include "server/metrics.h"
@@ -91,6 +92,7 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   void start_stream(const v1::ClassifyStreamRequest& first);
   void check_later_chunk(const v1::ClassifyStreamRequest& chunk, const std::string& field) const;
   Trial canonical_header() const;
+  Trial canonical_chunk(const Trial& nominal, const std::string& field);
   Trial resampled(const v1::Sequence& sequence, const Trial& slice, uint64_t first, const std::string& field);
   void send_events(const std::vector<CarryEvent>& events, Clock::time_point received);
   v1::ClassifyStreamEvent finished_event(const CarryEvent& e);
@@ -115,6 +117,8 @@ class ClassifyStreamReactor final : public grpc::ServerBidiReactor<v1::ClassifyS
   // With timestamps_s in the first chunk, every chunk carries them and its
   // frames are resampled to the nominal rate before the detector.
   std::optional<StreamResampler> resampler_;
+  // A tracker stream's joint repair, carried from chunk to chunk.
+  std::optional<TrackerRepair> repair_;
   std::deque<Outgoing> outgoing_;
   Outgoing current_;
   std::size_t unsent_bytes_ = 0;  // of outgoing_ and current_

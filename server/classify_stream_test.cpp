@@ -28,17 +28,30 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 // Three carries in a row (each synthetic carry ends still for 2.5 s, longer than the merge gap).
+// The mean of the body's markers (all but BOWL) in frame f.
+Eigen::Vector3d body_centre(const Trial& t, int64_t f) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int64_t m = 0; m + 1 < t.markers(); ++m) sum += Eigen::Vector3d(t.at(f, m, 0), t.at(f, m, 1), t.at(f, m, 2));
+  return sum / static_cast<double>(t.markers() - 1);
+}
+
+// Three carries one after the other, each moved to start where the person stood at the end of the last
+// (a tracker's joints do not jump between them).
 Trial three_carries() {
   Trial session;
   for (uint64_t seed : {11, 12, 13}) {
     SyntheticCarryOptions o;
     o.seed = seed;
     o.duration_s = 6.0;
-    const Trial t = make_synthetic_carry(o);
+    Trial t = make_synthetic_carry(o);
     if (session.frames == 0) {
       session = t;
       continue;
     }
+    const Eigen::Vector3d offset = body_centre(session, session.frames - 1) - body_centre(t, 0);
+    for (int64_t f = 0; f < t.frames; ++f)
+      for (int64_t m = 0; m < t.markers(); ++m)
+        for (int a = 0; a < 3; ++a) t.at(f, m, a) += offset[a];
     session.frames += t.frames;
     session.positions.insert(session.positions.end(), t.positions.begin(), t.positions.end());
   }
@@ -450,6 +463,16 @@ TEST_F(ClassifyStreamTest, ATrackersJointsStreamAsItsVirtualMarkers) {
   const StreamResult bad = run(unknown);
   EXPECT_EQ(bad.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(bad.status.error_message(), HasSubstr("'Pelvis' is not a point of kinect-v2"));
+  // A joint that jumps more than 1 m at a chunk's end and stays is refused in the next chunk, naming it.
+  Trial jumped = slice(t, 0, 100);
+  const int64_t hand = jumped.marker_index("HandLeft");
+  for (int64_t f = 49; f < jumped.frames; ++f) jumped.at(f, hand, 0) += 1.5;
+  auto jumps = chunks_of(jumped, 50);
+  jumps[0].mutable_sequence()->set_point_set("kinect-v2");
+  const StreamResult stayed = run(jumps);
+  EXPECT_EQ(stayed.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(stayed.status.error_message(),
+              HasSubstr("chunk[1].sequence.positions: joint 'HandLeft' moves 1.50 m from frame 48 to 49"));
 }
 
 // A tracker's irregular times: every chunk carries one time per frame, the

@@ -362,6 +362,14 @@ TEST_F(ServerTest, ATrackersSequencesTakeTheModelOfTheirPointSet) {
   const double spiked = std::abs(balanced_p(moved(1.2f)) - base), shifted = std::abs(balanced_p(moved(0.03f)) - base);
   EXPECT_GT(shifted, 0.0);
   EXPECT_LT(spiked, shifted) << "1.2 m spikes: " << spiked << ", 3 cm: " << shifted;
+  // One that jumps and stays (the tracker took another person or object) is refused, naming the joint.
+  v1::ClassifyRequest stays;
+  *stays.add_sequences() = tracker;
+  v1::Sequence& s = *stays.mutable_sequences(0);
+  for (uint32_t f = s.frames() / 2; f < s.frames(); ++f)
+    s.set_positions(static_cast<int>((f * 26 + 7) * 3), s.positions(static_cast<int>((f * 26 + 7) * 3)) + 1.5f);
+  expect_status(classify(stays), grpc::StatusCode::INVALID_ARGUMENT,
+                "sequences[0].positions: joint 'HandLeft' moves 1.5");
   // MediaPipe has no model of its own: the markers' model reads its virtual markers.
   v1::Sequence pose = to_sequence(testing_support::mediapipe_landmarks_from_markers(markers));
   pose.set_point_set("mediapipe-pose");

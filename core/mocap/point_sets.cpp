@@ -15,6 +15,7 @@
 #include "core/io/comma_list.h"
 #include "core/mocap/markers.h"
 #include "core/mocap/subject_prefix.h"
+#include "core/mocap/tracker_repair.h"
 
 namespace motion {
 namespace {
@@ -151,8 +152,9 @@ std::array<Vector3d, kMarkerCount> virtual_markers(const BodyPoints& b) {
   return m;
 }
 
-// Column of each of the set's points in the trial (after aliases); throws for unknown or repeated points.
-std::map<std::string, int> point_columns(const Trial& t, PointSet set, const MarkerAliases& aliases) {
+}  // namespace
+
+std::map<std::string, int> tracker_point_columns(const Trial& t, PointSet set, const MarkerAliases& aliases) {
   const std::vector<std::string>& names = point_set_names(set);
   std::map<std::string, int> columns;
   for (int c = 0; c < t.markers(); ++c) {
@@ -175,8 +177,6 @@ std::map<std::string, int> point_columns(const Trial& t, PointSet set, const Mar
   }
   return columns;
 }
-
-}  // namespace
 
 PointSet parse_point_set(const std::string& name) {
   if (name.empty() || name == "markers") return PointSet::kMarkers;
@@ -204,12 +204,10 @@ const std::vector<std::string>& point_set_names(PointSet set) {
   return none;
 }
 
-Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAliases& aliases) {
-  if (set == PointSet::kMarkers) throw std::invalid_argument("canonical_from_joints: markers are no tracker set");
-  if (tracker.positions.size() != static_cast<std::size_t>(tracker.frames * tracker.markers() * 3)) {
-    throw std::invalid_argument("positions: expected frames x points x 3 values");
-  }
-  const std::map<std::string, int> columns = point_columns(tracker, set, aliases);
+namespace {
+
+// The virtual markers of every frame of `tracker` (already repaired), its points at `columns`.
+Trial virtual_marker_trial(const Trial& tracker, PointSet set, const std::map<std::string, int>& columns) {
   Trial out = Trial::empty({kMarkerNames.begin(), kMarkerNames.end()}, tracker.frames, tracker.frame_rate_hz);
   out.id = tracker.id;
   out.labels = tracker.labels;
@@ -227,6 +225,31 @@ Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAlia
       for (int a = 0; a < 3; ++a) out.positions[static_cast<std::size_t>((f * kMarkerCount + k) * 3 + a)] = m[k][a];
   }
   return out;
+}
+
+void check_tracker_trial(const Trial& tracker, PointSet set) {
+  if (set == PointSet::kMarkers) throw std::invalid_argument("canonical_from_joints: markers are no tracker set");
+  if (tracker.positions.size() != static_cast<std::size_t>(tracker.frames * tracker.markers() * 3)) {
+    throw std::invalid_argument("positions: expected frames x points x 3 values");
+  }
+}
+
+}  // namespace
+
+Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAliases& aliases) {
+  check_tracker_trial(tracker, set);
+  const std::map<std::string, int> columns = tracker_point_columns(tracker, set, aliases);
+  Trial repaired = tracker;
+  repair_tracker_sequence(repaired, set, columns);
+  return virtual_marker_trial(repaired, set, columns);
+}
+
+Trial canonical_from_joints(const Trial& chunk, PointSet set, const MarkerAliases& aliases, TrackerRepair& repair) {
+  check_tracker_trial(chunk, set);
+  const std::map<std::string, int> columns = tracker_point_columns(chunk, set, aliases);
+  Trial repaired = chunk;
+  repair.push(repaired);
+  return virtual_marker_trial(repaired, set, columns);
 }
 
 }  // namespace motion

@@ -18,6 +18,7 @@
 // frame (a missing shoulder) has gaps where the frame is needed.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@
 #include "core/mocap/trial.h"
 
 namespace motion {
+
+class TrackerRepair;
 
 enum class PointSet { kMarkers, kKinectV2, kMediaPipePose };
 
@@ -35,10 +38,19 @@ std::string to_string(PointSet set);
 // The set's point names in its order, BOWL last; empty for markers (any names).
 const std::vector<std::string>& point_set_names(PointSet set);
 
-// A tracker trial (any subset of its set's names, in any order, after `aliases`
-// renamed the client's names onto the set's) as a trial on the canonical 16.
-// Throws std::invalid_argument naming an unknown point, a point listed twice,
-// a missing BOWL, or a missing joint the virtual markers need.
+// The column of each of the set's points in a tracker trial's names (after `aliases` renamed the client's
+// names onto the set's). Throws std::invalid_argument naming an unknown point, a point listed twice, a
+// missing BOWL, or a missing joint the virtual markers need.
+std::map<std::string, int> tracker_point_columns(const Trial& tracker, PointSet set, const MarkerAliases& aliases = {});
+
+// A tracker trial (any subset of its set's names, in any order) as a trial on
+// the canonical 16, its left/right swaps repaired first (tracker_repair.h).
+// Throws std::invalid_argument as tracker_point_columns does, and
+// TrackerJumpError for a joint that jumps more than 1 m and stays.
 Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAliases& aliases = {});
+
+// One chunk of a stream, repaired by the stream's `repair` (made from the stream's tracker_point_columns),
+// which carries over to the next chunk.
+Trial canonical_from_joints(const Trial& chunk, PointSet set, const MarkerAliases& aliases, TrackerRepair& repair);
 
 }  // namespace motion

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/classify/classifier_run.h"
+#include "core/io/atomic_file.h"
 #include "core/io/model_repository.h"
 #include "core/parallel/thread_pool.h"
 #include "tools/motion_lab/commands.h"
@@ -183,8 +184,24 @@ void train_classifier(const ClassifierCommandOptions& options, const PublishTarg
 }
 
 // motion-lab eval classifier --model: a trained model's metrics on the trials of its task.
+// One line per evaluated trial: its id, true class and predicted class (the same trials of two point sets
+// are found by id).
+void write_trial_predictions(const std::string& path, const std::vector<const PreparedTrial*>& subset,
+                             const LabelledSequences& data, const std::vector<int64_t>& predicted,
+                             const std::vector<std::string>& classes) {
+  if (static_cast<std::size_t>(data.size()) != subset.size()) {
+    throw std::logic_error("eval classifier: labels and trials differ in number");
+  }
+  std::string csv = "id,truth,predicted\n";
+  for (std::size_t i = 0; i < subset.size(); ++i) {
+    csv += subset[i]->id + "," + classes[static_cast<std::size_t>(data.labels[i])] + "," +
+           classes[static_cast<std::size_t>(predicted[i])] + "\n";
+  }
+  write_file_atomically(path, csv);
+}
+
 void evaluate_classifier_model(const ClassifierCommandOptions& options, const std::vector<Trial>& trials,
-                               const std::string& model_path, bool as_json) {
+                               const std::string& model_path, bool as_json, const std::string& trials_out) {
   const std::string path = resolve_model_path(model_path);
   const ClassifierModel model = ClassifierModel::load(path);
   const PreparedCorpus corpus = prepare(trials, model.preprocessing);
@@ -207,6 +224,7 @@ void evaluate_classifier_model(const ClassifierCommandOptions& options, const st
   const json metrics = metrics_json(m, model.classes());  // a named object: items() must not outlive it
   for (const auto& [k, v] : metrics.items()) out[k] = v;
   out["rejected_trials"] = corpus.rejected.size();
+  if (!trials_out.empty()) write_trial_predictions(trials_out, subset, data, predicted, model.classes());
   std::cout << (as_json ? out.dump() : out.dump(2)) << "\n";
 }
 
@@ -278,6 +296,7 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
   auto model_path = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
   auto seeds = std::make_shared<int>(3);
+  auto trials_out = std::make_shared<std::string>();
   CLI::App* eval_cmd = eval.add_subcommand(
       "classifier",
       "with --model: accuracy, recall and confusion of a trained model on --data; without: train --seeds runs of "
@@ -288,11 +307,12 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   eval_cmd->add_flag("--json", *as_json, "print one JSON object");
-  eval_cmd->callback([eval_options, model_path, as_json, seeds] {
+  eval_cmd->add_option("--trials-out", *trials_out, "with --model: write each trial's id, truth and prediction (CSV)");
+  eval_cmd->callback([eval_options, model_path, as_json, seeds, trials_out] {
     if (eval_options->threads > 0) set_num_threads(eval_options->threads);
     const std::vector<Trial> trials = eval_options->source.load();
     if (!model_path->empty()) {
-      evaluate_classifier_model(*eval_options, trials, *model_path, *as_json);
+      evaluate_classifier_model(*eval_options, trials, *model_path, *as_json, *trials_out);
     } else {
       run_classifier_experiment(*eval_options, trials, *seeds, *as_json);
     }
