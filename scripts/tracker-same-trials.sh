@@ -6,7 +6,8 @@
 # the same corpus simulated as that tracker at 30 and at 15 Hz with the
 # default effects. A tracker's drops and lost limbs leave some trials with a
 # gap at a sampled frame, which the preprocessing refuses; the figures here
-# are on the trials every input kept, so each pair compares the same
+# are on the trials both the markers and the tracker input kept (the pair),
+# and on the trials all five inputs kept, so each comparison is on the same
 # carries. One JSON object per line in docs/results/tracker-same-trials.jsonl.
 #   scripts/tracker-same-trials.sh [--threads N] [--build DIR]
 set -euo pipefail
@@ -51,11 +52,13 @@ with open(out, "w") as f:
     for task in tasks:
         rows = {i: {r["id"]: r for r in csv.DictReader(open(f"{work}/{task}-{i}.csv"))} for i in inputs}
         common = set.intersection(*(set(r) for r in rows.values()))
+        accuracy = lambda i, ids: round(sum(rows[i][t]["truth"] == rows[i][t]["predicted"] for t in ids) / len(ids), 4)
         for i in inputs:
             alone = json.load(open(f"{work}/{task}-{i}.json"))
-            correct = sum(rows[i][t]["truth"] == rows[i][t]["predicted"] for t in common)
+            pair = set(rows[i]) & set(rows["markers-markers"])  # the trials this input and the markers both kept
             line = {"task": task, "input": i, "model": alone["model"], "same_trials": len(common),
-                    "accuracy_same_trials": round(correct / len(common), 4),
+                    "accuracy_same_trials": accuracy(i, common), "pair_trials": len(pair),
+                    "accuracy_pair": accuracy(i, pair), "markers_accuracy_pair": accuracy("markers-markers", pair),
                     "accuracy_own_trials": alone["accuracy"], "own_trials": alone["n"]}
             print(json.dumps(line))
             f.write(json.dumps(line) + "\n")
