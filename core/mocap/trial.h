@@ -34,6 +34,10 @@ struct Trial {
   // frame-major: positions[(f * markers() + m) * 3 + a], metres, NaN = gap.
   std::vector<double> positions;
   TrialLabels labels;
+  // Empty: frame f was recorded at f / frame_rate_hz. Else one per frame, the
+  // time of its recording in seconds (a tracker's actual frame times),
+  // strictly increasing; frame_rate_hz is then the nominal rate.
+  std::vector<double> timestamps_s;
 
   int64_t markers() const { return static_cast<int64_t>(marker_names.size()); }
   double& at(int64_t frame, int64_t marker, int axis) {

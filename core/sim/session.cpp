@@ -19,6 +19,7 @@
 #include "core/mocap/vicon_csv.h"
 #include "core/parallel/thread_pool.h"
 #include "core/random/random.h"
+#include "core/sim/tracker_session.h"
 
 namespace motion::sim {
 namespace {
@@ -47,10 +48,17 @@ struct Frame2d {
 
 Frame2d body_frame(const Pose& pose, const Trial& t) {
   const auto at = [&](const char* name) -> Eigen::Vector3d {
-    const auto& p = pose.at(static_cast<std::size_t>(t.marker_index(name)));
-    if (!p) throw std::invalid_argument(std::string("session bridge: marker ") + name + " is missing");
+    const int64_t m = t.marker_index(name);
+    const auto& p = pose.at(static_cast<std::size_t>(std::max<int64_t>(m, 0)));
+    if (m < 0 || !p) throw std::invalid_argument(std::string("session bridge: marker ") + name + " is missing");
     return *p;
   };
+  if (t.marker_index("LASI") < 0) {
+    // A tracker's points: the root between the hip joints, forward perpendicular to them.
+    const bool kinect = t.marker_index("HipLeft") >= 0;
+    const Eigen::Vector3d left = at(kinect ? "HipLeft" : "left_hip"), right = at(kinect ? "HipRight" : "right_hip");
+    return {0.5 * (left + right), std::atan2(left.y() - right.y(), left.x() - right.x()) - std::numbers::pi / 2};
+  }
   const Eigen::Vector3d front = 0.5 * (at("LASI") + at("RASI"));
   const Eigen::Vector3d back = 0.5 * (at("LPSI") + at("RPSI"));
   return {0.5 * (front + back), std::atan2(front.y() - back.y(), front.x() - back.x())};
@@ -92,9 +100,11 @@ void translate_xy(Trial& t, const Eigen::Vector3d& shift) {
     }
 }
 
-// The bridge between pose a (end of a trial) and pose b (start of the next): `frames` frames.
-Trial bridge(const Trial& like, const Pose& a, const Pose& b, int64_t idle_before, int64_t walk, int64_t frames,
+// The bridge between pose a (end of a trial) and pose b (start of the next). With ease_bowl the bowl moves
+// from a's to b's position over the bridge, else it keeps a's x and y.
+Trial bridge(const Trial& like, const Pose& a, const Pose& b, const TrialPlacement& length, bool ease_bowl,
              const SessionOptions& options, RandomStream& rng) {
+  const int64_t frames = length.idle_before + length.walk + length.idle_after;
   Trial out = Trial::empty(like.marker_names, frames, like.frame_rate_hz);
   const Frame2d fa = body_frame(a, like), fb = body_frame(b, like);
   double turn = fb.heading - fa.heading;
@@ -104,7 +114,8 @@ Trial bridge(const Trial& like, const Pose& a, const Pose& b, int64_t idle_befor
   const Eigen::Vector3d control = 0.5 * (fa.root + fb.root) + 2 * back;
   const int64_t bowl = like.marker_index("BOWL");
   for (int64_t f = 0; f < frames; ++f) {
-    const double u = smoothstep(std::clamp(static_cast<double>(f - idle_before) / static_cast<double>(walk), 0.0, 1.0));
+    const double u = smoothstep(
+        std::clamp(static_cast<double>(f - length.idle_before) / static_cast<double>(length.walk), 0.0, 1.0));
     const Eigen::Vector3d root = (1 - u) * (1 - u) * fa.root + 2 * u * (1 - u) * control + u * u * fb.root;
     const double heading = fa.heading + u * turn;
     for (int64_t m = 0; m < like.markers(); ++m) {
@@ -114,7 +125,8 @@ Trial bridge(const Trial& like, const Pose& a, const Pose& b, int64_t idle_befor
       Eigen::Vector3d p;
       if (m == bowl) {
         const double v = smoothstep(static_cast<double>(f + 1) / static_cast<double>(frames + 1));
-        p = Eigen::Vector3d(pa->x(), pa->y(), (1 - v) * pa->z() + v * pb->z());
+        p = ease_bowl ? Eigen::Vector3d((1 - v) * *pa + v * *pb)
+                      : Eigen::Vector3d(pa->x(), pa->y(), (1 - v) * pa->z() + v * pb->z());
       } else {
         const Eigen::Vector3d la = rotate_z(*pa - fa.root, -fa.heading);
         const Eigen::Vector3d lb = rotate_z(*pb - fb.root, -fb.heading);
@@ -124,6 +136,12 @@ Trial bridge(const Trial& like, const Pose& a, const Pose& b, int64_t idle_befor
     }
   }
   return out;
+}
+
+// Turns and moves a trial as its placement says.
+void place(Trial& t, const TrialPlacement& p) {
+  if (p.turn != 0) rotate_about_vertical(t, p.pivot, p.turn);
+  translate_xy(t, p.shift);
 }
 
 void append(Trial& to, const Trial& t) {
@@ -148,6 +166,7 @@ Session join_trials(const std::vector<Trial>& trials, const SessionOptions& opti
     if (original.frame_rate_hz != rate || original.marker_names != trials[0].marker_names)
       throw std::invalid_argument("join_trials: trial '" + original.id + "' has another rate or other markers");
     Trial t = original;
+    TrialPlacement placed;
     if (previous_end) {
       // The trial carries the bowl back the way the previous one came (turned about the vertical through
       // its bowl's first sample), from where the previous one left it: the carries go to and fro between
@@ -156,16 +175,21 @@ Session join_trials(const std::vector<Trial>& trials, const SessionOptions& opti
       const std::optional<Eigen::Vector3d> travel = bowl_travel(t, bowl);
       if (to && travel && previous_travel) {
         const double back = std::atan2(-previous_travel->y(), -previous_travel->x());
-        rotate_about_vertical(t, *to, back - std::atan2(travel->y(), travel->x()));
+        placed.turn = back - std::atan2(travel->y(), travel->x());
+        placed.pivot = *to;
+        rotate_about_vertical(t, *to, placed.turn);
       }
       const auto& from = (*previous_end)[static_cast<std::size_t>(bowl)];
-      if (from && to) translate_xy(t, *from - *to);
-      const int64_t idle_before = frames_of(rng.uniform(options.idle_before_min_s, options.idle_before_max_s));
-      const int64_t walk = frames_of(options.walk_s);
-      const int64_t idle_after = frames_of(rng.uniform(options.idle_after_min_s, options.idle_after_max_s));
-      append(s.recording, bridge(t, *previous_end, edge_pose(t, false), idle_before, walk,
-                                 idle_before + walk + idle_after, options, rng));
+      if (from && to) {
+        placed.shift = *from - *to;
+        translate_xy(t, placed.shift);
+      }
+      placed.idle_before = frames_of(rng.uniform(options.idle_before_min_s, options.idle_before_max_s));
+      placed.walk = frames_of(options.walk_s);
+      placed.idle_after = frames_of(rng.uniform(options.idle_after_min_s, options.idle_after_max_s));
+      append(s.recording, bridge(t, *previous_end, edge_pose(t, false), placed, false, options, rng));
     }
+    s.placements.push_back(placed);
     const int64_t offset = s.recording.frames;
     if (const std::optional<MotionWindow> w = find_motion_window(t)) {
       SessionCarry c{t.id, t.labels, offset + w->first_frame, offset + w->last_frame, 0, 0};
@@ -180,7 +204,32 @@ Session join_trials(const std::vector<Trial>& trials, const SessionOptions& opti
   return s;
 }
 
+Trial join_like(const std::vector<Trial>& trials, const Session& like, const SessionOptions& options) {
+  if (trials.empty() || trials.size() != like.placements.size())
+    throw std::invalid_argument("join_like: " + std::to_string(trials.size()) + " trials for " +
+                                std::to_string(like.placements.size()) + " placements");
+  Trial out = Trial::empty(trials[0].marker_names, 0, trials[0].frame_rate_hz);
+  SessionOptions quiet = options;
+  quiet.noise_m = 0;
+  RandomStream rng(options.seed);
+  std::optional<Pose> previous_end;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (trials[i].frame_rate_hz != out.frame_rate_hz || trials[i].marker_names != out.marker_names)
+      throw std::invalid_argument("join_like: trial '" + trials[i].id + "' has another rate or other markers");
+    Trial t = trials[i];
+    place(t, like.placements[i]);
+    if (previous_end) append(out, bridge(t, *previous_end, edge_pose(t, false), like.placements[i], true, quiet, rng));
+    append(out, t);
+    previous_end = edge_pose(t, true);
+  }
+  if (out.frames != like.recording.frames)
+    throw std::invalid_argument("join_like: " + std::to_string(out.frames) + " frames, the session has " +
+                                std::to_string(like.recording.frames));
+  return out;
+}
+
 Session simulate_session(const CorpusPlan& plan, int participant, const SessionOptions& options) {
+  if (plan.config.tracker.point_set != PointSet::kMarkers) return simulate_tracker_session(plan, participant, options);
   std::vector<Trial> trials;
   for (std::size_t i = 0; i < plan.trials.size(); ++i) {
     if (plan.trials[i].participant != participant) continue;

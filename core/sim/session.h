@@ -23,6 +23,7 @@
 // the recording but not in the carry list (none in the default corpus).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,15 +52,36 @@ struct SessionCarry {
   double end_s = 0;
 };
 
+// Where join_trials put a trial: turned by `turn` (radians) about the vertical
+// through `pivot`, then moved by `shift` (horizontal), after a bridge of
+// idle_before + walk + idle_after frames (none before the first trial).
+struct TrialPlacement {
+  double turn = 0;
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  int64_t idle_before = 0, walk = 0, idle_after = 0;
+};
+
 struct Session {
-  Trial recording;  // canonical markers, the trials' rate; id "<participant>_session"
+  Trial recording;  // the trials' points and rate; id "<participant>_session"
   std::vector<SessionCarry> carries;
+  std::vector<TrialPlacement> placements;  // one per trial
 };
 
 // Joins trials (same rate, same markers) with bridges. Throws std::invalid_argument for none or mixed trials.
 Session join_trials(const std::vector<Trial>& trials, const SessionOptions& options = {});
 
-// The session of one participant (index into plan.participants) from their trials in design order.
+// Joins other recordings of the same trials (the same frame counts and rate,
+// other points, e.g. a tracker's exact joints) as `like` joined its trials:
+// the same turns, shifts and bridge lengths. The bridges move the body as
+// join_trials' do (its root from the hip joints when there are no pelvis
+// markers), without noise, and ease the bowl to where the next trial picks it
+// up. Throws std::invalid_argument when the trials do not match the placements.
+Trial join_like(const std::vector<Trial>& trials, const Session& like, const SessionOptions& options = {});
+
+// The session of one participant (index into plan.participants) from their
+// trials in design order; with a tracker's point set in plan.config.tracker,
+// as that tracker sees it (tracker_session.h).
 Session simulate_session(const CorpusPlan& plan, int participant, const SessionOptions& options = {});
 
 // Writes <dir>/<participant>_session.csv (Vicon CSV, millimetres) and
