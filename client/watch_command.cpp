@@ -65,8 +65,18 @@ class SendTimes {
     for (int64_t f = 0; f < count; ++f) times_.push_back(at);
     (void)first;
   }
-  std::optional<Clock::time_point> of(int64_t frame) const {
+  // A timed recording's frame times from its first frame: the stream's frames are then at these times.
+  void set_frame_times(const std::vector<double>& times_s) {
     std::lock_guard lock(mutex_);
+    for (const double t : times_s) frame_times_s_.push_back(t - times_s.front());
+  }
+  // When the frame at `s` seconds of the stream (frame s x rate at the nominal rate) was sent: for a timed
+  // recording, the first sample at or after s, the one the server needed to make that frame.
+  std::optional<Clock::time_point> at_time(double s, double rate) const {
+    std::lock_guard lock(mutex_);
+    int64_t frame = std::llround(s * rate);
+    if (!frame_times_s_.empty())
+      frame = std::lower_bound(frame_times_s_.begin(), frame_times_s_.end(), s - 1e-6) - frame_times_s_.begin();
     if (frame < 0 || frame >= static_cast<int64_t>(times_.size())) return std::nullopt;
     return times_[static_cast<std::size_t>(frame)];
   }
@@ -74,6 +84,7 @@ class SendTimes {
  private:
   mutable std::mutex mutex_;
   std::vector<Clock::time_point> times_;
+  std::vector<double> frame_times_s_;
 };
 
 json results_json(const google::protobuf::RepeatedPtrField<v1::TaskResult>& results) {
@@ -108,7 +119,7 @@ json event_json(const v1::ClassifyStreamEvent& e, double rate, const SendTimes& 
          {"classified_to_s", f.classified_to_s()},
          {"results", results_json(f.results())}};
     if (!f.error().empty()) j["error"] = f.error();
-    if (const auto at = sent.of(std::llround(f.classified_to_s() * rate)))
+    if (const auto at = sent.at_time(f.classified_to_s(), rate))
       j["latency_ms"] = std::chrono::duration<double, std::milli>(arrived - *at).count();
   }
   return j;
@@ -154,16 +165,23 @@ void add_frames(v1::ClassifyStreamRequest& r, const Trial& t, int64_t first, int
   seq->mutable_positions()->Reserve(static_cast<int>(count * width));
   for (int64_t i = first * width; i < (first + count) * width; ++i)
     seq->add_positions(static_cast<float>(t.positions[static_cast<std::size_t>(i)]));
+  if (!t.timestamps_s.empty())
+    for (int64_t f = first; f < first + count; ++f) seq->add_timestamps_s(t.timestamps_s[static_cast<std::size_t>(f)]);
 }
 
 // Sends the trial in chunks on its real-time schedule (divided by speed), then closes the stream.
 void replay(Stream& stream, const Trial& t, const WatchOptions& o, SendTimes& sent, Clock::time_point opened) {
   const int64_t chunk = std::max<int64_t>(1, std::llround(o.chunk_ms / 1000.0 * t.frame_rate_hz));
+  const std::vector<double>& times = t.timestamps_s;
+  if (!times.empty()) sent.set_frame_times(times);
   bool first = true;
   for (int64_t f = 0; f < t.frames; f += chunk) {
     const int64_t count = std::min(chunk, t.frames - f);
-    // A chunk goes out when its last frame has been "recorded".
-    const double due_s = static_cast<double>(f + count - 1) / t.frame_rate_hz / o.speed;
+    // A chunk goes out when its last frame has been "recorded" (at its time, in a timed recording).
+    const int64_t last = f + count - 1;
+    const double recorded_s = times.empty() ? static_cast<double>(last) / t.frame_rate_hz
+                                            : times[static_cast<std::size_t>(last)] - times.front();
+    const double due_s = recorded_s / o.speed;
     std::this_thread::sleep_until(opened +
                                   std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due_s)));
     v1::ClassifyStreamRequest r = first ? first_request(t, o) : v1::ClassifyStreamRequest{};

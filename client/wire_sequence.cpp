@@ -44,6 +44,7 @@ v1::Sequence to_sequence(const Trial& t, const std::string& point_set) {
   for (int64_t f = 0; f < t.frames; ++f)
     for (int64_t m : columns)
       for (int a = 0; a < 3; ++a) s.add_positions(static_cast<float>(t.at(f, m, a)));
+  for (const double time : t.timestamps_s) s.add_timestamps_s(time);
   return s;
 }
 

@@ -60,6 +60,16 @@ TEST(WireSequence, ATrackersPointSetKeepsItsJointsAndNamesTheSet) {
   EXPECT_THROW(to_sequence(t, "kinect"), std::invalid_argument);
 }
 
+TEST(WireSequence, ATimedTrialsFrameTimesAreSentAsTimestamps) {
+  Trial t = two_frame_trial({"P01:SpineBase", "P01:BOWL"});
+  EXPECT_EQ(to_sequence(t, "kinect-v2").timestamps_s_size(), 0);
+  t.timestamps_s = {0.003, 0.0342};
+  const motion::v1::Sequence s = to_sequence(t, "kinect-v2");
+  ASSERT_EQ(s.timestamps_s_size(), 2);
+  EXPECT_EQ(s.timestamps_s(0), 0.003);
+  EXPECT_EQ(s.timestamps_s(1), 0.0342);
+}
+
 TEST(WireSequence, RoundTripsAndDefaultsToTheCanonicalNames) {
   const Trial t = two_frame_trial({"LFHD", "C7"});
   const Trial back = to_trial(to_sequence(t));

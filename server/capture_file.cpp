@@ -6,6 +6,7 @@
 
 #include "core/mocap/c3d.h"
 #include "core/mocap/format_error.h"
+#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/vicon_csv.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
@@ -68,6 +69,16 @@ Trial trial_from_capture_file(const v1::Sequence& s, const std::string& field, c
   const std::string id = s.id().empty() ? field : client_text(s.id());
   Trial t = read_file(s.file(), field, id);
   check_limits(t, field, limits);
+  if (!t.timestamps_s.empty()) {
+    // A timed file (a tracker's frame times) is resampled to its nominal rate, as timestamps_s is.
+    IrregularSamplingOptions sampling;
+    sampling.max_frames = static_cast<int64_t>(limits.max_frames);
+    try {
+      t = resample_to_nominal_rate(t, t.timestamps_s, sampling);
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument(field + ".file.content: " + client_text(e.what(), 512));
+    }
+  }
   t.id = id;
   return t;
 }

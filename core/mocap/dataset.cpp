@@ -29,6 +29,7 @@
 #include "core/io/atomic_file.h"
 #include "core/mocap/c3d.h"
 #include "core/mocap/format_error.h"
+#include "core/mocap/irregular_sampling.h"
 #include "core/mocap/label_vocabulary.h"
 #include "core/mocap/vicon_csv.h"
 
@@ -238,6 +239,14 @@ Trial Dataset::load(std::size_t i) const {
     t = read_c3d_file(path);
   } else {
     throw MocapFormatError(path, -1, -1, "unknown trial file type '" + ext + "'");
+  }
+  // A timed file (a tracker's frame times) is read at its nominal rate, as the models expect.
+  if (!t.timestamps_s.empty()) {
+    try {
+      t = resample_to_nominal_rate(t, t.timestamps_s);
+    } catch (const std::invalid_argument& error) {
+      throw MocapFormatError(path, -1, -1, error.what());
+    }
   }
   t.id = e.trial_id;
   t.labels = e.labels;

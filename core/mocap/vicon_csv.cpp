@@ -23,6 +23,8 @@ constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
 constexpr std::string_view kBlockTitle = "Trajectories";
 constexpr std::size_t kMaxLineBytes = std::size_t{16} << 20;
 constexpr int kFirstDataLine = 6;
+constexpr std::string_view kTimeAxis = "Time (s)";
+constexpr std::size_t kTimeColumn = 2;  // 0-based: column 3, in a timed file
 
 // Reads LF- or CRLF-terminated lines, counting them and the bytes read, with
 // the limits of reader_limits.h enforced while reading (a line is never held
@@ -186,24 +188,22 @@ class ViconCsvParser {
       fail("columns 1 and 2 of the marker-name line must be empty, found " +
            shown(cells_[0].empty() ? cells_[1] : cells_[0]));
     }
+    // A timed file's names start after its time column (confirmed by the axis line).
+    leading_ = last > 3 && cells_[2].empty() ? 3 : 2;
+    const std::string columns_named = leading_ == 3 ? " (marker names are in columns 4, 7, 10, ... after a time column)"
+                                                    : " (marker names are in columns 3, 6, 9, ...)";
     const std::size_t last_name = last - 1;
-    if ((last_name - 2) % 3 != 0) {
-      fail("unexpected " + shown(cells_[last_name]) + " in " + column_name(last_name) +
-           " (marker names are in columns 3, 6, 9, ...)");
-    }
-    const std::size_t count = (last_name - 2) / 3 + 1;
+    if ((last_name - leading_) % 3 != 0)
+      fail("unexpected " + shown(cells_[last_name]) + " in " + column_name(last_name) + columns_named);
+    const std::size_t count = (last_name - leading_) / 3 + 1;
     if (static_cast<int64_t>(count) > kMaxMocapMarkers) {
       fail(std::to_string(count) + " markers, more than the " + std::to_string(kMaxMocapMarkers) + " a trial may have");
     }
     std::map<std::string, std::size_t> column_of;
     for (std::size_t m = 0; m < count; ++m) {
-      const std::size_t column = 2 + 3 * m;
-      for (std::size_t k = column + 1; k < column + 3 && k < cells_.size(); ++k) {
-        if (!cells_[k].empty()) {
-          fail("unexpected " + shown(cells_[k]) + " in " + column_name(k) +
-               " (marker names are in columns 3, 6, 9, ...)");
-        }
-      }
+      const std::size_t column = leading_ + 3 * m;
+      for (std::size_t k = column + 1; k < column + 3 && k < cells_.size(); ++k)
+        if (!cells_[k].empty()) fail("unexpected " + shown(cells_[k]) + " in " + column_name(k) + columns_named);
       const std::string_view full = cells_[column];
       if (full.empty()) fail("the marker name in " + column_name(column) + " is missing");
       const std::string name(strip_subject_prefix(full));
@@ -215,7 +215,7 @@ class ViconCsvParser {
       }
       trial_.marker_names.push_back(name);
     }
-    columns_ = 2 + 3 * count;
+    columns_ = leading_ + 3 * count;
   }
 
   // The line must have at least columns_ cells, any beyond them empty.
@@ -238,11 +238,15 @@ class ViconCsvParser {
       fail("expected the axis line 'Frame,Sub Frame,X,Y,Z,...', found " + shown(line_));
     }
     expect_columns("axis line");
+    if (leading_ == 3 && cells_[kTimeColumn] != kTimeAxis) {
+      fail("expected '" + std::string(kTimeAxis) + "' in column 3 of the axis line (the marker names start in " +
+           "column 4), found " + shown(cells_[kTimeColumn]));
+    }
     static constexpr std::string_view kAxes[3] = {"X", "Y", "Z"};
-    for (std::size_t i = 2; i < columns_; ++i) {
-      if (cells_[i] != kAxes[(i - 2) % 3]) {
-        fail("expected '" + std::string(kAxes[(i - 2) % 3]) + "' in " + column_name(i) + " of the axis line, found " +
-             shown(cells_[i]));
+    for (std::size_t i = leading_; i < columns_; ++i) {
+      if (cells_[i] != kAxes[(i - leading_) % 3]) {
+        fail("expected '" + std::string(kAxes[(i - leading_) % 3]) + "' in " + column_name(i) +
+             " of the axis line, found " + shown(cells_[i]));
       }
     }
   }
@@ -253,17 +257,19 @@ class ViconCsvParser {
       fail("columns 1 and 2 of the unit line must be empty, found " + shown(line_));
     }
     expect_columns("unit line");
-    metres_per_unit_.resize(columns_ - 2);
-    for (std::size_t i = 2; i < columns_; ++i) {
+    if (leading_ == 3 && cells_[kTimeColumn] != "s")
+      fail("the time column's unit must be 's', found " + shown(cells_[kTimeColumn]) + " in column 3");
+    metres_per_unit_.resize(columns_ - leading_);
+    for (std::size_t i = leading_; i < columns_; ++i) {
       const double factor = metres_per_unit(cells_[i]);
       if (factor == 0) fail("unknown unit " + shown(cells_[i]) + " in " + column_name(i) + " (expected mm, cm or m)");
-      metres_per_unit_[i - 2] = factor;
+      metres_per_unit_[i - leading_] = factor;
     }
-    units_ = std::string(cells_[2]);
+    units_ = std::string(cells_[leading_]);
   }
 
   void read_rows() {
-    const std::size_t values_per_row = columns_ - 2;
+    const std::size_t values_per_row = columns_ - leading_;
     int64_t previous_frame = -1;
     int64_t previous_sub_frame = 0;
     while (lines_.next(line_) && !is_blank(line_)) {
@@ -276,8 +282,8 @@ class ViconCsvParser {
       split_cells(line_, cells_);
       if (cells_.size() < columns_) {
         fail("the row has " + std::to_string(cells_.size()) + " columns, expected " + std::to_string(columns_) +
-             " (frame, sub frame and x,y,z for " + std::to_string(trial_.markers()) +
-             " markers; a gap is an empty cell): truncated?");
+             (leading_ == 3 ? " (frame, sub frame, time" : " (frame, sub frame") + " and x,y,z for " +
+             std::to_string(trial_.markers()) + " markers; a gap is an empty cell): truncated?");
       }
       expect_columns("row");
       int64_t frame = 0;
@@ -292,12 +298,13 @@ class ViconCsvParser {
       if (trial_.frames == 0) first_frame_ = frame;
       previous_frame = frame;
       previous_sub_frame = sub_frame;
-      for (std::size_t i = 2; i < columns_; ++i) {
+      if (leading_ == 3) read_time();
+      for (std::size_t i = leading_; i < columns_; ++i) {
         double value = std::numeric_limits<double>::quiet_NaN();
         if (!cells_[i].empty()) {
           if (!parse_double(cells_[i], value))
             fail("expected a number or an empty cell in " + column_name(i) + ", found " + shown(cells_[i]));
-          value *= metres_per_unit_[i - 2];
+          value *= metres_per_unit_[i - leading_];
         }
         trial_.positions.push_back(value);
       }
@@ -308,16 +315,55 @@ class ViconCsvParser {
     }
   }
 
+  // The row's time (column 3 of a timed file): a finite number of seconds, above the previous row's.
+  void read_time() {
+    const std::string_view cell = cells_[kTimeColumn];
+    double time = 0;
+    if (cell.empty()) fail("the time in column 3 is missing (a file with a time column gives every row's time)");
+    if (!parse_double(cell, time)) fail("expected a time in seconds in column 3, found " + shown(cell));
+    if (!trial_.timestamps_s.empty() && time <= trial_.timestamps_s.back()) {
+      std::ostringstream message;
+      message.precision(17);
+      message << "the time " << time << " s in column 3 does not follow the previous row's "
+              << trial_.timestamps_s.back() << " s (times must increase from row to row)";
+      fail(message.str());
+    }
+    trial_.timestamps_s.push_back(time);
+  }
+
   const std::string& source_;
   LineReader lines_;
   std::string line_;
   std::vector<std::string_view> cells_;
-  std::size_t columns_ = 0;              // 2 + 3 x markers
+  std::size_t leading_ = 2;              // frame, sub frame (and the time in a timed file)
+  std::size_t columns_ = 0;              // leading_ + 3 x markers
   std::vector<double> metres_per_unit_;  // per coordinate column
   std::string units_;                    // of the first coordinate column
   int64_t first_frame_ = 0;
   Trial trial_;
 };
+
+constexpr int kTimeDecimals = 6;  // microseconds
+
+bool any_present(const Trial& t, int64_t frame) {
+  for (int64_t m = 0; m < t.markers(); ++m)
+    if (t.present(frame, m)) return true;
+  return false;
+}
+
+// A trial's frame times, if it has them: one per frame, finite, increasing by more than the written precision.
+void check_frame_times(const Trial& t) {
+  const std::vector<double>& times = t.timestamps_s;
+  if (times.empty()) return;
+  if (static_cast<int64_t>(times.size()) != t.frames)
+    throw std::invalid_argument("Vicon CSV writer: " + std::to_string(times.size()) + " timestamps_s for " +
+                                std::to_string(t.frames) + " frames");
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i]) || (i > 0 && !(times[i] - times[i - 1] >= 2e-6)))
+      throw std::invalid_argument("Vicon CSV writer: timestamps_s[" + std::to_string(i) +
+                                  "] is not finite or not 2 us after the previous one");
+  }
+}
 
 void append_number(std::string& out, double value, int decimals) {
   char buffer[512];
@@ -360,9 +406,11 @@ void write_vicon_csv(std::ostream& out, const Trial& trial, const ViconCsvWriteO
                                   "' contains a ':', ',' or control character");
     }
   }
+  check_frame_times(trial);
   const double units_per_metre = options.millimetres ? 1000.0 : 1.0;
   const std::string unit = options.millimetres ? "mm" : "m";
   const int64_t markers = trial.markers();
+  const bool timed = !trial.timestamps_s.empty();
 
   std::string text;
   if (options.byte_order_mark) text += kByteOrderMark;
@@ -375,14 +423,15 @@ void write_vicon_csv(std::ostream& out, const Trial& trial, const ViconCsvWriteO
     text.append(buffer, end);
     text += '\n';
   }
-  text += ",,";
+  text += timed ? ",,," : ",,";
   for (const std::string& name : trial.marker_names) {
     if (!options.subject.empty()) text += options.subject + ":";
     text += name + ",,,";
   }
   text += "\nFrame,Sub Frame";
+  if (timed) text += "," + std::string(kTimeAxis);
   for (int64_t m = 0; m < markers; ++m) text += ",X,Y,Z";
-  text += "\n,,";
+  text += timed ? "\n,,s," : "\n,,";
   for (int64_t i = 0; i < 3 * markers; ++i) {
     if (i > 0) text += ',';
     text += unit;
@@ -391,9 +440,14 @@ void write_vicon_csv(std::ostream& out, const Trial& trial, const ViconCsvWriteO
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
 
   for (int64_t f = 0; f < trial.frames; ++f) {
+    if (timed && !any_present(trial, f)) continue;  // a frame without any point: the tracker delivered none
     text.clear();
     text += std::to_string(options.first_frame + f);
     text += ",0";
+    if (timed) {
+      text += ',';
+      append_number(text, trial.timestamps_s[static_cast<std::size_t>(f)], kTimeDecimals);
+    }
     for (int64_t i = 0; i < 3 * markers; ++i) {
       text += ',';
       const double value = trial.positions[static_cast<std::size_t>(f * 3 * markers + i)];

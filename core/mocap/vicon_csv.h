@@ -19,6 +19,13 @@
 //      not a missing one); a shorter row is taken for a truncated file. Extra
 //      columns are an error unless they are empty. At least one row, at most
 //      kMaxMocapFrames.
+// A timed file (a body tracker's, whose frames come at irregular times) has a
+// time column between the sub frame and the markers: line 3 starts ",,,"
+// (names from column 4, every third column), line 4 "Frame,Sub Frame,Time (s)",
+// line 5 ",,s", and every row gives its time in seconds in column 3: a finite
+// number, strictly increasing from row to row. The times are read into
+// Trial::timestamps_s; frame_rate_hz is then the nominal rate. A frame the
+// tracker did not deliver is a missing row (its frame number skipped).
 // Lines end in LF or CRLF; cells are trimmed of spaces and tabs; numbers are
 // plain decimals (no "nan"/"inf", no quotes). Lines 1-5 may carry trailing
 // empty cells. The first empty line (or the end of the input) ends the
@@ -58,8 +65,11 @@ struct ViconCsvWriteOptions {
   int64_t first_frame = 1;      // frame number of the first row (>= 0)
 };
 // The layout the reader accepts, as Nexus writes it: LF line ends, sub frame
-// 0, a gap (NaN) as an empty cell, an empty line after the last row. Throws
-// std::invalid_argument for a trial that check_trial_for_writing rejects or
+// 0, a gap (NaN) as an empty cell, an empty line after the last row. A trial
+// with timestamps_s is written with the time column (microseconds), and its
+// frames without any point are left out (missing rows). Throws
+// std::invalid_argument for a trial that check_trial_for_writing rejects, bad
+// timestamps_s (not one per frame, not finite, not increasing by >= 2 us) or
 // bad options, std::runtime_error if the stream fails.
 void write_vicon_csv(std::ostream& out, const Trial& trial, const ViconCsvWriteOptions& options = {});
 // Atomic: temporary file in the same folder, fsync, rename.

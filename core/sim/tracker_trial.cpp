@@ -64,9 +64,13 @@ Trial render_tracker_trial(const Participant& participant, const TrialCondition&
   trial.labels = condition.labels(participant.id);
   trial.labels.strategy = strategy_label(plan.annotated_strategy);
   RandomStream rng(derive_seed(plan.noise_seed, kTrackerStream));
+  double previous = -1;
   for (int64_t f = 0; f < frames; ++f) {
     const double nominal = static_cast<double>(f) / o.rate_hz;
-    const double t = std::clamp(nominal + o.jitter_s * rng.normal(), 0.0, duration);
+    // The frame's actual time; a tracker's frame times increase, so jitter never reorders two frames.
+    const double t = std::max(std::clamp(nominal + o.jitter_s * rng.normal(), 0.0, duration), previous + 1e-4);
+    trial.timestamps_s.push_back(t);
+    previous = t;
     std::vector<Vector3d> points = tracker_joints(body, participant, plan, o.point_set, t);
     effects.apply(points, rng);
     for (std::size_t j = 0; j < points.size(); ++j)

@@ -10,8 +10,9 @@
 //                           the torso or the bowl as the camera sees them) get
 //                           occluded_noise_factor times it; capped at max_noise_m
 //   jitter_s                sd of each frame's sampling time around its nominal time
-//                           (the frame is stored at its nominal time: the jitter shows
-//                           as motion-dependent error)
+//                           (the trial's timestamps_s: each frame's actual time, strictly
+//                           increasing; read at the nominal times the jitter shows as
+//                           motion-dependent error)
 //   drop_fraction           share of frames the tracker delivers no body in (all gaps)
 //   swap_rate_hz            left/right confusions per second, each 0.1-0.4 s long
 //                           (the whole body's left and right points exchanged)
@@ -64,8 +65,8 @@ struct TrackerOptions {
 void check_tracker_options(const TrackerOptions& options);
 
 // The plan's trial as the tracker records it: the set's points (BOWL last) at
-// floor(duration x rate_hz) + 1 frames, its errors drawn from the plan's noise
-// seed. Id and labels as render_trial sets them.
+// floor(duration x rate_hz) + 1 frames with their actual times in
+// timestamps_s, its errors drawn from the plan's noise seed. Id and labels as render_trial sets them.
 Trial render_tracker_trial(const Participant& participant, const TrialCondition& condition, const TrialPlan& plan,
                            const TrackerOptions& options);
 
