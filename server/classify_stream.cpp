@@ -244,6 +244,7 @@ void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first)
   }
   OnlineCarryOptions options;
   options.window = served_.front()->model->preprocessing.window;  // the motion window the model was trained with
+  if (point_set_ != PointSet::kMarkers) options.window = detected_bowl_window(options.window);  // a detector's bowl
   options.max_buffer_frames = services_.buffer_frames;
   const double interval = first.estimate_interval_s();
   if (interval != 0) {

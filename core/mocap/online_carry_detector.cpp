@@ -16,6 +16,12 @@ int64_t seconds_to_frames(double s, double rate) { return std::max<int64_t>(1, s
 
 }  // namespace
 
+MotionWindowOptions detected_bowl_window(MotionWindowOptions window) {
+  window.position_smoothing_s = std::max(window.position_smoothing_s, kDetectedBowlSpanS);
+  window.derivative_span_s = std::max(window.derivative_span_s, kDetectedBowlSpanS);
+  return window;
+}
+
 OnlineCarryDetector::OnlineCarryDetector(double rate_hz, OnlineCarryOptions options)
     : rate_(rate_hz),
       options_(std::move(options)),

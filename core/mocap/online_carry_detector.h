@@ -67,6 +67,16 @@ class CarryBufferFull : public std::length_error {
   using std::length_error::length_error;
 };
 
+// The speed filter for a bowl an object detector tracks (a body tracker's
+// BOWL: centimetres of noise per frame where a marker has a millimetre): the
+// moving average and the central difference each span at least
+// kDetectedBowlSpanS, so a still bowl's speed stays below the stop threshold
+// (with 2-4 cm of noise per coordinate at 15-30 Hz); the thresholds, merge gap
+// and minimum duration are the window's. Decisions come about kDetectedBowlSpanS
+// after the motion they report.
+inline constexpr double kDetectedBowlSpanS = 0.7;
+MotionWindowOptions detected_bowl_window(MotionWindowOptions window);
+
 class OnlineCarryDetector {
  public:
   // Throws std::invalid_argument for a rate <= 0 or bad options.

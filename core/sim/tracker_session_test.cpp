@@ -6,6 +6,10 @@
 
 #include <cmath>
 
+#include "core/mocap/irregular_sampling.h"
+#include "core/mocap/online_carry_detector.h"
+#include "core/mocap/point_sets.h"
+
 namespace motion::sim {
 namespace {
 
@@ -110,6 +114,36 @@ TEST(TrackerSessionTest, WithoutErrorsTheJointsAreContinuousAtNominalTimes) {
     }
   }
   EXPECT_LT(largest, 0.15);  // a hand at up to ~4 m/s moves 13 cm in a 30 Hz frame; no jumps at the bridges
+}
+
+// The finished carries the online detector finds in a tracker session's virtual markers.
+std::vector<CarryEvent> detected(const Trial& recording, PointSet set, const MotionWindowOptions& window) {
+  const Trial nominal = resample_to_nominal_rate(recording, recording.timestamps_s);
+  OnlineCarryOptions o;
+  o.window = window;
+  o.estimate_interval_s = 60;
+  OnlineCarryDetector detector(nominal.frame_rate_hz, o);
+  std::vector<CarryEvent> finished;
+  for (std::vector<CarryEvent> events : {detector.push(canonical_from_joints(nominal, set)), detector.finish()})
+    for (CarryEvent& e : events)
+      if (e.kind == CarryEvent::Kind::kFinished) finished.push_back(std::move(e));
+  return finished;
+}
+
+TEST(TrackerSessionTest, TheDetectedBowlWindowFindsEveryCarryAndTheMarkersWindowDoesNot) {
+  SessionOptions o;
+  o.trials_per_session = 8;
+  for (const PointSet set : {PointSet::kKinectV2, PointSet::kMediaPipePose}) {
+    const Session s = simulate_session(tracker_plan(set), 0, o);
+    const std::vector<CarryEvent> found = detected(s.recording, set, detected_bowl_window({}));
+    ASSERT_EQ(found.size(), s.carries.size());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      EXPECT_NEAR(static_cast<double>(found[i].first_frame) / 30, s.carries[i].start_s, 0.5);
+      EXPECT_NEAR(static_cast<double>(found[i].last_frame) / 30, s.carries[i].end_s, 0.5);
+    }
+    // With the markers' 0.1 s filter the detector's noise reads as motion: the carries run together.
+    EXPECT_LT(detected(s.recording, set, {}).size(), s.carries.size() / 2);
+  }
 }
 
 TEST(TrackerSessionTest, RefusesTheMarkersSet) {
