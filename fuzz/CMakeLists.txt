@@ -11,7 +11,8 @@ add_library(motion_fuzz_convert STATIC ${PROJECT_SOURCE_DIR}/server/convert.cpp 
 target_include_directories(motion_fuzz_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(motion_fuzz_convert PUBLIC motion_core motion_proto)
 
-set(MOTION_FUZZ_HARNESSES vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request)
+set(MOTION_FUZZ_HARNESSES vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request
+                          stream_chunks)
 foreach(name ${MOTION_FUZZ_HARNESSES})
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
   target_link_libraries(${name}_fuzz PRIVATE motion_core motion_fuzz_convert)

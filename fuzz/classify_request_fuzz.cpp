@@ -1,11 +1,10 @@
 // libFuzzer: the path from a serialized ClassifyRequest to the prepared
-// tensor, as motiond's Classify runs it: the wire checks of server/convert.h,
-// then the study preprocessing (marker mapping, spikes, gaps, motion window,
-// sampling) to the 32 x 48 features. A client's bad input must surface as one
-// of the errors the service answers as the client's (RequestError,
-// InvalidTrial, RejectedTrial, NoMotionError); anything else escaping is an
-// internal error a client could trigger, and features that are not finite
-// from bounded input are a finding too.
+// tensor, as motiond's Classify runs it: the wire checks of server/convert.h
+// (a tracker's point set turned into the canonical markers, timestamps_s
+// resampled to the nominal rate, the request's marker aliases), then the study preprocessing (marker mapping, spikes,
+// gaps, motion window, sampling) to the 32 x 48 features. A client's bad input must surface as one of the errors the
+// service answers as the client's (RequestError, InvalidTrial, RejectedTrial, NoMotionError); anything else escaping is
+// an internal error a client could trigger, and features that are not finite from bounded input are a finding too.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,14 +19,16 @@
 
 namespace {
 
-void prepare(const motion::v1::Sequence& s, bool window, const motion::server::Limits& limits) {
+void prepare(const motion::v1::Sequence& s, bool window, const motion::server::Limits& limits,
+             const motion::MarkerAliases& aliases) {
   const motion::ClassificationPreprocessing preprocessing;
   motion::FeatureMatrix features;
   if (window) {
     const int64_t frames = preprocessing.sampling.frames;
     features = motion::sampled_window_features(motion::server::to_sampled_window(s, "s", limits, frames), frames);
   } else {
-    features = motion::prepare_for_classification(motion::server::to_trial(s, "s", limits), preprocessing).features;
+    const motion::server::RawInput in = motion::server::to_raw_input(s, "s", limits, aliases);
+    features = motion::prepare_for_classification(in.trial, preprocessing, in.aliases).features;
   }
   motion::fuzz::require(features.rows() == preprocessing.sampling.frames && features.cols() == 48);
   for (Eigen::Index i = 0; i < features.size(); ++i) motion::fuzz::require(std::isfinite(features.data()[i]));
@@ -41,9 +42,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   motion::server::Limits limits;
   limits.max_frames = 20000;  // keeps one execution short; the checks are the same
   const bool window = request.input_kind() == motion::v1::INPUT_KIND_SAMPLED_WINDOW;
+  const motion::MarkerAliases aliases(request.marker_aliases().begin(), request.marker_aliases().end());
   for (int i = 0; i < request.sequences_size() && i < 4; ++i) {
     try {
-      prepare(request.sequences(i), window, limits);
+      prepare(request.sequences(i), window, limits, aliases);
     } catch (const motion::server::RequestError&) {
     } catch (const motion::InvalidTrial&) {
     } catch (const motion::RejectedTrial&) {

@@ -11,7 +11,7 @@
 #                  with --seconds too, at whichever comes first
 #     --seed N     libFuzzer's random seed (default 0: a new one each run; .ci/run passes 1)
 #     HARNESS      vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request
-#                  (default: all)
+#                  stream_chunks (default: all)
 # The execution count of each harness is printed from libFuzzer's final stats
 # and written to build/fuzz/summary.txt.
 set -euo pipefail
@@ -31,7 +31,8 @@ while (($#)); do
     *) harnesses+=("$1"); shift ;;
   esac
 done
-((${#harnesses[@]})) || harnesses=(vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request)
+((${#harnesses[@]})) || harnesses=(vicon_csv c3d trial_json marker_aliases checkpoint checkpoint_resealed classify_request
+  stream_chunks)
 
 cmake --preset fuzz >/dev/null
 targets=(make_fuzz_seeds)

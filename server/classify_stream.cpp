@@ -33,24 +33,6 @@ PointSet parse_point_set_or_refuse(const std::string& name, const std::string& f
   }
 }
 
-// The stream's rate and marker names from the first chunk's sequence (which may hold no frames).
-Trial stream_header(const v1::Sequence& s, const std::string& field, const Limits& limits) {
-  v1::Sequence names_only;
-  names_only.set_frame_rate_hz(s.frame_rate_hz());
-  *names_only.mutable_marker_names() = s.marker_names();
-  names_only.set_id(s.id());
-  names_only.set_point_set(s.point_set());
-  names_only.set_frames(1);
-  const PointSet set = parse_point_set_or_refuse(s.point_set(), field + ".point_set");
-  const int unnamed = set == PointSet::kMarkers ? kMarkerCount : static_cast<int>(point_set_names(set).size());
-  const int markers = s.marker_names_size() == 0 ? unnamed : s.marker_names_size();
-  names_only.mutable_positions()->Resize(std::min(markers, static_cast<int>(limits.max_markers) + 1) * 3, 0.0f);
-  Trial header = to_trial(names_only, field, limits);
-  header.frames = 0;
-  header.positions.clear();
-  return header;
-}
-
 // Why a carry's frames cannot be classified, or "" when they can (the exceptions Classify maps to statuses).
 template <class Body>
 std::string classification_error(Body&& body) {
@@ -223,7 +205,7 @@ Trial ClassifyStreamReactor::canonical_header() const {
 
 void ClassifyStreamReactor::start_stream(const v1::ClassifyStreamRequest& first) {
   const std::string field = "chunk[0]";
-  header_ = stream_header(first.sequence(), field + ".sequence", services_.limits);
+  header_ = to_stream_header(first.sequence(), field + ".sequence", services_.limits);
   point_set_ = parse_point_set_or_refuse(first.sequence().point_set(), field + ".sequence.point_set");
   served_ = served_classifiers(services_.models, first.tasks(), {}, field + ".tasks", point_set_);
   aliases_ = overlay_marker_aliases(services_.server_aliases, first.marker_aliases(), field + ".marker_aliases");

@@ -124,6 +124,23 @@ RawInput to_raw_input(const v1::Sequence& s, const std::string& field, const Lim
   return in;
 }
 
+Trial to_stream_header(const v1::Sequence& s, const std::string& field, const Limits& limits) {
+  v1::Sequence names_only;
+  names_only.set_frame_rate_hz(s.frame_rate_hz());
+  *names_only.mutable_marker_names() = s.marker_names();
+  names_only.set_id(s.id());
+  names_only.set_point_set(s.point_set());
+  names_only.set_frames(1);
+  const PointSet set = point_set_of(s, field);
+  const int unnamed = set == PointSet::kMarkers ? kMarkerCount : static_cast<int>(point_set_names(set).size());
+  const int markers = s.marker_names_size() == 0 ? unnamed : s.marker_names_size();
+  names_only.mutable_positions()->Resize(std::min(markers, static_cast<int>(limits.max_markers) + 1) * 3, 0.0f);
+  Trial header = to_trial(names_only, field, limits);
+  header.frames = 0;
+  header.positions.clear();
+  return header;
+}
+
 Trial to_stream_chunk(const v1::Sequence& s, const std::string& field, const Limits& limits, const Trial& header,
                       uint64_t first_frame, uint64_t max_frames) {
   if (s.frames() > limits.max_frames) {

@@ -30,6 +30,10 @@ struct RawInput {
 RawInput to_raw_input(const v1::Sequence& sequence, const std::string& field, const Limits& limits,
                       const MarkerAliases& aliases);
 
+// A stream's rate and marker names (no frames) from its first chunk's
+// sequence, which may hold no frames: checked as to_trial checks them.
+Trial to_stream_header(const v1::Sequence& sequence, const std::string& field, const Limits& limits);
+
 // Frames [first_frame, first_frame + max_frames) (cut at its end) of a
 // stream's chunk, whose first message fixed the rate and the marker names
 // (`header`: rate and names, no frames). The whole chunk is checked: frames
