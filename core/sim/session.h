@@ -84,9 +84,9 @@ Trial join_like(const std::vector<Trial>& trials, const Session& like, const Ses
 // as that tracker sees it (tracker_session.h).
 Session simulate_session(const CorpusPlan& plan, int participant, const SessionOptions& options = {});
 
-// Writes <dir>/<participant>_session.csv (Vicon CSV, millimetres) and
-// <dir>/<participant>_session.carries.csv for every participant of the
-// configuration. The carries file has the header
+// Writes <dir>/<participant>_session.csv (Vicon CSV, millimetres; a tracker's
+// with its frame times, vicon_csv.h) and <dir>/<participant>_session.carries.csv
+// for every participant of the configuration. The carries file has the header
 //   carry,trial_id,start_s,end_s,first_frame,last_frame,participant,size,weight,balance,orientation,strategy
 // and one row per carry (times with 4 decimals, frames 0-based in the session).
 void write_sessions(const std::string& dir, const SimulatorConfig& config, const SessionOptions& options = {},

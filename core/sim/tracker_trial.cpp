@@ -1,9 +1,7 @@
 #include "core/sim/tracker_trial.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
