@@ -452,6 +452,34 @@ TEST_F(ClassifyStreamTest, ATrackersJointsStreamAsItsVirtualMarkers) {
   EXPECT_THAT(bad.status.error_message(), HasSubstr("'Pelvis' is not a point of kinect-v2"));
 }
 
+// A tracker's session (its detector's noisy bowl, frame times, dropped frames): every carry is
+// found, over the tracker's wider bowl filter, where the markers' filter would see one long motion.
+TEST_F(ClassifyStreamTest, ATrackersSessionsCarriesAreFoundOverItsBowlFilter) {
+  start(options());
+  sim::SimulatorConfig config;
+  config.participants = 1;
+  config.tracker.point_set = PointSet::kKinectV2;
+  sim::SessionOptions session_options;
+  session_options.trials_per_session = 6;
+  const sim::Session session = sim::simulate_session(sim::plan_corpus(config), 0, session_options);
+  auto chunks = chunks_of(session.recording, 15);
+  chunks[0].mutable_sequence()->set_point_set("kinect-v2");
+  int64_t frame = 0;
+  for (auto& c : chunks)
+    for (uint32_t f = 0; f < c.sequence().frames(); ++f, ++frame)
+      c.mutable_sequence()->add_timestamps_s(session.recording.timestamps_s[static_cast<std::size_t>(frame)]);
+  const StreamResult r = run(chunks);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  std::vector<v1::CarryFinished> finished;
+  for (const auto& e : r.events)
+    if (e.has_carry_finished()) finished.push_back(e.carry_finished());
+  ASSERT_EQ(finished.size(), session.carries.size());
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    EXPECT_NEAR(finished[i].start_s(), session.carries[i].start_s, 0.5);
+    EXPECT_NEAR(finished[i].end_s(), session.carries[i].end_s, 0.5);
+  }
+}
+
 // A tracker's irregular times: every chunk carries one time per frame, the
 // frames are resampled to the nominal rate across the chunks, and the carries
 // are found as at the regular rate; times that do not increase across chunks
