@@ -12,6 +12,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/fault_point.h"
+#include "core/io/version_policy.h"
 
 namespace motion {
 namespace fs = std::filesystem;
@@ -86,7 +87,10 @@ std::string resolve_model_path(const std::string& path) {
     throw std::runtime_error("model folder '" + path + "' has no version (expected " + path + "/<N>/" + kModelFileName +
                              ")");
   }
-  return (fs::path(path) / std::to_string(versions.back()) / kModelFileName).string();
+  const VersionConfig config = read_version_config(path);
+  const std::optional<int64_t> served =
+      default_version(config.policy.value_or(VersionPolicy{}), config, versions, "", [](int64_t) { return true; });
+  return (fs::path(path) / std::to_string(served.value_or(versions.back())) / kModelFileName).string();
 }
 
 int64_t publish_model_version(const std::string& model_dir, const Checkpoint& checkpoint,

@@ -23,9 +23,12 @@ bool is_staging_folder_name(const std::string& name);
 // Versions present in a model folder (numeric subfolders holding model.ckpt), ascending.
 std::vector<int64_t> model_versions(const std::string& model_dir);
 
-// A checkpoint file stays itself; a model folder becomes its latest
-// version's model.ckpt. Throws std::runtime_error naming the path when
-// neither exists or the folder has no version.
+// A checkpoint file stays itself; a model folder becomes the model.ckpt of
+// the version a default motiond serves from it (versions.json: the newest
+// version not unserved, or the folder's own policy; the newest version when
+// none serves). Throws std::runtime_error naming the path when neither
+// exists or the folder has no version, and std::invalid_argument for a
+// malformed versions.json.
 std::string resolve_model_path(const std::string& path);
 
 // Writes `checkpoint` as the next version of `model_dir` (created if needed):

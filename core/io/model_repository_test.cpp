@@ -1,5 +1,8 @@
-// The model repository: the hook before a version appears, and abandoned staging folders.
+// The model repository: the hook before a version appears, abandoned staging folders, and a folder
+// resolved to the version it serves.
 #include "core/io/model_repository.h"
+
+#include "core/io/version_policy.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -70,6 +73,26 @@ TEST(ModelRepository, RemovesStagingFoldersOfProcessesThatAreGone) {
   EXPECT_TRUE(fs::exists(alive));  // a publish still running in another process
   EXPECT_TRUE(fs::exists(other));
   EXPECT_TRUE(remove_abandoned_staging((dir / "missing").string()).empty());
+  fs::remove_all(dir);
+}
+
+TEST(ModelRepository, AFolderResolvesToTheVersionItServes) {
+  const fs::path dir = fresh_dir("resolve_served");
+  for (int v = 0; v < 3; ++v) publish_model_version(dir.string(), small_checkpoint());
+  const auto version_of = [&] { return fs::path(resolve_model_path(dir.string())).parent_path().filename().string(); };
+  EXPECT_EQ(version_of(), "3");
+  VersionConfig config;
+  config.unserved = {3};  // a candidate the gate refused
+  write_version_config(dir.string(), config);
+  EXPECT_EQ(version_of(), "2");
+  config.policy = VersionPolicy::parse("specific:1");
+  write_version_config(dir.string(), config);
+  EXPECT_EQ(version_of(), "1");
+  config = {};
+  config.unserved = {1, 2, 3};  // nothing serves: the newest
+  write_version_config(dir.string(), config);
+  EXPECT_EQ(version_of(), "3");
+  EXPECT_EQ(resolve_model_path((dir / "2" / kModelFileName).string()), (dir / "2" / kModelFileName).string());
   fs::remove_all(dir);
 }
 

@@ -302,7 +302,8 @@ void add_classifier_commands(CLI::App& train, CLI::App& eval) {
       "with --model: accuracy, recall and confusion of a trained model on --data; without: train --seeds runs of "
       "the configured experiment and report the validation metrics' mean and spread");
   eval_options->add_options(*eval_cmd);
-  eval_cmd->add_option("--model", *model_path, "a checkpoint file or a model folder (its latest version)");
+  eval_cmd->add_option("--model", *model_path,
+                       "a checkpoint file or a model folder (the version motiond serves from it by default)");
   eval_cmd->add_option("--seeds", *seeds, "training runs (experiment mode)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();

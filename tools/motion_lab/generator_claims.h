@@ -12,7 +12,7 @@
 namespace motion::lab {
 
 // count / cells motions per cell (seed and truncation of `options`); the
-// strategy classifier is a checkpoint or a model folder (its latest version).
+// strategy classifier is a checkpoint or a model folder (the version it serves by default).
 nlohmann::json conditional_claims_json(const GeneratorModel& model, const SynthesisSplit& split,
                                        const std::string& strategy_model, const GeneratorEvaluationOptions& options);
 

@@ -718,7 +718,9 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
       "FID (vs training and held-out motions), recognition accuracy, diversity, multimodality and plausibility of "
       "generated motions, beside the same numbers for real held-out motions");
   source->add_options(*ev);
-  ev->add_option("--model", *model_path, "a checkpoint file or a model folder (its latest version)")->required();
+  ev->add_option("--model", *model_path,
+                 "a checkpoint file or a model folder (the version motiond serves from it by default)")
+      ->required();
   add_evaluation_options(*ev, *e);
   ev->add_option("--truncation", e->truncation,
                  "latent truncation of the generated motions: 0 (none) or 0.1-10; default: the model's own")
