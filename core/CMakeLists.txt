@@ -99,7 +99,7 @@ motion_add_layer(mocap_naming FOLDERS mocap/naming DEPS mocap io)
 motion_add_layer(mocap_formats FOLDERS mocap/formats DEPS mocap mocap_naming io)
 motion_add_layer(mocap_preprocessing FOLDERS mocap/preprocessing DEPS mocap mocap_naming)
 motion_add_layer(mocap_skeleton FOLDERS mocap/skeleton DEPS mocap mocap_naming mocap_preprocessing)
-motion_add_layer(mocap_dataset FOLDERS mocap/dataset DEPS mocap mocap_naming mocap_formats io random)
+motion_add_layer(mocap_dataset FOLDERS mocap/dataset DEPS mocap mocap_naming mocap_formats mocap_preprocessing io random)
 motion_add_layer(animation FOLDERS animation DEPS mocap mocap_naming mocap_preprocessing mocap_skeleton io)
 motion_add_layer(sim FOLDERS sim DEPS kernel io random mocap mocap_naming mocap_formats mocap_preprocessing
                  mocap_dataset)
