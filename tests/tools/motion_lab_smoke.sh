@@ -123,7 +123,10 @@ grep -q "default truncation 0 (none) -> 0.5" "$dir/gen/2/training.log"
 grep -q "the training log of" "$dir/gen/2/training.log"
 # A generator into a folder with versions is a candidate (no reference gate for generators).
 test "$(json_field '["labels"]["candidate"]' <"$dir/gen/versions.json")" = 2
-# The new default is what eval uses without --truncation.
-grep -q '"truncation":0.5' <<<"$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 \
+# The new default is what eval uses without --truncation; the folder alone is the version it serves (1:
+# the candidate is unserved), whose default is still none.
+grep -q '"truncation":0.5' <<<"$("$lab" eval generator --model "$dir/gen/2" --data "$dir/corpus" --count 12 \
+  --recognizer-epochs 1 --recognizer-augment 1 --json 2>/dev/null)"
+grep -Eq '"truncation":0(\.0)?[,}]' <<<"$("$lab" eval generator --model "$dir/gen" --data "$dir/corpus" --count 12 \
   --recognizer-epochs 1 --recognizer-augment 1 --json 2>/dev/null)"
 echo "motion-lab smoke test passed"
