@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "core/mocap/marker_mapping.h"
-#include "core/mocap/online_carry_detector.h"
-#include "core/mocap/point_sets.h"
-#include "core/mocap/stream_resampler.h"
+#include "core/mocap/naming/marker_mapping.h"
+#include "core/mocap/naming/point_sets.h"
+#include "core/mocap/preprocessing/online_carry_detector.h"
+#include "core/mocap/preprocessing/stream_resampler.h"
 #include "fuzz/trial_invariants.h"
 #include "server/convert.h"
 #include "server/request_error.h"

@@ -4,10 +4,10 @@
 #include <sstream>
 #include <string_view>
 
-#include "core/mocap/c3d.h"
 #include "core/mocap/format_error.h"
-#include "core/mocap/irregular_sampling.h"
-#include "core/mocap/vicon_csv.h"
+#include "core/mocap/formats/c3d.h"
+#include "core/mocap/formats/vicon_csv.h"
+#include "core/mocap/preprocessing/irregular_sampling.h"
 #include "server/client_text.h"
 #include "server/request_error.h"
 

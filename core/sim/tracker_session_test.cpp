@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "core/mocap/irregular_sampling.h"
-#include "core/mocap/online_carry_detector.h"
-#include "core/mocap/point_sets.h"
+#include "core/mocap/naming/point_sets.h"
+#include "core/mocap/preprocessing/irregular_sampling.h"
+#include "core/mocap/preprocessing/online_carry_detector.h"
 
 namespace motion::sim {
 namespace {
