@@ -67,7 +67,7 @@ else
   MOTION_RELEASE_EVAL=1 "$lab" eval generator --model "$model/$version" --scenes varied --unseen-corpus sealed \
     --count 600 --threads "$threads" --json > "$out"
 fi
-python3 - "$log" "$model" "$version" "$out" "$(git rev-parse HEAD)" "$(git status --porcelain | wc -l)" <<'PY'
+python3 - "$log" "$model" "$version" "$out" "$(git rev-parse HEAD)" "$(git status --porcelain -- . ":(exclude)$log" | wc -l)" <<'PY'
 import datetime, json, sys
 log, model, version, path, commit, dirty = sys.argv[1:7]
 entry = {"time": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
