@@ -222,9 +222,11 @@ grpc::ServerUnaryReactor* MotionServiceImpl::submit(const char* method, grpc::Ca
   // The request's bytes count against the queue's budget until its work has run.
   const std::size_t bytes = request.ByteSizeLong();
   RequestQueue::Refusal why = RequestQueue::Refusal::kNone;
+  ++batch_preparing_;
   const bool queued = queue_->submit(
       [reactor, arrival, work = std::forward<Work>(work)]() mutable { work(reactor, arrival); }, bytes, &why);
   if (!queued) {
+    --batch_preparing_;
     const grpc::Status status = handle(
         method, "unary", context,
         [this, why, bytes] {
@@ -275,7 +277,6 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Classify(grpc::CallbackServerContex
   }
   return submit("Classify", context, *request,
                 [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
-                  ++batch_preparing_;
                   start_classify(PendingClassify{context, request, response, reactor, arrival, 0, {}});
                 });
 }
@@ -437,7 +438,6 @@ grpc::ServerUnaryReactor* MotionServiceImpl::Generate(grpc::CallbackServerContex
   }
   return submit("Generate", context, *request,
                 [this, context, request, response](grpc::ServerUnaryReactor* reactor, Arrival arrival) {
-                  ++batch_preparing_;
                   start_generate(PendingGenerate{context, request, response, reactor, arrival, 0, {}});
                 });
 }

@@ -112,7 +112,9 @@ class MotionServiceImpl final
                                     const google::protobuf::Message& request, const google::protobuf::Message* response,
                                     Body&& body);
   // Queues work(reactor, arrival) for the request workers; the work answers the call
-  // (RESOURCE_EXHAUSTED here when the queue is full).
+  // (RESOURCE_EXHAUSTED here when the queue is full). A batched call counts in batch_preparing_ from
+  // here until its work has joined or opened a batch (or been answered), so no batch closes while a
+  // worker holds it between the queue and the batcher.
   template <class Work>
   grpc::ServerUnaryReactor* submit(const char* method, grpc::CallbackServerContext* context,
                                    const google::protobuf::Message& request, Work&& work);
