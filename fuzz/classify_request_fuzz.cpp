@@ -5,12 +5,14 @@
 // gaps, motion window, sampling) to the 32 x 48 features. A client's bad input must surface as one of the errors the
 // service answers as the client's (RequestError, InvalidTrial, RejectedTrial, NoMotionError); anything else escaping is
 // an internal error a client could trigger, and features that are not finite from bounded input are a finding too.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
 #include "core/classify/classification_preprocessing.h"
 #include "core/mocap/invalid_trial.h"
+#include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/gap_filling.h"
 #include "core/mocap/preprocessing/motion_window.h"
 #include "fuzz/trial_invariants.h"
@@ -43,6 +45,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   limits.max_frames = 20000;  // keeps one execution short; the checks are the same
   const bool window = request.input_kind() == motion::v1::INPUT_KIND_SAMPLED_WINDOW;
   const motion::MarkerAliases aliases(request.marker_aliases().begin(), request.marker_aliases().end());
+  // motiond refuses a request whose alias targets a name outside the canonical 16
+  // (overlay_marker_aliases, INVALID_ARGUMENT) before any sequence is read.
+  for (const auto& [lab, target] : aliases)
+    if (std::find(motion::kMarkerNames.begin(), motion::kMarkerNames.end(), target) == motion::kMarkerNames.end())
+      return 0;
   for (int i = 0; i < request.sequences_size() && i < 4; ++i) {
     try {
       prepare(request.sequences(i), window, limits, aliases);

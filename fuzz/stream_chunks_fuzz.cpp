@@ -8,7 +8,9 @@
 // INVALID_ARGUMENT), a carry too long for the buffer as CarryBufferFull; once
 // the first chunk's names are accepted, no later chunk may make the joints'
 // or markers' mapping throw, and every trial handed on keeps the readers'
-// invariants.
+// invariants. A tracker's joints go through the stream's repair (tracker_repair.h, its state carried
+// from chunk to chunk, as motiond keeps it); a joint that jumps and stays is its TrackerJumpError (the
+// stream's INVALID_ARGUMENT).
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -17,6 +19,7 @@
 
 #include "core/mocap/naming/marker_mapping.h"
 #include "core/mocap/naming/point_sets.h"
+#include "core/mocap/naming/tracker_repair.h"
 #include "core/mocap/preprocessing/online_carry_detector.h"
 #include "core/mocap/preprocessing/stream_resampler.h"
 #include "fuzz/trial_invariants.h"
@@ -33,6 +36,7 @@ struct Stream {
   motion::MarkerAliases aliases;
   std::optional<motion::StreamResampler> resampler;
   std::optional<motion::OnlineCarryDetector> detector;
+  std::optional<motion::TrackerRepair> repair;  // a tracker stream's
 };
 
 // The stream's header; throws RequestError or std::invalid_argument (names that map onto nothing) when refused.
@@ -45,6 +49,8 @@ Stream open(const motion::v1::ClassifyRequest& request, const motion::server::Li
                                       ? motion::map_to_canonical_markers(s.header, s.aliases).trial
                                       : motion::canonical_from_joints(s.header, s.set, s.aliases);
   require(canonical.markers() == motion::kMarkerCount);
+  if (s.set != motion::PointSet::kMarkers)
+    s.repair.emplace(s.set, motion::tracker_point_columns(s.header, s.set, s.aliases));
   motion::OnlineCarryOptions options;
   if (s.set != motion::PointSet::kMarkers) options.window = motion::detected_bowl_window(options.window);
   options.max_buffer_frames = 4000;
@@ -75,9 +81,14 @@ bool take(Stream& s, const motion::v1::Sequence& chunk, int index, const motion:
     require(nominal.frames <= static_cast<int64_t>(limits.max_frames));
   }
   if (nominal.frames > 0) motion::fuzz::check_trial(nominal);
-  const motion::Trial canonical = s.set == motion::PointSet::kMarkers
-                                      ? motion::map_to_canonical_markers(nominal, s.aliases).trial
-                                      : motion::canonical_from_joints(nominal, s.set, s.aliases);
+  motion::Trial canonical;
+  try {
+    canonical = s.set == motion::PointSet::kMarkers
+                    ? motion::map_to_canonical_markers(nominal, s.aliases).trial
+                    : motion::canonical_from_joints(nominal, s.set, s.aliases, *s.repair);
+  } catch (const motion::TrackerJumpError&) {
+    return false;
+  }
   require(canonical.frames == nominal.frames);
   for (const motion::CarryEvent& e : s.detector->push(canonical))
     if (e.frames.frames > 0) motion::fuzz::check_trial(e.frames);
