@@ -16,14 +16,6 @@ out=docs/results/tracker-accuracy.jsonl
 tasks=(weight balance strategy)
 sets=(kinect-v2 mediapipe-pose)
 
-# The checkpoint a default motiond serves for a model folder.
-served_checkpoint() {
-  "$lab" check-models models --json | python3 -c '
-import json, sys
-folder = next(m for m in json.load(sys.stdin)["models"] if m["model"] == sys.argv[1])
-print("models/%s/%d/model.ckpt" % (sys.argv[1], folder["default_version"]))' "$1"
-}
-
 # One evaluation as a JSON line: the model's origin, the input's point set and tracker settings, the figures.
 evaluate() {
   local trained_on=$1 checkpoint=$2 input=$3
@@ -39,24 +31,24 @@ print(json.dumps({"task": d["task"], "trained_on": sys.argv[1], "input": sys.arg
 }
 
 for task in "${tasks[@]}"; do
-  markers=$(served_checkpoint "classifier-$task")
+  markers=models/classifier-$task
   evaluate markers "$markers" markers
   for set in "${sets[@]}"; do
     for rate in 30 15; do
       evaluate markers "$markers" "$set" --tracker-rate "$rate"
-      evaluate "$set" "$(served_checkpoint "classifier-$task-$set")" "$set" --tracker-rate "$rate"
+      evaluate "$set" models/classifier-$task-$set "$set" --tracker-rate "$rate"
     done
-    evaluate "$set" "$(served_checkpoint "classifier-$task-$set")" markers
+    evaluate "$set" models/classifier-$task-$set markers
   done
 done
 
 for task in "${tasks[@]}"; do
   for set in "${sets[@]}"; do
     for noise in 0 0.01 0.02 0.03 0.04 0.06; do
-      evaluate "$set" "$(served_checkpoint "classifier-$task-$set")" "$set" --tracker-noise "$noise" --tracker-max-noise 0.2
+      evaluate "$set" models/classifier-$task-$set "$set" --tracker-noise "$noise" --tracker-max-noise 0.2
     done
     for rate in 10 20 60 120; do
-      evaluate "$set" "$(served_checkpoint "classifier-$task-$set")" "$set" --tracker-rate "$rate"
+      evaluate "$set" models/classifier-$task-$set "$set" --tracker-rate "$rate"
     done
   done
 done

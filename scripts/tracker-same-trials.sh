@@ -19,23 +19,15 @@ trap 'rm -rf "$work"' EXIT
 tasks=(weight balance strategy)
 inputs=("markers markers" "kinect-v2 30" "kinect-v2 15" "mediapipe-pose 30" "mediapipe-pose 15")
 
-# The checkpoint a default motiond serves for a model folder.
-served_checkpoint() {
-  "$lab" check-models models --json | python3 -c '
-import json, sys
-folder = next(m for m in json.load(sys.stdin)["models"] if m["model"] == sys.argv[1])
-print("models/%s/%d/model.ckpt" % (sys.argv[1], folder["default_version"]))' "$1"
-}
-
 for task in "${tasks[@]}"; do
   for input in "${inputs[@]}"; do
     read -r set rate <<<"$input"
     start=$SECONDS
     if [[ $set == markers ]]; then
-      model=$(served_checkpoint "classifier-$task")
+      model=models/classifier-$task
       extra=()
     else
-      model=$(served_checkpoint "classifier-$task-$set")
+      model=models/classifier-$task-$set
       extra=(--point-set "$set" --tracker-rate "$rate")
     fi
     "$lab" eval classifier --model "$model" --corpus validation-2 --threads "$threads" --json "${extra[@]}" \

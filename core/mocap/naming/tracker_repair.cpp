@@ -109,7 +109,7 @@ void TrackerRepair::repair_swaps(Trial& chunk, int64_t f) {
     ++g.decided_frames;
     if (swap < kSwapCostRatio * keep && keep > 2 * pairs * kSwapNoiseM * kSwapNoiseM) {
       for (const auto& [l, r] : g.pairs) exchange(chunk, f, l, r);
-      g.swapped_frames.push_back(frames_seen_ + f);
+      ++g.swapped_frames;
       ++report_.swapped_group_frames;
     }
   }
@@ -151,11 +151,10 @@ TrackerRepairReport repair_tracker_sequence(Trial& tracker, PointSet set, const 
   repair.push(tracker);
   repair.finish();
   for (const TrackerRepair::Group& g : repair.groups_) {
-    if (2 * static_cast<int64_t>(g.swapped_frames.size()) <= g.decided_frames) continue;
+    if (2 * g.swapped_frames <= g.decided_frames) continue;
     for (int64_t f = 0; f < tracker.frames; ++f)
       for (const auto& [l, r] : g.pairs) exchange(tracker, f, l, r);
-    const auto swapped = static_cast<int64_t>(g.swapped_frames.size());
-    repair.report_.swapped_group_frames += tracker.frames - 2 * swapped;
+    repair.report_.swapped_group_frames += tracker.frames - 2 * g.swapped_frames;
   }
   return repair.report_;
 }

@@ -67,7 +67,7 @@ class TrackerRepair {
  private:
   struct Group {
     std::vector<std::pair<int, int>> pairs;  // left and right columns
-    std::vector<int64_t> swapped_frames;     // frames of the current sequence swapped back
+    int64_t swapped_frames = 0;              // frames swapped back
     int64_t decided_frames = 0;              // frames where left and right could be told apart
   };
   struct Jump {
