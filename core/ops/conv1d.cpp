@@ -161,6 +161,34 @@ void im2row(const T* x, const ConvGeometry& g, T* rows) {
   }
 }
 
+// im2row for a kernel width known at compile time and dilation 1, from the
+// zero-padded rows: copies of Kernel values with no bounds to check.
+template <typename T, int64_t Kernel>
+void im2row_fixed_kernel(const T* x, const ConvGeometry& g, T* rows) {
+  const Tensor<T> padded = zero_padded_rows(x, g);
+  const int64_t padded_length = g.in_length + 2 * g.options.padding, patch = g.patch(), stride = g.options.stride;
+  const int64_t min_samples = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.out_length * patch));
+  parallel_for(g.batch, min_samples, [&](int64_t begin, int64_t end) {
+    for (int64_t b = begin; b < end; ++b) {
+      for (int64_t t = 0; t < g.out_length; ++t) {
+        T* out = rows + (b * g.out_length + t) * patch;
+        const T* src = padded.data() + b * g.in_channels * padded_length + t * stride;
+        for (int64_t c = 0; c < g.in_channels; ++c, src += padded_length, out += Kernel) {
+          for (int64_t k = 0; k < Kernel; ++k) out[k] = src[k];
+        }
+      }
+    }
+  });
+}
+
+// The networks' kernel widths (3 and 5, dilation 1) take a fixed-width copy; both write the same values.
+template <typename T>
+void im2row_any(const T* x, const ConvGeometry& g, T* rows) {
+  if (g.options.dilation == 1 && g.kernel == 5) return im2row_fixed_kernel<T, 5>(x, g, rows);
+  if (g.options.dilation == 1 && g.kernel == 3) return im2row_fixed_kernel<T, 3>(x, g, rows);
+  im2row(x, g, rows);
+}
+
 // Up to this many output columns (batch x output length), with patches of at
 // least kNarrowConvPatch values, an AVX-512 build's forward pass uses im2row +
 // gemm_nt_narrow instead of im2col + gemm (measured: the generator's three
@@ -178,7 +206,7 @@ constexpr bool kNarrowKernelPays = false;
 
 // gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
 template <typename T>
-void col2im(const T* cols, const ConvGeometry& g, T* x) {
+void col2im_any_length(const T* cols, const ConvGeometry& g, T* x) {
   const int64_t ncols = g.columns(), stride = g.options.stride;
   const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
   std::vector<ValidSpan> spans;  // per kernel tap
@@ -199,6 +227,48 @@ void col2im(const T* cols, const ConvGeometry& g, T* x) {
       }
     }
   });
+}
+
+// col2im for an output length and stride known at compile time: each (b, c)
+// row summed in a zero-padded row (every t*s + k*d lies in [0, L + 2p)), the
+// taps in the same order as the general loop, then its inside copied out.
+template <typename T, int64_t OutLength, int64_t Stride>
+void col2im_fixed_length(const T* cols, const ConvGeometry& g, T* x) {
+  const int64_t ncols = g.columns(), p = g.options.padding, dilation = g.options.dilation;
+  const int64_t padded_length = g.in_length + 2 * p;
+  const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
+  parallel_for(g.in_channels, min_channels, [&](int64_t begin, int64_t end) {
+    std::vector<T> row(static_cast<std::size_t>(padded_length));
+    for (int64_t c = begin; c < end; ++c) {
+      for (int64_t b = 0; b < g.batch; ++b) {
+        std::fill(row.begin(), row.end(), T(0));
+        for (int64_t k = 0; k < g.kernel; ++k) {
+          const T* src = cols + (c * g.kernel + k) * ncols + b * OutLength;
+          T* acc = row.data() + k * dilation;
+          for (int64_t t = 0; t < OutLength; ++t) acc[t * Stride] += src[t];
+        }
+        std::copy_n(row.data() + p, g.in_length, x + (b * g.in_channels + c) * g.in_length);
+      }
+    }
+  });
+}
+
+// The networks' convolutions take a fixed-length sum (as im2col); both write the same values.
+template <typename T>
+void col2im(const T* cols, const ConvGeometry& g, T* x) {
+  const int64_t stride = g.options.stride;
+  switch (stride == 1 || stride == 2 ? g.out_length : 0) {
+    case 4:
+      return stride == 1 ? col2im_fixed_length<T, 4, 1>(cols, g, x) : col2im_fixed_length<T, 4, 2>(cols, g, x);
+    case 8:
+      return stride == 1 ? col2im_fixed_length<T, 8, 1>(cols, g, x) : col2im_fixed_length<T, 8, 2>(cols, g, x);
+    case 16:
+      return stride == 1 ? col2im_fixed_length<T, 16, 1>(cols, g, x) : col2im_fixed_length<T, 16, 2>(cols, g, x);
+    case 32:
+      return stride == 1 ? col2im_fixed_length<T, 32, 1>(cols, g, x) : col2im_fixed_length<T, 32, 2>(cols, g, x);
+    default:
+      return col2im_any_length(cols, g, x);
+  }
 }
 
 // (B, C, T) <-> (C, B*T)
@@ -310,12 +380,20 @@ Tensor<T> conv1d_backward_weight(const Tensor<T>& x, const Tensor<T>& grad_y, in
     throw std::invalid_argument("conv1d_backward_weight: grad_y of shape " + shape_to_string(grad_y.shape()) +
                                 " does not match the input " + shape_to_string(x.shape()));
   }
-  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
-  im2col(x.data(), g, cols.data());
   Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
   batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
   Tensor<T> gw = Tensor<T>::empty({g.out_channels, g.in_channels, g.kernel});
-  gemm<T>(g2.data(), g.out_channels, g.columns(), false, cols.data(), g.patch(), g.columns(), true, gw.data(), false);
+  if (uses_batch_invariant_gemm<T>()) {
+    // Patches as rows: both operands row-major, which its kernel reads where they lie.
+    Tensor<T> rows = Tensor<T>::empty({g.columns(), g.patch()});
+    im2row_any(x.data(), g, rows.data());
+    gemm<T>(g2.data(), g.out_channels, g.columns(), false, rows.data(), g.columns(), g.patch(), false, gw.data(),
+            false);
+  } else {
+    Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+    im2col(x.data(), g, cols.data());
+    gemm<T>(g2.data(), g.out_channels, g.columns(), false, cols.data(), g.patch(), g.columns(), true, gw.data(), false);
+  }
   const int64_t in_length = g.in_length;
   return record(gw, "conv1d_backward_weight", {x, grad_y},
                 [x, grad_y, in_length, options](const Tensor<T>& G, const std::vector<bool>& needs) {

@@ -159,6 +159,7 @@ void pack_panel(const GemmOperand<T>& b, int64_t p0, int64_t depth, int64_t j0, 
 struct Lanes8 {
   static constexpr int kWidth = 8;
   using Register = __m256;
+  static Register zero() { return _mm256_setzero_ps(); }
   static Register load(const float* p) { return _mm256_loadu_ps(p); }
   static void store(float* p, Register v) { _mm256_storeu_ps(p, v); }
   static Register broadcast(const float* p) { return _mm256_broadcast_ss(p); }
@@ -169,6 +170,7 @@ struct Lanes8 {
 struct Lanes16 {
   static constexpr int kWidth = 16;
   using Register = __m512;
+  static Register zero() { return _mm512_setzero_ps(); }
   static Register load(const float* p) { return _mm512_loadu_ps(p); }
   static void store(float* p, Register v) { _mm512_storeu_ps(p, v); }
   static Register broadcast(const float* p) { return _mm512_set1_ps(*p); }
@@ -176,20 +178,28 @@ struct Lanes16 {
 };
 #endif
 
-// tile (kTileRows x Lanes, row-major) += the rows' A values times the panel, one
-// fused multiply-add per element and step p, p in order. rows[r] points at
+// Where a register tile lives while the kernel runs: row r at data + r * row_stride.
+struct TileRows {
+  float* data;
+  int64_t row_stride;
+};
+
+// tile (kTileRows x Lanes) += the rows' A values times the panel, one fused
+// multiply-add per element and step p, p in order; with Fresh the tile's
+// old values are not read (the chains start at zero). rows[r] points at
 // A(i0 + r, p0); A(i, p + 1) is `a_step` values after A(i, p) (1 when
-// UnitStep: a row-major A).
-template <class L, int Vectors, bool UnitStep>
-void tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
+// UnitStep: a row-major A). The panel's row p is at panel + p * panel_stride.
+template <class L, int Vectors, bool UnitStep, bool Fresh>
+void tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, int64_t panel_stride,
+                 TileRows tile) {
   if constexpr (UnitStep) a_step = 1;
-  constexpr int kLanes = L::kWidth * Vectors;
   typename L::Register acc[kTileRows][Vectors];
   for (int r = 0; r < kTileRows; ++r)
-    for (int v = 0; v < Vectors; ++v) acc[r][v] = L::load(tile + r * kLanes + v * L::kWidth);
+    for (int v = 0; v < Vectors; ++v)
+      acc[r][v] = Fresh ? L::zero() : L::load(tile.data + r * tile.row_stride + v * L::kWidth);
   const float* a[kTileRows];
   for (int r = 0; r < kTileRows; ++r) a[r] = rows[r];
-  for (int64_t p = 0; p < depth; ++p, panel += kLanes) {
+  for (int64_t p = 0; p < depth; ++p, panel += panel_stride) {
     typename L::Register b[Vectors];
     for (int v = 0; v < Vectors; ++v) b[v] = L::load(panel + v * L::kWidth);
     for (int r = 0; r < kTileRows; ++r) {
@@ -199,54 +209,78 @@ void tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const 
     }
   }
   for (int r = 0; r < kTileRows; ++r)
-    for (int v = 0; v < Vectors; ++v) L::store(tile + r * kLanes + v * L::kWidth, acc[r][v]);
+    for (int v = 0; v < Vectors; ++v) L::store(tile.data + r * tile.row_stride + v * L::kWidth, acc[r][v]);
 }
 
 // The same without SIMD: std::fma, the same chain per value.
 template <int Lanes>
-void portable_tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
-  for (int64_t p = 0; p < depth; ++p, panel += Lanes) {
+void portable_tile_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel,
+                          int64_t panel_stride, TileRows tile, bool fresh) {
+  for (int r = 0; r < kTileRows; ++r)
+    if (fresh) std::fill_n(tile.data + r * tile.row_stride, Lanes, 0.0F);
+  for (int64_t p = 0; p < depth; ++p, panel += panel_stride) {
     for (int r = 0; r < kTileRows; ++r) {
       const float w = rows[r][p * a_step];
-      for (int j = 0; j < Lanes; ++j) tile[r * Lanes + j] = std::fma(w, panel[j], tile[r * Lanes + j]);
+      float* out = tile.data + r * tile.row_stride;
+      for (int j = 0; j < Lanes; ++j) out[j] = std::fma(w, panel[j], out[j]);
     }
   }
 }
 
+template <class L, int Vectors, bool UnitStep>
+void tile_kernel_from(bool fresh, int64_t depth, const float* const* rows, int64_t a_step, const float* panel,
+                      int64_t panel_stride, TileRows tile) {
+  if (fresh) return tile_kernel<L, Vectors, UnitStep, true>(depth, rows, a_step, panel, panel_stride, tile);
+  tile_kernel<L, Vectors, UnitStep, false>(depth, rows, a_step, panel, panel_stride, tile);
+}
+
 // The kernel for a panel of `Lanes` columns.
 template <int Lanes>
-void run_kernel(int64_t depth, const float* const* rows, int64_t a_step, const float* panel, float* tile) {
+void run_kernel(bool fresh, int64_t depth, const float* const* rows, int64_t a_step, const float* panel,
+                int64_t panel_stride, TileRows tile) {
 #if defined(MOTION_INVARIANT_AVX512)
   if constexpr (Lanes >= 16) {
-    if (a_step == 1) return tile_kernel<Lanes16, Lanes / 16, true>(depth, rows, a_step, panel, tile);
-    return tile_kernel<Lanes16, Lanes / 16, false>(depth, rows, a_step, panel, tile);
+    if (a_step == 1)
+      return tile_kernel_from<Lanes16, Lanes / 16, true>(fresh, depth, rows, a_step, panel, panel_stride, tile);
+    return tile_kernel_from<Lanes16, Lanes / 16, false>(fresh, depth, rows, a_step, panel, panel_stride, tile);
   }
 #endif
 #if defined(MOTION_INVARIANT_AVX2)
-  if (a_step == 1) return tile_kernel<Lanes8, Lanes / 8, true>(depth, rows, a_step, panel, tile);
-  return tile_kernel<Lanes8, Lanes / 8, false>(depth, rows, a_step, panel, tile);
+  if (a_step == 1)
+    return tile_kernel_from<Lanes8, Lanes / 8, true>(fresh, depth, rows, a_step, panel, panel_stride, tile);
+  return tile_kernel_from<Lanes8, Lanes / 8, false>(fresh, depth, rows, a_step, panel, panel_stride, tile);
 #else
-  portable_tile_kernel<Lanes>(depth, rows, a_step, panel, tile);
+  portable_tile_kernel<Lanes>(depth, rows, a_step, panel, panel_stride, tile, fresh);
 #endif
 }
 
-// C's tile at rows [i0, i0 + height) and columns [j0, j0 + width) through a
-// kTileRows x Lanes buffer: loaded (or zero when `fresh`), the kernel, stored.
+// op(B)'s block of rows [p0, p0 + depth) and columns [j0, j0 + width) as the kernels read it.
+struct Panel {
+  const float* data;
+  int64_t stride;
+};
+
+// C's tile at rows [i0, i0 + height) and columns [j0, j0 + width): a whole
+// tile of a row-major C is run in place; a partial one (or another layout)
+// through a kTileRows x Lanes buffer, loaded unless `fresh`, then stored.
 template <int Lanes>
 void run_tile(int64_t i0, int64_t height, int64_t j0, int64_t width, int64_t p0, int64_t depth,
-              const GemmOperand<float>& a, const float* panel, Output<float> c, bool fresh) {
-  alignas(64) float tile[kTileRows * Lanes] = {};
-  if (!fresh) {
-    for (int64_t r = 0; r < height; ++r)
-      for (int64_t j = 0; j < width; ++j) tile[r * Lanes + j] = c.at(i0 + r, j0 + j);
-  }
+              const GemmOperand<float>& a, Panel panel, Output<float> c, bool fresh) {
   const float* rows[kTileRows];
   const int64_t row_step = a.column_major ? 1 : a.stride, a_step = a.column_major ? a.stride : 1;
   for (int64_t r = 0; r < kTileRows; ++r) {
     const int64_t i = i0 + std::min(r, height - 1);  // rows past the product repeat its last one (discarded)
     rows[r] = a.data + i * row_step + p0 * a_step;
   }
-  run_kernel<Lanes>(depth, rows, a_step, panel, tile);
+  if (height == kTileRows && width == Lanes && c.column_stride == 1) {
+    return run_kernel<Lanes>(fresh, depth, rows, a_step, panel.data, panel.stride, {&c.at(i0, j0), c.row_stride});
+  }
+  alignas(64) float tile[kTileRows * Lanes] = {};
+  if (!fresh) {
+    for (int64_t r = 0; r < height; ++r)
+      for (int64_t j = 0; j < width; ++j) tile[r * Lanes + j] = c.at(i0 + r, j0 + j);
+  }
+  run_kernel<Lanes>(fresh, depth, rows, a_step, panel.data, panel.stride, {tile, Lanes});
   for (int64_t r = 0; r < height; ++r)
     for (int64_t j = 0; j < width; ++j) c.at(i0 + r, j0 + j) = tile[r * Lanes + j];
 }
@@ -268,15 +302,20 @@ void tiled_columns(int64_t m, int64_t k, const GemmOperand<float>& a, const Gemm
       for (int64_t jp = jc; jp < jc + block_width;) {
         const int64_t lanes = panel_lanes(jc + block_width - jp);
         const int64_t panel_width = std::min(lanes, jc + block_width - jp);
-        pack_panel(b, p0, depth, jp, panel_width, lanes, panel.data());
+        // A whole panel of a row-major op(B) is read where it lies; others are packed.
+        Panel block{b.data + p0 * b.stride + jp, b.stride};
+        if (b.column_major || panel_width < lanes) {
+          pack_panel(b, p0, depth, jp, panel_width, lanes, panel.data());
+          block = {panel.data(), lanes};
+        }
         for (int64_t i0 = 0; i0 < m; i0 += kTileRows) {
           const int64_t height = std::min(kTileRows, m - i0);
           if (lanes == 8)
-            run_tile<8>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
+            run_tile<8>(i0, height, jp, panel_width, p0, depth, a, block, c, fresh);
           else if (lanes == 16)
-            run_tile<16>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
+            run_tile<16>(i0, height, jp, panel_width, p0, depth, a, block, c, fresh);
           else
-            run_tile<kMaxLanes>(i0, height, jp, panel_width, p0, depth, a, panel.data(), c, fresh);
+            run_tile<kMaxLanes>(i0, height, jp, panel_width, p0, depth, a, block, c, fresh);
         }
         jp += panel_width;
       }

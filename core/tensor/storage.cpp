@@ -1,6 +1,7 @@
 #include "core/tensor/storage.h"
 
 #include <malloc.h>
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <iterator>
@@ -14,7 +15,86 @@ namespace {
 
 constexpr std::size_t kAlignment = 64;
 constexpr std::size_t kDefaultCacheLimitBytes = std::size_t{1} << 30;  // 1 GiB
+// Each thread keeps up to this many freed buffers of at most this size for itself.
+constexpr int kThreadPoolBuffers = 32;
+constexpr std::size_t kThreadPoolMaxBufferBytes = 16 << 10;
 
+std::size_t round_up(std::size_t bytes) {
+  const std::size_t n = bytes == 0 ? kAlignment : bytes;
+  return (n + kAlignment - 1) / kAlignment * kAlignment;
+}
+
+bool cache_enabled() {
+  static const bool enabled = [] {
+    const char* off = std::getenv("MOTION_NO_BUFFER_CACHE");
+    return !(off != nullptr && off[0] == '1');
+  }();
+  return enabled;
+}
+
+// Bytes held by the shared cache and every thread's pool, and their cap.
+std::atomic<std::size_t> cached_bytes{0};
+std::atomic<std::size_t> limit_bytes{kDefaultCacheLimitBytes};
+
+// Reserves `bytes` of the cap for a buffer to keep; false when it would go over.
+bool reserve(std::size_t bytes) {
+  std::size_t held = cached_bytes.load(std::memory_order_relaxed);
+  do {
+    if (held + bytes > limit_bytes.load(std::memory_order_relaxed)) return false;
+  } while (!cached_bytes.compare_exchange_weak(held, held + bytes, std::memory_order_relaxed));
+  return true;
+}
+
+// Small buffers a thread freed, kept for that thread's next tensors of the
+// same size without a lock: a batch-1 forward pass allocates and frees its
+// few small tensors over and over.
+class ThreadPool {
+ public:
+  ~ThreadPool() { clear(); }
+
+  void* take(std::size_t bytes) {
+    for (int i = count_; i-- > 0;) {
+      if (entries_[i].bytes != bytes) continue;
+      void* p = entries_[i].data;
+      entries_[i] = entries_[--count_];
+      cached_bytes.fetch_sub(bytes, std::memory_order_relaxed);
+      return p;
+    }
+    return nullptr;
+  }
+
+  bool keep(void* p, std::size_t bytes) {
+    if (bytes > kThreadPoolMaxBufferBytes || count_ == kThreadPoolBuffers || !reserve(bytes)) return false;
+    entries_[count_++] = {p, bytes};
+    return true;
+  }
+
+  // Frees buffers, most recently kept last, until the whole cache is within `limit`.
+  void trim_to(std::size_t limit) {
+    while (count_ > 0 && cached_bytes.load(std::memory_order_relaxed) > limit) {
+      const Entry e = entries_[--count_];
+      std::free(e.data);
+      cached_bytes.fetch_sub(e.bytes, std::memory_order_relaxed);
+    }
+  }
+
+  void clear() { trim_to(0); }
+
+ private:
+  struct Entry {
+    void* data;
+    std::size_t bytes;
+  };
+  Entry entries_[kThreadPoolBuffers] = {};
+  int count_ = 0;
+};
+
+ThreadPool& thread_pool() {
+  thread_local ThreadPool pool;
+  return pool;
+}
+
+// The cache shared by all threads, per buffer size, behind a lock.
 class BufferCache {
  public:
   static BufferCache& instance() {
@@ -23,13 +103,14 @@ class BufferCache {
   }
 
   void* take(std::size_t bytes) {
-    if (enabled_) {
+    if (cache_enabled()) {
+      if (void* p = thread_pool().take(bytes)) return p;
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = free_.find(bytes);
       if (it != free_.end() && !it->second.empty()) {
         void* p = it->second.back();
         it->second.pop_back();
-        cached_bytes_ -= bytes;
+        cached_bytes.fetch_sub(bytes, std::memory_order_relaxed);
         return p;
       }
     }
@@ -39,61 +120,53 @@ class BufferCache {
   }
 
   void give_back(void* p, std::size_t bytes) {
-    if (enabled_) {
+    if (cache_enabled()) {
+      if (thread_pool().keep(p, bytes)) return;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (cached_bytes_ + bytes <= limit_bytes_) {
+      if (reserve(bytes)) {
         free_[bytes].push_back(p);
-        cached_bytes_ += bytes;
         return;
       }
     }
     std::free(p);
   }
 
-  std::size_t cached_bytes() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return cached_bytes_;
+  // Lowers or raises the cap; buffers over a lower cap are freed at once
+  // (the shared cache's first, then the calling thread's pool).
+  void set_limit(std::size_t bytes) {
+    limit_bytes.store(bytes, std::memory_order_relaxed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_while([&] { return cached_bytes.load(std::memory_order_relaxed) > bytes; });
+    }
+    thread_pool().trim_to(bytes);
   }
 
-  // Lowers or raises the cap; buffers over a lower cap are freed at once.
-  void set_limit(std::size_t bytes) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    limit_bytes_ = bytes;
-    for (auto it = free_.begin(); it != free_.end() && cached_bytes_ > limit_bytes_;) {
+  void clear() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_while([] { return true; });
+    }
+    thread_pool().clear();
+  }
+
+ private:
+  // Frees shared buffers while `more()` holds (the caller holds the lock).
+  template <typename F>
+  void free_while(F more) {
+    for (auto it = free_.begin(); it != free_.end() && more();) {
       auto& list = it->second;
-      while (!list.empty() && cached_bytes_ > limit_bytes_) {
+      while (!list.empty() && more()) {
         std::free(list.back());
         list.pop_back();
-        cached_bytes_ -= it->first;
+        cached_bytes.fetch_sub(it->first, std::memory_order_relaxed);
       }
       it = list.empty() ? free_.erase(it) : std::next(it);
     }
   }
 
-  void clear() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& [bytes, list] : free_) {
-      for (void* p : list) std::free(p);
-    }
-    free_.clear();
-    cached_bytes_ = 0;
-  }
-
- private:
-  BufferCache() {
-    const char* off = std::getenv("MOTION_NO_BUFFER_CACHE");
-    enabled_ = !(off != nullptr && off[0] == '1');
-  }
-  static std::size_t round_up(std::size_t bytes) {
-    std::size_t n = bytes == 0 ? kAlignment : bytes;
-    return (n + kAlignment - 1) / kAlignment * kAlignment;
-  }
-
-  bool enabled_ = true;
   std::mutex mutex_;
   std::unordered_map<std::size_t, std::vector<void*>> free_;
-  std::size_t cached_bytes_ = 0;
-  std::size_t limit_bytes_ = kDefaultCacheLimitBytes;
 };
 
 }  // namespace
@@ -120,7 +193,7 @@ void return_freed_memory_to_the_system() {
   malloc_trim(0);
 }
 
-std::size_t storage_cache_bytes() { return BufferCache::instance().cached_bytes(); }
+std::size_t storage_cache_bytes() { return cached_bytes.load(std::memory_order_relaxed); }
 void storage_cache_clear() { BufferCache::instance().clear(); }
 void storage_cache_set_limit(std::size_t bytes) { BufferCache::instance().set_limit(bytes); }
 

@@ -27,12 +27,15 @@ void keep_freed_memory_in_the_heap();
 // (malloc_trim): what a server calls when a training job has ended.
 void return_freed_memory_to_the_system();
 
-// Bytes currently held in the cache (not in use by any tensor).
+// Bytes currently held in the cache (not in use by any tensor), every
+// thread's own buffers included.
 std::size_t storage_cache_bytes();
-// Drops every cached buffer.
+// Drops every buffer of the shared cache and the calling thread's own; other
+// threads keep theirs (at most 512 KiB each) until they reuse them or exit.
 void storage_cache_clear();
 // Caps the bytes the cache keeps (default 1 GiB); buffers freed beyond it go
-// back to the allocator, and a lower cap frees the excess at once. A server
+// back to the allocator, and a lower cap frees the excess at once (of the
+// shared cache, then of the calling thread's own buffers). A server
 // that sees many distinct tensor sizes (raw trials of any length) sets a
 // small cap so its memory stays bounded.
 void storage_cache_set_limit(std::size_t bytes);
