@@ -4,7 +4,6 @@
 #include <string>
 
 #include "core/ops/activation.h"
-#include "core/ops/pooling.h"
 #include "core/ops/shape_ops.h"
 
 namespace motion {
@@ -16,7 +15,8 @@ constexpr float kSlope = 0.2f;
 template <typename T>
 Generator<T>::Generator(GeneratorConfig config, Rng& rng) : config_(config) {
   if (config.z_dim < 1 || config.cond_dim < 0) throw std::invalid_argument("Generator: z_dim >= 1, cond_dim >= 0");
-  const Conv1dOptions same{1, 2, 1};
+  // Each convolution runs over its input upsampled x2 (nearest), fused into the convolution.
+  const Conv1dOptions same{1, 2, 1, 2};
   fc = this->register_module("fc", std::make_shared<Linear<T>>(config.z_dim + config.cond_dim, 384 * 4, rng));
   c1 = this->register_module("c1", std::make_shared<Conv1d<T>>(384, 192, 5, same, rng));
   c2 = this->register_module("c2", std::make_shared<Conv1d<T>>(192, 96, 5, same, rng));
@@ -46,13 +46,13 @@ Tensor<T> Generator<T>::forward(const Tensor<T>& z, const Tensor<T>& y) {
   }
   const T slope = static_cast<T>(kSlope);
   Tensor<T> h = reshape(leaky_relu(fc->forward(input), slope), {z.size(0), 384, 4});
-  h = c1->forward(upsample_nearest1d(h, 2));
+  h = c1->forward(h);
   if (bn1) h = bn1->forward(h);
   h = leaky_relu(h, slope);
-  h = c2->forward(upsample_nearest1d(h, 2));
+  h = c2->forward(h);
   if (bn2) h = bn2->forward(h);
   h = leaky_relu(h, slope);
-  h = transpose(c3->forward(upsample_nearest1d(h, 2)), 1, 2);
+  h = transpose(c3->forward(h), 1, 2);
   return rigid ? rigid->forward(h) : h;
 }
 

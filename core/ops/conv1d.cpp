@@ -14,20 +14,23 @@
 namespace motion {
 namespace {
 
+// in_length is the length the kernel runs over: the input's own
+// (source_length) times options.upsample.
 struct ConvGeometry {
-  int64_t batch, in_channels, out_channels, kernel, in_length, out_length;
+  int64_t batch, in_channels, out_channels, kernel, source_length, in_length, out_length;
   Conv1dOptions options;
   int64_t columns() const { return batch * out_length; }
   int64_t patch() const { return in_channels * kernel; }
 };
 
-ConvGeometry geometry(int64_t batch, int64_t in_channels, int64_t out_channels, int64_t kernel, int64_t in_length,
+ConvGeometry geometry(int64_t batch, int64_t in_channels, int64_t out_channels, int64_t kernel, int64_t source_length,
                       const Conv1dOptions& options) {
-  if (options.stride < 1 || options.dilation < 1 || options.padding < 0) {
-    throw std::invalid_argument("conv1d: stride and dilation must be >= 1 and padding >= 0");
+  if (options.stride < 1 || options.dilation < 1 || options.padding < 0 || options.upsample < 1) {
+    throw std::invalid_argument("conv1d: stride, dilation and upsample must be >= 1 and padding >= 0");
   }
-  ConvGeometry g{batch, in_channels, out_channels, kernel, in_length, 0, options};
-  g.out_length = conv1d_output_length(in_length, kernel, options);
+  const int64_t in_length = source_length * options.upsample;
+  ConvGeometry g{batch, in_channels, out_channels, kernel, source_length, in_length, 0, options};
+  g.out_length = conv1d_output_length(source_length, kernel, options);
   if (g.out_length < 1) {
     throw std::invalid_argument("conv1d: input length " + std::to_string(in_length) + " too short for kernel " +
                                 std::to_string(kernel) + " with this padding and dilation");
@@ -50,7 +53,9 @@ ValidSpan valid_span(int64_t offset, int64_t stride, int64_t length, int64_t out
 // cols[(c*K + k), b*T_out + t] = x[b, c, t*s + k*d - p]: each patch row's valid span per sample,
 // for any output length and stride.
 template <typename T>
-void im2col_any_length(const T* x, const ConvGeometry& g, T* cols) {
+void im2col_any_length(const T* source, const ConvGeometry& g, T* cols) {
+  Tensor<T> upsampled;
+  const T* x = kernel_input(source, g, upsampled);
   const int64_t ncols = g.columns(), stride = g.options.stride;
   // A thread wake-up costs a few microseconds: give each chunk >= ~16k copies.
   const int64_t min_rows = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, ncols));
@@ -78,21 +83,49 @@ void im2col_any_length(const T* x, const ConvGeometry& g, T* cols) {
   });
 }
 
-// x with `padding` zeros on each side of every (b, c) row: (B*C) x (L + 2p),
+// x, each value repeated `upsample` times along time, with `padding` zeros on
+// each side of every (b, c) row: (B*C) x (L + 2p) for the upsampled length L,
 // in a tensor buffer (the buffer cache's, not malloc's, once warm). Every
 // index t*s + k*d - p of a patch lies in [-p, L + p), so every copy of
 // im2col_fixed_length reads inside it.
 template <typename T>
 Tensor<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
-  const int64_t p = g.options.padding, padded_length = g.in_length + 2 * p;
+  const int64_t p = g.options.padding, padded_length = g.in_length + 2 * p, factor = g.options.upsample;
   Tensor<T> padded = Tensor<T>::empty({g.batch * g.in_channels, padded_length});
   T* out = padded.data();
   for (int64_t row = 0; row < g.batch * g.in_channels; ++row, out += padded_length) {
     std::fill_n(out, p, T(0));
-    std::copy_n(x + row * g.in_length, g.in_length, out + p);
+    const T* src = x + row * g.source_length;
+    if (factor == 1) {
+      std::copy_n(src, g.in_length, out + p);
+    } else {
+      for (int64_t i = 0; i < g.source_length; ++i) std::fill_n(out + p + i * factor, factor, src[i]);
+    }
     std::fill_n(out + p + g.in_length, p, T(0));
   }
   return padded;
+}
+
+// x as the kernel reads it: itself, or (upsample > 1) its upsampled copy in `keep`.
+template <typename T>
+const T* kernel_input(const T* x, const ConvGeometry& g, Tensor<T>& keep) {
+  const int64_t factor = g.options.upsample;
+  if (factor == 1) return x;
+  keep = Tensor<T>::empty({g.batch * g.in_channels, g.in_length});
+  T* out = keep.data();
+  for (int64_t i = 0; i < g.batch * g.in_channels * g.source_length; ++i) std::fill_n(out + i * factor, factor, x[i]);
+  return keep.data();
+}
+
+// dst[r, i] = sum over f < upsample of src[r, i * upsample + f], in order: the
+// gradient of the upsampled input folded back onto x's `count` values.
+template <typename T>
+void fold_upsampled(const T* src, int64_t count, int64_t factor, T* dst) {
+  for (int64_t i = 0; i < count; ++i) {
+    T sum = src[i * factor];
+    for (int64_t f = 1; f < factor; ++f) sum += src[i * factor + f];
+    dst[i] = sum;
+  }
 }
 
 // im2col for an output length and stride known at compile time, from the
@@ -139,7 +172,9 @@ void im2col(const T* x, const ConvGeometry& g, T* cols) {
 // The transpose of im2col, one contiguous patch per output position:
 // rows[b*T_out + t, (c*K + k)] = x[b, c, t*s + k*d - p]  (for gemm_nt_narrow).
 template <typename T>
-void im2row(const T* x, const ConvGeometry& g, T* rows) {
+void im2row(const T* source, const ConvGeometry& g, T* rows) {
+  Tensor<T> upsampled;
+  const T* x = kernel_input(source, g, upsampled);
   const int64_t patch = g.patch(), kernel = g.kernel, dilation = g.options.dilation;
   for (int64_t b = 0; b < g.batch; ++b) {
     for (int64_t t = 0; t < g.out_length; ++t) {
@@ -206,7 +241,11 @@ constexpr bool kNarrowKernelPays = false;
 
 // gx[b, c, t*s + k*d - p] += cols[(c*K + k), b*T_out + t]; channels split over threads.
 template <typename T>
-void col2im_any_length(const T* cols, const ConvGeometry& g, T* x) {
+void col2im_any_length(const T* cols, const ConvGeometry& g, T* gx) {
+  const int64_t factor = g.options.upsample;
+  Tensor<T> upsampled;
+  if (factor > 1) upsampled = Tensor<T>::empty({g.batch * g.in_channels, g.in_length});
+  T* x = factor > 1 ? upsampled.data() : gx;
   const int64_t ncols = g.columns(), stride = g.options.stride;
   const int64_t min_channels = std::max<int64_t>(1, 16384 / std::max<int64_t>(1, g.kernel * ncols));
   std::vector<ValidSpan> spans;  // per kernel tap
@@ -227,11 +266,13 @@ void col2im_any_length(const T* cols, const ConvGeometry& g, T* x) {
       }
     }
   });
+  if (factor > 1) fold_upsampled(x, g.batch * g.in_channels * g.source_length, factor, gx);
 }
 
 // col2im for an output length and stride known at compile time: each (b, c)
 // row summed in a zero-padded row (every t*s + k*d lies in [0, L + 2p)), the
-// taps in the same order as the general loop, then its inside copied out.
+// taps in the same order as the general loop, then its inside copied out
+// (or folded onto x's own length when upsampled).
 template <typename T, int64_t OutLength, int64_t Stride>
 void col2im_fixed_length(const T* cols, const ConvGeometry& g, T* x) {
   const int64_t ncols = g.columns(), p = g.options.padding, dilation = g.options.dilation;
@@ -247,7 +288,12 @@ void col2im_fixed_length(const T* cols, const ConvGeometry& g, T* x) {
           T* acc = row.data() + k * dilation;
           for (int64_t t = 0; t < OutLength; ++t) acc[t * Stride] += src[t];
         }
-        std::copy_n(row.data() + p, g.in_length, x + (b * g.in_channels + c) * g.in_length);
+        T* dst = x + (b * g.in_channels + c) * g.source_length;
+        if (g.options.upsample == 1) {
+          std::copy_n(row.data() + p, g.in_length, dst);
+        } else {
+          fold_upsampled(row.data() + p, g.source_length, g.options.upsample, dst);
+        }
       }
     }
   });
@@ -308,6 +354,7 @@ std::vector<Tensor<T>> gradients(const std::vector<bool>& needs, First first, Se
 }  // namespace
 
 int64_t conv1d_output_length(int64_t input_length, int64_t kernel, const Conv1dOptions& o) {
+  input_length *= o.upsample;
   // Integer division truncates towards zero, so a kernel span longer than the padded input must be caught first.
   const int64_t last_start = input_length + 2 * o.padding - o.dilation * (kernel - 1) - 1;
   if (last_start < 0) return 0;
@@ -336,7 +383,7 @@ Tensor<T> conv1d(const Tensor<T>& x, const Tensor<T>& w, const Conv1dOptions& op
   }
   Tensor<T> y = Tensor<T>::empty({g.batch, g.out_channels, g.out_length});
   channel_major_to_batch_major(y2.data(), g.batch, g.out_channels, g.out_length, y.data());
-  const int64_t in_length = g.in_length, kernel = g.kernel;
+  const int64_t in_length = g.source_length, kernel = g.kernel;
   return record(y, "conv1d", {x, w},
                 [x, w, in_length, kernel, options](const Tensor<T>& gy, const std::vector<bool>& needs) {
                   return gradients<T>(
@@ -359,7 +406,7 @@ Tensor<T> conv1d_backward_input(const Tensor<T>& grad_y, const Tensor<T>& w, int
   batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
   Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
   gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(), false);
-  Tensor<T> gx = Tensor<T>::empty({g.batch, g.in_channels, g.in_length});
+  Tensor<T> gx = Tensor<T>::empty({g.batch, g.in_channels, g.source_length});
   col2im(cols.data(), g, gx.data());
   const int64_t kernel = g.kernel;
   return record(gx, "conv1d_backward_input", {grad_y, w},
@@ -394,7 +441,7 @@ Tensor<T> conv1d_backward_weight(const Tensor<T>& x, const Tensor<T>& grad_y, in
     im2col(x.data(), g, cols.data());
     gemm<T>(g2.data(), g.out_channels, g.columns(), false, cols.data(), g.patch(), g.columns(), true, gw.data(), false);
   }
-  const int64_t in_length = g.in_length;
+  const int64_t in_length = g.source_length;
   return record(gw, "conv1d_backward_weight", {x, grad_y},
                 [x, grad_y, in_length, options](const Tensor<T>& G, const std::vector<bool>& needs) {
                   return gradients<T>(

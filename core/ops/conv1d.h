@@ -20,10 +20,15 @@
 
 namespace motion {
 
+// upsample > 1 repeats each input step that many times first (nearest):
+// conv1d(x, w, {.., upsample = f}) = conv1d(upsample_nearest1d(x, f), w)
+// without the upsampled copy; T above is then f times x's length, and the
+// input gradient is folded back onto x's own length.
 struct Conv1dOptions {
   int64_t stride = 1;
   int64_t padding = 0;
   int64_t dilation = 1;
+  int64_t upsample = 1;
 };
 
 int64_t conv1d_output_length(int64_t input_length, int64_t kernel, const Conv1dOptions& options);

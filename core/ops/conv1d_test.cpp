@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "core/ops/pooling.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {
@@ -144,6 +145,64 @@ TEST(Conv1dTest, FixedLengthPatchesMatchDirectLoops) {
   const TensorD gy = random_uniform({2, 4, 8}, rng);
   EXPECT_TRUE(
       gradients_are_correct([o](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], 5, o); }, {x, gy}));
+}
+
+// With upsample f, each op equals the same op over upsample_nearest1d(x, f),
+// value for value (the same sums in the same order), on the fixed-length
+// paths (output lengths 8 and 16) and the general ones (6, 10); and all three
+// pass the first- and second-order checks.
+void expect_same_values(const TensorD& fused, const TensorD& reference, const std::string& what) {
+  ASSERT_EQ(fused.shape(), reference.shape()) << what;
+  for (int64_t i = 0; i < fused.numel(); ++i) ASSERT_EQ(fused.data()[i], reference.data()[i]) << what << " at " << i;
+}
+
+TEST(Conv1dTest, UpsampledInputEqualsTheConvolutionOfTheUpsampledCopy) {
+  for (const int64_t factor : {2, 3}) {
+    for (const int64_t length : {3, 4, 5, 8}) {
+      for (const Conv1dOptions plain : {Conv1dOptions{1, 2, 1}, Conv1dOptions{2, 2, 1}, Conv1dOptions{1, 1, 2}}) {
+        Conv1dOptions fused = plain;
+        fused.upsample = factor;
+        std::mt19937_64 rng(static_cast<uint64_t>(factor * 100 + length));
+        const TensorD x = random_uniform({2, 3, length}, rng);
+        const TensorD w = random_uniform({4, 3, 5}, rng);
+        const TensorD up = upsample_nearest1d(x, factor);
+        const int64_t out = conv1d_output_length(length, 5, fused);
+        if (out < 1) continue;
+        ASSERT_EQ(out, conv1d_output_length(length * factor, 5, plain));
+        const TensorD gy = random_uniform({2, 4, out}, rng);
+        const std::string what = "factor " + std::to_string(factor) + " length " + std::to_string(length) + " stride " +
+                                 std::to_string(plain.stride);
+        expect_same_values(conv1d(x, w, fused), conv1d(up, w, plain), "conv1d, " + what);
+        const TensorD folded = conv1d_backward_input(gy, w, length * factor, plain);
+        TensorD expected = TensorD::empty({2, 3, length});
+        for (int64_t i = 0; i < expected.numel(); ++i) {
+          double sum = folded.data()[i * factor];
+          for (int64_t f = 1; f < factor; ++f) sum += folded.data()[i * factor + f];
+          expected.data()[i] = sum;
+        }
+        expect_same_values(conv1d_backward_input(gy, w, length, fused), expected, "backward_input, " + what);
+        expect_same_values(conv1d_backward_weight(x, gy, 5, fused), conv1d_backward_weight(up, gy, 5, plain),
+                           "backward_weight, " + what);
+      }
+    }
+  }
+}
+
+TEST(Conv1dTest, UpsampledInputPassesGradcheck) {
+  const Conv1dOptions o{1, 2, 1, 2};
+  std::mt19937_64 rng(51);
+  const TensorD x = random_uniform({2, 3, 4}, rng);  // output length 8: the fixed-length paths
+  const TensorD w = random_uniform({2, 3, 5}, rng);
+  const TensorD gy = random_uniform({2, 2, 8}, rng);
+  EXPECT_TRUE(gradients_are_correct([o](const Inputs& in) { return conv1d(in[0], in[1], o); }, {x, w}));
+  EXPECT_TRUE(
+      gradients_are_correct([o](const Inputs& in) { return conv1d_backward_input(in[0], in[1], 4, o); }, {gy, w}));
+  EXPECT_TRUE(
+      gradients_are_correct([o](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], 5, o); }, {x, gy}));
+  const Conv1dOptions odd{2, 1, 1, 3};
+  const TensorD x5 = random_uniform({1, 2, 5}, rng);  // output length 8 at stride 2 from 15 steps
+  EXPECT_TRUE(gradients_are_correct([odd](const Inputs& in) { return conv1d(in[0], in[1], odd); },
+                                    {x5, random_uniform({2, 2, 3}, rng)}));
 }
 
 INSTANTIATE_TEST_SUITE_P(StridePaddingDilation, Conv1dGradcheck,
