@@ -4,6 +4,7 @@
 
 #include "core/autograd/node.h"
 #include "core/ops/elementwise.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 namespace {
@@ -16,11 +17,12 @@ Tensor<T> masked_linear(const Tensor<T>& x, T slope, const char* name) {
   const T* px = x.data();
   T* pm = mask.data();
   T* py = y.data();
-  const int64_t n = x.numel();
-  for (int64_t i = 0; i < n; ++i) {
-    pm[i] = px[i] > T(0) ? T(1) : slope;
-    py[i] = px[i] * pm[i];
-  }
+  parallel_for_elements(x.numel(), [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      pm[i] = px[i] > T(0) ? T(1) : slope;
+      py[i] = px[i] * pm[i];
+    }
+  });
   return record(y, name, {x}, [mask](const Tensor<T>& g, const std::vector<bool>&) {
     return std::vector<Tensor<T>>{mul_constant(g, mask)};
   });

@@ -92,17 +92,20 @@ template <typename T>
 Tensor<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
   const int64_t p = g.options.padding, padded_length = g.in_length + 2 * p, factor = g.options.upsample;
   Tensor<T> padded = Tensor<T>::empty({g.batch * g.in_channels, padded_length});
-  T* out = padded.data();
-  for (int64_t row = 0; row < g.batch * g.in_channels; ++row, out += padded_length) {
-    std::fill_n(out, p, T(0));
-    const T* src = x + row * g.source_length;
-    if (factor == 1) {
-      std::copy_n(src, g.in_length, out + p);
-    } else {
-      for (int64_t i = 0; i < g.source_length; ++i) std::fill_n(out + p + i * factor, factor, src[i]);
+  const auto pad_rows = [&](int64_t begin, int64_t end) {
+    for (int64_t row = begin; row < end; ++row) {
+      T* out = padded.data() + row * padded_length;
+      std::fill_n(out, p, T(0));
+      const T* src = x + row * g.source_length;
+      if (factor == 1) {
+        std::copy_n(src, g.in_length, out + p);
+      } else {
+        for (int64_t i = 0; i < g.source_length; ++i) std::fill_n(out + p + i * factor, factor, src[i]);
+      }
+      std::fill_n(out + p + g.in_length, p, T(0));
     }
-    std::fill_n(out + p + g.in_length, p, T(0));
-  }
+  };
+  parallel_for_elements(g.batch * g.in_channels, pad_rows, padded_length);
   return padded;
 }
 
@@ -320,15 +323,25 @@ void col2im(const T* cols, const ConvGeometry& g, T* x) {
 // (B, C, T) <-> (C, B*T)
 template <typename T>
 void batch_major_to_channel_major(const T* src, int64_t batch, int64_t channels, int64_t length, T* dst) {
-  for (int64_t b = 0; b < batch; ++b)
-    for (int64_t c = 0; c < channels; ++c)
-      std::copy_n(src + (b * channels + c) * length, length, dst + c * batch * length + b * length);
+  parallel_for_elements(
+      batch,
+      [&](int64_t begin, int64_t end) {
+        for (int64_t b = begin; b < end; ++b)
+          for (int64_t c = 0; c < channels; ++c)
+            std::copy_n(src + (b * channels + c) * length, length, dst + c * batch * length + b * length);
+      },
+      channels * length);
 }
 template <typename T>
 void channel_major_to_batch_major(const T* src, int64_t batch, int64_t channels, int64_t length, T* dst) {
-  for (int64_t b = 0; b < batch; ++b)
-    for (int64_t c = 0; c < channels; ++c)
-      std::copy_n(src + c * batch * length + b * length, length, dst + (b * channels + c) * length);
+  parallel_for_elements(
+      batch,
+      [&](int64_t begin, int64_t end) {
+        for (int64_t b = begin; b < end; ++b)
+          for (int64_t c = 0; c < channels; ++c)
+            std::copy_n(src + c * batch * length + b * length, length, dst + (b * channels + c) * length);
+      },
+      channels * length);
 }
 
 void check_rank3(const Shape& s, const char* what, const char* op) {

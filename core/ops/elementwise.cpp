@@ -6,6 +6,7 @@
 #include "core/autograd/node.h"
 #include "core/ops/broadcast.h"
 #include "core/ops/broadcast_index.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 namespace {
@@ -18,8 +19,9 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
     const T* pa = a.data();
     const T* pb = b.data();
     T* po = out.data();
-    const int64_t n = out.numel();
-    for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i]);
+    parallel_for_elements(out.numel(), [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) po[i] = f(pa[i], pb[i]);
+    });
     return out;
   }
   const Shape shape = broadcast_shapes(a.shape(), b.shape());
@@ -30,7 +32,9 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
   const int64_t n = out.numel();
   if (b.numel() == 1 && a.shape() == shape) {
     const T vb = pb[0];
-    for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], vb);
+    parallel_for_elements(n, [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) po[i] = f(pa[i], vb);
+    });
     return out;
   }
   if (a.shape() == shape) {  // only b broadcast (a bias): one pass
@@ -54,8 +58,9 @@ Tensor<T> unary(const Tensor<T>& x, F f) {
   Tensor<T> out = Tensor<T>::empty(x.shape());
   const T* px = x.data();
   T* po = out.data();
-  const int64_t n = x.numel();
-  for (int64_t i = 0; i < n; ++i) po[i] = f(px[i]);
+  parallel_for_elements(x.numel(), [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) po[i] = f(px[i]);
+  });
   return out;
 }
 

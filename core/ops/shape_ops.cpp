@@ -7,6 +7,7 @@
 
 #include "core/autograd/node.h"
 #include "core/ops/elementwise.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 namespace {
@@ -51,12 +52,15 @@ Tensor<T> transpose_last_two(const Tensor<T>& x, const Shape& out) {
   const int64_t rows = x.size(x.dim() - 2), cols = x.size(x.dim() - 1);
   const int64_t matrices = rows * cols == 0 ? 0 : x.numel() / (rows * cols);
   Tensor<T> y = Tensor<T>::empty(out);
-  for (int64_t m = 0; m < matrices; ++m) {
-    const T* src = x.data() + m * rows * cols;
-    T* dst = y.data() + m * rows * cols;
-    for (int64_t i = 0; i < rows; ++i)
-      for (int64_t j = 0; j < cols; ++j) dst[j * rows + i] = src[i * cols + j];
-  }
+  const auto transpose_matrices = [&](int64_t begin, int64_t end) {
+    for (int64_t m = begin; m < end; ++m) {
+      const T* src = x.data() + m * rows * cols;
+      T* dst = y.data() + m * rows * cols;
+      for (int64_t i = 0; i < rows; ++i)
+        for (int64_t j = 0; j < cols; ++j) dst[j * rows + i] = src[i * cols + j];
+    }
+  };
+  parallel_for_elements(matrices, transpose_matrices, rows * cols);
   return y;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/autograd/grad_mode.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 
@@ -34,12 +35,18 @@ void Adam<T>::step() {
     Tensor<T>& p = this->parameters_[i];
     const Tensor<T> g = p.grad();
     if (!g.defined()) continue;
-    auto m = m_[i].vec();
-    auto v = v_[i].vec();
-    const auto gv = g.vec();
-    m = b1 * m + (T(1) - b1) * gv;
-    v = b2 * v + (T(1) - b2) * gv.square();
-    p.vec() -= step_size * m / (v.sqrt() / sqrt_bias2 + eps);
+    auto m_all = m_[i].vec();
+    auto v_all = v_[i].vec();
+    auto p_all = p.vec();
+    const auto g_all = g.vec();
+    parallel_for_elements(p.numel(), [&](int64_t begin, int64_t end) {
+      auto m = m_all.segment(begin, end - begin);
+      auto v = v_all.segment(begin, end - begin);
+      const auto gv = g_all.segment(begin, end - begin);
+      m = b1 * m + (T(1) - b1) * gv;
+      v = b2 * v + (T(1) - b2) * gv.square();
+      p_all.segment(begin, end - begin) -= step_size * m / (v.sqrt() / sqrt_bias2 + eps);
+    });
   }
 }
 

@@ -23,6 +23,17 @@ void set_num_threads(int threads);
 // on one thread. Exceptions in a chunk are rethrown in the caller.
 void parallel_for(int64_t n, int64_t min_chunk, const std::function<void(int64_t begin, int64_t end)>& body);
 
+// Elementwise loops give each thread at least this many elements: waking a
+// worker costs a few microseconds, about what 32k values take to stream.
+inline constexpr int64_t kMinElementsPerChunk = 32768;
+
+// parallel_for over n elements (or rows of `row_size` elements each), in
+// chunks of at least kMinElementsPerChunk elements.
+inline void parallel_for_elements(int64_t n, const std::function<void(int64_t begin, int64_t end)>& body,
+                                  int64_t row_size = 1) {
+  parallel_for(n, (kMinElementsPerChunk + row_size - 1) / (row_size < 1 ? 1 : row_size), body);
+}
+
 // While one is alive, parallel_for calls made on this thread run serially on
 // it, as if nested inside a chunk. For servers, which parallelise across
 // requests (one request per thread) rather than within one: the workers run

@@ -34,6 +34,31 @@ TEST(ThreadPoolTest, SplitsIntoOneChunkPerThread) {
   EXPECT_EQ(calls.covered, 1000);
 }
 
+// Elementwise loops split only where each chunk gets kMinElementsPerChunk
+// elements: by elements, or by rows of row_size elements.
+TEST(ThreadPoolTest, ElementLoopsSplitOnlyIntoChunksOfEnoughElements) {
+  set_num_threads(2);
+  const auto chunks_of = [](int64_t n, int64_t row_size) {
+    std::mutex mutex;
+    int chunks = 0;
+    int64_t covered = 0;
+    parallel_for_elements(
+        n,
+        [&](int64_t begin, int64_t end) {
+          std::lock_guard lock(mutex);
+          ++chunks;
+          covered += end - begin;
+        },
+        row_size);
+    EXPECT_EQ(covered, n);
+    return chunks;
+  };
+  EXPECT_EQ(chunks_of(kMinElementsPerChunk * 2 - 1, 1), 1);
+  EXPECT_EQ(chunks_of(kMinElementsPerChunk * 2, 1), 2);
+  EXPECT_EQ(chunks_of(63, 1024), 1);  // 64 rows of 1,024 make two chunks of 32,768
+  EXPECT_EQ(chunks_of(64, 1024), 2);
+}
+
 TEST(ThreadPoolTest, SerialRegionRunsOnTheCallingThreadAndNests) {
   set_num_threads(2);
   {
