@@ -1,5 +1,7 @@
 #include "core/autograd/engine.h"
 
+#include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -9,6 +11,8 @@
 #include "core/autograd/grad_mode.h"
 #include "core/autograd/node.h"
 #include "core/ops/elementwise.h"
+#include "core/parallel/run_concurrently.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 namespace {
@@ -43,33 +47,76 @@ std::vector<Tensor<T>> topological_order(const std::vector<Tensor<T>>& outputs) 
   return {post_order.rbegin(), post_order.rend()};
 }
 
-// Runs the backward pass. `is_target(t)` says whether t's gradient is wanted.
-template <typename T, typename IsTarget>
-std::unordered_map<Key<T>, Tensor<T>> run_backward(const std::vector<Tensor<T>>& outputs,
-                                                   const std::vector<Tensor<T>>& grad_outputs, IsTarget is_target) {
-  const std::vector<Tensor<T>> order = topological_order(outputs);
+// One gradient a tensor receives: from the node at position `from` of the
+// order (or, with from = -1, the seed of output `slot`), through its input `slot`.
+template <typename T>
+struct Contribution {
+  int64_t from;
+  std::size_t slot;
+  Tensor<T> grad;
+};
 
-  // A tensor is needed when it is a target or leads to one.
-  std::unordered_set<Key<T>> needed;
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    const Tensor<T>& t = *it;
-    bool need = is_target(t);
-    if (!need && t.grad_fn()) {
-      for (const auto& input : t.grad_fn()->inputs()) {
-        if (input.defined() && needed.count(input.impl())) {
-          need = true;
-          break;
-        }
-      }
-    }
-    if (need) needed.insert(t.impl());
+// The tensors of one backward pass in topological order, which of them lead
+// to a target, and for each how many of its consumers have yet to pass their
+// gradient on (it is ready when none are left).
+template <typename T>
+struct BackwardPlan {
+  std::vector<Tensor<T>> order;
+  std::unordered_map<Key<T>, std::size_t> position;
+  std::vector<char> target, needed;
+  std::vector<int> pending;
+  std::vector<std::vector<Contribution<T>>> received;
+
+  bool leads_to_target(const Tensor<T>& t) const {
+    if (!t.defined() || !t.requires_grad()) return false;
+    const auto it = position.find(t.impl());
+    return it != position.end() && needed[it->second];
   }
+  // needs[i]: whether the node of the tensor at `pos` passes a gradient to its input i.
+  std::vector<bool> needs(std::size_t pos) const {
+    const auto& inputs = order[pos].grad_fn()->inputs();
+    std::vector<bool> out(inputs.size());
+    for (std::size_t i = 0; i < inputs.size(); ++i) out[i] = leads_to_target(inputs[i]);
+    return out;
+  }
+};
 
+template <typename T, typename IsTarget>
+BackwardPlan<T> plan_backward(const std::vector<Tensor<T>>& outputs, IsTarget is_target) {
+  BackwardPlan<T> plan;
+  plan.order = topological_order(outputs);
+  const std::size_t n = plan.order.size();
+  for (std::size_t i = 0; i < n; ++i) plan.position.emplace(plan.order[i].impl(), i);
+  plan.target.assign(n, 0);
+  plan.needed.assign(n, 0);
+  for (std::size_t i = n; i-- > 0;) {  // inputs come after their consumers: decide them first
+    const Tensor<T>& t = plan.order[i];
+    plan.target[i] = is_target(t);  // once per tensor: backward() collects the leaves it is asked about
+    bool need = plan.target[i];
+    if (!need && t.grad_fn()) {
+      for (const auto& input : t.grad_fn()->inputs()) need = need || plan.leads_to_target(input);
+    }
+    plan.needed[i] = need;
+  }
+  plan.pending.assign(n, 0);
+  plan.received.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!plan.needed[i] || !plan.order[i].grad_fn()) continue;
+    for (const auto& input : plan.order[i].grad_fn()->inputs()) {
+      if (plan.leads_to_target(input)) ++plan.pending[plan.position.at(input.impl())];
+    }
+  }
+  return plan;
+}
+
+// The seeds: grad_outputs, or 1 for one-element outputs.
+template <typename T>
+void seed_outputs(BackwardPlan<T>& plan, const std::vector<Tensor<T>>& outputs,
+                  const std::vector<Tensor<T>>& grad_outputs) {
   if (!grad_outputs.empty() && grad_outputs.size() != outputs.size()) {
     throw std::invalid_argument(std::to_string(grad_outputs.size()) + " grad_outputs for " +
                                 std::to_string(outputs.size()) + " outputs");
   }
-  std::unordered_map<Key<T>, Tensor<T>> grads;
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Tensor<T>& out = outputs[i];
     Tensor<T> g;
@@ -86,37 +133,117 @@ std::unordered_map<Key<T>, Tensor<T>> run_backward(const std::vector<Tensor<T>>&
       }
       g = Tensor<T>::ones(out.shape());
     }
-    auto [it, inserted] = grads.emplace(out.impl(), g);
-    if (!inserted) it->second = add(it->second, g);
+    if (out.defined()) plan.received[plan.position.at(out.impl())].push_back({-1, i, g});
   }
+}
 
-  for (const Tensor<T>& t : order) {
-    const auto& node = t.grad_fn();
-    if (!node || !needed.count(t.impl())) continue;
-    auto found = grads.find(t.impl());
-    if (found == grads.end()) continue;
-    const Tensor<T> g = found->second;
-    if (!is_target(t)) grads.erase(found);  // free intermediate gradients early
+// A tensor's gradient: what it received, summed in the order of the nodes
+// that sent it (the seeds first), as a pass over the nodes one by one adds them.
+template <typename T>
+Tensor<T> summed(std::vector<Contribution<T>>& received) {
+  std::sort(received.begin(), received.end(),
+            [](const auto& a, const auto& b) { return a.from != b.from ? a.from < b.from : a.slot < b.slot; });
+  Tensor<T> sum;
+  for (const auto& c : received) sum = sum.defined() ? add(sum, c.grad) : c.grad;
+  received.clear();
+  return sum;
+}
 
-    const auto& inputs = node->inputs();
-    std::vector<bool> needs(inputs.size());
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-      needs[i] = inputs[i].defined() && inputs[i].requires_grad() && needed.count(inputs[i].impl()) > 0;
+// A node to run: the tensor's position, its gradient and what its inputs get back.
+template <typename T>
+struct NodeRun {
+  std::size_t pos;
+  Tensor<T> grad;
+  std::vector<bool> needs;
+  std::vector<Tensor<T>> input_grads;
+  int64_t size;  // the largest tensor it reads or writes, in elements
+};
+
+template <typename T>
+void run_node(const BackwardPlan<T>& plan, NodeRun<T>& run) {
+  const auto& node = plan.order[run.pos].grad_fn();
+  run.input_grads = node->backward(run.grad, run.needs);
+  const auto& inputs = node->inputs();
+  if (run.input_grads.size() != inputs.size()) {
+    throw std::logic_error("backward of " + node->name() + " returned the wrong number of gradients");
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (run.needs[i] && run.input_grads[i].defined() && run.input_grads[i].shape() != inputs[i].shape()) {
+      throw std::logic_error("backward of " + node->name() + " returned a gradient of shape " +
+                             shape_to_string(run.input_grads[i].shape()) + " for an input of shape " +
+                             shape_to_string(inputs[i].shape()));
     }
-    std::vector<Tensor<T>> input_grads = node->backward(g, needs);
-    if (input_grads.size() != inputs.size()) {
-      throw std::logic_error("backward of " + node->name() + " returned the wrong number of gradients");
+  }
+}
+
+// Runs one wave of ready nodes. Those that touch at least kMinElementsPerChunk
+// elements, when there are two or more of them, run concurrently, each whole
+// on one thread (independent branches: the critic's passes); the rest one
+// after another, each op split over the threads.
+template <typename T>
+void run_wave(const BackwardPlan<T>& plan, std::vector<NodeRun<T>>& wave) {
+  std::vector<std::function<void()>> large;
+  for (auto& run : wave) {
+    if (run.size >= kMinElementsPerChunk) large.push_back([&plan, &run] { run_node(plan, run); });
+  }
+  if (large.size() < 2) large.clear();
+  for (auto& run : wave) {
+    if (large.empty() || run.size < kMinElementsPerChunk) run_node(plan, run);
+  }
+  if (!large.empty()) run_concurrently(large);
+}
+
+// Passes a run node's gradients to its inputs and marks its edges done;
+// returns the inputs that became ready.
+template <typename T>
+void pass_on(BackwardPlan<T>& plan, const NodeRun<T>* run, std::size_t pos, std::vector<std::size_t>& ready) {
+  const auto& inputs = plan.order[pos].grad_fn()->inputs();
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (!plan.leads_to_target(inputs[i])) continue;
+    const std::size_t to = plan.position.at(inputs[i].impl());
+    if (run != nullptr && run->input_grads[i].defined()) {
+      plan.received[to].push_back({static_cast<int64_t>(pos), i, run->input_grads[i]});
     }
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-      if (!needs[i] || !input_grads[i].defined()) continue;
-      if (input_grads[i].shape() != inputs[i].shape()) {
-        throw std::logic_error("backward of " + node->name() + " returned a gradient of shape " +
-                               shape_to_string(input_grads[i].shape()) + " for an input of shape " +
-                               shape_to_string(inputs[i].shape()));
+    if (--plan.pending[to] == 0) ready.push_back(to);
+  }
+}
+
+// Runs the backward pass. `is_target(t)` says whether t's gradient is wanted.
+// Nodes run in waves of those whose consumers have all passed their
+// gradients on; each tensor's gradient is summed in the order of the
+// consumers, so the values do not depend on how the waves ran.
+template <typename T, typename IsTarget>
+std::unordered_map<Key<T>, Tensor<T>> run_backward(const std::vector<Tensor<T>>& outputs,
+                                                   const std::vector<Tensor<T>>& grad_outputs, IsTarget is_target) {
+  BackwardPlan<T> plan = plan_backward(outputs, is_target);
+  seed_outputs(plan, outputs, grad_outputs);
+  std::unordered_map<Key<T>, Tensor<T>> grads;
+  std::vector<std::size_t> ready;
+  for (std::size_t i = 0; i < plan.order.size(); ++i) {
+    if (plan.needed[i] && plan.pending[i] == 0) ready.push_back(i);
+  }
+  while (!ready.empty()) {
+    std::sort(ready.begin(), ready.end());
+    std::vector<NodeRun<T>> wave;
+    std::vector<std::size_t> idle;  // ready tensors with no node to run
+    for (const std::size_t pos : ready) {
+      const Tensor<T>& t = plan.order[pos];
+      Tensor<T> g = summed(plan.received[pos]);
+      if (g.defined() && plan.target[pos]) grads.emplace(t.impl(), g);
+      if (!t.grad_fn()) continue;
+      if (!g.defined()) {
+        idle.push_back(pos);
+        continue;
       }
-      auto [it, inserted] = grads.emplace(inputs[i].impl(), input_grads[i]);
-      if (!inserted) it->second = add(it->second, input_grads[i]);
+      NodeRun<T> run{pos, g, plan.needs(pos), {}, g.numel()};
+      for (const auto& input : t.grad_fn()->inputs())
+        run.size = std::max(run.size, input.defined() ? input.numel() : 0);
+      wave.push_back(std::move(run));
     }
+    run_wave(plan, wave);
+    ready.clear();
+    for (const std::size_t pos : idle) pass_on<T>(plan, nullptr, pos, ready);
+    for (const auto& run : wave) pass_on(plan, &run, run.pos, ready);
   }
   return grads;
 }

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "core/ops/ops.h"
+#include "core/parallel/thread_pool.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {
@@ -130,6 +132,35 @@ TEST(EngineTest, SecondDerivativeOfCubeIsAnalytic) {
   expect_values(second[0], {-9.0, 3.0, 12.0});
   const auto third = grad<double>({sum(second[0])}, {x});
   expect_values(third[0], {6.0, 6.0, 6.0});
+}
+
+// Branches of at least kMinElementsPerChunk elements run concurrently at two
+// threads: the gradients, first and second order, are the same values as at
+// one thread (each tensor's gradient is summed in its consumers' order).
+TEST(EngineTest, ConcurrentBranchesGiveTheValuesOfOneThread) {
+  const int threads = num_threads();
+  const int64_t n = kMinElementsPerChunk + 7;
+  std::vector<double> values(static_cast<std::size_t>(n));
+  for (int64_t i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = std::sin(0.001 * static_cast<double>(i));
+  std::vector<std::vector<double>> first_order, second_order;
+  for (const int t : {1, 2}) {
+    set_num_threads(t);
+    const TensorD x = leaf({n}, values);
+    // Two large branches from x: y = sum(x^3) + sum(exp(x) * x).
+    const TensorD y = add(sum(mul(square(x), x)), sum(mul(exp(x), x)));
+    const TensorD g = grad<double>({y}, {x}, {}, true)[0];  // 3x^2 + (x + 1) e^x
+    const TensorD h = grad<double>({sum(g)}, {x})[0];       // 6x + (x + 2) e^x
+    first_order.push_back(g.to_vector());
+    second_order.push_back(h.to_vector());
+    for (int64_t i = 0; i < n; i += 997) {
+      const double v = values[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(g.data()[i], 3 * v * v + (v + 1) * std::exp(v), 1e-12);
+      EXPECT_NEAR(h.data()[i], 6 * v + (v + 2) * std::exp(v), 1e-12);
+    }
+  }
+  set_num_threads(threads);
+  EXPECT_EQ(first_order[0], first_order[1]);
+  EXPECT_EQ(second_order[0], second_order[1]);
 }
 
 TEST(EngineTest, SeveralOutputsWithGradOutputs) {
