@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -176,21 +177,27 @@ void run_node(const BackwardPlan<T>& plan, NodeRun<T>& run) {
   }
 }
 
-// Runs one wave of ready nodes. Those that touch at least kMinElementsPerChunk
-// elements, when there are two or more of them, run concurrently, each whole
-// on one thread (independent branches: the critic's passes); the rest one
-// after another, each op split over the threads.
+// Runs one wave of ready nodes. Large nodes (at least kMinElementsPerChunk
+// elements) of the same op and size are the same step of independent
+// branches (the critic's passes over real and fake motions): each such group
+// runs concurrently, each node whole on one thread. Every other node runs
+// alone, its ops split over the threads.
 template <typename T>
 void run_wave(const BackwardPlan<T>& plan, std::vector<NodeRun<T>>& wave) {
-  std::vector<std::function<void()>> large;
+  std::map<std::pair<std::string, int64_t>, std::vector<NodeRun<T>*>> groups;
   for (auto& run : wave) {
-    if (run.size >= kMinElementsPerChunk) large.push_back([&plan, &run] { run_node(plan, run); });
+    if (run.size >= kMinElementsPerChunk) groups[{plan.order[run.pos].grad_fn()->name(), run.size}].push_back(&run);
   }
-  if (large.size() < 2) large.clear();
   for (auto& run : wave) {
-    if (large.empty() || run.size < kMinElementsPerChunk) run_node(plan, run);
+    const auto group = groups.find({plan.order[run.pos].grad_fn()->name(), run.size});
+    if (group == groups.end() || group->second.size() < 2) run_node(plan, run);
   }
-  if (!large.empty()) run_concurrently(large);
+  for (const auto& [key, runs] : groups) {
+    if (runs.size() < 2) continue;
+    std::vector<std::function<void()>> tasks;
+    for (NodeRun<T>* run : runs) tasks.push_back([&plan, run] { run_node(plan, *run); });
+    run_concurrently(tasks);
+  }
 }
 
 // Passes a run node's gradients to its inputs and marks its edges done;
