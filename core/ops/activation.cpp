@@ -17,9 +17,10 @@ Tensor<T> masked_linear(const Tensor<T>& x, T slope, const char* name) {
   const T* px = x.data();
   T* pm = mask.data();
   T* py = y.data();
-  parallel_for_elements(x.numel(), [&](int64_t begin, int64_t end) {
+  parallel_for_elements(x.numel(), [px, pm, py, slope](int64_t begin, int64_t end) {
+    const T negative = slope;  // a local the loop's stores cannot alias, so it vectorises
     for (int64_t i = begin; i < end; ++i) {
-      pm[i] = px[i] > T(0) ? T(1) : slope;
+      pm[i] = px[i] > T(0) ? T(1) : negative;
       py[i] = px[i] * pm[i];
     }
   });

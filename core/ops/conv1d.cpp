@@ -99,6 +99,9 @@ Tensor<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
       const T* src = x + row * g.source_length;
       if (factor == 1) {
         std::copy_n(src, g.in_length, out + p);
+      } else if (factor == 2) {  // the generator's: a loop the compiler vectorises
+        T* dst = out + p;
+        for (int64_t i = 0; i < g.source_length; ++i) dst[2 * i] = dst[2 * i + 1] = src[i];
       } else {
         for (int64_t i = 0; i < g.source_length; ++i) std::fill_n(out + p + i * factor, factor, src[i]);
       }
@@ -344,6 +347,54 @@ void channel_major_to_batch_major(const T* src, int64_t batch, int64_t channels,
       channels * length);
 }
 
+// gx[b, c, i] = the sum over f < upsample of src[c, b*L + i*upsample + f]:
+// a channel-major gradient of the (upsampled) input, as x's batch-major one.
+template <typename T>
+void fold_to_batch_major(const T* src, const ConvGeometry& g, T* gx) {
+  const int64_t length = g.in_length, factor = g.options.upsample;
+  parallel_for_elements(
+      g.batch,
+      [&](int64_t begin, int64_t end) {
+        for (int64_t b = begin; b < end; ++b)
+          for (int64_t c = 0; c < g.in_channels; ++c) {
+            const T* row = src + c * g.batch * length + b * length;
+            T* dst = gx + (b * g.in_channels + c) * g.source_length;
+            if (factor == 1) {
+              std::copy_n(row, length, dst);
+            } else {
+              fold_upsampled(row, g.source_length, factor, dst);
+            }
+          }
+      },
+      g.in_channels * length);
+}
+
+// The input gradient of a stride-1 convolution with no more output than
+// input channels, as a direct convolution of grad_y: its weights flipped
+// along k with the channels swapped, padding d(K-1) - p. One im2col of grad_y
+// (C_out K rows instead of the C_in K that col2im would sum). False when the
+// geometry does not allow it.
+template <typename T>
+bool stride_one_input_gradient(const Tensor<T>& grad_y, const Tensor<T>& w, const ConvGeometry& g, T* gx) {
+  const int64_t reach = g.options.dilation * (g.kernel - 1);
+  if (g.options.stride != 1 || g.options.padding > reach || g.out_channels > g.in_channels) return false;
+  const Conv1dOptions flipped{1, reach - g.options.padding, g.options.dilation, 1};
+  const ConvGeometry t = geometry(g.batch, g.out_channels, g.in_channels, g.kernel, g.out_length, flipped);
+  Tensor<T> cols = Tensor<T>::empty({t.patch(), t.columns()});
+  im2col(grad_y.data(), t, cols.data());
+  Tensor<T> wt = Tensor<T>::empty({g.in_channels, t.patch()});
+  const T* pw = w.data();
+  T* pt = wt.data();
+  for (int64_t o = 0; o < g.out_channels; ++o)
+    for (int64_t c = 0; c < g.in_channels; ++c)
+      for (int64_t k = 0; k < g.kernel; ++k)
+        pt[c * t.patch() + o * g.kernel + k] = pw[(o * g.in_channels + c) * g.kernel + g.kernel - 1 - k];
+  Tensor<T> gx2 = Tensor<T>::empty({g.in_channels, t.columns()});
+  gemm<T>(wt.data(), g.in_channels, t.patch(), false, cols.data(), t.patch(), t.columns(), false, gx2.data(), false);
+  fold_to_batch_major(gx2.data(), g, gx);
+  return true;
+}
+
 void check_rank3(const Shape& s, const char* what, const char* op) {
   if (s.size() != 3) {
     throw std::invalid_argument(std::string(op) + ": " + what + " must be 3-D, got " + shape_to_string(s));
@@ -415,12 +466,15 @@ Tensor<T> conv1d_backward_input(const Tensor<T>& grad_y, const Tensor<T>& w, int
     throw std::invalid_argument("conv1d_backward_input: grad_y of shape " + shape_to_string(grad_y.shape()) +
                                 " does not match the weight and input length");
   }
-  Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
-  batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
-  Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
-  gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(), false);
   Tensor<T> gx = Tensor<T>::empty({g.batch, g.in_channels, g.source_length});
-  col2im(cols.data(), g, gx.data());
+  if (!stride_one_input_gradient(grad_y, w, g, gx.data())) {
+    Tensor<T> g2 = Tensor<T>::empty({g.out_channels, g.columns()});
+    batch_major_to_channel_major(grad_y.data(), g.batch, g.out_channels, g.out_length, g2.data());
+    Tensor<T> cols = Tensor<T>::empty({g.patch(), g.columns()});
+    gemm<T>(w.data(), g.out_channels, g.patch(), true, g2.data(), g.out_channels, g.columns(), false, cols.data(),
+            false);
+    col2im(cols.data(), g, gx.data());
+  }
   const int64_t kernel = g.kernel;
   return record(gx, "conv1d_backward_input", {grad_y, w},
                 [grad_y, w, kernel, options](const Tensor<T>& G, const std::vector<bool>& needs) {

@@ -147,6 +147,56 @@ TEST(Conv1dTest, FixedLengthPatchesMatchDirectLoops) {
       gradients_are_correct([o](const Inputs& in) { return conv1d_backward_weight(in[0], in[1], 5, o); }, {x, gy}));
 }
 
+// gx[b, c, i] = sum over (o, k, t) with t*s + k*d - p = i of w[o, c, k] gy[b, o, t]: the input gradient by its
+// definition.
+std::vector<double> direct_input_gradient(const TensorD& gy, const TensorD& w, int64_t length, const Conv1dOptions& o) {
+  const int64_t batch = gy.size(0), outs = gy.size(1), out_length = gy.size(2);
+  const int64_t channels = w.size(1), kernel = w.size(2);
+  std::vector<double> gx(static_cast<std::size_t>(batch * channels * length), 0.0);
+  for (int64_t b = 0; b < batch; ++b)
+    for (int64_t f = 0; f < outs; ++f)
+      for (int64_t t = 0; t < out_length; ++t)
+        for (int64_t c = 0; c < channels; ++c)
+          for (int64_t k = 0; k < kernel; ++k) {
+            const int64_t i = t * o.stride + k * o.dilation - o.padding;
+            if (i < 0 || i >= length) continue;
+            gx[static_cast<std::size_t>((b * channels + c) * length + i)] +=
+                w.data()[(f * channels + c) * kernel + k] * gy.data()[(b * outs + f) * out_length + t];
+          }
+  return gx;
+}
+
+// Stride 1 with no more output than input channels computes the input
+// gradient as a direct convolution of grad_y (flipped weights); it must match
+// the definition, for output lengths on the fixed-length paths and off them,
+// and differentiate like the others.
+TEST(Conv1dTest, StrideOneInputGradientMatchesItsDefinition) {
+  for (const int64_t length : {8, 9, 16}) {
+    for (const Conv1dOptions o :
+         {Conv1dOptions{1, 2, 1}, Conv1dOptions{1, 0, 1}, Conv1dOptions{1, 4, 2}, Conv1dOptions{1, 1, 1}}) {
+      std::mt19937_64 rng(static_cast<uint64_t>(length * 10 + o.padding));
+      const TensorD w = random_uniform({3, 4, 5}, rng);  // 3 outputs <= 4 inputs
+      const int64_t out = conv1d_output_length(length, 5, o);
+      if (out < 1) continue;
+      const TensorD gy = random_uniform({2, 3, out}, rng);
+      const TensorD gx = conv1d_backward_input(gy, w, length, o);
+      const std::vector<double> expected = direct_input_gradient(gy, w, length, o);
+      ASSERT_EQ(static_cast<std::size_t>(gx.numel()), expected.size());
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        ASSERT_NEAR(gx.data()[i], expected[i], 1e-12) << "length " << length << " padding " << o.padding << " at " << i;
+      }
+    }
+  }
+  std::mt19937_64 rng(52);
+  const Conv1dOptions o{1, 2, 1};
+  const TensorD x = random_uniform({2, 4, 8}, rng);
+  const TensorD w = random_uniform({3, 4, 5}, rng);
+  EXPECT_TRUE(gradients_are_correct([o](const Inputs& in) { return conv1d(in[0], in[1], o); }, {x, w}));
+  const TensorD gy = random_uniform({2, 3, 8}, rng);
+  EXPECT_TRUE(
+      gradients_are_correct([o](const Inputs& in) { return conv1d_backward_input(in[0], in[1], 8, o); }, {gy, w}));
+}
+
 // With upsample f, each op equals the same op over upsample_nearest1d(x, f),
 // value for value (the same sums in the same order), on the fixed-length
 // paths (output lengths 8 and 16) and the general ones (6, 10); and all three
@@ -165,6 +215,7 @@ TEST(Conv1dTest, UpsampledInputEqualsTheConvolutionOfTheUpsampledCopy) {
         std::mt19937_64 rng(static_cast<uint64_t>(factor * 100 + length));
         const TensorD x = random_uniform({2, 3, length}, rng);
         const TensorD w = random_uniform({4, 3, 5}, rng);
+        const TensorD narrow_w = random_uniform({2, 3, 5}, rng);  // fewer outputs: the stride-1 flipped path
         const TensorD up = upsample_nearest1d(x, factor);
         const int64_t out = conv1d_output_length(length, 5, fused);
         if (out < 1) continue;
@@ -181,6 +232,15 @@ TEST(Conv1dTest, UpsampledInputEqualsTheConvolutionOfTheUpsampledCopy) {
           expected.data()[i] = sum;
         }
         expect_same_values(conv1d_backward_input(gy, w, length, fused), expected, "backward_input, " + what);
+        const TensorD narrow_gy = random_uniform({2, 2, out}, rng);
+        const TensorD narrow_folded = conv1d_backward_input(narrow_gy, narrow_w, length * factor, plain);
+        for (int64_t i = 0; i < expected.numel(); ++i) {
+          double sum = narrow_folded.data()[i * factor];
+          for (int64_t f = 1; f < factor; ++f) sum += narrow_folded.data()[i * factor + f];
+          expected.data()[i] = sum;
+        }
+        expect_same_values(conv1d_backward_input(narrow_gy, narrow_w, length, fused), expected,
+                           "backward_input (fewer outputs), " + what);
         expect_same_values(conv1d_backward_weight(x, gy, 5, fused), conv1d_backward_weight(up, gy, 5, plain),
                            "backward_weight, " + what);
       }

@@ -19,8 +19,9 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
     const T* pa = a.data();
     const T* pb = b.data();
     T* po = out.data();
-    parallel_for_elements(out.numel(), [&](int64_t begin, int64_t end) {
-      for (int64_t i = begin; i < end; ++i) po[i] = f(pa[i], pb[i]);
+    parallel_for_elements(out.numel(), [pa, pb, po, f](int64_t begin, int64_t end) {
+      const F op = f;  // a local the loop's stores cannot alias, so it vectorises
+      for (int64_t i = begin; i < end; ++i) po[i] = op(pa[i], pb[i]);
     });
     return out;
   }
@@ -32,8 +33,10 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
   const int64_t n = out.numel();
   if (b.numel() == 1 && a.shape() == shape) {
     const T vb = pb[0];
-    parallel_for_elements(n, [&](int64_t begin, int64_t end) {
-      for (int64_t i = begin; i < end; ++i) po[i] = f(pa[i], vb);
+    parallel_for_elements(n, [pa, vb, po, f](int64_t begin, int64_t end) {
+      const F op = f;
+      const T b = vb;
+      for (int64_t i = begin; i < end; ++i) po[i] = op(pa[i], b);
     });
     return out;
   }
@@ -58,8 +61,9 @@ Tensor<T> unary(const Tensor<T>& x, F f) {
   Tensor<T> out = Tensor<T>::empty(x.shape());
   const T* px = x.data();
   T* po = out.data();
-  parallel_for_elements(x.numel(), [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) po[i] = f(px[i]);
+  parallel_for_elements(x.numel(), [px, po, f](int64_t begin, int64_t end) {
+    const F op = f;  // a local the loop's stores cannot alias, so it vectorises
+    for (int64_t i = begin; i < end; ++i) po[i] = op(px[i]);
   });
   return out;
 }
