@@ -4,6 +4,7 @@
 
 #include "core/autograd/node.h"
 #include "core/ops/broadcast_index.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 
@@ -46,7 +47,26 @@ Tensor<T> sum_to_shape(const Tensor<T>& x, const Shape& shape) {
   Tensor<T> y = Tensor<T>::zeros(shape);
   const T* src = x.data();
   T* dst = y.data();
-  for_each_broadcast(x.shape(), shape, [&](int64_t in_index, int64_t out_index) { dst[out_index] += src[in_index]; });
+  if (is_channel_vector(x.shape(), shape)) {
+    // A bias's gradient: each channel's sum in the order of the general loop
+    // (samples, then steps), in a register, the channels split over the threads.
+    const int64_t batch = x.size(0), channels = x.size(1), length = x.size(2);
+    parallel_for_elements(
+        channels,
+        [src, dst, batch, channels, length](int64_t begin, int64_t end) {
+          for (int64_t c = begin; c < end; ++c) {
+            T sum = T(0);
+            for (int64_t b = 0; b < batch; ++b) {
+              const T* row = src + (b * channels + c) * length;
+              for (int64_t t = 0; t < length; ++t) sum += row[t];
+            }
+            dst[c] = sum;
+          }
+        },
+        batch * length);
+  } else {
+    for_each_broadcast(x.shape(), shape, [&](int64_t in_index, int64_t out_index) { dst[out_index] += src[in_index]; });
+  }
   const Shape in_shape = x.shape();
   return record(y, "sum_to_shape", {x}, [in_shape](const Tensor<T>& g, const std::vector<bool>&) {
     return std::vector<Tensor<T>>{broadcast_to(g, in_shape)};

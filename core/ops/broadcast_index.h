@@ -22,6 +22,12 @@ inline std::vector<int64_t> broadcast_strides(const Shape& shape, std::size_t ra
   return strides;
 }
 
+// Whether `part` is a per-channel vector of the (B, C, T) shape `full`: a bias {1, C, 1}.
+inline bool is_channel_vector(const Shape& full, const Shape& part) {
+  return full.size() == 3 && part.size() == 3 && part[0] == 1 && part[1] == full[1] && part[2] == 1 &&
+         (full[0] > 1 || full[2] > 1);
+}
+
 // Calls f(full_index, part_index) for every element of `full`, where
 // part_index is the element of the broadcastable `part` shape it maps to.
 template <typename F>

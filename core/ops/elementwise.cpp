@@ -40,7 +40,21 @@ Tensor<T> broadcast_binary(const Tensor<T>& a, const Tensor<T>& b, F f) {
     });
     return out;
   }
-  if (a.shape() == shape) {  // only b broadcast (a bias): one pass
+  if (a.shape() == shape && is_channel_vector(shape, b.shape())) {  // a bias: rows of one value each
+    const int64_t channels = shape[1], length = shape[2];
+    parallel_for_elements(
+        shape[0] * channels,
+        [pa, pb, po, f, channels, length](int64_t begin, int64_t end) {
+          const F op = f;
+          for (int64_t row = begin; row < end; ++row) {
+            const T v = pb[row % channels];
+            for (int64_t t = row * length; t < (row + 1) * length; ++t) po[t] = op(pa[t], v);
+          }
+        },
+        length);
+    return out;
+  }
+  if (a.shape() == shape) {  // only b broadcast: one pass
     for_each_broadcast(shape, b.shape(), [&](int64_t o, int64_t i) { po[o] = f(pa[o], pb[i]); });
     return out;
   }
