@@ -4,6 +4,7 @@
 // a generator job's last checkpoint resumes with --resume-job.
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -14,9 +15,13 @@
 #include <string>
 #include <thread>
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
 #include "client/commands.h"
 #include "client/exit_codes.h"
 #include "client/train_progress.h"
+#include "core/generate/gan_hyperparameters.h"
 #include "motion/v1/motion.grpc.pb.h"
 
 namespace motion::client {
@@ -24,57 +29,75 @@ namespace {
 
 namespace v1 = motion::v1;
 
+// Hyperparameters whose flags the train command shares with classifier
+// training (--epochs, --batch, --lr, --augment, --held-out); it fills them in.
+bool shared_with_classifiers(const GanHyperparameter& h) {
+  return h.name == "epochs" || h.name == "batch_size" || h.name == "learning_rate" || h.name == "augmentation_factor" ||
+         h.name == "held_out_participants";
+}
+
+// Sets the numeric field of GeneratorHyperparameters named `name`.
+void set_number_field(v1::GeneratorHyperparameters& h, std::string_view name, double value) {
+  const google::protobuf::FieldDescriptor* field = h.GetDescriptor()->FindFieldByName(std::string(name));
+  const google::protobuf::Reflection* reflection = h.GetReflection();
+  switch (field->cpp_type()) {
+    case google::protobuf::FieldDescriptor::CPPTYPE_UINT32:
+      return reflection->SetUInt32(&h, field, static_cast<uint32_t>(value));
+    case google::protobuf::FieldDescriptor::CPPTYPE_UINT64:
+      return reflection->SetUInt64(&h, field, static_cast<uint64_t>(value));
+    default:
+      return reflection->SetDouble(&h, field, value);
+  }
+}
+
 // motionctl train --target generator: the GeneratorHyperparameters flags
 // (the shared --epochs, --batch, --lr, --augment, --seed and --held-out are
-// filled in by the train command).
+// filled in by the train command). The numeric ones come from
+// gan_hyperparameters.h; unset, the server takes its default.
 struct GeneratorTrainFlags {
-  uint32_t n_critic = 0;
-  std::optional<double> lambda, truncation, scale_spread;
+  std::array<std::optional<double>, kGanHyperparameters.size()> numbers;
+  std::optional<double> truncation;
   std::string variant, condition, output, model, resume_job, scale_centre;
-  bool unconditional = false;
-  double mismatch_weight = 0, mismatch_margin = 0, aux_weight = 0, foot_contact_weight = 0;
-  uint64_t max_critic_steps = 0;
+  bool unconditional = false, scene_inputs = false;
 
   void add_options(CLI::App& train) {
     const char* g = "generator (--target generator)";
-    train.add_option("--n-critic", n_critic, "critic batches per generator step (server default 15)")->group(g);
-    train.add_option("--lambda", lambda, "gradient-penalty weight (default 10)")->group(g);
+    for (std::size_t i = 0; i < kGanHyperparameters.size(); ++i) {
+      const GanHyperparameter& h = kGanHyperparameters[i];
+      if (!h.in_proto || shared_with_classifiers(h)) continue;
+      const auto check = [&h](std::string& text) { return gan_hyperparameter_text_problem(h, text); };
+      train
+          .add_option("--" + std::string(h.flag), numbers[i],
+                      std::string(h.help) + " (server default " + gan_number_text(h.default_value) + ")")
+          ->check(CLI::Validator(check, gan_range_text(h)))
+          ->group(g);
+    }
     train.add_option("--variant", variant, "wgan-gp, wgan-gp-bn or dcgan")->group(g);
     train.add_option("--condition", condition, "condition fields in order, e.g. weight,balance,size")->group(g);
     train.add_flag("--unconditional", unconditional, "no condition vector")->group(g);
-    train.add_option("--mismatch-weight", mismatch_weight, "matching-aware critic weight")->group(g);
-    train.add_option("--mismatch-margin", mismatch_margin, "hinge margin of the mismatch term")->group(g);
-    train.add_option("--aux-classifier-weight", aux_weight, "auxiliary cell classifier weight")->group(g);
-    train.add_option("--foot-contact-weight", foot_contact_weight, "foot-contact loss weight")->group(g);
+    train.add_flag("--scene-inputs", scene_inputs, "also condition on the scene (train on varied scenes)")->group(g);
     train.add_option("--output", output, "markers, rigid-markers, rigid-grounded or rigid-reach")->group(g);
     train.add_option("--scale-centre", scale_centre, "augmentation scales about the trunk centre or the floor")
         ->check(CLI::IsMember({"trunk", "floor"}))
         ->group(g);
-    train.add_option("--scale-spread", scale_spread, "augmentation scale factors in 1 +/- this (default 0.15)")
-        ->group(g);
     train.add_option("--truncation", truncation, "the published default truncation (0 or 0.1-10)")->group(g);
-    train.add_option("--max-critic-steps", max_critic_steps, "stop after this many critic steps")->group(g);
     train.add_option("--model", model, "model folder to publish into (default generator-cond)")->group(g);
     train.add_option("--resume-job", resume_job, "continue from that job's training checkpoint")->group(g);
   }
 
   void fill(v1::GeneratorHyperparameters& h) const {
-    h.set_n_critic(n_critic);
-    if (lambda) h.set_gp_lambda(*lambda);
+    for (std::size_t i = 0; i < kGanHyperparameters.size(); ++i) {
+      if (numbers[i]) set_number_field(h, kGanHyperparameters[i].name, *numbers[i]);
+    }
     h.set_variant(variant);
     std::stringstream fields(condition);
     for (std::string f; std::getline(fields, f, ',');)
       if (!f.empty()) h.add_condition(f);
     h.set_unconditional(unconditional);
-    h.set_mismatch_weight(mismatch_weight);
-    h.set_mismatch_margin(mismatch_margin);
-    h.set_aux_classifier_weight(aux_weight);
-    h.set_foot_contact_weight(foot_contact_weight);
+    h.set_scene_inputs(scene_inputs);
     h.set_output(output);
     h.set_scale_centre(scale_centre);
-    if (scale_spread) h.set_scale_spread(*scale_spread);
     if (truncation) h.set_truncation(*truncation);
-    h.set_max_critic_steps(max_critic_steps);
     h.set_model(model);
     h.set_resume_job(resume_job);
   }

@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <sstream>
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
 #include "core/classify/promotion_gate.h"
+#include "core/generate/gan_hyperparameters.h"
 #include "core/io/checkpoint.h"
 #include "core/io/utc_time.h"
 #include "server/client_text.h"
@@ -17,13 +21,6 @@ namespace motion::server {
 namespace fs = std::filesystem;
 
 namespace {
-
-void check_range(const std::string& field, double value, double low, double high) {
-  if (!std::isfinite(value) || value < low || value > high) {
-    throw invalid_argument("generator." + field + ": must be in [" + number_text(low) + ", " + number_text(high) +
-                           "] (got " + number_text(value) + ")");
-  }
-}
 
 // 1..64 of [A-Za-z0-9._-], not starting with '.': a model folder or job id that stays inside its folder.
 void check_name(const std::string& field, const std::string& name) {
@@ -44,45 +41,45 @@ auto parse_choice(const std::string& field, const std::string& text, Parse parse
   }
 }
 
-void plan_losses(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& run) {
-  GanTrainingOptions& t = run.training;
-  check_range("mismatch_weight", h.mismatch_weight(), 0, 0.99);
-  check_range("mismatch_margin", h.mismatch_margin(), 0, 1000);
-  check_range("aux_classifier_weight", h.aux_classifier_weight(), 0, 1000);
-  check_range("foot_contact_weight", h.foot_contact_weight(), 0, 1000);
-  if (run.condition.empty() && (h.mismatch_weight() > 0 || h.aux_classifier_weight() > 0)) {
+// A numeric field of the request as a double: its value, or the table's
+// default when it is unset (a field with presence) or 0 (one without).
+double requested_value(const v1::GeneratorHyperparameters& h, const GanHyperparameter& entry) {
+  const google::protobuf::FieldDescriptor* field = h.GetDescriptor()->FindFieldByName(std::string(entry.name));
+  if (field == nullptr) throw std::logic_error("GeneratorHyperparameters has no field " + std::string(entry.name));
+  const google::protobuf::Reflection* reflection = h.GetReflection();
+  if (field->has_presence() && !reflection->HasField(h, field)) return entry.default_value;
+  double value = 0;
+  switch (field->cpp_type()) {
+    case google::protobuf::FieldDescriptor::CPPTYPE_UINT32:
+      value = reflection->GetUInt32(h, field);
+      break;
+    case google::protobuf::FieldDescriptor::CPPTYPE_UINT64:
+      value = static_cast<double>(reflection->GetUInt64(h, field));
+      break;
+    case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
+      value = reflection->GetDouble(h, field);
+      break;
+    default:
+      throw std::logic_error("GeneratorHyperparameters." + std::string(entry.name) + " is not a number");
+  }
+  return !field->has_presence() && value == 0 ? entry.default_value : value;
+}
+
+// Every numeric hyperparameter of gan_hyperparameters.h that the request can set.
+void plan_hyperparameters(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& run) {
+  for (const GanHyperparameter& entry : kGanHyperparameters) {
+    if (!entry.in_proto) continue;
+    try {
+      set_gan_hyperparameter(run, entry, requested_value(h, entry));
+    } catch (const std::invalid_argument& e) {
+      throw invalid_argument("generator." + std::string(entry.name) + ": " + e.what());
+    }
+  }
+  if (run.condition.empty() && (run.training.mismatch_weight > 0 || run.training.aux_classifier_weight > 0)) {
     throw invalid_argument(
         "generator.mismatch_weight, generator.aux_classifier_weight: need a condition (the "
         "request is unconditional)");
   }
-  t.mismatch_weight = h.mismatch_weight();
-  t.mismatch_margin = h.mismatch_margin();
-  t.aux_classifier_weight = h.aux_classifier_weight();
-  t.foot_contact_weight = h.foot_contact_weight();
-}
-
-void plan_schedule(const v1::GeneratorHyperparameters& h, GeneratorRunOptions& run) {
-  GanTrainingOptions& t = run.training;
-  t.epochs = h.epochs() == 0 ? 200 : static_cast<int>(std::min<uint32_t>(h.epochs(), 1u << 30));
-  check_range("epochs", t.epochs, 1, 100000);
-  t.batch_size = h.batch_size() == 0 ? 64 : h.batch_size();
-  check_range("batch_size", static_cast<double>(t.batch_size), 1, 4096);
-  t.n_critic = h.n_critic() == 0 ? 15 : static_cast<int>(std::min<uint32_t>(h.n_critic(), 1u << 30));
-  check_range("n_critic", t.n_critic, 1, 1000);
-  t.learning_rate = h.learning_rate() == 0 ? 1e-4 : h.learning_rate();
-  if (!std::isfinite(t.learning_rate) || t.learning_rate <= 0 || t.learning_rate > 1) {
-    throw invalid_argument("generator.learning_rate: must be in (0, 1] (got " + number_text(h.learning_rate()) + ")");
-  }
-  t.gp_lambda = h.has_gp_lambda() ? h.gp_lambda() : 10;
-  check_range("gp_lambda", t.gp_lambda, 0, 1000);
-  check_range("max_critic_steps", static_cast<double>(h.max_critic_steps()), 0, static_cast<double>(int64_t{1} << 40));
-  t.max_critic_steps = static_cast<int64_t>(h.max_critic_steps());
-  run.augment_factor =
-      h.augmentation_factor() == 0 ? 27 : static_cast<int>(std::min<uint32_t>(h.augmentation_factor(), 1000));
-  check_range("augmentation_factor", run.augment_factor, 1, 64);
-  run.held_out_participants =
-      h.has_held_out_participants() ? static_cast<int>(std::min<uint32_t>(h.held_out_participants(), 1000)) : 3;
-  check_range("held_out_participants", run.held_out_participants, 0, 12);
   run.seed = h.seed() == 0 ? 1 : h.seed();
 }
 
@@ -99,10 +96,6 @@ GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h
   run.output = parse_choice("output", h.output().empty() ? "markers" : h.output(), parse_generator_output);
   run.scale_about_floor =
       parse_choice("scale_centre", h.scale_centre().empty() ? "trunk" : h.scale_centre(), parse_scale_centre);
-  if (h.has_scale_spread()) {
-    check_range("scale_spread", h.scale_spread(), 0, kMaxScaleSpread);
-    run.scale_spread = h.scale_spread();
-  }
   if (h.unconditional() && h.condition_size() > 0) {
     throw invalid_argument("generator.condition: must be empty for an unconditional generator");
   }
@@ -123,8 +116,8 @@ GeneratorTrainPlan plan_generator_training(const v1::GeneratorHyperparameters& h
       throw invalid_argument(e.what());
     }
   }
-  plan_schedule(h, run);
-  plan_losses(h, run);
+  run.scene_inputs = h.scene_inputs();
+  plan_hyperparameters(h, run);
   if (h.has_truncation()) run.truncation = h.truncation();
   plan.model_name = h.model().empty() ? (run.condition.empty() ? "generator" : "generator-cond") : h.model();
   check_name("model", plan.model_name);

@@ -85,6 +85,8 @@ TEST(GeneratorTrainPlanTest, EveryLimitIsNamed) {
   expect_refused([](H& h) { h.set_scale_spread(0.6); }, "generator.scale_spread: must be in [0, 0.5] (got 0.6)");
   expect_refused([](H& h) { h.set_scale_spread(-0.01); }, "generator.scale_spread: must be in [0, 0.5]");
   expect_refused([](H& h) { h.set_scale_spread(std::nan("")); }, "generator.scale_spread: must be in [0, 0.5]");
+  expect_refused([](H& h) { h.set_roughness_weight(1001); }, "generator.roughness_weight: must be in [0, 1000]");
+  expect_refused([](H& h) { h.set_scene_weight(-1); }, "generator.scene_weight: must be in [0, 1000000]");
   expect_refused([](H& h) { h.add_condition("colour"); }, "generator.condition");
   expect_refused(
       [](H& h) {
@@ -106,6 +108,23 @@ TEST(GeneratorTrainPlanTest, EveryLimitIsNamed) {
   expect_refused([](H& h) { h.set_resume_job("../x"); }, "generator.resume_job");
   expect_refused([](H& h) { h.set_resume_job("train-1"); }, "no training checkpoint of job 'train-1'",
                  grpc::StatusCode::NOT_FOUND);
+}
+
+// Every numeric field reaches the run as its table entry says: the losses of
+// the shipped scene recipe included.
+TEST(GeneratorTrainPlanTest, SceneRecipeFieldsReachTheRun) {
+  v1::GeneratorHyperparameters h;
+  h.set_scene_inputs(true);
+  h.set_scene_weight(2);
+  h.set_clearance_weight(0.5);
+  h.set_roughness_weight(3);
+  h.set_max_critic_steps(7);
+  const GeneratorTrainPlan plan = plan_generator_training(h, "");
+  EXPECT_TRUE(plan.run.scene_inputs);
+  EXPECT_DOUBLE_EQ(plan.run.training.scene_weight, 2);
+  EXPECT_DOUBLE_EQ(plan.run.training.clearance_weight, 0.5);
+  EXPECT_DOUBLE_EQ(plan.run.training.roughness_weight, 3);
+  EXPECT_EQ(plan.run.training.max_critic_steps, 7);
 }
 
 TEST(GeneratorTrainPlanTest, AResumeJobIsItsCheckpointInTheModelFolder) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <type_traits>
 
 #include "core/generate/held_out_scene_grid.h"
 #include "core/io/checkpoint.h"
@@ -45,19 +47,12 @@ void record_settings(GeneratorModel& model, const GeneratorRunOptions& o, const 
   p["train_samples"] = std::to_string(s.data.size());
   p["augmentation"] = std::to_string(o.augment_factor) + "x";
   p["scale_centre"] = scale_centre_name(o.scale_about_floor);
-  p["scale_spread"] = std::to_string(o.scale_spread);
-  const GanTrainingOptions& t = o.training;
-  p["n_critic"] = std::to_string(t.n_critic);
-  p["lambda"] = std::to_string(t.gp_lambda);
-  p["batch"] = std::to_string(t.batch_size);
-  p["lr"] = std::to_string(t.learning_rate);
-  p["mismatch_weight"] = std::to_string(t.mismatch_weight);
-  p["mismatch_margin"] = std::to_string(t.mismatch_margin);
-  p["aux_classifier_weight"] = std::to_string(t.aux_classifier_weight);
-  p["foot_contact_weight"] = std::to_string(t.foot_contact_weight);
-  p["scene_weight"] = std::to_string(t.scene_weight);
-  p["clearance_weight"] = std::to_string(t.clearance_weight);
-  p["roughness_weight"] = std::to_string(t.roughness_weight);
+  // Every hyperparameter under its name; the held-out participants are
+  // recorded by name above, the augmentation as "<copies>x".
+  for (const GanHyperparameter& h : kGanHyperparameters) {
+    if (h.name == "held_out_participants" || h.name == "augmentation_factor") continue;
+    p[std::string(h.name)] = gan_number_text(gan_hyperparameter_value(o, h));
+  }
   p["output"] = to_string(o.output);
   p["rejected_trials"] = std::to_string(rejected);
   p["duration_model"] = "lognormal per condition cell, fitted on the training trials";
@@ -73,11 +68,51 @@ bool parse_scale_centre(const std::string& name) {
 
 const char* scale_centre_name(bool about_floor) { return about_floor ? "floor" : "trunk"; }
 
-void check_scale_spread(double spread) {
-  if (!std::isfinite(spread) || spread < 0 || spread > kMaxScaleSpread) {
-    std::ostringstream m;
-    m << "must be in [0, " << kMaxScaleSpread << "] (got " << spread << ")";
-    throw std::invalid_argument(m.str());
+namespace {
+
+// Calls f with the member of `options` that holds hyperparameter `name`.
+template <typename Options, typename F>
+void with_member(Options& options, std::string_view name, F&& f) {
+  auto& t = options.training;
+  if (name == "epochs") return f(t.epochs);
+  if (name == "batch_size") return f(t.batch_size);
+  if (name == "n_critic") return f(t.n_critic);
+  if (name == "learning_rate") return f(t.learning_rate);
+  if (name == "gp_lambda") return f(t.gp_lambda);
+  if (name == "max_critic_steps") return f(t.max_critic_steps);
+  if (name == "mismatch_weight") return f(t.mismatch_weight);
+  if (name == "mismatch_margin") return f(t.mismatch_margin);
+  if (name == "aux_classifier_weight") return f(t.aux_classifier_weight);
+  if (name == "foot_contact_weight") return f(t.foot_contact_weight);
+  if (name == "scene_weight") return f(t.scene_weight);
+  if (name == "clearance_weight") return f(t.clearance_weight);
+  if (name == "roughness_weight") return f(t.roughness_weight);
+  if (name == "augmentation_factor") return f(options.augment_factor);
+  if (name == "scale_spread") return f(options.scale_spread);
+  if (name == "held_out_participants") return f(options.held_out_participants);
+  throw std::logic_error("no option holds generator hyperparameter '" + std::string(name) + "'");
+}
+
+}  // namespace
+
+double gan_hyperparameter_value(const GeneratorRunOptions& options, const GanHyperparameter& h) {
+  double value = 0;
+  with_member(options, h.name, [&value](const auto& member) { value = static_cast<double>(member); });
+  return value;
+}
+
+void set_gan_hyperparameter(GeneratorRunOptions& options, const GanHyperparameter& h, double value) {
+  check_gan_hyperparameter(h, value);
+  with_member(options, h.name, [value](auto& member) { member = static_cast<std::decay_t<decltype(member)>>(value); });
+}
+
+void check_gan_hyperparameters(const GeneratorRunOptions& options) {
+  for (const GanHyperparameter& h : kGanHyperparameters) {
+    try {
+      check_gan_hyperparameter(h, gan_hyperparameter_value(options, h));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(h.name) + ": " + e.what());
+    }
   }
 }
 
@@ -88,11 +123,7 @@ GeneratorResume load_generator_resume(const std::string& path) {
 
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
                                        const std::string& corpus_description, const GeneratorResume* resume) {
-  try {
-    check_scale_spread(options.scale_spread);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("scale spread: ") + e.what());
-  }
+  check_gan_hyperparameters(options);
   SynthesisSplit split = split_synthesis_corpus(corpus, options.held_out_participants, options.seed);
   const std::size_t before_grid = split.train.size();
   if (options.scene_inputs || (resume && !resume->model.schema().scene_inputs().empty())) {

@@ -28,11 +28,6 @@ inline constexpr uint64_t kDurationCalibrationSeed = 20261214;
 bool parse_scale_centre(const std::string& name);
 const char* scale_centre_name(bool about_floor);
 
-// The augmentation's largest scale spread: factors from 0.5 to 1.5.
-inline constexpr double kMaxScaleSpread = 0.5;
-// Throws std::invalid_argument naming the limits unless 0 <= spread <= kMaxScaleSpread.
-void check_scale_spread(double spread);
-
 struct GeneratorRunOptions {
   GanVariant variant = GanVariant::kWganGp;
   std::vector<std::string> condition = {"weight", "balance"};  // empty: unconditional
@@ -40,16 +35,25 @@ struct GeneratorRunOptions {
   // their ranges and defaults from the training trials (with_scene_inputs).
   bool scene_inputs = false;
   GeneratorOutput output = GeneratorOutput::kMarkers;
-  int augment_factor = 27;           // copies per training trial (the original is one)
-  bool scale_about_floor = false;    // augmentation scales about the trunk centre's floor point (augmentation.h)
-  double scale_spread = 0.15;        // augmentation scales by a factor uniform in 1 +/- this, [0, kMaxScaleSpread]
-  int held_out_participants = 3;     // 0: every trial trains
+  // Copies per training trial (the original is one).
+  int augment_factor = static_cast<int>(gan_default("augmentation_factor"));
+  bool scale_about_floor = false;  // augmentation scales about the trunk centre's floor point (augmentation.h)
+  // Augmentation scales by a factor uniform in 1 +/- this, [0, kMaxScaleSpread].
+  double scale_spread = gan_default("scale_spread");
+  int held_out_participants = static_cast<int>(gan_default("held_out_participants"));  // 0: every trial trains
   uint64_t seed = 1;                 // split (seed), augmentation (stream 1), networks (2), training (3)
   std::optional<double> truncation;  // the published default; unset: the resumed model's, else 0
   // epochs, batch_size, n_critic, gp_lambda, learning_rate, max_critic_steps and the
   // extra losses; seed and initial_optimizer are set by set_up_generator_run.
   GanTrainingOptions training;
 };
+
+// The options' value of hyperparameter h (gan_hyperparameters.h).
+double gan_hyperparameter_value(const GeneratorRunOptions& options, const GanHyperparameter& h);
+// Sets it; std::invalid_argument ("must be in [min, max] (got v)") outside its range.
+void set_gan_hyperparameter(GeneratorRunOptions& options, const GanHyperparameter& h, double value);
+// std::invalid_argument "<name>: must be in ..." for the first hyperparameter outside its range.
+void check_gan_hyperparameters(const GeneratorRunOptions& options);
 
 // What a run resumes from: a training checkpoint (weights and both Adams) or
 // a model checkpoint (weights; Adam restarts).
@@ -69,7 +73,7 @@ struct GeneratorRunSetup {
 };
 
 // Throws std::invalid_argument for a condition field the corpus's labels do
-// not have, a scale spread check_scale_spread refuses, or trials whose labels
+// not have, a hyperparameter check_gan_hyperparameters refuses, or trials whose labels
 // the schema rejects. `corpus_description`
 // goes to provenance["corpus"].
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,

@@ -39,11 +39,13 @@ TEST(GeneratorRunTest, ScaleCentreNamesRoundTrip) {
 }
 
 TEST(GeneratorRunTest, ScaleSpreadIsWithinZeroAndItsMaximum) {
-  EXPECT_NO_THROW(check_scale_spread(0));
-  EXPECT_NO_THROW(check_scale_spread(kMaxScaleSpread));
-  for (double bad : {-0.01, kMaxScaleSpread + 0.01, std::nan(""), std::numeric_limits<double>::infinity()}) {
+  const GanHyperparameter& spread = gan_hyperparameter("scale_spread");
+  GeneratorRunOptions options;
+  EXPECT_NO_THROW(set_gan_hyperparameter(options, spread, 0));
+  EXPECT_NO_THROW(set_gan_hyperparameter(options, spread, spread.max));
+  for (double bad : {-0.01, spread.max + 0.01, std::nan(""), std::numeric_limits<double>::infinity()}) {
     try {
-      check_scale_spread(bad);
+      set_gan_hyperparameter(options, spread, bad);
       ADD_FAILURE() << "accepted " << bad;
     } catch (const std::invalid_argument& e) {
       EXPECT_THAT(e.what(), HasSubstr("must be in [0, 0.5]"));
@@ -53,8 +55,22 @@ TEST(GeneratorRunTest, ScaleSpreadIsWithinZeroAndItsMaximum) {
     (void)set_up_generator_run(tiny_corpus(), tiny_run(0.7), "tiny");
     ADD_FAILURE() << "a spread of 0.7 was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("scale spread: must be in [0, 0.5] (got 0.7)"));
+    EXPECT_THAT(e.what(), HasSubstr("scale_spread: must be in [0, 0.5] (got 0.7)"));
   }
+}
+
+// Every hyperparameter of the table has its home in the options, whose
+// defaults are the table's, and a value set is the value read back.
+TEST(GeneratorRunTest, EveryHyperparameterIsAnOptionWithTheTablesDefault) {
+  GeneratorRunOptions options;
+  for (const GanHyperparameter& h : kGanHyperparameters) {
+    EXPECT_EQ(gan_hyperparameter_value(options, h), h.default_value) << h.name;
+    const double inside = h.integer ? std::floor((h.min + h.max) / 2) : (h.min + h.max) / 2;
+    set_gan_hyperparameter(options, h, inside);
+    EXPECT_EQ(gan_hyperparameter_value(options, h), inside) << h.name;
+  }
+  EXPECT_THROW(set_gan_hyperparameter(options, gan_hyperparameter("n_critic"), 2.5), std::invalid_argument);
+  EXPECT_THROW(set_gan_hyperparameter(options, gan_hyperparameter("learning_rate"), 0), std::invalid_argument);
 }
 
 TEST(GeneratorRunTest, ScaleSpreadReachesTheAugmentationAndTheProvenance) {
@@ -62,8 +78,8 @@ TEST(GeneratorRunTest, ScaleSpreadReachesTheAugmentationAndTheProvenance) {
   const GeneratorRunSetup none = set_up_generator_run(tiny_corpus(), tiny_run(0), "tiny");
   const GeneratorRunSetup narrow = set_up_generator_run(tiny_corpus(), tiny_run(0.05), "tiny");
   const GeneratorRunSetup again = set_up_generator_run(tiny_corpus(), tiny_run(0.05), "tiny");
-  EXPECT_EQ(none.model.provenance.at("scale_spread"), "0.000000");
-  EXPECT_EQ(narrow.model.provenance.at("scale_spread"), "0.050000");
+  EXPECT_EQ(none.model.provenance.at("scale_spread"), "0");
+  EXPECT_EQ(narrow.model.provenance.at("scale_spread"), "0.05");
   EXPECT_EQ(narrow.model.provenance.at("scale_centre"), "floor");
   ASSERT_EQ(none.data.size(), narrow.data.size());
   // The draws are the same (one scale factor per copy whatever the spread), so

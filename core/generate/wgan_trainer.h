@@ -66,6 +66,7 @@
 #include <string>
 #include <vector>
 
+#include "core/generate/gan_hyperparameters.h"
 #include "core/generate/gan_optimizer_state.h"
 #include "core/generate/generator_model.h"
 #include "core/generate/synthesis_corpus.h"
@@ -75,23 +76,25 @@
 
 namespace motion {
 
+// The defaults and ranges of the numeric options are gan_hyperparameters.h's.
 struct GanTrainingOptions {
-  int epochs = 200;
-  int64_t batch_size = 64;
-  int n_critic = 15;
-  double gp_lambda = 10;
-  double learning_rate = 1e-4;
+  int epochs = static_cast<int>(gan_default("epochs"));
+  int64_t batch_size = static_cast<int64_t>(gan_default("batch_size"));
+  int n_critic = static_cast<int>(gan_default("n_critic"));
+  double gp_lambda = gan_default("gp_lambda");
+  double learning_rate = gan_default("learning_rate");
   double beta1 = 0.5, beta2 = 0.9;
-  double real_label = 0.9;           // DCGAN: label smoothing of the real targets
-  uint64_t seed = 1;                 // shuffling, z, eps, generator labels
-  int64_t max_critic_steps = 0;      // stop after this many critic steps in total (0: no limit; smoke runs)
-  double mismatch_weight = 0;        // matching-aware critic (see above), in [0, 1); needs a condition
-  double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge (see above)
-  double aux_classifier_weight = 0;  // auxiliary cell classifier (see above), >= 0; needs a condition
-  double foot_contact_weight = 0;    // generator loss + w * foot_contact_loss (foot_contact_loss.h), >= 0
-  double scene_weight = 0;           // generator loss + w * scene_end_loss (scene_loss.h), >= 0; needs scene inputs
-  double clearance_weight = 0;       // generator loss + w * torso_clearance_loss (torso_clearance_loss.h), >= 0
-  double roughness_weight = 0;       // generator loss + w * roughness_excess_loss (roughness_loss.h), >= 0
+  double real_label = 0.9;  // DCGAN: label smoothing of the real targets
+  uint64_t seed = 1;        // shuffling, z, eps, generator labels
+  // Stop after this many critic steps in total (0: no limit; smoke runs).
+  int64_t max_critic_steps = static_cast<int64_t>(gan_default("max_critic_steps"));
+  double mismatch_weight = gan_default("mismatch_weight");  // matching-aware critic (see above); needs a condition
+  double mismatch_margin = gan_default("mismatch_margin");  // WGAN-GP: > 0 makes the mismatch term a hinge
+  double aux_classifier_weight = gan_default("aux_classifier_weight");  // auxiliary cell classifier; needs a condition
+  double foot_contact_weight = gan_default("foot_contact_weight");      // + w * foot_contact_loss (foot_contact_loss.h)
+  double scene_weight = gan_default("scene_weight");          // + w * scene_end_loss (scene_loss.h); needs scene inputs
+  double clearance_weight = gan_default("clearance_weight");  // + w * torso_clearance_loss (torso_clearance_loss.h)
+  double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;

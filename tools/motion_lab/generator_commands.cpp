@@ -1,4 +1,5 @@
 // motion-lab train generator / eval generator / eval recognizer / publish generator (study chapter 6).
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/generate/gan_hyperparameters.h"
 #include "core/generate/generator_metrics.h"
 #include "core/generate/generator_run.h"
 #include "core/generate/held_out_scene_grid.h"
@@ -307,29 +309,14 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
 
 struct TrainOptions {
   CorpusSource source;
-  int epochs = 200;
-  int n_critic = 15;
-  double lambda = 10;
-  int64_t batch = 64;
-  int augment_factor = 27;
+  std::array<double, kGanHyperparameters.size()> hyperparameters = gan_defaults();  // gan_hyperparameters.h's order
   std::string scale_centre = "trunk";
-  double scale_spread = 0.15;
-  double learning_rate = 1e-4;
   std::string variant = "wgan-gp";
   bool unconditional = false;
   bool scene_inputs = false;
   std::string condition = "weight,balance";
-  int held_out = 3;
   uint64_t seed = 1;
   int threads = 0;
-  int64_t max_critic_steps = 0;
-  double mismatch_weight = 0;
-  double mismatch_margin = 0;
-  double aux_weight = 0;
-  double foot_contact_weight = 0;
-  double scene_weight = 0;
-  double clearance_weight = 0;
-  double roughness_weight = 0;
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
@@ -342,27 +329,13 @@ GeneratorRunOptions run_options(const TrainOptions& o) {
   r.variant = parse_gan_variant(o.variant);
   r.condition = o.unconditional ? std::vector<std::string>{} : split_commas(o.condition, EmptyItems::kSkip);
   r.output = parse_generator_output(o.output);
-  r.augment_factor = o.augment_factor;
   r.scale_about_floor = parse_scale_centre(o.scale_centre);
-  r.scale_spread = o.scale_spread;
-  r.held_out_participants = o.held_out;
   r.scene_inputs = o.scene_inputs;
   r.seed = o.seed;
   r.truncation = o.truncation;
-  GanTrainingOptions& t = r.training;
-  t.epochs = o.epochs;
-  t.batch_size = o.batch;
-  t.n_critic = o.n_critic;
-  t.gp_lambda = o.lambda;
-  t.learning_rate = o.learning_rate;
-  t.max_critic_steps = o.max_critic_steps;
-  t.mismatch_weight = o.mismatch_weight;
-  t.mismatch_margin = o.mismatch_margin;
-  t.aux_classifier_weight = o.aux_weight;
-  t.foot_contact_weight = o.foot_contact_weight;
-  t.scene_weight = o.scene_weight;
-  t.clearance_weight = o.clearance_weight;
-  t.roughness_weight = o.roughness_weight;
+  for (std::size_t i = 0; i < kGanHyperparameters.size(); ++i) {
+    set_gan_hyperparameter(r, kGanHyperparameters[i], o.hyperparameters[i]);
+  }
   return r;
 }
 
@@ -431,7 +404,7 @@ void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
       });
   bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
   for (const auto& e : r.history) log << generator_training_log_row(e);
-  finish_generator_run(model, r, o.epochs, interrupt.interrupted());
+  finish_generator_run(model, r, s.training.epochs, interrupt.interrupted());
   if (interrupt.interrupted()) log << "# interrupted: " << model.provenance["stopped"] << "\n";
   json summary = run_summary(s, o.variant, r);
   log << "# summary: " << summary.dump() << "\n";
@@ -441,32 +414,25 @@ void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
   std::cout << summary.dump() << "\n";
 }
 
-// The training schedule and data options of motion-lab train generator.
+// The numeric hyperparameters of motion-lab train generator, one option
+// each, from gan_hyperparameters.h (flag, default, range, help).
+void add_generator_hyperparameter_options(CLI::App* cmd, TrainOptions* o) {
+  for (std::size_t i = 0; i < kGanHyperparameters.size(); ++i) {
+    const GanHyperparameter& h = kGanHyperparameters[i];
+    const auto check = [&h](std::string& text) { return gan_hyperparameter_text_problem(h, text); };
+    cmd->add_option("--" + std::string(h.flag), o->hyperparameters[i], std::string(h.help))
+        ->check(CLI::Validator(check, gan_range_text(h)))
+        ->capture_default_str();
+  }
+}
+
+// The data and model options of motion-lab train generator.
 void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
-  cmd->add_option("--epochs", o->epochs, "epochs (passes of the critic over the augmented set)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  cmd->add_option("--n-critic", o->n_critic, "critic batches per generator step")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  cmd->add_option("--lambda", o->lambda, "gradient-penalty weight")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--batch", o->batch, "mini-batch size")->check(CLI::Range(1, 65536))->capture_default_str();
-  cmd->add_option("--augment-factor", o->augment_factor, "copies per training trial (the original is one)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_generator_hyperparameter_options(cmd, o);
   cmd->add_option("--scale-centre", o->scale_centre,
                   "augmentation scales about the trunk centre (trunk, the study's) or its point on the floor "
                   "(floor: feet stay on the floor)")
       ->check(CLI::IsMember({"trunk", "floor"}))
-      ->capture_default_str();
-  cmd->add_option("--scale-spread", o->scale_spread,
-                  "augmentation scales by a factor uniform in 1 +/- this (the study's 0.15)")
-      ->check(CLI::Range(0.0, kMaxScaleSpread))
-      ->capture_default_str();
-  cmd->add_option("--lr", o->learning_rate, "Adam learning rate (betas 0.5, 0.9)")
-      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--variant", o->variant, "wgan-gp | wgan-gp-bn (batch norm in the generator) | dcgan")
       ->check(CLI::IsMember({"wgan-gp", "wgan-gp-bn", "dcgan"}))
@@ -477,52 +443,13 @@ void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
                 "both table heights (scene_condition.h; train on a corpus with --scenes varied)");
   cmd->add_option("--condition", o->condition, "condition fields in order, e.g. weight,balance,size")
       ->capture_default_str();
-  cmd->add_option("--held-out", o->held_out, "participants held out for evaluation (0: none)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the split, augmentation, initialisation and training")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
-  cmd->add_option("--max-critic-steps", o->max_critic_steps, "stop after this many critic steps (smoke runs)")
-      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
 }
 
-// The loss and output-layer options of motion-lab train generator.
-void add_generator_loss_options(CLI::App* cmd, TrainOptions* o) {
-  cmd->add_option("--mismatch-weight", o->mismatch_weight,
-                  "matching-aware critic: weight of real motions with a wrong condition among the fakes "
-                  "(0: the study's loss)")
-      ->check(CLI::Range(0.0, 0.99))
-      ->capture_default_str();
-  cmd->add_option("--mismatch-margin", o->mismatch_margin,
-                  "WGAN-GP: make the mismatch term a hinge with this margin (0: linear, unbounded)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--aux-classifier-weight", o->aux_weight,
-                  "weight of an auxiliary classifier's cross-entropy on generated motions against the cell "
-                  "they were asked for (trained on real motions; 0: the study's loss)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  cmd->add_option("--scene-weight", o->scene_weight,
-                  "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs "
-                  "--scene-inputs; 0: off)")
-      ->check(CLI::Range(0.0, 1e6))
-      ->capture_default_str();
-  cmd->add_option("--clearance-weight", o->clearance_weight,
-                  "weight of the torso clearance loss: hands and bowl kept out of the torso (cm^2 per motion; "
-                  "torso_clearance_loss.h; 0: off)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  cmd->add_option("--roughness-weight", o->roughness_weight,
-                  "weight of the roughness loss: no more frame-to-frame jitter than the real training motions "
-                  "(roughness_loss.h; 0: off)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  cmd->add_option("--foot-contact-weight", o->foot_contact_weight,
-                  "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; "
-                  "0: the study's loss)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
+// The output-layer option of motion-lab train generator.
+void add_generator_output_option(CLI::App* cmd, TrainOptions* o) {
   cmd->add_option("--output", o->output,
                   "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
                   "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor) | rigid-reach "
@@ -692,7 +619,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
   CLI::App* cmd = train.add_subcommand("generator", "train the (conditional) WGAN-GP motion generator");
   o->source.add_options(*cmd);
   add_generator_schedule_options(cmd, o.get());
-  add_generator_loss_options(cmd, o.get());
+  add_generator_output_option(cmd, o.get());
   cmd->add_option("--truncation", o->truncation,
                   "default latent truncation the published model serves with: 0 (none) or 0.1-10 (default: the "
                   "resumed model's, else 0)")
