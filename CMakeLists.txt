@@ -107,7 +107,7 @@ endif()
 add_subdirectory(render)
 add_subdirectory(tools)
 
-# The gRPC service (issue 6): proto -> server -> core, and the CLI client.
+# The gRPC service: proto -> server -> core, and the CLI client.
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)

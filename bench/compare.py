@@ -18,7 +18,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# Targets on the 2-core machine (issue 20), milliseconds.
+# Targets on the 2-core machine, milliseconds.
 TARGETS = {
     "BM_GeneratorForward/batch:1/threads:1": 0.15,
     "BM_GeneratorForward/batch:1/threads:2": 0.15,

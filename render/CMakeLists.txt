@@ -1,4 +1,4 @@
-# motion_render: pictures of motions and results (issue 8). Stick figures of a
+# motion_render: pictures of motions and results. Stick figures of a
 # trial as a PNG filmstrip, SVG or animated GIF; training curves, confusion
 # matrices and metric bars as PNG or SVG. Drawing with cairo, GIF encoding
 # with giflib. Depends on motion_core (the mocap types); core does not depend

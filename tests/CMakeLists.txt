@@ -9,10 +9,10 @@ target_compile_definitions(motion_test_support PRIVATE MOTION_DEFAULT_SHARED_DIR
 file(GLOB MOTION_GOLDEN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*_test.cpp)
 motion_add_test(motion_golden_tests ${MOTION_GOLDEN_TESTS})
 
-# Deployment checks (issue 7): deploy/, the Dockerfile, a live motiond and Prometheus.
+# Deployment checks: deploy/, the Dockerfile, a live motiond and Prometheus.
 add_subdirectory(deploy)
 
-# Exchange with animation software (issue 18): exported files opened in Blender.
+# Exchange with animation software: exported files opened in Blender.
 add_subdirectory(exchange)
 
 # Scripts that compute reported figures, on fixed inputs.

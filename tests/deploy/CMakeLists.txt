@@ -1,4 +1,4 @@
-# Deployment checks (issue 7): deploy/ and the Dockerfile against promtool, a
+# Deployment checks: deploy/ and the Dockerfile against promtool, a
 # live motiond, a live Prometheus and the server's real flags. Shell and
 # Python scripts; they need Debian's prometheus, curl and python3-yaml
 # (scripts/install-deps.sh) and fail, not skip, without them.
@@ -27,7 +27,7 @@ add_test(NAME DeployDockerfileLibs
 set_tests_properties(DeployPromtoolRules DeployMotiondMetrics DeployPrometheusScrape DeployModelUpgrade
                      DeployManifests DeployDockerfileLibs PROPERTIES TIMEOUT 150 LABELS deploy)
 
-# Issue 19, item 10: SIGKILL during Train-publish and motion-lab publish (12 rounds each: every fault point of
+# SIGKILL during Train-publish and motion-lab publish (12 rounds each: every fault point of
 # core/io/fault_point.h once, and 4 kills at random moments), and a reload loop under Generate load for 20 s.
 # The 30-round runs of docs/reliability.md are the same scripts with --rounds 30.
 add_test(NAME FaultPublishKillTrain COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault-publish-kill.sh --mode train --rounds 12

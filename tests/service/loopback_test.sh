@@ -231,7 +231,7 @@ versions_after=$(find "$dir/models" -name model.ckpt | sort)
 [[ $versions_before == "$versions_after" ]] || fail "a cancelled train changed the model repository: $(diff <(echo "$versions_before") <(echo "$versions_after"))"
 wait_healthy "$addr"
 
-# ---- issue 21: a test training published at chance level does not replace the served model
+# ---- a test training published at chance level does not replace the served model
 served() { "${ctl[@]}" models | awk '$1 == "classifier-balance" {print $3}'; }
 before=$(served)
 "$motionctl" --addr "$addr" --token-file "$dir/token" train --target balance --participants 3 --epochs 4 \
@@ -243,7 +243,7 @@ expect_exit 6 "$motionctl" --addr "$addr" models rollback classifier-balance  # 
 expect_exit 0 "$motionctl" --addr "$addr" --token-file "$dir/token" models rollback classifier-balance
 [[ $(served) == v1 ]] || fail "rollback did not serve version 1 of classifier-balance: $(served)"
 
-# ---- issue 17: a generator trained through Train for 3 epochs, published into a new folder, then served by Generate
+# ---- a generator trained through Train for 3 epochs, published into a new folder, then served by Generate
 "$motionctl" --addr "$addr" --token-file "$dir/token" train --target generator --participants 2 --epochs 3 \
   --augment 1 --held-out 0 --batch 16 --n-critic 2 --output rigid-markers --model generator-svc --publish \
   >"$dir/gen-train.json" 2>"$dir/gen-train.err" || fail "train --target generator: $(tail -n 3 "$dir/gen-train.err")"
