@@ -44,12 +44,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   motion::server::Limits limits;
   limits.max_frames = 20000;  // keeps one execution short; the checks are the same
   const bool window = request.input_kind() == motion::v1::INPUT_KIND_SAMPLED_WINDOW;
-  const motion::MarkerAliases aliases(request.marker_aliases().begin(), request.marker_aliases().end());
-  // motiond refuses a request whose alias targets a name outside the canonical 16
-  // (overlay_marker_aliases, INVALID_ARGUMENT) before any sequence is read.
-  for (const auto& [lab, target] : aliases)
-    if (std::find(motion::kMarkerNames.begin(), motion::kMarkerNames.end(), target) == motion::kMarkerNames.end())
-      return 0;
+  // motiond overlays the request's aliases on its own table and refuses a bad
+  // one (INVALID_ARGUMENT) before any sequence is read.
+  motion::MarkerAliases aliases;
+  try {
+    aliases = motion::server::overlay_marker_aliases({}, request.marker_aliases());
+  } catch (const motion::server::RequestError&) {
+    return 0;
+  }
   for (int i = 0; i < request.sequences_size() && i < 4; ++i) {
     try {
       prepare(request.sequences(i), window, limits, aliases);

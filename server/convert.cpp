@@ -191,4 +191,25 @@ v1::Sequence to_sequence(const Trial& t) {
   return s;
 }
 
+MarkerAliases overlay_marker_aliases(const MarkerAliases& server,
+                                     const google::protobuf::Map<std::string, std::string>& request,
+                                     const std::string& field) {
+  constexpr std::size_t kMaxAliases = 64;
+  if (request.size() > kMaxAliases) {
+    throw invalid_argument(field + ": " + std::to_string(request.size()) + " entries exceed the limit of " +
+                           std::to_string(kMaxAliases));
+  }
+  MarkerAliases aliases = server;
+  for (const auto& [lab, canonical] : request) {
+    const std::string where = field + "['" + client_text(lab) + "']";
+    if (lab.empty()) throw invalid_argument(field + ": an empty lab marker name");
+    if (std::find(kMarkerNames.begin(), kMarkerNames.end(), canonical) == kMarkerNames.end()) {
+      throw invalid_argument(where + ": '" + client_text(canonical) +
+                             "' is not one of the canonical 16 markers (LFHD ... BOWL)");
+    }
+    aliases[std::string(strip_subject_prefix(lab))] = canonical;
+  }
+  return aliases;
+}
+
 }  // namespace motion::server

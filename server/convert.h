@@ -48,4 +48,10 @@ Trial to_sampled_window(const v1::Sequence& sequence, const std::string& field, 
 // A trial as the wire format (positions as float).
 v1::Sequence to_sequence(const Trial& trial);
 
+// The server's alias table overlaid with a request's (which wins); at most 64
+// entries, every target canonical (INVALID_ARGUMENT naming `field`).
+MarkerAliases overlay_marker_aliases(const MarkerAliases& server,
+                                     const google::protobuf::Map<std::string, std::string>& request,
+                                     const std::string& field = "marker_aliases");
+
 }  // namespace motion::server

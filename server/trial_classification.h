@@ -49,12 +49,6 @@ class RequestClassifiers {
   std::map<PointSet, ServedClassifiers> by_set_;
 };
 
-// The server's alias table overlaid with a request's (which wins); at most 64
-// entries, every target canonical (INVALID_ARGUMENT naming `field`).
-MarkerAliases overlay_marker_aliases(const MarkerAliases& server,
-                                     const google::protobuf::Map<std::string, std::string>& request,
-                                     const std::string& field = "marker_aliases");
-
 // The window each served classifier reads from a raw trial (the model's stored
 // preprocessing; models with the same preprocessing share it). Throws as
 // classify_raw_trial.
