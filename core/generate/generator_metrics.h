@@ -10,16 +10,11 @@
 // 24), are the features (24-d). Every feature-space figure is the mean over
 // several recognizer seeds (each seed's figures are kept).
 //
-//   FID            Frechet distance between Gaussians fitted to two feature
-//                  sets: |mu1 - mu2|^2 + tr(S1 + S2 - 2 (S1^1/2 S2 S1^1/2)^1/2)
-//                  (unbiased covariances; square roots of the symmetric
-//                  positive semi-definite matrices by eigen-decomposition,
-//                  negative eigenvalues from rounding clamped to 0)
+//   FID, diversity and multimodality of these features: core/eval/feature_metrics.h
+//                  (diversity over 200 random pairs, multimodality over 20
+//                  pairs per cell)
 //   accuracy       recognizer's cell == the cell the motion was conditioned on
 //                  (real motions: their true cell)
-//   diversity      mean Euclidean feature distance over random pairs (200)
-//   multimodality  the same within each cell (20 pairs per cell), averaged over
-//                  the cells that have two motions or more
 //
 // Plausibility, on trajectories in metres (rate = frames-1 / duration):
 //   rigid distances: the standard deviation over time of each distance that
@@ -53,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/feature_metrics.h"
 #include "core/generate/kinematic_metrics.h"
 #include "core/generate/motion_recognizer.h"
 #include "core/generate/scene_accuracy.h"
@@ -60,18 +56,6 @@
 #include "core/generate/wgan_trainer.h"
 
 namespace motion {
-
-// Frechet distance between the Gaussians of two feature sets (rows = samples;
-// at least 2 rows each, same columns).
-double frechet_distance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
-// Frechet distance of two Gaussians given by their statistics.
-double frechet_distance(const Eigen::VectorXd& mu1, const Eigen::MatrixXd& s1, const Eigen::VectorXd& mu2,
-                        const Eigen::MatrixXd& s2);
-// Mean distance over `pairs` random pairs of distinct rows (NaN with < 2 rows).
-double feature_diversity(const Eigen::MatrixXd& features, int pairs, uint64_t seed);
-// Mean over cells (with >= 2 rows) of the mean distance of `pairs` random same-cell pairs (NaN if none).
-double feature_multimodality(const Eigen::MatrixXd& features, const std::vector<int64_t>& cells, int pairs,
-                             uint64_t seed);
 
 struct PlausibilityStats {
   int64_t motions = 0;
