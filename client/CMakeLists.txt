@@ -29,6 +29,7 @@ add_library(motion_picture_none STATIC motion_picture_none.cpp)
 target_link_libraries(motion_picture_none PUBLIC motion_core)
 
 add_executable(motionctl motionctl.cpp)
+target_link_libraries(motionctl PRIVATE absl::synchronization)
 if(MOTION_CLIENT_RENDER)
   target_link_libraries(motionctl PRIVATE motion_client motion_picture)
 else()

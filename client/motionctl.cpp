@@ -26,6 +26,8 @@
 //
 // One file per command (client/<command>_command.cpp, registered from
 // client/commands.h); exit codes in client/exit_codes.h.
+#include <absl/synchronization/mutex.h>
+
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -36,6 +38,9 @@
 
 int main(int argc, char** argv) {
   namespace client = motion::client;
+  // gRPC's absl::Mutex checks every lock against a graph of lock orders when the library was built
+  // without NDEBUG (Debian's is): a cost on every call (bench makes many) that finds nothing here.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   CLI::App app{"motionctl: the command line of the motion service (motiond)"};
   app.require_subcommand(1);
   client::Connection connection;

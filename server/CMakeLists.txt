@@ -43,7 +43,7 @@ target_link_libraries(motion_server PUBLIC motion_core motion_proto gRPC::grpc++
                                     PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(motiond main.cpp)
-target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11)
+target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11 absl::synchronization)
 
 motion_add_test(motion_server_tests server_test.cpp capture_file_test.cpp classify_stream_test.cpp stream_registry_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp http_endpoint_test.cpp http_gateway_test.cpp proto_json_test.cpp
                 client_text_test.cpp request_cost_test.cpp text_log_format_test.cpp hardening_test.cpp

@@ -7,6 +7,8 @@
 
 #include <malloc.h>
 
+#include <absl/synchronization/mutex.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <fstream>
@@ -325,6 +327,9 @@ int main(int argc, char** argv) {
   add_admin_and_log_options(app, c);
   CLI11_PARSE(app, argc, argv);
 
+  // gRPC's absl::Mutex checks every lock against a graph of lock orders when the library was built
+  // without NDEBUG (Debian's is): a cost on every call that finds nothing in a release server.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   const sigset_t signals = block_signals();
   set_up_logging(c);
   const std::string arenas = set_malloc_arenas(c.malloc_arenas);
