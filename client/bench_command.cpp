@@ -9,6 +9,7 @@
 // motiond's metrics scraped before and after (client/server_phases.h).
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -173,6 +174,62 @@ LoadTestCall worker_call(const Connection& connection, const BenchOptions& o, co
   };
 }
 
+// A stub's asynchronous unary method (the overload that takes a callback).
+template <typename Stub, typename Request, typename Response>
+using AsyncMethod = void (Stub::async::*)(grpc::ClientContext*, const Request*, Response*,
+                                          std::function<void(grpc::Status)>);
+
+// One asynchronous call after another of `method` (a fresh context, the same response message each time);
+// next_request(request) runs when a call has ended, before the next is sent.
+template <typename Stub, typename Request, typename Response>
+AsyncLoadTestCall async_calls(const Connection& connection, std::unique_ptr<Stub> stub,
+                              AsyncMethod<Stub, Request, Response> method, Request request,
+                              std::function<void(Request&)> next_request = {}) {
+  struct State {
+    std::unique_ptr<Stub> stub;
+    Request request;
+    std::function<void(Request&)> next_request;
+    Response response;
+    std::unique_ptr<grpc::ClientContext> context;
+  };
+  auto state = std::make_shared<State>();
+  state->stub = std::move(stub);
+  state->request = std::move(request);
+  state->next_request = std::move(next_request);
+  const Connection* c = &connection;
+  return [c, state, method](LoadTestDone done) {
+    state->context = std::make_unique<grpc::ClientContext>();
+    c->prepare(*state->context);
+    state->response.Clear();
+    auto finished = [state, done = std::move(done)](const grpc::Status& s) {
+      if (state->next_request) state->next_request(state->request);
+      done(s.ok() ? std::string() : std::string(code_text(s.error_code())) + ": " + s.error_message());
+    };
+    (state->stub->async()->*method)(state->context.get(), &state->request, &state->response, std::move(finished));
+  };
+}
+
+// Worker w's calls over gRPC without a thread of their own, on a channel of its own (as worker_call's).
+AsyncLoadTestCall async_worker_call(const Connection& connection, const BenchOptions& o, const BenchRequests& requests,
+                                    int w) {
+  std::shared_ptr<grpc::Channel> channel = connection.channel(w);
+  if (o.method == "health") {
+    return async_calls<health::Health::Stub, health::HealthCheckRequest, health::HealthCheckResponse>(
+        connection, health::Health::NewStub(channel), &health::Health::Stub::async::Check, requests.health);
+  }
+  using Stub = v1::MotionService::Stub;
+  if (o.method == "classify") {
+    return async_calls<Stub, v1::ClassifyRequest, v1::ClassifyResponse>(connection, v1::MotionService::NewStub(channel),
+                                                                        &Stub::async::Classify, requests.classify);
+  }
+  // Every call its own seed (worker w's i-th: w * 2^32 + i), as many players' requests are.
+  v1::GenerateRequest generate = requests.generate;
+  generate.set_seed(static_cast<uint64_t>(w) << 32);
+  return async_calls<Stub, v1::GenerateRequest, v1::GenerateResponse>(
+      connection, v1::MotionService::NewStub(channel), &Stub::async::Generate, std::move(generate),
+      [](v1::GenerateRequest& r) { r.set_seed(r.seed() + 1); });
+}
+
 // motiond's metrics at HOST:PORT (empty when they cannot be read: the bench still runs).
 MetricSamples scrape(const std::string& address) {
   const std::size_t colon = address.rfind(':');
@@ -223,7 +280,12 @@ int bench(const Connection& connection, const BenchOptions& o) {
   load.duration_s = o.duration_s;
   load.rate_per_s = o.rate;
   const MetricSamples before = o.metrics.empty() ? MetricSamples{} : scrape(o.metrics);
-  LoadTestResult r = run_load_test(load, [&](int w) { return worker_call(connection, o, requests, w); });
+  // A closed loop over gRPC sends its calls asynchronously: the bench's threads then wake once per answer
+  // instead of each of N threads for each of its own, CPU the server on the same machine keeps.
+  LoadTestResult r =
+      o.rate == 0 && o.http.empty()
+          ? run_async_load_test(load, [&](int w) { return async_worker_call(connection, o, requests, w); })
+          : run_load_test(load, [&](int w) { return worker_call(connection, o, requests, w); });
   print_result(o, r);
   if (!o.metrics.empty() && o.method != "health") {
     const std::string method = o.method == "generate" ? "Generate" : "Classify";

@@ -1,6 +1,7 @@
 #include "client/load_test.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -28,13 +29,109 @@ double percentile(std::vector<double>& v, double p) {
   return v[k];
 }
 
-LoadTestResult run_load_test(const LoadTestOptions& options, const std::function<LoadTestCall(int worker)>& make_call) {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void check_options(const LoadTestOptions& options) {
   if (options.workers < 1) throw std::invalid_argument("workers: must be >= 1");
   if (!(options.duration_s > 0)) throw std::invalid_argument("duration: must be > 0 s");
   if (!(options.rate_per_s >= 0) || !std::isfinite(options.rate_per_s)) {
     throw std::invalid_argument("rate: must be 0 (closed loop) or a positive number of calls per second");
   }
-  using Clock = std::chrono::steady_clock;
+}
+
+Clock::duration duration_of(const LoadTestOptions& options) {
+  return std::chrono::nanoseconds(static_cast<int64_t>(options.duration_s * 1e9));
+}
+
+// The workers of run_async_load_test: each sends its next call when its last has ended, until the end.
+class AsyncLoop {
+ public:
+  AsyncLoop(const LoadTestOptions& options, const std::function<AsyncLoadTestCall(int worker)>& make_call)
+      : workers_(static_cast<std::size_t>(options.workers)), running_(options.workers) {
+    for (int w = 0; w < options.workers; ++w) workers_[static_cast<std::size_t>(w)].call = make_call(w);
+    start_ = Clock::now();
+    end_ = start_ + duration_of(options);
+  }
+
+  LoadTestResult run() {
+    // The first calls of all workers, then again for those answered at once, round-robin.
+    std::vector<Worker*> sending;
+    for (Worker& w : workers_) sending.push_back(&w);
+    while (!sending.empty()) {
+      std::vector<Worker*> again;
+      for (Worker* w : sending)
+        if (send(*w)) again.push_back(w);
+      sending = std::move(again);
+    }
+    std::unique_lock lock(mutex_);
+    finished_.wait(lock, [this] { return running_ == 0; });
+    result_.elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
+    return std::move(result_);
+  }
+
+ private:
+  enum Phase { kSending, kSent, kAnsweredWhileSending };
+  struct Worker {
+    AsyncLoadTestCall call;
+    Clock::time_point sent;
+    std::atomic<int> phase{kSending};
+    std::vector<double> latencies;
+    std::map<std::string, int> errors;
+  };
+
+  // Sends w's next call, or retires w when the time is up; true when the call was answered before it returned
+  // (the caller sends the next: a loop, not a recursion).
+  bool send(Worker& w) {
+    w.sent = Clock::now();
+    if (w.sent >= end_) {
+      retire(w);
+      return false;
+    }
+    w.phase = kSending;
+    w.call([this, &w](std::string error) { answered(w, error); });
+    return w.phase.exchange(kSent) == kAnsweredWhileSending;
+  }
+
+  void answered(Worker& w, const std::string& error) {
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - w.sent).count();
+    if (error.empty()) {
+      w.latencies.push_back(ms);
+    } else {
+      ++w.errors[error];
+    }
+    if (w.phase.exchange(kAnsweredWhileSending) != kSent) return;  // its sender sends the next
+    while (send(w)) {
+    }
+  }
+
+  void retire(Worker& w) {
+    std::lock_guard lock(mutex_);
+    result_.latencies_ms.insert(result_.latencies_ms.end(), w.latencies.begin(), w.latencies.end());
+    for (const auto& [k, v] : w.errors) result_.errors[k] += v;
+    if (--running_ == 0) finished_.notify_all();
+  }
+
+  std::vector<Worker> workers_;
+  Clock::time_point start_, end_;
+  std::mutex mutex_;
+  std::condition_variable finished_;
+  int running_;
+  LoadTestResult result_;
+};
+
+}  // namespace
+
+LoadTestResult run_async_load_test(const LoadTestOptions& options,
+                                   const std::function<AsyncLoadTestCall(int worker)>& make_call) {
+  check_options(options);
+  if (options.rate_per_s > 0) throw std::invalid_argument("rate: asynchronous calls run a closed loop only");
+  return AsyncLoop(options, make_call).run();
+}
+
+LoadTestResult run_load_test(const LoadTestOptions& options, const std::function<LoadTestCall(int worker)>& make_call) {
+  check_options(options);
   const bool open_loop = options.rate_per_s > 0;
   std::mutex mutex;
   LoadTestResult result;
@@ -55,7 +152,7 @@ LoadTestResult run_load_test(const LoadTestOptions& options, const std::function
           all_ready.wait(lock, [&] { return ready == options.workers; });
         }
       }
-      const Clock::time_point end = start + std::chrono::nanoseconds(static_cast<int64_t>(options.duration_s * 1e9));
+      const Clock::time_point end = start + duration_of(options);
       std::vector<double> latencies;
       std::map<std::string, int> errors;
       int64_t behind = 0;

@@ -44,6 +44,20 @@ using LoadTestCall = std::function<std::string()>;
 // make_call(w) runs once per worker, on that worker's thread, before the clock starts.
 LoadTestResult run_load_test(const LoadTestOptions& options, const std::function<LoadTestCall(int worker)>& make_call);
 
+// An asynchronous call: sends one call and returns; `done` runs once when the
+// call has ended (on any thread, or inside the call itself), with an empty
+// string on success, else the error to count.
+using LoadTestDone = std::function<void(std::string error)>;
+using AsyncLoadTestCall = std::function<void(LoadTestDone done)>;
+
+// The closed loop with asynchronous calls: each worker's next call is sent
+// from the completion of its last, so N calls are in flight without a thread
+// each (the load generator's own thread hand-offs then cost the machine it
+// shares with the server less). make_call(w) runs once per worker on the
+// calling thread before the clock starts; options.rate_per_s must be 0.
+LoadTestResult run_async_load_test(const LoadTestOptions& options,
+                                   const std::function<AsyncLoadTestCall(int worker)>& make_call);
+
 // Open loop: when worker w of N sends its i-th call, as an offset from the start.
 std::chrono::nanoseconds scheduled_send(int worker, int workers, int64_t index, double rate_per_s);
 

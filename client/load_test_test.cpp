@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -106,6 +108,62 @@ TEST(LoadTest, RefusesBadOptions) {
   o = LoadTestOptions();
   o.rate_per_s = -1;
   EXPECT_THROW(run_load_test(o, call), std::invalid_argument);
+}
+
+TEST(AsyncLoadTest, AnswersInsideTheCallLoopWithoutGrowingTheStack) {
+  // Calls answered before they return (as a call that fails at once is): 0.05 s of them on one worker
+  // runs through a loop, not one nested call per answer.
+  std::atomic<int> calls{0};
+  LoadTestOptions o;
+  o.workers = 2;
+  o.duration_s = 0.05;
+  const LoadTestResult r = run_async_load_test(o, [&](int w) -> AsyncLoadTestCall {
+    return [&calls, w](LoadTestDone done) {
+      ++calls;
+      done(w == 1 ? std::string("UNAVAILABLE: down") : std::string());
+    };
+  });
+  EXPECT_GT(calls.load(), 10000);
+  EXPECT_EQ(static_cast<int>(r.latencies_ms.size()) + r.failed(), calls.load());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors.begin()->first, "UNAVAILABLE: down");
+  EXPECT_GE(r.elapsed_s, 0.05);
+}
+
+TEST(AsyncLoadTest, AnswersFromAnotherThreadKeepOneCallInFlightPerWorker) {
+  // Each call answered 1 ms later by a thread of its own: a worker's next call is sent only then.
+  std::atomic<int> in_flight{0}, most{0}, calls{0};
+  std::mutex mutex;
+  std::vector<std::thread> answering;
+  LoadTestOptions o;
+  o.workers = 3;
+  o.duration_s = 0.05;
+  const LoadTestResult r = run_async_load_test(o, [&](int) -> AsyncLoadTestCall {
+    return [&](LoadTestDone done) {
+      ++calls;
+      most = std::max(most.load(), ++in_flight);
+      std::lock_guard lock(mutex);
+      answering.emplace_back([&in_flight, done = std::move(done)] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        --in_flight;
+        done("");
+      });
+    };
+  });
+  for (auto& t : answering) t.join();
+  EXPECT_LE(most.load(), 3);
+  EXPECT_EQ(static_cast<int>(r.latencies_ms.size()), calls.load());
+  EXPECT_GE(*std::min_element(r.latencies_ms.begin(), r.latencies_ms.end()), 1.0);
+  // At most 50 rounds of >= 1 ms on each worker.
+  EXPECT_LE(calls.load(), 3 * 51);
+  EXPECT_GE(calls.load(), 3);
+}
+
+TEST(AsyncLoadTest, RefusesAnOpenLoop) {
+  LoadTestOptions o;
+  o.rate_per_s = 100;
+  EXPECT_THROW(run_async_load_test(o, [](int) -> AsyncLoadTestCall { return [](LoadTestDone done) { done(""); }; }),
+               std::invalid_argument);
 }
 
 }  // namespace
