@@ -11,7 +11,12 @@
 // that could join it (none waits in the request queue or is being checked),
 // so a lone request does not wait out the delay: it bounds the wait when
 // requests are coming but slow to join. The opener asks at every join and
-// every kPoll.
+// every kPoll. While it holds a batch open the opener also runs waiting
+// requests itself (`help`: the next one from the request queue, which joins
+// the batch when it shares the key), so a batch gathers what is queued
+// without a hand-off to another worker. A request that the holder runs and
+// that opens a batch of its own (another key) does not hold it open: it runs
+// at once, on the holder's thread.
 #pragma once
 
 #include <algorithm>
@@ -35,6 +40,12 @@ struct BatchSettings {
   bool operator==(const BatchSettings&) const = default;
 };
 
+// Whether this thread holds a batch open (of any DynamicBatcher): the requests it runs meanwhile do not.
+inline bool& holding_here() {
+  static thread_local bool holding = false;
+  return holding;
+}
+
 template <class Item>
 class DynamicBatcher {
  public:
@@ -42,9 +53,11 @@ class DynamicBatcher {
   using RunBatch = std::function<void(std::vector<Item>& items)>;
   static constexpr std::chrono::microseconds kPoll{100};
 
-  // more_coming: whether a request that could join may still arrive (always, by default).
-  explicit DynamicBatcher(std::function<bool()> more_coming = [] { return true; })
-      : more_coming_(std::move(more_coming)) {}
+  // more_coming: whether a request that could join may still arrive (always, by default);
+  // help: runs one waiting request on the opener's thread, false when none waits (none, by default).
+  explicit DynamicBatcher(
+      std::function<bool()> more_coming = [] { return true; }, std::function<bool()> help = {})
+      : more_coming_(std::move(more_coming)), help_(std::move(help)) {}
 
   // Adds `item` (of `units` >= 1) to the open batch of `key`; see the header comment.
   void add(const std::string& key, Item item, uint32_t units, const BatchSettings& settings, const RunBatch& run) {
@@ -64,10 +77,13 @@ class DynamicBatcher {
     batch->items.push_back(std::move(item));
     batch->units = units;
     batch->max_units = settings.max_batch;
-    if (units < settings.max_batch && settings.max_delay.count() > 0 && more_coming_()) {
+    if (units < settings.max_batch && settings.max_delay.count() > 0 && !holding_here() && more_coming_()) {
       open_[key] = batch;
       open_count_ = open_.size();
-      hold_open(lock, *batch, std::chrono::steady_clock::now() + settings.max_delay);
+      {
+        const HoldingHere holding;
+        hold_open(lock, *batch, std::chrono::steady_clock::now() + settings.max_delay);
+      }
       if (!batch->closed) close(open_.find(key));
     }
     std::vector<Item> items = std::move(batch->items);
@@ -86,12 +102,27 @@ class DynamicBatcher {
     std::condition_variable ready;
   };
   using Open = typename std::map<std::string, std::shared_ptr<Batch>>::iterator;
+  // Marks this thread as holding a batch open while it exists.
+  struct HoldingHere {
+    HoldingHere() { holding_here() = true; }
+    ~HoldingHere() { holding_here() = false; }
+    HoldingHere(const HoldingHere&) = delete;
+    HoldingHere& operator=(const HoldingHere&) = delete;
+  };
 
-  // Under `lock`: until the batch is closed, `until` has passed or nothing more is coming.
+  // Under `lock`: until the batch is closed, `until` has passed or nothing more is coming;
+  // meanwhile the waiting requests run here, one by one (without the lock).
   void hold_open(std::unique_lock<std::mutex>& lock, Batch& batch, std::chrono::steady_clock::time_point until) {
     for (;;) {
       const auto now = std::chrono::steady_clock::now();
       if (batch.closed || now >= until) return;
+      if (help_) {
+        lock.unlock();
+        const bool helped = help_();
+        lock.lock();
+        if (helped) continue;
+        if (batch.closed) return;
+      }
       batch.ready.wait_until(lock, std::min(until, now + kPoll), [&] { return batch.closed; });
       if (!batch.closed && !more_coming_()) return;
     }
@@ -106,6 +137,7 @@ class DynamicBatcher {
   }
 
   std::function<bool()> more_coming_;
+  std::function<bool()> help_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Batch>> open_;
   std::atomic<std::size_t> open_count_{0};  // open_.size(), written under mutex_

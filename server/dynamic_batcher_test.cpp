@@ -1,13 +1,19 @@
 // DynamicBatcher: requests under one key join the open batch until it is
 // full or its delay has passed; the opener runs it; a request that does not
-// fit closes it and opens the next; keys never mix; max_batch 1 runs alone.
+// fit closes it and opens the next; keys never mix; max_batch 1 runs alone;
+// the opener runs the waiting requests itself while it holds its batch open.
 #include "server/dynamic_batcher.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <deque>
 #include <future>
+#include <memory>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace motion::server {
 namespace {
@@ -127,6 +133,59 @@ TEST(DynamicBatcherTest, KeysDoNotMixAndMaxBatchOneRunsAlone) {
   // A request larger than max_batch runs alone too.
   batcher.add("a", 6, 5, {2, 10s}, ran.run());
   EXPECT_EQ(ran.batches.at(3), std::vector<int>{6});
+}
+
+// Requests waiting for the batcher (key, item), as the request queue holds them for `help`.
+struct Waiting {
+  std::deque<std::pair<std::string, int>> requests;
+  bool coming() const { return !requests.empty(); }
+};
+
+TEST(DynamicBatcherTest, TheOpenerRunsTheWaitingRequestsItselfAndTheyJoinItsBatch) {
+  Waiting waiting;
+  Ran ran;
+  const BatchSettings settings{8, 10s};
+  std::unique_ptr<DynamicBatcher<int>> batcher;
+  std::vector<std::thread::id> helpers;
+  batcher = std::make_unique<DynamicBatcher<int>>([&] { return waiting.coming(); },
+                                                  [&] {
+                                                    if (waiting.requests.empty()) return false;
+                                                    const auto [key, item] = waiting.requests.front();
+                                                    waiting.requests.pop_front();
+                                                    helpers.push_back(std::this_thread::get_id());
+                                                    batcher->add(key, item, 1, settings, ran.run());
+                                                    return true;
+                                                  });
+  waiting.requests = {{"k", 2}, {"k", 3}};
+  const auto start = std::chrono::steady_clock::now();
+  batcher->add("k", 1, 1, settings, ran.run());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);  // closed when the last waiting one joined
+  ASSERT_EQ(ran.batches.size(), 1u);
+  EXPECT_EQ(ran.batches[0], (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(helpers, std::vector<std::thread::id>(2, std::this_thread::get_id()));
+}
+
+TEST(DynamicBatcherTest, AWaitingRequestOfAnotherKeyRunsAtOnceOnTheHoldersThread) {
+  Waiting waiting;
+  Ran ran;
+  const BatchSettings settings{8, 10s};
+  std::unique_ptr<DynamicBatcher<int>> batcher;
+  batcher = std::make_unique<DynamicBatcher<int>>([&] { return waiting.coming(); },
+                                                  [&] {
+                                                    if (waiting.requests.empty()) return false;
+                                                    const auto [key, item] = waiting.requests.front();
+                                                    waiting.requests.pop_front();
+                                                    batcher->add(key, item, 1, settings, ran.run());
+                                                    return true;
+                                                  });
+  waiting.requests = {{"j", 2}, {"j", 3}, {"k", 4}};
+  batcher->add("k", 1, 1, settings, ran.run());
+  // "j" is not held open inside the "k" batch's wait: each of its requests ran alone, then "k" closed.
+  ASSERT_EQ(ran.batches.size(), 3u);
+  EXPECT_EQ(ran.batches[0], std::vector<int>{2});
+  EXPECT_EQ(ran.batches[1], std::vector<int>{3});
+  EXPECT_EQ(ran.batches[2], (std::vector<int>{1, 4}));
+  EXPECT_EQ(batcher->open_batches(), 0u);
 }
 
 }  // namespace

@@ -586,13 +586,13 @@ void MotionServiceImpl::finish(const char* method, Call& call, const grpc::Statu
 
 bool MotionServiceImpl::batch_more_coming() const {
   if (options_.batch_more_coming_for_testing) return options_.batch_more_coming_for_testing();
-  // Calls join a batch through the request workers that hold none open: with one worker, or
-  // every worker holding a batch, none can.
+  // Calls join a batch through the request workers, the ones holding a batch open included (they run
+  // the waiting calls themselves: help_batch).
   if (!queue_) return false;
-  const std::size_t holding = generate_batcher_.open_batches() + classify_batcher_.open_batches();
-  if (holding >= static_cast<std::size_t>(queue_->workers())) return false;
   return batch_preparing_ > 0 || queue_->waiting() > 0;
 }
+
+bool MotionServiceImpl::help_batch() { return queue_ && queue_->run_one(); }
 
 // ------------------------------------------------------------------ Train
 

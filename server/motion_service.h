@@ -172,12 +172,15 @@ class MotionServiceImpl final
   std::atomic<bool> training_busy_{false};
   std::atomic<bool> shutting_down_{false};
   // Whether a request that could join an open batch may still come: one waits in the queue or a
-  // request worker has taken one and not yet added it to a batch (batch_preparing_). Never when
-  // every request worker holds a batch open (with one worker: always), since none is left to add.
+  // request worker has taken one and not yet added it to a batch (batch_preparing_).
   bool batch_more_coming() const;
+  // A worker holding a batch open runs the next waiting call itself (false when none waits).
+  bool help_batch();
   std::atomic<int> batch_preparing_{0};
-  DynamicBatcher<PendingGenerate> generate_batcher_{[this] { return batch_more_coming(); }};
-  DynamicBatcher<PendingClassify> classify_batcher_{[this] { return batch_more_coming(); }};
+  DynamicBatcher<PendingGenerate> generate_batcher_{[this] { return batch_more_coming(); },
+                                                    [this] { return help_batch(); }};
+  DynamicBatcher<PendingClassify> classify_batcher_{[this] { return batch_more_coming(); },
+                                                    [this] { return help_batch(); }};
   RequestQueue stream_workers_;  // before streams_: the registry's watchdog hands them work
   StreamRegistry streams_;
   std::unique_ptr<RequestQueue>

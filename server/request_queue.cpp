@@ -9,7 +9,7 @@ RequestQueue::RequestQueue(int workers, std::size_t capacity, std::size_t byte_b
   if (workers < 1) throw std::invalid_argument("request queue: workers must be >= 1");
   if (capacity < 1) throw std::invalid_argument("request queue: capacity must be >= 1");
   threads_.reserve(static_cast<std::size_t>(workers));
-  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { run(); });
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { serve(); });
 }
 
 RequestQueue::~RequestQueue() {
@@ -59,7 +59,23 @@ std::size_t RequestQueue::bytes_in_flight() const {
   return bytes_in_flight_;
 }
 
-void RequestQueue::run() {
+void RequestQueue::run(Item& item) {
+  item.work();
+  std::lock_guard lock(mutex_);
+  bytes_in_flight_ -= item.bytes;
+}
+
+bool RequestQueue::run_one() {
+  Item item;
+  {
+    std::lock_guard lock(mutex_);
+    if (!pop(item)) return false;
+  }
+  run(item);
+  return true;
+}
+
+void RequestQueue::serve() {
   for (;;) {
     Item item;
     {
@@ -67,9 +83,7 @@ void RequestQueue::run() {
       ready_.wait(lock, [this] { return closing_ || !queue_.empty(); });
       if (!pop(item)) return;  // closing, and nothing left to run
     }
-    item.work();
-    std::lock_guard lock(mutex_);
-    bytes_in_flight_ -= item.bytes;
+    run(item);
   }
 }
 

@@ -38,6 +38,11 @@ class RequestQueue {
   // `bytes` more, or closing; *why (when given) says which.
   bool submit(std::function<void()> work, std::size_t bytes = 0, Refusal* why = nullptr);
 
+  // Runs the oldest waiting work on the calling thread (a worker that waits for
+  // more requests does the next itself instead of waking another); false when
+  // none waits.
+  bool run_one();
+
   std::size_t waiting() const;
   std::size_t bytes_in_flight() const;
   std::size_t byte_budget() const { return byte_budget_; }
@@ -45,12 +50,13 @@ class RequestQueue {
   std::size_t capacity() const { return capacity_; }
 
  private:
-  void run();
+  void serve();  // a worker thread's loop
   struct Item {
     std::function<void()> work;
     std::size_t bytes = 0;
   };
   bool pop(Item& item);  // under mutex_: the oldest waiting work, if any
+  void run(Item& item);  // runs it and releases its bytes
 
   const std::size_t capacity_;
   const std::size_t byte_budget_;

@@ -97,5 +97,31 @@ TEST(RequestQueue, RefusesWorkThatWouldTakeTheBytesInFlightPastTheBudget) {
   EXPECT_TRUE(queue.submit([] {}, 5000));
 }
 
+TEST(RequestQueue, RunOneRunsTheOldestWaitingWorkOnTheCallersThread) {
+  RequestQueue queue(1, 10, 1000);
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::promise<void> started;
+  ASSERT_TRUE(queue.submit([&] {
+    started.set_value();
+    released.wait();
+  }));
+  started.get_future().wait();  // the worker is busy: what follows waits
+  std::vector<int> order;
+  std::thread::id ran_on;
+  ASSERT_TRUE(queue.submit([&] { order.push_back(1), ran_on = std::this_thread::get_id(); }, 100));
+  ASSERT_TRUE(queue.submit([&] { order.push_back(2); }, 200));
+  EXPECT_EQ(queue.bytes_in_flight(), 300u);
+  EXPECT_TRUE(queue.run_one());
+  EXPECT_EQ(order, std::vector<int>{1});
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  EXPECT_EQ(queue.bytes_in_flight(), 200u);  // its bytes released once it has run
+  EXPECT_TRUE(queue.run_one());
+  EXPECT_FALSE(queue.run_one());  // none waits
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+  EXPECT_EQ(queue.waiting(), 0u);
+  release.set_value();
+}
+
 }  // namespace
 }  // namespace motion::server
