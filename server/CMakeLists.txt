@@ -48,7 +48,7 @@ target_link_libraries(motiond PRIVATE motion_server CLI11::CLI11 absl::synchroni
 motion_add_test(motion_server_tests server_test.cpp capture_file_test.cpp classify_stream_test.cpp stream_registry_test.cpp json_log_format_test.cpp model_registry_test.cpp request_queue_test.cpp http_endpoint_test.cpp http_gateway_test.cpp proto_json_test.cpp
                 client_text_test.cpp request_cost_test.cpp text_log_format_test.cpp hardening_test.cpp
                 generator_train_job_test.cpp generate_animation_test.cpp scene_placement_test.cpp
-                dynamic_batcher_test.cpp generate_batching_test.cpp classify_batching_test.cpp)
+                dynamic_batcher_test.cpp generate_batching_test.cpp classify_batching_test.cpp metric_children_test.cpp)
 if(TARGET motion_server_tests)
   target_link_libraries(motion_server_tests PRIVATE motion_server)
 endif()

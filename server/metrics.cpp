@@ -14,52 +14,67 @@ constexpr const char* kService = "motion.v1.MotionService";
 
 ServerMetrics::ServerMetrics() : registry_(std::make_shared<prometheus::Registry>()) {
   using namespace prometheus;
-  started_family_ =
-      &BuildCounter().Name("grpc_server_started_total").Help("RPCs started on the server.").Register(*registry_);
-  handled_family_ = &BuildCounter()
-                         .Name("grpc_server_handled_total")
-                         .Help("RPCs completed on the server, by status code.")
-                         .Register(*registry_);
-  handling_family_ = &BuildHistogram()
-                          .Name("grpc_server_handling_seconds")
-                          .Help("Latency of RPCs handled by the server, in seconds.")
-                          .Register(*registry_);
+  started_ = std::make_unique<MetricChildren<Counter>>(
+      BuildCounter().Name("grpc_server_started_total").Help("RPCs started on the server.").Register(*registry_),
+      std::vector<std::string>{"grpc_method", "grpc_type"}, Labels{{"grpc_service", kService}});
+  handled_ = std::make_unique<MetricChildren<Counter>>(
+      BuildCounter()
+          .Name("grpc_server_handled_total")
+          .Help("RPCs completed on the server, by status code.")
+          .Register(*registry_),
+      std::vector<std::string>{"grpc_method", "grpc_type", "grpc_code"}, Labels{{"grpc_service", kService}});
+  handling_ = std::make_unique<MetricChildren<Histogram>>(
+      BuildHistogram()
+          .Name("grpc_server_handling_seconds")
+          .Help("Latency of RPCs handled by the server, in seconds.")
+          .Register(*registry_),
+      std::vector<std::string>{"grpc_method", "grpc_type"}, Labels{{"grpc_service", kService}});
   model_info_family_ =
       &BuildGauge().Name("motion_model_info").Help("The model versions being served (value 1).").Register(*registry_);
   model_failed_family_ = &BuildGauge()
                               .Name("motion_model_load_failed")
                               .Help("Model versions the policy tried that failed to load (value 1).")
                               .Register(*registry_);
-  model_requests_family_ = &BuildCounter()
-                                .Name("motion_model_requests_total")
-                                .Help("Classify and Generate requests answered, by model and version.")
-                                .Register(*registry_);
+  model_requests_ = std::make_unique<MetricChildren<Counter>>(
+      BuildCounter()
+          .Name("motion_model_requests_total")
+          .Help("Classify and Generate requests answered, by model and version.")
+          .Register(*registry_),
+      std::vector<std::string>{"model", "version"});
   train_jobs_family_ =
       &BuildCounter().Name("motion_train_jobs_total").Help("Training jobs, by result.").Register(*registry_);
-  http_requests_family_ = &BuildCounter()
-                               .Name("motion_http_requests_total")
-                               .Help("HTTP/JSON API requests answered, by method, route and HTTP status.")
-                               .Register(*registry_);
-  http_seconds_family_ = &BuildHistogram()
-                              .Name("motion_http_request_seconds")
-                              .Help("Latency of HTTP/JSON API requests, in seconds.")
-                              .Register(*registry_);
-  batch_size_family_ = &BuildHistogram()
-                            .Name("motion_batch_size")
-                            .Help("Motions (Generate) or sequences (Classify) per batch the engine ran.")
-                            .Register(*registry_);
-  queue_seconds_family_ = &BuildHistogram()
-                               .Name("motion_request_queue_seconds")
-                               .Help(
-                                   "Classify and Generate: from arrival to the start of the request's engine "
-                                   "work (its batch's), in seconds.")
-                               .Register(*registry_);
-  compute_seconds_family_ = &BuildHistogram()
-                                 .Name("motion_request_compute_seconds")
-                                 .Help(
-                                     "Classify and Generate: the request's engine work (its whole batch's when "
-                                     "batched), in seconds.")
-                                 .Register(*registry_);
+  http_requests_ = std::make_unique<MetricChildren<Counter>>(
+      BuildCounter()
+          .Name("motion_http_requests_total")
+          .Help("HTTP/JSON API requests answered, by method, route and HTTP status.")
+          .Register(*registry_),
+      std::vector<std::string>{"method", "route", "code"});
+  http_seconds_ =
+      std::make_unique<MetricChildren<Histogram>>(BuildHistogram()
+                                                      .Name("motion_http_request_seconds")
+                                                      .Help("Latency of HTTP/JSON API requests, in seconds.")
+                                                      .Register(*registry_),
+                                                  std::vector<std::string>{"method", "route"});
+  batch_size_ = std::make_unique<MetricChildren<Histogram>>(
+      BuildHistogram()
+          .Name("motion_batch_size")
+          .Help("Motions (Generate) or sequences (Classify) per batch the engine ran.")
+          .Register(*registry_),
+      std::vector<std::string>{"method"});
+  queue_seconds_ = std::make_unique<MetricChildren<Histogram>>(
+      BuildHistogram()
+          .Name("motion_request_queue_seconds")
+          .Help("Classify and Generate: from arrival to the start of the request's engine "
+                "work (its batch's), in seconds.")
+          .Register(*registry_),
+      std::vector<std::string>{"method"});
+  compute_seconds_ = std::make_unique<MetricChildren<Histogram>>(
+      BuildHistogram()
+          .Name("motion_request_compute_seconds")
+          .Help("Classify and Generate: the request's engine work (its whole batch's when "
+                "batched), in seconds.")
+          .Register(*registry_),
+      std::vector<std::string>{"method"});
   in_flight_ = &BuildGauge()
                     .Name("motion_requests_in_flight")
                     .Help("RPCs being handled right now, queued Classify and Generate calls included.")
@@ -115,17 +130,15 @@ std::string ServerMetrics::serialize() const {
 }
 
 void ServerMetrics::started(const std::string& method, const std::string& type) {
-  started_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}}).Increment();
+  started_->get({method, type}).Increment();
 }
 
 void ServerMetrics::handled(const std::string& method, const std::string& type, const std::string& code,
                             double seconds) {
-  handled_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}, {"grpc_code", code}})
-      .Increment();
+  handled_->get({method, type, code}).Increment();
   static const prometheus::Histogram::BucketBoundaries buckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
                                                                   0.1,    0.25,  0.5,    1,     2.5,  5,     10};
-  handling_family_->Add({{"grpc_service", kService}, {"grpc_method", method}, {"grpc_type", type}}, buckets)
-      .Observe(seconds);
+  handling_->get({method, type}, buckets).Observe(seconds);
 }
 
 namespace {
@@ -149,26 +162,26 @@ void ServerMetrics::model_versions(const std::string& model, const std::vector<i
 }
 
 void ServerMetrics::model_request(const std::string& model, int64_t version) {
-  model_requests_family_->Add({{"model", model}, {"version", std::to_string(version)}}).Increment();
+  model_requests_->get({model, std::to_string(version)}).Increment();
 }
 
 void ServerMetrics::http_request(const std::string& method, const std::string& route, int code, double seconds) {
-  http_requests_family_->Add({{"method", method}, {"route", route}, {"code", std::to_string(code)}}).Increment();
+  http_requests_->get({method, route, std::to_string(code)}).Increment();
   static const prometheus::Histogram::BucketBoundaries buckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
                                                                   0.1,    0.25,  0.5,    1,     2.5,  5,     10};
-  http_seconds_family_->Add({{"method", method}, {"route", route}}, buckets).Observe(seconds);
+  http_seconds_->get({method, route}, buckets).Observe(seconds);
 }
 
 void ServerMetrics::batch(const std::string& method, double units) {
   static const prometheus::Histogram::BucketBoundaries buckets = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
-  batch_size_family_->Add({{"method", method}}, buckets).Observe(units);
+  batch_size_->get({method}, buckets).Observe(units);
 }
 
 void ServerMetrics::request_phases(const std::string& method, double queue_seconds, double compute_seconds) {
   static const prometheus::Histogram::BucketBoundaries buckets = {
       0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 10};
-  queue_seconds_family_->Add({{"method", method}}, buckets).Observe(queue_seconds);
-  compute_seconds_family_->Add({{"method", method}}, buckets).Observe(compute_seconds);
+  queue_seconds_->get({method}, buckets).Observe(queue_seconds);
+  compute_seconds_->get({method}, buckets).Observe(compute_seconds);
 }
 
 void ServerMetrics::train_job(const std::string& result) { train_jobs_family_->Add({{"result", result}}).Increment(); }

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "server/metric_children.h"
+
 namespace motion::server {
 
 class ServerMetrics {
@@ -54,18 +56,13 @@ class ServerMetrics {
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
-  prometheus::Family<prometheus::Counter>* started_family_;
-  prometheus::Family<prometheus::Counter>* handled_family_;
-  prometheus::Family<prometheus::Histogram>* handling_family_;
+  template <class Metric>
+  using Children = std::unique_ptr<MetricChildren<Metric>>;
+  Children<prometheus::Counter> started_, handled_, model_requests_, http_requests_;
+  Children<prometheus::Histogram> handling_, http_seconds_, batch_size_, queue_seconds_, compute_seconds_;
   prometheus::Family<prometheus::Gauge>* model_info_family_;
   prometheus::Family<prometheus::Gauge>* model_failed_family_;
-  prometheus::Family<prometheus::Counter>* model_requests_family_;
   prometheus::Family<prometheus::Counter>* train_jobs_family_;
-  prometheus::Family<prometheus::Counter>* http_requests_family_;
-  prometheus::Family<prometheus::Histogram>* http_seconds_family_;
-  prometheus::Family<prometheus::Histogram>* batch_size_family_;
-  prometheus::Family<prometheus::Histogram>* queue_seconds_family_;
-  prometheus::Family<prometheus::Histogram>* compute_seconds_family_;
   prometheus::Gauge* in_flight_;
   prometheus::Counter* classified_;
   prometheus::Counter* generated_;
