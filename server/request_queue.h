@@ -10,7 +10,9 @@
 // past the budget is refused (one request is always admitted when nothing
 // else is in flight, so a budget below one message cannot lock the queue).
 // The price is a thread hand-off per request (measured in docs/benchmarks.md;
-// motiond --inline-requests skips the queue).
+// motiond --inline-requests skips the queue), except for the work a worker
+// runs itself with run_one (a worker holding a batch open takes the waiting
+// calls so).
 #pragma once
 
 #include <condition_variable>
