@@ -10,7 +10,9 @@
 // past the budget is refused (one request is always admitted when nothing
 // else is in flight, so a budget below one message cannot lock the queue).
 // The price is a thread hand-off per request (measured in docs/benchmarks.md;
-// motiond --inline-requests skips the queue).
+// motiond --inline-requests skips the queue), except for the work a worker
+// runs itself with run_one (a worker holding a batch open takes the waiting
+// calls so).
 #pragma once
 
 #include <condition_variable>
@@ -38,6 +40,11 @@ class RequestQueue {
   // `bytes` more, or closing; *why (when given) says which.
   bool submit(std::function<void()> work, std::size_t bytes = 0, Refusal* why = nullptr);
 
+  // Runs the oldest waiting work on the calling thread (a worker that waits for
+  // more requests does the next itself instead of waking another); false when
+  // none waits.
+  bool run_one();
+
   std::size_t waiting() const;
   std::size_t bytes_in_flight() const;
   std::size_t byte_budget() const { return byte_budget_; }
@@ -45,12 +52,13 @@ class RequestQueue {
   std::size_t capacity() const { return capacity_; }
 
  private:
-  void run();
+  void serve();  // a worker thread's loop
   struct Item {
     std::function<void()> work;
     std::size_t bytes = 0;
   };
   bool pop(Item& item);  // under mutex_: the oldest waiting work, if any
+  void run(Item& item);  // runs it and releases its bytes
 
   const std::size_t capacity_;
   const std::size_t byte_budget_;
