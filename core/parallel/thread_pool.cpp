@@ -1,6 +1,8 @@
 #include "core/parallel/thread_pool.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <exception>
@@ -56,6 +58,7 @@ class WorkerPool {
     }
     wake_.notify_all();
     run_one(task, 0);
+    spin_while([&] { return pending_.load(std::memory_order_acquire) != 0; });
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return pending_ == 0; });
     task_ = nullptr;
@@ -83,10 +86,25 @@ class WorkerPool {
     inside_parallel_region = false;
   }
 
+  // Waits up to kSpin for `busy()` to turn false without sleeping: a worker
+  // woken from a condition variable takes tens of microseconds on this kind
+  // of machine, longer than many of the ops that split over the threads.
+  template <typename F>
+  static void spin_while(F busy) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int i = 0; busy(); ++i) {
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() > until) return;
+#if defined(__x86_64__)
+      __builtin_ia32_pause();
+#endif
+    }
+  }
+
   void worker_loop() {
     uint64_t seen = 0;
-    std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
+      spin_while([&] { return generation_.load(std::memory_order_acquire) == seen; });
+      std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return generation_ != seen && task_ != nullptr && next_task_ < task_count_; });
       seen = generation_;
       while (task_ != nullptr && next_task_ < task_count_) {
@@ -100,6 +118,8 @@ class WorkerPool {
     }
   }
 
+  static constexpr std::chrono::microseconds kSpin{100};
+
   std::mutex config_mutex_;
   int threads_;
 
@@ -109,10 +129,10 @@ class WorkerPool {
   std::condition_variable done_;
   std::vector<std::thread> workers_;
   const std::function<void(int)>* task_ = nullptr;
-  int pending_ = 0;
+  std::atomic<int> pending_ = 0;  // atomics, read without the lock while spinning
   int next_task_ = 0;
   int task_count_ = 0;
-  uint64_t generation_ = 0;
+  std::atomic<uint64_t> generation_ = 0;
   std::exception_ptr error_;
 };
 
