@@ -385,10 +385,13 @@ bool stride_one_input_gradient(const Tensor<T>& grad_y, const Tensor<T>& w, cons
   Tensor<T> wt = Tensor<T>::empty({g.in_channels, t.patch()});
   const T* pw = w.data();
   T* pt = wt.data();
-  for (int64_t o = 0; o < g.out_channels; ++o)
-    for (int64_t c = 0; c < g.in_channels; ++c)
-      for (int64_t k = 0; k < g.kernel; ++k)
-        pt[c * t.patch() + o * g.kernel + k] = pw[(o * g.in_channels + c) * g.kernel + g.kernel - 1 - k];
+  const auto flip_rows = [&](int64_t begin, int64_t end) {
+    for (int64_t c = begin; c < end; ++c)
+      for (int64_t o = 0; o < g.out_channels; ++o)
+        for (int64_t k = 0; k < g.kernel; ++k)
+          pt[c * t.patch() + o * g.kernel + k] = pw[(o * g.in_channels + c) * g.kernel + g.kernel - 1 - k];
+  };
+  parallel_for_elements(g.in_channels, flip_rows, t.patch());
   Tensor<T> gx2 = Tensor<T>::empty({g.in_channels, t.columns()});
   gemm<T>(wt.data(), g.in_channels, t.patch(), false, cols.data(), t.patch(), t.columns(), false, gx2.data(), false);
   fold_to_batch_major(gx2.data(), g, gx);

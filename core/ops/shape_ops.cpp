@@ -64,6 +64,28 @@ Tensor<T> transpose_last_two(const Tensor<T>& x, const Shape& out) {
   return y;
 }
 
+// y[i] = x[src(i)] for the output in row-major order, src advanced by the
+// input's strides permuted into output order (any two dimensions swapped).
+template <typename T>
+Tensor<T> transpose_strided(const Tensor<T>& x, const Shape& out, const std::vector<int64_t>& in_strides) {
+  Tensor<T> y = Tensor<T>::empty(out);
+  const T* px = x.data();
+  T* py = y.data();
+  std::vector<int64_t> counter(out.size(), 0);
+  int64_t src = 0;
+  const int64_t count = x.numel();
+  for (int64_t i = 0; i < count; ++i) {
+    py[i] = px[src];
+    for (std::size_t d = out.size(); d-- > 0;) {
+      src += in_strides[d];
+      if (++counter[d] < out[d]) break;
+      src -= in_strides[d] * out[d];
+      counter[d] = 0;
+    }
+  }
+  return y;
+}
+
 }  // namespace
 
 template <typename T>
@@ -152,30 +174,12 @@ Tensor<T> transpose(const Tensor<T>& x, int64_t dim0, int64_t dim1) {
     s *= in[i];
   }
   std::swap(in_strides[static_cast<std::size_t>(d0)], in_strides[static_cast<std::size_t>(d1)]);
-  const bool recording = should_record<T>({x});
-  if (!recording && d0 + d1 == 2 * rank - 3 && std::abs(d0 - d1) == 1) return transpose_last_two(x, out);
-  auto index = std::make_shared<std::vector<int64_t>>(recording ? static_cast<std::size_t>(x.numel()) : 0);
-  Tensor<T> direct = recording ? Tensor<T>() : Tensor<T>::empty(out);  // inference: no index
-  const T* px = x.data();
-  T* py = recording ? nullptr : direct.data();
-  std::vector<int64_t> counter(out.size(), 0);
-  int64_t src = 0;
-  const int64_t count = x.numel();
-  for (int64_t i = 0; i < count; ++i) {
-    if (recording) {
-      (*index)[static_cast<std::size_t>(i)] = src;
-    } else {
-      py[i] = px[src];
-    }
-    for (std::size_t d = out.size(); d-- > 0;) {
-      src += in_strides[d];
-      if (++counter[d] < out[d]) break;
-      src -= in_strides[d] * out[d];
-      counter[d] = 0;
-    }
-  }
-  if (!recording) return direct;
-  return gather(x, index, out);
+  Tensor<T> y = d0 + d1 == 2 * rank - 3 && std::abs(d0 - d1) == 1 ? transpose_last_two(x, out)
+                                                                  : transpose_strided(x, out, in_strides);
+  // The adjoint of a transpose is the same transpose: differentiable again as it is.
+  return record(y, "transpose", {x}, [d0, d1](const Tensor<T>& g, const std::vector<bool>&) {
+    return std::vector<Tensor<T>>{transpose(g, d0, d1)};
+  });
 }
 
 template <typename T>
