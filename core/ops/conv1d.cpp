@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/autograd/node.h"
@@ -156,23 +157,43 @@ void im2col_fixed_length(const T* x, const ConvGeometry& g, T* cols) {
   });
 }
 
-// The networks' convolutions (output lengths 4-32, strides 1 and 2) take a
-// fixed-length copy; any other geometry the general one. Both write the same values.
+// Calls f(length, stride), both std::integral_constant, for the networks'
+// convolutions (output lengths 4, 8, 16 and 32 at strides 1 and 2); false
+// for any other geometry.
+template <typename F>
+bool with_fixed_length(const ConvGeometry& g, F&& f) {
+  const int64_t stride = g.options.stride;
+  if (stride != 1 && stride != 2) return false;
+  const auto at = [&](auto length) {
+    if (stride == 1) {
+      f(length, std::integral_constant<int64_t, 1>{});
+    } else {
+      f(length, std::integral_constant<int64_t, 2>{});
+    }
+    return true;
+  };
+  switch (g.out_length) {
+    case 4:
+      return at(std::integral_constant<int64_t, 4>{});
+    case 8:
+      return at(std::integral_constant<int64_t, 8>{});
+    case 16:
+      return at(std::integral_constant<int64_t, 16>{});
+    case 32:
+      return at(std::integral_constant<int64_t, 32>{});
+    default:
+      return false;
+  }
+}
+
+// The networks' convolutions take a fixed-length copy; any other geometry
+// the general one. Both write the same values.
 template <typename T>
 void im2col(const T* x, const ConvGeometry& g, T* cols) {
-  const int64_t stride = g.options.stride;
-  switch (stride == 1 || stride == 2 ? g.out_length : 0) {
-    case 4:
-      return stride == 1 ? im2col_fixed_length<T, 4, 1>(x, g, cols) : im2col_fixed_length<T, 4, 2>(x, g, cols);
-    case 8:
-      return stride == 1 ? im2col_fixed_length<T, 8, 1>(x, g, cols) : im2col_fixed_length<T, 8, 2>(x, g, cols);
-    case 16:
-      return stride == 1 ? im2col_fixed_length<T, 16, 1>(x, g, cols) : im2col_fixed_length<T, 16, 2>(x, g, cols);
-    case 32:
-      return stride == 1 ? im2col_fixed_length<T, 32, 1>(x, g, cols) : im2col_fixed_length<T, 32, 2>(x, g, cols);
-    default:
-      return im2col_any_length(x, g, cols);
-  }
+  const bool fixed = with_fixed_length(g, [&](auto length, auto stride) {
+    im2col_fixed_length<T, decltype(length)::value, decltype(stride)::value>(x, g, cols);
+  });
+  if (!fixed) im2col_any_length(x, g, cols);
 }
 
 // The transpose of im2col, one contiguous patch per output position:
@@ -308,19 +329,10 @@ void col2im_fixed_length(const T* cols, const ConvGeometry& g, T* x) {
 // The networks' convolutions take a fixed-length sum (as im2col); both write the same values.
 template <typename T>
 void col2im(const T* cols, const ConvGeometry& g, T* x) {
-  const int64_t stride = g.options.stride;
-  switch (stride == 1 || stride == 2 ? g.out_length : 0) {
-    case 4:
-      return stride == 1 ? col2im_fixed_length<T, 4, 1>(cols, g, x) : col2im_fixed_length<T, 4, 2>(cols, g, x);
-    case 8:
-      return stride == 1 ? col2im_fixed_length<T, 8, 1>(cols, g, x) : col2im_fixed_length<T, 8, 2>(cols, g, x);
-    case 16:
-      return stride == 1 ? col2im_fixed_length<T, 16, 1>(cols, g, x) : col2im_fixed_length<T, 16, 2>(cols, g, x);
-    case 32:
-      return stride == 1 ? col2im_fixed_length<T, 32, 1>(cols, g, x) : col2im_fixed_length<T, 32, 2>(cols, g, x);
-    default:
-      return col2im_any_length(cols, g, x);
-  }
+  const bool fixed = with_fixed_length(g, [&](auto length, auto stride) {
+    col2im_fixed_length<T, decltype(length)::value, decltype(stride)::value>(cols, g, x);
+  });
+  if (!fixed) col2im_any_length(cols, g, x);
 }
 
 // (B, C, T) <-> (C, B*T)

@@ -35,20 +35,30 @@ TEST(Conv1dTest, HandComputedValue) {
 }
 
 // y[b, o, t] = sum over c, k of w[o, c, k] x[b, c, t*s + k*d - p] (zero outside x), by direct loops.
-std::vector<double> direct_conv1d(const TensorD& x, const TensorD& w, const Conv1dOptions& o) {
-  const int64_t batch = x.size(0), channels = x.size(1), length = x.size(2);
-  const int64_t outs = w.size(0), kernel = w.size(2), out_length = conv1d_output_length(length, kernel, o);
-  std::vector<double> y(static_cast<std::size_t>(batch * outs * out_length), 0.0);
+// Calls visit(b, f, t, c, k, i) for every tap of the convolution whose input
+// index i = t*s + k*d - p lies inside [0, length): the definition, loop by loop.
+template <typename Visit>
+void for_each_tap(int64_t batch, int64_t outs, int64_t out_length, int64_t channels, int64_t kernel, int64_t length,
+                  const Conv1dOptions& o, Visit visit) {
   for (int64_t b = 0; b < batch; ++b)
     for (int64_t f = 0; f < outs; ++f)
       for (int64_t t = 0; t < out_length; ++t)
         for (int64_t c = 0; c < channels; ++c)
           for (int64_t k = 0; k < kernel; ++k) {
             const int64_t i = t * o.stride + k * o.dilation - o.padding;
-            if (i < 0 || i >= length) continue;
-            y[static_cast<std::size_t>((b * outs + f) * out_length + t)] +=
-                w.data()[(f * channels + c) * kernel + k] * x.data()[(b * channels + c) * length + i];
+            if (i >= 0 && i < length) visit(b, f, t, c, k, i);
           }
+}
+
+std::vector<double> direct_conv1d(const TensorD& x, const TensorD& w, const Conv1dOptions& o) {
+  const int64_t batch = x.size(0), channels = x.size(1), length = x.size(2);
+  const int64_t outs = w.size(0), kernel = w.size(2), out_length = conv1d_output_length(length, kernel, o);
+  std::vector<double> y(static_cast<std::size_t>(batch * outs * out_length), 0.0);
+  for_each_tap(batch, outs, out_length, channels, kernel, length, o,
+               [&](int64_t b, int64_t f, int64_t t, int64_t c, int64_t k, int64_t i) {
+                 y[static_cast<std::size_t>((b * outs + f) * out_length + t)] +=
+                     w.data()[(f * channels + c) * kernel + k] * x.data()[(b * channels + c) * length + i];
+               });
   return y;
 }
 
@@ -153,16 +163,11 @@ std::vector<double> direct_input_gradient(const TensorD& gy, const TensorD& w, i
   const int64_t batch = gy.size(0), outs = gy.size(1), out_length = gy.size(2);
   const int64_t channels = w.size(1), kernel = w.size(2);
   std::vector<double> gx(static_cast<std::size_t>(batch * channels * length), 0.0);
-  for (int64_t b = 0; b < batch; ++b)
-    for (int64_t f = 0; f < outs; ++f)
-      for (int64_t t = 0; t < out_length; ++t)
-        for (int64_t c = 0; c < channels; ++c)
-          for (int64_t k = 0; k < kernel; ++k) {
-            const int64_t i = t * o.stride + k * o.dilation - o.padding;
-            if (i < 0 || i >= length) continue;
-            gx[static_cast<std::size_t>((b * channels + c) * length + i)] +=
-                w.data()[(f * channels + c) * kernel + k] * gy.data()[(b * outs + f) * out_length + t];
-          }
+  for_each_tap(batch, outs, out_length, channels, kernel, length, o,
+               [&](int64_t b, int64_t f, int64_t t, int64_t c, int64_t k, int64_t i) {
+                 gx[static_cast<std::size_t>((b * channels + c) * length + i)] +=
+                     w.data()[(f * channels + c) * kernel + k] * gy.data()[(b * outs + f) * out_length + t];
+               });
   return gx;
 }
 
