@@ -6,7 +6,9 @@
 # the floor and the hands within reach (--output rigid-reach), the
 # foot-contact loss (weight 5) and the scale augmentation about the floor
 # with factors in 0.95-1.05; in build/generator-study (22 minutes on 2 free
-# cores; --threads 2 reproduces version 10 bit for bit), then published into
+# cores; deterministic for its seed and thread count: at --threads 2 the
+# engine of commit 1aa8ba6 reproduces version 10 bit for bit, later engines sum
+# the convolutions' input gradients in another order), then published into
 # models/generator-cond with its duration model refitted and evaluated on the
 # held-out participants, and evaluated on every participant of validation-2.
 # The recipes of the earlier versions are in docs/results-history.md.
