@@ -16,8 +16,8 @@ namespace {
 constexpr std::size_t kAlignment = 64;
 constexpr std::size_t kDefaultCacheLimitBytes = std::size_t{1} << 30;  // 1 GiB
 // Each thread keeps up to this many freed buffers of at most this size for itself.
-constexpr int kThreadPoolBuffers = 32;
-constexpr std::size_t kThreadPoolMaxBufferBytes = 16 << 10;
+constexpr int kThreadBufferCount = 32;
+constexpr std::size_t kThreadBufferMaxBytes = 16 << 10;
 
 std::size_t round_up(std::size_t bytes) {
   const std::size_t n = bytes == 0 ? kAlignment : bytes;
@@ -48,9 +48,9 @@ bool reserve(std::size_t bytes) {
 // Small buffers a thread freed, kept for that thread's next tensors of the
 // same size without a lock: a batch-1 forward pass allocates and frees its
 // few small tensors over and over.
-class ThreadPool {
+class ThreadBuffers {
  public:
-  ~ThreadPool() { clear(); }
+  ~ThreadBuffers() { clear(); }
 
   void* take(std::size_t bytes) {
     for (int i = count_; i-- > 0;) {
@@ -64,7 +64,7 @@ class ThreadPool {
   }
 
   bool keep(void* p, std::size_t bytes) {
-    if (bytes > kThreadPoolMaxBufferBytes || count_ == kThreadPoolBuffers || !reserve(bytes)) return false;
+    if (bytes > kThreadBufferMaxBytes || count_ == kThreadBufferCount || !reserve(bytes)) return false;
     entries_[count_++] = {p, bytes};
     return true;
   }
@@ -85,13 +85,13 @@ class ThreadPool {
     void* data;
     std::size_t bytes;
   };
-  Entry entries_[kThreadPoolBuffers] = {};
+  Entry entries_[kThreadBufferCount] = {};
   int count_ = 0;
 };
 
-ThreadPool& thread_pool() {
-  thread_local ThreadPool pool;
-  return pool;
+ThreadBuffers& thread_buffers() {
+  thread_local ThreadBuffers buffers;
+  return buffers;
 }
 
 // The cache shared by all threads, per buffer size, behind a lock.
@@ -104,7 +104,7 @@ class BufferCache {
 
   void* take(std::size_t bytes) {
     if (cache_enabled()) {
-      if (void* p = thread_pool().take(bytes)) return p;
+      if (void* p = thread_buffers().take(bytes)) return p;
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = free_.find(bytes);
       if (it != free_.end() && !it->second.empty()) {
@@ -121,7 +121,7 @@ class BufferCache {
 
   void give_back(void* p, std::size_t bytes) {
     if (cache_enabled()) {
-      if (thread_pool().keep(p, bytes)) return;
+      if (thread_buffers().keep(p, bytes)) return;
       std::lock_guard<std::mutex> lock(mutex_);
       if (reserve(bytes)) {
         free_[bytes].push_back(p);
@@ -139,7 +139,7 @@ class BufferCache {
       std::lock_guard<std::mutex> lock(mutex_);
       free_while([&] { return cached_bytes.load(std::memory_order_relaxed) > bytes; });
     }
-    thread_pool().trim_to(bytes);
+    thread_buffers().trim_to(bytes);
   }
 
   void clear() {
@@ -147,7 +147,7 @@ class BufferCache {
       std::lock_guard<std::mutex> lock(mutex_);
       free_while([] { return true; });
     }
-    thread_pool().clear();
+    thread_buffers().clear();
   }
 
  private:
