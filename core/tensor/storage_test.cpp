@@ -4,6 +4,7 @@
 
 #include <malloc.h>
 #include <cstdlib>
+#include <thread>
 
 namespace motion {
 namespace {
@@ -42,6 +43,22 @@ TEST(StorageCacheTest, FreedBuffersAreReusedUpToTheLimit) {
   { auto g = allocate_storage<float>(10); }
   EXPECT_EQ(storage_cache_bytes(), 0u);
   storage_cache_set_limit(std::size_t{1} << 30);
+}
+
+// A small buffer freed on a thread stays with that thread (counted in the
+// cache) and is freed when the thread exits.
+TEST(StorageCacheTest, AThreadsOwnBuffersGoWhenItExits) {
+  if (cache_disabled()) GTEST_SKIP() << "MOTION_NO_BUFFER_CACHE=1";
+  storage_cache_clear();
+  storage_cache_set_limit(std::size_t{1} << 30);
+  std::size_t while_alive = 0;
+  std::thread worker([&while_alive] {
+    { auto small = allocate_storage<float>(100); }
+    while_alive = storage_cache_bytes();
+  });
+  worker.join();
+  EXPECT_EQ(while_alive, 400u);
+  EXPECT_EQ(storage_cache_bytes(), 0u);
 }
 
 // An 8 MiB block comes from the heap, not a fresh mapping, and its memory stays in the heap once freed.
