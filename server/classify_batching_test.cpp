@@ -16,6 +16,7 @@
 #include "core/io/model_repository.h"
 #include "core/mocap/dataset/synthetic_carry.h"
 #include "server/convert.h"
+#include "server/request_queue_blocker_test_support.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
 
@@ -57,32 +58,6 @@ struct AsyncClassify {
     stub.async()->Classify(&ctx, &request, &response, [this](grpc::Status s) { promise.set_value(std::move(s)); });
   }
   grpc::Status wait() { return done.get(); }
-};
-
-// Occupies every request worker of the server's queue until release().
-class QueueBlocker {
- public:
-  explicit QueueBlocker(RequestQueue& queue) {
-    for (int w = 0; w < queue.workers(); ++w) {
-      std::promise<void> started;
-      std::future<void> running = started.get_future();
-      EXPECT_TRUE(queue.submit([released = released_, &started] {
-        started.set_value();
-        released.wait();
-      }));
-      running.wait();
-    }
-  }
-  ~QueueBlocker() { release(); }
-  void release() {
-    if (!done_) release_.set_value();
-    done_ = true;
-  }
-
- private:
-  std::promise<void> release_;
-  std::shared_future<void> released_ = release_.get_future().share();
-  bool done_ = false;
 };
 
 class ClassifyBatchingTest : public ::testing::Test {

@@ -21,6 +21,7 @@
 #include "core/io/model_repository.h"
 #include "core/io/version_policy.h"
 #include "server/generator_backend.h"
+#include "server/request_queue_blocker_test_support.h"
 #include "server/server.h"
 #include "tests/support/generator_fixtures.h"
 
@@ -107,32 +108,6 @@ struct AsyncGenerate {
     stub.async()->Generate(&ctx, &request, &response, [this](grpc::Status s) { promise.set_value(std::move(s)); });
   }
   grpc::Status wait() { return done.get(); }
-};
-
-// Occupies every request worker of the server's queue until release().
-class QueueBlocker {
- public:
-  explicit QueueBlocker(RequestQueue& queue) {
-    for (int w = 0; w < queue.workers(); ++w) {
-      std::promise<void> started;
-      std::future<void> running = started.get_future();
-      EXPECT_TRUE(queue.submit([released = released_, &started] {
-        started.set_value();
-        released.wait();
-      }));
-      running.wait();
-    }
-  }
-  ~QueueBlocker() { release(); }
-  void release() {
-    if (!done_) release_.set_value();
-    done_ = true;
-  }
-
- private:
-  std::promise<void> release_;
-  std::shared_future<void> released_ = release_.get_future().share();
-  bool done_ = false;
 };
 
 class GenerateBatchingTest : public ::testing::Test {

@@ -27,6 +27,7 @@
 #include "core/mocap/naming/markers.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/convert.h"
+#include "server/request_queue_blocker_test_support.h"
 #include "server/server.h"
 #include "tests/support/classifier_fixtures.h"
 #include "tests/support/generator_fixtures.h"
@@ -1208,33 +1209,6 @@ double sample(const std::string& text, const std::string& series) {
 }
 
 // ---------------------------------------------------------------- Request queue
-
-// Occupies every request worker of the server's queue until release().
-class QueueBlocker {
- public:
-  explicit QueueBlocker(RequestQueue& queue) {
-    for (int w = 0; w < queue.workers(); ++w) {
-      std::promise<void> started;
-      std::future<void> running = started.get_future();
-      // The work keeps its own copy of the future: the blocker may be destroyed while a worker still waits on it.
-      EXPECT_TRUE(queue.submit([released = released_, &started] {
-        started.set_value();
-        released.wait();
-      }));
-      running.wait();
-    }
-  }
-  ~QueueBlocker() { release(); }
-  void release() {
-    if (!done_) release_.set_value();
-    done_ = true;
-  }
-
- private:
-  std::promise<void> release_;
-  std::shared_future<void> released_ = release_.get_future().share();
-  bool done_ = false;
-};
 
 v1::GenerateRequest heavy_balanced() {
   v1::GenerateRequest r;
