@@ -83,9 +83,8 @@ bool take(Stream& s, const motion::v1::Sequence& chunk, int index, const motion:
   if (nominal.frames > 0) motion::fuzz::check_trial(nominal);
   motion::Trial canonical;
   try {
-    canonical = s.set == motion::PointSet::kMarkers
-                    ? motion::map_to_canonical_markers(nominal, s.aliases).trial
-                    : motion::canonical_from_joints(nominal, s.set, s.aliases, *s.repair);
+    canonical = s.set == motion::PointSet::kMarkers ? motion::map_to_canonical_markers(nominal, s.aliases).trial
+                                                    : motion::canonical_from_joints(nominal, s.set, *s.repair);
   } catch (const motion::TrackerJumpError&) {
     return false;
   }

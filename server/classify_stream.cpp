@@ -187,7 +187,7 @@ void ClassifyStreamReactor::take_chunk(Clock::time_point received) {
 Trial ClassifyStreamReactor::canonical_chunk(const Trial& nominal, const std::string& field) {
   if (point_set_ == PointSet::kMarkers) return map_to_canonical_markers(nominal, aliases_).trial;
   try {
-    return canonical_from_joints(nominal, point_set_, aliases_, *repair_);
+    return canonical_from_joints(nominal, point_set_, *repair_);
   } catch (const std::invalid_argument& e) {
     throw invalid_argument(field + ".sequence." + e.what());
   }

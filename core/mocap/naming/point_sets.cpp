@@ -244,12 +244,11 @@ Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAlia
   return virtual_marker_trial(repaired, set, columns);
 }
 
-Trial canonical_from_joints(const Trial& chunk, PointSet set, const MarkerAliases& aliases, TrackerRepair& repair) {
+Trial canonical_from_joints(const Trial& chunk, PointSet set, TrackerRepair& repair) {
   check_tracker_trial(chunk, set);
-  const std::map<std::string, int> columns = tracker_point_columns(chunk, set, aliases);
   Trial repaired = chunk;
   repair.push(repaired);
-  return virtual_marker_trial(repaired, set, columns);
+  return virtual_marker_trial(repaired, set, repair.columns());
 }
 
 }  // namespace motion

@@ -49,8 +49,8 @@ std::map<std::string, int> tracker_point_columns(const Trial& tracker, PointSet 
 // TrackerJumpError for a joint that jumps more than 1 m and stays.
 Trial canonical_from_joints(const Trial& tracker, PointSet set, const MarkerAliases& aliases = {});
 
-// One chunk of a stream, repaired by the stream's `repair` (made from the stream's tracker_point_columns),
-// which carries over to the next chunk.
-Trial canonical_from_joints(const Trial& chunk, PointSet set, const MarkerAliases& aliases, TrackerRepair& repair);
+// One chunk of a stream (the stream's point names), repaired by the stream's `repair` (made from its
+// tracker_point_columns, whose columns it reuses), which carries over to the next chunk.
+Trial canonical_from_joints(const Trial& chunk, PointSet set, TrackerRepair& repair);
 
 }  // namespace motion

@@ -56,7 +56,7 @@ std::string jump_error(const std::string& joint, double distance_m, int64_t from
 
 }  // namespace
 
-TrackerRepair::TrackerRepair(PointSet set, const std::map<std::string, int>& columns) {
+TrackerRepair::TrackerRepair(PointSet set, const std::map<std::string, int>& columns) : columns_(columns) {
   int width = 0;
   for (const auto& [name, column] : columns) width = std::max(width, column + 1);
   names_.resize(static_cast<std::size_t>(width));

@@ -63,6 +63,8 @@ class TrackerRepair {
   // The end of the sequence: a jump still waiting for its return stayed.
   void finish() const;
   const TrackerRepairReport& report() const { return report_; }
+  // The columns it was made with.
+  const std::map<std::string, int>& columns() const { return columns_; }
 
  private:
   struct Group {
@@ -79,6 +81,7 @@ class TrackerRepair {
   void repair_swaps(Trial& chunk, int64_t f);
   void check_jumps(const Trial& chunk, int64_t f);
 
+  std::map<std::string, int> columns_;
   std::vector<std::string> names_;  // [column]
   std::vector<Group> groups_;
   std::vector<Eigen::Vector3d> last_;  // [column] last present position (NaN before any)
