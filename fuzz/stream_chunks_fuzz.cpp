@@ -42,7 +42,8 @@ struct Stream {
 // The stream's header; throws RequestError or std::invalid_argument (names that map onto nothing) when refused.
 Stream open(const motion::v1::ClassifyRequest& request, const motion::server::Limits& limits) {
   const motion::v1::Sequence& first = request.sequences(0);
-  Stream s{motion::server::to_stream_header(first, "chunk[0]", limits)};
+  Stream s;
+  s.header = motion::server::to_stream_header(first, "chunk[0]", limits);
   s.set = motion::parse_point_set(first.point_set());  // to_stream_header accepted it
   s.aliases = motion::MarkerAliases(request.marker_aliases().begin(), request.marker_aliases().end());
   const motion::Trial canonical = s.set == motion::PointSet::kMarkers
