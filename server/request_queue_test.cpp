@@ -102,7 +102,8 @@ TEST(RequestQueue, RunOneRunsTheOldestWaitingWorkOnTheCallersThread) {
   std::promise<void> release;
   std::shared_future<void> released = release.get_future().share();
   std::promise<void> started;
-  ASSERT_TRUE(queue.submit([&] {
+  // The work keeps its own copy of the future: the queue's worker may still wait on it as the test ends.
+  ASSERT_TRUE(queue.submit([released, &started] {
     started.set_value();
     released.wait();
   }));
