@@ -9,6 +9,7 @@
 #include "core/autograd/node.h"
 #include "core/ops/gemm.h"
 #include "core/ops/gemm_invariant.h"
+#include "core/ops/nearest_steps.h"
 #include "core/parallel/run_concurrently.h"
 #include "core/parallel/thread_pool.h"
 
@@ -97,15 +98,7 @@ Tensor<T> zero_padded_rows(const T* x, const ConvGeometry& g) {
     for (int64_t row = begin; row < end; ++row) {
       T* out = padded.data() + row * padded_length;
       std::fill_n(out, p, T(0));
-      const T* src = x + row * g.source_length;
-      if (factor == 1) {
-        std::copy_n(src, g.in_length, out + p);
-      } else if (factor == 2) {  // the generator's: a loop the compiler vectorises
-        T* dst = out + p;
-        for (int64_t i = 0; i < g.source_length; ++i) dst[2 * i] = dst[2 * i + 1] = src[i];
-      } else {
-        for (int64_t i = 0; i < g.source_length; ++i) std::fill_n(out + p + i * factor, factor, src[i]);
-      }
+      repeat_steps_into(x + row * g.source_length, g.source_length, factor, out + p);
       std::fill_n(out + p + g.in_length, p, T(0));
     }
   };
@@ -119,20 +112,8 @@ const T* kernel_input(const T* x, const ConvGeometry& g, Tensor<T>& keep) {
   const int64_t factor = g.options.upsample;
   if (factor == 1) return x;
   keep = Tensor<T>::empty({g.batch * g.in_channels, g.in_length});
-  T* out = keep.data();
-  for (int64_t i = 0; i < g.batch * g.in_channels * g.source_length; ++i) std::fill_n(out + i * factor, factor, x[i]);
+  repeat_steps_into(x, g.batch * g.in_channels * g.source_length, factor, keep.data());
   return keep.data();
-}
-
-// dst[r, i] = sum over f < upsample of src[r, i * upsample + f], in order: the
-// gradient of the upsampled input folded back onto x's `count` values.
-template <typename T>
-void fold_upsampled(const T* src, int64_t count, int64_t factor, T* dst) {
-  for (int64_t i = 0; i < count; ++i) {
-    T sum = src[i * factor];
-    for (int64_t f = 1; f < factor; ++f) sum += src[i * factor + f];
-    dst[i] = sum;
-  }
 }
 
 // im2col for an output length and stride known at compile time, from the
@@ -293,7 +274,7 @@ void col2im_any_length(const T* cols, const ConvGeometry& g, T* gx) {
       }
     }
   });
-  if (factor > 1) fold_upsampled(x, g.batch * g.in_channels * g.source_length, factor, gx);
+  if (factor > 1) sum_steps_into(x, g.batch * g.in_channels * g.source_length, factor, gx);
 }
 
 // col2im for an output length and stride known at compile time: each (b, c)
@@ -315,12 +296,9 @@ void col2im_fixed_length(const T* cols, const ConvGeometry& g, T* x) {
           T* acc = row.data() + k * dilation;
           for (int64_t t = 0; t < OutLength; ++t) acc[t * Stride] += src[t];
         }
-        T* dst = x + (b * g.in_channels + c) * g.source_length;
-        if (g.options.upsample == 1) {
-          std::copy_n(row.data() + p, g.in_length, dst);
-        } else {
-          fold_upsampled(row.data() + p, g.source_length, g.options.upsample, dst);
-        }
+        // the inside of the row, folded onto x's own length when upsampled
+        sum_steps_into(row.data() + p, g.source_length, g.options.upsample,
+                       x + (b * g.in_channels + c) * g.source_length);
       }
     }
   });
@@ -369,13 +347,8 @@ void fold_to_batch_major(const T* src, const ConvGeometry& g, T* gx) {
       [&](int64_t begin, int64_t end) {
         for (int64_t b = begin; b < end; ++b)
           for (int64_t c = 0; c < g.in_channels; ++c) {
-            const T* row = src + c * g.batch * length + b * length;
-            T* dst = gx + (b * g.in_channels + c) * g.source_length;
-            if (factor == 1) {
-              std::copy_n(row, length, dst);
-            } else {
-              fold_upsampled(row, g.source_length, factor, dst);
-            }
+            sum_steps_into(src + c * g.batch * length + b * length, g.source_length, factor,
+                           gx + (b * g.in_channels + c) * g.source_length);
           }
       },
       g.in_channels * length);

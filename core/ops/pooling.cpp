@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/autograd/node.h"
+#include "core/ops/nearest_steps.h"
 #include "core/ops/shape_ops.h"
 
 namespace motion {
@@ -58,16 +59,7 @@ namespace {
 template <typename T>
 Tensor<T> repeat_steps(const Tensor<T>& x, int64_t factor) {
   Tensor<T> y = Tensor<T>::empty({x.size(0), x.size(1), x.size(2) * factor});
-  const T* px = x.data();
-  T* py = y.data();
-  const int64_t n = x.numel();
-  if (factor == 2) {  // the generator's: a constant factor the compiler vectorises
-    for (int64_t i = 0; i < n; ++i) py[2 * i] = py[2 * i + 1] = px[i];
-    return y;
-  }
-  for (int64_t i = 0; i < n; ++i) {
-    for (int64_t f = 0; f < factor; ++f) py[i * factor + f] = px[i];
-  }
+  repeat_steps_into(x.data(), x.numel(), factor, y.data());
   return y;
 }
 
@@ -75,14 +67,7 @@ Tensor<T> repeat_steps(const Tensor<T>& x, int64_t factor) {
 template <typename T>
 Tensor<T> sum_steps(const Tensor<T>& g, int64_t factor) {
   Tensor<T> y = Tensor<T>::empty({g.size(0), g.size(1), g.size(2) / factor});
-  const T* pg = g.data();
-  T* py = y.data();
-  const int64_t n = y.numel();
-  for (int64_t i = 0; i < n; ++i) {
-    T s = pg[i * factor];
-    for (int64_t f = 1; f < factor; ++f) s += pg[i * factor + f];
-    py[i] = s;
-  }
+  sum_steps_into(g.data(), y.numel(), factor, y.data());
   return record(y, "upsample_nearest1d_backward", {g}, [factor](const Tensor<T>& gy, const std::vector<bool>&) {
     return std::vector<Tensor<T>>{upsample_nearest1d(gy, factor)};
   });
