@@ -58,13 +58,16 @@ struct Contribution {
 };
 
 // The tensors of one backward pass in topological order, which of them lead
-// to a target, and for each how many of its consumers have yet to pass their
-// gradient on (it is ready when none are left).
+// to a target, where each node passes its gradients (the position of its
+// input i, or -1 for an input that leads to no target), and for each tensor
+// how many of its consumers have yet to pass their gradient on (it is ready
+// when none are left).
 template <typename T>
 struct BackwardPlan {
   std::vector<Tensor<T>> order;
   std::unordered_map<Key<T>, std::size_t> position;
   std::vector<char> target, needed;
+  std::vector<std::vector<int64_t>> edges;
   std::vector<int> pending;
   std::vector<std::vector<Contribution<T>>> received;
 
@@ -75,9 +78,8 @@ struct BackwardPlan {
   }
   // needs[i]: whether the node of the tensor at `pos` passes a gradient to its input i.
   std::vector<bool> needs(std::size_t pos) const {
-    const auto& inputs = order[pos].grad_fn()->inputs();
-    std::vector<bool> out(inputs.size());
-    for (std::size_t i = 0; i < inputs.size(); ++i) out[i] = leads_to_target(inputs[i]);
+    std::vector<bool> out;
+    for (const int64_t to : edges[pos]) out.push_back(to >= 0);
     return out;
   }
 };
@@ -99,12 +101,16 @@ BackwardPlan<T> plan_backward(const std::vector<Tensor<T>>& outputs, IsTarget is
     }
     plan.needed[i] = need;
   }
+  plan.edges.resize(n);
   plan.pending.assign(n, 0);
   plan.received.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!plan.needed[i] || !plan.order[i].grad_fn()) continue;
     for (const auto& input : plan.order[i].grad_fn()->inputs()) {
-      if (plan.leads_to_target(input)) ++plan.pending[plan.position.at(input.impl())];
+      const bool leads = plan.leads_to_target(input);
+      const int64_t to = leads ? static_cast<int64_t>(plan.position.at(input.impl())) : -1;
+      plan.edges[i].push_back(to);
+      if (leads) ++plan.pending[static_cast<std::size_t>(to)];
     }
   }
   return plan;
@@ -200,14 +206,15 @@ void run_wave(const BackwardPlan<T>& plan, std::vector<NodeRun<T>>& wave) {
   }
 }
 
-// Passes a run node's gradients to its inputs and marks its edges done;
-// returns the inputs that became ready.
+// Passes a run node's gradients (none for a node that had no gradient to
+// run on) to its inputs and marks its edges done; adds the inputs that
+// became ready to `ready`.
 template <typename T>
 void pass_on(BackwardPlan<T>& plan, const NodeRun<T>* run, std::size_t pos, std::vector<std::size_t>& ready) {
-  const auto& inputs = plan.order[pos].grad_fn()->inputs();
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    if (!plan.leads_to_target(inputs[i])) continue;
-    const std::size_t to = plan.position.at(inputs[i].impl());
+  const std::vector<int64_t>& edges = plan.edges[pos];
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (edges[i] < 0) continue;
+    const auto to = static_cast<std::size_t>(edges[i]);
     if (run != nullptr && run->input_grads[i].defined()) {
       plan.received[to].push_back({static_cast<int64_t>(pos), i, run->input_grads[i]});
     }
