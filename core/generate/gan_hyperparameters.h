@@ -24,7 +24,7 @@ struct GanHyperparameter {
   std::string_view help;
 };
 
-inline constexpr std::array<GanHyperparameter, 16> kGanHyperparameters{{
+inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"epochs", "epochs", 200, 1, 100000, true, false, true, "epochs (passes of the critic over the augmented set)"},
     {"batch_size", "batch", 64, 1, 4096, true, false, true, "mini-batch size"},
     {"n_critic", "n-critic", 15, 1, 1000, true, false, true, "critic batches per generator step"},
@@ -56,7 +56,7 @@ inline constexpr std::array<GanHyperparameter, 16> kGanHyperparameters{{
     {"roughness_weight", "roughness-weight", 0, 0, 1000, false, false, true,
      "weight of the roughness loss: no more frame-to-frame jitter than the real training motions (roughness_loss.h; "
      "0: off)"},
-}};
+});
 
 // The entry named `name`; at compile time an unknown name does not compile.
 constexpr const GanHyperparameter& gan_hyperparameter(std::string_view name) {

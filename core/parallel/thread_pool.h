@@ -23,8 +23,9 @@ void set_num_threads(int threads);
 // on one thread. Exceptions in a chunk are rethrown in the caller.
 void parallel_for(int64_t n, int64_t min_chunk, const std::function<void(int64_t begin, int64_t end)>& body);
 
-// Elementwise loops give each thread at least this many elements: waking a
-// worker costs a few microseconds, about what 32k values take to stream.
+// Elementwise loops give each thread at least this many elements: handing a
+// chunk to a worker costs a few microseconds (tens when it has gone to
+// sleep), about what 32k values take to stream.
 inline constexpr int64_t kMinElementsPerChunk = 32768;
 
 // parallel_for over n elements (or rows of `row_size` elements each), in
