@@ -3,6 +3,7 @@
 #include "server/generator_train_job.h"
 
 #include <gmock/gmock.h>
+#include <google/protobuf/descriptor.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <functional>
 
+#include "core/generate/gan_hyperparameters.h"
 #include "server/request_error.h"
 
 namespace motion::server {
@@ -125,6 +127,23 @@ TEST(GeneratorTrainPlanTest, SceneRecipeFieldsReachTheRun) {
   EXPECT_DOUBLE_EQ(plan.run.training.clearance_weight, 0.5);
   EXPECT_DOUBLE_EQ(plan.run.training.roughness_weight, 3);
   EXPECT_EQ(plan.run.training.max_critic_steps, 7);
+}
+
+// Every table entry marked as a request field is a numeric field of
+// GeneratorHyperparameters under its name (the Train job and motionctl read
+// and set them by that name).
+TEST(GeneratorTrainPlanTest, EveryRequestHyperparameterIsANumericField) {
+  const google::protobuf::Descriptor* message = v1::GeneratorHyperparameters::descriptor();
+  for (const GanHyperparameter& entry : kGanHyperparameters) {
+    if (!entry.in_proto) continue;
+    const google::protobuf::FieldDescriptor* field = message->FindFieldByName(std::string(entry.name));
+    ASSERT_NE(field, nullptr) << entry.name;
+    const auto type = field->cpp_type();
+    EXPECT_TRUE(type == google::protobuf::FieldDescriptor::CPPTYPE_UINT32 ||
+                type == google::protobuf::FieldDescriptor::CPPTYPE_UINT64 ||
+                type == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE)
+        << entry.name;
+  }
 }
 
 TEST(GeneratorTrainPlanTest, AResumeJobIsItsCheckpointInTheModelFolder) {
