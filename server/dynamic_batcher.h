@@ -59,9 +59,13 @@ class DynamicBatcher {
       std::function<bool()> more_coming = [] { return true; }, std::function<bool()> help = {})
       : more_coming_(std::move(more_coming)), help_(std::move(help)) {}
 
-  // Adds `item` (of `units` >= 1) to the open batch of `key`; see the header comment.
-  void add(const std::string& key, Item item, uint32_t units, const BatchSettings& settings, const RunBatch& run) {
+  // Adds `item` (of `units` >= 1) to the open batch of `key`; see the header comment. `arrived` (when
+  // given) runs first under the batcher's lock: a caller that counts the requests on their way for
+  // more_coming uncounts this one there, so no holder sees it neither coming nor joined.
+  void add(const std::string& key, Item item, uint32_t units, const BatchSettings& settings, const RunBatch& run,
+           const std::function<void()>& arrived = {}) {
     std::unique_lock lock(mutex_);
+    if (arrived) arrived();
     const auto it = open_.find(key);
     if (it != open_.end()) {
       Batch& open = *it->second;

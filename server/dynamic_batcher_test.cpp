@@ -1,7 +1,8 @@
 // DynamicBatcher: requests under one key join the open batch until it is
 // full or its delay has passed; the opener runs it; a request that does not
 // fit closes it and opens the next; keys never mix; max_batch 1 runs alone;
-// the opener runs the waiting requests itself while it holds its batch open.
+// the opener runs the waiting requests itself while it holds its batch open;
+// a request uncounted as coming on arrival still joins.
 #include "server/dynamic_batcher.h"
 
 #include <gtest/gtest.h>
@@ -98,6 +99,24 @@ TEST(DynamicBatcherTest, ABatchDoesNotWaitWhenNothingMoreIsComing) {
   polled.get();
   EXPECT_EQ(ran.batches.at(2), std::vector<int>{4});
   EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+}
+
+// A request on its way stops counting as coming under the batcher's lock, so the opener's poll never
+// sees it neither coming nor joined (and closes the batch without it).
+TEST(DynamicBatcherTest, ARequestUncountedOnArrivalStillJoinsTheOpenBatch) {
+  std::atomic<int> coming{1};
+  DynamicBatcher<int> batcher([&] { return coming.load() > 0; });
+  Ran ran;
+  auto opener = std::async(std::launch::async, [&] { batcher.add("k", 1, 1, {8, 10s}, ran.run()); });
+  wait_for_open_batches(batcher, 1);
+  // Many of the opener's polls (every kPoll) fall inside this arrival.
+  batcher.add("k", 2, 1, {8, 10s}, ran.run(), [&] {
+    --coming;
+    std::this_thread::sleep_for(20 * DynamicBatcher<int>::kPoll);
+  });
+  opener.get();
+  ASSERT_EQ(ran.batches.size(), 1u);
+  EXPECT_EQ(ran.batches[0], (std::vector<int>{1, 2}));
 }
 
 TEST(DynamicBatcherTest, ARequestThatDoesNotFitClosesTheBatchAndOpensTheNext) {

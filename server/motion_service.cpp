@@ -358,15 +358,19 @@ void MotionServiceImpl::start_classify(PendingClassify call) {
   } catch (...) {
     status = failure_status("Classify", call.id, std::current_exception());
   }
-  --batch_preparing_;  // this call is no longer on its way: it is answered, or joins or opens a batch now
-  if (!status.ok()) return finish("Classify", call, status);
+  if (!status.ok()) {
+    --batch_preparing_;
+    return finish("Classify", call, status);
+  }
   // Requests for the same models batch together (their versions may differ: each classifier runs its own windows).
   std::string key;
   for (const auto& c : call.prepared.used) key += c->name + ",";
   const BatchSettings settings = batch_settings(call.prepared.used.front()->name);
   const auto units = static_cast<uint32_t>(call.request->sequences_size());
-  classify_batcher_.add(key, std::move(call), units, settings,
-                        [this](std::vector<PendingClassify>& batch) { run_classify_batch(batch); });
+  // The call stops counting as on its way where it joins or opens a batch (under the batcher's lock).
+  classify_batcher_.add(
+      key, std::move(call), units, settings, [this](std::vector<PendingClassify>& batch) { run_classify_batch(batch); },
+      [this] { --batch_preparing_; });
 }
 
 // A closed batch: its cancelled and expired calls answered at once, the rest's windows one forward pass per model.
@@ -532,9 +536,10 @@ void MotionServiceImpl::start_generate(PendingGenerate call) {
     key << "default";
   const BatchSettings settings = batch_settings(call.prepared.generator->name());
   const uint32_t units = g.count;
-  --batch_preparing_;  // this call is no longer on its way: it joins or opens a batch now
-  generate_batcher_.add(key.str(), std::move(call), units, settings,
-                        [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); });
+  // The call stops counting as on its way where it joins or opens a batch (under the batcher's lock).
+  generate_batcher_.add(
+      key.str(), std::move(call), units, settings,
+      [this](std::vector<PendingGenerate>& batch) { run_generate_batch(batch); }, [this] { --batch_preparing_; });
 }
 
 // A closed batch: its cancelled and expired calls answered at once, the rest in one call of the network.
