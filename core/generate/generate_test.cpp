@@ -569,6 +569,28 @@ TEST(WganTrainerTest, ClearanceTermIsReportedAndItsWeightValidated) {
   }
 }
 
+// train_gan checks every training option against the hyperparameter table's range, with its message.
+TEST(WganTrainerTest, TrainingOptionsAreCheckedAgainstTheHyperparameterTable) {
+  GeneratorModel model = fitted_model();
+  const GanTrainingSet set = tiny_set(model, 1);
+  for (const GanHyperparameter& h : kGanHyperparameters) {
+    GanTrainingOptions o;
+    o.epochs = 1;
+    o.batch_size = 4;
+    const double outside = h.max + (h.integer ? 1 : h.max * 0.5 + 1);
+    if (!with_training_member(
+            o, h.name, [outside](auto& member) { member = static_cast<std::decay_t<decltype(member)>>(outside); })) {
+      continue;  // a run option (augmentation, split), not the trainer's
+    }
+    try {
+      train_gan(model, set, o);
+      ADD_FAILURE() << h.name << " = " << outside << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr(std::string(h.name) + " must be in " + gan_range_text(h))) << h.name;
+    }
+  }
+}
+
 TEST(WganTrainerTest, MismatchWeightIsValidated) {
   GeneratorModel model = fitted_model();
   const GanTrainingSet set = tiny_set(model, 1);

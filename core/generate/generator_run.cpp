@@ -73,20 +73,7 @@ namespace {
 // Calls f with the member of `options` that holds hyperparameter `name`.
 template <typename Options, typename F>
 void with_member(Options& options, std::string_view name, F&& f) {
-  auto& t = options.training;
-  if (name == "epochs") return f(t.epochs);
-  if (name == "batch_size") return f(t.batch_size);
-  if (name == "n_critic") return f(t.n_critic);
-  if (name == "learning_rate") return f(t.learning_rate);
-  if (name == "gp_lambda") return f(t.gp_lambda);
-  if (name == "max_critic_steps") return f(t.max_critic_steps);
-  if (name == "mismatch_weight") return f(t.mismatch_weight);
-  if (name == "mismatch_margin") return f(t.mismatch_margin);
-  if (name == "aux_classifier_weight") return f(t.aux_classifier_weight);
-  if (name == "foot_contact_weight") return f(t.foot_contact_weight);
-  if (name == "scene_weight") return f(t.scene_weight);
-  if (name == "clearance_weight") return f(t.clearance_weight);
-  if (name == "roughness_weight") return f(t.roughness_weight);
+  if (with_training_member(options.training, name, f)) return;
   if (name == "augmentation_factor") return f(options.augment_factor);
   if (name == "scale_spread") return f(options.scale_spread);
   if (name == "held_out_participants") return f(options.held_out_participants);

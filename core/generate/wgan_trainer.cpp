@@ -95,6 +95,21 @@ struct GanSettings {
   MarkerRoughness real_roughness{};
 };
 
+// Every training option the hyperparameter table describes, against its range there.
+void check_training_ranges(const GanTrainingOptions& options) {
+  for (const GanHyperparameter& h : kGanHyperparameters) {
+    double value = 0;
+    if (!with_training_member(options, h.name, [&value](const auto& member) { value = static_cast<double>(member); })) {
+      continue;
+    }
+    try {
+      check_gan_hyperparameter(h, value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("train_gan: " + std::string(h.name) + " " + e.what());
+    }
+  }
+}
+
 GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet& data,
                               const GanTrainingOptions& options) {
   const int64_t n = data.size();
@@ -106,13 +121,8 @@ GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet&
     throw std::invalid_argument(
         "train_gan: condition vectors do not match the model's schema (c = " + std::to_string(c) + ")");
   }
-  if (options.batch_size < 1 || options.n_critic < 1 || options.epochs < 0) {
-    throw std::invalid_argument("train_gan: batch size and n_critic must be >= 1");
-  }
+  check_training_ranges(options);
   GanSettings s;
-  if (!(options.mismatch_weight >= 0 && options.mismatch_weight < 1)) {
-    throw std::invalid_argument("train_gan: mismatch_weight must be in [0, 1)");
-  }
   s.mismatch = options.mismatch_weight > 0;
   if (s.mismatch) {
     if (c == 0) throw std::invalid_argument("train_gan: mismatch_weight needs a conditional model");
@@ -121,44 +131,29 @@ GanSettings check_gan_options(const GeneratorModel& model, const GanTrainingSet&
   }
   s.w_mismatch = static_cast<float>(options.mismatch_weight);
   s.dcgan = model.variant() == GanVariant::kDcgan;
-  if (!(options.mismatch_margin >= 0) || (options.mismatch_margin > 0 && s.dcgan)) {
-    throw std::invalid_argument("train_gan: mismatch_margin must be >= 0 (and is for the WGAN-GP variants)");
+  if (options.mismatch_margin > 0 && s.dcgan) {
+    throw std::invalid_argument("train_gan: mismatch_margin is for the WGAN-GP variants");
   }
   s.margin = static_cast<float>(options.mismatch_margin);
-  if (!(options.aux_classifier_weight >= 0) || !std::isfinite(options.aux_classifier_weight)) {
-    throw std::invalid_argument("train_gan: aux_classifier_weight must be a finite number >= 0");
-  }
   s.auxiliary = options.aux_classifier_weight > 0;
   if (s.auxiliary && c == 0) throw std::invalid_argument("train_gan: aux_classifier_weight needs a conditional model");
   s.w_aux = static_cast<float>(options.aux_classifier_weight);
-  if (!(options.foot_contact_weight >= 0) || !std::isfinite(options.foot_contact_weight)) {
-    throw std::invalid_argument("train_gan: foot_contact_weight must be a finite number >= 0");
-  }
   s.foot_contact = options.foot_contact_weight > 0;
   if (s.foot_contact && model.normalization.features() != kFeatureCount) {
     throw std::invalid_argument("train_gan: foot_contact_weight needs the model's normalisation");
   }
   s.w_foot = static_cast<float>(options.foot_contact_weight);
-  if (!(options.scene_weight >= 0) || !std::isfinite(options.scene_weight)) {
-    throw std::invalid_argument("train_gan: scene_weight must be a finite number >= 0");
-  }
   s.scene = options.scene_weight > 0;
   if (s.scene &&
       (model.schema().scene_inputs().size() != kSceneInputs || model.normalization.features() != kFeatureCount)) {
     throw std::invalid_argument("train_gan: scene_weight needs a generator with scene inputs and its normalisation");
   }
   s.w_scene = static_cast<float>(options.scene_weight);
-  if (!(options.clearance_weight >= 0) || !std::isfinite(options.clearance_weight)) {
-    throw std::invalid_argument("train_gan: clearance_weight must be a finite number >= 0");
-  }
   s.clearance = options.clearance_weight > 0;
   if (s.clearance && model.normalization.features() != kFeatureCount) {
     throw std::invalid_argument("train_gan: clearance_weight needs the model's normalisation");
   }
   s.w_clearance = static_cast<float>(options.clearance_weight);
-  if (!(options.roughness_weight >= 0) || !std::isfinite(options.roughness_weight)) {
-    throw std::invalid_argument("train_gan: roughness_weight must be a finite number >= 0");
-  }
   s.roughness = options.roughness_weight > 0;
   if (s.roughness) {
     if (model.normalization.features() != kFeatureCount || data.x.size(1) < 3) {

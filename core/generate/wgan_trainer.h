@@ -64,6 +64,7 @@
 #include <functional>
 #include <stop_token>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/generate/gan_hyperparameters.h"
@@ -99,6 +100,27 @@ struct GanTrainingOptions {
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
 };
+
+// Calls f with the member of `training` (a GanTrainingOptions, const or not) that holds the
+// hyperparameter `name` (gan_hyperparameters.h); false when it is not a training option.
+template <typename Training, typename F>
+bool with_training_member(Training& training, std::string_view name, F&& f) {
+  auto& t = training;
+  if (name == "epochs") return f(t.epochs), true;
+  if (name == "batch_size") return f(t.batch_size), true;
+  if (name == "n_critic") return f(t.n_critic), true;
+  if (name == "learning_rate") return f(t.learning_rate), true;
+  if (name == "gp_lambda") return f(t.gp_lambda), true;
+  if (name == "max_critic_steps") return f(t.max_critic_steps), true;
+  if (name == "mismatch_weight") return f(t.mismatch_weight), true;
+  if (name == "mismatch_margin") return f(t.mismatch_margin), true;
+  if (name == "aux_classifier_weight") return f(t.aux_classifier_weight), true;
+  if (name == "foot_contact_weight") return f(t.foot_contact_weight), true;
+  if (name == "scene_weight") return f(t.scene_weight), true;
+  if (name == "clearance_weight") return f(t.clearance_weight), true;
+  if (name == "roughness_weight") return f(t.roughness_weight), true;
+  return false;
+}
 
 struct GanTrainingResult {
   int epochs_run = 0;  // completed epochs
