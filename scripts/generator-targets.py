@@ -10,14 +10,26 @@ strict impossible-motion rate under 1 %, weight and balance accuracy within
 10 % of the real training motions, multimodality within 15 % of real,
 generated-to-train nearest-neighbour median at least real-unseen's.
 
-  scripts/generator-targets.py docs/results/generator-v7-candidate-validation.json
+An evaluation of a generator with scene inputs (it has "scene" and
+"kinematic") is counted against the scene generator's targets instead: the
+bowl's end error after the warp (held-out scenes: median at most 3 cm, p95
+at most 8 cm; held-out grid: median at most 5 cm), the start-height error
+median at most 2 cm, weight and balance accuracy within 5 points of the real
+training people, the weight effect on tempo and on trunk flexion of the real
+training people's sign and within 30 % of their size, the physics above
+(rigid groups, sliding, toe height, strict rate), size-matched FID at most
+2 x its floor in the recognizer's and the kinematic feature space,
+diversity within 10 % and multimodality within 15 % of the real training
+people, and the nearest-neighbour median against the augmented training set.
+
+  scripts/generator-targets.py docs/results/generator-cond-9-candidate-validation.json
 """
 import json
 import sys
 
 
-def targets(d):
-    """(name, met, figure) for each target of evaluation d."""
+def physics_targets(d):
+    """(name, met, figure) for the rigid groups, sliding, toe height and strict rate."""
     r = d["real"]
     strict = d["strict"]
     t = []
@@ -27,11 +39,18 @@ def targets(d):
     t.append(("sliding", sliding <= 1.5, f"{sliding:.2f}x"))
     h = strict["planted_toe_height_m"]
     t.append(("toe height", abs(h - r["strict"]["planted_toe_height_m"]) <= 0.02, f"{h:.3f} m"))
-    b = d["bowl_hand_distance_m"] / r["bowl_hand_distance_m"] - 1
-    t.append(("bowl-hand", abs(b) <= 0.2, f"{b:+.1%}"))
     st = strict["impossible_rate"]
     t.append(("strict", st < 0.01, f"{st:.3f} (beyond reach {strict['overreach']:.3f}, hand through torso "
                                    f"{strict['hand_through_torso']:.3f}, bowl through body {strict['bowl_through_body']:.3f})"))
+    return t
+
+
+def targets(d):
+    """(name, met, figure) for each target of evaluation d (a study-layout generator)."""
+    r = d["real"]
+    t = physics_targets(d)
+    b = d["bowl_hand_distance_m"] / r["bowl_hand_distance_m"] - 1
+    t.append(("bowl-hand", abs(b) <= 0.2, f"{b:+.1%}"))
     for factor in ["weight", "balance"]:
         g, real = d["accuracy_" + factor], r["accuracy_" + factor]
         t.append((factor, abs(g - real) <= 0.05, f"{g:.3f} vs {real:.3f} ({100 * (g - real):+.1f} points)"))
@@ -47,14 +66,53 @@ def targets(d):
     return t
 
 
+def effect_target(name, generated, real):
+    """Same sign as the real effect and within 30 % of its size."""
+    met = generated * real > 0 and abs(generated - real) <= 0.3 * abs(real)
+    return (name, met, f"{generated:+.3f} vs {real:+.3f}")
+
+
+def scene_targets(d):
+    """(name, met, figure) for each target of evaluation d (a generator with scene inputs)."""
+    sc = d["scene"]
+    held, grid = sc["held_out"], sc["grid"]
+    t = [("end median", held["end_error_median_m"] <= 0.03, f"{100 * held['end_error_median_m']:.1f} cm"),
+         ("end p95", held["end_error_p95_m"] <= 0.08, f"{100 * held['end_error_p95_m']:.1f} cm"),
+         ("grid median", grid["end_error_median_m"] <= 0.05, f"{100 * grid['end_error_median_m']:.1f} cm"),
+         ("start height", held["start_height_error_median_m"] <= 0.02,
+          f"{100 * held['start_height_error_median_m']:.1f} cm")]
+    rt = d["real_train"]
+    for factor in ["weight", "balance"]:
+        g, real = d["accuracy_" + factor], rt["accuracy_" + factor]
+        t.append((factor, abs(g - real) <= 0.05, f"{g:.3f} vs {real:.3f} ({100 * (g - real):+.1f} points)"))
+    we = d["weight_effects"]
+    t.append(effect_target("tempo effect", we["generated"]["tempo_effect_mps"], we["real_train"]["tempo_effect_mps"]))
+    t.append(effect_target("flexion effect", we["generated"]["flexion_effect_deg"],
+                           we["real_train"]["flexion_effect_deg"]))
+    t += physics_targets(d)
+    for name, space in [("fid", d), ("kinematic fid", d["kinematic"])]:
+        ratio = space["fid_matched"] / space["fid_matched_floor"]
+        t.append((name, ratio <= 2,
+                  f"{space['fid_matched']:.2f} / floor {space['fid_matched_floor']:.2f} = {ratio:.2f}x"))
+    dv = d["diversity"] / rt["diversity"] - 1
+    t.append(("diversity", abs(dv) <= 0.1, f"{d['diversity']:.2f} vs {rt['diversity']:.2f} ({dv:+.1%})"))
+    mm = d["multimodality"] / rt["multimodality"] - 1
+    t.append(("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {rt['multimodality']:.2f} ({mm:+.1%})"))
+    m = d["memorisation_augmented"]
+    t.append(("nearest (augmented)", m["generated_nn_median"] >= m["real_unseen_nn_median"],
+              f"{m['generated_nn_median']:.3f} vs {m['real_unseen_nn_median']:.3f}"))
+    return t
+
+
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     for path in sys.argv[1:]:
-        t = targets(json.load(open(path)))
+        d = json.load(open(path))
+        t = scene_targets(d) if "scene" in d and "kinematic" in d else targets(d)
         print(f"{path}: {sum(ok for _, ok, _ in t)} of {len(t)} targets met")
         for name, ok, figure in t:
-            print(f"  {'met   ' if ok else 'missed'} {name:14s} {figure}")
+            print(f"  {'met   ' if ok else 'missed'} {name:20s} {figure}")
 
 
 if __name__ == "__main__":

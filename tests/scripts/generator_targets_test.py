@@ -34,6 +34,21 @@ def evaluation():
             "real": real}
 
 
+def scene_evaluation():
+    """A scene generator's evaluation: the physics of evaluation() plus the scene, kinematic and effect figures."""
+    d = evaluation()
+    d["scene"] = {"held_out": {"end_error_median_m": 0.02, "end_error_p95_m": 0.09,  # met, missed
+                               "start_height_error_median_m": 0.015},  # met
+                  "grid": {"end_error_median_m": 0.05}}  # met (at most)
+    d["real_train"] = {"diversity": 10.0, "multimodality": 3.3, "accuracy_weight": 0.47, "accuracy_balance": 0.86}
+    # weight 0.43 vs 0.47: -4 met; balance 0.90 vs 0.86: +4 met; multimodality 3.0 vs 3.3: -9.1 % met
+    d["weight_effects"] = {"generated": {"tempo_effect_mps": -0.012, "flexion_effect_deg": 0.5},
+                           "real_train": {"tempo_effect_mps": -0.010, "flexion_effect_deg": -0.4}}  # met, missed
+    d["kinematic"] = {"fid_matched": 9.0, "fid_matched_floor": 4.0}  # 2.25x: missed
+    d["memorisation_augmented"] = {"generated_nn_median": 0.39, "real_unseen_nn_median": 0.40}  # missed
+    return d
+
+
 class GeneratorTargetsTest(unittest.TestCase):
     def test_each_target_on_known_figures(self):
         got = {name: (met, figure) for name, met, figure in targets_module.targets(evaluation())}
@@ -46,6 +61,21 @@ class GeneratorTargetsTest(unittest.TestCase):
         self.assertEqual(got["balance"][1], "0.900 vs 0.800 (+10.0 points)")
         self.assertEqual(got["multimodality"][1], "3.00 vs 4.00 (-25.0%)")
 
+    def test_each_scene_target_on_known_figures(self):
+        got = {name: (met, figure) for name, met, figure in targets_module.scene_targets(scene_evaluation())}
+        expected = {"end median": True, "end p95": False, "grid median": True, "start height": True,
+                    "weight": True, "balance": True, "tempo effect": True, "flexion effect": False,
+                    "rigid": False, "sliding": True, "toe height": True, "strict": True, "fid": True,
+                    "kinematic fid": False, "diversity": True, "multimodality": True, "nearest (augmented)": False}
+        self.assertEqual({k: v[0] for k, v in got.items()}, expected)
+        self.assertEqual(got["end p95"][1], "9.0 cm")
+        self.assertEqual(got["tempo effect"][1], "-0.012 vs -0.010")
+        self.assertEqual(got["kinematic fid"][1], "9.00 / floor 4.00 = 2.25x")
+        # Within 30 % of the size but of the other sign is missed.
+        d = scene_evaluation()
+        d["weight_effects"]["generated"]["tempo_effect_mps"] = 0.001
+        self.assertFalse(dict((n, m) for n, m, _ in targets_module.scene_targets(d))["tempo effect"])
+
     def test_the_command_counts_the_targets_met(self):
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
             json.dump(evaluation(), f)
@@ -55,6 +85,14 @@ class GeneratorTargetsTest(unittest.TestCase):
             os.unlink(f.name)
         self.assertIn("7 of 11 targets met", out)
         self.assertIn("missed rigid", out)
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(scene_evaluation(), f)
+        try:
+            out = subprocess.run([sys.executable, SCRIPT, f.name], capture_output=True, text=True, check=True).stdout
+        finally:
+            os.unlink(f.name)
+        self.assertIn("12 of 17 targets met", out)
+        self.assertIn("missed kinematic fid", out)
 
 
 if __name__ == "__main__":
