@@ -91,7 +91,6 @@ motion_add_layer(eval FOLDERS eval DEPS random)
 motion_add_layer(io FOLDERS io DEPS kernel)
 motion_add_layer(nn FOLDERS nn DEPS kernel)
 motion_add_layer(optim FOLDERS optim DEPS kernel)
-motion_add_layer(train FOLDERS train DEPS kernel nn optim)
 # The mocap data layer: the trial model at its root, then marker and point-set
 # names, file formats, preprocessing, skeleton fitting and datasets.
 motion_add_layer(mocap FOLDERS mocap)
@@ -104,6 +103,9 @@ motion_add_layer(animation FOLDERS animation DEPS mocap mocap_naming mocap_prepr
 motion_add_layer(sim FOLDERS sim DEPS kernel io random mocap mocap_naming mocap_formats mocap_preprocessing
                  mocap_dataset)
 motion_add_layer(models FOLDERS models DEPS kernel nn mocap_naming mocap_preprocessing)
+# The training loops: the classifier's, and the conditional GAN's on the
+# models' generator and critic (with its optimizer state in checkpoints).
+motion_add_layer(train FOLDERS train DEPS kernel io random nn optim models)
 motion_add_layer(classify FOLDERS classify DEPS kernel io eval train models mocap mocap_naming mocap_preprocessing
                  mocap_dataset sim)
 motion_add_layer(generate FOLDERS generate DEPS kernel io random eval nn optim train models mocap mocap_naming

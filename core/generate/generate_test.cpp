@@ -1,6 +1,6 @@
 // The generator pipeline: condition schema, the GeneratorModel bundle
 // (checkpoint round trip, deterministic generation, real-time resampling),
-// a tiny WGAN-GP / DCGAN run with a stop request, and the evaluation's
+// the generator's trainer (its motion terms and option checks), and the evaluation's
 // metrics (FID, diversity, the bowl-through-torso detector).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,7 +19,6 @@
 #include "core/generate/wgan_trainer.h"
 #include "core/mocap/dataset/synthetic_carry.h"
 #include "core/mocap/naming/markers.h"
-#include "core/parallel/thread_pool.h"
 #include "tests/support/error_of.h"
 #include "tests/support/generator_fixtures.h"
 
@@ -349,122 +348,36 @@ TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {
 
 // ---- training
 
-TEST(WganTrainerTest, TinyRunHasFiniteLossesAndStops) {
+// The generic loop is core/train/gan_trainer_test.cpp's. Here: the model's
+// variant picks the loss, and a training checkpoint (the model and both
+// optimizers' state) loads as the model and as the state.
+TEST(WganTrainerTest, VariantPicksTheLossAndTheTrainingCheckpointLoadsAsTheModel) {
   for (GanVariant v : {GanVariant::kWganGp, GanVariant::kDcgan}) {
     GeneratorModel model = fitted_model(v);
     const GanTrainingSet set = tiny_set(model, 2);
     GanTrainingOptions o;
-    o.epochs = 2;
+    o.epochs = 1;
     o.batch_size = 4;
-    o.n_critic = 2;
-    int reports = 0, checkpoints = 0;
-    const GanTrainingResult r = train_gan(
-        model, set, o, [&](const TrainingProgress&) { ++reports; }, {},
-        [&](const TrainingProgress&, const GanOptimizerState& state) {
-          ++checkpoints;
-          EXPECT_EQ(state.critic.steps, 3 * checkpoints);
-          EXPECT_FALSE(state.empty());
-        });
-    EXPECT_EQ(r.epochs_run, 2);
-    EXPECT_EQ(r.critic_steps, 6);  // 12 samples / 4 per batch, 2 epochs
-    EXPECT_EQ(r.generator_steps, 3);
-    EXPECT_EQ(reports, 2);
-    EXPECT_EQ(checkpoints, 2);
-    for (const char* k : {"critic_loss", "wasserstein", "gradient_penalty", "generator_loss"}) {
-      EXPECT_TRUE(std::isfinite(r.history.back().metrics.at(k))) << to_string(v) << " " << k;
-    }
+    o.n_critic = 1;
+    GanOptimizerState saved;
+    const GanTrainingResult r =
+        train_gan(model, set, o, {}, {}, [&](const TrainingProgress&, const GanOptimizerState& s) { saved = s; });
+    EXPECT_EQ(r.critic_steps, 3);  // 12 samples / 4 per batch
+    EXPECT_EQ(r.history.back().metrics.at("gradient_penalty") > 0, v != GanVariant::kDcgan) << to_string(v);
     EXPECT_FALSE(model.generator().training());
-    std::stop_source stop;
-    stop.request_stop();
-    const GanTrainingResult stopped = train_gan(model, set, o, {}, stop.get_token());
-    EXPECT_TRUE(stopped.stopped);
-    EXPECT_EQ(stopped.critic_steps, 0);
-  }
-}
 
-// The critic's passes run as concurrent tasks: the same seed and thread count
-// still give the same weights, bit for bit, with three scored passes (the
-// mismatch term) and the penalty.
-TEST(WganTrainerTest, SameSeedAndThreadCountGiveTheSameWeights) {
-  const int threads = num_threads();
-  set_num_threads(2);
-  std::vector<std::vector<float>> runs;
-  for (int run = 0; run < 2; ++run) {
-    GeneratorModel model = fitted_model();
-    const GanTrainingSet set = tiny_set(model, 4);
-    GanTrainingOptions o;
-    o.epochs = 2;
-    o.batch_size = 8;
-    o.n_critic = 2;
+    Checkpoint c = model.to_checkpoint();
+    saved.append_to(c);
+    const Checkpoint parsed = parse_checkpoint(serialize_checkpoint(c), "training.ckpt");
+    EXPECT_NO_THROW(GeneratorModel::from_checkpoint(parsed, "training.ckpt"));  // the model ignores the optimizer
+    EXPECT_EQ(GanOptimizerState::from_checkpoint(parsed).critic.steps, 3);
+    EXPECT_TRUE(GanOptimizerState::from_checkpoint(model.to_checkpoint()).empty());
+
+    o.mismatch_margin = 0.5;
     o.mismatch_weight = 0.5;
-    train_gan(model, set, o, {}, {});
-    std::vector<float> weights;
-    for (const auto& m :
-         {static_cast<const Module<float>*>(&model.generator()), static_cast<const Module<float>*>(&model.critic())}) {
-      for (const auto& p : m->parameters()) weights.insert(weights.end(), p.data(), p.data() + p.numel());
-    }
-    runs.push_back(std::move(weights));
+    const std::string margin = error_of([&] { train_gan(model, set, o); });
+    EXPECT_EQ(margin.find("is for the WGAN-GP") != std::string::npos, v == GanVariant::kDcgan) << margin;
   }
-  set_num_threads(threads);
-  EXPECT_EQ(runs[0], runs[1]);
-}
-
-TEST(WganTrainerTest, TrainingCheckpointResumesTheAdamState) {
-  GeneratorModel model = fitted_model();
-  const GanTrainingSet set = tiny_set(model, 2);
-  GanTrainingOptions o;
-  o.epochs = 1;
-  o.batch_size = 4;
-  o.n_critic = 1;
-  GanOptimizerState saved;
-  train_gan(model, set, o, {}, {}, [&](const TrainingProgress&, const GanOptimizerState& s) { saved = s; });
-  ASSERT_EQ(saved.critic.steps, 3);
-  ASSERT_EQ(saved.generator.steps, 3);
-
-  // Through a checkpoint file's bytes, beside the model.
-  Checkpoint c = model.to_checkpoint();
-  saved.append_to(c);
-  const Checkpoint parsed = parse_checkpoint(serialize_checkpoint(c), "training.ckpt");
-  EXPECT_NO_THROW(GeneratorModel::from_checkpoint(parsed, "training.ckpt"));  // the model ignores the optimizer
-  const GanOptimizerState loaded = GanOptimizerState::from_checkpoint(parsed);
-  EXPECT_EQ(loaded.critic.steps, 3);
-  ASSERT_EQ(loaded.critic.first_moments.size(), saved.critic.first_moments.size());
-  for (std::size_t i = 0; i < loaded.critic.second_moments.size(); ++i) {
-    EXPECT_EQ(loaded.critic.second_moments[i].first, saved.critic.second_moments[i].first);
-    EXPECT_TRUE((loaded.critic.second_moments[i].second.vec() == saved.critic.second_moments[i].second.vec()).all());
-  }
-  EXPECT_TRUE(GanOptimizerState::from_checkpoint(model.to_checkpoint()).empty());
-
-  // Restored into a fresh optimizer: the same moments and step count.
-  Adam<float> adam(model.critic().parameters(), {});
-  restore_adam_state(loaded.critic, model.critic(), adam);
-  EXPECT_EQ(adam.steps(), 3);
-  EXPECT_TRUE((adam.second_moments().front().vec() == saved.critic.second_moments.front().second.vec()).all());
-  EXPECT_GT(adam.second_moments().front().vec().abs().maxCoeff(), 0.f);  // (the output bias has no WGAN gradient)
-
-  // A resumed run with the state differs from one that restarts Adam.
-  GeneratorModel with_state = fitted_model(), without_state = fitted_model();
-  with_state.load_weights(model);
-  without_state.load_weights(model);
-  GanTrainingOptions resumed = o;
-  resumed.initial_optimizer = loaded;
-  train_gan(with_state, set, resumed);
-  train_gan(without_state, set, o);
-  EXPECT_FALSE(
-      (with_state.critic().parameters().front().vec() == without_state.critic().parameters().front().vec()).all());
-
-  // Malformed states are refused, naming what is wrong.
-  Checkpoint partial = model.to_checkpoint();
-  GanOptimizerState half = saved;
-  half.critic = AdamState{};
-  half.append_to(partial);
-  EXPECT_THROW(GanOptimizerState::from_checkpoint(partial), CheckpointError);
-  Checkpoint bad_steps = c;
-  bad_steps.metadata["optimizer.critic.steps"] = "three";
-  EXPECT_THROW(GanOptimizerState::from_checkpoint(bad_steps), CheckpointError);
-  AdamState wrong = loaded.critic;
-  wrong.first_moments.pop_back();
-  EXPECT_THROW(restore_adam_state(wrong, model.critic(), adam), CheckpointError);
 }
 
 TEST(WganTrainerTest, MatchingAwareCriticLearnsToReadTheCondition) {

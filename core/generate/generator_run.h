@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "core/generate/gan_optimizer_state.h"
 #include "core/generate/generator_model.h"
 #include "core/generate/wgan_trainer.h"
+#include "core/train/gan_optimizer_state.h"
 
 namespace motion {
 

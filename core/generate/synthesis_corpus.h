@@ -20,6 +20,7 @@
 #include "core/mocap/preprocessing/sampling.h"
 #include "core/mocap/trial.h"
 #include "core/tensor/tensor.h"
+#include "core/train/gan_training_set.h"
 
 namespace motion {
 
@@ -64,16 +65,10 @@ ConditionLabels synthesis_condition(const ConditionSchema& schema, const TrialLa
 // 0.8-1.2 m; every trial when none is).
 ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train);
 
-// Normalised model inputs.
-struct GanTrainingSet {
-  TensorF x;                   // (N, 32, 48), normalised
-  TensorF y;                   // (N, c), undefined for an unconditional schema
-  std::vector<int64_t> cells;  // schema cell of each sample
-  int64_t size() const { return static_cast<int64_t>(cells.size()); }
-};
-
-// Augments `trials` (options.copies per trial; copies = 1 for none), fits
-// `normalization` on the result when it has no statistics yet, normalises.
+// The normalised model inputs (x (N, 32, 48), y (N, c) undefined for an
+// unconditional schema, each sample's schema cell): augments `trials`
+// (options.copies per trial; copies = 1 for none), fits `normalization` on
+// the result when it has no statistics yet, normalises.
 // Throws std::invalid_argument for a trial whose labels the schema rejects.
 GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
                                       const AugmentationOptions& augmentation, uint64_t seed,

@@ -1,4 +1,4 @@
-#include "core/generate/gan_optimizer_state.h"
+#include "core/train/gan_optimizer_state.h"
 
 #include <algorithm>
 
