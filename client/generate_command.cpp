@@ -30,7 +30,7 @@ namespace {
 namespace v1 = motion::v1;
 
 struct GenerateOptions {
-  std::string weight, balance, out_dir, format = "csv", model;
+  std::string weight, balance, size, out_dir, format = "csv", model;
   uint64_t seed = 0;
   uint32_t count = 1;
   double rate = 0;
@@ -44,6 +44,7 @@ struct GenerateOptions {
 void add_options(CLI::App& generate, GenerateOptions& o) {
   generate.add_option("--weight", o.weight, "heavy, heavier, heaviest");
   generate.add_option("--balance", o.balance, "balanced, unbalanced");
+  generate.add_option("--size", o.size, "the bowl's size, S, M, L or XL (a generator conditioned on it)");
   generate.add_option("--seed", o.seed, "seed (same seed and model version: same motion)")->capture_default_str();
   generate.add_option("--count", o.count, "motions")->check(CLI::Range(1u, 100000u))->capture_default_str();
   generate.add_option("--rate", o.rate, "output frame rate for real-time playback (0: native 32 frames)");
@@ -110,6 +111,7 @@ v1::GenerateRequest generate_request(const GenerateOptions& o) {
   v1::GenerateRequest request;
   if (!o.weight.empty()) (*request.mutable_labels())["weight"] = o.weight;
   if (!o.balance.empty()) (*request.mutable_labels())["balance"] = o.balance;
+  if (!o.size.empty()) (*request.mutable_labels())["size"] = o.size;
   request.set_seed(o.seed);
   request.set_count(o.count);
   request.set_output_frame_rate_hz(o.rate);

@@ -2,7 +2,7 @@
 //
 //   motionctl [--addr HOST:PORT] [--deadline S] [--token T | --token-file F] [--tls [--ca F]] COMMAND
 //     classify FILE...     Vicon CSV or C3D trials; prints label and probabilities per task
-//     generate             --weight W --balance B --seed N --count K [--rate HZ] [--truncation T]
+//     generate             --weight W --balance B [--size S] --seed N --count K [--rate HZ] [--truncation T]
 //                          [--bowl-x M --bowl-y M --facing RAD] --out DIR --format csv|c3d|json|bvh|glb|skeleton
 //                          [--fps HZ] [--in-place] [--height M]; one file per motion (bvh, glb, skeleton:
 //                          the server's character animation, GenerateRequest.animation),

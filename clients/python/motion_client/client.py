@@ -156,9 +156,10 @@ class Client:
         return [_task_results(r.results) for r in response.results]
 
     def generate(self, weight, balance, seed=0, count=1, frame_rate_hz=0.0, animation=None, model="",
-                 truncation=None, bowl_start=None, facing_rad=None, to=None, heights=None):
+                 truncation=None, bowl_start=None, facing_rad=None, to=None, heights=None, size=None):
         """Generates `count` motions of a carry (weight: heavy | heavier | heaviest, balance: balanced |
-        unbalanced); the same seed gives the same motions. frame_rate_hz 0 keeps the native 32 frames.
+        unbalanced; size: S | M | L | XL, the bowl's, for a generator conditioned on it); the same seed
+        gives the same motions. frame_rate_hz 0 keeps the native 32 frames.
         animation: None, or a dict {"formats": ["glb", "bvh", "skeleton"], "frame_rate_hz": 30,
         "in_place": False, "body_height_m": 1.75} for a character animation of each motion.
         Placement (lab coordinates, metres): bowl_start (x, y), facing_rad; for a generator conditioned
@@ -174,6 +175,8 @@ class Client:
                 p.start_table_height_m, p.end_table_height_m = heights
         request.labels["weight"] = weight
         request.labels["balance"] = balance
+        if size is not None:
+            request.labels["size"] = size
         if truncation is not None:
             request.truncation = truncation
         if animation:

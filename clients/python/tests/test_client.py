@@ -105,6 +105,9 @@ class ClientTest(unittest.TestCase):
             self.client.classify(np.zeros((10, 5, 3)), frame_rate_hz=100)  # 5 unnamed markers
         with self.assertRaises(motion_client.FailedPrecondition):  # the served generator knows no scene
             self.client.generate(weight="heavy", balance="balanced", to=(2.0, 0.5), heights=(0.75, 0.9))
+        with self.assertRaises(motion_client.InvalidArgument) as e:  # nor the bowl's size: the label reaches it
+            self.client.generate(weight="heavy", balance="balanced", size="M")
+        self.assertIn("size", e.exception.message)
         with Client("127.0.0.1:1", timeout=2) as nobody, self.assertRaises(motion_client.Unavailable):
             nobody.models()
 
