@@ -56,6 +56,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"roughness_weight", "roughness-weight", 0, 0, 1000, false, false, true,
      "weight of the roughness loss: no more frame-to-frame jitter than the real training motions (roughness_loss.h; "
      "0: off)"},
+    {"scene_height_weight", "scene-height-weight", 0, 0, 1e6, false, false, true,
+     "weight of the scene height loss: the bowl starts and ends on the requested tables' heights (scene_loss.h; needs "
+     "scene inputs and the size in the condition; 0: off)"},
 });
 
 // The entry named `name`; at compile time an unknown name does not compile.

@@ -9,9 +9,16 @@
 // with e the BOWL marker's last minus first horizontal position turned by the
 // pelvis heading at the first frame (the heading from the waist markers'
 // left direction, normalised), all differentiable in the generated values
-// after the model's z-scoring is undone. The table heights are left to the
-// critic: the bowl marker's height above its table depends on the bowl's
-// size, which the condition does not carry.
+// after the model's z-scoring is undone.
+//
+// The table heights (scene_height_loss), for a generator whose condition
+// also carries the bowl's size (the schema's "size" field): the BOWL
+// marker's first and last height less its height above the table for the
+// motion's size (bowl_marker_above_table_m), against the requested start and
+// end table heights:
+//   L = mean_b (z_first,b - o_b - h_start,b)^2 + (z_last,b - o_b - h_end,b)^2    (m^2)
+// Without the size the marker's height above its table is unknown, and the
+// heights are left to the critic.
 #pragma once
 
 #include "core/generate/condition_schema.h"
@@ -25,5 +32,8 @@ namespace motion {
 // scene inputs or tensors of other shapes.
 TensorF scene_end_loss(const TensorF& motions, const TensorF& conditions, const ConditionSchema& schema,
                        const FeatureNormalization& normalization);
+// The same shapes -> scalar (m^2); also throws for a schema without the size field.
+TensorF scene_height_loss(const TensorF& motions, const TensorF& conditions, const ConditionSchema& schema,
+                          const FeatureNormalization& normalization);
 
 }  // namespace motion

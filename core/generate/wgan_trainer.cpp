@@ -54,6 +54,11 @@ GanTrainerOptions trainer_options(const GeneratorModel& model, const GanTraining
   return o;
 }
 
+bool has_size(const ConditionSchema& schema) {
+  return std::any_of(schema.fields().begin(), schema.fields().end(),
+                     [](const ConditionField& f) { return f.name == "size"; });
+}
+
 void require(bool ok, const char* problem) {
   if (!ok) throw std::invalid_argument(std::string("train_gan: ") + problem);
 }
@@ -68,6 +73,9 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
   require(!(options.scene_weight > 0) || (model.schema().scene_inputs().size() == kSceneInputs && normalised),
           "scene_weight needs a generator with scene inputs and its normalisation");
   require(!(options.clearance_weight > 0) || normalised, "clearance_weight needs the model's normalisation");
+  require(!(options.scene_height_weight > 0) ||
+              (model.schema().scene_inputs().size() == kSceneInputs && normalised && has_size(model.schema())),
+          "scene_height_weight needs a generator with scene inputs, the size in its condition and its normalisation");
   MarkerRoughness real{};
   if (options.roughness_weight > 0) {
     require(normalised && data.x.size(1) >= 3, "roughness_weight needs the model's normalisation and 3 frames or more");
@@ -85,6 +93,10 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
        [&norm](const TensorF& g, const TensorF&) { return torso_clearance_loss(g, norm); }},
       {"roughness_excess", options.roughness_weight,
        [&norm, real](const TensorF& g, const TensorF&) { return roughness_excess_loss(g, norm, real); }},
+      {"scene_height_loss", options.scene_height_weight,
+       [&model](const TensorF& g, const TensorF& y) {
+         return scene_height_loss(g, y, model.schema(), model.normalization);
+       }},
   };
 }
 

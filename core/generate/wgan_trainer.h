@@ -63,6 +63,7 @@ struct GanTrainingOptions {
   double scene_weight = gan_default("scene_weight");          // + w * scene_end_loss (scene_loss.h); needs scene inputs
   double clearance_weight = gan_default("clearance_weight");  // + w * torso_clearance_loss (torso_clearance_loss.h)
   double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
+  double scene_height_weight = gan_default("scene_height_weight");  // + w * scene_height_loss (scene_loss.h)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -86,6 +87,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
   if (name == "scene_weight") return f(t.scene_weight), true;
   if (name == "clearance_weight") return f(t.clearance_weight), true;
   if (name == "roughness_weight") return f(t.roughness_weight), true;
+  if (name == "scene_height_weight") return f(t.scene_height_weight), true;
   return false;
 }
 
