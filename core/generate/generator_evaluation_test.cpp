@@ -1,7 +1,8 @@
 // evaluate_generator on a small fixed split whose answers can be computed
 // independently: the counts, the real motions' plausibility, the noise floor
 // rule, the duration errors, memorisation against the training set and the
-// scene errors of a generator with scene inputs.
+// scene errors of a generator with scene inputs; a recognizer of chosen
+// condition fields.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -103,6 +104,19 @@ TEST(GeneratorEvaluationTest, AGeneratorWithoutSceneInputsHasNoSceneFigures) {
                                     return o;
                                   }()),
                std::invalid_argument);
+}
+
+TEST(GeneratorEvaluationTest, TheRecognizerTellsApartTheFieldsItIsGiven) {
+  const Fixture f;
+  GeneratorEvaluationOptions o = small_options();
+  o.recognizer_fields = {"balance"};
+  const GeneratorEvaluation e = evaluate_generator(f.model, f.split, o);
+  EXPECT_EQ(e.recognizer_classes, (std::vector<std::string>{"balanced", "unbalanced"}));
+  EXPECT_EQ(e.generated.field_accuracy.count("balance"), 1u);
+  EXPECT_EQ(e.generated.field_accuracy.count("weight"), 0u);
+  EXPECT_EQ(e.real_train_field_accuracy.count("weight"), 0u);
+  o.recognizer_fields = {"size"};  // not a field of the model's condition
+  EXPECT_THROW(evaluate_generator(f.model, f.split, o), std::invalid_argument);
 }
 
 }  // namespace

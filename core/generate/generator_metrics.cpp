@@ -385,7 +385,7 @@ GeneratorEvaluation evaluate_generator(const GeneratorModel& model, const Synthe
   if (options.count < 2) throw std::invalid_argument("evaluate_generator: count must be at least 2");
   if (options.recognizer_seeds < 1) throw std::invalid_argument("evaluate_generator: recognizer_seeds must be >= 1");
   GeneratorEvaluation e;
-  EvaluationSets sets{recognizer_schema(model), {}, {}, {}, {}, {}, {}, {}};
+  EvaluationSets sets{recognizer_schema(model, options.recognizer_fields), {}, {}, {}, {}, {}, {}, {}};
   for (int64_t c = 0; c < sets.schema.cell_count(); ++c) e.recognizer_classes.push_back(sets.schema.cell_name(c));
   e.train_trials = static_cast<int64_t>(split.train.size());
   e.test_trials = static_cast<int64_t>(split.test.size());

@@ -127,6 +127,8 @@ struct GeneratorEvaluationOptions {
   int multimodality_pairs = 20;
   RecognizerOptions recognizer;  // its seed is the first of recognizer_seeds derived seeds
   int recognizer_seeds = 3;
+  // The condition fields the recognizer tells apart (recognizer_schema); empty: the model's.
+  std::vector<std::string> recognizer_fields;
 };
 
 // generated: `count` motions conditioned on the labels (and, for a generator

@@ -113,8 +113,19 @@ void split_trials_by_participants(const std::vector<const SynthesisTrial*>& tria
   for (const SynthesisTrial* t : trials) (held.count(t->labels.participant) ? of_held : rest).push_back(t);
 }
 
-ConditionSchema recognizer_schema(const GeneratorModel& model) {
-  return model.schema().empty() ? ConditionSchema::study() : model.schema();
+ConditionSchema recognizer_schema(const GeneratorModel& model, const std::vector<std::string>& fields) {
+  if (fields.empty()) return model.schema().empty() ? ConditionSchema::study() : model.schema();
+  std::vector<ConditionField> chosen;
+  for (const std::string& name : fields) {
+    const auto& own = model.schema().fields();
+    const auto f = std::find_if(own.begin(), own.end(), [&](const ConditionField& c) { return c.name == name; });
+    if (f == own.end()) {
+      throw std::invalid_argument("recognizer field '" + name + "' is not a condition field of the model (" +
+                                  model.schema().describe() + ")");
+    }
+    chosen.push_back(*f);
+  }
+  return ConditionSchema(std::move(chosen));
 }
 
 std::vector<FeatureMatrix> trial_features(const std::vector<const SynthesisTrial*>& trials) {

@@ -70,8 +70,11 @@ void split_trials_by_participants(const std::vector<const SynthesisTrial*>& tria
                                   std::vector<const SynthesisTrial*>& rest,
                                   std::vector<const SynthesisTrial*>& of_held);
 // The schema a recognizer of `model`'s motions reads: the model's, or the
-// study's for an unconditional model.
-ConditionSchema recognizer_schema(const GeneratorModel& model);
+// study's for an unconditional model; with `fields`, those condition fields
+// (of the model's schema, each with the model's values), e.g. weight and
+// balance to read a model conditioned on the size too through the study's
+// six cells. Throws std::invalid_argument for a field the model has not.
+ConditionSchema recognizer_schema(const GeneratorModel& model, const std::vector<std::string>& fields = {});
 // The trials' 32 x 48 motions.
 std::vector<FeatureMatrix> trial_features(const std::vector<const SynthesisTrial*>& trials);
 // The schema cell of each trial's labels.

@@ -206,6 +206,10 @@ void add_evaluation_options(CLI::App& cmd, GeneratorEvaluationOptions& e) {
   cmd.add_option("--recognizer-seeds", e.recognizer_seeds, "recognizers trained (their figures are averaged)")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
+  cmd.add_option("--recognizer-fields", e.recognizer_fields,
+                 "condition fields the recognizer tells apart, e.g. weight,balance for a model conditioned on the "
+                 "size too (default: the model's)")
+      ->delimiter(',');
 }
 
 // `source`'s corpus, split as `model` was trained (its held-out participants).
