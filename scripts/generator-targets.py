@@ -54,16 +54,26 @@ def targets(d):
     for factor in ["weight", "balance"]:
         g, real = d["accuracy_" + factor], r["accuracy_" + factor]
         t.append((factor, abs(g - real) <= 0.05, f"{g:.3f} vs {real:.3f} ({100 * (g - real):+.1f} points)"))
-    fid = d["fid_matched"] / d["fid_matched_floor"]
-    t.append(("fid", fid <= 2, f"{d['fid_matched']:.2f} / floor {d['fid_matched_floor']:.2f} = {fid:.2f}x"))
-    dv = d["diversity"] / d["real_train"]["diversity"] - 1
-    t.append(("diversity", abs(dv) <= 0.1, f"{d['diversity']:.2f} vs {d['real_train']['diversity']:.2f} ({dv:+.1%})"))
-    mm = d["multimodality"] / r["multimodality"] - 1
-    t.append(("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {r['multimodality']:.2f} ({mm:+.1%})"))
+    t.append(fid_target("fid", d))
+    t += spread_targets(d, d["real_train"]["diversity"], r["multimodality"])
     m = d["memorisation"]
     t.append(("nearest", m["generated_nn_median"] >= m["real_unseen_nn_median"],
               f"{m['generated_nn_median']:.2f} vs {m['real_unseen_nn_median']:.2f}"))
     return t
+
+
+def fid_target(name, space):
+    """The size-matched FID at most 2 x its floor."""
+    ratio = space["fid_matched"] / space["fid_matched_floor"]
+    return (name, ratio <= 2, f"{space['fid_matched']:.2f} / floor {space['fid_matched_floor']:.2f} = {ratio:.2f}x")
+
+
+def spread_targets(d, real_diversity, real_multimodality):
+    """Diversity within 10 % and multimodality within 15 % of the real figures given."""
+    dv = d["diversity"] / real_diversity - 1
+    mm = d["multimodality"] / real_multimodality - 1
+    return [("diversity", abs(dv) <= 0.1, f"{d['diversity']:.2f} vs {real_diversity:.2f} ({dv:+.1%})"),
+            ("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {real_multimodality:.2f} ({mm:+.1%})")]
 
 
 def effect_target(name, generated, real):
@@ -90,14 +100,8 @@ def scene_targets(d):
     t.append(effect_target("flexion effect", we["generated"]["flexion_effect_deg"],
                            we["real_train"]["flexion_effect_deg"]))
     t += physics_targets(d)
-    for name, space in [("fid", d), ("kinematic fid", d["kinematic"])]:
-        ratio = space["fid_matched"] / space["fid_matched_floor"]
-        t.append((name, ratio <= 2,
-                  f"{space['fid_matched']:.2f} / floor {space['fid_matched_floor']:.2f} = {ratio:.2f}x"))
-    dv = d["diversity"] / rt["diversity"] - 1
-    t.append(("diversity", abs(dv) <= 0.1, f"{d['diversity']:.2f} vs {rt['diversity']:.2f} ({dv:+.1%})"))
-    mm = d["multimodality"] / rt["multimodality"] - 1
-    t.append(("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {rt['multimodality']:.2f} ({mm:+.1%})"))
+    t += [fid_target("fid", d), fid_target("kinematic fid", d["kinematic"])]
+    t += spread_targets(d, rt["diversity"], rt["multimodality"])
     m = d["memorisation_augmented"]
     t.append(("nearest (augmented)", m["generated_nn_median"] >= m["real_unseen_nn_median"],
               f"{m['generated_nn_median']:.3f} vs {m['real_unseen_nn_median']:.3f}"))

@@ -49,6 +49,16 @@ def scene_evaluation():
     return d
 
 
+def run_script(d):
+    """The script's output for evaluation d, written to a file."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(d, f)
+    try:
+        return subprocess.run([sys.executable, SCRIPT, f.name], capture_output=True, text=True, check=True).stdout
+    finally:
+        os.unlink(f.name)
+
+
 class GeneratorTargetsTest(unittest.TestCase):
     def test_each_target_on_known_figures(self):
         got = {name: (met, figure) for name, met, figure in targets_module.targets(evaluation())}
@@ -77,20 +87,10 @@ class GeneratorTargetsTest(unittest.TestCase):
         self.assertFalse(dict((n, m) for n, m, _ in targets_module.scene_targets(d))["tempo effect"])
 
     def test_the_command_counts_the_targets_met(self):
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-            json.dump(evaluation(), f)
-        try:
-            out = subprocess.run([sys.executable, SCRIPT, f.name], capture_output=True, text=True, check=True).stdout
-        finally:
-            os.unlink(f.name)
+        out = run_script(evaluation())
         self.assertIn("7 of 11 targets met", out)
         self.assertIn("missed rigid", out)
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-            json.dump(scene_evaluation(), f)
-        try:
-            out = subprocess.run([sys.executable, SCRIPT, f.name], capture_output=True, text=True, check=True).stdout
-        finally:
-            os.unlink(f.name)
+        out = run_script(scene_evaluation())
         self.assertIn("12 of 17 targets met", out)
         self.assertIn("missed kinematic fid", out)
 
