@@ -27,7 +27,7 @@ class CarryGenerator : public GeneratorBackend {
  public:
   std::string name() const override { return "generator"; }
   int64_t version() const override { return 1; }
-  std::vector<LabelSchemaEntry> label_schema() const override { return {{"weight", {"heavy", "heaviest"}}}; }
+  std::vector<LabelSchemaEntry> label_schema() const override { return {{"weight", {"heavy", "heaviest"}, ""}}; }
   int64_t max_frames(double rate) const override {
     return rate > 0 ? static_cast<int64_t>(std::floor(2 * rate)) + 1 : 200;
   }

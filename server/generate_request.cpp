@@ -84,15 +84,16 @@ GenerationRequest generation_request(const v1::GenerateRequest& request, const G
   GenerationRequest g;
   for (const auto& entry : generator.label_schema()) {
     const auto it = request.labels().find(entry.name);
-    if (it == request.labels().end()) {
+    if (it == request.labels().end() && entry.default_value.empty()) {
       throw invalid_argument("labels: '" + entry.name + "' is required by generator " + generator.name() + " (" +
                              join_list(entry.values, ", ") + ")");
     }
-    if (!is_one_of(it->second, entry.values)) {
+    const std::string& value = it == request.labels().end() ? entry.default_value : it->second;
+    if (!is_one_of(value, entry.values)) {
       throw invalid_argument("labels[" + entry.name + "]: generator " + generator.name() + " does not know '" +
-                             it->second + "' (" + join_list(entry.values, ", ") + ")");
+                             value + "' (" + join_list(entry.values, ", ") + ")");
     }
-    g.labels[entry.name] = it->second;
+    g.labels[entry.name] = value;  // a label left out takes the generator's default
   }
   for (const auto& [key, value] : request.labels()) {
     if (!g.labels.count(key)) {

@@ -40,7 +40,7 @@ class ModelGeneratorBackend final : public GeneratorBackend {
  public:
   ModelGeneratorBackend(std::string name, int64_t version, std::shared_ptr<const GeneratorModel> model)
       : name_(std::move(name)), version_(version), model_(std::move(model)) {
-    for (const ConditionField& f : model_->schema().fields()) schema_.push_back({f.name, f.values});
+    for (const ConditionField& f : model_->schema().fields()) schema_.push_back({f.name, f.values, f.default_value});
   }
 
   std::string name() const override { return name_; }

@@ -22,6 +22,7 @@ namespace motion::server {
 struct LabelSchemaEntry {
   std::string name;                 // e.g. weight
   std::vector<std::string> values;  // e.g. heavy, heaviest
+  std::string default_value;        // empty: a request must give it
 };
 
 struct GenerationRequest {

@@ -44,7 +44,7 @@ class FaultyGenerator : public GeneratorBackend {
   explicit FaultyGenerator(Fault fault) : fault_(fault) {}
   std::string name() const override { return "generator"; }
   int64_t version() const override { return 3; }
-  std::vector<LabelSchemaEntry> label_schema() const override { return {{"weight", {"heavy", "heaviest"}}}; }
+  std::vector<LabelSchemaEntry> label_schema() const override { return {{"weight", {"heavy", "heaviest"}, ""}}; }
   int64_t max_frames(double) const override { return 1; }
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
     if (fault_ == Fault::kShapeCheck) throw std::invalid_argument("conv1d: input (8, 47) does not match weight (48)");

@@ -731,6 +731,7 @@ void fill_model_info(const ModelStatus& s, v1::ModelInfo* m) {
       v1::LabelSchema* l = m->add_labels();
       l->set_name(entry.name);
       for (const auto& v : entry.values) l->add_values(v);
+      l->set_default_value(entry.default_value);
     }
     for (const auto& [k, v] : s.generator->provenance()) {
       (*m->mutable_provenance())[k] = v;

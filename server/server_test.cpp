@@ -58,7 +58,7 @@ class TestGenerator : public GeneratorBackend {
   std::string name() const override { return "generator"; }
   int64_t version() const override { return 7; }
   std::vector<LabelSchemaEntry> label_schema() const override {
-    return {{"weight", {"heavy", "heaviest"}}, {"balance", {"balanced", "unbalanced"}}};
+    return {{"weight", {"heavy", "heaviest"}, ""}, {"balance", {"balanced", "unbalanced"}, ""}};
   }
   int64_t max_frames(double) const override { return 101; }  // 1 s at the synthetic carry's 100 Hz
   std::vector<GeneratedSequence> generate(const GenerationRequest& r) const override {
@@ -538,6 +538,40 @@ TEST_F(ServerTest, GeneratorServesWithItsDefaultTruncationAndListsItsPublishedEv
   ASSERT_TRUE(generate(r, &none).ok());
   EXPECT_EQ(by_default.SerializeAsString(), explicit_half.SerializeAsString());
   EXPECT_NE(none.sequences(0).positions(0), by_default.sequences(0).positions(0));
+}
+
+// A label with a default is listed with it, and a request may leave it out: it gets the default's motions.
+TEST_F(ServerTest, ALabelWithADefaultIsListedWithItAndMayBeLeftOut) {
+  GeneratorModel model = test_generator_model();
+  model.set_label_defaults(ConditionSchema(
+      {{"weight", {"heavy", "heavier", "heaviest"}, ""}, {"balance", {"balanced", "unbalanced"}, "unbalanced"}}));
+  publish_model_version(generator_dir(), model.to_checkpoint());
+  start();
+  const v1::ListModelsResponse models = list();
+  const v1::ModelInfo* info = nullptr;
+  for (const auto& m : models.models())
+    if (m.name() == "generator-cond") info = &m;
+  ASSERT_NE(info, nullptr);
+  ASSERT_EQ(info->labels_size(), 2);
+  EXPECT_EQ(info->labels(0).default_value(), "");
+  EXPECT_EQ(info->labels(1).default_value(), "unbalanced");
+  v1::GenerateRequest left_out;
+  (*left_out.mutable_labels())["weight"] = "heavier";
+  left_out.set_seed(9);
+  left_out.set_count(1);
+  v1::GenerateRequest given = left_out;
+  (*given.mutable_labels())["balance"] = "unbalanced";
+  v1::GenerateResponse a, b;
+  const grpc::Status made = generate(left_out, &a);
+  ASSERT_TRUE(made.ok()) << made.error_message();
+  ASSERT_TRUE(generate(given, &b).ok());
+  EXPECT_EQ(a.sequences(0).SerializeAsString(), b.sequences(0).SerializeAsString());
+  v1::GenerateRequest no_weight;
+  (*no_weight.mutable_labels())["balance"] = "balanced";
+  no_weight.set_count(1);
+  const grpc::Status refused = generate(no_weight);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.error_message(), ::testing::HasSubstr("weight"));
 }
 
 TEST_F(ServerTest, GeneratesWithTheGeneratorModelFromTheModelRoot) {

@@ -55,6 +55,10 @@ ConditionSchema::ConditionSchema(std::vector<ConditionField> fields, std::vector
         throw std::invalid_argument("condition schema: field '" + f.name + "' lists value '" + v + "' twice");
       }
     }
+    if (!f.default_value.empty() && !values.count(f.default_value)) {
+      throw std::invalid_argument("condition schema: field '" + f.name + "' has the default '" + f.default_value +
+                                  "', not one of its values");
+    }
   }
   check_scene_inputs();
 }
@@ -78,7 +82,7 @@ ConditionSchema ConditionSchema::study() { return from_field_names({"weight", "b
 
 ConditionSchema ConditionSchema::from_field_names(const std::vector<std::string>& names) {
   std::vector<ConditionField> fields;
-  for (const auto& n : names) fields.push_back({n, vocabulary(n)});
+  for (const auto& n : names) fields.push_back({n, vocabulary(n), ""});
   return ConditionSchema(std::move(fields));
 }
 
@@ -122,12 +126,14 @@ namespace {
 // Index of the field's value in `labels`, with the errors of encode().
 std::size_t value_index(const ConditionField& f, const ConditionLabels& labels) {
   const auto it = labels.find(f.name);
-  if (it == labels.end() || it->second.empty()) {
+  const bool missing = it == labels.end() || it->second.empty();
+  if (missing && f.default_value.empty()) {
     throw std::invalid_argument("condition label '" + f.name + "' is missing (allowed: " + join_list(f.values) + ")");
   }
-  const auto v = std::find(f.values.begin(), f.values.end(), it->second);
+  const std::string& value = missing ? f.default_value : it->second;
+  const auto v = std::find(f.values.begin(), f.values.end(), value);
   if (v == f.values.end()) {
-    throw std::invalid_argument("condition label " + f.name + "='" + it->second +
+    throw std::invalid_argument("condition label " + f.name + "='" + value +
                                 "' is not allowed (allowed: " + join_list(f.values) + ")");
   }
   return static_cast<std::size_t>(v - f.values.begin());
@@ -166,6 +172,15 @@ std::vector<float> ConditionSchema::encode(const ConditionLabels& labels) const 
     y[offset + i] = static_cast<float>(2.0 * (scene_value(labels, i) - s.lo) / (s.hi - s.lo) - 1.0);
   }
   return y;
+}
+
+ConditionLabels ConditionSchema::with_defaults(ConditionLabels labels) const {
+  for (const auto& f : fields_) {
+    if (f.default_value.empty()) continue;
+    std::string& value = labels[f.name];
+    if (value.empty()) value = f.default_value;
+  }
+  return labels;
 }
 
 ConditionLabels ConditionSchema::labels_of(const TrialLabels& labels) const {
@@ -212,7 +227,10 @@ std::string ConditionSchema::cell_name(int64_t cell) const {
 std::string ConditionSchema::describe() const {
   if (empty()) return "unconditional";
   std::string s;
-  for (const auto& f : fields_) s += (s.empty() ? "" : " ") + f.name + "(" + join_list(f.values) + ")";
+  for (const auto& f : fields_) {
+    s += (s.empty() ? "" : " ") + f.name + "(" + join_list(f.values) +
+         (f.default_value.empty() ? "" : "; default " + f.default_value) + ")";
+  }
   for (const auto& i : scene_) {
     s += (s.empty() ? "" : " ") + i.name + "[" + scene_value_text(i.lo) + "," + scene_value_text(i.hi) + "]";
   }
@@ -224,6 +242,7 @@ void ConditionSchema::write_metadata(std::map<std::string, std::string>& metadat
   for (const auto& f : fields_) {
     names.push_back(f.name);
     metadata["condition.values." + f.name] = join_list(f.values);
+    if (!f.default_value.empty()) metadata["condition.default." + f.name] = f.default_value;
   }
   metadata["condition.fields"] = join_list(names);
   if (scene_.empty()) return;
@@ -272,7 +291,8 @@ ConditionSchema ConditionSchema::from_metadata(const std::map<std::string, std::
     const std::string key = "condition.values." + name;
     const auto v = metadata.find(key);
     if (v == metadata.end()) throw std::invalid_argument("metadata '" + key + "' is missing");
-    fields.push_back({name, split_commas(v->second)});
+    const auto d = metadata.find("condition.default." + name);
+    fields.push_back({name, split_commas(v->second), d == metadata.end() ? std::string() : d->second});
   }
   try {
     return ConditionSchema(std::move(fields), std::move(scene));

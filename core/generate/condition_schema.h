@@ -9,6 +9,10 @@
 // Field names are the TrialLabels fields (size, weight, balance, orientation,
 // strategy); their values default to the label vocabulary.
 //
+// A field may have a default value (the bowl's size: the training trials'
+// most common; default_label_fields): a request without the field gets it.
+// Without one the field must be given.
+//
 // Scene inputs (optional): continuous inputs after the one-hot blocks, one
 // value each, 2 (v - lo) / (hi - lo) - 1 for the range [lo, hi] the model was
 // trained on (scene_condition.h names them). Their values travel in
@@ -19,6 +23,7 @@
 //   condition.fields = weight,balance
 //   condition.values.weight = heavy,heavier,heaviest
 //   condition.values.balance = balanced,unbalanced
+//   condition.default.size = M                     (absent: the field must be given)
 //   condition.scene = bowl_end_x_m,...             (absent: no scene inputs)
 //   condition.scene.<name> = lo,hi,default
 #pragma once
@@ -37,6 +42,7 @@ using ConditionLabels = std::map<std::string, std::string>;  // field -> value
 struct ConditionField {
   std::string name;
   std::vector<std::string> values;
+  std::string default_value;  // one of values; empty: the field must be given
   bool operator==(const ConditionField&) const = default;
 };
 
@@ -72,9 +78,11 @@ class ConditionSchema {
   void check_scene_ranges(const ConditionLabels& labels) const;
 
   // The condition vector. Throws std::invalid_argument naming the field and
-  // the allowed values for a missing field or an unknown value, and naming
-  // the schema's fields for a label the schema does not have.
+  // the allowed values for a missing field (without a default) or an unknown
+  // value, and naming the schema's fields for a label the schema does not have.
   std::vector<float> encode(const ConditionLabels& labels) const;
+  // `labels` with every missing field that has a default set to it.
+  ConditionLabels with_defaults(ConditionLabels labels) const;
   // The schema's fields of a trial's labels (throws like encode when one is empty or unknown).
   ConditionLabels labels_of(const TrialLabels& labels) const;
 

@@ -16,6 +16,7 @@
 #include "core/generate/condition_schema.h"
 #include "core/generate/generator_metrics.h"
 #include "core/generate/generator_model.h"
+#include "core/generate/synthesis_corpus.h"
 #include "core/generate/wgan_trainer.h"
 #include "core/mocap/dataset/synthetic_carry.h"
 #include "core/mocap/naming/markers.h"
@@ -53,7 +54,7 @@ TEST(ConditionSchemaTest, ErrorsNameTheFieldAndTheAllowedValues) {
               }),
               HasSubstr("'size' is not part of the model's schema"));
   EXPECT_THAT(error_of([] { ConditionSchema::from_field_names({"colour"}); }), HasSubstr("'colour'"));
-  EXPECT_THAT(error_of([] { ConditionSchema({{"weight", {"a", "a"}}}); }), HasSubstr("twice"));
+  EXPECT_THAT(error_of([] { ConditionSchema({{"weight", {"a", "a"}, ""}}); }), HasSubstr("twice"));
   EXPECT_THAT(error_of([] { ConditionSchema().encode({{"weight", "heavy"}}); }), HasSubstr("unconditional"));
 }
 
@@ -68,6 +69,55 @@ TEST(ConditionSchemaTest, SizeCanBeAddedAndTheSchemaRoundTripsThroughMetadata) {
   EXPECT_TRUE(ConditionSchema::from_metadata({}).empty());
   m["condition.values.size"] = "S,S";
   EXPECT_THAT(error_of([&] { ConditionSchema::from_metadata(m); }), HasSubstr("twice"));
+}
+
+// A field with a default: a request may leave it out and gets the default;
+// the default travels in the metadata and must be one of the field's values.
+TEST(ConditionSchemaTest, AFieldWithADefaultMayBeLeftOut) {
+  const ConditionSchema s({{"weight", {"heavy", "heaviest"}, ""}, {"size", {"S", "M", "L", "XL"}, "L"}});
+  EXPECT_EQ(s.encode({{"weight", "heavy"}}), s.encode({{"weight", "heavy"}, {"size", "L"}}));
+  EXPECT_EQ(s.cell_index({{"weight", "heaviest"}}), s.cell_index({{"weight", "heaviest"}, {"size", "L"}}));
+  EXPECT_EQ(s.with_defaults({{"weight", "heavy"}}), (ConditionLabels{{"weight", "heavy"}, {"size", "L"}}));
+  EXPECT_EQ(s.with_defaults({{"size", "S"}}), (ConditionLabels{{"size", "S"}}));  // given: kept; no default: absent
+  EXPECT_THAT(error_of([&] { s.encode({{"size", "S"}}); }), HasSubstr("'weight' is missing"));
+  EXPECT_THAT(s.describe(), HasSubstr("size(S,M,L,XL; default L)"));
+  std::map<std::string, std::string> m;
+  s.write_metadata(m);
+  EXPECT_EQ(m.at("condition.default.size"), "L");
+  EXPECT_EQ(m.count("condition.default.weight"), 0u);
+  EXPECT_EQ(ConditionSchema::from_metadata(m), s);
+  m["condition.default.size"] = "XXL";
+  EXPECT_THAT(error_of([&] { ConditionSchema::from_metadata(m); }), HasSubstr("not one of its values"));
+}
+
+// The size defaults to the training trials' most common one; weight and balance stay required.
+TEST(ConditionSchemaTest, TheSizeDefaultsToTheTrainingTrialsMostCommon) {
+  std::vector<Trial> trials = testing_support::labelled_synthetic_carries();  // all of size M
+  trials[0].labels.size = trials[1].labels.size = "XL";
+  trials[2].labels.size = "S";
+  const SynthesisCorpus corpus = prepare_synthesis_corpus(trials);
+  std::vector<const SynthesisTrial*> train;
+  for (const auto& t : corpus.trials) train.push_back(&t);
+  const ConditionSchema s = with_label_defaults(ConditionSchema::from_field_names({"weight", "size"}), train);
+  EXPECT_EQ(s.fields()[0].default_value, "");
+  EXPECT_EQ(s.fields()[1].default_value, "M");  // M 3, XL 2, S 1
+  trials[3].labels.size = "S";                  // S, M and XL twice each: the one listed first
+  const SynthesisCorpus tied = prepare_synthesis_corpus(trials);
+  train.clear();
+  for (const auto& t : tied.trials) train.push_back(&t);
+  EXPECT_EQ(with_label_defaults(ConditionSchema::from_field_names({"size"}), train).fields()[0].default_value, "S");
+}
+
+// A generated motion carries the default it was made with.
+TEST(ConditionSchemaTest, AMotionMadeWithoutTheSizeCarriesItsDefault) {
+  GeneratorModel model = testing_support::untrained_generator_model();
+  const ConditionSchema defaulted(
+      {{"weight", {"heavy", "heavier", "heaviest"}, ""}, {"balance", {"balanced", "unbalanced"}, "balanced"}});
+  model.set_label_defaults(defaulted);
+  const auto motions = model.generate({{"weight", "heavy"}}, 4, 1);
+  EXPECT_EQ(motions.at(0).labels.at("balance"), "balanced");
+  EXPECT_EQ(motions.at(0).trial.labels.balance, "balanced");
+  EXPECT_THROW(model.set_label_defaults(ConditionSchema::from_field_names({"weight", "size"})), std::invalid_argument);
 }
 
 // ---- a handful of synthetic trials

@@ -376,9 +376,13 @@ std::vector<GeneratedMotion> GeneratorModel::generate_seeded(const std::vector<C
   return generate_from(labels, seeds, output_rate_hz, truncation);
 }
 
-std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& labels,
+std::vector<GeneratedMotion> GeneratorModel::generate_from(const std::vector<ConditionLabels>& asked,
                                                            const std::vector<uint64_t>& seeds, double output_rate_hz,
                                                            std::optional<double> truncation) const {
+  // The fields a request may leave out take the schema's defaults, and each motion carries them.
+  std::vector<ConditionLabels> labels;
+  labels.reserve(asked.size());
+  for (const ConditionLabels& l : asked) labels.push_back(schema_.with_defaults(l));
   const double threshold = truncation.value_or(default_truncation);
   check_truncation(threshold, "generate: truncation");
   if (normalization.features() != kFeatureCount) {
@@ -587,6 +591,19 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
 void GeneratorModel::save(const std::string& path) const { save_checkpoint(path, to_checkpoint()); }
 
 GeneratorModel GeneratorModel::load(const std::string& path) { return from_checkpoint(load_checkpoint(path), path); }
+
+void GeneratorModel::set_label_defaults(const ConditionSchema& schema) {
+  bool same = schema.fields().size() == schema_.fields().size() && schema.scene_inputs() == schema_.scene_inputs();
+  for (std::size_t i = 0; same && i < schema.fields().size(); ++i) {
+    same =
+        schema.fields()[i].name == schema_.fields()[i].name && schema.fields()[i].values == schema_.fields()[i].values;
+  }
+  if (!same) {
+    throw std::invalid_argument("set_label_defaults: " + schema.describe() + " is not the model's schema " +
+                                schema_.describe() + " but for its defaults");
+  }
+  schema_ = schema;
+}
 
 void GeneratorModel::load_weights(const GeneratorModel& other) {
   if (!(other.schema_ == schema_) || other.variant_ != variant_ || other.output_ != output_) {

@@ -169,6 +169,8 @@ class GeneratorModel {
                  GeneratorOutput output = GeneratorOutput::kMarkers);
 
   const ConditionSchema& schema() const { return schema_; }
+  // Takes `schema`'s field defaults; std::invalid_argument unless it is the model's schema but for them.
+  void set_label_defaults(const ConditionSchema& schema);
   GanVariant variant() const { return variant_; }
   GeneratorOutput output() const { return output_; }
   // kRigidMarkers, kRigidGrounded, kRigidReach: fits the output layer's template and statistics on the

@@ -108,6 +108,21 @@ GeneratorResume load_generator_resume(const std::string& path) {
   return {path, GeneratorModel::from_checkpoint(checkpoint, path), GanOptimizerState::from_checkpoint(checkpoint)};
 }
 
+namespace {
+
+// `schema` with the field defaults `resumed` has (a model may predate them).
+ConditionSchema with_defaults_of(const ConditionSchema& schema, const ConditionSchema& resumed) {
+  std::vector<ConditionField> fields = schema.fields();
+  for (ConditionField& f : fields) {
+    f.default_value.clear();
+    for (const ConditionField& r : resumed.fields())
+      if (r.name == f.name) f.default_value = r.default_value;
+  }
+  return ConditionSchema(std::move(fields), schema.scene_inputs());
+}
+
+}  // namespace
+
 GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const GeneratorRunOptions& options,
                                        const std::string& corpus_description, const GeneratorResume* resume) {
   check_gan_hyperparameters(options);
@@ -124,6 +139,7 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
   } else if (options.scene_inputs) {
     schema = with_scene_inputs(schema, split.train);
   }
+  schema = resume ? with_defaults_of(schema, resume->model.schema()) : with_label_defaults(schema, split.train);
   GeneratorModel model(schema, options.variant, derive_seed(options.seed, 2), options.output);
   if (resume) {
     model.load_weights(resume->model);

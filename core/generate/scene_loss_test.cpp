@@ -58,7 +58,7 @@ TEST(SceneLossTest, IsTheSquaredDistanceToTheRequestedEndInMetres) {
 TEST(SceneHeightLossTest, IsTheSquaredHeightErrorOfTheBowlOnItsTablesForItsSize) {
   std::vector<double> mean(48, 0.5), std(48, 2.0);
   const FeatureNormalization n(mean, std);
-  const ConditionSchema s({{"size", {"S", "M", "L", "XL"}}}, schema().scene_inputs());
+  const ConditionSchema s({{"size", {"S", "M", "L", "XL"}, ""}}, schema().scene_inputs());
   // A size L bowl: its marker 1 cm too high on the start table (0.8 m) and 5 cm too low on the end table (0.9 m).
   const double above = bowl_marker_above_table_m("L");
   FeatureMatrix f = motion_in_metres();

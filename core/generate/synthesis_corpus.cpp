@@ -118,6 +118,28 @@ ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector
   return ConditionSchema(base.fields(), std::move(inputs));
 }
 
+const std::vector<std::string>& default_label_fields() {
+  static const std::vector<std::string> fields = {"size"};
+  return fields;
+}
+
+ConditionSchema with_label_defaults(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train) {
+  if (train.empty()) throw std::invalid_argument("with_label_defaults: no training trials");
+  std::vector<ConditionField> fields = base.fields();
+  for (ConditionField& f : fields) {
+    const auto& defaulted = default_label_fields();
+    if (std::find(defaulted.begin(), defaulted.end(), f.name) == defaulted.end()) continue;
+    std::vector<int64_t> counts(f.values.size(), 0);
+    for (const SynthesisTrial* t : train) {
+      const auto v = std::find(f.values.begin(), f.values.end(), trial_label(t->labels, f.name));
+      if (v != f.values.end()) ++counts[static_cast<std::size_t>(v - f.values.begin())];
+    }
+    f.default_value =
+        f.values[static_cast<std::size_t>(std::max_element(counts.begin(), counts.end()) - counts.begin())];
+  }
+  return ConditionSchema(std::move(fields), base.scene_inputs());
+}
+
 GanTrainingSet build_gan_training_set(const std::vector<const SynthesisTrial*>& trials, const ConditionSchema& schema,
                                       const AugmentationOptions& augmentation, uint64_t seed,
                                       FeatureNormalization& normalization) {

@@ -65,6 +65,13 @@ ConditionLabels synthesis_condition(const ConditionSchema& schema, const TrialLa
 // 0.8-1.2 m; every trial when none is).
 ConditionSchema with_scene_inputs(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train);
 
+// The condition fields a request may leave out: the bowl's size (a property
+// of the scene, like the table heights), not the person's task.
+const std::vector<std::string>& default_label_fields();
+// `base` with each of its default_label_fields defaulting to the training
+// trials' most common value (a tie: the one listed first).
+ConditionSchema with_label_defaults(const ConditionSchema& base, const std::vector<const SynthesisTrial*>& train);
+
 // The normalised model inputs (x (N, 32, 48), y (N, c) undefined for an
 // unconditional schema, each sample's schema cell): augments `trials`
 // (options.copies per trial; copies = 1 for none), fits `normalization` on

@@ -683,6 +683,7 @@ struct PublishOptions {
   std::optional<double> truncation;  // unset: keep the model's
   bool refit_durations = false;
   bool bowl_end_warp = false;
+  bool label_defaults = false;
   bool evaluate = true;
   GeneratorEvaluationOptions evaluation;
   int threads = 0;
@@ -743,9 +744,10 @@ void append_source_training_log(const std::string& path, std::ostream& log) {
 void publish_generator(PublishOptions& o, const CLI::App& cmd) {
   if (o.threads > 0) set_num_threads(o.threads);
   if (o.truncation) check_truncation(*o.truncation, "--truncation");
-  if (!o.truncation && !o.refit_durations && !o.bowl_end_warp) {
-    throw CLI::ValidationError("publish generator",
-                               "nothing to change: give --truncation, --refit-durations and/or --bowl-end-warp");
+  if (!o.truncation && !o.refit_durations && !o.bowl_end_warp && !o.label_defaults) {
+    throw CLI::ValidationError(
+        "publish generator",
+        "nothing to change: give --truncation, --refit-durations, --bowl-end-warp and/or --label-defaults");
   }
   const std::string path = resolve_model_path(o.model);
   GeneratorModel model = GeneratorModel::load(path);
@@ -762,7 +764,11 @@ void publish_generator(PublishOptions& o, const CLI::App& cmd) {
     changes.push_back("default truncation " + format_truncation(previous) + " -> " + format_truncation(*o.truncation));
   }
   std::unique_ptr<ModelCorpus> data;
-  if (o.refit_durations || o.evaluate) data = corpus_of(model, o.source);
+  if (o.refit_durations || o.evaluate || o.label_defaults) data = corpus_of(model, o.source);
+  if (o.label_defaults) {
+    model.set_label_defaults(with_label_defaults(model.schema(), data->split.train));
+    changes.push_back("label defaults: " + model.schema().describe());
+  }
   if (o.refit_durations) changes.push_back(refit_durations(model, *data));
   if (o.bowl_end_warp && !model.bowl_end_warp) {
     model.bowl_end_warp = true;
@@ -812,6 +818,9 @@ void add_publish_generator_command(CLI::App& publish) {
   cmd->add_flag("--refit-durations", o->refit_durations,
                 "refit the duration model on the model's training split, with its motion term "
                 "(duration_regression.h)");
+  cmd->add_flag("--label-defaults", o->label_defaults,
+                "give the condition fields a request may leave out (the bowl's size) the training trials' most "
+                "common value as their default");
   cmd->add_flag("--bowl-end-warp", o->bowl_end_warp,
                 "move each generated motion's bowl and hands so the bowl ends where the request asks "
                 "(bowl_end_warp.h; a generator with scene inputs)");
