@@ -87,7 +87,6 @@ endfunction()
 motion_add_layer(kernel FOLDERS tensor autograd ops parallel)
 target_link_libraries(motion_kernel PUBLIC ${OpenBLAS_LIBRARIES})
 motion_add_layer(random FOLDERS random)
-motion_add_layer(eval FOLDERS eval DEPS random)
 motion_add_layer(io FOLDERS io DEPS kernel)
 motion_add_layer(nn FOLDERS nn DEPS kernel)
 motion_add_layer(optim FOLDERS optim DEPS kernel)
@@ -99,6 +98,9 @@ motion_add_layer(mocap_formats FOLDERS mocap/formats DEPS mocap mocap_naming io)
 motion_add_layer(mocap_preprocessing FOLDERS mocap/preprocessing DEPS mocap mocap_naming)
 motion_add_layer(mocap_skeleton FOLDERS mocap/skeleton DEPS mocap mocap_naming mocap_preprocessing)
 motion_add_layer(mocap_dataset FOLDERS mocap/dataset DEPS mocap mocap_naming mocap_formats mocap_preprocessing io random)
+# The metrics: of classifications, of feature sets (FID, diversity,
+# multimodality) and of the plausibility of motions' marker trajectories.
+motion_add_layer(eval FOLDERS eval DEPS random mocap)
 motion_add_layer(animation FOLDERS animation DEPS mocap mocap_naming mocap_preprocessing mocap_skeleton io)
 motion_add_layer(sim FOLDERS sim DEPS kernel io random mocap mocap_naming mocap_formats mocap_preprocessing
                  mocap_dataset)

@@ -1,11 +1,11 @@
 // Foot contacts and foot locking on the toe targets of a motion (rig axes,
 // Y up). A toe is planted in a frame when its height is within 2 cm of that
-// toe's lowest point in the motion (the detector of the generator's foot
-// sliding metric, core/generate/generator_metrics.h). Locking holds each
-// run of planted frames at one floor position (the run's mean, horizontally;
-// the height is kept) and blends back to the motion's own path over
-// kFootLockBlendS on either side of the run, so a planted toe does not
-// slide and the foot does not jump when it lifts.
+// toe's lowest point in the motion (the detector of the foot sliding metric,
+// core/eval/motion_plausibility.h). Locking holds each run of planted frames
+// at one floor position (the run's mean, horizontally; the height is kept)
+// and blends back to the motion's own path over kFootLockBlendS on either
+// side of the run, so a planted toe does not slide and the foot does not
+// jump when it lifts.
 #pragma once
 
 #include <Eigen/Core>

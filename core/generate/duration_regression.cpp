@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/generate/generator_model.h"
+#include "core/generate/duration_model.h"
 #include "core/mocap/naming/markers.h"
 
 namespace motion {

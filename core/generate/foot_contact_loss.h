@@ -4,9 +4,9 @@
 //
 // For each toe marker (LTOE, RTOE) of each motion, a frame step t -> t+1 is
 // planted when the toe's height at both ends lies within kPlantedHeight of
-// its lowest height in that motion (the plausibility metric's definition,
-// generator_metrics.h). The loss is the mean squared horizontal displacement
-// of planted steps, in cm^2 per frame step:
+// its lowest height in that motion (the foot sliding metric's definition,
+// core/eval/motion_plausibility.h). The loss is the mean squared horizontal
+// displacement of planted steps, in cm^2 per frame step:
 //   L = sum_{toe, b, t} w_btk |x_{b,t+1,k} - x_{b,t,k}|^2_xy / max(1, sum w)
 // The plant mask w is computed from the values, as a constant: no gradient
 // flows through which steps count as planted, only through the displacements
@@ -15,12 +15,11 @@
 // z-scoring: dx = (x'_{t+1} - x'_t) std_column.
 #pragma once
 
+#include "core/eval/motion_plausibility.h"
 #include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {
-
-inline constexpr double kPlantedHeight = 0.02;  // metres above the toe's lowest point
 
 // motions (B, T, 48), normalised with `normalization` -> scalar (cm^2).
 template <typename T>

@@ -1,7 +1,7 @@
 // The generator pipeline: condition schema, the GeneratorModel bundle
 // (checkpoint round trip, deterministic generation, real-time resampling),
 // the generator's trainer (its motion terms and option checks), and the evaluation's
-// metrics (FID, diversity, the bowl-through-torso detector).
+// own metrics (nearest-neighbour distances, the bowl-through-torso detector).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -386,16 +386,6 @@ TEST(GeneratorModelTest, FittedDurationModelLearnsItsMotionTermFromTwoParticipan
   EXPECT_LE(with_term.motion_term().cv_rmse_log, with_term.motion_term().cv_rmse_log_cell_only);
 }
 
-TEST(DurationModelTest, PerCellLogNormalWithPooledFallback) {
-  const DurationModel m = DurationModel::fit({0, 0, 1}, {2.0, 8.0, 3.0}, 3);
-  EXPECT_NEAR(m.median_s(0), 4.0, 1e-12);  // exp(mean(log 2, log 8))
-  EXPECT_NEAR(m.median_s(1), std::exp((std::log(2.0) + std::log(8.0) + std::log(3.0)) / 3), 1e-12);
-  EXPECT_DOUBLE_EQ(m.sample(0, 100.0), 8.0);  // clamped to the observed range
-  std::map<std::string, std::string> meta;
-  m.write_metadata(meta);
-  EXPECT_EQ(DurationModel::from_metadata(meta), m);
-}
-
 // ---- training
 
 // The generic loop is core/train/gan_trainer_test.cpp's. Here: the model's
@@ -594,11 +584,7 @@ TEST(GeneratorMetricsTest, NearestNeighbourDistancesAreRootMeanSquarePerValue) {
 TEST(GeneratorMetricsTest, BowlThroughTorsoIsImpossible) {
   Trial t = make_synthetic_carry();
   EXPECT_EQ(bowl_inside_torso_frame(t), -1);
-  PlausibilityStats ok = plausibility({t});
-  EXPECT_EQ(ok.impossible_rate, 0.0);
-  EXPECT_LT(ok.head_rigid_std_m, 0.01);
-  EXPECT_GT(ok.bowl_hand_distance_m, 0.0);
-  EXPECT_LT(ok.bowl_hand_distance_m, 0.3);
+  EXPECT_EQ(plausibility({t}).impossible_rate, 0.0);
   // Move the bowl into the middle of the torso for a few frames.
   const int64_t bowl = t.marker_index("BOWL");
   for (int64_t f = 200; f < 210; ++f) {

@@ -17,25 +17,17 @@
 //                  (real motions: their true cell)
 //
 // Plausibility, on trajectories in metres (rate = frames-1 / duration):
-//   rigid distances: the standard deviation over time of each distance that
-//     is rigid on a real body - the 6 pairs of head markers, shoulder width
-//     (LSHO-RSHO), the 6 pairs of waist markers - averaged per group;
-//   bowl-hand: distance from BOWL to the nearer hand marker, averaged over
-//     the frames where the bowl moves faster than 0.15 m/s (the motion
-//     window's start speed);
-//   foot sliding: horizontal speed of a toe marker while it is planted (its
-//     height within 2 cm of that toe's lowest point in the motion, at both
-//     ends of a frame step), averaged over planted steps of both feet;
+//   rigid distances, bowl-hand and foot sliding: core/eval/motion_plausibility.h;
 //   strict impossible motion: strict_plausibility.h (the bowl as a ball,
 //     hands, feet, reach; between frames too);
 //   impossible motion (the study's Figure 6.10, the bowl passing through the
-//     body): in some frame the BOWL marker lies inside the torso box, the
-//     box with its base at the hip centre (mean of the 4 waist markers) and
-//     its top at the shoulder centre, half-width half the shoulder width
-//     along the shoulder line, half-depth half the distance between the
-//     front (ASI) and back (PSI) waist-marker pairs, front-back axis
-//     orthogonal to the other two. The markers sit on the skin, so the box
-//     lies inside the body: a bowl inside it is certainly penetrating.
+//     body): in some frame the BOWL marker lies inside the torso box
+//     (torso_box.h), the box with its base at the hip centre (mean of the 4
+//     waist markers) and its top at the shoulder centre, half-width half the
+//     shoulder width along the shoulder line, half-depth half the distance
+//     between the front (ASI) and back (PSI) waist-marker pairs, front-back
+//     axis orthogonal to the other two. The markers sit on the skin, so the
+//     box lies inside the body: a bowl inside it is certainly penetrating.
 #pragma once
 
 #include <Eigen/Core>
@@ -49,6 +41,7 @@
 #include <vector>
 
 #include "core/eval/feature_metrics.h"
+#include "core/eval/motion_plausibility.h"
 #include "core/generate/kinematic_metrics.h"
 #include "core/generate/motion_recognizer.h"
 #include "core/generate/scene_accuracy.h"
@@ -57,13 +50,9 @@
 
 namespace motion {
 
-struct PlausibilityStats {
-  int64_t motions = 0;
-  double head_rigid_std_m = 0;
-  double shoulder_rigid_std_m = 0;
-  double waist_rigid_std_m = 0;
-  double bowl_hand_distance_m = 0;  // NaN when the bowl never moves
-  double foot_sliding_mps = 0;
+// The figures of motion_plausibility() and the share of impossible motions
+// (the bowl inside the torso box in some frame).
+struct PlausibilityStats : MotionPlausibility {
   double impossible_rate = 0;
 };
 // First frame at which the bowl is inside the torso box, or -1.

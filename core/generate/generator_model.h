@@ -10,21 +10,11 @@
 //
 // Duration. The networks are the reference ones, unchanged (so their
 // weights stay loadable and comparable with the goldens). The duration of
-// the carry, which synthesis sampling otherwise loses (the study's
-// "pinching"), is modelled separately and simply: per condition cell (every
-// combination of the schema's values) a log-normal fitted to the durations of
-// the genuine training trials (mean and population standard deviation of
-// log(duration_s)); a cell with fewer than two trials uses the pooled fit.
-// A generated motion's duration is drawn from its cell's log-normal with the
-// same seeded generator as its z, clamped to the observed [min, max].
-// Models trained or published since the motion term exists also carry one
-// (duration_regression.h): a ridge regression, fitted on the real training
-// trials, of how much longer or shorter than its cell's mean a carry with
-// this bowl path lasts, centred per cell on the generator's own motions. With
-// it a generated duration follows the generated motion (its normal's spread
-// is the regression's out-of-fold residual) while each cell's mean stays the
-// real one. Metadata duration.motion.* (absent: the cell model alone, as in
-// older checkpoints).
+// the carry is modelled separately (duration_model.h): per condition cell a
+// log-normal of the genuine training trials' durations, with, in models
+// trained or published since the motion term exists, a term that makes a
+// generated duration follow the generated motion (metadata duration.motion.*;
+// absent: the cell model alone, as in older checkpoints).
 //
 // Determinism. generate() draws every random number from its own
 // std::mt19937_64 seeded with the caller's seed, through the raw 64-bit
@@ -57,8 +47,7 @@
 #include <vector>
 
 #include "core/generate/condition_schema.h"
-#include "core/generate/duration_distance.h"
-#include "core/generate/duration_regression.h"
+#include "core/generate/duration_model.h"
 #include "core/generate/scene_condition.h"
 #include "core/io/checkpoint.h"
 #include "core/mocap/preprocessing/normalization.h"
@@ -108,53 +97,6 @@ void check_truncation(double t, const std::string& what);
 // `z_dim` latent components from `rng`: standard normals, each truncated to
 // [-t, t] by redrawing when truncation t > 0 (see the header comment).
 std::vector<float> draw_latent(Rng& rng, int64_t z_dim, double truncation);
-
-// Per-cell log-normal of the motion duration (see the header comment).
-class DurationModel {
- public:
-  DurationModel() = default;
-  // cells[i] in [0, cell_count), durations_s[i] > 0.
-  static DurationModel fit(const std::vector<int64_t>& cells, const std::vector<double>& durations_s,
-                           int64_t cell_count);
-  bool fitted() const { return !mean_log_.empty(); }
-  int64_t cell_count() const { return static_cast<int64_t>(mean_log_.size()); }
-  // exp(mean_log + std_log * normal), clamped to [min_s, max_s]. With an
-  // active motion term and a generated motion (kDurationMotionValues
-  // normalised values): exp(mean_log + generated_offset + residual_std_log *
-  // normal). With a distance term and a carry distance > 0 (metres) its
-  // offset is added too, and without a motion term the distance term's
-  // residual spread replaces std_log.
-  double sample(int64_t cell, double normal, const float* generated_motion = nullptr, double distance_m = 0) const;
-  double median_s(int64_t cell) const;
-  // The longest duration sample() returns (its clamp; 0 when not fitted).
-  double max_s() const { return max_s_; }
-  // The cell's mean log-duration (the fit's; the pooled one for a sparse cell).
-  double mean_log(int64_t cell) const;
-  // The expected log-duration of a real, normalised motion: the cell mean plus
-  // the motion term's offset_log (when active and a motion is given).
-  // Plus the distance term's offset for a distance > 0.
-  double predicted_log(int64_t cell, const float* motion, double distance_m = 0) const;
-
-  // The distance term (duration_distance.h); unfitted: none, as in older checkpoints.
-  void set_distance_term(DurationDistanceTerm term);
-  const DurationDistanceTerm& distance_term() const { return distance_; }
-
-  // The motion term (duration_regression.h); an inactive one leaves the
-  // cell model as it is.
-  void set_motion_term(DurationRegression term);
-  const DurationRegression& motion_term() const { return motion_; }
-
-  void write_metadata(std::map<std::string, std::string>& metadata) const;                 // "duration.*"
-  static DurationModel from_metadata(const std::map<std::string, std::string>& metadata);  // std::invalid_argument
-  bool operator==(const DurationModel&) const = default;
-
- private:
-  std::vector<double> mean_log_, std_log_;
-  std::vector<int64_t> count_;
-  double min_s_ = 0, max_s_ = 0;
-  DurationRegression motion_;
-  DurationDistanceTerm distance_;
-};
 
 struct GeneratedMotion {
   Trial trial;        // canonical 16 markers in metres; 32 frames over the duration, or resampled

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/generate/foot_contact_loss.h"
+#include "core/eval/motion_plausibility.h"
 #include "core/generate/torso_box.h"
 
 namespace motion {

@@ -40,8 +40,8 @@ struct StrictPlausibility {
   // Share of motions with each fault, and with any of them.
   double bowl_through_body = 0, hand_through_torso = 0, foot_through_floor = 0, overreach = 0;
   double impossible_rate = 0;
-  // Mean toe height over planted frame steps (as plausibility()'s foot
-  // sliding defines them), metres above the floor.
+  // Mean toe height over planted frame steps (as the foot sliding of
+  // core/eval/motion_plausibility.h defines them), metres above the floor.
   double planted_toe_height_m = 0;
 };
 
