@@ -540,6 +540,13 @@ TEST_F(ServerTest, GeneratorServesWithItsDefaultTruncationAndListsItsPublishedEv
   EXPECT_NE(none.sequences(0).positions(0), by_default.sequences(0).positions(0));
 }
 
+// The model `name` in a ListModels answer, or nullptr.
+const v1::ModelInfo* listed(const v1::ListModelsResponse& models, const std::string& name) {
+  for (const auto& m : models.models())
+    if (m.name() == name) return &m;
+  return nullptr;
+}
+
 // A label with a default is listed with it, and a request may leave it out: it gets the default's motions.
 TEST_F(ServerTest, ALabelWithADefaultIsListedWithItAndMayBeLeftOut) {
   GeneratorModel model = test_generator_model();
@@ -548,9 +555,7 @@ TEST_F(ServerTest, ALabelWithADefaultIsListedWithItAndMayBeLeftOut) {
   publish_model_version(generator_dir(), model.to_checkpoint());
   start();
   const v1::ListModelsResponse models = list();
-  const v1::ModelInfo* info = nullptr;
-  for (const auto& m : models.models())
-    if (m.name() == "generator-cond") info = &m;
+  const v1::ModelInfo* info = listed(models, "generator-cond");
   ASSERT_NE(info, nullptr);
   ASSERT_EQ(info->labels_size(), 2);
   EXPECT_EQ(info->labels(0).default_value(), "");
@@ -579,9 +584,7 @@ TEST_F(ServerTest, GeneratesWithTheGeneratorModelFromTheModelRoot) {
   start();
   // Listed with its schema.
   const v1::ListModelsResponse models = list();
-  const v1::ModelInfo* info = nullptr;
-  for (const auto& m : models.models())
-    if (m.name() == "generator-cond") info = &m;
+  const v1::ModelInfo* info = listed(models, "generator-cond");
   ASSERT_NE(info, nullptr);
   EXPECT_EQ(info->kind(), "generator");
   EXPECT_EQ(info->version(), 1);

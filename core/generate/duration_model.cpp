@@ -8,23 +8,10 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/io/metadata_numbers.h"
+
 namespace motion {
 namespace {
-
-std::string format_double(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-double parse_double(const std::string& s, const std::string& key) {
-  double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-    throw std::invalid_argument("metadata '" + key + "': '" + s + "' is not a number");
-  }
-  return v;
-}
 
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;
@@ -39,7 +26,7 @@ std::string join_numbers(const std::vector<T>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if constexpr (std::is_floating_point_v<T>) {
-      s += (i ? "," : "") + format_double(v[i]);
+      s += (i ? "," : "") + metadata_number_text(v[i]);
     } else {
       s += (i ? "," : "") + std::to_string(v[i]);
     }
@@ -47,15 +34,9 @@ std::string join_numbers(const std::vector<T>& v) {
   return s;
 }
 
-const std::string& required(const std::map<std::string, std::string>& m, const std::string& key) {
-  const auto it = m.find(key);
-  if (it == m.end()) throw std::invalid_argument("metadata '" + key + "' is missing");
-  return it->second;
-}
-
 std::vector<double> parse_list(const std::map<std::string, std::string>& m, const std::string& key, std::size_t n) {
   std::vector<double> out;
-  for (const auto& item : split_commas(required(m, key))) out.push_back(parse_double(item, key));
+  for (const auto& item : split_commas(required_metadata(m, key))) out.push_back(parse_metadata_number(item, key));
   if (out.size() != n) throw std::invalid_argument("metadata '" + key + "': expected " + std::to_string(n) + " values");
   return out;
 }
@@ -158,23 +139,23 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
   metadata["duration.mean_log"] = join_numbers(mean_log_);
   metadata["duration.std_log"] = join_numbers(std_log_);
   metadata["duration.count"] = join_numbers(count_);
-  metadata["duration.min_s"] = format_double(min_s_);
-  metadata["duration.max_s"] = format_double(max_s_);
+  metadata["duration.min_s"] = metadata_number_text(min_s_);
+  metadata["duration.max_s"] = metadata_number_text(max_s_);
   if (distance_.fitted) {
-    metadata["duration.distance.slope"] = format_double(distance_.slope);
-    metadata["duration.distance.intercept_log"] = format_double(distance_.intercept_log);
-    metadata["duration.distance.ref_log_m"] = format_double(distance_.ref_log_m);
-    metadata["duration.distance.residual_std_log"] = format_double(distance_.residual_std_log);
+    metadata["duration.distance.slope"] = metadata_number_text(distance_.slope);
+    metadata["duration.distance.intercept_log"] = metadata_number_text(distance_.intercept_log);
+    metadata["duration.distance.ref_log_m"] = metadata_number_text(distance_.ref_log_m);
+    metadata["duration.distance.residual_std_log"] = metadata_number_text(distance_.residual_std_log);
   }
   if (motion_.active()) {
     metadata["duration.motion.model"] = "ridge-on-normalised-features";
     metadata["duration.motion.weights"] = join_numbers(motion_.weights);
     metadata["duration.motion.feature_mean"] = join_numbers(motion_.feature_mean);
-    metadata["duration.motion.intercept_log"] = format_double(motion_.intercept_log);
-    metadata["duration.motion.lambda"] = format_double(motion_.lambda);
-    metadata["duration.motion.residual_std_log"] = format_double(motion_.residual_std_log);
-    metadata["duration.motion.cv_rmse_log"] = format_double(motion_.cv_rmse_log);
-    metadata["duration.motion.cv_rmse_log_cell_only"] = format_double(motion_.cv_rmse_log_cell_only);
+    metadata["duration.motion.intercept_log"] = metadata_number_text(motion_.intercept_log);
+    metadata["duration.motion.lambda"] = metadata_number_text(motion_.lambda);
+    metadata["duration.motion.residual_std_log"] = metadata_number_text(motion_.residual_std_log);
+    metadata["duration.motion.cv_rmse_log"] = metadata_number_text(motion_.cv_rmse_log);
+    metadata["duration.motion.cv_rmse_log_cell_only"] = metadata_number_text(motion_.cv_rmse_log_cell_only);
     metadata["duration.motion.folds"] = std::to_string(motion_.folds);
     if (!motion_.generated_offset_log.empty()) {
       metadata["duration.motion.generated_offset_log"] = join_numbers(motion_.generated_offset_log);
@@ -183,18 +164,18 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
 }
 
 DurationModel DurationModel::from_metadata(const std::map<std::string, std::string>& metadata) {
-  if (required(metadata, "duration.model") != "lognormal-per-cell") {
+  if (required_metadata(metadata, "duration.model") != "lognormal-per-cell") {
     throw std::invalid_argument("metadata 'duration.model': unknown model '" + metadata.at("duration.model") + "'");
   }
-  const double cells = parse_double(required(metadata, "duration.cells"), "duration.cells");
+  const double cells = parse_metadata_number(required_metadata(metadata, "duration.cells"), "duration.cells");
   if (!(cells >= 1 && cells <= 1e6)) throw std::invalid_argument("metadata 'duration.cells' out of range");
   const auto n = static_cast<std::size_t>(cells);
   DurationModel m;
   m.mean_log_ = parse_list(metadata, "duration.mean_log", n);
   m.std_log_ = parse_list(metadata, "duration.std_log", n);
   for (double c : parse_list(metadata, "duration.count", n)) m.count_.push_back(static_cast<int64_t>(c));
-  m.min_s_ = parse_double(required(metadata, "duration.min_s"), "duration.min_s");
-  m.max_s_ = parse_double(required(metadata, "duration.max_s"), "duration.max_s");
+  m.min_s_ = parse_metadata_number(required_metadata(metadata, "duration.min_s"), "duration.min_s");
+  m.max_s_ = parse_metadata_number(required_metadata(metadata, "duration.max_s"), "duration.max_s");
   if (!(m.min_s_ > 0 && m.max_s_ >= m.min_s_)) throw std::invalid_argument("metadata 'duration.min_s/max_s' invalid");
   if (metadata.count("duration.motion.model")) {
     if (metadata.at("duration.motion.model") != "ridge-on-normalised-features") {
@@ -205,15 +186,17 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
     const auto features = static_cast<std::size_t>(kDurationFeatures);
     r.weights = parse_list(metadata, "duration.motion.weights", features);
     r.feature_mean = parse_list(metadata, "duration.motion.feature_mean", features);
-    r.intercept_log =
-        parse_double(required(metadata, "duration.motion.intercept_log"), "duration.motion.intercept_log");
-    r.lambda = parse_double(required(metadata, "duration.motion.lambda"), "duration.motion.lambda");
-    r.residual_std_log =
-        parse_double(required(metadata, "duration.motion.residual_std_log"), "duration.motion.residual_std_log");
-    r.cv_rmse_log = parse_double(required(metadata, "duration.motion.cv_rmse_log"), "duration.motion.cv_rmse_log");
-    r.cv_rmse_log_cell_only = parse_double(required(metadata, "duration.motion.cv_rmse_log_cell_only"),
-                                           "duration.motion.cv_rmse_log_cell_only");
-    r.folds = static_cast<int>(parse_double(required(metadata, "duration.motion.folds"), "duration.motion.folds"));
+    r.intercept_log = parse_metadata_number(required_metadata(metadata, "duration.motion.intercept_log"),
+                                            "duration.motion.intercept_log");
+    r.lambda = parse_metadata_number(required_metadata(metadata, "duration.motion.lambda"), "duration.motion.lambda");
+    r.residual_std_log = parse_metadata_number(required_metadata(metadata, "duration.motion.residual_std_log"),
+                                               "duration.motion.residual_std_log");
+    r.cv_rmse_log = parse_metadata_number(required_metadata(metadata, "duration.motion.cv_rmse_log"),
+                                          "duration.motion.cv_rmse_log");
+    r.cv_rmse_log_cell_only = parse_metadata_number(
+        required_metadata(metadata, "duration.motion.cv_rmse_log_cell_only"), "duration.motion.cv_rmse_log_cell_only");
+    r.folds = static_cast<int>(
+        parse_metadata_number(required_metadata(metadata, "duration.motion.folds"), "duration.motion.folds"));
     if (metadata.count("duration.motion.generated_offset_log")) {
       r.generated_offset_log = parse_list(metadata, "duration.motion.generated_offset_log", n);
     }
@@ -221,13 +204,15 @@ DurationModel DurationModel::from_metadata(const std::map<std::string, std::stri
   }
   if (metadata.count("duration.distance.slope")) {
     DurationDistanceTerm d;
-    d.slope = parse_double(metadata.at("duration.distance.slope"), "duration.distance.slope");
+    d.slope = parse_metadata_number(metadata.at("duration.distance.slope"), "duration.distance.slope");
     if (metadata.count("duration.distance.intercept_log")) {
-      d.intercept_log = parse_double(metadata.at("duration.distance.intercept_log"), "duration.distance.intercept_log");
+      d.intercept_log =
+          parse_metadata_number(metadata.at("duration.distance.intercept_log"), "duration.distance.intercept_log");
     }
-    d.ref_log_m = parse_double(required(metadata, "duration.distance.ref_log_m"), "duration.distance.ref_log_m");
-    d.residual_std_log =
-        parse_double(required(metadata, "duration.distance.residual_std_log"), "duration.distance.residual_std_log");
+    d.ref_log_m = parse_metadata_number(required_metadata(metadata, "duration.distance.ref_log_m"),
+                                        "duration.distance.ref_log_m");
+    d.residual_std_log = parse_metadata_number(required_metadata(metadata, "duration.distance.residual_std_log"),
+                                               "duration.distance.residual_std_log");
     d.fitted = true;
     m.set_distance_term(d);
   }

@@ -10,6 +10,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/generate/bowl_end_warp.h"
 #include "core/generate/scene_condition.h"
+#include "core/io/metadata_numbers.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/sampling.h"
 
@@ -17,27 +18,6 @@ namespace motion {
 namespace {
 
 constexpr int64_t kGenerateChunk = 64;
-
-std::string format_double(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-double parse_double(const std::string& s, const std::string& key) {
-  double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-    throw std::invalid_argument("metadata '" + key + "': '" + s + "' is not a number");
-  }
-  return v;
-}
-
-const std::string& required(const std::map<std::string, std::string>& m, const std::string& key) {
-  const auto it = m.find(key);
-  if (it == m.end()) throw std::invalid_argument("metadata '" + key + "' is missing");
-  return it->second;
-}
 
 GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant variant, GeneratorOutput output) {
   GeneratorConfig c;
@@ -313,7 +293,7 @@ Checkpoint GeneratorModel::to_checkpoint() const {
   if (output_ != GeneratorOutput::kMarkers) c.metadata["generator.output"] = to_string(output_);
   c.metadata["generator.frames"] = std::to_string(kStudySequenceFrames);
   check_truncation(default_truncation, "generator.truncation");
-  c.metadata["generator.truncation"] = format_double(default_truncation);
+  c.metadata["generator.truncation"] = metadata_number_text(default_truncation);
   if (bowl_end_warp) {
     if (schema_.scene_inputs().size() != kSceneInputs) {
       throw std::logic_error("generator.bowl_end_warp needs the scene inputs");
@@ -334,8 +314,8 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
     throw CheckpointError("checkpoint '" + source + "' holds a '" + kind->second + "' model, not a generator");
   }
   try {
-    const GanVariant variant = parse_gan_variant(required(c.metadata, "generator.variant"));
-    if (required(c.metadata, "generator.z_dim") != "100") {
+    const GanVariant variant = parse_gan_variant(required_metadata(c.metadata, "generator.variant"));
+    if (required_metadata(c.metadata, "generator.z_dim") != "100") {
       throw std::invalid_argument("generator.z_dim must be 100 (the reference generator)");
     }
     const auto output = c.metadata.find("generator.output");
@@ -343,7 +323,7 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
         ConditionSchema::from_metadata(c.metadata), variant, 0,
         output == c.metadata.end() ? GeneratorOutput::kMarkers : parse_generator_output(output->second));
     if (const auto t = c.metadata.find("generator.truncation"); t != c.metadata.end()) {
-      model.default_truncation = parse_double(t->second, "generator.truncation");
+      model.default_truncation = parse_metadata_number(t->second, "generator.truncation");
       check_truncation(model.default_truncation, "generator.truncation");
     }
     if (const auto w = c.metadata.find("generator.bowl_end_warp"); w != c.metadata.end()) {

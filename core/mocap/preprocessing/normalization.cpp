@@ -9,20 +9,16 @@
 #include <system_error>
 #include <utility>
 
+#include "core/io/metadata_numbers.h"
+
 namespace motion {
 namespace {
-
-std::string format_double(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string join_doubles(const std::vector<double>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (i) s += ',';
-    s += format_double(v[i]);
+    s += metadata_number_text(v[i]);
   }
   return s;
 }
@@ -173,7 +169,7 @@ void FeatureNormalization::write_metadata(std::map<std::string, std::string>& me
   metadata[prefix + "features"] = std::to_string(mean_.size());
   metadata[prefix + "mean"] = join_doubles(mean_);
   metadata[prefix + "std"] = join_doubles(std_);
-  metadata[prefix + "std_floor"] = format_double(std_floor_);
+  metadata[prefix + "std_floor"] = metadata_number_text(std_floor_);
 }
 
 std::map<std::string, std::string> FeatureNormalization::to_metadata(const std::string& prefix) const {
