@@ -90,8 +90,8 @@ GenerationRequest generation_request(const v1::GenerateRequest& request, const G
     }
     const std::string& value = it == request.labels().end() ? entry.default_value : it->second;
     if (!is_one_of(value, entry.values)) {
-      throw invalid_argument("labels[" + entry.name + "]: generator " + generator.name() + " does not know '" +
-                             value + "' (" + join_list(entry.values, ", ") + ")");
+      throw invalid_argument("labels[" + entry.name + "]: generator " + generator.name() + " does not know '" + value +
+                             "' (" + join_list(entry.values, ", ") + ")");
     }
     g.labels[entry.name] = value;  // a label left out takes the generator's default
   }
