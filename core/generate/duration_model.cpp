@@ -5,7 +5,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 #include <utility>
 
 #include "core/io/metadata_numbers.h"
@@ -19,19 +18,6 @@ std::vector<std::string> split_commas(const std::string& s) {
   std::string item;
   while (std::getline(in, item, ',')) out.push_back(item);
   return out;
-}
-
-template <typename T>
-std::string join_numbers(const std::vector<T>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if constexpr (std::is_floating_point_v<T>) {
-      s += (i ? "," : "") + metadata_number_text(v[i]);
-    } else {
-      s += (i ? "," : "") + std::to_string(v[i]);
-    }
-  }
-  return s;
 }
 
 std::vector<double> parse_list(const std::map<std::string, std::string>& m, const std::string& key, std::size_t n) {
@@ -136,9 +122,11 @@ double DurationModel::median_s(int64_t cell) const { return sample(cell, 0.0); }
 void DurationModel::write_metadata(std::map<std::string, std::string>& metadata) const {
   metadata["duration.model"] = "lognormal-per-cell";
   metadata["duration.cells"] = std::to_string(cell_count());
-  metadata["duration.mean_log"] = join_numbers(mean_log_);
-  metadata["duration.std_log"] = join_numbers(std_log_);
-  metadata["duration.count"] = join_numbers(count_);
+  metadata["duration.mean_log"] = metadata_number_list(mean_log_);
+  metadata["duration.std_log"] = metadata_number_list(std_log_);
+  std::string counts;
+  for (std::size_t i = 0; i < count_.size(); ++i) counts += (i ? "," : "") + std::to_string(count_[i]);
+  metadata["duration.count"] = counts;
   metadata["duration.min_s"] = metadata_number_text(min_s_);
   metadata["duration.max_s"] = metadata_number_text(max_s_);
   if (distance_.fitted) {
@@ -149,8 +137,8 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
   }
   if (motion_.active()) {
     metadata["duration.motion.model"] = "ridge-on-normalised-features";
-    metadata["duration.motion.weights"] = join_numbers(motion_.weights);
-    metadata["duration.motion.feature_mean"] = join_numbers(motion_.feature_mean);
+    metadata["duration.motion.weights"] = metadata_number_list(motion_.weights);
+    metadata["duration.motion.feature_mean"] = metadata_number_list(motion_.feature_mean);
     metadata["duration.motion.intercept_log"] = metadata_number_text(motion_.intercept_log);
     metadata["duration.motion.lambda"] = metadata_number_text(motion_.lambda);
     metadata["duration.motion.residual_std_log"] = metadata_number_text(motion_.residual_std_log);
@@ -158,7 +146,7 @@ void DurationModel::write_metadata(std::map<std::string, std::string>& metadata)
     metadata["duration.motion.cv_rmse_log_cell_only"] = metadata_number_text(motion_.cv_rmse_log_cell_only);
     metadata["duration.motion.folds"] = std::to_string(motion_.folds);
     if (!motion_.generated_offset_log.empty()) {
-      metadata["duration.motion.generated_offset_log"] = join_numbers(motion_.generated_offset_log);
+      metadata["duration.motion.generated_offset_log"] = metadata_number_list(motion_.generated_offset_log);
     }
   }
 }

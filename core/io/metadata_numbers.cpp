@@ -12,6 +12,15 @@ std::string metadata_number_text(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string metadata_number_list(const std::vector<double>& values) {
+  std::string s;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) s += ',';
+    s += metadata_number_text(values[i]);
+  }
+  return s;
+}
+
 double parse_metadata_number(const std::string& text, const std::string& key) {
   double v = 0;
   const auto r = std::from_chars(text.data(), text.data() + text.size(), v);

@@ -5,11 +5,15 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace motion {
 
 // The shortest text that reads back as exactly `v` (std::to_chars).
 std::string metadata_number_text(double v);
+
+// The values' texts joined by commas ("" for none).
+std::string metadata_number_list(const std::vector<double>& values);
 
 // `text` as a double; std::invalid_argument "metadata '<key>': '<text>' is not a number" otherwise.
 double parse_metadata_number(const std::string& text, const std::string& key);

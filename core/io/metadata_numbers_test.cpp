@@ -15,6 +15,8 @@ TEST(MetadataNumbersTest, RoundTripExactlyAndNameTheKeyOfABadOne) {
     EXPECT_EQ(parse_metadata_number(metadata_number_text(v), "k"), v);
   }
   EXPECT_EQ(metadata_number_text(0.25), "0.25");
+  EXPECT_EQ(metadata_number_list({0.25, -3, 1e-07}), "0.25,-3,1e-07");
+  EXPECT_EQ(metadata_number_list({}), "");
   try {
     parse_metadata_number("1.5x", "duration.sigma");
     FAIL() << "1.5x was read";

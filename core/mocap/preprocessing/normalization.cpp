@@ -14,15 +14,6 @@
 namespace motion {
 namespace {
 
-std::string join_doubles(const std::vector<double>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += ',';
-    s += metadata_number_text(v[i]);
-  }
-  return s;
-}
-
 const std::string& require_key(const std::map<std::string, std::string>& md, const std::string& key) {
   auto it = md.find(key);
   if (it == md.end()) throw std::invalid_argument("normalization metadata: missing key '" + key + "'");
@@ -167,8 +158,8 @@ FeatureMatrix FeatureNormalization::inverted(const FeatureMatrix& x) const {
 void FeatureNormalization::write_metadata(std::map<std::string, std::string>& metadata,
                                           const std::string& prefix) const {
   metadata[prefix + "features"] = std::to_string(mean_.size());
-  metadata[prefix + "mean"] = join_doubles(mean_);
-  metadata[prefix + "std"] = join_doubles(std_);
+  metadata[prefix + "mean"] = metadata_number_list(mean_);
+  metadata[prefix + "std"] = metadata_number_list(std_);
   metadata[prefix + "std_floor"] = metadata_number_text(std_floor_);
 }
 
