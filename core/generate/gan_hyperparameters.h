@@ -59,6 +59,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"scene_height_weight", "scene-height-weight", 0, 0, 1e6, false, false, true,
      "weight of the scene height loss: the bowl starts and ends on the requested tables' heights (scene_loss.h; needs "
      "scene inputs and the size in the condition; 0: off)"},
+    {"speed_weight", "speed-weight", 0, 0, 1000, false, false, true,
+     "weight of the speed loss: markers travel no further per frame than in the real training motions "
+     "(speed_loss.h; 0: off)"},
 });
 
 // The entry named `name`; at compile time an unknown name does not compile.

@@ -204,7 +204,7 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
 std::string generator_training_log_header() {
   return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
          "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,"
-         "torso_clearance_loss,roughness_excess,scene_height_loss\n";
+         "torso_clearance_loss,roughness_excess,scene_height_loss,speed_excess\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
@@ -216,7 +216,8 @@ std::string generator_training_log_row(const TrainingProgress& e) {
       << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << ","
       << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << ","
       << (e.metrics.count("roughness_excess") ? m("roughness_excess") : 0.0) << ","
-      << (e.metrics.count("scene_height_loss") ? m("scene_height_loss") : 0.0) << "\n";
+      << (e.metrics.count("scene_height_loss") ? m("scene_height_loss") : 0.0) << ","
+      << (e.metrics.count("speed_excess") ? m("speed_excess") : 0.0) << "\n";
   return row.str();
 }
 

@@ -10,6 +10,7 @@
 #include "core/generate/roughness_loss.h"
 #include "core/generate/scene_condition.h"
 #include "core/generate/scene_loss.h"
+#include "core/generate/speed_loss.h"
 #include "core/generate/torso_clearance_loss.h"
 #include "core/mocap/naming/markers.h"
 
@@ -82,6 +83,11 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
     real = marker_roughness(data.x, norm);
     for (double& r : real) r = std::max(r, 1e-6);
   }
+  MarkerStep real_step{};
+  if (options.speed_weight > 0) {
+    require(normalised, "speed_weight needs the model's normalisation");
+    real_step = marker_step(data.x, norm);
+  }
   return {
       {"foot_contact_loss", options.foot_contact_weight,
        [&norm](const TensorF& g, const TensorF&) { return foot_contact_loss(g, norm); }},
@@ -97,6 +103,8 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
        [&model](const TensorF& g, const TensorF& y) {
          return scene_height_loss(g, y, model.schema(), model.normalization);
        }},
+      {"speed_excess", options.speed_weight,
+       [&norm, real_step](const TensorF& g, const TensorF&) { return speed_excess_loss(g, norm, real_step); }},
   };
 }
 

@@ -18,6 +18,13 @@
 //     r * roughness_excess_loss(G(z, y), real) (roughness_loss.h), real the
 //     training set's marker roughness: no more jitter than real motions.
 //     r = 0 (the default) skips it.
+//   Speed (speed_weight v > 0): the generator's loss gains
+//     v * speed_excess_loss(G(z, y), real) (speed_loss.h), real the training
+//     set's marker step: markers travel no further per frame than in real
+//     motions. v = 0 (the default) skips it.
+//   Scene height (scene_height_weight h > 0, scene inputs and the size in
+//     the condition): the generator's loss gains h * scene_height_loss
+//     (scene_loss.h): the bowl starts and ends on the tables' heights.
 // On the motion corpus the matching-aware critic's linear form diverges after
 // ~55 epochs (measured, docs/results-history.md); mismatch_margin makes it a
 // hinge. Adam for both networks (1e-4, 0.5, 0.9). Resuming restores the
@@ -64,6 +71,7 @@ struct GanTrainingOptions {
   double clearance_weight = gan_default("clearance_weight");  // + w * torso_clearance_loss (torso_clearance_loss.h)
   double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
   double scene_height_weight = gan_default("scene_height_weight");  // + w * scene_height_loss (scene_loss.h)
+  double speed_weight = gan_default("speed_weight");                // + w * speed_excess_loss (speed_loss.h)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanOptimizerState initial_optimizer;
@@ -88,6 +96,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
   if (name == "clearance_weight") return f(t.clearance_weight), true;
   if (name == "roughness_weight") return f(t.roughness_weight), true;
   if (name == "scene_height_weight") return f(t.scene_height_weight), true;
+  if (name == "speed_weight") return f(t.speed_weight), true;
   return false;
 }
 
@@ -97,7 +106,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
 // `progress` gets gan_trainer.h's metrics and the motion terms' epoch means:
 // foot_contact_loss (cm^2 per planted step of the generator's batches),
 // scene_end_loss (m^2), torso_clearance_loss (cm^2 per motion) and
-// roughness_excess, each 0 when its weight is 0 (NaN in an epoch without a
+// roughness_excess, scene_height_loss (m^2) and speed_excess, each 0 when its weight is 0 (NaN in an epoch without a
 // generator step); `on_epoch` the optimizers' state. Both networks are left
 // in eval mode.
 GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,

@@ -1,0 +1,84 @@
+#include "core/generate/speed_loss.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/ops/activation.h"
+#include "core/ops/elementwise.h"
+#include "core/ops/reduction.h"
+#include "core/ops/shape_ops.h"
+
+namespace motion {
+namespace {
+
+constexpr double kMetresToCm = 100.0;
+constexpr double kStillCm = 0.01;  // e: the length of a step where the marker stands still
+
+void check_motions(const auto& motions, const FeatureNormalization& n) {
+  if (motions.dim() != 3 || motions.size(1) < 2 || motions.size(2) != kFeatureCount) {
+    throw std::invalid_argument("speed loss: motions must be (B, T >= 2, 48)");
+  }
+  if (n.features() != kFeatureCount) throw std::invalid_argument("speed loss: the normalisation must have 48 features");
+}
+
+// Marker m's smoothed step lengths in cm: (B, T - 1, 1).
+template <typename T>
+Tensor<T> step_lengths(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
+  const int64_t frames = motions.size(1);
+  Tensor<T> total;
+  for (int a = 0; a < 3; ++a) {
+    const auto column = static_cast<std::size_t>(3 * m + a);
+    const Tensor<T> x = mul_scalar(slice(motions, 2, static_cast<int64_t>(column), 1),
+                                   static_cast<T>(n.stddev()[column] * kMetresToCm));
+    const Tensor<T> d = sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1));
+    total = total.defined() ? add(total, square(d)) : square(d);
+  }
+  return sqrt(add_scalar(total, static_cast<T>(kStillCm * kStillCm)));
+}
+
+}  // namespace
+
+MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
+  check_motions(motions, n);
+  const int64_t count = motions.size(0), frames = motions.size(1);
+  MarkerStep s{};
+  for (int m = 0; m < kMarkerCount; ++m) {
+    double sum = 0;
+    for (int64_t b = 0; b < count; ++b) {
+      for (int64_t t = 0; t + 1 < frames; ++t) {
+        double squared = kStillCm * kStillCm;
+        for (int a = 0; a < 3; ++a) {
+          const int column = 3 * m + a;
+          const float* p = motions.data() + (b * frames + t) * kFeatureCount + column;
+          const double d = (static_cast<double>(p[kFeatureCount]) - p[0]) *
+                           n.stddev()[static_cast<std::size_t>(column)] * kMetresToCm;
+          squared += d * d;
+        }
+        sum += std::sqrt(squared);
+      }
+    }
+    s[static_cast<std::size_t>(m)] = sum / static_cast<double>(count * (frames - 1));
+  }
+  return s;
+}
+
+template <typename T>
+Tensor<T> speed_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerStep& real) {
+  check_motions(motions, n);
+  for (double s : real) {
+    if (!(s > 0)) throw std::invalid_argument("speed_excess_loss: every real step must be > 0");
+  }
+  Tensor<T> total;
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const Tensor<T> s = mean(step_lengths(motions, n, m));
+    const Tensor<T> excess =
+        relu(add_scalar(mul_scalar(s, static_cast<T>(1.0 / real[static_cast<std::size_t>(m)])), T(-1)));
+    total = total.defined() ? add(total, excess) : excess;
+  }
+  return total;
+}
+
+template TensorF speed_excess_loss(const TensorF&, const FeatureNormalization&, const MarkerStep&);
+template TensorD speed_excess_loss(const TensorD&, const FeatureNormalization&, const MarkerStep&);
+
+}  // namespace motion
