@@ -1,6 +1,9 @@
 // The playground: generates carries through motiond's HTTP/JSON API and plays
 // them in 3D (three.js) as markers and as the rigged character of their GLB;
-// classifies a dropped C3D or Vicon CSV; offers CSV, BVH and GLB downloads.
+// picks the generator version (the served default, or a label or version that
+// ListModels reports), the size and, for a scene-conditioned generator, where
+// the bowl goes (drawn as two tables); classifies a dropped C3D or Vicon CSV;
+// offers CSV, BVH and GLB downloads.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -29,6 +32,8 @@ scene.add(sun);
 scene.add(new THREE.GridHelper(12, 24, 0x99a0aa, 0xc8ccd4));
 const shown = new THREE.Group();
 scene.add(shown);
+const tables = new THREE.Group();  // the requested scene: the start and the destination table
+scene.add(tables);
 const clock = new THREE.Clock();
 let players = [];  // {update(t)}
 let mixers = [];
@@ -50,15 +55,24 @@ function status(text, error = false) {
   $('status').className = error ? 'error' : '';
 }
 
+// POST body as JSON to path (GET without a body), the answer's JSON; a refusal throws "STATUS: message".
 async function api(path, body) {
-  const response = await fetch(path, { method: 'POST', headers: { 'Content-Type': 'application/json' },
-                                       body: JSON.stringify(body) });
+  const response = await fetch(path, body === undefined ? { method: 'GET' } : {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
   const answer = await response.json();
   if (!response.ok) throw new Error((answer.status || response.status) + ': ' + answer.message);
   return answer;
 }
 
 // ------------------------------------------------------------------ markers
+
+// The BOWL marker's last sample (lab x, y, z in metres), or null without a BOWL marker.
+function bowlEnd(sequence) {
+  const m = sequence.markerNames.indexOf('BOWL');
+  if (m < 0 || !sequence.frames) return null;
+  const at = (sequence.frames - 1) * sequence.markerNames.length * 3 + 3 * m;
+  return [0, 1, 2].map((k) => Number(sequence.positions[at + k]));
+}
 
 function markerPlayer(sequence, offsetX) {
   const names = sequence.markerNames;
@@ -118,6 +132,109 @@ async function characterPlayer(glbBase64, offsetX) {
   return { update() {} };
 }
 
+// ------------------------------------------------------------------ the scene: model version, size, destination
+
+// The version choice: '' (the server's default generator and version) or "MODEL/label:NAME",
+// "MODEL/number:N" (MODEL empty: the default generator) as the request's model and version.
+function versionChoice(value) {
+  if (!value) return {};
+  const slash = value.lastIndexOf('/');
+  const model = slash < 0 ? '' : value.slice(0, slash);
+  const [kind, what] = value.slice(slash + 1).split(/:(.*)/s);
+  const choice = model ? { model } : {};
+  choice.version = kind === 'label' ? { label: what } : { number: what };
+  return choice;
+}
+
+function versionOption(value, text, data = {}) {
+  const o = document.createElement('option');
+  o.value = value;
+  o.textContent = text;
+  Object.assign(o.dataset, data);
+  return o;
+}
+
+// The generators' labels and serving versions from ListModels (GET /v1/models). Without the
+// route the page keeps its fixed choice (the served default or the label "candidate").
+async function listVersions() {
+  const select = $('version');
+  try {
+    const { models = [] } = await api('/v1/models');
+    const generators = models.filter((m) => m.kind === 'generator');
+    if (!generators.length) throw new Error('no generator');
+    select.textContent = '';
+    select.appendChild(versionOption('', 'served default'));
+    for (const g of generators) {
+      const group = document.createElement('optgroup');
+      group.label = g.name;
+      const serving = (g.servingVersions || []).map(String);
+      if (serving.includes(String(g.version))) {
+        group.appendChild(versionOption(`${g.name}/number:${g.version}`, `${g.name} default (v${g.version})`,
+                                        { model: g.name, number: String(g.version) }));
+      }
+      for (const [label, v] of Object.entries(g.versionLabels || {}).sort()) {
+        if (!serving.includes(String(v))) continue;
+        group.appendChild(versionOption(`${g.name}/label:${label}`, `${g.name} label ${label} (v${v})`,
+                                        { model: g.name, label, number: String(v) }));
+      }
+      for (const v of serving) {
+        if (v === String(g.version)) continue;
+        group.appendChild(versionOption(`${g.name}/number:${v}`, `${g.name} v${v}`, { model: g.name, number: v }));
+      }
+      select.appendChild(group);
+    }
+    document.body.dataset.versions = 'listed';
+  } catch (e) {
+    select.title = `the versions could not be listed (${e.message}); the fixed choice is offered`;
+    document.body.dataset.versions = 'fixed';
+  }
+}
+
+// The destination fieldset's numbers, or null when it is not checked. A field that is not a
+// number throws; the ranges are the generator's to check (its error names the field and range).
+function destination() {
+  if (!$('destination').checked) return null;
+  const read = (id) => {
+    const v = Number($(id).value);
+    if ($(id).value.trim() === '' || !Number.isFinite(v)) throw new Error(`${$(id).labels[0].textContent}: not a number`);
+    return v;
+  };
+  return { x: read('end-x'), y: read('end-y'), startHeight: read('start-height'), endHeight: read('end-height') };
+}
+
+// A table: a box whose top is height metres above the floor, centred under lab (x, y).
+function table(x, y, height, color) {
+  const top = 0.5;
+  const mesh = new THREE.Mesh(new THREE.BoxGeometry(top, height, top),
+                              new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.75 }));
+  mesh.position.copy(toScene(x, y, height / 2));
+  return mesh;
+}
+
+// The tables of the destination as the form holds it: at the bowl's start (the lab origin: the
+// playground does not place the start) and at the destination, at their heights.
+function drawTables() {
+  for (const child of [...tables.children]) {
+    tables.remove(child);
+    child.geometry.dispose();
+    child.material.dispose();
+  }
+  let d = null;
+  try { d = destination(); } catch { /* drawn again once the fields are numbers */ }
+  for (const input of $('scene').querySelectorAll('.pair input')) input.disabled = !$('destination').checked;
+  if (d) {
+    if (d.startHeight > 0) tables.add(table(0, 0, d.startHeight, 0x8a6a4a));
+    if (d.endHeight > 0) tables.add(table(d.x, d.y, d.endHeight, 0x4a8a5a));
+  }
+  document.body.dataset.tables = String(tables.children.length);
+}
+
+for (const id of ['destination', 'end-x', 'end-y', 'start-height', 'end-height']) {
+  $(id).addEventListener('input', drawTables);
+  $(id).addEventListener('change', drawTables);
+}
+drawTables();
+
 // ------------------------------------------------------------------ generate
 
 function clear() {
@@ -136,19 +253,32 @@ function download(name, data, type) {
 }
 
 async function generate() {
+  delete document.body.dataset.generated;
+  delete document.body.dataset.bowlEnds;
   const view = $('view').value;
   const request = {
     labels: { weight: $('weight').value, balance: $('balance').value },
     seed: String(Math.max(0, Math.floor(Number($('seed').value) || 0))),
     count: Math.max(1, Math.min(16, Math.floor(Number($('count').value) || 1))),
     animation: { formats: ['ANIMATION_FORMAT_GLB', 'ANIMATION_FORMAT_BVH'], frameRateHz: 30 },
+    ...versionChoice($('version').value),
   };
+  if ($('size').value) request.labels.size = $('size').value;
+  const to = destination();
+  if (to) {
+    request.placement = { bowlEndXM: to.x, bowlEndYM: to.y, startTableHeightM: to.startHeight,
+                          endTableHeightM: to.endHeight };
+  }
+  drawTables();
   status('generating ...');
   const answer = await api('/v1/generate', request);
   clear();
-  const stem = `carry-${request.labels.weight}-${request.labels.balance}-seed${request.seed}`;
+  const size = request.labels.size ? `-${request.labels.size}` : '';
+  const stem = `carry-${request.labels.weight}-${request.labels.balance}${size}-v${answer.modelVersion}-seed${request.seed}`;
   for (let i = 0; i < answer.sequences.length; ++i) {
-    const x = i * SPACING_M;
+    // With a destination every motion goes from the same start to the same table: drawn where
+    // the server put it. Without one, side by side.
+    const x = to ? 0 : i * SPACING_M;
     if (view !== 'skeleton') players.push(markerPlayer(answer.sequences[i], x));
     const animation = (answer.animations || [])[i];
     if (animation && animation.glb && view !== 'markers') players.push(await characterPlayer(animation.glb, x));
@@ -158,7 +288,11 @@ async function generate() {
   }
   clock.start();
   last = 0;
-  status(`${answer.sequences.length} motion(s) from ${answer.modelName} version ${answer.modelVersion}`);
+  const ends = answer.sequences.map(bowlEnd);
+  const where = to && ends[0] ? `; bowl ends at (${ends[0][0].toFixed(2)}, ${ends[0][1].toFixed(2)}) m` : '';
+  status(`${answer.sequences.length} motion(s) from ${answer.modelName} version ${answer.modelVersion}${where}`);
+  document.body.dataset.model = `${answer.modelName} ${answer.modelVersion}`;
+  document.body.dataset.bowlEnds = JSON.stringify(ends);
   document.body.dataset.generated = String(answer.sequences.length);
 }
 
@@ -225,4 +359,5 @@ renderer.setAnimationLoop(() => {
   controls.update();
   renderer.render(scene, camera);
 });
+listVersions();
 document.body.dataset.ready = 'true';

@@ -1,10 +1,17 @@
 """Motion carry: a Blender add-on that asks motiond for carries of a bowl and imports them.
 
-A sidebar panel (View3D > Sidebar > Motion) with the server, the carry's labels, seed, count,
-frame rate and character height; "Generate" calls motiond through the Python client
-(motion_client, clients/python) for each motion's character animation as GLB and imports it
-with Blender's glTF importer: an armature (the 23-bone rig with the `bowl` prop bone, a skinned
-body and a bowl mesh) playing the motion as its action. Motions are placed side by side.
+A sidebar panel (View3D > Sidebar > Motion) with the server, the carry's labels (weight, balance and the
+bowl's size, for a generator conditioned on it), seed, count, frame rate, character height, the
+generator version (a label such as "candidate" or a number; empty: the one served by default) and an
+optional destination: with "Set destination" on, the bowl starts at the origin (the person facing +X)
+and comes to rest at (To X, To Y) in metres, lifted from a table of the start height and put down on
+one of the end height (a generator conditioned on the scene only: the served one refuses them).
+"Generate" calls motiond through the Python client (motion_client, clients/python) for each motion's
+character animation as GLB and imports it with Blender's glTF importer: an armature (the 23-bone rig
+with the `bowl` prop bone, a skinned body and a bowl mesh) playing the motion as its action, named with
+what was asked. Motions are placed side by side, or all where asked with a destination. Each armature
+keeps the request and the generated bowl marker's first and last positions (scene metres) as custom
+properties motion_request, motion_model, motion_version, motion_bowl_start and motion_bowl_end.
 """
 import os
 import tempfile
@@ -33,6 +40,24 @@ class MotionCarrySettings(bpy.types.PropertyGroup):
     fps: bpy.props.IntProperty(name="Frame rate", default=30, min=24, max=240)
     height: bpy.props.FloatProperty(name="Height (m)", default=1.75, min=1.45, max=2.05)
     in_place: bpy.props.BoolProperty(name="In place", default=False, description="The root stays at the origin")
+    version: bpy.props.StringProperty(
+        name="Version", default="",
+        description="The generator version: a label (e.g. candidate) or a number; empty: the served default")
+    size: bpy.props.EnumProperty(
+        name="Size", default="default",
+        items=[("default", "default", "Leave the size out: the generator's default (a generator not "
+                                      "conditioned on the size accepts only this)")]
+        + [(z, z, "The bowl's size %s" % z) for z in ("S", "M", "L", "XL")])
+    set_destination: bpy.props.BoolProperty(
+        name="Set destination", default=False,
+        description="Start the bowl at the origin and bring it to rest at To X, To Y between tables of these "
+                    "heights (a generator conditioned on the scene only)")
+    to_x: bpy.props.FloatProperty(name="To X (m)", default=1.5, description="Where the bowl comes to rest, x")
+    to_y: bpy.props.FloatProperty(name="To Y (m)", default=0.0, description="Where the bowl comes to rest, y")
+    start_table_height: bpy.props.FloatProperty(name="Start table (m)", default=0.75, min=0.55, max=1.05,
+                                                description="The table the bowl is lifted from")
+    end_table_height: bpy.props.FloatProperty(name="End table (m)", default=0.75, min=0.55, max=1.05,
+                                              description="The table the bowl is put down on")
 
 
 def import_glb(path):
@@ -47,6 +72,33 @@ def import_glb(path):
     return [o for o in bpy.data.objects if o not in before]
 
 
+def request_of(s):
+    """The panel's settings as motion_client.Client.generate's arguments (without the animation); lengths
+    to 0.1 mm, as the panel shows them."""
+    kwargs = {"weight": s.weight, "balance": s.balance, "seed": s.seed, "count": s.count}
+    version = s.version.strip()
+    if version:
+        kwargs["version"] = int(version) if version.isdigit() else version
+    if s.size != "default":
+        kwargs["size"] = s.size
+    if s.set_destination:
+        kwargs["to"] = (round(s.to_x, 4), round(s.to_y, 4))
+        kwargs["heights"] = (round(s.start_table_height, 4), round(s.end_table_height, 4))
+    return kwargs
+
+
+def asked_beyond_the_labels(kwargs):
+    """The size, version and destination asked, for the armatures' names: "L candidate to 1.5,0.8 h 0.7/0.9"."""
+    words = []
+    if "size" in kwargs:
+        words.append(kwargs["size"])
+    if "version" in kwargs:
+        words.append(kwargs["version"] if isinstance(kwargs["version"], str) else "v%d" % kwargs["version"])
+    if "to" in kwargs:
+        words.append("to %g,%g h %g/%g" % (kwargs["to"] + kwargs["heights"]))
+    return " ".join(words)
+
+
 class MOTION_OT_generate_carry(bpy.types.Operator):
     """Generate carries with motiond and import their character animations"""
 
@@ -57,30 +109,47 @@ class MOTION_OT_generate_carry(bpy.types.Operator):
     def execute(self, context):
         s = context.scene.motion_carry
         try:
-            from motion_client import Client, MotionError
+            from motion_client import CANONICAL_MARKERS, Client, MotionError
         except ImportError:
             self.report({"ERROR"}, "motion_client is not installed (pip install ./clients/python)")
             return {"CANCELLED"}
         animation = {"formats": ["glb"], "frame_rate_hz": s.fps, "body_height_m": s.height, "in_place": s.in_place}
+        kwargs = request_of(s)
         try:
             with Client(s.server) as client:
-                generated = client.generate(weight=s.weight, balance=s.balance, seed=s.seed, count=s.count,
-                                            animation=animation)
+                generated = client.generate(animation=animation, **kwargs)
         except MotionError as e:
             self.report({"ERROR"}, "motiond: %s" % e)
             return {"CANCELLED"}
+        except ValueError as e:  # e.g. version 0
+            self.report({"ERROR"}, str(e))
+            return {"CANCELLED"}
         context.scene.render.fps = s.fps
         last_frame = 1
+        extra = asked_beyond_the_labels(kwargs)
+        asked = ", ".join("%s=%r" % item for item in kwargs.items())
+        bowl = CANONICAL_MARKERS.index("BOWL")
         with tempfile.TemporaryDirectory() as folder:
             for i, clip in enumerate(generated.animations):
                 path = os.path.join(folder, "carry-%d.glb" % i)
                 with open(path, "wb") as f:
                     f.write(clip["glb"])
+                # Side by side, unless they were asked to go somewhere: then each is where it was put.
+                offset = 0.0 if s.set_destination else i * SPACING_M
                 for obj in import_glb(path):
                     if obj.parent is None:
-                        obj.location.x += i * SPACING_M
+                        obj.location.x += offset
                     if obj.type == "ARMATURE":
-                        obj.name = "carry %s %s seed %d #%d" % (s.weight, s.balance, s.seed, i)
+                        # Blender keeps 63 bytes of a name (the request is kept whole in motion_request):
+                        # "carry " when it fits.
+                        name = " ".join(w for w in (s.weight, s.balance, "seed %d #%d" % (s.seed, i), extra) if w)
+                        obj.name = "carry " + name if len(name) <= 57 else name
+                        obj["motion_request"] = asked
+                        obj["motion_model"] = generated.model_name
+                        obj["motion_version"] = generated.model_version
+                        marker = generated.motions[i, :generated.frames[i], bowl] + (offset, 0.0, 0.0)
+                        obj["motion_bowl_start"] = [float(v) for v in marker[0]]
+                        obj["motion_bowl_end"] = [float(v) for v in marker[-1]]
                         if obj.animation_data and obj.animation_data.action:
                             last_frame = max(last_frame, int(obj.animation_data.action.frame_range[1]))
         context.scene.frame_start = 1
@@ -98,8 +167,13 @@ class MOTION_PT_carry(bpy.types.Panel):
 
     def draw(self, context):
         s = context.scene.motion_carry
-        for name in ("server", "weight", "balance", "seed", "count", "fps", "height", "in_place"):
+        for name in ("server", "version", "weight", "balance", "size", "seed", "count", "fps", "height", "in_place",
+                     "set_destination"):
             self.layout.prop(s, name)
+        destination = self.layout.column()
+        destination.enabled = s.set_destination
+        for name in ("to_x", "to_y", "start_table_height", "end_table_height"):
+            destination.prop(s, name)
         self.layout.operator(MOTION_OT_generate_carry.bl_idname)
 
 

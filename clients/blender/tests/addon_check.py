@@ -4,6 +4,18 @@
 # against a live motiond and checks what it imported: one armature per motion
 # with the rig's hand and bowl bones and an action whose frames are the clip's
 # (frame rate x duration), and the scene's frame rate and range set from it.
+# Then the served generator asked for a destination: the operator reports
+# motiond's refusal. Then the candidate (version label "candidate") with a
+# destination and the bowl's size: version 14 answers, the motions' bowl
+# marker ends where asked (the placement puts its last sample there; the
+# armatures keep it as motion_bowl_end) and the rig's bowl bone starts at the
+# start (the origin) and ends in the direction asked. Not at the point asked:
+# the rig is scaled to the character's height about the floor under the bowl's
+# start (docs/character-rig.md) and the bowl follows the holding hand, so the
+# bone ends short of it by a factor printed here (in place, the root would not
+# travel at all).
+import math
+import sys
 import sys
 
 import bpy
@@ -40,8 +52,57 @@ for a in armatures:
 check(bpy.context.scene.render.fps == 60, "scene fps %d" % bpy.context.scene.render.fps)
 check(bpy.context.scene.frame_end > 60, "scene frame_end %d" % bpy.context.scene.frame_end)
 check(len([o for o in bpy.data.objects if o.type == "MESH"]) >= 2, "no meshes imported")
+
+# The served generator knows no scene: motiond's refusal is the operator's error report.
+TO, HEIGHTS = (1.5, 0.8), (0.7, 0.9)  # where the bowl is to come to rest (lab x, y), the tables' heights
+s.set_destination = True
+s.to_x, s.to_y = TO
+s.start_table_height, s.end_table_height = HEIGHTS
+try:
+    refused = bpy.ops.motion.generate_carry()
+except RuntimeError as e:  # bpy.ops raises an operator's ERROR report
+    refused = str(e)
+check("FAILED_PRECONDITION" in str(refused), "the served generator with a destination: %s" % (refused,))
+
+# The candidate: conditioned on the scene and the bowl's size.
+before = set(bpy.data.objects)
+s.version, s.size, s.seed = "candidate", "L", 11
+check(bpy.ops.motion.generate_carry() == {"FINISHED"}, "the operator did not finish for the candidate")
+placed = [o for o in bpy.data.objects if o.type == "ARMATURE" and o not in before]
+check(len(placed) == 2, "%d armatures from the candidate, expected 2" % len(placed))
+asked_direction = math.atan2(TO[1], TO[0])
+for a in placed:
+    check(a.get("motion_version") == 14, "%s: version %s, expected 14" % (a.name, a.get("motion_version")))
+    check("L candidate to %g,%g" % TO in a.name, "%s: the name does not say what was asked" % a.name)
+    end = a.get("motion_bowl_end")
+    if end is None:
+        check(False, "%s: no motion_bowl_end" % a.name)
+        continue
+    check(math.dist(end[:2], TO) < 0.1, "%s: the bowl marker ends at (%.3f, %.3f), asked %s" % (
+        a.name, end[0], end[1], TO))
+    action = a.animation_data.action if a.animation_data else None
+    if not action or "bowl" not in a.pose.bones:
+        check(False, "%s: no action or no bowl bone" % a.name)
+        continue
+    first, last = (int(round(f)) for f in action.frame_range)
+    bpy.context.scene.frame_set(first)
+    bowl_start = (a.matrix_world @ a.pose.bones["bowl"].head).copy()
+    bpy.context.scene.frame_set(last)
+    bowl_end = (a.matrix_world @ a.pose.bones["bowl"].head).copy()
+    check(math.hypot(bowl_start.x, bowl_start.y) < 0.12, "%s: the bowl bone starts at (%.3f, %.3f), not at the "
+          "origin" % (a.name, bowl_start.x, bowl_start.y))
+    travel = bowl_end - bowl_start
+    off_course = math.degrees(abs(math.remainder(math.atan2(travel.y, travel.x) - asked_direction, math.tau)))
+    reach = math.hypot(travel.x, travel.y) / math.hypot(*TO)
+    check(off_course < 10 and 0.3 < reach < 1.1, "%s: the bowl bone goes from (%.3f, %.3f) to (%.3f, %.3f), %.0f deg "
+          "off the direction asked, %.2f of the way" % (a.name, bowl_start.x, bowl_start.y, bowl_end.x, bowl_end.y,
+                                                        off_course, reach))
+    print("blender: %s: version %d, bowl marker ends at (%.3f, %.3f) for %s; the bowl bone ends at (%.3f, %.3f), "
+          "%.1f deg off the direction, %.2f of the way" % (a.name, a["motion_version"], end[0], end[1], TO, bowl_end.x,
+                                                         bowl_end.y, off_course, reach))
 motion_carry.unregister()
 if failures:
     print("blender: FAIL\n  " + "\n  ".join(failures))
     sys.exit(1)
-print("blender: the add-on generated and imported %d armatures" % len(armatures))
+print("blender: the add-on generated and imported %d armatures, then %d from the candidate" % (
+    len(armatures), len(placed)))

@@ -1,12 +1,13 @@
 """motion_client.Client: motiond over gRPC from Python (numpy in, numpy out)."""
 import os
+import re
 
 import grpc
 import numpy as np
 
 from motion_client._proto import motion_pb2 as pb
 from motion_client._proto import motion_pb2_grpc as pb_grpc
-from motion_client.errors import from_rpc_error
+from motion_client.errors import NotFound, from_rpc_error
 from motion_client.vicon_csv import read_vicon_csv
 
 CANONICAL_MARKERS = ("LFHD", "RFHD", "LBHD", "RBHD", "C7", "LSHO", "RSHO", "LASI", "RASI", "LPSI", "RPSI",
@@ -60,6 +61,39 @@ def _event(e):
     return {"kind": "finished", "carry": m.carry_index, "start_s": m.start_s, "end_s": m.end_s,
             "results": _task_results(m.results), "error": m.error,
             "classified_from_s": m.classified_from_s, "classified_to_s": m.classified_to_s}
+
+
+def _scene_ranges(condition):
+    """{input: (low, high)} from a generator's provenance "condition" (ConditionSchema::describe: labels as
+    name(values) and scene inputs as name[low,high], space-separated)."""
+    return {name: (float(low), float(high))
+            for name, low, high in re.findall(r"(?:^| )(\w+)\[([^,\]]+),([^\]]+)\]", condition)}
+
+
+def _model(m):
+    entry = {"name": m.name, "kind": m.kind, "version": m.version, "versions": list(m.versions),
+             "state": pb.ModelState.Name(m.state), "error": m.error, "serving_versions": list(m.serving_versions),
+             "version_labels": dict(m.version_labels)}
+    if m.kind == "generator":
+        entry["labels"] = {s.name: {"values": list(s.values), "default": s.default_value} for s in m.labels}
+        entry["scene"] = _scene_ranges(m.provenance.get("condition", ""))
+    return entry
+
+
+def _model_version(request, version):
+    """Sets request.version from an int (a version number) or a str (a label); None leaves it unset."""
+    if version is None:
+        return
+    if isinstance(version, bool) or not isinstance(version, (int, str)):
+        raise ValueError("version must be a version number (int) or a label (str), got %r" % (version,))
+    if isinstance(version, str):
+        if not version:
+            raise ValueError("version label is empty (None for the default version)")
+        request.version.label = version
+    else:
+        if version < 1:
+            raise ValueError("version number must be >= 1, got %d" % version)
+        request.version.number = version
 
 
 def _capture_file(path, file_format):
@@ -122,10 +156,26 @@ class Client:
         return answer == b"\x08\x01"  # HealthCheckResponse{status: SERVING}
 
     def models(self):
-        """The models as dicts: name, kind, version (the default), versions, state, error."""
+        """The models as dicts: name, kind, version (the default), versions, state, error; serving_versions,
+        version_labels ({label: version}); generators also labels ({name: {"values": [...], "default": value
+        or ""}}) and scene ({input: (low, high)}, the trained ranges of a generator conditioned on the scene),
+        both of the default version (ListModels describes no other)."""
         response = self._call(self._stub.ListModels, pb.ListModelsRequest())
-        return [{"name": m.name, "kind": m.kind, "version": m.version, "versions": list(m.versions),
-                 "state": pb.ModelState.Name(m.state), "error": m.error} for m in response.models]
+        return [_model(m) for m in response.models]
+
+    def generator_info(self, model=""):
+        """One generator's entry of models() (see there): its label schema and scene ranges. model "": the
+        one Generate answers with by default (the folder "generator" if it serves, else the first serving
+        generator by name). Raises NotFound when there is none."""
+        generators = [m for m in self.models() if m["kind"] == "generator"]
+        if model:
+            found = [m for m in generators if m["name"] == model]
+        else:
+            serving = [m for m in generators if m["state"] == "MODEL_STATE_AVAILABLE"]
+            found = [m for m in serving if m["name"] == "generator"] or sorted(serving, key=lambda m: m["name"])
+        if not found:
+            raise NotFound(grpc.StatusCode.NOT_FOUND, "no generator %r" % model if model else "no serving generator")
+        return found[0]
 
     def reload(self):
         """Rescans the server's model repository (needs the token when the server has one)."""
@@ -156,15 +206,18 @@ class Client:
         return [_task_results(r.results) for r in response.results]
 
     def generate(self, weight, balance, seed=0, count=1, frame_rate_hz=0.0, animation=None, model="",
-                 truncation=None, bowl_start=None, facing_rad=None, to=None, heights=None, size=None):
+                 truncation=None, bowl_start=None, facing_rad=None, to=None, heights=None, size=None, version=None):
         """Generates `count` motions of a carry (weight: heavy | heavier | heaviest, balance: balanced |
         unbalanced; size: S | M | L | XL, the bowl's, for a generator conditioned on it); the same seed
         gives the same motions. frame_rate_hz 0 keeps the native 32 frames.
+        version: None (the generator's default version), a version number (int) or a label (str, e.g.
+        "candidate"), as models() lists them; one that does not serve is NotFound.
         animation: None, or a dict {"formats": ["glb", "bvh", "skeleton"], "frame_rate_hz": 30,
         "in_place": False, "body_height_m": 1.75} for a character animation of each motion.
         Placement (lab coordinates, metres): bowl_start (x, y), facing_rad; for a generator conditioned
         on the scene, to (the bowl's end x, y) and heights (start and end table heights)."""
         request = pb.GenerateRequest(seed=seed, count=count, output_frame_rate_hz=frame_rate_hz, model=model)
+        _model_version(request, version)
         if bowl_start is not None or facing_rad is not None or to is not None or heights is not None:
             p = request.placement
             p.bowl_start_x_m, p.bowl_start_y_m = bowl_start if bowl_start is not None else (0.0, 0.0)

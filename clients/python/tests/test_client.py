@@ -15,6 +15,7 @@ ADDR = os.environ["MOTION_ADDR"]
 TOKEN = os.environ["MOTION_TOKEN"]
 TRIAL = os.environ["MOTION_TRIAL"]
 TRIAL_C3D = os.environ["MOTION_TRIAL_C3D"]
+BOWL = motion_client.CANONICAL_MARKERS.index("BOWL")
 
 
 class ClientTest(unittest.TestCase):
@@ -61,6 +62,48 @@ class ClientTest(unittest.TestCase):
             self.client.generate(weight="heavy", balance="balanced", animation={"formats": ["fbx"]})
         with self.assertRaises(motion_client.InvalidArgument):
             self.client.generate(weight="heavy", balance="balanced", animation={"formats": ["glb"], "frame_rate_hz": 5})
+
+    def test_generate_a_version_by_label_with_a_scene_and_a_size(self):
+        to, heights = (1.5, 0.8), (0.7, 0.9)
+        g = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version="candidate",
+                                 to=to, heights=heights, size="L")
+        self.assertEqual((g.model_name, g.model_version), ("generator-cond", 14))
+        for i in range(2):
+            np.testing.assert_allclose(g.motions[i, 0, BOWL, :2], (0.0, 0.0), atol=1e-4)
+            np.testing.assert_allclose(g.motions[i, g.frames[i] - 1, BOWL, :2], to, atol=1e-4)
+        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=14,
+                                         to=to, heights=heights, size="L")
+        np.testing.assert_array_equal(by_number.motions, g.motions)
+        served = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=10)
+        self.assertEqual(served.model_version, 10)
+        with self.assertRaises(motion_client.InvalidArgument) as e:  # the candidate's trained heights
+            self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to, heights=(0.2, 0.9))
+        self.assertIn("start_table_height_m", e.exception.message)
+        with self.assertRaises(motion_client.NotFound):
+            self.client.generate(weight="heavy", balance="balanced", version="no-such-label")
+        for bad in (14.0, "", 0, True, ("candidate",)):
+            with self.assertRaises(ValueError, msg=repr(bad)) as e:
+                self.client.generate(weight="heavy", balance="balanced", version=bad)
+            self.assertIn("version", str(e.exception))
+
+    def test_a_generators_label_schema_and_scene_ranges(self):
+        served = self.client.generator_info("generator-cond")
+        self.assertEqual(served, self.client.generator_info())  # the only generator is the default one
+        self.assertEqual(served["version"], 10)
+        self.assertEqual(served["labels"], {"weight": {"values": ["heavy", "heavier", "heaviest"], "default": ""},
+                                            "balance": {"values": ["balanced", "unbalanced"], "default": ""}})
+        self.assertEqual(served["scene"], {})  # version 10 knows no scene
+        self.assertEqual(served["version_labels"], {"candidate": 14})
+        self.assertIn(14, served["serving_versions"])
+        with self.assertRaises(motion_client.NotFound):
+            self.client.generator_info("classifier-weight")
+        # The candidate's provenance "condition" (ListModels shows it once it is the default version).
+        condition = ("weight(heavy,heavier,heaviest) balance(balanced,unbalanced) size(S,M,L,XL; default M) "
+                     "bowl_end_x_m[-2.85,2.76] bowl_end_y_m[-2.84,2.87] start_table_height_m[0.556,1.04] "
+                     "end_table_height_m[0.5556,1.048]")
+        self.assertEqual(motion_client.client._scene_ranges(condition),
+                         {"bowl_end_x_m": (-2.85, 2.76), "bowl_end_y_m": (-2.84, 2.87),
+                          "start_table_height_m": (0.556, 1.04), "end_table_height_m": (0.5556, 1.048)})
 
     def test_classify_a_csv_file_and_an_array(self):
         [from_file] = self.client.classify(TRIAL)
