@@ -7,7 +7,9 @@
 #include "core/nn/init.h"
 #include "core/ops/activation.h"
 #include "core/ops/elementwise.h"
+#include "core/ops/gemm_invariant.h"
 #include "core/ops/matmul.h"
+#include "core/ops/polyphase_conv1d.h"
 #include "core/ops/shape_ops.h"
 
 namespace motion {
@@ -34,9 +36,16 @@ Conv1d<T>::Conv1d(int64_t in_channels, int64_t out_channels, int64_t kernel, Con
   bias = this->register_parameter("bias", uniform_tensor<T>({out_channels}, -bound, bound, rng));
 }
 
+// Over an input upsampled x2 at stride 1 the polyphase form (polyphase_conv1d.h)
+// does 3/5 of the multiply-adds for the generator's kernels; inside a
+// BatchInvariantGemm (served requests and generation) the direct form keeps
+// the values served so far, bit for bit.
 template <typename T>
 Tensor<T> Conv1d<T>::forward(const Tensor<T>& x) const {
-  return add(conv1d(x, weight, options), reshape(bias, {1, bias.numel(), 1}));
+  const bool polyphase = options.upsample == 2 && options.stride == 1 && options.dilation == 1 && x.dim() == 3 &&
+                         !batch_invariant_gemm_active() && polyphase_fits(weight.size(2), options.padding, x.size(2));
+  const Tensor<T> y = polyphase ? conv1d_upsampled2(x, weight, options.padding) : conv1d(x, weight, options);
+  return add(y, reshape(bias, {1, bias.numel(), 1}));
 }
 
 template <typename T>

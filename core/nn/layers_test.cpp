@@ -8,6 +8,10 @@
 #include <cmath>
 #include <random>
 
+#include "core/ops/elementwise.h"
+#include "core/ops/gemm_invariant.h"
+#include "core/ops/polyphase_conv1d.h"
+#include "core/ops/shape_ops.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {
@@ -71,6 +75,45 @@ TEST(LayersGradcheck, Conv1dWithDilationAndPadding) {
         return layer.forward(in[0]);
       },
       {random_uniform({2, 2, 7}, data), layer.weight, layer.bias}));
+}
+
+// Over an input upsampled x2 the layer takes the polyphase form, except
+// inside a BatchInvariantGemm, where it is the direct form bit for bit.
+TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedArithmetic) {
+  Rng rng(9);
+  Conv1d<float> layer(6, 4, 5, {1, 2, 1, 2}, rng);
+  std::mt19937_64 data(10);
+  const TensorD x64 = random_uniform({3, 6, 4}, data);
+  TensorF x = TensorF::empty(x64.shape());
+  for (int64_t i = 0; i < x.numel(); ++i) x.data()[i] = static_cast<float>(x64.data()[i]);
+  const TensorF reshaped_bias = reshape(layer.bias, {1, 4, 1});
+  TensorF served, polyphase;
+  {
+    const BatchInvariantGemm invariant;
+    served = layer.forward(x);
+    const TensorF direct = add(conv1d(x, layer.weight, layer.options), reshaped_bias);
+    for (int64_t i = 0; i < served.numel(); ++i) ASSERT_EQ(served.data()[i], direct.data()[i]) << i;
+  }
+  polyphase = layer.forward(x);
+  const TensorF expected = add(conv1d_upsampled2(x, layer.weight, 2), reshaped_bias);
+  ASSERT_EQ(polyphase.shape(), served.shape());
+  for (int64_t i = 0; i < polyphase.numel(); ++i) {
+    ASSERT_EQ(polyphase.data()[i], expected.data()[i]) << i;
+    EXPECT_NEAR(polyphase.data()[i], served.data()[i], 1e-5) << i;
+  }
+}
+
+TEST(LayersGradcheck, Conv1dOverAnUpsampledInput) {
+  Rng rng(11);
+  Conv1d<double> layer(2, 3, 5, {1, 2, 1, 2}, rng);
+  std::mt19937_64 data(12);
+  EXPECT_TRUE(gradients_are_correct(
+      [&layer](const Inputs& in) {
+        layer.weight = in[1];
+        layer.bias = in[2];
+        return layer.forward(in[0]);
+      },
+      {random_uniform({2, 2, 4}, data), layer.weight, layer.bias}));
 }
 
 TEST(LayersGradcheck, Lstm) {
