@@ -76,7 +76,7 @@ struct GeneratorTrainFlags {
     train.add_option("--condition", condition, "condition fields in order, e.g. weight,balance,size")->group(g);
     train.add_flag("--unconditional", unconditional, "no condition vector")->group(g);
     train.add_flag("--scene-inputs", scene_inputs, "also condition on the scene (train on varied scenes)")->group(g);
-    train.add_option("--output", output, "markers, rigid-markers, rigid-grounded or rigid-reach")->group(g);
+    train.add_option("--output", output, "markers, rigid-markers, rigid-grounded, rigid-reach or rigid-legs")->group(g);
     train.add_option("--scale-centre", scale_centre, "augmentation scales about the trunk centre or the floor")
         ->check(CLI::IsMember({"trunk", "floor"}))
         ->group(g);

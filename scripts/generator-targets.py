@@ -21,6 +21,9 @@ training people's sign and within 30 % of their size, the physics above
 2 x its floor in the recognizer's and the kinematic feature space,
 diversity within 10 % and multimodality within 15 % of the real training
 people, and the nearest-neighbour median against the augmented training set.
+An evaluation with "stepping" also gets a check outside the count: whether
+the generated feet travel with the body at least half as far as the real
+training people's (kinematic_metrics.h's toe_over_pelvis).
 
   scripts/generator-targets.py docs/results/generator-cond-9-candidate-validation.json
 """
@@ -108,6 +111,16 @@ def scene_targets(d):
     return t
 
 
+def stepping_check(d):
+    """(met, figure) for the stepping check, or None when the evaluation has no stepping figures."""
+    st = d.get("stepping")
+    if not st or st["generated"]["motions"] == 0 or st["real_train"]["motions"] == 0:
+        return None
+    g, real = st["generated"]["toe_over_pelvis"], st["real_train"]["toe_over_pelvis"]
+    return (g >= 0.5 * real, f"toes travel {g:.2f} of the pelvis's, real {real:.2f} (at least half); "
+                             f"legs p99 {st['generated']['leg_p99_m']:.2f} m, real {st['real_train']['leg_p99_m']:.2f} m")
+
+
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
@@ -117,6 +130,9 @@ def main():
         print(f"{path}: {sum(ok for _, ok, _ in t)} of {len(t)} targets met")
         for name, ok, figure in t:
             print(f"  {'met   ' if ok else 'missed'} {name:20s} {figure}")
+        check = stepping_check(d)
+        if check:
+            print(f"  check: {'met   ' if check[0] else 'missed'} {'stepping':13s} {check[1]}")
 
 
 if __name__ == "__main__":

@@ -192,8 +192,9 @@ TEST(GeneratorModelTest, CheckpointRoundTripKeepsEverything) {
 }
 
 TEST(GeneratorModelTest, EveryOutputLayerRoundTripsThroughItsNameAndACheckpoint) {
-  for (const GeneratorOutput output : {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers,
-                                       GeneratorOutput::kRigidGrounded, GeneratorOutput::kRigidReach}) {
+  for (const GeneratorOutput output :
+       {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers, GeneratorOutput::kRigidGrounded,
+        GeneratorOutput::kRigidReach, GeneratorOutput::kRigidLegs}) {
     SCOPED_TRACE(to_string(output));
     EXPECT_EQ(parse_generator_output(to_string(output)), output);
     GeneratorModel model(ConditionSchema::study(), GanVariant::kWganGp, 5, output);
@@ -206,13 +207,14 @@ TEST(GeneratorModelTest, EveryOutputLayerRoundTripsThroughItsNameAndACheckpoint)
     std::filesystem::remove(path);
     EXPECT_EQ(loaded.output(), output);
     const Checkpoint c = model.to_checkpoint();
-    EXPECT_EQ(c.find("generator.rigid.toe_floor") != nullptr,
-              output == GeneratorOutput::kRigidGrounded || output == GeneratorOutput::kRigidReach);
-    EXPECT_EQ(c.find("generator.rigid.reach_limit") != nullptr, output == GeneratorOutput::kRigidReach);
+    const bool reach = output == GeneratorOutput::kRigidReach || output == GeneratorOutput::kRigidLegs;
+    EXPECT_EQ(c.find("generator.rigid.toe_floor") != nullptr, output == GeneratorOutput::kRigidGrounded || reach);
+    EXPECT_EQ(c.find("generator.rigid.reach_limit") != nullptr, reach);
+    EXPECT_EQ(c.find("generator.rigid.leg_limit") != nullptr, output == GeneratorOutput::kRigidLegs);
     EXPECT_EQ(model.generate(kHeavyBalanced, 3, 2)[1].trial.positions,
               loaded.generate(kHeavyBalanced, 3, 2)[1].trial.positions);
   }
-  EXPECT_THAT(error_of([] { parse_generator_output("rigid"); }), HasSubstr("rigid-reach"));
+  EXPECT_THAT(error_of([] { parse_generator_output("rigid"); }), HasSubstr("rigid-legs"));
 }
 
 TEST(GeneratorModelTest, GenerationIsDeterministicInMetresAndResamplesInRealTime) {

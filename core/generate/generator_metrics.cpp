@@ -169,7 +169,7 @@ std::vector<TimedMotion> timed(const std::vector<const SynthesisTrial*>& trials)
   return out;
 }
 
-// The kinematic FID and the weight effects of the generated motions (and the real training ones).
+// The kinematic FID, the stepping and the weight effects of the generated motions (and the real ones).
 void kinematic_figures(const GeneratorModel& model, const SynthesisSplit& split,
                        const std::vector<GeneratedMotion>& generated, const std::vector<int64_t>& reference_rows,
                        GeneratorEvaluation& e) {
@@ -182,6 +182,9 @@ void kinematic_figures(const GeneratorModel& model, const SynthesisSplit& split,
   std::vector<TimedMotion> reference;
   for (int64_t r : reference_rows) reference.push_back(train[static_cast<std::size_t>(r)]);
   e.kinematic = kinematic_fid(made, train, held_out, reference);
+  e.stepping_generated = stepping(made);
+  e.stepping_real_train = stepping(train);
+  e.stepping_held_out = stepping(held_out);
   for (const ConditionField& field : model.schema().fields()) {
     if (field.name != "weight") continue;
     e.weight_generated = weight_effects(made, field.values);

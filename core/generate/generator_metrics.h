@@ -170,6 +170,9 @@ struct GeneratorEvaluation {
   // does to the body in the generated and in the real training motions.
   KinematicFid kinematic;
   WeightEffects weight_generated, weight_real_train;
+  // Whether the feet travel with the body (kinematic_metrics.h): the
+  // generated, the real training and the held-out real motions.
+  Stepping stepping_generated, stepping_real_train, stepping_held_out;
   int64_t train_trials = 0, test_trials = 0;
   // For a generator with scene inputs (scene_accuracy.h): the generated
   // motions against the training trials' scenes they were asked for, and one

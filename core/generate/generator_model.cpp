@@ -13,6 +13,7 @@
 #include "core/io/metadata_numbers.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/sampling.h"
+#include "core/ops/gemm_invariant.h"
 
 namespace motion {
 namespace {
@@ -24,8 +25,10 @@ GeneratorConfig generator_config(const ConditionSchema& schema, GanVariant varia
   c.cond_dim = schema.dim();
   c.batch_norm = variant != GanVariant::kWganGp;
   c.rigid_output = output != GeneratorOutput::kMarkers;
-  c.grounded_toes = output == GeneratorOutput::kRigidGrounded || output == GeneratorOutput::kRigidReach;
-  c.hands_within_reach = output == GeneratorOutput::kRigidReach;
+  c.grounded_toes = output == GeneratorOutput::kRigidGrounded || output == GeneratorOutput::kRigidReach ||
+                    output == GeneratorOutput::kRigidLegs;
+  c.hands_within_reach = output == GeneratorOutput::kRigidReach || output == GeneratorOutput::kRigidLegs;
+  c.legs_within_reach = output == GeneratorOutput::kRigidLegs;
   return c;
 }
 
@@ -101,6 +104,8 @@ std::string to_string(GeneratorOutput output) {
       return "rigid-grounded";
     case GeneratorOutput::kRigidReach:
       return "rigid-reach";
+    case GeneratorOutput::kRigidLegs:
+      return "rigid-legs";
     case GeneratorOutput::kMarkers:
       break;
   }
@@ -112,8 +117,9 @@ GeneratorOutput parse_generator_output(const std::string& name) {
   if (name == "rigid-markers") return GeneratorOutput::kRigidMarkers;
   if (name == "rigid-grounded") return GeneratorOutput::kRigidGrounded;
   if (name == "rigid-reach") return GeneratorOutput::kRigidReach;
+  if (name == "rigid-legs") return GeneratorOutput::kRigidLegs;
   throw std::invalid_argument("unknown generator output '" + name +
-                              "' (markers, rigid-markers, rigid-grounded, rigid-reach)");
+                              "' (markers, rigid-markers, rigid-grounded, rigid-reach, rigid-legs)");
 }
 
 GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)
@@ -247,6 +253,7 @@ TensorF GeneratorModel::forward_chunk(const std::vector<ConditionLabels>& labels
       std::copy(c.begin(), c.end(), y.data() + i * cd);
     }
   }
+  const BatchInvariantGemm served_arithmetic;  // motiond's arithmetic: generation here gives its bytes
   return generator_->forward(z, y);
 }
 

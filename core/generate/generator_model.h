@@ -77,7 +77,9 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 //   kRigidReach    the same and the hands kept within reach of their
 //                  shoulders (a high quantile of the training motions'
 //                  hand-to-shoulder distances) by construction.
-enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded, kRigidReach };
+//   kRigidLegs     the same and the toes kept within their legs' reach of
+//                  the hip markers, so the feet travel with the body.
+enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded, kRigidReach, kRigidLegs };
 std::string to_string(GeneratorOutput output);
 GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument
 

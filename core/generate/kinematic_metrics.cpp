@@ -12,7 +12,7 @@
 namespace motion {
 namespace {
 
-constexpr int kLhnd = 11, kRhnd = 12, kBowl = 15;
+constexpr int kLhnd = 11, kRhnd = 12, kLtoe = 13, kRtoe = 14, kBowl = 15;
 constexpr int kWaist[] = {7, 8, 9, 10};
 constexpr int kHead[] = {0, 1, 2, 3};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -72,7 +72,8 @@ const std::array<const char*, kKinematicFeatures>& kinematic_feature_names() {
       "LHND mean speed",   "LHND top speed",   "RHND mean speed", "RHND top speed", "BOWL mean speed", "BOWL top speed",
       "pelvis mean speed", "pelvis top speed", "head mean speed", "head top speed", "LHND height",     "RHND height",
       "BOWL height",       "head height",      "BOWL lowest",     "BOWL highest",   "hand to hand",    "LHND to BOWL",
-      "RHND to BOWL",      "BOWL from pelvis", "trunk flexion",   "duration"};
+      "RHND to BOWL",      "BOWL from pelvis", "trunk flexion",   "duration",       "LTOE mean speed", "LTOE top speed",
+      "RTOE mean speed",   "RTOE top speed"};
   return names;
 }
 
@@ -113,7 +114,42 @@ Eigen::VectorXd kinematic_features(const FeatureMatrix& m, double duration_s) {
   }
   f[i++] = trunk_flexion_deg(from_feature_matrix(m, 1.0 / step_s)) * std::numbers::pi / 180.0;
   f[i++] = duration_s;
+  for (int k : {kLtoe, kRtoe})
+    speeds(
+        m, step_s, [&](int64_t t) { return marker(m, t, k); }, f, i);
   return f;
+}
+
+Stepping stepping(const std::vector<TimedMotion>& motions) {
+  Stepping s{0, kNaN, kNaN};
+  std::vector<double> ratios, legs;
+  for (const TimedMotion& motion : motions) {
+    const FeatureMatrix& m = motion.features;
+    if (m.rows() < 2) continue;
+    double leg = 0;
+    for (int64_t t = 0; t < m.rows(); ++t) {
+      const Eigen::Vector3d pelvis = centre(m, t, kWaist);
+      for (int k : {kLtoe, kRtoe}) leg = std::max(leg, (marker(m, t, k) - pelvis).norm());
+    }
+    legs.push_back(leg);
+    const int64_t last = m.rows() - 1;
+    const double pelvis_travel = (centre(m, last, kWaist) - centre(m, 0, kWaist)).head<2>().norm();
+    if (!(pelvis_travel > kSteppingPelvisTravel)) continue;
+    double toes = 0;
+    for (int k : {kLtoe, kRtoe}) toes += (marker(m, last, k) - marker(m, 0, k)).head<2>().norm() / 2;
+    ratios.push_back(toes / pelvis_travel);
+  }
+  s.motions = static_cast<int64_t>(ratios.size());
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    const std::size_t n = ratios.size();
+    s.toe_over_pelvis = n % 2 ? ratios[n / 2] : (ratios[n / 2 - 1] + ratios[n / 2]) / 2;
+  }
+  if (!legs.empty()) {
+    std::sort(legs.begin(), legs.end());
+    s.leg_p99_m = legs[std::min(legs.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(legs.size())))];
+  }
+  return s;
 }
 
 KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std::vector<TimedMotion>& train,

@@ -2,14 +2,16 @@
 // a second feature space for FID (so a weak recognizer cannot hide a bad
 // generator), and what weight does to the body.
 //
-// Kinematic features of one motion (32 frames over its duration, metres), 22
+// Kinematic features of one motion (32 frames over its duration, metres), 26
 // values: for each of LHND, RHND, BOWL, the pelvis centre (mean of the 4
 // waist markers) and the head centre (mean of the 4 head markers) the mean
 // and the largest speed over the frame steps (m/s); the mean height of both
 // hands, the bowl and the head centre, the bowl's lowest and highest height;
 // the mean hand-to-hand distance, each hand's mean distance to the bowl, the
 // bowl's mean horizontal distance from the pelvis centre; the mean trunk
-// flexion (conditional_claims.h, in radians); the duration (s). Each feature
+// flexion (conditional_claims.h, in radians); the duration (s); the mean and
+// the largest speed of each toe (LTOE, RTOE), so feet that stay put while the
+// body travels stand out. Each feature
 // is z-scored with the real training motions' statistics before FID, so
 // metres, seconds and radians weigh alike.
 //
@@ -29,7 +31,7 @@
 
 namespace motion {
 
-inline constexpr int kKinematicFeatures = 22;
+inline constexpr int kKinematicFeatures = 26;
 // The features' names, in order (e.g. "LHND mean speed").
 const std::array<const char*, kKinematicFeatures>& kinematic_feature_names();
 
@@ -55,6 +57,21 @@ struct KinematicFid {
 };
 KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std::vector<TimedMotion>& train,
                            const std::vector<TimedMotion>& held_out, const std::vector<TimedMotion>& reference);
+
+// Stepping: a person who carries the bowl farther than they reach walks, and
+// the feet travel with the body. Over the motions whose pelvis centre (the
+// 4 waist markers) travels more than kSteppingPelvisTravel horizontally from
+// the first frame to the last, toe_over_pelvis is the median of the toes'
+// mean horizontal travel (LTOE, RTOE, first to last frame) over the pelvis's:
+// about 1 for walking, about 0 for feet that stay while the body slides
+// (NaN without such motions). leg_p99_m: over every motion, the 99th
+// percentile of its largest distance from the pelvis centre to a toe.
+inline constexpr double kSteppingPelvisTravel = 0.5;  // metres
+struct Stepping {
+  int64_t motions = 0;  // those whose pelvis travels more than kSteppingPelvisTravel
+  double toe_over_pelvis = 0, leg_p99_m = 0;
+};
+Stepping stepping(const std::vector<TimedMotion>& motions);
 
 struct WeightEffects {
   std::map<std::string, double> tempo_mps, flexion_deg;  // per weight label

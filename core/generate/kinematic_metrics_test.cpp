@@ -79,6 +79,44 @@ TEST(KinematicMetricsTest, FidIsSmallForTheSameMotionsAndGrowsWithADifference) {
   EXPECT_TRUE(std::isnan(kinematic_fid(same, {train[0]}, held_out, reference).fid_train));
 }
 
+// The waist 1 m up; the toes 0.1 m to each side on the floor.
+TimedMotion walker(double pelvis_m, double toes_m) {
+  TimedMotion m;
+  m.features = FeatureMatrix::Zero(5, 48);
+  m.duration_s = 2.0;
+  for (int t = 0; t < 5; ++t) {
+    for (int k = 7; k <= 10; ++k) {
+      m.features(t, 3 * k) = static_cast<float>(pelvis_m * t / 4.0);
+      m.features(t, 3 * k + 2) = 1.0f;
+    }
+    for (int k : {13, 14}) {
+      m.features(t, 3 * k) = static_cast<float>(toes_m * t / 4.0);
+      m.features(t, 3 * k + 1) = k == 13 ? 0.1f : -0.1f;
+    }
+  }
+  return m;
+}
+
+TEST(KinematicMetricsTest, SteppingIsTheToesTravelOverThePelvissOnTheMotionsThatTravel) {
+  // Feet that travel with the body, feet that stay while it slides, and a carry without walking.
+  const Stepping walking = stepping({walker(1.0, 1.0), walker(2.0, 2.0), walker(0.2, 0.0)});
+  EXPECT_EQ(walking.motions, 2);
+  EXPECT_NEAR(walking.toe_over_pelvis, 1.0, 1e-6);
+  const Stepping sliding = stepping({walker(1.0, 0.0), walker(1.5, 0.3), walker(2.0, 0.2)});
+  EXPECT_NEAR(sliding.toe_over_pelvis, 0.1, 1e-6);  // the median of 0, 0.2 and 0.1
+  // The slide to 2 m leaves the toes 2 m behind the pelvis: the legs' 99th percentile.
+  EXPECT_NEAR(sliding.leg_p99_m, std::hypot(1.8, 0.1, 1.0), 1e-5);
+  const Stepping none = stepping({walker(0.2, 0.0)});
+  EXPECT_EQ(none.motions, 0);
+  EXPECT_TRUE(std::isnan(none.toe_over_pelvis));
+  EXPECT_NEAR(none.leg_p99_m, std::hypot(0.2, 0.1, 1.0), 1e-5);
+  // The toes' speeds are features of their own.
+  const Eigen::VectorXd f = kinematic_features(walker(1.0, 1.0).features, 2.0);
+  EXPECT_STREQ(kinematic_feature_names()[22], "LTOE mean speed");
+  EXPECT_NEAR(f[22], 0.5, 1e-6);
+  EXPECT_NEAR(kinematic_features(walker(1.0, 0.0).features, 2.0)[24], 0.0, 1e-6);
+}
+
 TEST(KinematicMetricsTest, WeightEffectsAreTheLastLabelsMeanMinusTheFirsts) {
   const std::vector<TimedMotion> motions{carry(2.0, 4.0, "heavy"), carry(1.0, 4.0, "heavy"),
                                          carry(1.0, 4.0, "heaviest"), carry(1.0, 1.0, "heavier")};

@@ -23,8 +23,9 @@ Generator<T>::Generator(GeneratorConfig config, Rng& rng) : config_(config) {
   const int64_t out_channels = config.rigid_output ? kRigidOutputParameters : 48;
   c3 = this->register_module("c3", std::make_shared<Conv1d<T>>(96, out_channels, 5, same, rng));
   if (config.rigid_output)
-    rigid = this->register_module(
-        "rigid", std::make_shared<RigidMarkerOutput<T>>(config.grounded_toes, config.hands_within_reach));
+    rigid =
+        this->register_module("rigid", std::make_shared<RigidMarkerOutput<T>>(
+                                           config.grounded_toes, config.hands_within_reach, config.legs_within_reach));
   if (config.batch_norm) {
     bn1 = this->register_module("bn1", std::make_shared<BatchNorm1d<T>>(192));
     bn2 = this->register_module("bn2", std::make_shared<BatchNorm1d<T>>(96));

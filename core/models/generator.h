@@ -27,6 +27,7 @@ struct GeneratorConfig {
   bool rigid_output = false;
   bool grounded_toes = false;       // with rigid_output: the toes kept above the floor (rigid_marker_output.h)
   bool hands_within_reach = false;  // with rigid_output: the hands kept within reach (rigid_marker_output.h)
+  bool legs_within_reach = false;   // with rigid_output: the toes kept within their legs' reach
 };
 
 template <typename T>

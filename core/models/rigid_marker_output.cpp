@@ -22,6 +22,7 @@ namespace {
 constexpr int kGroupMarkers = 11;  // markers in the three groups
 constexpr int kLeftShoulder = 5, kRightShoulder = 6, kLeftHand = 11, kRightHand = 12;
 constexpr int kLeftToe = 13;
+constexpr int kLeftHip = 7;                  // LASI; RASI follows
 constexpr double kNormFloor = 1e-12;         // |a| = sqrt(|a|^2 + floor)
 constexpr double kParameterStdFloor = 1e-3;  // metres for centroids, unit-vector components for directions
 
@@ -154,9 +155,10 @@ double rank_quantile(std::vector<float> values, double quantile) {
 }  // namespace
 
 template <typename T>
-RigidMarkerOutput<T>::RigidMarkerOutput(bool grounded_toes, bool hands_within_reach) {
+RigidMarkerOutput<T>::RigidMarkerOutput(bool grounded_toes, bool hands_within_reach, bool legs_within_reach) {
   if (grounded_toes) toe_floor = this->register_buffer("toe_floor", Tensor<T>::zeros({2}));
   if (hands_within_reach) reach_limit = this->register_buffer("reach_limit", Tensor<T>::zeros({2}));
+  if (legs_within_reach) leg_limit = this->register_buffer("leg_limit", Tensor<T>::zeros({2}));
   marker_template = this->register_buffer("template", Tensor<T>::zeros({kGroupMarkers, 3}));
   parameter_mean = this->register_buffer("parameter_mean", Tensor<T>::zeros({kRigidOutputParameters}));
   parameter_std = this->register_buffer("parameter_std", Tensor<T>::ones({kRigidOutputParameters}));
@@ -226,19 +228,21 @@ void RigidMarkerOutput<T>::fit_limits(const std::vector<float>& metres, int64_t 
     }
     assign(toe_floor, {floors[0], floors[1]});
   }
-  if (hands_within_reach()) {
-    double reaches[2];
-    const int hands[2] = {kLeftHand, kRightHand}, shoulders[2] = {kLeftShoulder, kRightShoulder};
+  // The kReachQuantile distance of each end marker from its joint marker.
+  const auto reaches = [&](const int(&ends)[2], const int(&joints)[2], Tensor<T>& limit) {
+    double reach[2];
     for (int k = 0; k < 2; ++k) {
       for (int64_t r = 0; r < frames; ++r) {
         double sq = 0;
-        for (int a = 0; a < 3; ++a) sq += std::pow(at(r, hands[k], a) - at(r, shoulders[k], a), 2);
+        for (int a = 0; a < 3; ++a) sq += std::pow(at(r, ends[k], a) - at(r, joints[k], a), 2);
         values[static_cast<std::size_t>(r)] = static_cast<float>(std::sqrt(sq));
       }
-      reaches[k] = rank_quantile(values, kReachQuantile);
+      reach[k] = rank_quantile(values, kReachQuantile);
     }
-    assign(reach_limit, {reaches[0], reaches[1]});
-  }
+    assign(limit, {reach[0], reach[1]});
+  };
+  if (hands_within_reach()) reaches({kLeftHand, kRightHand}, {kLeftShoulder, kRightShoulder}, reach_limit);
+  if (legs_within_reach()) reaches({kLeftToe, kLeftToe + 1}, {kLeftHip, kLeftHip + 1}, leg_limit);
 }
 
 template <typename T>
@@ -276,6 +280,12 @@ Tensor<T> RigidMarkerOutput<T>::forward(const Tensor<T>& params) const {
     for (int k = 0; k < 2; ++k) {
       auto& hand = markers[static_cast<std::size_t>(kLeftHand + k)];
       hand = within_reach(hand, markers[static_cast<std::size_t>(kLeftShoulder + k)], reach_limit.data()[k]);
+    }
+  }
+  if (legs_within_reach()) {
+    for (int k = 0; k < 2; ++k) {
+      auto& toe = markers[static_cast<std::size_t>(kLeftToe + k)];
+      toe = within_reach(toe, markers[static_cast<std::size_t>(kLeftHip + k)], leg_limit.data()[k]);
     }
   }
   return div(sub(concat<T>(markers, 2), output_mean), output_std);

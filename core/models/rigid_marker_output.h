@@ -34,6 +34,10 @@
 // with L the hand's kReachQuantile distance over the training motions' frames
 // (buffer reach_limit, per hand, fitted): hand' = hand for d below about
 // L - 3 s, never farther than L, the direction from the shoulder unchanged.
+// Legs within reach (optional, `legs_within_reach`): each toe the same way
+// within its leg's reach of the hip marker on its side (LTOE of LASI, RTOE of
+// RASI; buffer leg_limit, kReachQuantile of the training frames' distances),
+// after the floor: a body cannot travel and leave its feet behind.
 // Output: (B, T, 48) canonical columns, normalised with the model's 48-column
 // statistics (core/mocap/preprocessing/normalization.h), as the reference generator's.
 //
@@ -85,9 +89,11 @@ template <typename T>
 class RigidMarkerOutput : public Module<T> {
  public:
   // Identity statistics and an empty template; fit() or a checkpoint fills them.
-  explicit RigidMarkerOutput(bool grounded_toes = false, bool hands_within_reach = false);
+  explicit RigidMarkerOutput(bool grounded_toes = false, bool hands_within_reach = false,
+                             bool legs_within_reach = false);
   bool grounded_toes() const { return toe_floor.defined(); }
   bool hands_within_reach() const { return reach_limit.defined(); }
+  bool legs_within_reach() const { return leg_limit.defined(); }
   // Fits the template and the parameter statistics on normalised motions x
   // (N, T, 48) with their normalisation (the model's), and stores that
   // normalisation for the output.
@@ -105,6 +111,7 @@ class RigidMarkerOutput : public Module<T> {
   Tensor<T> output_mean, output_std;        // (48)
   Tensor<T> toe_floor;                      // (2): LTOE, RTOE lowest heights; undefined unless grounded
   Tensor<T> reach_limit;                    // (2): LHND, RHND farthest from their shoulders; undefined unless limited
+  Tensor<T> leg_limit;                      // (2): LTOE, RTOE farthest from their hips; undefined unless limited
 
  private:
   // The toe floor and the reach limits (those this layer has) from the

@@ -246,3 +246,49 @@ TEST(RigidMarkerOutputTest, HandsWithinReachNeverGoFartherThanTheTrainingMotions
 
 }  // namespace
 }  // namespace motion
+
+namespace motion {
+namespace {
+
+TEST(RigidMarkerOutputTest, LegsWithinReachKeepEachToeNearItsHip) {
+  RigidMarkerOutput<double> layer(/*grounded_toes=*/true, /*hands_within_reach=*/true, /*legs_within_reach=*/true);
+  ASSERT_TRUE(layer.legs_within_reach());
+  Fitted f;
+  fit_on_rigid_bodies(f, 4, 6);
+  layer.fit(f.x, f.normalization);
+  const double reach[2] = {layer.leg_limit.data()[0], layer.leg_limit.data()[1]};
+  ASSERT_GT(reach[0], 0.1);
+  std::mt19937_64 rng(13);
+  const int64_t frames = 8;
+  const TensorD params = random_uniform({4, frames, kRigidOutputParameters}, rng, -20, 20);
+  const TensorD metres = to_metres(layer.forward(params), f.normalization);
+  RigidMarkerOutput<double> hands(/*grounded_toes=*/true, /*hands_within_reach=*/true);
+  hands.fit(f.x, f.normalization);
+  const TensorD plain = to_metres(hands.forward(params), f.normalization);
+  int beyond_in_plain = 0;
+  for (int64_t b = 0; b < 4; ++b) {
+    for (int64_t t = 0; t < frames; ++t) {
+      for (int k = 0; k < 2; ++k) {
+        const int toe = 13 + k, hip = 7 + k;
+        EXPECT_LE(distance(metres, b, t, toe, hip, frames), reach[k] + 1e-9);
+        beyond_in_plain += distance(plain, b, t, toe, hip, frames) > reach[k];
+      }
+    }
+  }
+  EXPECT_GT(beyond_in_plain, 0);  // the parameters do ask for toes out of reach
+  // Every marker but the toes is the hands-within-reach layer's.
+  for (int64_t i = 0; i < metres.numel(); ++i) {
+    const int64_t column = i % kFeatureCount;
+    if (column >= 39 && column < 45) continue;  // LTOE, RTOE
+    EXPECT_NEAR(metres.data()[i], plain.data()[i], 1e-12);
+  }
+  for (const double scale : {1.0, 20.0}) {
+    const TensorD x = random_uniform({1, 2, kRigidOutputParameters}, rng, -scale, scale);
+    EXPECT_TRUE(gradients_are_correct([&](const std::vector<TensorD>& in) { return layer.forward(in[0]); }, {x},
+                                      {1e-6, 1e-6, 1e-4}))
+        << "parameters within +/-" << scale;
+  }
+}
+
+}  // namespace
+}  // namespace motion

@@ -86,6 +86,19 @@ class GeneratorTargetsTest(unittest.TestCase):
         d["weight_effects"]["generated"]["tempo_effect_mps"] = 0.001
         self.assertFalse(dict((n, m) for n, m, _ in targets_module.scene_targets(d))["tempo effect"])
 
+    def test_the_stepping_check_asks_half_the_real_toe_travel(self):
+        d = scene_evaluation()
+        self.assertIsNone(targets_module.stepping_check(d))
+        real = {"motions": 40, "toe_over_pelvis": 0.9, "leg_p99_m": 1.1}
+        d["stepping"] = {"generated": {"motions": 50, "toe_over_pelvis": 0.04, "leg_p99_m": 1.5}, "real_train": real}
+        met, figure = targets_module.stepping_check(d)
+        self.assertFalse(met)
+        self.assertIn("0.04 of the pelvis's, real 0.90", figure)
+        d["stepping"]["generated"]["toe_over_pelvis"] = 0.45
+        self.assertTrue(targets_module.stepping_check(d)[0])
+        d["stepping"]["generated"]["motions"] = 0
+        self.assertIsNone(targets_module.stepping_check(d))
+
     def test_the_command_counts_the_targets_met(self):
         out = run_script(evaluation())
         self.assertIn("7 of 11 targets met", out)

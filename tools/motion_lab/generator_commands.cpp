@@ -102,6 +102,10 @@ json weight_effects_json(const WeightEffects& w) {
           {"flexion_effect_deg", number(w.flexion_effect_deg)}};
 }
 
+json stepping_json(const Stepping& s) {
+  return {{"motions", s.motions}, {"toe_over_pelvis", number(s.toe_over_pelvis)}, {"leg_p99_m", number(s.leg_p99_m)}};
+}
+
 json scene_json(const SceneErrorStats& s) {
   return {{"n", s.n},
           {"end_error_median_m", number(s.end_error_median_m)},
@@ -263,6 +267,9 @@ json evaluation_json(const GeneratorModel& model, const std::string& path, const
   for (std::size_t i = 0; i < r.kinematic.mean_gap_sd.size(); ++i) {
     out["kinematic"]["mean_gap_sd"][kinematic_feature_names()[i]] = number(r.kinematic.mean_gap_sd[i]);
   }
+  out["stepping"] = {{"generated", stepping_json(r.stepping_generated)},
+                     {"real_train", stepping_json(r.stepping_real_train)},
+                     {"held_out", stepping_json(r.stepping_held_out)}};
   if (!r.weight_generated.tempo_mps.empty()) {
     out["weight_effects"] = {{"generated", weight_effects_json(r.weight_generated)},
                              {"real_train", weight_effects_json(r.weight_real_train)}};
@@ -454,11 +461,13 @@ void add_generator_schedule_options(CLI::App* cmd, TrainOptions* o) {
 
 // The output-layer option of motion-lab train generator.
 void add_generator_output_option(CLI::App* cmd, TrainOptions* o) {
-  cmd->add_option("--output", o->output,
-                  "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
-                  "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor) | rigid-reach "
-                  "(and the hands kept within reach of the shoulders)")
-      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded", "rigid-reach"}))
+  cmd->add_option(
+         "--output", o->output,
+         "generator output layer: markers (the reference network) | rigid-markers (head, thorax and "
+         "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor) | rigid-reach "
+         "(and the hands kept within reach of the shoulders) | rigid-legs (and the toes within the legs' reach of the "
+         "hips)")
+      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded", "rigid-reach", "rigid-legs"}))
       ->capture_default_str();
 }
 
