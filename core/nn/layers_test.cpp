@@ -83,7 +83,7 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
   Rng rng(9);
   Conv1d<float> layer(6, 4, 5, {1, 2, 1, 2}, rng);
   std::mt19937_64 data(10);
-  const TensorD x64 = random_uniform({3, 6, 4}, data);
+  const TensorD x64 = random_uniform({16, 6, 4}, data);  // 64 columns: the polyphase form's smallest
   TensorF x = TensorF::empty(x64.shape());
   for (int64_t i = 0; i < x.numel(); ++i) x.data()[i] = static_cast<float>(x64.data()[i]);
   const TensorF reshaped_bias = reshape(layer.bias, {1, 4, 1});
@@ -113,7 +113,7 @@ TEST(LayersGradcheck, Conv1dOverAnUpsampledInput) {
         layer.bias = in[2];
         return layer.forward(in[0]);
       },
-      {random_uniform({2, 2, 4}, data), layer.weight, layer.bias}));
+      {random_uniform({16, 2, 4}, data), layer.weight, layer.bias}));
 }
 
 TEST(LayersGradcheck, Lstm) {

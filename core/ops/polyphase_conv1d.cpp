@@ -1,11 +1,14 @@
 #include "core/ops/polyphase_conv1d.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/autograd/node.h"
 #include "core/ops/conv1d.h"
 #include "core/ops/shape_ops.h"
+#include "core/parallel/thread_pool.h"
 
 namespace motion {
 namespace {
@@ -22,9 +25,14 @@ PhaseTaps phase_taps(int64_t kernel, int64_t padding) {
   return {first, floor_half(kernel - padding) - first + 1};
 }
 
-// Tap of phase r that tap k of the direct kernel falls on.
-int64_t phase_tap(int64_t r, int64_t k, int64_t padding, const PhaseTaps& taps) {
-  return floor_half(r + k - padding) - taps.first;
+// tap[r * K + k]: the tap of phase r that tap k of the direct kernel falls on.
+std::vector<int64_t> tap_table(int64_t kernel, int64_t padding, const PhaseTaps& taps) {
+  std::vector<int64_t> tap(static_cast<std::size_t>(2 * kernel));
+  for (int64_t r = 0; r < 2; ++r) {
+    for (int64_t k = 0; k < kernel; ++k)
+      tap[static_cast<std::size_t>(r * kernel + k)] = floor_half(r + k - padding) - taps.first;
+  }
+  return tap;
 }
 
 template <typename T>
@@ -48,18 +56,24 @@ Tensor<T> polyphase_weights(const Tensor<T>& w, int64_t padding) {
   if (padding < 0) throw std::invalid_argument("polyphase_weights: padding must be >= 0");
   const int64_t out = w.size(0), in = w.size(1), kernel = w.size(2);
   const PhaseTaps taps = phase_taps(kernel, padding);
-  Tensor<T> p = Tensor<T>::zeros({2 * out, in, taps.count});
+  const std::vector<int64_t> tap = tap_table(kernel, padding, taps);
+  Tensor<T> p = Tensor<T>::empty({2 * out, in, taps.count});
+  const int64_t rows = out * in, phase_stride = rows * taps.count;
   const T* src = w.data();
   T* dst = p.data();
-  for (int64_t r = 0; r < 2; ++r) {
-    for (int64_t o = 0; o < out; ++o) {
-      for (int64_t c = 0; c < in; ++c) {
-        const T* from = src + (o * in + c) * kernel;
-        T* to = dst + ((r * out + o) * in + c) * taps.count;
-        for (int64_t k = 0; k < kernel; ++k) to[phase_tap(r, k, padding, taps)] += from[k];
-      }
-    }
-  }
+  parallel_for_elements(
+      rows,
+      [&](int64_t begin, int64_t end) {
+        for (int64_t row = begin; row < end; ++row) {
+          const T* from = src + row * kernel;
+          for (int64_t r = 0; r < 2; ++r) {
+            T* to = dst + r * phase_stride + row * taps.count;
+            std::fill_n(to, taps.count, T(0));
+            for (int64_t k = 0; k < kernel; ++k) to[tap[static_cast<std::size_t>(r * kernel + k)]] += from[k];
+          }
+        }
+      },
+      kernel);
   return record(p, "polyphase_weights", {w}, [kernel, padding](const Tensor<T>& g, const std::vector<bool>&) {
     return std::vector<Tensor<T>>{polyphase_weights_adjoint(g, kernel, padding)};
   });
@@ -73,20 +87,24 @@ Tensor<T> polyphase_weights_adjoint(const Tensor<T>& g, int64_t kernel, int64_t 
     throw std::invalid_argument("polyphase_weights_adjoint: " + shape_to_string(g.shape()) +
                                 " is not a polyphase kernel of width " + std::to_string(kernel));
   }
-  const int64_t out = g.size(0) / 2, in = g.size(1);
+  const int64_t out = g.size(0) / 2, in = g.size(1), rows = out * in, phase_stride = rows * taps.count;
+  const std::vector<int64_t> tap = tap_table(kernel, padding, taps);
   Tensor<T> w = Tensor<T>::empty({out, in, kernel});
   const T* src = g.data();
   T* dst = w.data();
-  for (int64_t o = 0; o < out; ++o) {
-    for (int64_t c = 0; c < in; ++c) {
-      const T* even = src + (o * in + c) * taps.count;
-      const T* odd = src + ((out + o) * in + c) * taps.count;
-      T* to = dst + (o * in + c) * kernel;
-      for (int64_t k = 0; k < kernel; ++k) {
-        to[k] = even[phase_tap(0, k, padding, taps)] + odd[phase_tap(1, k, padding, taps)];
-      }
-    }
-  }
+  parallel_for_elements(
+      rows,
+      [&](int64_t begin, int64_t end) {
+        for (int64_t row = begin; row < end; ++row) {
+          const T* even = src + row * taps.count;
+          const T* odd = even + phase_stride;
+          T* to = dst + row * kernel;
+          for (int64_t k = 0; k < kernel; ++k) {
+            to[k] = even[tap[static_cast<std::size_t>(k)]] + odd[tap[static_cast<std::size_t>(kernel + k)]];
+          }
+        }
+      },
+      kernel);
   return record(w, "polyphase_weights_adjoint", {g}, [padding](const Tensor<T>& gw, const std::vector<bool>&) {
     return std::vector<Tensor<T>>{polyphase_weights(gw, padding)};
   });
