@@ -6,7 +6,7 @@
 # (frame rate x duration), and the scene's frame rate and range set from it.
 # Then the served generator asked for a destination: the operator reports
 # motiond's refusal. Then the candidate (version label "candidate") with a
-# destination and the bowl's size: version 14 answers, the motions' bowl
+# destination and the bowl's size: the labelled version answers, the motions' bowl
 # marker ends where asked (the placement puts its last sample there; the
 # armatures keep it as motion_bowl_end) and the rig's bowl bone starts at the
 # start (the origin) and ends in the direction asked. Not at the point asked:
@@ -71,8 +71,13 @@ check(bpy.ops.motion.generate_carry() == {"FINISHED"}, "the operator did not fin
 placed = [o for o in bpy.data.objects if o.type == "ARMATURE" and o not in before]
 check(len(placed) == 2, "%d armatures from the candidate, expected 2" % len(placed))
 asked_direction = math.atan2(TO[1], TO[0])
+from motion_client import Client  # noqa: E402
+
+with Client(server) as client:
+    candidate = client.generator_info("generator-cond")["version_labels"]["candidate"]
 for a in placed:
-    check(a.get("motion_version") == 14, "%s: version %s, expected 14" % (a.name, a.get("motion_version")))
+    check(a.get("motion_version") == candidate,
+          "%s: version %s, expected %d" % (a.name, a.get("motion_version"), candidate))
     check("L candidate to %g,%g" % TO in a.name, "%s: the name does not say what was asked" % a.name)
     end = a.get("motion_bowl_end")
     if end is None:

@@ -67,11 +67,13 @@ class ClientTest(unittest.TestCase):
         to, heights = (1.5, 0.8), (0.7, 0.9)
         g = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version="candidate",
                                  to=to, heights=heights, size="L")
-        self.assertEqual((g.model_name, g.model_version), ("generator-cond", 14))
+        candidate = self.client.generator_info("generator-cond")["version_labels"]["candidate"]
+        self.assertGreater(candidate, 10)
+        self.assertEqual((g.model_name, g.model_version), ("generator-cond", candidate))
         for i in range(2):
             np.testing.assert_allclose(g.motions[i, 0, BOWL, :2], (0.0, 0.0), atol=1e-4)
             np.testing.assert_allclose(g.motions[i, g.frames[i] - 1, BOWL, :2], to, atol=1e-4)
-        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=14,
+        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=candidate,
                                          to=to, heights=heights, size="L")
         np.testing.assert_array_equal(by_number.motions, g.motions)
         served = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=10)
@@ -93,8 +95,8 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(served["labels"], {"weight": {"values": ["heavy", "heavier", "heaviest"], "default": ""},
                                             "balance": {"values": ["balanced", "unbalanced"], "default": ""}})
         self.assertEqual(served["scene"], {})  # version 10 knows no scene
-        self.assertEqual(served["version_labels"], {"candidate": 14})
-        self.assertIn(14, served["serving_versions"])
+        self.assertEqual(list(served["version_labels"]), ["candidate"])
+        self.assertIn(served["version_labels"]["candidate"], served["serving_versions"])
         with self.assertRaises(motion_client.NotFound):
             self.client.generator_info("classifier-weight")
         # The candidate's provenance "condition" (ListModels shows it once it is the default version).
