@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "core/ops/activation.h"
+#include "core/generate/marker_excess.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"
@@ -62,17 +62,8 @@ MarkerRoughness marker_roughness(const TensorF& motions, const FeatureNormalizat
 template <typename T>
 Tensor<T> roughness_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerRoughness& real) {
   check_motions(motions.dim(), motions.dim() == 3 ? motions.size(1) : 0, motions.dim() == 3 ? motions.size(2) : 0, n);
-  for (double r : real) {
-    if (!(r > 0)) throw std::invalid_argument("roughness_excess_loss: every real roughness must be > 0");
-  }
-  Tensor<T> total;
-  for (int m = 0; m < kMarkerCount; ++m) {
-    const Tensor<T> r = mean(squared_second_difference(motions, n, m));
-    const Tensor<T> excess =
-        relu(add_scalar(mul_scalar(r, static_cast<T>(1.0 / real[static_cast<std::size_t>(m)])), T(-1)));
-    total = total.defined() ? add(total, excess) : excess;
-  }
-  return total;
+  return marker_excess<T>(
+      real, [&](int m) { return mean(squared_second_difference(motions, n, m)); }, "roughness_excess_loss");
 }
 
 template TensorF roughness_excess_loss(const TensorF&, const FeatureNormalization&, const MarkerRoughness&);

@@ -15,13 +15,14 @@
 
 #include <array>
 
+#include "core/generate/marker_excess.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {
 
-using MarkerRoughness = std::array<double, kMarkerCount>;
+using MarkerRoughness = MarkerStatistic;
 
 // r_m of motions (N, T >= 3, 48) normalised with `normalization`, without a graph.
 MarkerRoughness marker_roughness(const TensorF& motions, const FeatureNormalization& normalization);

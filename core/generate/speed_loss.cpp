@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/ops/activation.h"
+#include "core/generate/marker_excess.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
 #include "core/ops/shape_ops.h"
@@ -65,17 +65,8 @@ MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
 template <typename T>
 Tensor<T> speed_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerStep& real) {
   check_motions(motions, n);
-  for (double s : real) {
-    if (!(s > 0)) throw std::invalid_argument("speed_excess_loss: every real step must be > 0");
-  }
-  Tensor<T> total;
-  for (int m = 0; m < kMarkerCount; ++m) {
-    const Tensor<T> s = mean(step_lengths(motions, n, m));
-    const Tensor<T> excess =
-        relu(add_scalar(mul_scalar(s, static_cast<T>(1.0 / real[static_cast<std::size_t>(m)])), T(-1)));
-    total = total.defined() ? add(total, excess) : excess;
-  }
-  return total;
+  return marker_excess<T>(
+      real, [&](int m) { return mean(step_lengths(motions, n, m)); }, "speed_excess_loss");
 }
 
 template TensorF speed_excess_loss(const TensorF&, const FeatureNormalization&, const MarkerStep&);

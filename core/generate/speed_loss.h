@@ -20,13 +20,14 @@
 
 #include <array>
 
+#include "core/generate/marker_excess.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/normalization.h"
 #include "core/tensor/tensor.h"
 
 namespace motion {
 
-using MarkerStep = std::array<double, kMarkerCount>;
+using MarkerStep = MarkerStatistic;
 
 // s_m of motions (N, T >= 2, 48) normalised with `normalization`, without a graph.
 MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& normalization);
