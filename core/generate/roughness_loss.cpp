@@ -12,33 +12,20 @@ namespace {
 
 constexpr double kMetresToCm = 100.0;
 
-void check_motions(int64_t dim, int64_t frames, int64_t features, const FeatureNormalization& n) {
-  if (dim != 3 || frames < 3 || features != kFeatureCount) {
-    throw std::invalid_argument("roughness: motions must be (B, T >= 3, 48)");
-  }
-  if (n.features() != kFeatureCount) throw std::invalid_argument("roughness: the normalisation must have 48 features");
-}
-
 // Marker m's squared second differences summed over the axes, in cm^2: (B, T - 2, 1).
 template <typename T>
 Tensor<T> squared_second_difference(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
   const int64_t frames = motions.size(1);
-  Tensor<T> total;
-  for (int a = 0; a < 3; ++a) {
-    const auto column = static_cast<std::size_t>(3 * m + a);
-    const Tensor<T> x = mul_scalar(slice(motions, 2, static_cast<int64_t>(column), 1),
-                                   static_cast<T>(n.stddev()[column] * kMetresToCm));
-    const Tensor<T> d2 =
-        add(sub(slice(x, 1, 2, frames - 2), mul_scalar(slice(x, 1, 1, frames - 2), T(2))), slice(x, 1, 0, frames - 2));
-    total = total.defined() ? add(total, square(d2)) : square(d2);
-  }
-  return total;
+  return squared_differences_cm(motions, n, m, [frames](const Tensor<T>& x) {
+    return add(sub(slice(x, 1, 2, frames - 2), mul_scalar(slice(x, 1, 1, frames - 2), T(2))),
+               slice(x, 1, 0, frames - 2));
+  });
 }
 
 }  // namespace
 
 MarkerRoughness marker_roughness(const TensorF& motions, const FeatureNormalization& n) {
-  check_motions(motions.dim(), motions.dim() == 3 ? motions.size(1) : 0, motions.dim() == 3 ? motions.size(2) : 0, n);
+  check_marker_motions(motions, 3, n, "roughness");
   const int64_t count = motions.size(0), frames = motions.size(1);
   MarkerRoughness r{};
   for (int m = 0; m < kMarkerCount; ++m) {
@@ -61,7 +48,7 @@ MarkerRoughness marker_roughness(const TensorF& motions, const FeatureNormalizat
 
 template <typename T>
 Tensor<T> roughness_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerRoughness& real) {
-  check_motions(motions.dim(), motions.dim() == 3 ? motions.size(1) : 0, motions.dim() == 3 ? motions.size(2) : 0, n);
+  check_marker_motions(motions, 3, n, "roughness");
   return marker_excess<T>(
       real, [&](int m) { return mean(squared_second_difference(motions, n, m)); }, "roughness_excess_loss");
 }

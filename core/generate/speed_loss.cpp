@@ -14,32 +14,20 @@ namespace {
 constexpr double kMetresToCm = 100.0;
 constexpr double kStillCm = 0.01;  // e: the length of a step where the marker stands still
 
-void check_motions(const auto& motions, const FeatureNormalization& n) {
-  if (motions.dim() != 3 || motions.size(1) < 2 || motions.size(2) != kFeatureCount) {
-    throw std::invalid_argument("speed loss: motions must be (B, T >= 2, 48)");
-  }
-  if (n.features() != kFeatureCount) throw std::invalid_argument("speed loss: the normalisation must have 48 features");
-}
-
 // Marker m's smoothed step lengths in cm: (B, T - 1, 1).
 template <typename T>
 Tensor<T> step_lengths(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
   const int64_t frames = motions.size(1);
-  Tensor<T> total;
-  for (int a = 0; a < 3; ++a) {
-    const auto column = static_cast<std::size_t>(3 * m + a);
-    const Tensor<T> x = mul_scalar(slice(motions, 2, static_cast<int64_t>(column), 1),
-                                   static_cast<T>(n.stddev()[column] * kMetresToCm));
-    const Tensor<T> d = sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1));
-    total = total.defined() ? add(total, square(d)) : square(d);
-  }
-  return sqrt(add_scalar(total, static_cast<T>(kStillCm * kStillCm)));
+  const Tensor<T> squared = squared_differences_cm(motions, n, m, [frames](const Tensor<T>& x) {
+    return sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1));
+  });
+  return sqrt(add_scalar(squared, static_cast<T>(kStillCm * kStillCm)));
 }
 
 }  // namespace
 
 MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
-  check_motions(motions, n);
+  check_marker_motions(motions, 2, n, "speed loss");
   const int64_t count = motions.size(0), frames = motions.size(1);
   MarkerStep s{};
   for (int m = 0; m < kMarkerCount; ++m) {
@@ -64,7 +52,7 @@ MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
 
 template <typename T>
 Tensor<T> speed_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerStep& real) {
-  check_motions(motions, n);
+  check_marker_motions(motions, 2, n, "speed loss");
   return marker_excess<T>(
       real, [&](int m) { return mean(step_lengths(motions, n, m)); }, "speed_excess_loss");
 }
