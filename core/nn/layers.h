@@ -18,7 +18,7 @@ class Linear : public Module<T> {
 
 // y = conv1d(x, W) + b over (B, C, T); W (out, in, K). Parameters "weight", "bias".
 // Over an input upsampled x2 at stride 1 and dilation 1, outside a
-// BatchInvariantGemm and with batch x input length of 64 or more, forward
+// BatchInvariantGemm, on one worker thread and with batch x input length of 64 or more, forward
 // takes the polyphase form (polyphase_conv1d.h): the same values up to
 // rounding, with fewer multiply-adds.
 template <typename T>

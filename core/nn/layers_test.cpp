@@ -12,6 +12,7 @@
 #include "core/ops/gemm_invariant.h"
 #include "core/ops/polyphase_conv1d.h"
 #include "core/ops/shape_ops.h"
+#include "core/parallel/thread_pool.h"
 #include "tests/support/gradcheck.h"
 
 namespace motion {
@@ -77,8 +78,9 @@ TEST(LayersGradcheck, Conv1dWithDilationAndPadding) {
       {random_uniform({2, 2, 7}, data), layer.weight, layer.bias}));
 }
 
-// Over an input upsampled x2 the layer takes the polyphase form, except
-// inside a BatchInvariantGemm, where it is the direct form bit for bit.
+// Over an input upsampled x2 the layer takes the polyphase form on one
+// thread, except inside a BatchInvariantGemm, where it is the direct form
+// bit for bit (as on two threads).
 TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedArithmetic) {
   Rng rng(9);
   Conv1d<float> layer(6, 4, 5, {1, 2, 1, 2}, rng);
@@ -88,6 +90,8 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
   for (int64_t i = 0; i < x.numel(); ++i) x.data()[i] = static_cast<float>(x64.data()[i]);
   const TensorF reshaped_bias = reshape(layer.bias, {1, 4, 1});
   TensorF served, polyphase;
+  const int threads = num_threads();
+  set_num_threads(1);  // the form's thread count
   {
     const BatchInvariantGemm invariant;
     served = layer.forward(x);
@@ -95,6 +99,11 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
     for (int64_t i = 0; i < served.numel(); ++i) ASSERT_EQ(served.data()[i], direct.data()[i]) << i;
   }
   polyphase = layer.forward(x);
+  set_num_threads(2);
+  const TensorF two_threads = layer.forward(x);  // the direct form
+  set_num_threads(threads);
+  const TensorF direct = add(conv1d(x, layer.weight, layer.options), reshaped_bias);
+  for (int64_t i = 0; i < two_threads.numel(); ++i) ASSERT_EQ(two_threads.data()[i], direct.data()[i]) << i;
   const TensorF expected = add(conv1d_upsampled2(x, layer.weight, 2), reshaped_bias);
   ASSERT_EQ(polyphase.shape(), served.shape());
   for (int64_t i = 0; i < polyphase.numel(); ++i) {
@@ -104,6 +113,8 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
 }
 
 TEST(LayersGradcheck, Conv1dOverAnUpsampledInput) {
+  const int threads = num_threads();
+  set_num_threads(1);  // the polyphase form's
   Rng rng(11);
   Conv1d<double> layer(2, 3, 5, {1, 2, 1, 2}, rng);
   std::mt19937_64 data(12);
@@ -114,6 +125,7 @@ TEST(LayersGradcheck, Conv1dOverAnUpsampledInput) {
         return layer.forward(in[0]);
       },
       {random_uniform({16, 2, 4}, data), layer.weight, layer.bias}));
+  set_num_threads(threads);
 }
 
 TEST(LayersGradcheck, Lstm) {
