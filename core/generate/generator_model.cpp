@@ -10,6 +10,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/generate/bowl_end_warp.h"
 #include "core/generate/scene_condition.h"
+#include "core/io/comma_list.h"
 #include "core/io/metadata_numbers.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/sampling.h"
@@ -112,14 +113,26 @@ std::string to_string(GeneratorOutput output) {
   return "markers";
 }
 
+const std::vector<std::string>& generator_output_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const GeneratorOutput o :
+         {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers, GeneratorOutput::kRigidGrounded,
+          GeneratorOutput::kRigidReach, GeneratorOutput::kRigidLegs}) {
+      n.push_back(to_string(o));
+    }
+    return n;
+  }();
+  return names;
+}
+
 GeneratorOutput parse_generator_output(const std::string& name) {
-  if (name == "markers") return GeneratorOutput::kMarkers;
-  if (name == "rigid-markers") return GeneratorOutput::kRigidMarkers;
-  if (name == "rigid-grounded") return GeneratorOutput::kRigidGrounded;
-  if (name == "rigid-reach") return GeneratorOutput::kRigidReach;
-  if (name == "rigid-legs") return GeneratorOutput::kRigidLegs;
-  throw std::invalid_argument("unknown generator output '" + name +
-                              "' (markers, rigid-markers, rigid-grounded, rigid-reach, rigid-legs)");
+  const std::vector<std::string>& names = generator_output_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    throw std::invalid_argument("unknown generator output '" + name + "' (" + join_list(names, ", ") + ")");
+  }
+  return static_cast<GeneratorOutput>(it - names.begin());
 }
 
 GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)

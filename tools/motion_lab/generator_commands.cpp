@@ -467,7 +467,7 @@ void add_generator_output_option(CLI::App* cmd, TrainOptions* o) {
          "pelvis rigid by construction) | rigid-grounded (and the toes kept above the floor) | rigid-reach "
          "(and the hands kept within reach of the shoulders) | rigid-legs (and the toes within the legs' reach of the "
          "hips)")
-      ->check(CLI::IsMember({"markers", "rigid-markers", "rigid-grounded", "rigid-reach", "rigid-legs"}))
+      ->check(CLI::IsMember(generator_output_names()))
       ->capture_default_str();
 }
 
