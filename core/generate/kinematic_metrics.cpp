@@ -8,6 +8,7 @@
 
 #include "core/generate/conditional_claims.h"
 #include "core/generate/generator_metrics.h"
+#include "core/generate/scene_accuracy.h"
 
 namespace motion {
 namespace {
@@ -140,12 +141,8 @@ Stepping stepping(const std::vector<TimedMotion>& motions) {
     ratios.push_back(toes / pelvis_travel);
   }
   s.motions = static_cast<int64_t>(ratios.size());
-  if (!ratios.empty()) {
-    std::sort(ratios.begin(), ratios.end());
-    const std::size_t n = ratios.size();
-    s.toe_over_pelvis = n % 2 ? ratios[n / 2] : (ratios[n / 2 - 1] + ratios[n / 2]) / 2;
-  }
-  if (!legs.empty()) {
+  if (!ratios.empty()) s.toe_over_pelvis = quantile(std::move(ratios), 0.5);
+  if (!legs.empty()) {  // nearest rank, not quantile()'s interpolation: the 99th-percentile motion itself
     std::sort(legs.begin(), legs.end());
     s.leg_p99_m = legs[std::min(legs.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(legs.size())))];
   }

@@ -20,6 +20,7 @@
 namespace motion {
 
 using MarkerStatistic = std::array<double, kMarkerCount>;
+inline constexpr double kMetresToCm = 100.0;  // the statistics are in cm
 
 // statistic(m): s_m as a scalar tensor with its graph; `real`: s*_m, every
 // one > 0 (std::invalid_argument naming `loss` otherwise).
@@ -57,7 +58,6 @@ void check_marker_motions(const Motions& motions, int64_t min_frames, const Feat
 template <typename T, typename Difference>
 Tensor<T> squared_differences_cm(const Tensor<T>& motions, const FeatureNormalization& n, int m,
                                  Difference difference) {
-  constexpr double kMetresToCm = 100.0;
   Tensor<T> total;
   for (int a = 0; a < 3; ++a) {
     const auto column = static_cast<std::size_t>(3 * m + a);

@@ -10,8 +10,6 @@
 namespace motion {
 namespace {
 
-constexpr double kMetresToCm = 100.0;
-
 // Marker m's squared second differences summed over the axes, in cm^2: (B, T - 2, 1).
 template <typename T>
 Tensor<T> squared_second_difference(const Tensor<T>& motions, const FeatureNormalization& n, int m) {

@@ -11,7 +11,6 @@
 namespace motion {
 namespace {
 
-constexpr double kMetresToCm = 100.0;
 constexpr double kStillCm = 0.01;  // e: the length of a step where the marker stands still
 
 // Marker m's smoothed step lengths in cm: (B, T - 1, 1).

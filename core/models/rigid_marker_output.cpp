@@ -276,18 +276,15 @@ Tensor<T> RigidMarkerOutput<T>::forward(const Tensor<T>& params) const {
     markers[static_cast<std::size_t>(m)] = p;
     offset += 3;
   }
-  if (hands_within_reach()) {
+  // Each left/right end marker within its limit of the joint marker on its side.
+  const auto limit_reach = [&markers](int first_end, int first_joint, const Tensor<T>& limit) {
     for (int k = 0; k < 2; ++k) {
-      auto& hand = markers[static_cast<std::size_t>(kLeftHand + k)];
-      hand = within_reach(hand, markers[static_cast<std::size_t>(kLeftShoulder + k)], reach_limit.data()[k]);
+      auto& end = markers[static_cast<std::size_t>(first_end + k)];
+      end = within_reach(end, markers[static_cast<std::size_t>(first_joint + k)], limit.data()[k]);
     }
-  }
-  if (legs_within_reach()) {
-    for (int k = 0; k < 2; ++k) {
-      auto& toe = markers[static_cast<std::size_t>(kLeftToe + k)];
-      toe = within_reach(toe, markers[static_cast<std::size_t>(kLeftHip + k)], leg_limit.data()[k]);
-    }
-  }
+  };
+  if (hands_within_reach()) limit_reach(kLeftHand, kLeftShoulder, reach_limit);
+  if (legs_within_reach()) limit_reach(kLeftToe, kLeftHip, leg_limit);
   return div(sub(concat<T>(markers, 2), output_mean), output_std);
 }
 
