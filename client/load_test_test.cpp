@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -112,18 +113,25 @@ TEST(LoadTest, RefusesBadOptions) {
 
 TEST(AsyncLoadTest, AnswersInsideTheCallLoopWithoutGrowingTheStack) {
   // Calls answered before they return (as a call that fails at once is): 0.05 s of them on one worker
-  // runs through a loop, not one nested call per answer.
+  // run through a loop, so every call starts at the same stack depth; a nested call per answer would
+  // take each one deeper than the last.
   std::atomic<int> calls{0};
+  std::atomic<std::uintptr_t> deepest{UINTPTR_MAX}, shallowest{0};
   LoadTestOptions o;
   o.workers = 2;
   o.duration_s = 0.05;
   const LoadTestResult r = run_async_load_test(o, [&](int w) -> AsyncLoadTestCall {
-    return [&calls, w](LoadTestDone done) {
+    return [&, w](LoadTestDone done) {
       ++calls;
+      const auto frame = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
+      deepest = std::min(deepest.load(), frame);
+      shallowest = std::max(shallowest.load(), frame);
       done(w == 1 ? std::string("UNAVAILABLE: down") : std::string());
     };
   });
-  EXPECT_GT(calls.load(), 10000);
+  // Enough calls that nesting would have moved the frame by far more than the bound below.
+  ASSERT_GT(calls.load(), 200);
+  EXPECT_LT(shallowest.load() - deepest.load(), 4096u);
   EXPECT_EQ(static_cast<int>(r.latencies_ms.size()) + r.failed(), calls.load());
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors.begin()->first, "UNAVAILABLE: down");
