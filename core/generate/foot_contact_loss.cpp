@@ -1,8 +1,10 @@
 #include "core/generate/foot_contact_loss.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+#include "core/generate/marker_excess.h"
 #include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "core/ops/reduction.h"
@@ -13,26 +15,36 @@ namespace motion {
 namespace {
 
 constexpr int kToes[] = {13, 14};  // LTOE, RTOE
-constexpr double kMetresToCm = 100.0;
+
+// Coordinate `axis` of toe marker `m` at frame t of motion b, in metres.
+template <typename T>
+double toe_metres(const Tensor<T>& motions, const FeatureNormalization& normalization, int64_t b, int64_t t, int m,
+                  int axis) {
+  const auto column = static_cast<std::size_t>(3 * m + axis);
+  const double value = static_cast<double>(motions.data()[(b * motions.size(1) + t) * kFeatureCount + 3 * m + axis]);
+  return value * normalization.stddev()[column] + normalization.mean()[column];
+}
 
 // The constant plant mask (B, T-1, 1) of toe marker `m`.
 template <typename T>
-Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization& normalization) {
+Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization& normalization, double max_step_cm) {
   const int64_t b_count = motions.size(0), frames = motions.size(1);
-  const int column = 3 * m + 2;
-  const double mean = normalization.mean()[static_cast<std::size_t>(column)];
-  const double std = normalization.stddev()[static_cast<std::size_t>(column)];
   Tensor<T> mask = Tensor<T>::zeros({b_count, frames - 1, 1});
   std::vector<double> height(static_cast<std::size_t>(frames));
   for (int64_t b = 0; b < b_count; ++b) {
-    for (int64_t t = 0; t < frames; ++t) {
-      height[static_cast<std::size_t>(t)] =
-          static_cast<double>(motions.data()[(b * frames + t) * kFeatureCount + column]) * std + mean;
-    }
+    for (int64_t t = 0; t < frames; ++t)
+      height[static_cast<std::size_t>(t)] = toe_metres(motions, normalization, b, t, m, 2);
     const double lowest = *std::min_element(height.begin(), height.end());
     for (int64_t t = 0; t + 1 < frames; ++t) {
-      const bool planted = height[static_cast<std::size_t>(t)] <= lowest + kPlantedHeight &&
-                           height[static_cast<std::size_t>(t + 1)] <= lowest + kPlantedHeight;
+      bool planted = height[static_cast<std::size_t>(t)] <= lowest + kPlantedHeight &&
+                     height[static_cast<std::size_t>(t + 1)] <= lowest + kPlantedHeight;
+      if (planted && max_step_cm > 0) {
+        const double dx =
+            toe_metres(motions, normalization, b, t + 1, m, 0) - toe_metres(motions, normalization, b, t, m, 0);
+        const double dy =
+            toe_metres(motions, normalization, b, t + 1, m, 1) - toe_metres(motions, normalization, b, t, m, 1);
+        planted = std::hypot(dx, dy) * kMetresToCm < max_step_cm;
+      }
       mask.data()[b * (frames - 1) + t] = planted ? T(1) : T(0);
     }
   }
@@ -42,18 +54,19 @@ Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization
 }  // namespace
 
 template <typename T>
-Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization) {
+Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization, double max_step_cm) {
   if (motions.dim() != 3 || motions.size(2) != kFeatureCount || motions.size(1) < 2) {
     throw std::invalid_argument("foot_contact_loss: motions must be (B, T >= 2, 48)");
   }
   if (normalization.features() != kFeatureCount) {
     throw std::invalid_argument("foot_contact_loss: the normalisation must have 48 features");
   }
+  if (!(max_step_cm >= 0)) throw std::invalid_argument("foot_contact_loss: max_step_cm must be >= 0");
   const int64_t frames = motions.size(1);
   Tensor<T> total;
   double planted_steps = 0;
   for (int m : kToes) {
-    const Tensor<T> mask = plant_mask(motions, m, normalization);
+    const Tensor<T> mask = plant_mask(motions, m, normalization, max_step_cm);
     for (int64_t i = 0; i < mask.numel(); ++i) planted_steps += static_cast<double>(mask.data()[i]);
     for (int axis = 0; axis < 2; ++axis) {
       const int column = 3 * m + axis;
@@ -67,7 +80,7 @@ Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization
   return mul_scalar(total, static_cast<T>(1.0 / std::max(1.0, planted_steps)));
 }
 
-template TensorF foot_contact_loss(const TensorF&, const FeatureNormalization&);
-template TensorD foot_contact_loss(const TensorD&, const FeatureNormalization&);
+template TensorF foot_contact_loss(const TensorF&, const FeatureNormalization&, double);
+template TensorD foot_contact_loss(const TensorD&, const FeatureNormalization&, double);
 
 }  // namespace motion

@@ -5,7 +5,9 @@
 // For each toe marker (LTOE, RTOE) of each motion, a frame step t -> t+1 is
 // planted when the toe's height at both ends lies within kPlantedHeight of
 // its lowest height in that motion (the foot sliding metric's definition,
-// core/eval/motion_plausibility.h). The loss is the mean squared horizontal
+// core/eval/motion_plausibility.h) and, when max_step_cm > 0, the toe's
+// horizontal step is shorter than max_step_cm: a faster step near the floor
+// is a swing, free as a lifted one. The loss is the mean squared horizontal
 // displacement of planted steps, in cm^2 per frame step:
 //   L = sum_{toe, b, t} w_btk |x_{b,t+1,k} - x_{b,t,k}|^2_xy / max(1, sum w)
 // The plant mask w is computed from the values, as a constant: no gradient
@@ -22,7 +24,9 @@
 namespace motion {
 
 // motions (B, T, 48), normalised with `normalization` -> scalar (cm^2).
+// max_step_cm 0 counts every step near the floor; negative is refused.
 template <typename T>
-Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization);
+Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization& normalization,
+                            double max_step_cm = 0);
 
 }  // namespace motion

@@ -1,10 +1,12 @@
 // The foot-contact loss: still planted toes cost nothing, a planted toe
-// sliding 1 cm per step costs 1 cm^2, a lifted toe's motion is free, and the
+// sliding 1 cm per step costs 1 cm^2, a lifted toe's motion is free (and, with
+// a step limit, a fast toe's near the floor), and the
 // gradient (first and second order) is right.
 #include "core/generate/foot_contact_loss.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/mocap/naming/markers.h"
@@ -58,11 +60,31 @@ TEST(FootContactLossTest, ALiftedToesMotionIsFreeAndTheStatisticsAreUndone) {
               1e-12);
 }
 
+TEST(FootContactLossTest, WithAStepLimitAFastToeNearTheFloorSwingsAndASlowOneGlides) {
+  // Left toe 3 cm per step, right toe 10 cm per step, both at the floor.
+  TensorD x = still_motion(3);
+  for (int64_t t = 0; t < 3; ++t) {
+    x.data()[t * kFeatureCount + 3 * kLeftToe + 0] = 0.03 * static_cast<double>(t);
+    x.data()[t * kFeatureCount + 3 * kRightToe + 1] = 0.10 * static_cast<double>(t);
+  }
+  // No limit: all 4 steps planted, (2 * 9 + 2 * 100) / 4.
+  EXPECT_NEAR(foot_contact_loss(x, identity()).item(), 54.5, 1e-9);
+  // Under 6 cm: only the left's 2 steps are planted, 9 cm^2 each.
+  EXPECT_NEAR(foot_contact_loss(x, identity(), 6.0).item(), 9.0, 1e-9);
+  // Under 2 cm: nothing is planted.
+  EXPECT_DOUBLE_EQ(foot_contact_loss(x, identity(), 2.0).item(), 0.0);
+  EXPECT_THROW(foot_contact_loss(x, identity(), -1.0), std::invalid_argument);
+  EXPECT_THROW(foot_contact_loss(x, identity(), std::nan("")), std::invalid_argument);
+}
+
 TEST(FootContactLossTest, GradientsFirstAndSecondOrder) {
   std::mt19937_64 rng(2);
   TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.01, 0.01);  // every step planted
   EXPECT_TRUE(test::gradients_are_correct(
       [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity()); }, {x}));
+  // With a step limit above every step of x (under 2 cm), the same steps are planted.
+  EXPECT_TRUE(test::gradients_are_correct(
+      [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity(), 5.0); }, {x}));
 }
 
 TEST(FootContactLossTest, WrongShapesAreRefused) {

@@ -48,6 +48,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"foot_contact_weight", "foot-contact-weight", 0, 0, 1000, false, false, true,
      "weight of the foot-contact loss on generated motions (planted toes' sliding, cm^2 per step; 0: the study's "
      "loss)"},
+    {"foot_contact_step_cm", "foot-contact-step", 0, 0, 1000, false, false, true,
+     "the foot-contact loss counts a toe's step near the floor as planted only when it also moves less than this "
+     "(cm per frame step; a faster step is a swing; 0: every step near the floor)"},
     {"scene_weight", "scene-weight", 0, 0, 1e6, false, false, true,
      "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs scene inputs; 0: off)"},
     {"clearance_weight", "clearance-weight", 0, 0, 1000, false, false, true,
