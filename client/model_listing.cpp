@@ -23,6 +23,19 @@ std::string model_line(const v1::ModelInfo& m) {
          (m.error().empty() ? "" : ": " + m.error());
 }
 
+namespace {
+
+// "labels" {name: [values]} and "scene_inputs" {name: [min, max, default]} of a generator (its
+// default version's ModelInfo or one version's GeneratorVersionSchema); nothing for none.
+template <typename Schema>
+void add_generator_schema(const Schema& s, nlohmann::json& j) {
+  for (const auto& l : s.labels())
+    j["labels"][l.name()] = std::vector<std::string>(l.values().begin(), l.values().end());
+  for (const auto& r : s.scene_inputs()) j["scene_inputs"][r.name()] = {r.min(), r.max(), r.default_value()};
+}
+
+}  // namespace
+
 nlohmann::json model_json(const v1::ModelInfo& m) {
   nlohmann::json j = {
       {"name", m.name()}, {"kind", m.kind()}, {"version", m.version()}, {"task", m.task()}, {"error", m.error()}};
@@ -30,8 +43,12 @@ nlohmann::json model_json(const v1::ModelInfo& m) {
   j["classes"] = std::vector<std::string>(m.classes().begin(), m.classes().end());
   for (const auto& [k, v] : m.provenance()) j["provenance"][k] = v;
   for (const auto& [k, v] : m.metrics()) j["metrics"][k] = v;
-  for (const auto& l : m.labels())
-    j["labels"][l.name()] = std::vector<std::string>(l.values().begin(), l.values().end());
+  add_generator_schema(m, j);
+  for (const auto& s : m.version_schemas()) {
+    nlohmann::json& version = j["version_schemas"][std::to_string(s.version())];
+    version = nlohmann::json::object();
+    add_generator_schema(s, version);
+  }
   j["policy"] = m.policy();
   j["policy_from_file"] = m.policy_from_file();
   j["version_labels"] = nlohmann::json::object();

@@ -51,5 +51,31 @@ TEST(ModelListing, JsonHasEveryVersionField) {
   EXPECT_EQ(j["serving_versions"], nlohmann::json::array({5}));
 }
 
+TEST(ModelListing, JsonHasEachServingGeneratorVersionsLabelsAndSceneRanges) {
+  motion::v1::ModelInfo m;
+  m.set_kind("generator");
+  motion::v1::LabelSchema* weight = m.add_labels();
+  weight->set_name("weight");
+  weight->add_values("heavy");
+  motion::v1::GeneratorVersionSchema* plain = m.add_version_schemas();
+  plain->set_version(10);
+  *plain->add_labels() = *weight;
+  motion::v1::GeneratorVersionSchema* scene = m.add_version_schemas();
+  scene->set_version(16);
+  motion::v1::SceneInputRange* height = scene->add_scene_inputs();
+  height->set_name("start_table_height_m");
+  height->set_min(0.556);
+  height->set_max(1.045);
+  height->set_default_value(0.75);
+  const nlohmann::json j = model_json(m);
+  EXPECT_EQ(j["labels"]["weight"], nlohmann::json::array({"heavy"}));
+  EXPECT_FALSE(j.contains("scene_inputs"));
+  EXPECT_EQ(j["version_schemas"]["10"]["labels"]["weight"], nlohmann::json::array({"heavy"}));
+  EXPECT_FALSE(j["version_schemas"]["10"].contains("scene_inputs"));
+  EXPECT_EQ(j["version_schemas"]["16"]["scene_inputs"]["start_table_height_m"],
+            nlohmann::json::array({0.556, 1.045, 0.75}));
+  EXPECT_FALSE(j["version_schemas"]["16"].contains("labels"));
+}
+
 }  // namespace
 }  // namespace motion::client

@@ -704,6 +704,23 @@ void add_metric(v1::ModelInfo& info, const std::string& name, const std::string&
   }
 }
 
+template <typename Message>
+void add_generator_schema(const GeneratorBackend& generator, Message* m) {
+  for (const auto& entry : generator.label_schema()) {
+    v1::LabelSchema* l = m->add_labels();
+    l->set_name(entry.name);
+    for (const auto& v : entry.values) l->add_values(v);
+    l->set_default_value(entry.default_value);
+  }
+  for (const SceneInput& input : generator.scene_inputs()) {
+    v1::SceneInputRange* r = m->add_scene_inputs();
+    r->set_name(input.name);
+    r->set_min(input.lo);
+    r->set_max(input.hi);
+    r->set_default_value(input.default_value);
+  }
+}
+
 void fill_model_info(const ModelStatus& s, v1::ModelInfo* m) {
   m->set_name(s.name);
   m->set_kind(s.kind);
@@ -726,13 +743,13 @@ void fill_model_info(const ModelStatus& s, v1::ModelInfo* m) {
       if (k == "validation_accuracy" || k == "best_epoch" || k == "epochs_run") add_metric(*m, k, v);
     }
   }
+  for (const auto& [version, generator] : s.generators) {
+    v1::GeneratorVersionSchema* schema = m->add_version_schemas();
+    schema->set_version(version);
+    add_generator_schema(*generator, schema);
+  }
   if (s.generator) {
-    for (const auto& entry : s.generator->label_schema()) {
-      v1::LabelSchema* l = m->add_labels();
-      l->set_name(entry.name);
-      for (const auto& v : entry.values) l->add_values(v);
-      l->set_default_value(entry.default_value);
-    }
+    add_generator_schema(*s.generator, m);
     for (const auto& [k, v] : s.generator->provenance()) {
       (*m->mutable_provenance())[k] = v;
       // The evaluation `motion-lab publish generator` stored (eval_fid_test, eval_real_accuracy, ...).

@@ -1420,6 +1420,38 @@ TEST_F(ServerTest, MetricsAreScrapedOverHttp) {
   EXPECT_EQ(sample(body, "motion_train_jobs_total{result=\"failed\"}"), 0);
 }
 
+// Every serving version is listed with what a request to it may ask: a candidate reached by its label
+// too, with its scene inputs' trained ranges, before it is the default version.
+TEST_F(ServerTest, ListModelsDescribesEveryServingGeneratorVersionWithItsSceneRanges) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  publish_model_version(generator_dir(), testing_support::untrained_scene_generator_model().to_checkpoint());
+  std::ofstream(fs::path(generator_dir()) / "versions.json") << R"({"labels": {"candidate": 2}, "unserved": [2]})";
+  start();
+  const v1::ListModelsResponse models = list();
+  const v1::ModelInfo* info = listed(models, "generator-cond");
+  ASSERT_NE(info, nullptr);
+  EXPECT_EQ(info->version(), 1);
+  EXPECT_EQ(info->labels_size(), 2);
+  EXPECT_EQ(info->scene_inputs_size(), 0);  // the default version knows no scene
+  ASSERT_EQ(info->version_schemas_size(), 2);
+  const v1::GeneratorVersionSchema& study = info->version_schemas(0);
+  EXPECT_EQ(study.version(), 1);
+  EXPECT_EQ(study.labels_size(), 2);
+  EXPECT_EQ(study.scene_inputs_size(), 0);
+  const v1::GeneratorVersionSchema& candidate = info->version_schemas(1);
+  EXPECT_EQ(candidate.version(), 2);
+  const std::vector<SceneInput> trained = testing_support::untrained_scene_generator_model().schema().scene_inputs();
+  ASSERT_EQ(candidate.scene_inputs_size(), static_cast<int>(trained.size()));
+  for (std::size_t i = 0; i < trained.size(); ++i) {
+    const v1::SceneInputRange& r = candidate.scene_inputs(static_cast<int>(i));
+    EXPECT_EQ(r.name(), trained[i].name);
+    EXPECT_EQ(r.min(), trained[i].lo);
+    EXPECT_EQ(r.max(), trained[i].hi);
+    EXPECT_EQ(r.default_value(), trained[i].default_value);
+  }
+  EXPECT_EQ(candidate.scene_inputs(0).name(), "bowl_end_x_m");
+}
+
 TEST_F(ServerTest, GenerateTakesTheSceneWithinTheGeneratorsTrainedRange) {
   publish_model_version(generator_dir(), testing_support::untrained_scene_generator_model().to_checkpoint());
   publish_model_version((root_ / "models" / "generator-plain").string(), test_generator_model().to_checkpoint());

@@ -154,6 +154,30 @@ function versionOption(value, text, data = {}) {
   return o;
 }
 
+// What the chosen version may be asked (its GeneratorVersionSchema from /v1/models): the size
+// choice offers its sizes, and the table heights its trained range. Unknown (the fixed choice):
+// every size and the fields' own limits.
+const schemas = new Map();  // version option value -> { labels, sceneInputs }
+
+function applySchema() {
+  const schema = schemas.get($('version').value);
+  if (!schema) return;
+  const size = (schema.labels || []).find((l) => l.name === 'size');
+  const chosen = $('size').value;
+  $('size').textContent = '';
+  $('size').appendChild(versionOption('', '(not sent)'));
+  for (const v of size ? size.values : []) $('size').appendChild(versionOption(v, v));
+  $('size').value = size && size.values.includes(chosen) ? chosen : '';
+  const ranges = Object.fromEntries((schema.sceneInputs || []).map((r) => [r.name, r]));
+  for (const [id, name] of [['start-height', 'start_table_height_m'], ['end-height', 'end_table_height_m']]) {
+    const r = ranges[name];
+    $(id).min = r ? String(r.min ?? 0) : '';
+    $(id).max = r ? String(r.max ?? 0) : '';
+    $(id).title = r ? `trained range ${r.min ?? 0}-${r.max ?? 0} m` : 'this version has no scene inputs';
+  }
+  document.body.dataset.scene = Object.keys(ranges).length ? 'yes' : 'no';
+}
+
 // The generators' labels and serving versions from ListModels (GET /v1/models). Without the
 // route the page keeps its fixed choice (the served default or the label "candidate").
 async function listVersions() {
@@ -164,6 +188,9 @@ async function listVersions() {
     if (!generators.length) throw new Error('no generator');
     select.textContent = '';
     select.appendChild(versionOption('', 'served default'));
+    const byDefault = generators.find((g) => g.name === 'generator') || [...generators].sort((a, b) => (a.name < b.name ? -1 : 1))[0];
+    const schemaOf = (g, v) => (g.versionSchemas || []).find((s) => String(s.version) === String(v));
+    if (schemaOf(byDefault, byDefault.version)) schemas.set('', schemaOf(byDefault, byDefault.version));
     for (const g of generators) {
       const group = document.createElement('optgroup');
       group.label = g.name;
@@ -182,8 +209,12 @@ async function listVersions() {
         group.appendChild(versionOption(`${g.name}/number:${v}`, `${g.name} v${v}`, { model: g.name, number: v }));
       }
       select.appendChild(group);
+      for (const o of group.querySelectorAll('option')) {
+        if (schemaOf(g, o.dataset.number)) schemas.set(o.value, schemaOf(g, o.dataset.number));
+      }
     }
     document.body.dataset.versions = 'listed';
+    applySchema();
   } catch (e) {
     select.title = `the versions could not be listed (${e.message}); the fixed choice is offered`;
     document.body.dataset.versions = 'fixed';
@@ -359,5 +390,6 @@ renderer.setAnimationLoop(() => {
   controls.update();
   renderer.render(scene, camera);
 });
+$('version').addEventListener('change', applySchema);
 listVersions();
 document.body.dataset.ready = 'true';

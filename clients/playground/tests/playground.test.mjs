@@ -118,8 +118,24 @@ test('the candidate carries the bowl to the destination; the served default refu
   assert.ok(refused.error && refused.generated === null, 'a destination for the served default: ' + refused.status);
   assert.match(refused.status, /FAILED_PRECONDITION: placement: .*no scene inputs/);
 
-  // The candidate, size L, to (1.5, 0.8) from a 0.7 m table to a 0.9 m one.
+  // The served default has no size and no scene inputs: the size choice offers nothing to send.
+  assert.deepEqual(await page.$$eval('#size option', (os) => os.map((o) => o.value)), ['']);
+  assert.equal(await page.getAttribute('body', 'data-scene'), 'no');
+
+  // The candidate, size L, to (1.5, 0.8) from a 0.7 m table to a 0.9 m one. Its sizes and its
+  // trained table heights are those /v1/models lists for its version.
   await page.selectOption('#version', await candidate.getAttribute('value'));
+  const listed = await page.evaluate(async (number) => {
+    const { models } = await (await fetch('/v1/models')).json();
+    const g = models.find((m) => m.name === 'generator-cond');
+    return g.versionSchemas.find((s) => String(s.version) === number);
+  }, await candidate.getAttribute('data-number'));
+  const sizes = listed.labels.find((l) => l.name === 'size').values;
+  assert.deepEqual(await page.$$eval('#size option', (os) => os.map((o) => o.value)), ['', ...sizes]);
+  const startRange = listed.sceneInputs.find((r) => r.name === 'start_table_height_m');
+  assert.equal(Number(await page.getAttribute('#start-height', 'min')), startRange.min);
+  assert.equal(Number(await page.getAttribute('#start-height', 'max')), startRange.max);
+  assert.equal(await page.getAttribute('body', 'data-scene'), 'yes');
   await page.selectOption('#size', 'L');
   const g = await generate(page);
   assert.equal(g.generated, '1', g.status);

@@ -1,6 +1,5 @@
 """motion_client.Client: motiond over gRPC from Python (numpy in, numpy out)."""
 import os
-import re
 
 import grpc
 import numpy as np
@@ -63,11 +62,11 @@ def _event(e):
             "classified_from_s": m.classified_from_s, "classified_to_s": m.classified_to_s}
 
 
-def _scene_ranges(condition):
-    """{input: (low, high)} from a generator's provenance "condition" (ConditionSchema::describe: labels as
-    name(values) and scene inputs as name[low,high], space-separated)."""
-    return {name: (float(low), float(high))
-            for name, low, high in re.findall(r"(?:^| )(\w+)\[([^,\]]+),([^\]]+)\]", condition)}
+def _generator_schema(s):
+    """{"labels": {name: {"values", "default"}}, "scene": {input: (low, high)}} of a ModelInfo or a
+    GeneratorVersionSchema."""
+    return {"labels": {l.name: {"values": list(l.values), "default": l.default_value} for l in s.labels},
+            "scene": {r.name: (r.min, r.max) for r in s.scene_inputs}}
 
 
 def _model(m):
@@ -75,8 +74,8 @@ def _model(m):
              "state": pb.ModelState.Name(m.state), "error": m.error, "serving_versions": list(m.serving_versions),
              "version_labels": dict(m.version_labels)}
     if m.kind == "generator":
-        entry["labels"] = {s.name: {"values": list(s.values), "default": s.default_value} for s in m.labels}
-        entry["scene"] = _scene_ranges(m.provenance.get("condition", ""))
+        entry.update(_generator_schema(m))
+        entry["version_schemas"] = {s.version: _generator_schema(s) for s in m.version_schemas}
     return entry
 
 
@@ -159,14 +158,16 @@ class Client:
         """The models as dicts: name, kind, version (the default), versions, state, error; serving_versions,
         version_labels ({label: version}); generators also labels ({name: {"values": [...], "default": value
         or ""}}) and scene ({input: (low, high)}, the trained ranges of a generator conditioned on the scene),
-        both of the default version (ListModels describes no other)."""
+        both of the default version, and version_schemas ({version: {"labels", "scene"}}) for every serving
+        version, a labelled candidate too."""
         response = self._call(self._stub.ListModels, pb.ListModelsRequest())
         return [_model(m) for m in response.models]
 
-    def generator_info(self, model=""):
-        """One generator's entry of models() (see there): its label schema and scene ranges. model "": the
+    def generator_info(self, model="", version=None):
+        """One generator's entry of models() (see there), with "version", "labels" and "scene" those of the
+        version asked for: None the default one, an int a version number, a str a label. model "": the
         one Generate answers with by default (the folder "generator" if it serves, else the first serving
-        generator by name). Raises NotFound when there is none."""
+        generator by name). Raises NotFound when there is no such generator or it serves no such version."""
         generators = [m for m in self.models() if m["kind"] == "generator"]
         if model:
             found = [m for m in generators if m["name"] == model]
@@ -175,7 +176,16 @@ class Client:
             found = [m for m in serving if m["name"] == "generator"] or sorted(serving, key=lambda m: m["name"])
         if not found:
             raise NotFound(grpc.StatusCode.NOT_FOUND, "no generator %r" % model if model else "no serving generator")
-        return found[0]
+        entry = found[0]
+        if version is None:
+            return entry
+        request = pb.GenerateRequest()
+        _model_version(request, version)  # the same checks as generate's
+        number = entry["version_labels"].get(version) if isinstance(version, str) else version
+        if number not in entry["version_schemas"]:
+            raise NotFound(grpc.StatusCode.NOT_FOUND,
+                           "generator %s serves no version %r" % (entry["name"], version))
+        return dict(entry, version=number, **entry["version_schemas"][number])
 
     def reload(self):
         """Rescans the server's model repository (needs the token when the server has one)."""

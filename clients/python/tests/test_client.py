@@ -99,13 +99,30 @@ class ClientTest(unittest.TestCase):
         self.assertIn(served["version_labels"]["candidate"], served["serving_versions"])
         with self.assertRaises(motion_client.NotFound):
             self.client.generator_info("classifier-weight")
-        # The candidate's provenance "condition" (ListModels shows it once it is the default version).
-        condition = ("weight(heavy,heavier,heaviest) balance(balanced,unbalanced) size(S,M,L,XL; default M) "
-                     "bowl_end_x_m[-2.85,2.76] bowl_end_y_m[-2.84,2.87] start_table_height_m[0.556,1.04] "
-                     "end_table_height_m[0.5556,1.048]")
-        self.assertEqual(motion_client.client._scene_ranges(condition),
-                         {"bowl_end_x_m": (-2.85, 2.76), "bowl_end_y_m": (-2.84, 2.87),
-                          "start_table_height_m": (0.556, 1.04), "end_table_height_m": (0.5556, 1.048)})
+        # The candidate, described by its label before it is the default version.
+        candidate = self.client.generator_info("generator-cond", version="candidate")
+        self.assertEqual(candidate["version"], served["version_labels"]["candidate"])
+        self.assertEqual(candidate, self.client.generator_info("generator-cond", version=candidate["version"]))
+        self.assertEqual(candidate["labels"]["size"]["values"], ["S", "M", "L", "XL"])
+        self.assertEqual(set(candidate["scene"]),
+                         {"bowl_end_x_m", "bowl_end_y_m", "start_table_height_m", "end_table_height_m"})
+        low, high = candidate["scene"]["start_table_height_m"]
+        self.assertTrue(0.4 < low < high < 1.2, (low, high))
+        # A request just inside the range it lists is served, and just outside refused, naming the field.
+        to = (1.0, 0.0)
+        inside = self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to,
+                                      heights=(low + 0.01, 0.8))
+        self.assertEqual(inside.model_version, candidate["version"])
+        with self.assertRaises(motion_client.InvalidArgument) as e:
+            self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to,
+                                 heights=(low - 0.01, 0.8))
+        self.assertIn("start_table_height_m", e.exception.message)
+        self.assertEqual(self.client.generator_info("generator-cond", version=10)["scene"], {})
+        for missing in ("no-such-label", 999):
+            with self.assertRaises(motion_client.NotFound):
+                self.client.generator_info("generator-cond", version=missing)
+        with self.assertRaises(ValueError):
+            self.client.generator_info("generator-cond", version=0)
 
     def test_classify_a_csv_file_and_an_array(self):
         [from_file] = self.client.classify(TRIAL)
