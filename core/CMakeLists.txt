@@ -99,7 +99,8 @@ motion_add_layer(mocap_preprocessing FOLDERS mocap/preprocessing DEPS mocap moca
 motion_add_layer(mocap_skeleton FOLDERS mocap/skeleton DEPS mocap mocap_naming mocap_preprocessing)
 motion_add_layer(mocap_dataset FOLDERS mocap/dataset DEPS mocap mocap_naming mocap_formats mocap_preprocessing io random)
 # The metrics: of classifications, of feature sets (FID, diversity,
-# multimodality) and of the plausibility of motions' marker trajectories.
+# multimodality) and of the plausibility of motions' marker trajectories, and
+# the quantile of a sample.
 motion_add_layer(eval FOLDERS eval DEPS random mocap)
 motion_add_layer(animation FOLDERS animation DEPS mocap mocap_naming mocap_preprocessing mocap_skeleton io)
 motion_add_layer(sim FOLDERS sim DEPS kernel io random mocap mocap_naming mocap_formats mocap_preprocessing

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/eval/quantile.h"
 #include "core/generate/conditional_claims.h"
 #include "core/generate/generator_metrics.h"
 #include "core/generate/scene_accuracy.h"

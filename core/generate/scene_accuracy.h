@@ -28,9 +28,6 @@ struct SceneErrorStats {
   double requested_distance_median_m = 0;
 };
 
-// The q-quantile (0 <= q <= 1) of values (NaN when empty).
-double quantile(std::vector<double> values, double q);
-
 // Over pairs of requested and measured scenes (same length; NaN figures when empty).
 SceneErrorStats scene_error_stats(const std::vector<SceneValues>& requested, const std::vector<SceneValues>& measured);
 

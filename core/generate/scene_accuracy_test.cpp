@@ -6,21 +6,12 @@
 
 #include <cmath>
 
+#include "core/eval/quantile.h"
 #include "core/mocap/dataset/synthetic_carry.h"
 #include "tests/support/generator_fixtures.h"
 
 namespace motion {
 namespace {
-
-TEST(SceneAccuracyTest, QuantilesInterpolateBetweenOrderStatistics) {
-  std::vector<double> v;
-  for (int i = 100; i >= 0; --i) v.push_back(i);
-  EXPECT_DOUBLE_EQ(quantile(v, 0.5), 50.0);
-  EXPECT_DOUBLE_EQ(quantile(v, 0.95), 95.0);
-  EXPECT_DOUBLE_EQ(quantile({1.0, 2.0}, 0.5), 1.5);
-  EXPECT_DOUBLE_EQ(quantile({1.0, 2.0, 4.0, 8.0}, 0.95), 4.0 + 0.85 * 4.0);  // at 2.85
-  EXPECT_TRUE(std::isnan(quantile({}, 0.5)));
-}
 
 TEST(SceneAccuracyTest, EndErrorIsTheHorizontalDistanceToTheRequestedEnd) {
   // Three requests and what came out: end errors 0.05 (3-4-5), 0 and 1; heights off by 0.02 / 0.1.

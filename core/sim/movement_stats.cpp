@@ -85,13 +85,4 @@ std::vector<Movement> find_movements(const std::vector<double>& speed, double ra
   return out;
 }
 
-double quantile(std::vector<double> values, double p) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(values.begin(), values.end());
-  const double x = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto i = static_cast<std::size_t>(std::floor(x));
-  const std::size_t j = std::min(i + 1, values.size() - 1);
-  return values[i] + (x - static_cast<double>(i)) * (values[j] - values[i]);
-}
-
 }  // namespace motion::sim

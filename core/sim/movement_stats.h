@@ -31,7 +31,4 @@ struct Movement {
 std::vector<Movement> find_movements(const std::vector<double>& speed, double rate_hz, double threshold = 0.10,
                                      double min_duration_s = 0.15);
 
-// p-quantile (0 ... 1) by linear interpolation of the sorted values (NaN when empty).
-double quantile(std::vector<double> values, double p);
-
 }  // namespace motion::sim

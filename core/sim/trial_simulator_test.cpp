@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/quantile.h"
 #include "core/mocap/naming/markers.h"
 #include "core/sim/body_kinematics.h"
 #include "core/sim/corpus.h"
