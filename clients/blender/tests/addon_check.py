@@ -4,18 +4,22 @@
 # against a live motiond and checks what it imported: one armature per motion
 # with the rig's hand and bowl bones and an action whose frames are the clip's
 # (frame rate x duration), and the scene's frame rate and range set from it.
-# Then the served generator asked for a destination: the operator reports
-# motiond's refusal. Then the candidate (version label "candidate") with a
-# destination and the bowl's size: the labelled version answers, the motions' bowl
-# marker ends where asked (the placement puts its last sample there; the
-# armatures keep it as motion_bowl_end) and the rig's bowl bone starts at the
-# start (the origin) and ends in the direction asked. Not at the point asked:
-# the rig is scaled to the character's height about the floor under the bowl's
-# start (docs/character-rig.md) and the bowl follows the holding hand, so the
-# bone ends short of it by a factor printed here (in place, the root would not
+# Then requests the chosen version's schema rules out, each refused by the
+# operator itself (no Generate call) with an error naming the field and the
+# choices or the range: a destination and a size for the served default version
+# (no scene inputs, no size label), a 0.3 m end table and a To X beyond the
+# trained range for the candidate; a version that does not serve is NOT_FOUND.
+# Check version shows the candidate's sizes and trained ranges in the panel.
+# Then the candidate (version label "candidate") with a destination and the
+# bowl's size: the labelled version answers, the motions' bowl marker ends
+# where asked (the placement puts its last sample there; the armatures keep it
+# as motion_bowl_end) and the rig's bowl bone starts at the start (the origin)
+# and ends in the direction asked. Not at the point asked: the rig is scaled to
+# the character's height about the floor under the bowl's start
+# (docs/character-rig.md) and the bowl follows the holding hand, so the bone
+# ends near it, at a share of the way printed here (in place, the root would not
 # travel at all).
 import math
-import sys
 import sys
 
 import bpy
@@ -53,28 +57,72 @@ check(bpy.context.scene.render.fps == 60, "scene fps %d" % bpy.context.scene.ren
 check(bpy.context.scene.frame_end > 60, "scene frame_end %d" % bpy.context.scene.frame_end)
 check(len([o for o in bpy.data.objects if o.type == "MESH"]) >= 2, "no meshes imported")
 
-# The served generator knows no scene: motiond's refusal is the operator's error report.
+from motion_client import Client  # noqa: E402
+
+with Client(server) as client:
+    served = client.generator_info()
+    candidate_info = client.generator_info(version="candidate")
+candidate = candidate_info["version"]
+generate_calls = []
+real_generate = Client.generate
+
+
+def counted_generate(self, *args, **kwargs):
+    generate_calls.append(kwargs)
+    return real_generate(self, *args, **kwargs)
+
+
+Client.generate = counted_generate
+
+
+def refusal(what, *expected):
+    """Runs Generate expecting the add-on's own error, with each of `expected` in it and no Generate call."""
+    calls = len(generate_calls)
+    try:
+        outcome = bpy.ops.motion.generate_carry()
+    except RuntimeError as e:  # bpy.ops raises an operator's ERROR report
+        outcome = str(e)
+    check(isinstance(outcome, str) and all(x in outcome for x in expected),
+          "%s: %s, expected an error with %s" % (what, outcome, expected))
+    check(len(generate_calls) == calls, "%s: Generate was called" % what)
+    print("blender: %s: %s" % (what, str(outcome).strip().splitlines()[-1]))
+
+
+# The served default version knows neither the scene nor the size.
 TO, HEIGHTS = (1.5, 0.8), (0.7, 0.9)  # where the bowl is to come to rest (lab x, y), the tables' heights
 s.set_destination = True
 s.to_x, s.to_y = TO
 s.start_table_height, s.end_table_height = HEIGHTS
-try:
-    refused = bpy.ops.motion.generate_carry()
-except RuntimeError as e:  # bpy.ops raises an operator's ERROR report
-    refused = str(e)
-check("FAILED_PRECONDITION" in str(refused), "the served generator with a destination: %s" % (refused,))
+refusal("the served version %d with a destination" % served["version"], "Set destination", "no scene inputs",
+        "version %d" % served["version"])
+s.set_destination, s.size = False, "L"
+refusal("the served version %d with size L" % served["version"], "Size L", "no size label")
+# The candidate: a table and a destination outside its trained ranges.
+s.version, s.set_destination, s.size, s.seed = "candidate", True, "L", 11
+s.end_table_height = 0.3
+refusal("the candidate with a 0.3 m end table", "End table 0.3 m", "[%g, %g]" % candidate_info["scene"][
+    "end_table_height_m"], "version %d (candidate)" % candidate)
+s.end_table_height, s.to_x = HEIGHTS[1], candidate_info["scene"]["bowl_end_x_m"][1] + 0.5
+refusal("the candidate with To X beyond its range", "To X", "[%g, %g]" % candidate_info["scene"]["bowl_end_x_m"])
+s.to_x = TO[0]
+s.version = "no-such-label"
+refusal("a version that does not serve", "NOT_FOUND")
+# Check version: the candidate's sizes and ranges in the panel.
+s.version = "candidate"
+check(bpy.ops.motion.check_version() == {"FINISHED"}, "Check version did not finish")
+lines = motion_carry._checked.get((s.server, "candidate"), [])
+check(any(line.startswith("Size: S, M, L, XL") for line in lines), "Check version's lines: %s" % lines)
+check("Start table: %g to %g m" % candidate_info["scene"]["start_table_height_m"] in lines,
+      "Check version's lines: %s" % lines)
+print("blender: Check version: %s" % " | ".join(lines))
 
-# The candidate: conditioned on the scene and the bowl's size.
+# The candidate: conditioned on the scene and the bowl's size, asked within its ranges.
 before = set(bpy.data.objects)
-s.version, s.size, s.seed = "candidate", "L", 11
 check(bpy.ops.motion.generate_carry() == {"FINISHED"}, "the operator did not finish for the candidate")
+check(len(generate_calls) == 1, "%d Generate calls in all, expected 1 (the candidate's)" % len(generate_calls))
 placed = [o for o in bpy.data.objects if o.type == "ARMATURE" and o not in before]
 check(len(placed) == 2, "%d armatures from the candidate, expected 2" % len(placed))
 asked_direction = math.atan2(TO[1], TO[0])
-from motion_client import Client  # noqa: E402
-
-with Client(server) as client:
-    candidate = client.generator_info("generator-cond")["version_labels"]["candidate"]
 for a in placed:
     check(a.get("motion_version") == candidate,
           "%s: version %s, expected %d" % (a.name, a.get("motion_version"), candidate))
