@@ -113,14 +113,19 @@ std::string to_string(GeneratorOutput output) {
   return "markers";
 }
 
+namespace {
+
+// Every output layer, in the order generator_output_names() lists their names.
+constexpr GeneratorOutput kGeneratorOutputs[] = {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers,
+                                                 GeneratorOutput::kRigidGrounded, GeneratorOutput::kRigidReach,
+                                                 GeneratorOutput::kRigidLegs};
+
+}  // namespace
+
 const std::vector<std::string>& generator_output_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
-    for (const GeneratorOutput o :
-         {GeneratorOutput::kMarkers, GeneratorOutput::kRigidMarkers, GeneratorOutput::kRigidGrounded,
-          GeneratorOutput::kRigidReach, GeneratorOutput::kRigidLegs}) {
-      n.push_back(to_string(o));
-    }
+    for (const GeneratorOutput o : kGeneratorOutputs) n.push_back(to_string(o));
     return n;
   }();
   return names;
@@ -132,7 +137,7 @@ GeneratorOutput parse_generator_output(const std::string& name) {
   if (it == names.end()) {
     throw std::invalid_argument("unknown generator output '" + name + "' (" + join_list(names, ", ") + ")");
   }
-  return static_cast<GeneratorOutput>(it - names.begin());
+  return kGeneratorOutputs[it - names.begin()];
 }
 
 GeneratorModel::GeneratorModel(ConditionSchema schema, GanVariant variant, uint64_t init_seed, GeneratorOutput output)

@@ -82,7 +82,7 @@ GanVariant parse_gan_variant(const std::string& name);  // throws std::invalid_a
 enum class GeneratorOutput { kMarkers, kRigidMarkers, kRigidGrounded, kRigidReach, kRigidLegs };
 std::string to_string(GeneratorOutput output);
 GeneratorOutput parse_generator_output(const std::string& name);  // throws std::invalid_argument
-// Every output layer's name, in the enum's order (what parse_generator_output accepts).
+// Every output layer's name (what parse_generator_output accepts).
 const std::vector<std::string>& generator_output_names();
 
 // One standard normal from two raw draws (Box-Muller, cosine branch; the
