@@ -1,7 +1,8 @@
 // The foot-contact loss: still planted toes cost nothing, a planted toe
 // sliding 1 cm per step costs 1 cm^2, a lifted toe's motion is free (and, with
-// a step limit, a fast toe's near the floor), and the
-// gradient (first and second order) is right.
+// a step limit, a fast toe's near the floor), a soft plant weight lets a
+// moving toe lower the loss by rising, and the gradient (first and second
+// order) is right.
 #include "core/generate/foot_contact_loss.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/autograd/engine.h"
 #include "core/mocap/naming/markers.h"
 #include "tests/support/gradcheck.h"
 
@@ -77,6 +79,29 @@ TEST(FootContactLossTest, WithAStepLimitAFastToeNearTheFloorSwingsAndASlowOneGli
   EXPECT_THROW(foot_contact_loss(x, identity(), std::nan("")), std::invalid_argument);
 }
 
+TEST(FootContactLossTest, ASoftPlantWeighsAStepByItsToesHeightAndRisingLowersTheLoss) {
+  // Left toe slides 1 cm per step; its frame 2 is 1 cm above its lowest.
+  TensorD x = still_motion(3);
+  for (int64_t t = 0; t < 3; ++t) x.data()[t * kFeatureCount + 3 * kLeftToe + 0] = 0.01 * static_cast<double>(t);
+  x.data()[2 * kFeatureCount + 3 * kLeftToe + 2] += 0.01;
+  // Lift 2 cm: r = 1, 1, 0.5; left steps weigh 1 and 0.5, right steps 1 and 1.
+  // sum w d^2 = 1 + 0.5 (left), sum w = 1.5 + 2.
+  EXPECT_NEAR(foot_contact_loss(x, identity(), 0.0, 2.0).item(), 1.5 / 3.5, 1e-12);
+  // The hard mask counts both left steps (within 2 cm): (1 + 1) / 4.
+  EXPECT_NEAR(foot_contact_loss(x, identity()).item(), 0.5, 1e-12);
+  // The gradient on the sliding toe's height of frame 1 is negative with the
+  // soft weight (rising lowers the loss) and zero with the constant mask.
+  const auto height_gradient = [&](double lift_cm) {
+    TensorD y = x.clone();
+    y.set_requires_grad(true);
+    backward(foot_contact_loss(y, identity(), 0.0, lift_cm));
+    return y.grad().data()[1 * kFeatureCount + 3 * kLeftToe + 2];
+  };
+  EXPECT_LT(height_gradient(2.0), 0.0);
+  EXPECT_DOUBLE_EQ(height_gradient(0.0), 0.0);
+  EXPECT_THROW(foot_contact_loss(x, identity(), 0.0, -1.0), std::invalid_argument);
+}
+
 TEST(FootContactLossTest, GradientsFirstAndSecondOrder) {
   std::mt19937_64 rng(2);
   TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.01, 0.01);  // every step planted
@@ -85,6 +110,11 @@ TEST(FootContactLossTest, GradientsFirstAndSecondOrder) {
   // With a step limit above every step of x (under 2 cm), the same steps are planted.
   EXPECT_TRUE(test::gradients_are_correct(
       [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity(), 5.0); }, {x}));
+  // A soft plant weight over 5 cm: every frame's r lies in (0.6, 1].
+  EXPECT_TRUE(test::gradients_are_correct(
+      [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity(), 0.0, 5.0); }, {x}));
+  EXPECT_TRUE(test::gradients_are_correct(
+      [](const std::vector<TensorD>& in) { return foot_contact_loss(in[0], identity(), 5.0, 5.0); }, {x}));
 }
 
 TEST(FootContactLossTest, WrongShapesAreRefused) {

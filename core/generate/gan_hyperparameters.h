@@ -51,6 +51,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"foot_contact_step_cm", "foot-contact-step", 0, 0, 1000, false, false, true,
      "the foot-contact loss counts a toe's step near the floor as planted only when it also moves less than this "
      "(cm per frame step; a faster step is a swing; 0: every step near the floor)"},
+    {"foot_contact_lift_cm", "foot-contact-lift", 0, 0, 100, false, false, true,
+     "the foot-contact loss weighs a step by how near the floor the toe is, from 1 at its lowest to 0 this far above "
+     "it, and lets the gradient lift a moving toe (cm; 0: a constant mask of the steps within 2 cm)"},
     {"scene_weight", "scene-weight", 0, 0, 1e6, false, false, true,
      "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs scene inputs; 0: off)"},
     {"clearance_weight", "clearance-weight", 0, 0, 1000, false, false, true,

@@ -90,9 +90,8 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
   }
   return {
       {"foot_contact_loss", options.foot_contact_weight,
-       [&norm, step = options.foot_contact_step_cm](const TensorF& g, const TensorF&) {
-         return foot_contact_loss(g, norm, step);
-       }},
+       [&norm, step = options.foot_contact_step_cm, lift = options.foot_contact_lift_cm](
+           const TensorF& g, const TensorF&) { return foot_contact_loss(g, norm, step, lift); }},
       {"scene_end_loss", options.scene_weight,
        [&model](const TensorF& g, const TensorF& y) {
          return scene_end_loss(g, y, model.schema(), model.normalization);

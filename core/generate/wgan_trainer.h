@@ -8,7 +8,9 @@
 //   Foot contact (foot_contact_weight f > 0): the generator's loss gains
 //     f * foot_contact_loss(G(z, y)) (foot_contact_loss.h): planted toes
 //     should not slide; with foot_contact_step_cm > 0 a step moving that far or
-//     further is a swing, not a plant. f = 0 (the default, the study's loss)
+//     further is a swing, not a plant; with foot_contact_lift_cm > 0 the
+//     plants are weighed by the toe's height and lifting a moving toe lowers
+//     the loss. f = 0 (the default, the study's loss)
 //     skips it.
 //   Scene (scene_weight s > 0, a generator with scene inputs): the generator's
 //     loss gains s * scene_end_loss(G(z, y), y) (scene_loss.h): the bowl
@@ -70,6 +72,7 @@ struct GanTrainingOptions {
   double aux_classifier_weight = gan_default("aux_classifier_weight");  // auxiliary cell classifier; needs a condition
   double foot_contact_weight = gan_default("foot_contact_weight");      // + w * foot_contact_loss (foot_contact_loss.h)
   double foot_contact_step_cm = gan_default("foot_contact_step_cm");    // foot_contact_loss's max_step_cm
+  double foot_contact_lift_cm = gan_default("foot_contact_lift_cm");    // foot_contact_loss's lift_cm
   double scene_weight = gan_default("scene_weight");          // + w * scene_end_loss (scene_loss.h); needs scene inputs
   double clearance_weight = gan_default("clearance_weight");  // + w * torso_clearance_loss (torso_clearance_loss.h)
   double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
@@ -96,6 +99,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
   if (name == "aux_classifier_weight") return f(t.aux_classifier_weight), true;
   if (name == "foot_contact_weight") return f(t.foot_contact_weight), true;
   if (name == "foot_contact_step_cm") return f(t.foot_contact_step_cm), true;
+  if (name == "foot_contact_lift_cm") return f(t.foot_contact_lift_cm), true;
   if (name == "scene_weight") return f(t.scene_weight), true;
   if (name == "clearance_weight") return f(t.clearance_weight), true;
   if (name == "roughness_weight") return f(t.roughness_weight), true;
