@@ -44,6 +44,7 @@ nlohmann::json model_json(const v1::ModelInfo& m) {
   for (const auto& [k, v] : m.provenance()) j["provenance"][k] = v;
   for (const auto& [k, v] : m.metrics()) j["metrics"][k] = v;
   add_generator_schema(m, j);
+  if (m.kind() == "generator") j["default_generator"] = m.default_generator();
   for (const auto& s : m.version_schemas()) {
     nlohmann::json& version = j["version_schemas"][std::to_string(s.version())];
     version = nlohmann::json::object();

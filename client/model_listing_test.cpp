@@ -54,6 +54,7 @@ TEST(ModelListing, JsonHasEveryVersionField) {
 TEST(ModelListing, JsonHasEachServingGeneratorVersionsLabelsAndSceneRanges) {
   motion::v1::ModelInfo m;
   m.set_kind("generator");
+  m.set_default_generator(true);
   motion::v1::LabelSchema* weight = m.add_labels();
   weight->set_name("weight");
   weight->add_values("heavy");
@@ -70,6 +71,7 @@ TEST(ModelListing, JsonHasEachServingGeneratorVersionsLabelsAndSceneRanges) {
   const nlohmann::json j = model_json(m);
   EXPECT_EQ(j["labels"]["weight"], nlohmann::json::array({"heavy"}));
   EXPECT_FALSE(j.contains("scene_inputs"));
+  EXPECT_EQ(j["default_generator"], true);
   EXPECT_EQ(j["version_schemas"]["10"]["labels"]["weight"], nlohmann::json::array({"heavy"}));
   EXPECT_FALSE(j["version_schemas"]["10"].contains("scene_inputs"));
   EXPECT_EQ(j["version_schemas"]["16"]["scene_inputs"]["start_table_height_m"],

@@ -375,6 +375,7 @@ void ModelRegistry::set_generator(std::shared_ptr<const GeneratorBackend> genera
 
 std::vector<ModelStatus> ModelRegistry::list() const {
   std::lock_guard lock(mutex_);
+  const std::shared_ptr<const GeneratorBackend> unnamed = default_generator_locked();
   std::vector<ModelStatus> out;
   for (const auto& [name, entry] : entries_) {
     ModelStatus s;
@@ -394,6 +395,7 @@ std::vector<ModelStatus> ModelRegistry::list() const {
       s.classifier = it->second;
     if (auto it = entry->generators.find(entry->default_version); it != entry->generators.end())
       s.generator = it->second;
+    s.default_generator = s.generator && s.generator == unnamed;
     out.push_back(std::move(s));
   }
   if (generator_) {
@@ -406,6 +408,7 @@ std::vector<ModelStatus> ModelRegistry::list() const {
     s.state = {s.version, {s.version}, {}};
     s.generators[s.version] = generator_;
     s.generator = generator_;
+    s.default_generator = true;
     out.push_back(std::move(s));
   }
   return out;

@@ -97,6 +97,7 @@ struct ModelStatus {
   std::map<int64_t, std::shared_ptr<const GeneratorBackend>> generators;
   std::shared_ptr<const ServedClassifier> classifier;  // the default version's
   std::shared_ptr<const GeneratorBackend> generator;
+  bool default_generator = false;  // a Generate request without a model name reaches this one
 };
 
 struct ReloadOutcome {

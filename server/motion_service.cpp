@@ -734,6 +734,7 @@ void fill_model_info(const ModelStatus& s, v1::ModelInfo* m) {
   for (int64_t v : s.state.serving) m->add_serving_versions(v);
   for (int64_t v : s.config.unserved) m->add_unserved_versions(v);
   for (const auto& [v, error] : s.failed) (*m->mutable_failed_versions())[v] = error;
+  m->set_default_generator(s.default_generator);
   if (s.classifier) {
     const ClassifierModel& c = *s.classifier->model;
     m->set_task(to_string(c.task()));

@@ -1452,6 +1452,36 @@ TEST_F(ServerTest, ListModelsDescribesEveryServingGeneratorVersionWithItsSceneRa
   EXPECT_EQ(candidate.scene_inputs(0).name(), "bowl_end_x_m");
 }
 
+TEST_F(ServerTest, ListModelsMarksTheGeneratorARequestWithoutAModelNameReaches) {
+  publish_model_version(generator_dir(), test_generator_model().to_checkpoint());
+  publish_model_version((root_ / "models" / "generator-plain").string(), test_generator_model().to_checkpoint());
+  start();
+  const auto marked = [this] {
+    const v1::ListModelsResponse models = list();
+    std::vector<std::string> names;
+    for (const v1::ModelInfo& m : models.models())
+      if (m.default_generator()) names.push_back(m.name());
+    return names;
+  };
+  const auto unnamed_reaches = [this] {
+    v1::GenerateRequest r;
+    (*r.mutable_labels())["weight"] = "heavy";
+    (*r.mutable_labels())["balance"] = "balanced";
+    r.set_count(1);
+    v1::GenerateResponse out;
+    const grpc::Status status = generate(r, &out);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return out.model_name();
+  };
+  // Without a folder named "generator", the first serving one by name.
+  EXPECT_EQ(marked(), std::vector<std::string>{"generator-cond"});
+  EXPECT_EQ(unnamed_reaches(), "generator-cond");
+  publish_model_version((root_ / "models" / "generator").string(), test_generator_model().to_checkpoint());
+  server_->reload();
+  EXPECT_EQ(marked(), std::vector<std::string>{"generator"});
+  EXPECT_EQ(unnamed_reaches(), "generator");
+}
+
 TEST_F(ServerTest, GenerateTakesTheSceneWithinTheGeneratorsTrainedRange) {
   publish_model_version(generator_dir(), testing_support::untrained_scene_generator_model().to_checkpoint());
   publish_model_version((root_ / "models" / "generator-plain").string(), test_generator_model().to_checkpoint());

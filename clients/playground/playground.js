@@ -188,9 +188,10 @@ async function listVersions() {
     if (!generators.length) throw new Error('no generator');
     select.textContent = '';
     select.appendChild(versionOption('', 'served default'));
-    const byDefault = generators.find((g) => g.name === 'generator') || [...generators].sort((a, b) => (a.name < b.name ? -1 : 1))[0];
+    const byDefault = generators.find((g) => g.defaultGenerator);
     const schemaOf = (g, v) => (g.versionSchemas || []).find((s) => String(s.version) === String(v));
-    if (schemaOf(byDefault, byDefault.version)) schemas.set('', schemaOf(byDefault, byDefault.version));
+    const defaultSchema = byDefault && schemaOf(byDefault, byDefault.version);
+    if (defaultSchema) schemas.set('', defaultSchema);
     for (const g of generators) {
       const group = document.createElement('optgroup');
       group.label = g.name;
@@ -210,7 +211,8 @@ async function listVersions() {
       }
       select.appendChild(group);
       for (const o of group.querySelectorAll('option')) {
-        if (schemaOf(g, o.dataset.number)) schemas.set(o.value, schemaOf(g, o.dataset.number));
+        const schema = schemaOf(g, o.dataset.number);
+        if (schema) schemas.set(o.value, schema);
       }
     }
     document.body.dataset.versions = 'listed';

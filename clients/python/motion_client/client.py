@@ -75,6 +75,7 @@ def _model(m):
              "version_labels": dict(m.version_labels)}
     if m.kind == "generator":
         entry.update(_generator_schema(m))
+        entry["default"] = m.default_generator
         entry["version_schemas"] = {s.version: _generator_schema(s) for s in m.version_schemas}
     return entry
 
@@ -159,21 +160,20 @@ class Client:
         version_labels ({label: version}); generators also labels ({name: {"values": [...], "default": value
         or ""}}) and scene ({input: (low, high)}, the trained ranges of a generator conditioned on the scene),
         both of the default version, and version_schemas ({version: {"labels", "scene"}}) for every serving
-        version, a labelled candidate too."""
+        version, a labelled candidate too, and default (True for the one a Generate without a model name
+        reaches)."""
         response = self._call(self._stub.ListModels, pb.ListModelsRequest())
         return [_model(m) for m in response.models]
 
     def generator_info(self, model="", version=None):
         """One generator's entry of models() (see there), with "version", "labels" and "scene" those of the
         version asked for: None the default one, an int a version number, a str a label. model "": the
-        one Generate answers with by default (the folder "generator" if it serves, else the first serving
-        generator by name). Raises NotFound when there is no such generator or it serves no such version."""
+        one Generate answers with by default (the entry whose "default" the server sets). Raises NotFound when there is no such generator or it serves no such version."""
         generators = [m for m in self.models() if m["kind"] == "generator"]
         if model:
             found = [m for m in generators if m["name"] == model]
         else:
-            serving = [m for m in generators if m["state"] == "MODEL_STATE_AVAILABLE"]
-            found = [m for m in serving if m["name"] == "generator"] or sorted(serving, key=lambda m: m["name"])
+            found = [m for m in generators if m["default"]]
         if not found:
             raise NotFound(grpc.StatusCode.NOT_FOUND, "no generator %r" % model if model else "no serving generator")
         entry = found[0]

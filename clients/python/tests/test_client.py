@@ -91,6 +91,8 @@ class ClientTest(unittest.TestCase):
     def test_a_generators_label_schema_and_scene_ranges(self):
         served = self.client.generator_info("generator-cond")
         self.assertEqual(served, self.client.generator_info())  # the only generator is the default one
+        self.assertTrue(served["default"])
+        self.assertNotIn("default", [m for m in self.client.models() if m["kind"] == "classifier"][0])
         self.assertEqual(served["version"], 10)
         self.assertEqual(served["labels"], {"weight": {"values": ["heavy", "heavier", "heaviest"], "default": ""},
                                             "balance": {"values": ["balanced", "unbalanced"], "default": ""}})
