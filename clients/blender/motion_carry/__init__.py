@@ -118,13 +118,16 @@ _checked = {}
 
 
 def version_schema(client, version):
-    """motion_client's generator_info of the version asked (None: the default version), or None when the
-    server lists no version schemas (then Generate alone judges the request). Raises NotFound for a
-    version that does not serve, ValueError for a malformed one."""
+    """The default generator's entry with the schema of the version asked (None: the default version;
+    motion_client's generator_version), from one ListModels call, or None when the server lists no
+    version schemas (then Generate alone judges the request). Raises NotFound for a version that does
+    not serve, ValueError for a malformed one."""
+    from motion_client import generator_version
+
     entry = client.generator_info()
     if not entry.get("version_schemas"):
         return None
-    return entry if version is None else client.generator_info(version=version)
+    return generator_version(entry, version)
 
 
 def version_name(info):

@@ -6,7 +6,7 @@
         g.motions.shape            # (2, 32, 16, 3)
         c.classify("trial.csv")    # [{"weight": {"label": ..., "probabilities": {...}}, ...}]
 """
-from motion_client.client import CANONICAL_MARKERS, Client, Generated
+from motion_client.client import CANONICAL_MARKERS, Client, Generated, generator_version
 from motion_client.errors import (Cancelled, DeadlineExceeded, FailedPrecondition, InvalidArgument, MotionError,
                                   NotFound, PermissionDenied, ResourceExhausted, ServerError, Unauthenticated,
                                   Unavailable)
@@ -14,4 +14,4 @@ from motion_client.vicon_csv import read_vicon_csv
 
 __all__ = ["CANONICAL_MARKERS", "Cancelled", "Client", "DeadlineExceeded", "FailedPrecondition", "Generated",
            "InvalidArgument", "MotionError", "NotFound", "PermissionDenied", "ResourceExhausted", "ServerError",
-           "Unauthenticated", "Unavailable", "read_vicon_csv"]
+           "Unauthenticated", "Unavailable", "generator_version", "read_vicon_csv"]

@@ -96,6 +96,20 @@ def _model_version(request, version):
         request.version.number = version
 
 
+def generator_version(entry, version):
+    """A generator's entry of Client.models() with "version", "labels" and "scene" those of the version
+    asked for (None: the entry as it is, the default version's; an int: a version number; a str: a
+    label). Raises NotFound when the entry serves no such version, ValueError for a malformed one."""
+    if version is None:
+        return entry
+    request = pb.GenerateRequest()
+    _model_version(request, version)  # the same checks as generate's
+    number = entry["version_labels"].get(version) if isinstance(version, str) else version
+    if number not in entry["version_schemas"]:
+        raise NotFound(grpc.StatusCode.NOT_FOUND, "generator %s serves no version %r" % (entry["name"], version))
+    return dict(entry, version=number, **entry["version_schemas"][number])
+
+
 def _capture_file(path, file_format):
     """A Sequence holding a capture file's bytes (the server reads it)."""
     with open(path, "rb") as f:
@@ -168,7 +182,8 @@ class Client:
     def generator_info(self, model="", version=None):
         """One generator's entry of models() (see there), with "version", "labels" and "scene" those of the
         version asked for: None the default one, an int a version number, a str a label. model "": the
-        one Generate answers with by default (the entry whose "default" the server sets). Raises NotFound when there is no such generator or it serves no such version."""
+        one Generate answers with by default (the entry whose "default" the server sets). Raises NotFound
+        when there is no such generator or it serves no such version."""
         generators = [m for m in self.models() if m["kind"] == "generator"]
         if model:
             found = [m for m in generators if m["name"] == model]
@@ -176,16 +191,7 @@ class Client:
             found = [m for m in generators if m["default"]]
         if not found:
             raise NotFound(grpc.StatusCode.NOT_FOUND, "no generator %r" % model if model else "no serving generator")
-        entry = found[0]
-        if version is None:
-            return entry
-        request = pb.GenerateRequest()
-        _model_version(request, version)  # the same checks as generate's
-        number = entry["version_labels"].get(version) if isinstance(version, str) else version
-        if number not in entry["version_schemas"]:
-            raise NotFound(grpc.StatusCode.NOT_FOUND,
-                           "generator %s serves no version %r" % (entry["name"], version))
-        return dict(entry, version=number, **entry["version_schemas"][number])
+        return generator_version(found[0], version)
 
     def reload(self):
         """Rescans the server's model repository (needs the token when the server has one)."""

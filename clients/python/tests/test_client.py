@@ -105,6 +105,7 @@ class ClientTest(unittest.TestCase):
         candidate = self.client.generator_info("generator-cond", version="candidate")
         self.assertEqual(candidate["version"], served["version_labels"]["candidate"])
         self.assertEqual(candidate, self.client.generator_info("generator-cond", version=candidate["version"]))
+        self.assertEqual(candidate, motion_client.generator_version(served, "candidate"))  # no call
         self.assertEqual(candidate["labels"]["size"]["values"], ["S", "M", "L", "XL"])
         self.assertEqual(set(candidate["scene"]),
                          {"bowl_end_x_m", "bowl_end_y_m", "start_table_height_m", "end_table_height_m"})
