@@ -175,7 +175,13 @@ function applySchema() {
     $(id).max = r ? String(r.max ?? 0) : '';
     $(id).title = r ? `trained range ${r.min ?? 0}-${r.max ?? 0} m` : 'this version has no scene inputs';
   }
-  document.body.dataset.scene = Object.keys(ranges).length ? 'yes' : 'no';
+  // A version without scene inputs takes no destination: the choice is off until one that has them.
+  const scene = Object.keys(ranges).length > 0;
+  $('destination').disabled = !scene;
+  if (!scene) $('destination').checked = false;
+  $('destination').title = scene ? '' : 'this version has no scene inputs';
+  document.body.dataset.scene = scene ? 'yes' : 'no';
+  drawTables();
 }
 
 // The generators' labels and serving versions from ListModels (GET /v1/models). Without the

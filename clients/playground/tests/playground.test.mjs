@@ -4,8 +4,8 @@
 // Vicon CSV and the same trial as C3D are classified with the same labels shown;
 // the model version choice lists the generator's labels from /v1/models, and the
 // label "candidate" with a destination and a size carries the bowl to the
-// destination (its two tables drawn); a destination for the served default is
-// refused in the status line.
+// destination (its two tables drawn); the served default, which knows no scene,
+// offers no destination.
 //   MOTION_HTTP=http://127.0.0.1:PORT MOTION_TRIAL=trial.csv MOTION_TRIAL_C3D=trial.c3d \
 //     node --test tests/playground.test.mjs
 // MOTION_PLAYGROUND_DIR=DIR: the page's own files (/, /static/playground.js,
@@ -102,7 +102,7 @@ test('generate plays and a dropped trial is classified', async () => {
   await page.close();
 });
 
-test('the candidate carries the bowl to the destination; the served default refuses one', async () => {
+test('the candidate carries the bowl to the destination; the served default offers none', async () => {
   const { page, problems } = await openPlayground();
   assert.equal(await page.getAttribute('body', 'data-versions'), 'listed', 'the versions are not listed from /v1/models');
   assert.equal(await page.getAttribute('body', 'data-tables'), '0', 'tables drawn without a destination');
@@ -110,21 +110,18 @@ test('the candidate carries the bowl to the destination; the served default refu
   assert.ok(candidate, 'no option for the label candidate: ' +
             (await page.$$eval('#version option', (os) => os.map((o) => o.textContent))));
 
-  // The served default knows no scene: the destination is refused, in the status line.
-  await setDestination(page, TO);
-  assert.equal(await page.getAttribute('body', 'data-tables'), '2', 'the destination does not draw two tables');
+  // The served default has no size and no scene inputs: the size choice offers nothing to send
+  // and the destination cannot be chosen.
   await page.selectOption('#version', '');
-  const refused = await generate(page);
-  assert.ok(refused.error && refused.generated === null, 'a destination for the served default: ' + refused.status);
-  assert.match(refused.status, /FAILED_PRECONDITION: placement: .*no scene inputs/);
-
-  // The served default has no size and no scene inputs: the size choice offers nothing to send.
   assert.deepEqual(await page.$$eval('#size option', (os) => os.map((o) => o.value)), ['']);
   assert.equal(await page.getAttribute('body', 'data-scene'), 'no');
+  assert.ok(await page.isDisabled('#destination'), 'a destination offered to a version without scene inputs');
 
   // The candidate, size L, to (1.5, 0.8) from a 0.7 m table to a 0.9 m one. Its sizes and its
   // trained table heights are those /v1/models lists for its version.
   await page.selectOption('#version', await candidate.getAttribute('value'));
+  await setDestination(page, TO);
+  assert.equal(await page.getAttribute('body', 'data-tables'), '2', 'the destination does not draw two tables');
   const listed = await page.evaluate(async (number) => {
     const { models } = await (await fetch('/v1/models')).json();
     const g = models.find((m) => m.name === 'generator-cond');
@@ -151,8 +148,15 @@ test('the candidate carries the bowl to the destination; the served default refu
   const low = await generate(page);
   assert.ok(low.error, 'a 0.3 m table is accepted: ' + low.status);
   assert.match(low.status, /INVALID_ARGUMENT: placement\.end_table_height_m/);
+
+  // Back to the served default: the destination is dropped, its tables too, and Generate is served.
+  await page.selectOption('#version', '');
+  assert.ok(!(await page.isChecked('#destination')), 'the destination stays chosen for a version without scene');
+  assert.equal(await page.getAttribute('body', 'data-tables'), '0');
+  const plain = await generate(page);
+  assert.equal(plain.generated, '1', plain.status);
   // Chromium logs each refused request; nothing else.
   const refusal = 'Failed to load resource: the server responded with a status of 400 (Bad Request)';
-  assert.deepEqual(problems, [refusal, refusal], 'console errors');
+  assert.deepEqual(problems, [refusal], 'console errors');
   await page.close();
 });
