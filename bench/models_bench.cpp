@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 
 #include "core/autograd/engine.h"
@@ -53,6 +54,23 @@ void report_gemm_work(benchmark::State& state, int64_t flops_before) {
   state.counters["gemm_gflop"] = per_iteration / 1e9;
 }
 
+// After the timed loop, `runs` more iterations of `body` with the GEMM timing
+// on (core/ops/gemm.h): the share of their wall time during which a GEMM ran
+// (gemm_share) and the GEMM calls per iteration (gemm_calls). The timed loop
+// itself runs with the timing off.
+template <typename Body>
+void report_gemm_share(benchmark::State& state, Body&& body, int runs = 5) {
+  set_gemm_timing(true);
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < runs; ++i) body();
+  const double wall_ns = static_cast<double>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
+  const GemmTiming timing = gemm_timing();
+  set_gemm_timing(false);
+  state.counters["gemm_share"] = static_cast<double>(timing.busy_ns) / std::max(1.0, wall_ns);
+  state.counters["gemm_calls"] = static_cast<double>(timing.calls) / runs;
+}
+
 void BM_GeneratorForward(benchmark::State& state) {
   set_threads(state);
   const int64_t batch = state.range(0);
@@ -61,13 +79,15 @@ void BM_GeneratorForward(benchmark::State& state) {
   const TensorF z = normal_tensor({batch, 100}, rng);
   const TensorF y = one_hot_conditions(batch, rng);
   NoGradGuard no_grad;
-  const int64_t flops_before = gemm_flops_counted();
-  for (auto _ : state) {
+  const auto pass = [&] {
     TensorF out = generator.forward(z, y);
     benchmark::DoNotOptimize(out.data());
-  }
+  };
+  const int64_t flops_before = gemm_flops_counted();
+  for (auto _ : state) pass();
   state.SetItemsProcessed(state.iterations() * batch);
   report_gemm_work(state, flops_before);
+  report_gemm_share(state, pass);
 }
 
 void BM_ClassifierForward(benchmark::State& state) {
@@ -103,8 +123,7 @@ void BM_CriticStep(benchmark::State& state) {
   const TensorF y = one_hot_conditions(batch, rng);
   const TensorF z = normal_tensor({batch, 100}, rng);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
-  const int64_t flops_before = gemm_flops_counted();
-  for (auto _ : state) {
+  const auto step = [&] {
     TensorF fake;
     {
       NoGradGuard no_grad;
@@ -118,9 +137,12 @@ void BM_CriticStep(benchmark::State& state) {
     const TensorF loss = add(sub(mean(passes.scores[1]), mean(passes.scores[0])), mul_scalar(passes.penalty, 10.f));
     backward(loss);
     adam.step();
-  }
+  };
+  const int64_t flops_before = gemm_flops_counted();
+  for (auto _ : state) step();
   state.SetItemsProcessed(state.iterations() * batch);
   report_gemm_work(state, flops_before);
+  report_gemm_share(state, step);
 }
 
 // One generator update: -mean(D(G(z))), backward into the generator only (not
@@ -134,16 +156,18 @@ void BM_GeneratorStep(benchmark::State& state) {
   Critic<float> critic({5, 32, 48, false}, rng);
   Adam<float> adam(generator.parameters(), {1e-4, 0.5, 0.9, 1e-8});
   const TensorF y = one_hot_conditions(batch, rng);
-  const int64_t flops_before = gemm_flops_counted();
-  for (auto _ : state) {
+  const auto step = [&] {
     const TensorF z = normal_tensor({batch, 100}, rng);
     adam.zero_grad();
     const TensorF loss = neg(mean(critic.forward(generator.forward(z, y), y)));
     backward_into(loss, generator.parameters());
     adam.step();
-  }
+  };
+  const int64_t flops_before = gemm_flops_counted();
+  for (auto _ : state) step();
   state.SetItemsProcessed(state.iterations() * batch);
   report_gemm_work(state, flops_before);
+  report_gemm_share(state, step);
 }
 
 // The machine's GEMM limit as the engine reaches it: one square float

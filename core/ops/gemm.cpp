@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <chrono>
+#include <mutex>
 
 #include "core/ops/gemm_block.h"
 #include "core/ops/gemm_invariant.h"
@@ -16,6 +18,36 @@ using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMaj
 std::atomic<int64_t> flops_counted{0};
 
 void count_flops(int64_t m, int64_t k, int64_t n) { flops_counted.fetch_add(2 * m * k * n, std::memory_order_relaxed); }
+
+// The GEMM busy time of set_gemm_timing: the calls running now, since when.
+std::atomic<bool> timing_on{false};
+std::mutex timing_mutex;
+int running_calls = 0;
+std::chrono::steady_clock::time_point busy_since;
+GemmTiming timing;
+
+// Counts one call's span into the busy time while timing is on.
+class BusyWhileGemm {
+ public:
+  BusyWhileGemm() : on_(timing_on.load(std::memory_order_relaxed)) {
+    if (!on_) return;
+    std::lock_guard lock(timing_mutex);
+    ++timing.calls;
+    if (running_calls++ == 0) busy_since = std::chrono::steady_clock::now();
+  }
+  ~BusyWhileGemm() {
+    if (!on_) return;
+    std::lock_guard lock(timing_mutex);
+    if (--running_calls == 0)
+      timing.busy_ns +=
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - busy_since).count();
+  }
+  BusyWhileGemm(const BusyWhileGemm&) = delete;
+  BusyWhileGemm& operator=(const BusyWhileGemm&) = delete;
+
+ private:
+  bool on_;
+};
 
 // Products of at least this many flops go to more than one thread.
 constexpr int64_t kMinFlopsPerChunk = 2'000'000;
@@ -144,6 +176,7 @@ void narrow_rows(const T* a, int64_t k, const T* bt, int64_t n, T* c) {
 template <typename T>
 void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T* c) {
   count_flops(m, k, n);
+  const BusyWhileGemm busy;
   const int64_t blocks = (m + kNarrowRows - 1) / kNarrowRows;
   // A narrow product is a few MFLOP: splitting it costs more in wake-ups than it saves (measured at batch 1).
   constexpr int64_t kMinFlopsPerChunk = 16'000'000;
@@ -170,6 +203,7 @@ void gemm(const T* a, int64_t a_rows, int64_t a_cols, bool transpose_a, const T*
   const int64_t k = transpose_a ? a_rows : a_cols;
   const int64_t n = transpose_b ? b_rows : b_cols;
   count_flops(m, k, n);
+  const BusyWhileGemm busy;
   if (uses_batch_invariant_gemm<T>()) {
     gemm_batch_invariant<T>(m, n, k, {a, a_cols, transpose_a}, {b, b_cols, transpose_b}, c, n, 1, accumulate);
     return;
@@ -186,5 +220,16 @@ template void gemm<float>(const float*, int64_t, int64_t, bool, const float*, in
 template void gemm<double>(const double*, int64_t, int64_t, bool, const double*, int64_t, int64_t, bool, double*, bool);
 
 int64_t gemm_flops_counted() { return flops_counted.load(std::memory_order_relaxed); }
+
+void set_gemm_timing(bool on) {
+  std::lock_guard lock(timing_mutex);
+  if (on && !timing_on.load(std::memory_order_relaxed)) timing = {};
+  timing_on.store(on, std::memory_order_relaxed);
+}
+
+GemmTiming gemm_timing() {
+  std::lock_guard lock(timing_mutex);
+  return timing;
+}
 
 }  // namespace motion

@@ -33,4 +33,16 @@ void gemm_nt_narrow(const T* a, int64_t m, int64_t k, const T* bt, int64_t n, T*
 // as each case's GEMM work.
 int64_t gemm_flops_counted();
 
+// While `on`, the process measures the wall time during which at least one
+// gemm() or gemm_nt_narrow() call runs (two calls at once on two threads
+// count once) and the calls' number; off (the default) costs one relaxed
+// load per call. For the benchmarks' split of a case's time into GEMM and
+// the rest.
+void set_gemm_timing(bool on);
+struct GemmTiming {
+  int64_t busy_ns = 0;  // wall time with a GEMM running, since timing was turned on
+  int64_t calls = 0;
+};
+GemmTiming gemm_timing();
+
 }  // namespace motion

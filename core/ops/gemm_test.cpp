@@ -2,12 +2,16 @@
 // without accumulation, over shapes its threads split by rows and by columns,
 // at 1, 2 and 3 threads. gemm_nt_narrow against the same loop, over shapes
 // that exercise its 4 x 8 register blocks and every remainder, in float and
-// double, and the same bits whatever the thread count.
+// double, and the same bits whatever the thread count. The GEMM timing counts
+// calls and their busy wall time only while it is on, and two calls at once
+// on two threads once.
 #include "core/ops/gemm.h"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "core/parallel/thread_pool.h"
@@ -121,6 +125,48 @@ TEST(GemmNarrowTest, SameBitsWhateverTheThreadCount) {
   gemm_nt_narrow<float>(a.data(), m, k, bt.data(), n, two.data());
   set_num_threads(threads);
   EXPECT_EQ(one, two);
+}
+
+TEST(GemmTimingTest, CountsCallsAndTheirWallTimeOnlyWhileOn) {
+  const int threads = num_threads();
+  set_num_threads(1);  // each call on its caller's thread
+  const int64_t n = 256;
+  std::mt19937_64 rng(6);
+  const std::vector<float> a = random_values<float>(static_cast<std::size_t>(n * n), rng);
+  std::vector<float> c(a.size());
+  const auto product = [&](std::vector<float>& out) {
+    gemm<float>(a.data(), n, n, false, a.data(), n, n, false, out.data(), false);
+  };
+  product(c);  // off: not counted
+  set_gemm_timing(true);
+  EXPECT_EQ(gemm_timing().calls, 0);
+  const auto start = std::chrono::steady_clock::now();
+  product(c);
+  product(c);
+  const auto wall =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+  const GemmTiming two = gemm_timing();
+  EXPECT_EQ(two.calls, 2);
+  EXPECT_GT(two.busy_ns, 0);
+  EXPECT_LE(two.busy_ns, wall);
+  // Two threads' calls at once: the busy time is a union, at most the span of both.
+  std::vector<float> other(a.size());
+  const auto both_start = std::chrono::steady_clock::now();
+  std::thread second([&] { product(other); });
+  product(c);
+  second.join();
+  const auto both_wall =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - both_start).count();
+  const GemmTiming four = gemm_timing();
+  EXPECT_EQ(four.calls, 4);
+  EXPECT_LE(four.busy_ns - two.busy_ns, both_wall);
+  set_gemm_timing(false);
+  product(c);
+  EXPECT_EQ(gemm_timing().calls, 4);
+  set_gemm_timing(true);  // on again: from zero
+  EXPECT_EQ(gemm_timing().calls, 0);
+  set_gemm_timing(false);
+  set_num_threads(threads);
 }
 
 }  // namespace
