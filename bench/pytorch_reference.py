@@ -7,11 +7,12 @@ Prints one JSON object {case: milliseconds per iteration}, with case names as
 Google Benchmark prints them, e.g. "BM_GeneratorForward/batch:64/threads:2".
 bench/compare.py runs this next to motion_bench and prints the ratio.
 
-    /usr/bin/python3 bench/pytorch_reference.py [--min-time 1.0] [--filter Generator] [--repetitions N]
+    /usr/bin/python3 bench/pytorch_reference.py [--min-time 1.0] [--filter REGEX] [--repetitions N]
 """
 import argparse
 import ctypes
 import json
+import re
 import sys
 import time
 
@@ -192,13 +193,14 @@ def time_case(run, min_time):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--min-time", type=float, default=1.0, help="seconds per case")
-    parser.add_argument("--filter", default="", help="only cases whose name contains this")
+    parser.add_argument("--filter", default="",
+                        help="only cases whose name this regular expression finds (as motion_bench's filter)")
     parser.add_argument("--repetitions", type=int, default=1, help="timings per case; the fastest is printed")
     args = parser.parse_args()
     torch.manual_seed(1)
     results = {}
     for name, (threads, make) in sorted(make_cases().items()):
-        if args.filter not in name:
+        if not re.search(args.filter, name):
             continue
         torch.set_num_threads(threads)
         set_blas_threads(threads)
