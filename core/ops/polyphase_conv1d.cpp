@@ -14,13 +14,13 @@ namespace motion {
 namespace {
 
 // floor(a / 2) for any sign of a.
-int64_t floor_half(int64_t a) { return a >= 0 ? a / 2 : -((-a + 1) / 2); }
+constexpr int64_t floor_half(int64_t a) { return a >= 0 ? a / 2 : -((-a + 1) / 2); }
 
 // The phase kernels' taps: input steps floor(-p / 2) ... floor((K - p) / 2).
 struct PhaseTaps {
   int64_t first, count;
 };
-PhaseTaps phase_taps(int64_t kernel, int64_t padding) {
+constexpr PhaseTaps phase_taps(int64_t kernel, int64_t padding) {
   const int64_t first = floor_half(-padding);
   return {first, floor_half(kernel - padding) - first + 1};
 }
@@ -34,6 +34,40 @@ std::vector<int64_t> tap_table(int64_t kernel, int64_t padding, const PhaseTaps&
   }
   return tap;
 }
+
+// Rows [begin, end) of the weights' transform (polyphase_weights) for a
+// kernel width K and padding P known at compile time, so that each row's
+// phase taps are summed in registers: the same sums, in the same order, as
+// the general loop.
+template <typename T, int64_t K, int64_t P>
+void phase_rows_fixed(const T* src, T* dst, int64_t begin, int64_t end, int64_t phase_stride) {
+  constexpr PhaseTaps taps = phase_taps(K, P);
+  for (int64_t row = begin; row < end; ++row) {
+    const T* from = src + row * K;
+    for (int64_t r = 0; r < 2; ++r) {
+      T sum[taps.count] = {};
+      for (int64_t k = 0; k < K; ++k) sum[floor_half(r + k - P) - taps.first] += from[k];
+      T* to = dst + r * phase_stride + row * taps.count;
+      for (int64_t j = 0; j < taps.count; ++j) to[j] = sum[j];
+    }
+  }
+}
+
+// The same rows of the adjoint (polyphase_weights_adjoint), K and P fixed.
+template <typename T, int64_t K, int64_t P>
+void adjoint_rows_fixed(const T* src, T* dst, int64_t begin, int64_t end, int64_t phase_stride) {
+  constexpr PhaseTaps taps = phase_taps(K, P);
+  for (int64_t row = begin; row < end; ++row) {
+    const T* even = src + row * taps.count;
+    const T* odd = even + phase_stride;
+    T* to = dst + row * K;
+    for (int64_t k = 0; k < K; ++k)
+      to[k] = even[floor_half(k - P) - taps.first] + odd[floor_half(1 + k - P) - taps.first];
+  }
+}
+
+// The generator's geometry (kernel 5, padding 2) has the fixed loops.
+constexpr bool has_fixed_rows(int64_t kernel, int64_t padding) { return kernel == 5 && padding == 2; }
 
 template <typename T>
 void check_weights(const Tensor<T>& w, const char* op) {
@@ -64,6 +98,7 @@ Tensor<T> polyphase_weights(const Tensor<T>& w, int64_t padding) {
   parallel_for_elements(
       rows,
       [&](int64_t begin, int64_t end) {
+        if (has_fixed_rows(kernel, padding)) return phase_rows_fixed<T, 5, 2>(src, dst, begin, end, phase_stride);
         for (int64_t row = begin; row < end; ++row) {
           const T* from = src + row * kernel;
           for (int64_t r = 0; r < 2; ++r) {
@@ -95,6 +130,7 @@ Tensor<T> polyphase_weights_adjoint(const Tensor<T>& g, int64_t kernel, int64_t 
   parallel_for_elements(
       rows,
       [&](int64_t begin, int64_t end) {
+        if (has_fixed_rows(kernel, padding)) return adjoint_rows_fixed<T, 5, 2>(src, dst, begin, end, phase_stride);
         for (int64_t row = begin; row < end; ++row) {
           const T* even = src + row * taps.count;
           const T* odd = even + phase_stride;
