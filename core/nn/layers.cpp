@@ -11,7 +11,6 @@
 #include "core/ops/matmul.h"
 #include "core/ops/polyphase_conv1d.h"
 #include "core/ops/shape_ops.h"
-#include "core/parallel/thread_pool.h"
 
 namespace motion {
 
@@ -40,9 +39,8 @@ Conv1d<T>::Conv1d(int64_t in_channels, int64_t out_channels, int64_t kernel, Con
 // Over an input upsampled x2 at stride 1 the polyphase form (polyphase_conv1d.h)
 // does 3/5 of the multiply-adds for the generator's kernels, and pays a pass
 // over the weights for it: it runs from kPolyphaseMinColumns columns (batch x
-// input length) on, where the saved products outweigh that pass, and on one
-// worker thread, where it was measured faster (with two the generator step
-// was slower, docs/benchmarks.md). Inside a BatchInvariantGemm (served
+// input length) on, where the saved products outweigh that pass, at any
+// thread count (docs/benchmarks.md). Inside a BatchInvariantGemm (served
 // requests and generation) the direct form keeps the values served so far,
 // bit for bit.
 constexpr int64_t kPolyphaseMinColumns = 64;
@@ -50,8 +48,8 @@ constexpr int64_t kPolyphaseMinColumns = 64;
 template <typename T>
 Tensor<T> Conv1d<T>::forward(const Tensor<T>& x) const {
   const bool polyphase = options.upsample == 2 && options.stride == 1 && options.dilation == 1 && x.dim() == 3 &&
-                         x.size(0) * x.size(2) >= kPolyphaseMinColumns && num_threads() == 1 &&
-                         !batch_invariant_gemm_active() && polyphase_fits(weight.size(2), options.padding, x.size(2));
+                         x.size(0) * x.size(2) >= kPolyphaseMinColumns && !batch_invariant_gemm_active() &&
+                         polyphase_fits(weight.size(2), options.padding, x.size(2));
   const Tensor<T> y = polyphase ? conv1d_upsampled2(x, weight, options.padding) : conv1d(x, weight, options);
   return add(y, reshape(bias, {1, bias.numel(), 1}));
 }

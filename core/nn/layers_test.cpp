@@ -78,9 +78,9 @@ TEST(LayersGradcheck, Conv1dWithDilationAndPadding) {
       {random_uniform({2, 2, 7}, data), layer.weight, layer.bias}));
 }
 
-// Over an input upsampled x2 the layer takes the polyphase form on one
-// thread, except inside a BatchInvariantGemm, where it is the direct form
-// bit for bit (as on two threads).
+// Over an input upsampled x2 the layer takes the polyphase form at one and
+// two threads, except inside a BatchInvariantGemm, where it is the direct
+// form bit for bit.
 TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedArithmetic) {
   Rng rng(9);
   Conv1d<float> layer(6, 4, 5, {1, 2, 1, 2}, rng);
@@ -91,7 +91,7 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
   const TensorF reshaped_bias = reshape(layer.bias, {1, 4, 1});
   TensorF served, polyphase;
   const int threads = num_threads();
-  set_num_threads(1);  // the form's thread count
+  set_num_threads(1);
   {
     const BatchInvariantGemm invariant;
     served = layer.forward(x);
@@ -100,11 +100,13 @@ TEST(LayersTest, Conv1dOverAnUpsampledInputTakesThePolyphaseFormOutsideServedAri
   }
   polyphase = layer.forward(x);
   set_num_threads(2);
-  const TensorF two_threads = layer.forward(x);  // the direct form
+  const TensorF two_threads = layer.forward(x);
+  const TensorF expected_two = add(conv1d_upsampled2(x, layer.weight, 2), reshaped_bias);
   set_num_threads(threads);
-  const TensorF direct = add(conv1d(x, layer.weight, layer.options), reshaped_bias);
-  for (int64_t i = 0; i < two_threads.numel(); ++i) ASSERT_EQ(two_threads.data()[i], direct.data()[i]) << i;
+  for (int64_t i = 0; i < two_threads.numel(); ++i) ASSERT_EQ(two_threads.data()[i], expected_two.data()[i]) << i;
+  set_num_threads(1);
   const TensorF expected = add(conv1d_upsampled2(x, layer.weight, 2), reshaped_bias);
+  set_num_threads(threads);
   ASSERT_EQ(polyphase.shape(), served.shape());
   for (int64_t i = 0; i < polyphase.numel(); ++i) {
     ASSERT_EQ(polyphase.data()[i], expected.data()[i]) << i;
