@@ -54,6 +54,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"foot_contact_lift_cm", "foot-contact-lift", 0, 0, 100, false, false, true,
      "the foot-contact loss weighs a step by how near the floor the toe is, from 1 at its lowest to 0 this far above "
      "it, and lets the gradient lift a moving toe (cm; 0: a constant mask of the steps within 2 cm)"},
+    {"swing_lift_weight", "swing-lift-weight", 0, 0, 1000, false, false, true,
+     "weight of the swing-lift loss: a toe moving 1.5 cm or more per frame step lifts one end of the step 2.5 cm "
+     "above its lowest (swing_lift_loss.h; cm^2 per moving step; 0: off)"},
     {"scene_weight", "scene-weight", 0, 0, 1e6, false, false, true,
      "weight of the scene loss: the bowl ends where the condition asks (scene_loss.h; needs scene inputs; 0: off)"},
     {"clearance_weight", "clearance-weight", 0, 0, 1000, false, false, true,

@@ -11,6 +11,7 @@
 #include "core/generate/scene_condition.h"
 #include "core/generate/scene_loss.h"
 #include "core/generate/speed_loss.h"
+#include "core/generate/swing_lift_loss.h"
 #include "core/generate/torso_clearance_loss.h"
 #include "core/mocap/naming/markers.h"
 
@@ -71,6 +72,7 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
   const FeatureNormalization& norm = model.normalization;
   const bool normalised = norm.features() == kFeatureCount;
   require(!(options.foot_contact_weight > 0) || normalised, "foot_contact_weight needs the model's normalisation");
+  require(!(options.swing_lift_weight > 0) || normalised, "swing_lift_weight needs the model's normalisation");
   require(!(options.scene_weight > 0) || (model.schema().scene_inputs().size() == kSceneInputs && normalised),
           "scene_weight needs a generator with scene inputs and its normalisation");
   require(!(options.clearance_weight > 0) || normalised, "clearance_weight needs the model's normalisation");
@@ -92,6 +94,8 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
       {"foot_contact_loss", options.foot_contact_weight,
        [&norm, step = options.foot_contact_step_cm, lift = options.foot_contact_lift_cm](
            const TensorF& g, const TensorF&) { return foot_contact_loss(g, norm, step, lift); }},
+      {"swing_lift_loss", options.swing_lift_weight,
+       [&norm](const TensorF& g, const TensorF&) { return swing_lift_loss(g, norm); }},
       {"scene_end_loss", options.scene_weight,
        [&model](const TensorF& g, const TensorF& y) {
          return scene_end_loss(g, y, model.schema(), model.normalization);

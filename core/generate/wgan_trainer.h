@@ -12,6 +12,8 @@
 //     plants are weighed by the toe's height and lifting a moving toe lowers
 //     the loss. f = 0 (the default, the study's loss)
 //     skips it.
+//   Swing lift (swing_lift_weight w > 0): the generator's loss gains
+//     w * swing_lift_loss(G(z, y)) (swing_lift_loss.h): a moving toe lifts.
 //   Scene (scene_weight s > 0, a generator with scene inputs): the generator's
 //     loss gains s * scene_end_loss(G(z, y), y) (scene_loss.h): the bowl
 //     should end where the condition asks. s = 0 (the default) skips it.
@@ -73,6 +75,7 @@ struct GanTrainingOptions {
   double foot_contact_weight = gan_default("foot_contact_weight");      // + w * foot_contact_loss (foot_contact_loss.h)
   double foot_contact_step_cm = gan_default("foot_contact_step_cm");    // foot_contact_loss's max_step_cm
   double foot_contact_lift_cm = gan_default("foot_contact_lift_cm");    // foot_contact_loss's lift_cm
+  double swing_lift_weight = gan_default("swing_lift_weight");          // + w * swing_lift_loss (swing_lift_loss.h)
   double scene_weight = gan_default("scene_weight");          // + w * scene_end_loss (scene_loss.h); needs scene inputs
   double clearance_weight = gan_default("clearance_weight");  // + w * torso_clearance_loss (torso_clearance_loss.h)
   double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
@@ -100,6 +103,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
   if (name == "foot_contact_weight") return f(t.foot_contact_weight), true;
   if (name == "foot_contact_step_cm") return f(t.foot_contact_step_cm), true;
   if (name == "foot_contact_lift_cm") return f(t.foot_contact_lift_cm), true;
+  if (name == "swing_lift_weight") return f(t.swing_lift_weight), true;
   if (name == "scene_weight") return f(t.scene_weight), true;
   if (name == "clearance_weight") return f(t.clearance_weight), true;
   if (name == "roughness_weight") return f(t.roughness_weight), true;
