@@ -5,7 +5,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "core/generate/marker_excess.h"
+#include "core/generate/toe_values.h"
 #include "core/mocap/naming/markers.h"
 #include "core/ops/activation.h"
 #include "core/ops/elementwise.h"
@@ -16,37 +16,13 @@ namespace motion {
 
 namespace {
 
-constexpr int kToes[] = {13, 14};  // LTOE, RTOE
-
-// Coordinate `axis` of toe marker `m` at frame t of motion b, in metres.
-template <typename T>
-double toe_metres(const Tensor<T>& motions, const FeatureNormalization& normalization, int64_t b, int64_t t, int m,
-                  int axis) {
-  const auto column = static_cast<std::size_t>(3 * m + axis);
-  const double value = static_cast<double>(motions.data()[(b * motions.size(1) + t) * kFeatureCount + 3 * m + axis]);
-  return value * normalization.stddev()[column] + normalization.mean()[column];
-}
-
 // Whether toe marker `m`'s step t -> t+1 of motion b moves less than
 // max_step_cm horizontally (every step does when max_step_cm is 0).
 template <typename T>
 bool within_step_limit(const Tensor<T>& motions, const FeatureNormalization& normalization, int64_t b, int64_t t, int m,
                        double max_step_cm) {
   if (!(max_step_cm > 0)) return true;
-  const double dx = toe_metres(motions, normalization, b, t + 1, m, 0) - toe_metres(motions, normalization, b, t, m, 0);
-  const double dy = toe_metres(motions, normalization, b, t + 1, m, 1) - toe_metres(motions, normalization, b, t, m, 1);
-  return std::hypot(dx, dy) * kMetresToCm < max_step_cm;
-}
-
-// The frame of toe marker `m`'s lowest height in motion b.
-template <typename T>
-int64_t lowest_frame(const Tensor<T>& motions, const FeatureNormalization& normalization, int64_t b, int m) {
-  int64_t lowest = 0;
-  for (int64_t t = 1; t < motions.size(1); ++t) {
-    if (toe_metres(motions, normalization, b, t, m, 2) < toe_metres(motions, normalization, b, lowest, m, 2))
-      lowest = t;
-  }
-  return lowest;
+  return horizontal_step_cm(motions, normalization, b, t, m) < max_step_cm;
 }
 
 // The constant plant mask (B, T-1, 1) of toe marker `m`: both ends within
@@ -58,7 +34,7 @@ Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization
   std::vector<double> height(static_cast<std::size_t>(frames));
   for (int64_t b = 0; b < b_count; ++b) {
     for (int64_t t = 0; t < frames; ++t)
-      height[static_cast<std::size_t>(t)] = toe_metres(motions, normalization, b, t, m, 2);
+      height[static_cast<std::size_t>(t)] = marker_metres(motions, normalization, b, t, m, 2);
     const double lowest = *std::min_element(height.begin(), height.end());
     for (int64_t t = 0; t + 1 < frames; ++t) {
       const bool planted = height[static_cast<std::size_t>(t)] <= lowest + kPlantedHeight &&
@@ -113,7 +89,7 @@ Tensor<T> foot_contact_loss(const Tensor<T>& motions, const FeatureNormalization
   const bool soft = lift_cm > 0;
   Tensor<T> total, soft_weight_sum;
   double planted_steps = 0;
-  for (int m : kToes) {
+  for (int m : kToeMarkers) {
     const Tensor<T> mask = soft ? soft_plant_weight(motions, m, normalization, max_step_cm, lift_cm)
                                 : plant_mask(motions, m, normalization, max_step_cm);
     for (int64_t i = 0; i < mask.numel(); ++i) planted_steps += static_cast<double>(mask.data()[i]);

@@ -9,6 +9,7 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include "core/generate/centimetres.h"
 
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/normalization.h"
@@ -20,7 +21,6 @@
 namespace motion {
 
 using MarkerStatistic = std::array<double, kMarkerCount>;
-inline constexpr double kMetresToCm = 100.0;  // the statistics are in cm
 
 // statistic(m): s_m as a scalar tensor with its graph; `real`: s*_m, every
 // one > 0 (std::invalid_argument naming `loss` otherwise).

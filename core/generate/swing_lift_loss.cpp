@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/generate/marker_excess.h"
+#include "core/generate/toe_values.h"
 #include "core/mocap/naming/markers.h"
 #include "core/ops/activation.h"
 #include "core/ops/elementwise.h"
@@ -16,17 +16,6 @@
 namespace motion {
 
 namespace {
-
-constexpr int kToes[] = {13, 14};  // LTOE, RTOE
-
-// Coordinate `axis` of marker `m` at frame t of motion b, in metres.
-template <typename T>
-double metres(const Tensor<T>& motions, const FeatureNormalization& normalization, int64_t b, int64_t t, int m,
-              int axis) {
-  const auto column = static_cast<std::size_t>(3 * m + axis);
-  const double value = static_cast<double>(motions.data()[(b * motions.size(1) + t) * kFeatureCount + 3 * m + axis]);
-  return value * normalization.stddev()[column] + normalization.mean()[column];
-}
 
 // The flat indices of toe `m`'s moving steps' higher ends and of their
 // motions' lowest frames (same order), from the values.
@@ -40,15 +29,11 @@ MovingSteps moving_steps(const Tensor<T>& motions, const FeatureNormalization& n
   const auto flat = [&](int64_t b, int64_t t) { return (b * frames + t) * kFeatureCount + 3 * m + 2; };
   MovingSteps steps;
   for (int64_t b = 0; b < motions.size(0); ++b) {
-    int64_t lowest = 0;
-    for (int64_t t = 1; t < frames; ++t)
-      if (metres(motions, normalization, b, t, m, 2) < metres(motions, normalization, b, lowest, m, 2)) lowest = t;
+    const int64_t lowest = lowest_frame(motions, normalization, b, m);
     for (int64_t t = 0; t + 1 < frames; ++t) {
-      const double dx = metres(motions, normalization, b, t + 1, m, 0) - metres(motions, normalization, b, t, m, 0);
-      const double dy = metres(motions, normalization, b, t + 1, m, 1) - metres(motions, normalization, b, t, m, 1);
-      if (std::hypot(dx, dy) * kMetresToCm < kSwingStepCm) continue;
+      if (horizontal_step_cm(motions, normalization, b, t, m) < kSwingStepCm) continue;
       const bool later_higher =
-          metres(motions, normalization, b, t + 1, m, 2) > metres(motions, normalization, b, t, m, 2);
+          marker_metres(motions, normalization, b, t + 1, m, 2) > marker_metres(motions, normalization, b, t, m, 2);
       steps.higher_end.push_back(flat(b, later_higher ? t + 1 : t));
       steps.lowest.push_back(flat(b, lowest));
     }
@@ -68,7 +53,7 @@ Tensor<T> swing_lift_loss(const Tensor<T>& motions, const FeatureNormalization& 
   }
   Tensor<T> total;
   double moving = 0;
-  for (int m : kToes) {
+  for (int m : kToeMarkers) {
     MovingSteps steps = moving_steps(motions, normalization, m);
     const auto count = static_cast<int64_t>(steps.higher_end.size());
     if (count == 0) continue;
