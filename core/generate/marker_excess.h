@@ -9,8 +9,8 @@
 #include <array>
 #include <stdexcept>
 #include <string>
-#include "core/generate/centimetres.h"
 
+#include "core/generate/centimetres.h"
 #include "core/mocap/naming/markers.h"
 #include "core/mocap/preprocessing/normalization.h"
 #include "core/ops/activation.h"
