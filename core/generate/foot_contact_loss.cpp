@@ -35,7 +35,7 @@ Tensor<T> plant_mask(const Tensor<T>& motions, int m, const FeatureNormalization
   for (int64_t b = 0; b < b_count; ++b) {
     for (int64_t t = 0; t < frames; ++t)
       height[static_cast<std::size_t>(t)] = marker_metres(motions, normalization, b, t, m, 2);
-    const double lowest = *std::min_element(height.begin(), height.end());
+    const double lowest = height[static_cast<std::size_t>(lowest_frame(motions, normalization, b, m))];
     for (int64_t t = 0; t + 1 < frames; ++t) {
       const bool planted = height[static_cast<std::size_t>(t)] <= lowest + kPlantedHeight &&
                            height[static_cast<std::size_t>(t + 1)] <= lowest + kPlantedHeight &&

@@ -4,7 +4,14 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/eval/motion_plausibility.h"
+#include "core/generate/swing_lift_loss.h"
+
 namespace motion {
+
+// The help texts of foot_contact_lift_cm and swing_lift_weight quote these.
+static_assert(kPlantedHeight == 0.02, "foot_contact_lift_cm's help says 2 cm");
+static_assert(kSwingStepCm == 1.5 && kSwingLiftCm == 2.5, "swing_lift_weight's help says 1.5 cm and 2.5 cm");
 
 std::string gan_number_text(double value) {
   if (value == std::trunc(value) && std::abs(value) < 1e15) return std::to_string(static_cast<int64_t>(value));
