@@ -202,6 +202,40 @@ TEST(Conv1dTest, StrideOneInputGradientMatchesItsDefinition) {
       gradients_are_correct([o](const Inputs& in) { return conv1d_backward_input(in[0], in[1], 8, o); }, {gy, w}));
 }
 
+// The stride-2 input gradient (col2im) must match its definition on the
+// fixed-length paths (output lengths 4, 8, 16, 32) and off them, for input
+// lengths of both parities and several paddings and dilations, and
+// differentiate like the others.
+TEST(Conv1dTest, StrideTwoInputGradientMatchesItsDefinition) {
+  for (const int64_t out_length : {3, 4, 8, 16, 32}) {
+    for (const Conv1dOptions o : {Conv1dOptions{2, 2, 1}, Conv1dOptions{2, 0, 1}, Conv1dOptions{2, 4, 2},
+                                  Conv1dOptions{2, 1, 3}, Conv1dOptions{2, 3, 1}}) {
+      const int64_t reach = o.dilation * 4;
+      for (const int64_t extra : {0, 1}) {  // input lengths whose padded rows differ in parity
+        const int64_t length = (out_length - 1) * 2 + reach + 1 - 2 * o.padding + extra;
+        if (length < 1 || conv1d_output_length(length, 5, o) != out_length) continue;
+        std::mt19937_64 rng(static_cast<uint64_t>(out_length * 100 + o.padding * 10 + extra));
+        const TensorD w = random_uniform({3, 4, 5}, rng);
+        const TensorD gy = random_uniform({2, 3, out_length}, rng);
+        const TensorD gx = conv1d_backward_input(gy, w, length, o);
+        const std::vector<double> expected = direct_input_gradient(gy, w, length, o);
+        ASSERT_EQ(static_cast<std::size_t>(gx.numel()), expected.size());
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          ASSERT_NEAR(gx.data()[i], expected[i], 1e-12)
+              << "output length " << out_length << " padding " << o.padding << " dilation " << o.dilation
+              << " input length " << length << " at " << i;
+        }
+      }
+    }
+  }
+  std::mt19937_64 rng(53);
+  const Conv1dOptions o{2, 2, 1};
+  const TensorD w = random_uniform({3, 4, 5}, rng);
+  const TensorD gy = random_uniform({2, 3, 8}, rng);
+  EXPECT_TRUE(
+      gradients_are_correct([o](const Inputs& in) { return conv1d_backward_input(in[0], in[1], 16, o); }, {gy, w}));
+}
+
 // With upsample f, each op equals the same op over upsample_nearest1d(x, f),
 // value for value (the same sums in the same order), on the fixed-length
 // paths (output lengths 8 and 16) and the general ones (6, 10); and all three
