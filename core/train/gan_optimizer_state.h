@@ -1,6 +1,8 @@
 // The Adam state of a GAN training run (both networks' first and second
 // moment estimates and step counts), so a run resumed from its per-epoch
-// checkpoint continues exactly where it stopped instead of restarting Adam.
+// checkpoint continues its optimizers instead of restarting them. It is not
+// the whole run's state: the auxiliary classifier (gan_trainer.h) and the
+// run's random draws start afresh in the resumed run.
 //
 // In a checkpoint (core/io/checkpoint.h) beside the model's tensors:
 //   tensors  optimizer.{generator,critic}.{m,v}.<parameter name>

@@ -373,7 +373,9 @@ json run_summary(const GeneratorRunSetup& s, const std::string& variant, const G
 }
 
 // motion-lab train generator: the run of generator_run.h with a progress bar,
-// a per-epoch training checkpoint that resumes exactly, and the publish.
+// a per-epoch training checkpoint (weights and both Adam states, which a
+// resumed run continues from; the auxiliary classifier and the run's draws
+// start afresh), and the publish.
 void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
   if (o.threads > 0) set_num_threads(o.threads);
   if (o.truncation) check_truncation(*o.truncation, "--truncation");
@@ -638,8 +640,8 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "resumed model's, else 0)")
       ->check(CLI::Number);
   cmd->add_option("--resume", o->resume,
-                  "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state) or a model "
-                  "folder/.ckpt (weights; Adam restarts)");
+                  "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state; the auxiliary "
+                  "classifier and the run's draws start afresh) or a model folder/.ckpt (weights; Adam restarts)");
   cmd->add_option("--out", o->out,
                   "a model folder (publishes the next version N/model.ckpt; a candidate when the folder has "
                   "versions, unless --force) or a .ckpt file")
