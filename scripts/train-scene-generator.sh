@@ -11,8 +11,9 @@
 # condition weight, balance and size, the scene inputs, the scene loss (40),
 # the scene height loss (160), the torso clearance loss (0.3), the roughness
 # loss (3) and the speed loss (2). 100 epochs, then 50 more resumed from the
-# per-epoch checkpoint (weights and both Adam states; the auxiliary
-# classifier and the run's draws start afresh), one thread (41 minutes
+# per-epoch checkpoint with the weights and both Adam states, the auxiliary
+# classifier and the run's draws afresh (as version 18 was trained, before
+# the checkpoint kept them), one thread (41 minutes
 # beside a second run). Then publishes it into models/generator-cond with
 # its duration model refitted, the bowl-end warp on and the size defaulting
 # to the training trials' most common, evaluated on the held-out
@@ -31,7 +32,7 @@ recipe=(--scenes varied --condition weight,balance,size --scene-inputs --scene-w
   --n-critic 5 --mismatch-weight 0 --aux-classifier-weight 0.5 --output rigid-reach --foot-contact-weight 0.1
   --swing-lift-weight 10 --scale-centre floor --scale-spread 0.05 --seed 1 --threads 1)  # the weights depend on the thread count
 "$lab" train generator "${recipe[@]}" --epochs 100 --out "$first"
-"$lab" train generator "${recipe[@]}" --epochs 50 --resume "$first/training.ckpt" --out "$work"
+"$lab" train generator "${recipe[@]}" --epochs 50 --resume "$first/training.ckpt" --fresh-auxiliary-and-draws --out "$work"
 "$lab" publish generator --model "$work" --scenes varied --refit-durations --bowl-end-warp --label-defaults --count 600 \
   --threads "$threads" --out models/generator-cond
 published=$(find models/generator-cond -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -1)

@@ -200,11 +200,11 @@ bool train_generator_job(const GeneratorJobSettings& s, const std::vector<Trial>
         log << generator_training_log_row(p);
       },
       c.stop,
-      [&](const TrainingProgress& p, const GanOptimizerState& optimizer) {
+      [&](const TrainingProgress& p, const GanResumeState& state) {
         if (c.model_root.empty()) return;
         setup.model.provenance["epochs_run"] = std::to_string(p.epoch);
         Checkpoint checkpoint = setup.model.to_checkpoint();
-        optimizer.append_to(checkpoint);
+        state.append_to(checkpoint);
         save_checkpoint(checkpoint_path, checkpoint);
         v1::TrainEvent e;
         e.mutable_checkpoint()->set_epoch(static_cast<uint32_t>(p.epoch));

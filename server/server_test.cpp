@@ -1072,7 +1072,8 @@ TEST_F(ServerTest, ACancelledGeneratorJobKeepsItsCheckpointAndAnotherJobResumesI
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(events.back().finished().version(), 1);
   const Checkpoint published = load_checkpoint((root_ / "models" / "generator-trained" / "1" / "model.ckpt").string());
-  EXPECT_THAT(published.metadata.at("provenance.resumed_from"), HasSubstr(job + ".ckpt (weights and Adam state)"));
+  EXPECT_THAT(published.metadata.at("provenance.resumed_from"),
+              HasSubstr(job + ".ckpt (weights, Adam states and draws)"));
 }
 
 TEST_F(ServerTest, SaturatedServerAnswersResourceExhausted) {

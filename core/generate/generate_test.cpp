@@ -401,9 +401,9 @@ TEST(WganTrainerTest, VariantPicksTheLossAndTheTrainingCheckpointLoadsAsTheModel
     o.epochs = 1;
     o.batch_size = 4;
     o.n_critic = 1;
-    GanOptimizerState saved;
+    GanResumeState saved;
     const GanTrainingResult r =
-        train_gan(model, set, o, {}, {}, [&](const TrainingProgress&, const GanOptimizerState& s) { saved = s; });
+        train_gan(model, set, o, {}, {}, [&](const TrainingProgress&, const GanResumeState& s) { saved = s; });
     EXPECT_EQ(r.critic_steps, 3);  // 12 samples / 4 per batch
     EXPECT_EQ(r.history.back().metrics.at("gradient_penalty") > 0, v != GanVariant::kDcgan) << to_string(v);
     EXPECT_FALSE(model.generator().training());
@@ -412,8 +412,8 @@ TEST(WganTrainerTest, VariantPicksTheLossAndTheTrainingCheckpointLoadsAsTheModel
     saved.append_to(c);
     const Checkpoint parsed = parse_checkpoint(serialize_checkpoint(c), "training.ckpt");
     EXPECT_NO_THROW(GeneratorModel::from_checkpoint(parsed, "training.ckpt"));  // the model ignores the optimizer
-    EXPECT_EQ(GanOptimizerState::from_checkpoint(parsed).critic.steps, 3);
-    EXPECT_TRUE(GanOptimizerState::from_checkpoint(model.to_checkpoint()).empty());
+    EXPECT_EQ(GanResumeState::from_checkpoint(parsed).critic.steps, 3);
+    EXPECT_TRUE(GanResumeState::from_checkpoint(model.to_checkpoint()).empty());
 
     o.mismatch_margin = 0.5;
     o.mismatch_weight = 0.5;

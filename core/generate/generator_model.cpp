@@ -377,10 +377,12 @@ GeneratorModel GeneratorModel::from_checkpoint(const Checkpoint& c, const std::s
     std::vector<std::pair<std::string, TensorF>> destinations;
     for (const auto& [name, t] : model.generator_->state()) destinations.emplace_back("generator." + name, t);
     for (const auto& [name, t] : model.critic_->state()) destinations.emplace_back("critic." + name, t);
-    // A training checkpoint also carries the optimizers' state (gan_optimizer_state.h).
+    // A training checkpoint also carries the rest of the run's state (gan_resume_state.h).
     Checkpoint weights;
     for (const auto& entry : c.tensors) {
-      if (entry.first.rfind("optimizer.", 0) != 0) weights.tensors.push_back(entry);
+      if (entry.first.rfind("optimizer.", 0) != 0 && entry.first.rfind("resume.", 0) != 0) {
+        weights.tensors.push_back(entry);
+      }
     }
     assign_named_tensors(weights, destinations);
     return model;

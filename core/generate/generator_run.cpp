@@ -105,7 +105,14 @@ void check_gan_hyperparameters(const GeneratorRunOptions& options) {
 
 GeneratorResume load_generator_resume(const std::string& path) {
   const Checkpoint checkpoint = load_checkpoint(path);
-  return {path, GeneratorModel::from_checkpoint(checkpoint, path), GanOptimizerState::from_checkpoint(checkpoint)};
+  return {path, GeneratorModel::from_checkpoint(checkpoint, path), GanResumeState::from_checkpoint(checkpoint)};
+}
+
+void GeneratorResume::drop_auxiliary_and_draws() {
+  state.auxiliary_weights.clear();
+  state.auxiliary = AdamState{};
+  state.draws.clear();
+  state.critic_steps_since_generator = 0;
 }
 
 namespace {
@@ -119,6 +126,18 @@ ConditionSchema with_defaults_of(const ConditionSchema& schema, const ConditionS
       if (r.name == f.name) f.default_value = r.default_value;
   }
   return ConditionSchema(std::move(fields), schema.scene_inputs());
+}
+
+}  // namespace
+
+namespace {
+
+// What a resumed run continued from its checkpoint, for its provenance.
+std::string resumed_text(const GanResumeState& state) {
+  if (state.empty()) return " (weights; Adam restarted)";
+  if (state.draws.empty()) return " (weights and Adam state)";
+  return state.has_auxiliary() ? " (weights, Adam states, auxiliary classifier and draws)"
+                               : " (weights, Adam states and draws)";
 }
 
 }  // namespace
@@ -156,7 +175,7 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
 
   GanTrainingOptions training = options.training;
   training.seed = derive_seed(options.seed, 3);
-  training.initial_optimizer = resume ? resume->optimizer : GanOptimizerState{};
+  training.resume_from = resume ? resume->state : GanResumeState{};
   GeneratorRunSetup setup{std::move(split), std::move(model), std::move(data), std::move(training)};
   record_settings(setup.model, options, setup, corpus_description, corpus.rejected.size());
   if (!setup.model.schema().scene_inputs().empty()) {
@@ -164,8 +183,7 @@ GeneratorRunSetup set_up_generator_run(const SynthesisCorpus& corpus, const Gene
                                                     std::to_string(near_grid) + " training trials near them dropped";
   }
   if (resume) {
-    setup.model.provenance["resumed_from"] =
-        resume->path + (resume->optimizer.empty() ? " (weights; Adam restarted)" : " (weights and Adam state)");
+    setup.model.provenance["resumed_from"] = resume->path + resumed_text(resume->state);
   }
   return setup;
 }

@@ -15,7 +15,7 @@
 
 #include "core/generate/generator_model.h"
 #include "core/generate/wgan_trainer.h"
-#include "core/train/gan_optimizer_state.h"
+#include "core/train/gan_resume_state.h"
 
 namespace motion {
 
@@ -44,7 +44,7 @@ struct GeneratorRunOptions {
   uint64_t seed = 1;                 // split (seed), augmentation (stream 1), networks (2), training (3)
   std::optional<double> truncation;  // the published default; unset: the resumed model's, else 0
   // epochs, batch_size, n_critic, gp_lambda, learning_rate, max_critic_steps and the
-  // extra losses; seed and initial_optimizer are set by set_up_generator_run.
+  // extra losses; seed and resume_from are set by set_up_generator_run.
   GanTrainingOptions training;
 };
 
@@ -60,7 +60,10 @@ void check_gan_hyperparameters(const GeneratorRunOptions& options);
 struct GeneratorResume {
   std::string path;
   GeneratorModel model;
-  GanOptimizerState optimizer;  // empty for a model checkpoint
+  GanResumeState state;  // empty for a model checkpoint
+  // Keeps only the weights and the two networks' Adam states: the auxiliary
+  // classifier and the run's draws start afresh.
+  void drop_auxiliary_and_draws();
 };
 // Throws CheckpointError / std::runtime_error naming the path.
 GeneratorResume load_generator_resume(const std::string& path);

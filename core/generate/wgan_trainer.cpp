@@ -52,7 +52,7 @@ GanTrainerOptions trainer_options(const GeneratorModel& model, const GanTraining
   o.mismatch_margin = options.mismatch_margin;
   o.aux_classifier_weight = options.aux_classifier_weight;
   o.cells = model.schema().cell_count();
-  o.initial_optimizer = options.initial_optimizer;
+  o.resume_from = options.resume_from;
   return o;
 }
 

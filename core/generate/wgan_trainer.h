@@ -35,8 +35,8 @@
 // ~55 epochs (measured, docs/results-history.md); mismatch_margin makes it a
 // hinge. Adam for both networks (1e-4, 0.5, 0.9). Resuming restores the
 // weights of both networks (train_gan trains whatever `model` holds) and,
-// from a training checkpoint, both optimizers' moments and step counts
-// (core/train/gan_optimizer_state.h; options.initial_optimizer).
+// from a training checkpoint, the rest of the run's state
+// (core/train/gan_resume_state.h; options.resume_from).
 #pragma once
 
 #include <Eigen/Core>
@@ -83,7 +83,7 @@ struct GanTrainingOptions {
   double speed_weight = gan_default("speed_weight");                // + w * speed_excess_loss (speed_loss.h)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
-  GanOptimizerState initial_optimizer;
+  GanResumeState resume_from;
 };
 
 // Calls f with the member of `training` (a GanTrainingOptions, const or not) that holds the

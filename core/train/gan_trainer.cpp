@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/autograd/engine.h"
@@ -311,6 +312,56 @@ void make_auxiliary(const Critic<float>& critic, const GanTrainerOptions& option
   aux_opt.emplace(aux->parameters(), adam);
 }
 
+// What the run needs to continue from here (gan_resume_state.h).
+GanResumeState capture_resume_state(const GanRun& run, int64_t since_generator, const std::vector<int64_t>& order) {
+  GanResumeState state;
+  state.generator = capture_adam_state(run.g_opt, run.g);
+  state.critic = capture_adam_state(run.d_opt, run.d);
+  if (run.aux) {
+    for (const auto& [name, t] : run.aux->state()) state.auxiliary_weights.emplace_back(name, t.clone());
+    state.auxiliary = capture_adam_state(*run.aux_opt, *run.aux);
+  }
+  std::ostringstream draws;
+  draws << run.rng;
+  state.draws = draws.str();
+  state.critic_steps_since_generator = since_generator;
+  state.order = order;
+  return state;
+}
+
+// Continues the optimizers, the auxiliary classifier and the draws from
+// `state`, each where it holds one (an older checkpoint has only the
+// optimizers: the rest starts afresh).
+void restore_resume_state(const GanResumeState& state, GanRun& run) {
+  if (state.empty()) return;
+  restore_adam_state(state.generator, run.g, run.g_opt);
+  restore_adam_state(state.critic, run.d, run.d_opt);
+  if (run.aux && state.has_auxiliary()) {
+    Checkpoint weights;
+    for (const auto& [name, t] : state.auxiliary_weights) weights.tensors.emplace_back(name, t);
+    assign_named_tensors(weights, run.aux->state());
+    restore_adam_state(state.auxiliary, *run.aux, *run.aux_opt);
+  }
+  if (!state.draws.empty()) {
+    std::istringstream draws(state.draws);
+    draws >> run.rng;
+  }
+}
+
+// The loop's sample order and its critic steps since the last generator step
+// from `state`, when it holds them (`order` is the identity before).
+void continue_loop_from(const GanResumeState& state, std::vector<int64_t>& order, int64_t& since_generator) {
+  if (state.draws.empty()) return;
+  std::vector<int64_t> sorted = state.order;
+  std::sort(sorted.begin(), sorted.end());
+  if (sorted != order) {
+    throw std::invalid_argument("train_gan: the resume state's sample order is not a permutation of the " +
+                                std::to_string(order.size()) + " training samples");
+  }
+  order = state.order;
+  since_generator = state.critic_steps_since_generator;
+}
+
 // The epochs of a run, reporting after each.
 void run_epochs(GanRun& run, const GanTrainerOptions& options, const TrainingCallback& progress, std::stop_token stop,
                 const GanEpochCallback& on_epoch, GanTrainingResult& result) {
@@ -318,9 +369,10 @@ void run_epochs(GanRun& run, const GanTrainerOptions& options, const TrainingCal
   const int64_t batches_per_epoch = std::max<int64_t>(1, n / run.batch);
   std::vector<int64_t> order(static_cast<std::size_t>(n));
   for (int64_t i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  int64_t since_generator = 0;
+  continue_loop_from(options.resume_from, order, since_generator);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  int since_generator = 0;
   for (int epoch = 1; epoch <= options.epochs && !result.stopped; ++epoch) {
     portable_shuffle(order, run.rng);
     EpochSums sums;
@@ -348,7 +400,7 @@ void run_epochs(GanRun& run, const GanTrainerOptions& options, const TrainingCal
     if (on_epoch) {
       run.g.set_training(false);
       run.d.set_training(false);
-      on_epoch(p, GanOptimizerState{capture_adam_state(run.g_opt, run.g), capture_adam_state(run.d_opt, run.d)});
+      on_epoch(p, capture_resume_state(run, since_generator, order));
       run.g.set_training(true);
       run.d.set_training(true);
     }
@@ -370,10 +422,6 @@ GanTrainingResult train_gan(Generator<float>& generator, Critic<float>& critic, 
   const AdamOptions adam{options.learning_rate, options.beta1, options.beta2, 1e-8};
   Adam<float> g_opt(generator.parameters(), adam);
   Adam<float> d_opt(critic.parameters(), adam);
-  if (!options.initial_optimizer.empty()) {
-    restore_adam_state(options.initial_optimizer.generator, generator, g_opt);
-    restore_adam_state(options.initial_optimizer.critic, critic, d_opt);
-  }
   Rng rng(options.seed);
   std::optional<Critic<float>> aux;
   std::optional<Adam<float>> aux_opt;
@@ -391,6 +439,7 @@ GanTrainingResult train_gan(Generator<float>& generator, Critic<float>& critic, 
              std::min(options.batch_size, data.size()),
              generator.config().z_dim,
              generator.config().cond_dim};
+  restore_resume_state(options.resume_from, run);
   GanTrainingResult result;
   run_epochs(run, options, progress, stop, on_epoch, result);
   return result;

@@ -32,7 +32,7 @@
 //     realistic with the condition beside them. The classifier is trained on
 //     real samples only, so it cannot be pulled toward what the generator
 //     makes. It exists only during training: it is not part of the networks
-//     or of the optimizer state, so a resumed run trains it afresh. a = 0
+//     but of the run's resume state (its weights and Adam state). a = 0
 //     skips it.
 //   Generator loss terms (the caller's GeneratorLossTerm list): the
 //     generator's loss gains weight * loss(G(z, y), y) for each term, in the
@@ -44,8 +44,10 @@
 // samples, so the condition mix is the data's. Randomness (shuffling, z, eps,
 // those draws) comes from mt19937_64(seed) through the portable draws
 // (core/random/random.h). Adam for both networks. Resuming restores, besides
-// the weights the networks hold, both optimizers' moments and step counts
-// (gan_optimizer_state.h; options.initial_optimizer).
+// the weights the networks hold, the run's state (gan_resume_state.h;
+// options.resume_from): both optimizers, the auxiliary classifier, the
+// random stream and the count of critic steps since the last generator
+// step, so a run of N + M epochs equals one of N resumed for M.
 #pragma once
 
 #include <cstdint>
@@ -57,7 +59,7 @@
 #include "core/models/critic.h"
 #include "core/models/generator.h"
 #include "core/tensor/tensor.h"
-#include "core/train/gan_optimizer_state.h"
+#include "core/train/gan_resume_state.h"
 #include "core/train/gan_training_set.h"
 #include "core/train/training_progress.h"
 
@@ -92,8 +94,8 @@ struct GanTrainerOptions {
   double mismatch_margin = 0;        // WGAN-GP: > 0 makes the mismatch term a hinge
   double aux_classifier_weight = 0;  // auxiliary cell classifier; needs a condition
   int64_t cells = 0;                 // condition cells (the auxiliary classifier's logits); data.cells in [0, cells)
-  // Adam state to continue from; empty: both optimizers start fresh.
-  GanOptimizerState initial_optimizer;
+  // The run's state to continue from; empty: everything starts fresh.
+  GanResumeState resume_from;
 };
 
 struct GanTrainingResult {
@@ -104,8 +106,8 @@ struct GanTrainingResult {
   std::vector<TrainingProgress> history;
 };
 
-// After every epoch, with the optimizers' state (e.g. for a checkpoint that can resume).
-using GanEpochCallback = std::function<void(const TrainingProgress&, const GanOptimizerState&)>;
+// After every epoch, with the run's resume state (e.g. for a checkpoint to resume from).
+using GanEpochCallback = std::function<void(const TrainingProgress&, const GanResumeState&)>;
 
 // Throws std::invalid_argument ("train_gan: ...") unless `data` fits the
 // networks and `options` are usable: a non-empty set of (N, frames,
@@ -126,7 +128,7 @@ void check_gan_training(const Generator<float>& generator, const Critic<float>& 
 // when aux_classifier_weight is 0), each term's metric (its unweighted mean
 // over the generator's batches), critic_steps and seconds_per_critic_step
 // (epoch means; generator_loss, aux_accuracy_fake and the terms are NaN in an
-// epoch without a generator step); then `on_epoch` with the optimizers'
+// epoch without a generator step); then `on_epoch` with the run's resume
 // state, both networks in eval mode meanwhile. `stop` is checked before every
 // critic step. Both networks are left in eval mode.
 GanTrainingResult train_gan(Generator<float>& generator, Critic<float>& critic, const GanTrainingSet& data,

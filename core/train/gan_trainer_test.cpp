@@ -101,7 +101,7 @@ TEST(GanTrainerTest, TinyRunHasFiniteLossesAndStops) {
     int reports = 0, checkpoints = 0;
     const GanTrainingResult r = train_gan(
         n.g, n.d, set, tiny_options(loss), {}, [&](const TrainingProgress&) { ++reports; }, {},
-        [&](const TrainingProgress&, const GanOptimizerState& state) {
+        [&](const TrainingProgress&, const GanResumeState& state) {
           ++checkpoints;
           EXPECT_EQ(state.critic.steps, 3 * checkpoints);
           EXPECT_FALSE(state.empty());
@@ -154,8 +154,8 @@ TEST(GanTrainerTest, OptimizerStateRoundTripsThroughACheckpointAndResumes) {
   o.epochs = 1;
   o.n_critic = 1;
   Networks n(GanLoss::kWassersteinGp);
-  GanOptimizerState saved;
-  train_gan(n.g, n.d, set, o, {}, {}, {}, [&](const TrainingProgress&, const GanOptimizerState& s) { saved = s; });
+  GanResumeState saved;
+  train_gan(n.g, n.d, set, o, {}, {}, {}, [&](const TrainingProgress&, const GanResumeState& s) { saved = s; });
   ASSERT_EQ(saved.critic.steps, 3);
   ASSERT_EQ(saved.generator.steps, 3);
 
@@ -164,14 +164,14 @@ TEST(GanTrainerTest, OptimizerStateRoundTripsThroughACheckpointAndResumes) {
   c.metadata["model.kind"] = "test";
   saved.append_to(c);
   const Checkpoint parsed = parse_checkpoint(serialize_checkpoint(c), "training.ckpt");
-  const GanOptimizerState loaded = GanOptimizerState::from_checkpoint(parsed);
+  const GanResumeState loaded = GanResumeState::from_checkpoint(parsed);
   EXPECT_EQ(loaded.critic.steps, 3);
   ASSERT_EQ(loaded.critic.first_moments.size(), saved.critic.first_moments.size());
   for (std::size_t i = 0; i < loaded.critic.second_moments.size(); ++i) {
     EXPECT_EQ(loaded.critic.second_moments[i].first, saved.critic.second_moments[i].first);
     EXPECT_TRUE((loaded.critic.second_moments[i].second.vec() == saved.critic.second_moments[i].second.vec()).all());
   }
-  EXPECT_TRUE(GanOptimizerState::from_checkpoint(Checkpoint{}).empty());
+  EXPECT_TRUE(GanResumeState::from_checkpoint(Checkpoint{}).empty());
 
   // Restored into a fresh optimizer: the same moments and step count.
   Adam<float> adam(n.d.parameters(), {});
@@ -187,23 +187,91 @@ TEST(GanTrainerTest, OptimizerStateRoundTripsThroughACheckpointAndResumes) {
     copy_state(n.d, copy->d);
   }
   GanTrainerOptions resumed = o;
-  resumed.initial_optimizer = loaded;
+  resumed.resume_from = loaded;
   train_gan(with_state.g, with_state.d, set, resumed);
   train_gan(without_state.g, without_state.d, set, o);
   EXPECT_NE(weights_of(with_state), weights_of(without_state));
 
   // Malformed states are refused, naming what is wrong.
   Checkpoint partial;
-  GanOptimizerState half = saved;
+  GanResumeState half = saved;
   half.critic = AdamState{};
   half.append_to(partial);
-  EXPECT_THROW(GanOptimizerState::from_checkpoint(partial), CheckpointError);
+  EXPECT_THROW(GanResumeState::from_checkpoint(partial), CheckpointError);
   Checkpoint bad_steps = c;
   bad_steps.metadata["optimizer.critic.steps"] = "three";
-  EXPECT_THROW(GanOptimizerState::from_checkpoint(bad_steps), CheckpointError);
+  EXPECT_THROW(GanResumeState::from_checkpoint(bad_steps), CheckpointError);
   AdamState wrong = loaded.critic;
   wrong.first_moments.pop_back();
   EXPECT_THROW(restore_adam_state(wrong, n.d, adam), CheckpointError);
+}
+
+// With the auxiliary classifier on and critic steps per generator step that
+// carry over from one epoch to the next, a run of one epoch resumed through
+// its checkpoint for two more ends with the weights of one run of three;
+// without the classifier and the draws (the old checkpoints' state) it
+// does not.
+TEST(GanTrainerTest, ARunResumedFromItsStateEqualsOneRunOfAllItsEpochs) {
+  const GanTrainingSet set = synthetic_set(12);  // 3 critic steps per epoch
+  GanTrainerOptions o = tiny_options();
+  o.n_critic = 2;
+  o.aux_classifier_weight = 0.5;
+  o.epochs = 3;
+  Networks whole(GanLoss::kWassersteinGp);
+  train_gan(whole.g, whole.d, set, o);
+
+  GanTrainerOptions first = o;
+  first.epochs = 1;
+  Networks part(GanLoss::kWassersteinGp);
+  GanResumeState saved;
+  train_gan(part.g, part.d, set, first, {}, {}, {},
+            [&](const TrainingProgress&, const GanResumeState& s) { saved = s; });
+  ASSERT_TRUE(saved.has_auxiliary());
+  ASSERT_FALSE(saved.draws.empty());
+  EXPECT_EQ(saved.critic_steps_since_generator, 1);  // 3 steps: one generator step after the second
+  Checkpoint c;
+  saved.append_to(c);
+  const GanResumeState loaded = GanResumeState::from_checkpoint(parse_checkpoint(serialize_checkpoint(c), "t.ckpt"));
+  ASSERT_EQ(loaded.auxiliary_weights.size(), saved.auxiliary_weights.size());
+  EXPECT_EQ(loaded.draws, saved.draws);
+
+  GanTrainerOptions rest = o;
+  rest.epochs = 2;
+  rest.resume_from = loaded;
+  Networks resumed(GanLoss::kWassersteinGp);
+  copy_state(part.g, resumed.g);
+  copy_state(part.d, resumed.d);
+  train_gan(resumed.g, resumed.d, set, rest);
+  EXPECT_EQ(weights_of(resumed), weights_of(whole));
+
+  GanTrainerOptions partial = rest;
+  partial.resume_from.auxiliary_weights.clear();
+  partial.resume_from.auxiliary = AdamState{};
+  partial.resume_from.draws.clear();
+  Networks afresh(GanLoss::kWassersteinGp);
+  copy_state(part.g, afresh.g);
+  copy_state(part.d, afresh.d);
+  train_gan(afresh.g, afresh.d, set, partial);
+  EXPECT_NE(weights_of(afresh), weights_of(whole));
+
+  // Malformed states are refused, naming what is wrong.
+  Checkpoint no_moments = c;
+  std::erase_if(no_moments.tensors, [](const auto& t) { return t.first.rfind("optimizer.auxiliary.", 0) == 0; });
+  no_moments.metadata.erase("optimizer.auxiliary.steps");
+  EXPECT_THAT(error_of([&] { GanResumeState::from_checkpoint(no_moments); }), HasSubstr("must come together"));
+  Checkpoint no_count = c;
+  no_count.metadata.erase("resume.critic_steps_since_generator");
+  EXPECT_THAT(error_of([&] { GanResumeState::from_checkpoint(no_count); }), HasSubstr("must come together"));
+  Checkpoint bad_draws = c;
+  bad_draws.metadata["resume.draws"] = "seven";
+  EXPECT_THAT(error_of([&] { GanResumeState::from_checkpoint(bad_draws); }), HasSubstr("random stream"));
+  Checkpoint no_order = c;
+  no_order.metadata.erase("resume.order");
+  EXPECT_THAT(error_of([&] { GanResumeState::from_checkpoint(no_order); }), HasSubstr("'resume.order' is missing"));
+  GanTrainerOptions shuffled = rest;
+  shuffled.resume_from.order.back() = 99;
+  Networks other(GanLoss::kWassersteinGp);
+  EXPECT_THAT(error_of([&] { train_gan(other.g, other.d, set, shuffled); }), HasSubstr("not a permutation"));
 }
 
 // A term of weight 0 is never computed and reports 0, and leaves the run as

@@ -331,6 +331,7 @@ struct TrainOptions {
   std::string output = "markers";
   std::optional<double> truncation;  // unset: the resumed model's, else 0
   std::string resume;
+  bool fresh_auxiliary_and_draws = false;
   std::string out;
   PublishTarget target;  // --force, --publish-interrupted (target.out = out)
 };
@@ -373,9 +374,8 @@ json run_summary(const GeneratorRunSetup& s, const std::string& variant, const G
 }
 
 // motion-lab train generator: the run of generator_run.h with a progress bar,
-// a per-epoch training checkpoint (weights and both Adam states, which a
-// resumed run continues from; the auxiliary classifier and the run's draws
-// start afresh), and the publish.
+// a per-epoch training checkpoint that a resumed run continues from exactly,
+// and the publish.
 void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
   if (o.threads > 0) set_num_threads(o.threads);
   if (o.truncation) check_truncation(*o.truncation, "--truncation");
@@ -383,6 +383,7 @@ void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
   const SynthesisCorpus corpus = prepare(o.source.load());
   std::optional<GeneratorResume> resume;
   if (!o.resume.empty()) resume = load_generator_resume(resolve_model_path(o.resume));
+  if (resume && o.fresh_auxiliary_and_draws) resume->drop_auxiliary_and_draws();
   GeneratorRunSetup s = set_up_generator_run(corpus, run_options(o), o.source.describe(), resume ? &*resume : nullptr);
   GeneratorModel& model = s.model;
 
@@ -409,10 +410,10 @@ void run_train_generator(TrainOptions& o, const CLI::App& cmd) {
         bar.update(static_cast<std::size_t>(e.epoch), static_cast<std::size_t>(e.epochs), extra);
       },
       interrupt.token(),
-      [&](const TrainingProgress& e, const GanOptimizerState& optimizer) {
+      [&](const TrainingProgress& e, const GanResumeState& state) {
         model.provenance["epochs_run"] = std::to_string(e.epoch);
         Checkpoint checkpoint = model.to_checkpoint();
-        optimizer.append_to(checkpoint);
+        state.append_to(checkpoint);
         save_checkpoint(epoch_path, checkpoint);
       });
   bar.finish(std::to_string(r.epochs_run) + " epochs, " + std::to_string(r.critic_steps) + " critic steps");
@@ -640,8 +641,12 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "resumed model's, else 0)")
       ->check(CLI::Number);
   cmd->add_option("--resume", o->resume,
-                  "continue from a training checkpoint (<out>/training.ckpt: weights and Adam state; the auxiliary "
-                  "classifier and the run's draws start afresh) or a model folder/.ckpt (weights; Adam restarts)");
+                  "continue from a training checkpoint (<out>/training.ckpt: the run goes on as if it had not stopped) "
+                  "or a model folder/.ckpt (weights; Adam restarts)");
+  cmd->add_flag("--fresh-auxiliary-and-draws", o->fresh_auxiliary_and_draws,
+                "with --resume from a training checkpoint: keep the weights and both networks' Adam states, start "
+                "the auxiliary classifier and the run's draws afresh (how generator-cond version 18 was trained)")
+      ->needs("--resume");
   cmd->add_option("--out", o->out,
                   "a model folder (publishes the next version N/model.ckpt; a candidate when the folder has "
                   "versions, unless --force) or a .ckpt file")
