@@ -113,6 +113,7 @@ void GeneratorResume::drop_auxiliary_and_draws() {
   state.auxiliary = AdamState{};
   state.draws.clear();
   state.critic_steps_since_generator = 0;
+  state.order.clear();
 }
 
 namespace {

@@ -62,7 +62,7 @@ struct GeneratorResume {
   GeneratorModel model;
   GanResumeState state;  // empty for a model checkpoint
   // Keeps only the weights and the two networks' Adam states: the auxiliary
-  // classifier and the run's draws start afresh.
+  // classifier, the run's draws and its sample order start afresh.
   void drop_auxiliary_and_draws();
 };
 // Throws CheckpointError / std::runtime_error naming the path.

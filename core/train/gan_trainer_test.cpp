@@ -235,24 +235,23 @@ TEST(GanTrainerTest, ARunResumedFromItsStateEqualsOneRunOfAllItsEpochs) {
   ASSERT_EQ(loaded.auxiliary_weights.size(), saved.auxiliary_weights.size());
   EXPECT_EQ(loaded.draws, saved.draws);
 
+  // The weights after `options` continue a copy of the first epoch's networks.
+  const auto continued = [&](const GanTrainerOptions& options) {
+    Networks copy(GanLoss::kWassersteinGp);
+    copy_state(part.g, copy.g);
+    copy_state(part.d, copy.d);
+    train_gan(copy.g, copy.d, set, options);
+    return weights_of(copy);
+  };
   GanTrainerOptions rest = o;
   rest.epochs = 2;
   rest.resume_from = loaded;
-  Networks resumed(GanLoss::kWassersteinGp);
-  copy_state(part.g, resumed.g);
-  copy_state(part.d, resumed.d);
-  train_gan(resumed.g, resumed.d, set, rest);
-  EXPECT_EQ(weights_of(resumed), weights_of(whole));
-
+  EXPECT_EQ(continued(rest), weights_of(whole));
   GanTrainerOptions partial = rest;
   partial.resume_from.auxiliary_weights.clear();
   partial.resume_from.auxiliary = AdamState{};
   partial.resume_from.draws.clear();
-  Networks afresh(GanLoss::kWassersteinGp);
-  copy_state(part.g, afresh.g);
-  copy_state(part.d, afresh.d);
-  train_gan(afresh.g, afresh.d, set, partial);
-  EXPECT_NE(weights_of(afresh), weights_of(whole));
+  EXPECT_NE(continued(partial), weights_of(whole));
 
   // Malformed states are refused, naming what is wrong.
   Checkpoint no_moments = c;
