@@ -12,9 +12,8 @@
 # the scene height loss (160), the torso clearance loss (0.3), the roughness
 # loss (3) and the speed loss (2). 100 epochs, then twice 50 more, each
 # resumed from the per-epoch checkpoint with the weights and both Adam
-# states, the auxiliary classifier and the run's draws afresh (as versions
-# 18 and 19 were trained, before the checkpoint kept them; version 18 is
-# the run after 150), one thread (about an hour beside a second run). Then
+# states, the auxiliary classifier and the run's draws afresh
+# (--fresh-auxiliary-and-draws; version 18 is the run after 150), one thread (about an hour beside a second run). Then
 # publishes it into models/generator-cond with its duration model refitted,
 # the bowl-end warp on and the size defaulting to the training trials' most
 # common, evaluated on the held-out participants (evaluation.json), the

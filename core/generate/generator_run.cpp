@@ -111,7 +111,7 @@ GeneratorResume load_generator_resume(const std::string& path) {
 void GeneratorResume::drop_auxiliary_and_draws() {
   state.auxiliary_weights.clear();
   state.auxiliary = AdamState{};
-  state.draws.clear();
+  state.draws.reset();
   state.critic_steps_since_generator = 0;
   state.order.clear();
 }
@@ -136,7 +136,7 @@ namespace {
 // What a resumed run continued from its checkpoint, for its provenance.
 std::string resumed_text(const GanResumeState& state) {
   if (state.empty()) return " (weights; Adam restarted)";
-  if (state.draws.empty()) return " (weights and Adam state)";
+  if (!state.draws) return " (weights and Adam state)";
   return state.has_auxiliary() ? " (weights, Adam states, auxiliary classifier and draws)"
                                : " (weights, Adam states and draws)";
 }

@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "core/io/comma_list.h"
-#include "core/io/metadata_numbers.h"
 #include "core/random/random.h"
 
 namespace motion {
@@ -104,8 +103,10 @@ void GanResumeState::append_to(Checkpoint& checkpoint) const {
     for (const auto& [name, t] : states[k]->second_moments) checkpoint.tensors.emplace_back(prefix + "v." + name, t);
   }
   for (const auto& [name, t] : auxiliary_weights) checkpoint.tensors.emplace_back(kAuxiliaryWeights + name, t);
-  if (!draws.empty()) {
-    checkpoint.metadata[kDraws] = draws;
+  if (draws) {
+    std::ostringstream text;
+    text << *draws;
+    checkpoint.metadata[kDraws] = text.str();
     checkpoint.metadata[kSinceGenerator] = std::to_string(critic_steps_since_generator);
     std::vector<std::string> indices;
     for (const int64_t i : order) indices.push_back(std::to_string(i));
@@ -133,11 +134,11 @@ GanResumeState GanResumeState::from_checkpoint(const Checkpoint& checkpoint) {
     throw CheckpointError(std::string("metadata '") + kDraws + "' and '" + kSinceGenerator + "' must come together");
   }
   if (draws != checkpoint.metadata.end()) {
-    out.draws = draws->second;
-    std::istringstream text(out.draws);
+    std::istringstream text(draws->second);
     Rng stream;
     if (!(text >> stream))
       throw CheckpointError(std::string("metadata '") + kDraws + "' is not a random stream's state");
+    out.draws = stream;
     out.critic_steps_since_generator = count_in(kSinceGenerator, since->second, "a step count");
     const auto order = checkpoint.metadata.find(kOrder);
     if (order == checkpoint.metadata.end()) throw CheckpointError(std::string("metadata '") + kOrder + "' is missing");

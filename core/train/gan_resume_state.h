@@ -19,12 +19,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/io/checkpoint.h"
 #include "core/nn/module.h"
 #include "core/optim/optimizer.h"
+#include "core/random/random.h"
 
 namespace motion {
 
@@ -46,7 +48,7 @@ struct GanResumeState {
   AdamState generator, critic;
   NamedTensors<float> auxiliary_weights;  // by parameter name; empty: none kept
   AdamState auxiliary;
-  std::string draws;  // the loop's random stream; empty: none kept
+  std::optional<Rng> draws;  // the loop's random stream; unset: none kept
   int64_t critic_steps_since_generator = 0;
   std::vector<int64_t> order;  // the loop's sample order, which each epoch reshuffles
   bool empty() const { return generator.first_moments.empty() && critic.first_moments.empty(); }

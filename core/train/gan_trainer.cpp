@@ -6,7 +6,6 @@
 #include <limits>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/autograd/engine.h"
@@ -321,9 +320,7 @@ GanResumeState capture_resume_state(const GanRun& run, int64_t since_generator, 
     for (const auto& [name, t] : run.aux->state()) state.auxiliary_weights.emplace_back(name, t.clone());
     state.auxiliary = capture_adam_state(*run.aux_opt, *run.aux);
   }
-  std::ostringstream draws;
-  draws << run.rng;
-  state.draws = draws.str();
+  state.draws = run.rng;
   state.critic_steps_since_generator = since_generator;
   state.order = order;
   return state;
@@ -342,16 +339,13 @@ void restore_resume_state(const GanResumeState& state, GanRun& run) {
     assign_named_tensors(weights, run.aux->state());
     restore_adam_state(state.auxiliary, *run.aux, *run.aux_opt);
   }
-  if (!state.draws.empty()) {
-    std::istringstream draws(state.draws);
-    draws >> run.rng;
-  }
+  if (state.draws) run.rng = *state.draws;
 }
 
 // The loop's sample order and its critic steps since the last generator step
 // from `state`, when it holds them (`order` is the identity before).
 void continue_loop_from(const GanResumeState& state, std::vector<int64_t>& order, int64_t& since_generator) {
-  if (state.draws.empty()) return;
+  if (!state.draws) return;
   std::vector<int64_t> sorted = state.order;
   std::sort(sorted.begin(), sorted.end());
   if (sorted != order) {

@@ -227,13 +227,13 @@ TEST(GanTrainerTest, ARunResumedFromItsStateEqualsOneRunOfAllItsEpochs) {
   train_gan(part.g, part.d, set, first, {}, {}, {},
             [&](const TrainingProgress&, const GanResumeState& s) { saved = s; });
   ASSERT_TRUE(saved.has_auxiliary());
-  ASSERT_FALSE(saved.draws.empty());
+  ASSERT_TRUE(saved.draws.has_value());
   EXPECT_EQ(saved.critic_steps_since_generator, 1);  // 3 steps: one generator step after the second
   Checkpoint c;
   saved.append_to(c);
   const GanResumeState loaded = GanResumeState::from_checkpoint(parse_checkpoint(serialize_checkpoint(c), "t.ckpt"));
   ASSERT_EQ(loaded.auxiliary_weights.size(), saved.auxiliary_weights.size());
-  EXPECT_EQ(loaded.draws, saved.draws);
+  EXPECT_TRUE(loaded.draws == saved.draws);
 
   // The weights after `options` continue a copy of the first epoch's networks.
   const auto continued = [&](const GanTrainerOptions& options) {
@@ -250,7 +250,7 @@ TEST(GanTrainerTest, ARunResumedFromItsStateEqualsOneRunOfAllItsEpochs) {
   GanTrainerOptions partial = rest;
   partial.resume_from.auxiliary_weights.clear();
   partial.resume_from.auxiliary = AdamState{};
-  partial.resume_from.draws.clear();
+  partial.resume_from.draws.reset();
   EXPECT_NE(continued(partial), weights_of(whole));
 
   // Malformed states are refused, naming what is wrong.

@@ -645,7 +645,7 @@ void add_generator_commands(CLI::App& train, CLI::App& eval) {
                   "or a model folder/.ckpt (weights; Adam restarts)");
   cmd->add_flag("--fresh-auxiliary-and-draws", o->fresh_auxiliary_and_draws,
                 "with --resume from a training checkpoint: keep the weights and both networks' Adam states, start "
-                "the auxiliary classifier and the run's draws afresh (how generator-cond version 18 was trained)")
+                "the auxiliary classifier and the run's draws afresh")
       ->needs("--resume");
   cmd->add_option("--out", o->out,
                   "a model folder (publishes the next version N/model.ckpt; a candidate when the folder has "
