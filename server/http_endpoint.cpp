@@ -249,6 +249,12 @@ void HttpEndpoint::start() {
   server_->set_keep_alive_max_count(100);
   server_->set_payload_max_length(options_.max_body_bytes);
   server_->set_tcp_nodelay(true);  // an answer's last segment goes out at once, not after the peer's delayed ACK
+  // SO_REUSEADDR only: the library's default, SO_REUSEPORT, lets a second process bind the
+  // same port and take half its connections; this way that process gets "cannot listen".
+  server_->set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     const Route* route = find(req.path, nullptr);
     if (!route) {

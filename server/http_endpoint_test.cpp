@@ -116,6 +116,14 @@ TEST_F(HttpEndpointTest, RandomRequestsLeaveItServing) {
   EXPECT_THAT(http_get(port_, "/metrics"), AllOf(StartsWith("HTTP/1.1 200"), HasSubstr("up 1")));
 }
 
+TEST_F(HttpEndpointTest, ASecondEndpointCannotListenOnItsPort) {
+  HttpEndpointOptions o;
+  o.listen = "127.0.0.1:" + std::to_string(port_);
+  HttpEndpoint second(o);
+  EXPECT_THROW(second.start(), std::runtime_error);
+  EXPECT_THAT(http_get(port_, "/metrics"), HasSubstr("up 1"));
+}
+
 TEST(HttpEndpointOptionsTest, RefusesBadAddresses) {
   for (const char* listen : {"", "127.0.0.1", "127.0.0.1:", "127.0.0.1:70000", "127.0.0.1:x1", ":1"}) {
     HttpEndpointOptions o;

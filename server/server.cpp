@@ -75,6 +75,9 @@ void MotionServer::start() {
     credentials = grpc::InsecureServerCredentials();
   }
   if (!options_.listen.empty()) builder.AddListeningPort(options_.listen, credentials, &port_);
+  // gRPC sets SO_REUSEPORT by default, which lets a second motiond bind the same port and
+  // take half its connections; without it the second one gets "cannot listen".
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
   builder.SetMaxSendMessageSize(options_.max_message_bytes);
   // Bounded threads: the sync server refuses calls beyond this with RESOURCE_EXHAUSTED.

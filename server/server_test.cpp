@@ -1380,6 +1380,26 @@ TEST_F(ServerTest, MaxConnectionAgeSendsClientsAwayToReconnect) {
   EXPECT_TRUE(call().ok());
 }
 
+TEST_F(ServerTest, ASecondServerCannotListenOnAPortInUse) {
+  ServerOptions o = options();
+  o.listen = "127.0.0.1:0";
+  start(o);
+  ServerOptions same = options();
+  same.listen = "127.0.0.1:" + std::to_string(server_->port());
+  MotionServer second(same);
+  try {
+    second.start();
+    FAIL() << "a second server started on port " << server_->port();
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot listen on '" + same.listen + "'"));
+  }
+  const auto tcp = grpc::CreateChannel(same.listen, grpc::InsecureChannelCredentials());
+  grpc::ClientContext ctx;
+  deadline(ctx);
+  v1::ListModelsResponse r;
+  EXPECT_TRUE(v1::MotionService::NewStub(tcp)->ListModels(&ctx, {}, &r).ok());
+}
+
 TEST_F(ServerTest, MetricsAreScrapedOverHttp) {
   ServerOptions o = options();
   o.listen = "127.0.0.1:0";

@@ -53,19 +53,36 @@ wait_healthy() {  # ADDR [motionctl flags...]
   fail "motiond at $addr never became SERVING"
 }
 
+# serve LOG FLAGS...: starts motiond with FLAGS on a free gRPC port and a free
+# metrics port, and again on others when a port was taken between the check and
+# motiond's bind (it then exits with "cannot listen"); waits until it listens.
+# Sets port, mport and server.
+serve() {
+  local log=$1 attempt
+  shift
+  for attempt in 1 2 3 4 5; do
+    port=$(free_port) mport=$(free_port)
+    "$motiond" --listen "127.0.0.1:$port" --metrics-listen "127.0.0.1:$mport" "$@" >"$log" 2>&1 &
+    server=$!
+    pids+=("$server")
+    for _ in $(seq 1 240); do
+      grep -q "motiond listening" "$log" && return 0
+      kill -0 "$server" 2>/dev/null || break
+      sleep 0.25
+    done
+    grep -q "cannot listen" "$log" || fail "motiond did not start listening (attempt $attempt)"
+  done
+  fail "motiond found no free port in 5 attempts"
+}
+
 # ---- a copy of the bundled models, so Train and reload touch nothing in the checkout
 mkdir -p "$dir/models"
 cp -r "$models"/. "$dir/models/"
 rm -f "$dir"/models/*/training.ckpt
 echo "s3cret-token" >"$dir/token"
 
-port=$(free_port)
-mport=$(free_port)
+serve "$dir/motiond.log" --model-root "$dir/models" --auth-token-file "$dir/token" --threads 2 --log-json --grace 5
 addr="127.0.0.1:$port"
-"$motiond" --listen "$addr" --metrics-listen "127.0.0.1:$mport" --model-root "$dir/models" \
-  --auth-token-file "$dir/token" --threads 2 --log-json --grace 5 >"$dir/motiond.log" 2>&1 &
-pids+=($!)
-server=$!
 wait_healthy "$addr"
 ctl=("$motionctl" --addr "$addr" --deadline 60)
 
@@ -282,10 +299,9 @@ wait "$server" || rc=$?
 if command -v openssl >/dev/null; then
   openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj "/CN=localhost" -addext "subjectAltName=DNS:localhost" \
     -keyout "$dir/key.pem" -out "$dir/cert.pem" >/dev/null 2>&1 || fail "openssl req"
-  tport=$(free_port)
-  "$motiond" --listen "127.0.0.1:$tport" --metrics-listen "" --model-root "$dir/models" --threads 1 \
-    --tls-cert "$dir/cert.pem" --tls-key "$dir/key.pem" >"$dir/motiond-tls.log" 2>&1 &
-  pids+=($!)
+  serve "$dir/motiond-tls.log" --model-root "$dir/models" --threads 1 --tls-cert "$dir/cert.pem" \
+    --tls-key "$dir/key.pem"
+  tport=$port
   wait_healthy "localhost:$tport" --ca "$dir/cert.pem"
   expect_exit 0 "$motionctl" --addr "localhost:$tport" --ca "$dir/cert.pem" generate --weight heaviest \
     --balance unbalanced --seed 1 --out "$dir/gen-tls"
