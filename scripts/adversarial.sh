@@ -29,10 +29,10 @@ motiond=$build/server/motiond motionctl=$build/client/motionctl
 adversary=$build/tests/adversarial/motion-adversary
 [[ -x $adversary ]] || fail "no $adversary (build the tests first)"
 cp -a "$repo_root/models" "$WORK/models"
-read -r http_port < <(free_ports 1)
 ulimit -n 4096  # 1,000 idle HTTP connections on each side
-start_motiond "$motiond" "$motionctl" "$WORK/models" --insecure-admin --stream-idle-timeout 2 \
-  --http-listen "127.0.0.1:$http_port" --http-request-timeout 2
+start_motiond "$motiond" "$motionctl" "$WORK/models" --http --insecure-admin --stream-idle-timeout 2 \
+  --http-request-timeout 2
+http_port=$HTTP_PORT
 rc=0
 "$adversary" --target "$GRPC_ADDR" --metrics-port "${METRICS_ADDR##*:}" --http-port "$http_port" \
   --server-pid "$MOTIOND_PID" --idle-timeout 2 --http-request-timeout 2 "${adversary_flags[@]}" || rc=$?

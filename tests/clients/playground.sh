@@ -17,8 +17,8 @@ need chromium "the playground is tested in Debian's chromium"
 [[ -d $repo_root/clients/playground/node_modules/playwright-core ]] ||
   fail "clients/playground/node_modules is missing (scripts/install-deps.sh runs npm ci there)"
 cp -a "$repo_root/models" "$WORK/models"
-read -r http_port < <(free_ports 1)
-start_motiond "$motiond" "$motionctl" "$WORK/models" --http-listen "127.0.0.1:$http_port"
+start_motiond "$motiond" "$motionctl" "$WORK/models" --http
+http_port=$HTTP_PORT
 curl -sf "http://127.0.0.1:$http_port/" | grep -q "motion playground" ||
   fail "motiond does not serve the playground at / (was it built without clients/playground/node_modules?)"
 stale=()

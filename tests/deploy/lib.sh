@@ -83,22 +83,24 @@ EOF
 # tail_log FILE: the end of a log, for failure messages.
 tail_log() { tail -n 30 "$1" 2>/dev/null | sed 's/^/    | /' >&2 || true; }
 
-# start_motiond MOTIOND MOTIONCTL MODEL_ROOT [FLAG...]
-# Starts motiond on two free loopback ports (retrying with new ports when one
-# was taken in between) and waits up to 60 s (ASan builds start slowly) for
-# its gRPC health to be SERVING. Sets MOTIOND_PID, GRPC_ADDR, METRICS_ADDR,
-# MOTIOND_LOG.
+# start_motiond MOTIOND MOTIONCTL MODEL_ROOT [--http] [FLAG...]
+# Starts motiond on two free loopback ports, three with --http (the HTTP/JSON
+# API's), retrying with new ports when one was taken in between, and waits up
+# to 60 s (ASan builds start slowly) for its gRPC health to be SERVING. Sets
+# MOTIOND_PID, GRPC_ADDR, METRICS_ADDR, HTTP_PORT (with --http), MOTIOND_LOG.
 start_motiond() {
   local motiond=$1 motionctl=$2 root=$3
   shift 3
-  local attempt g m t0 status
+  local attempt g m h t0 status http=()
+  [[ ${1:-} == --http ]] && { http=(--http-listen); shift; }
   # Only the flags given here: no MOTIOND_* from the caller's environment.
   local v
   for v in $(compgen -e MOTIOND_ || true); do unset "$v"; done
   for attempt in 1 2 3 4 5; do
-    read -r g m < <(free_ports 2)
+    read -r g m h < <(free_ports 3)
+    ((${#http[@]})) && { HTTP_PORT=$h; http=(--http-listen "127.0.0.1:$h"); }
     MOTIOND_LOG="$WORK/motiond.$attempt.log"
-    "$motiond" --listen "127.0.0.1:$g" --metrics-listen "127.0.0.1:$m" --model-root "$root" \
+    "$motiond" --listen "127.0.0.1:$g" --metrics-listen "127.0.0.1:$m" "${http[@]}" --model-root "$root" \
       --threads 1 --grace 2 "$@" </dev/null >"$MOTIOND_LOG" 2>&1 &
     MOTIOND_PID=$!
     track "$MOTIOND_PID"
