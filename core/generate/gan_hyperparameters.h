@@ -71,6 +71,9 @@ inline constexpr auto kGanHyperparameters = std::to_array<GanHyperparameter>({
     {"speed_weight", "speed-weight", 0, 0, 1000, false, false, true,
      "weight of the speed loss: markers travel no further per frame than in the real training motions "
      "(speed_loss.h; 0: off)"},
+    {"peak_speed_weight", "peak-speed-weight", 0, 0, 1000, false, false, true,
+     "weight of the peak speed loss: each marker's fastest frame step in a motion is as fast as in the real training "
+     "motions (peak_speed_loss.h; 0: off)"},
 });
 
 // The entry named `name`; at compile time an unknown name does not compile.

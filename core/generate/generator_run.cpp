@@ -223,7 +223,7 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
 std::string generator_training_log_header() {
   return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
          "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,"
-         "torso_clearance_loss,roughness_excess,scene_height_loss,speed_excess\n";
+         "torso_clearance_loss,roughness_excess,scene_height_loss,speed_excess,swing_lift_loss,peak_speed_shortfall\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
@@ -236,7 +236,9 @@ std::string generator_training_log_row(const TrainingProgress& e) {
       << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << ","
       << (e.metrics.count("roughness_excess") ? m("roughness_excess") : 0.0) << ","
       << (e.metrics.count("scene_height_loss") ? m("scene_height_loss") : 0.0) << ","
-      << (e.metrics.count("speed_excess") ? m("speed_excess") : 0.0) << "\n";
+      << (e.metrics.count("speed_excess") ? m("speed_excess") : 0.0) << ","
+      << (e.metrics.count("swing_lift_loss") ? m("swing_lift_loss") : 0.0) << ","
+      << (e.metrics.count("peak_speed_shortfall") ? m("peak_speed_shortfall") : 0.0) << "\n";
   return row.str();
 }
 

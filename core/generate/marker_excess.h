@@ -1,9 +1,11 @@
 // The excess of a per-marker statistic of generated motions over the real
-// training motions', the common form of the generator's motion-statistic
-// losses (roughness_loss.h, speed_loss.h):
-//   L = sum_m relu(s_m / s*_m - 1)
-// so generated markers at or below the real statistic cost nothing; and the
-// squared frame differences of a marker in cm that both statistics are made of.
+// training motions', or its shortfall, the common form of the generator's
+// motion-statistic losses (roughness_loss.h, speed_loss.h,
+// peak_speed_loss.h):
+//   L = sum_m relu(s_m / s*_m - 1)   or   L = sum_m relu(1 - s_m / s*_m)
+// so generated markers on the allowed side of the real statistic cost
+// nothing; and the squared frame differences and smoothed step lengths of a
+// marker in cm that the statistics are made of.
 #pragma once
 
 #include <array>
@@ -22,21 +24,34 @@ namespace motion {
 
 using MarkerStatistic = std::array<double, kMarkerCount>;
 
-// statistic(m): s_m as a scalar tensor with its graph; `real`: s*_m, every
-// one > 0 (std::invalid_argument naming `loss` otherwise).
+// sum_m relu(sign (s_m / s*_m - 1)): the excess (sign 1) or the shortfall
+// (sign -1) of statistic(m), s_m as a scalar tensor with its graph, against
+// `real`: s*_m, every one > 0 (std::invalid_argument naming `loss` otherwise).
 template <typename T, typename Statistic>
-Tensor<T> marker_excess(const MarkerStatistic& real, Statistic statistic, const char* loss) {
+Tensor<T> marker_ratio_gap(const MarkerStatistic& real, Statistic statistic, double sign, const char* loss) {
   for (double r : real) {
     if (!(r > 0)) throw std::invalid_argument(std::string(loss) + ": every real marker statistic must be > 0");
   }
   Tensor<T> total;
   for (int m = 0; m < kMarkerCount; ++m) {
     const Tensor<T> s = statistic(m);
-    const Tensor<T> excess =
-        relu(add_scalar(mul_scalar(s, static_cast<T>(1.0 / real[static_cast<std::size_t>(m)])), T(-1)));
-    total = total.defined() ? add(total, excess) : excess;
+    const Tensor<T> gap = relu(
+        add_scalar(mul_scalar(s, static_cast<T>(sign / real[static_cast<std::size_t>(m)])), static_cast<T>(-sign)));
+    total = total.defined() ? add(total, gap) : gap;
   }
   return total;
+}
+
+// L = sum_m relu(s_m / s*_m - 1) (marker_ratio_gap).
+template <typename T, typename Statistic>
+Tensor<T> marker_excess(const MarkerStatistic& real, Statistic statistic, const char* loss) {
+  return marker_ratio_gap<T>(real, statistic, 1.0, loss);
+}
+
+// L = sum_m relu(1 - s_m / s*_m) (marker_ratio_gap).
+template <typename T, typename Statistic>
+Tensor<T> marker_shortfall(const MarkerStatistic& real, Statistic statistic, const char* loss) {
+  return marker_ratio_gap<T>(real, statistic, -1.0, loss);
 }
 
 // Throws std::invalid_argument naming `loss` unless motions is (B, T >= min_frames, 48) and the
@@ -67,6 +82,20 @@ Tensor<T> squared_differences_cm(const Tensor<T>& motions, const FeatureNormaliz
     total = total.defined() ? add(total, square(d)) : square(d);
   }
   return total;
+}
+
+// Marker m's smoothed step lengths in cm, sqrt(|p(t+1) - p(t)|^2 + e^2) with
+// e = kStillStepCm (it keeps the length differentiable, first and second
+// order, where the marker stands still): (B, T - 1, 1).
+inline constexpr double kStillStepCm = 0.01;
+
+template <typename T>
+Tensor<T> smoothed_step_lengths_cm(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
+  const int64_t frames = motions.size(1);
+  const Tensor<T> squared = squared_differences_cm(motions, n, m, [frames](const Tensor<T>& x) {
+    return sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1));
+  });
+  return sqrt(add_scalar(squared, static_cast<T>(kStillStepCm * kStillStepCm)));
 }
 
 }  // namespace motion

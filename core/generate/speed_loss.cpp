@@ -9,21 +9,6 @@
 #include "core/ops/shape_ops.h"
 
 namespace motion {
-namespace {
-
-constexpr double kStillCm = 0.01;  // e: the length of a step where the marker stands still
-
-// Marker m's smoothed step lengths in cm: (B, T - 1, 1).
-template <typename T>
-Tensor<T> step_lengths(const Tensor<T>& motions, const FeatureNormalization& n, int m) {
-  const int64_t frames = motions.size(1);
-  const Tensor<T> squared = squared_differences_cm(motions, n, m, [frames](const Tensor<T>& x) {
-    return sub(slice(x, 1, 1, frames - 1), slice(x, 1, 0, frames - 1));
-  });
-  return sqrt(add_scalar(squared, static_cast<T>(kStillCm * kStillCm)));
-}
-
-}  // namespace
 
 MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
   check_marker_motions(motions, 2, n, "speed loss");
@@ -33,7 +18,7 @@ MarkerStep marker_step(const TensorF& motions, const FeatureNormalization& n) {
     double sum = 0;
     for (int64_t b = 0; b < count; ++b) {
       for (int64_t t = 0; t + 1 < frames; ++t) {
-        double squared = kStillCm * kStillCm;
+        double squared = kStillStepCm * kStillStepCm;
         for (int a = 0; a < 3; ++a) {
           const int column = 3 * m + a;
           const float* p = motions.data() + (b * frames + t) * kFeatureCount + column;
@@ -53,7 +38,7 @@ template <typename T>
 Tensor<T> speed_excess_loss(const Tensor<T>& motions, const FeatureNormalization& n, const MarkerStep& real) {
   check_marker_motions(motions, 2, n, "speed loss");
   return marker_excess<T>(
-      real, [&](int m) { return mean(step_lengths(motions, n, m)); }, "speed_excess_loss");
+      real, [&](int m) { return mean(smoothed_step_lengths_cm(motions, n, m)); }, "speed_excess_loss");
 }
 
 template TensorF speed_excess_loss(const TensorF&, const FeatureNormalization&, const MarkerStep&);

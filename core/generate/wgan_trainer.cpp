@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/generate/foot_contact_loss.h"
+#include "core/generate/peak_speed_loss.h"
 #include "core/generate/roughness_loss.h"
 #include "core/generate/scene_condition.h"
 #include "core/generate/scene_loss.h"
@@ -90,6 +91,11 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
     require(normalised, "speed_weight needs the model's normalisation");
     real_step = marker_step(data.x, norm);
   }
+  MarkerPeak real_peak{};
+  if (options.peak_speed_weight > 0) {
+    require(normalised, "peak_speed_weight needs the model's normalisation");
+    real_peak = marker_peak_step(data.x, norm);
+  }
   return {
       {"foot_contact_loss", options.foot_contact_weight,
        [&norm, step = options.foot_contact_step_cm, lift = options.foot_contact_lift_cm](
@@ -110,6 +116,8 @@ std::vector<GeneratorLossTerm> motion_terms(const GeneratorModel& model, const G
        }},
       {"speed_excess", options.speed_weight,
        [&norm, real_step](const TensorF& g, const TensorF&) { return speed_excess_loss(g, norm, real_step); }},
+      {"peak_speed_shortfall", options.peak_speed_weight,
+       [&norm, real_peak](const TensorF& g, const TensorF&) { return peak_speed_shortfall_loss(g, norm, real_peak); }},
   };
 }
 

@@ -28,6 +28,10 @@
 //     v * speed_excess_loss(G(z, y), real) (speed_loss.h), real the training
 //     set's marker step: markers travel no further per frame than in real
 //     motions. v = 0 (the default) skips it.
+//   Peak speed (peak_speed_weight p > 0): the generator's loss gains
+//     p * peak_speed_shortfall_loss(G(z, y), real) (peak_speed_loss.h), real
+//     the training set's marker peak step: each marker's fastest step in a
+//     motion is as fast as in real motions. p = 0 (the default) skips it.
 //   Scene height (scene_height_weight h > 0, scene inputs and the size in
 //     the condition): the generator's loss gains h * scene_height_loss
 //     (scene_loss.h): the bowl starts and ends on the tables' heights.
@@ -81,6 +85,7 @@ struct GanTrainingOptions {
   double roughness_weight = gan_default("roughness_weight");  // + w * roughness_excess_loss (roughness_loss.h)
   double scene_height_weight = gan_default("scene_height_weight");  // + w * scene_height_loss (scene_loss.h)
   double speed_weight = gan_default("speed_weight");                // + w * speed_excess_loss (speed_loss.h)
+  double peak_speed_weight = gan_default("peak_speed_weight");  // + w * peak_speed_shortfall_loss (peak_speed_loss.h)
   // Adam state to continue from (a run resumed from its training checkpoint);
   // empty: both optimizers start fresh.
   GanResumeState resume_from;
@@ -109,6 +114,7 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
   if (name == "roughness_weight") return f(t.roughness_weight), true;
   if (name == "scene_height_weight") return f(t.scene_height_weight), true;
   if (name == "speed_weight") return f(t.speed_weight), true;
+  if (name == "peak_speed_weight") return f(t.peak_speed_weight), true;
   return false;
 }
 
@@ -118,9 +124,8 @@ bool with_training_member(Training& training, std::string_view name, F&& f) {
 // `progress` gets gan_trainer.h's metrics and the motion terms' epoch means:
 // foot_contact_loss (cm^2 per planted step of the generator's batches),
 // scene_end_loss (m^2), torso_clearance_loss (cm^2 per motion) and
-// roughness_excess, scene_height_loss (m^2) and speed_excess, each 0 when its weight is 0 (NaN in an epoch without a
-// generator step); `on_epoch` the optimizers' state. Both networks are left
-// in eval mode.
+// roughness_excess, scene_height_loss (m^2), speed_excess and peak_speed_shortfall, each 0 when its weight is 0 (NaN in
+// an epoch without a generator step); `on_epoch` the optimizers' state. Both networks are left in eval mode.
 GanTrainingResult train_gan(GeneratorModel& model, const GanTrainingSet& data, const GanTrainingOptions& options,
                             const TrainingCallback& progress = {}, std::stop_token stop = {},
                             const GanEpochCallback& on_epoch = {});
