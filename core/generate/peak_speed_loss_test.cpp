@@ -11,13 +11,12 @@
 
 #include "core/autograd/engine.h"
 #include "tests/support/gradcheck.h"
+#include "tests/support/marker_motions.h"
 
 namespace motion {
 namespace {
 
-FeatureNormalization identity() {
-  return FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std::vector<double>(kFeatureCount, 1.0));
-}
+using testing_support::identity_normalization;
 
 // `count` motions of 5 frames; every marker moves along x 1 cm per frame,
 // except for one step of 3 cm from frame 2 to 3.
@@ -33,11 +32,7 @@ TensorD walk_with_a_stride(int64_t count) {
   return x;
 }
 
-TensorF to_float(const TensorD& x) {
-  TensorF f = TensorF::zeros(x.shape());
-  for (int64_t i = 0; i < x.numel(); ++i) f.data()[i] = static_cast<float>(x.data()[i]);
-  return f;
-}
+using testing_support::to_float;
 
 MarkerPeak uniform(double p) {
   MarkerPeak m;
@@ -48,27 +43,28 @@ MarkerPeak uniform(double p) {
 const double kStride = std::sqrt(9.0 + 1e-4);  // the 3 cm step with the still length folded in
 
 TEST(PeakSpeedLossTest, PeakIsTheMeanOfEachMotionsLargestStep) {
-  for (double p : marker_peak_step(to_float(walk_with_a_stride(1)), identity())) EXPECT_NEAR(p, kStride, 1e-5);
+  for (double p : marker_peak_step(to_float(walk_with_a_stride(1)), identity_normalization()))
+    EXPECT_NEAR(p, kStride, 1e-5);
   // One walking motion and one standing still: (3 cm + 0.01 cm) / 2.
   TensorF two = to_float(walk_with_a_stride(2));
   for (int64_t i = two.numel() / 2; i < two.numel(); ++i) two.data()[i] = 0;
-  EXPECT_NEAR(marker_peak_step(two, identity())[5], (kStride + 0.01) / 2, 1e-5);
+  EXPECT_NEAR(marker_peak_step(two, identity_normalization())[5], (kStride + 0.01) / 2, 1e-5);
   // More motions than one pass takes: the same mean.
-  EXPECT_NEAR(marker_peak_step(to_float(walk_with_a_stride(2100)), identity())[0], kStride, 1e-5);
+  EXPECT_NEAR(marker_peak_step(to_float(walk_with_a_stride(2100)), identity_normalization())[0], kStride, 1e-5);
 }
 
 TEST(PeakSpeedLossTest, OnlyTheShortfallBelowTheRealPeakCosts) {
   const TensorD x = walk_with_a_stride(2);
-  EXPECT_NEAR(peak_speed_shortfall_loss(x, identity(), uniform(kStride)).item(), 0.0, 1e-12);
-  EXPECT_DOUBLE_EQ(peak_speed_shortfall_loss(x, identity(), uniform(1.0)).item(), 0.0);
+  EXPECT_NEAR(peak_speed_shortfall_loss(x, identity_normalization(), uniform(kStride)).item(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(peak_speed_shortfall_loss(x, identity_normalization(), uniform(1.0)).item(), 0.0);
   // Real peaks twice as fast on all 16 markers: 16 x (1 - 1/2).
-  EXPECT_NEAR(peak_speed_shortfall_loss(x, identity(), uniform(2 * kStride)).item(), 8.0, 1e-9);
+  EXPECT_NEAR(peak_speed_shortfall_loss(x, identity_normalization(), uniform(2 * kStride)).item(), 8.0, 1e-9);
 }
 
 TEST(PeakSpeedLossTest, TheGradientReachesTheFastestStepOnly) {
   TensorD x = walk_with_a_stride(1);
   x.set_requires_grad(true);
-  backward(peak_speed_shortfall_loss(x, identity(), uniform(2 * kStride)));
+  backward(peak_speed_shortfall_loss(x, identity_normalization(), uniform(2 * kStride)));
   const double* g = x.grad().data();
   for (int64_t t = 0; t < 5; ++t) {
     const double along_x = g[t * kFeatureCount];
@@ -88,17 +84,22 @@ TEST(PeakSpeedLossTest, GradientsFirstAndSecondOrder) {
   std::mt19937_64 rng(11);
   const TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.05, 0.05);
   EXPECT_TRUE(test::gradients_are_correct(
-      [](const std::vector<TensorD>& in) { return peak_speed_shortfall_loss(in[0], identity(), uniform(20.0)); }, {x}));
+      [](const std::vector<TensorD>& in) {
+        return peak_speed_shortfall_loss(in[0], identity_normalization(), uniform(20.0));
+      },
+      {x}));
 }
 
 TEST(PeakSpeedLossTest, BadInputIsRefused) {
-  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 1, kFeatureCount}), identity(), uniform(1)),
+  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 1, kFeatureCount}), identity_normalization(), uniform(1)),
                std::invalid_argument);
-  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 4, 45}), identity(), uniform(1)), std::invalid_argument);
-  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 4, kFeatureCount}), identity(), uniform(0)),
+  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 4, 45}), identity_normalization(), uniform(1)),
+               std::invalid_argument);
+  EXPECT_THROW(peak_speed_shortfall_loss(TensorD::zeros({1, 4, kFeatureCount}), identity_normalization(), uniform(0)),
                std::invalid_argument);
   EXPECT_THROW(marker_peak_step(TensorF::zeros({1, 4, kFeatureCount}), FeatureNormalization()), std::invalid_argument);
-  EXPECT_THROW(marker_peak_step(TensorF::zeros({0, 4, kFeatureCount}), identity()), std::invalid_argument);
+  EXPECT_THROW(marker_peak_step(TensorF::zeros({0, 4, kFeatureCount}), identity_normalization()),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -8,13 +8,12 @@
 #include <random>
 
 #include "tests/support/gradcheck.h"
+#include "tests/support/marker_motions.h"
 
 namespace motion {
 namespace {
 
-FeatureNormalization identity() {
-  return FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std::vector<double>(kFeatureCount, 1.0));
-}
+using testing_support::identity_normalization;
 
 // Every coordinate of every marker zig-zags by +-`cm` centimetres about 0.
 TensorD zigzag(int64_t frames, double cm) {
@@ -36,34 +35,38 @@ TEST(RoughnessLossTest, RoughnessIsTheMeanSquaredSecondDifferenceInSquareCentime
   const TensorD x = zigzag(5, 1.0);
   TensorF xf = TensorF::zeros(x.shape());
   for (int64_t i = 0; i < x.numel(); ++i) xf.data()[i] = static_cast<float>(x.data()[i]);
-  const MarkerRoughness r = marker_roughness(xf, identity());
+  const MarkerRoughness r = marker_roughness(xf, identity_normalization());
   for (double v : r) EXPECT_NEAR(v, 48.0, 1e-4);
   // A straight line at constant speed is not rough.
   TensorF line = TensorF::zeros({1, 4, kFeatureCount});
   for (int64_t t = 0; t < 4; ++t) line.data()[t * kFeatureCount] = 0.1f * static_cast<float>(t);
-  EXPECT_NEAR(marker_roughness(line, identity())[0], 0.0, 1e-6);
+  EXPECT_NEAR(marker_roughness(line, identity_normalization())[0], 0.0, 1e-6);
 }
 
 TEST(RoughnessLossTest, OnlyTheExcessOverTheRealRoughnessCosts) {
   const TensorD x = zigzag(5, 1.0);  // 48 cm^2 on every marker
-  EXPECT_DOUBLE_EQ(roughness_excess_loss(x, identity(), uniform(48.0)).item(), 0.0);
-  EXPECT_DOUBLE_EQ(roughness_excess_loss(x, identity(), uniform(100.0)).item(), 0.0);
+  EXPECT_DOUBLE_EQ(roughness_excess_loss(x, identity_normalization(), uniform(48.0)).item(), 0.0);
+  EXPECT_DOUBLE_EQ(roughness_excess_loss(x, identity_normalization(), uniform(100.0)).item(), 0.0);
   // Twice as rough as real on all 16 markers: 16 x (2 - 1).
-  EXPECT_NEAR(roughness_excess_loss(x, identity(), uniform(24.0)).item(), 16.0, 1e-9);
+  EXPECT_NEAR(roughness_excess_loss(x, identity_normalization(), uniform(24.0)).item(), 16.0, 1e-9);
 }
 
 TEST(RoughnessLossTest, GradientsFirstAndSecondOrder) {
   std::mt19937_64 rng(5);
   const TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.05, 0.05);
   EXPECT_TRUE(test::gradients_are_correct(
-      [](const std::vector<TensorD>& in) { return roughness_excess_loss(in[0], identity(), uniform(1.0)); }, {x}));
+      [](const std::vector<TensorD>& in) {
+        return roughness_excess_loss(in[0], identity_normalization(), uniform(1.0));
+      },
+      {x}));
 }
 
 TEST(RoughnessLossTest, BadInputIsRefused) {
-  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 2, kFeatureCount}), identity(), uniform(1)),
+  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 2, kFeatureCount}), identity_normalization(), uniform(1)),
                std::invalid_argument);
-  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 4, 45}), identity(), uniform(1)), std::invalid_argument);
-  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 4, kFeatureCount}), identity(), uniform(0)),
+  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 4, 45}), identity_normalization(), uniform(1)),
+               std::invalid_argument);
+  EXPECT_THROW(roughness_excess_loss(TensorD::zeros({1, 4, kFeatureCount}), identity_normalization(), uniform(0)),
                std::invalid_argument);
   EXPECT_THROW(marker_roughness(TensorF::zeros({1, 4, kFeatureCount}), FeatureNormalization()), std::invalid_argument);
 }

@@ -10,13 +10,12 @@
 #include <random>
 
 #include "tests/support/gradcheck.h"
+#include "tests/support/marker_motions.h"
 
 namespace motion {
 namespace {
 
-FeatureNormalization identity() {
-  return FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std::vector<double>(kFeatureCount, 1.0));
-}
+using testing_support::identity_normalization;
 
 // Every marker moves along x by `cm` centimetres per frame.
 TensorD walk(int64_t frames, double cm) {
@@ -27,11 +26,7 @@ TensorD walk(int64_t frames, double cm) {
   return x;
 }
 
-TensorF to_float(const TensorD& x) {
-  TensorF f = TensorF::zeros(x.shape());
-  for (int64_t i = 0; i < x.numel(); ++i) f.data()[i] = static_cast<float>(x.data()[i]);
-  return f;
-}
+using testing_support::to_float;
 
 MarkerStep uniform(double s) {
   MarkerStep m;
@@ -41,9 +36,10 @@ MarkerStep uniform(double s) {
 
 TEST(SpeedLossTest, StepIsTheMeanStepLengthInCentimetres) {
   // 2 cm per frame on x, with the still length 0.01 cm folded in.
-  for (double s : marker_step(to_float(walk(5, 2.0)), identity())) EXPECT_NEAR(s, std::sqrt(4.0 + 1e-4), 1e-4);
+  for (double s : marker_step(to_float(walk(5, 2.0)), identity_normalization()))
+    EXPECT_NEAR(s, std::sqrt(4.0 + 1e-4), 1e-4);
   // A marker that stands still has the still length; the stddev undoes the normalisation.
-  EXPECT_NEAR(marker_step(TensorF::zeros({2, 3, kFeatureCount}), identity())[0], 0.01, 1e-9);
+  EXPECT_NEAR(marker_step(TensorF::zeros({2, 3, kFeatureCount}), identity_normalization())[0], 0.01, 1e-9);
   std::vector<double> sd(kFeatureCount, 2.0);
   const FeatureNormalization doubled(std::vector<double>(kFeatureCount, 0.0), sd);
   EXPECT_NEAR(marker_step(to_float(walk(5, 2.0)), doubled)[3], std::sqrt(16.0 + 1e-4), 1e-4);
@@ -52,30 +48,34 @@ TEST(SpeedLossTest, StepIsTheMeanStepLengthInCentimetres) {
 TEST(SpeedLossTest, OnlyTheExcessOverTheRealStepCosts) {
   const TensorD x = walk(5, 2.0);
   const double step = std::sqrt(4.0 + 1e-4);
-  EXPECT_NEAR(speed_excess_loss(x, identity(), uniform(step)).item(), 0.0, 1e-12);
-  EXPECT_DOUBLE_EQ(speed_excess_loss(x, identity(), uniform(10.0)).item(), 0.0);
+  EXPECT_NEAR(speed_excess_loss(x, identity_normalization(), uniform(step)).item(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(speed_excess_loss(x, identity_normalization(), uniform(10.0)).item(), 0.0);
   // Twice as fast as real on all 16 markers: 16 x (2 - 1).
-  EXPECT_NEAR(speed_excess_loss(x, identity(), uniform(step / 2)).item(), 16.0, 1e-9);
+  EXPECT_NEAR(speed_excess_loss(x, identity_normalization(), uniform(step / 2)).item(), 16.0, 1e-9);
 }
 
 TEST(SpeedLossTest, GradientsFirstAndSecondOrder) {
   std::mt19937_64 rng(7);
   const TensorD x = test::random_uniform({2, 4, kFeatureCount}, rng, -0.05, 0.05);
   EXPECT_TRUE(test::gradients_are_correct(
-      [](const std::vector<TensorD>& in) { return speed_excess_loss(in[0], identity(), uniform(0.5)); }, {x}));
+      [](const std::vector<TensorD>& in) { return speed_excess_loss(in[0], identity_normalization(), uniform(0.5)); },
+      {x}));
   // Markers standing still: the smoothed length keeps the gradient finite. Its
   // curvature there is 1 / e, so the finite differences take a smaller step.
   const TensorD still = TensorD::zeros({1, 3, kFeatureCount});
   const test::GradcheckResult at_rest = test::check_first_and_second_order(
-      [](const std::vector<TensorD>& in) { return speed_excess_loss(in[0], identity(), uniform(0.005)); }, {still},
-      {.eps = 1e-9});
+      [](const std::vector<TensorD>& in) { return speed_excess_loss(in[0], identity_normalization(), uniform(0.005)); },
+      {still}, {.eps = 1e-9});
   EXPECT_TRUE(at_rest.ok) << at_rest.message;
 }
 
 TEST(SpeedLossTest, BadInputIsRefused) {
-  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 1, kFeatureCount}), identity(), uniform(1)), std::invalid_argument);
-  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 4, 45}), identity(), uniform(1)), std::invalid_argument);
-  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 4, kFeatureCount}), identity(), uniform(0)), std::invalid_argument);
+  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 1, kFeatureCount}), identity_normalization(), uniform(1)),
+               std::invalid_argument);
+  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 4, 45}), identity_normalization(), uniform(1)),
+               std::invalid_argument);
+  EXPECT_THROW(speed_excess_loss(TensorD::zeros({1, 4, kFeatureCount}), identity_normalization(), uniform(0)),
+               std::invalid_argument);
   EXPECT_THROW(marker_step(TensorF::zeros({1, 4, kFeatureCount}), FeatureNormalization()), std::invalid_argument);
 }
 

@@ -12,6 +12,7 @@
 #include "core/mocap/naming/markers.h"
 #include "core/ops/elementwise.h"
 #include "tests/support/gradcheck.h"
+#include "tests/support/marker_motions.h"
 
 namespace motion {
 namespace {
@@ -20,9 +21,7 @@ constexpr int kLsho = 5, kRsho = 6, kLasi = 7, kRasi = 8, kLpsi = 9, kRpsi = 10;
 constexpr int kLhnd = 11, kRhnd = 12, kBowl = 15;
 
 // Identity statistics: normalised values are metres.
-FeatureNormalization identity() {
-  return FeatureNormalization(std::vector<double>(kFeatureCount, 0.0), std::vector<double>(kFeatureCount, 1.0));
-}
+using testing_support::identity_normalization;
 
 void put(TensorD& x, int64_t b, int64_t t, int m, double px, double py, double pz) {
   const int64_t frames = x.size(1);
@@ -54,7 +53,7 @@ TensorD torso_motion(int64_t batch, int64_t frames) {
 }
 
 TEST(TorsoClearanceLossTest, HandsAndBowlClearOfTheTorsoCostNothing) {
-  EXPECT_DOUBLE_EQ(torso_clearance_loss(torso_motion(2, 4), identity()).item(), 0.0);
+  EXPECT_DOUBLE_EQ(torso_clearance_loss(torso_motion(2, 4), identity_normalization()).item(), 0.0);
 }
 
 TEST(TorsoClearanceLossTest, AHandSixCentimetresInsideCostsItsDepthSquaredAtEveryInstant) {
@@ -63,17 +62,17 @@ TEST(TorsoClearanceLossTest, AHandSixCentimetresInsideCostsItsDepthSquaredAtEver
   // (half-depth 10 cm plus the 1 cm clearance).
   for (int64_t t = 0; t < 2; ++t) put(x, 0, t, kLhnd, 0, 0.05, 1.2);
   // Instants: 2 frames and 3 in-between positions, 36 cm^2 each.
-  EXPECT_NEAR(torso_clearance_loss(x, identity()).item(), 5 * 36.0, 1e-9);
+  EXPECT_NEAR(torso_clearance_loss(x, identity_normalization()).item(), 5 * 36.0, 1e-9);
   // A hand at 5 mm outside the box is still within the clearance: 0.5 cm deep.
   for (int64_t t = 0; t < 2; ++t) put(x, 0, t, kLhnd, 0, 0.105, 1.2);
-  EXPECT_NEAR(torso_clearance_loss(x, identity()).item(), 5 * 0.25, 1e-9);
+  EXPECT_NEAR(torso_clearance_loss(x, identity_normalization()).item(), 5 * 0.25, 1e-9);
 }
 
 TEST(TorsoClearanceLossTest, TheBowlCountsWithItsBallAndTheStatisticsAreUndone) {
   TensorD x = torso_motion(1, 2);
   // The bowl 2 cm outside the front face: within its 3 cm ball + 1 cm: 2 cm deep.
   for (int64_t t = 0; t < 2; ++t) put(x, 0, t, kBowl, 0, 0.12, 1.2);
-  EXPECT_NEAR(torso_clearance_loss(x, identity()).item(), 5 * 4.0, 1e-9);
+  EXPECT_NEAR(torso_clearance_loss(x, identity_normalization()).item(), 5 * 4.0, 1e-9);
   // The same motion stored with the bowl's y column scaled by 2 about 0.1.
   std::vector<double> mean(kFeatureCount, 0.0), stddev(kFeatureCount, 1.0);
   mean[3 * kBowl + 1] = 0.1;
@@ -88,7 +87,7 @@ TEST(TorsoClearanceLossTest, AFastPassBetweenTwoFramesIsCaught) {
   // instants (1/4, 1/2, 3/4 of the way) are inside.
   put(x, 0, 0, kRhnd, -0.4, 0.0, 1.2);
   put(x, 0, 1, kRhnd, 0.4, 0.0, 1.2);
-  EXPECT_GT(torso_clearance_loss(x, identity()).item(), 0.0);
+  EXPECT_GT(torso_clearance_loss(x, identity_normalization()).item(), 0.0);
 }
 
 // The free points (hands, bowl) as the variable, the torso fixed: the loss
@@ -117,7 +116,7 @@ TEST(TorsoClearanceLossTest, GradientsFirstAndSecondOrder) {
   const TensorD base = x.clone();
   EXPECT_TRUE(test::gradients_are_correct(
       [base](const std::vector<TensorD>& in) {
-        return torso_clearance_loss(with_fixed_torso(in[0], base), identity());
+        return torso_clearance_loss(with_fixed_torso(in[0], base), identity_normalization());
       },
       {x}));
 }
@@ -125,21 +124,22 @@ TEST(TorsoClearanceLossTest, GradientsFirstAndSecondOrder) {
 TEST(TorsoClearanceLossTest, StepsAgainstTheGradientTakeTheHandOut) {
   TensorD x = torso_motion(1, 2);
   for (int64_t t = 0; t < 2; ++t) put(x, 0, t, kRhnd, 0.1, 0.02, 1.25);
-  const double before = torso_clearance_loss(x, identity()).item();
+  const double before = torso_clearance_loss(x, identity_normalization()).item();
   for (int step = 0; step < 50; ++step) {
     TensorD v = x.clone();
     v.set_requires_grad(true);
-    const TensorD loss = torso_clearance_loss(v, identity());
+    const TensorD loss = torso_clearance_loss(v, identity_normalization());
     const TensorD g = grad(std::vector<TensorD>{loss}, std::vector<TensorD>{v})[0];
     for (int64_t i = 0; i < x.numel(); ++i) x.data()[i] -= 1e-4 * g.data()[i];
   }
   EXPECT_GT(before, 0.0);
-  EXPECT_NEAR(torso_clearance_loss(x, identity()).item(), 0.0, 1e-6);
+  EXPECT_NEAR(torso_clearance_loss(x, identity_normalization()).item(), 0.0, 1e-6);
 }
 
 TEST(TorsoClearanceLossTest, WrongShapesAreRefused) {
-  EXPECT_THROW(torso_clearance_loss(TensorD::zeros({1, 1, kFeatureCount}), identity()), std::invalid_argument);
-  EXPECT_THROW(torso_clearance_loss(TensorD::zeros({1, 4, 45}), identity()), std::invalid_argument);
+  EXPECT_THROW(torso_clearance_loss(TensorD::zeros({1, 1, kFeatureCount}), identity_normalization()),
+               std::invalid_argument);
+  EXPECT_THROW(torso_clearance_loss(TensorD::zeros({1, 4, 45}), identity_normalization()), std::invalid_argument);
   EXPECT_THROW(torso_clearance_loss(TensorD::zeros({1, 4, kFeatureCount}), FeatureNormalization()),
                std::invalid_argument);
 }
