@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Trains the generator with scene inputs and the bowl's size in its
-# condition, models/generator-cond version 22 (docs/results-history.md,
-# "Generator with real peaks, round 20"), on the
+# condition, models/generator-cond version 24 (docs/results-history.md,
+# "Generator with real peaks and planted toes, round 22"), on the
 # default corpus with varied scenes, participants P03, P05 and P08 held out
 # for validation and the trials near the held-out scene grid dropped
 # (held_out_scene_grid.h): the study-layout recipe (n_critic 5, auxiliary
@@ -18,7 +18,9 @@
 #   epochs 251-300  0.3, resumed exactly
 #   epochs 301-350  0.5, resumed exactly
 #   epochs 351-400  0.5 and the peak speed loss (2), resumed exactly
-# (about 85 minutes alone). Then publishes it into models/generator-cond with
+#   epochs 401-450  0.8, peak speed 2, resumed exactly
+#   epochs 451-500  1.2, peak speed 2, resumed exactly
+# (about 105 minutes alone). Then publishes it into models/generator-cond with
 # its duration model refitted, the bowl-end warp on and the size defaulting
 # to the training trials' most common, evaluated on the held-out
 # participants (evaluation.json), the earlier stages' logs appended to its
@@ -36,7 +38,7 @@ recipe=(--scenes varied --condition weight,balance,size --scene-inputs --scene-w
   --swing-lift-weight 10 --scale-centre floor --scale-spread 0.05 --seed 1 --threads 1)  # the weights depend on the thread count
 # stage: name, epochs, foot-contact weight, peak speed weight, how it resumes from the stage before
 stages=("1 100 0.1 0 -" "2 50 0.1 0 fresh" "3 50 0.1 0 fresh" "4 50 0.2 0 fresh" "5 50 0.3 0 exact" "6 50 0.5 0 exact"
-  "7 50 0.5 2 exact")
+  "7 50 0.5 2 exact" "8 50 0.8 2 exact" "9 50 1.2 2 exact")
 previous=""
 for stage in "${stages[@]}"; do
   read -r name epochs contact peak resume <<<"$stage"
@@ -51,7 +53,7 @@ done
   --count 600 --threads "$threads" --out models/generator-cond
 published=$(find models/generator-cond -mindepth 1 -maxdepth 1 -type d -regex '.*/[0-9]+' -printf '%f\n' | sort -n | tail -1)
 {
-  for name in 6 5 4 3 2 1; do
+  for name in 8 7 6 5 4 3 2 1; do
     echo "# the training log of stage $name ($work/$name/training.ckpt), which the stage after it resumed from:"
     cat "$work/$name/1/training.log"
   done
