@@ -129,10 +129,6 @@ ConditionSchema with_defaults_of(const ConditionSchema& schema, const ConditionS
   return ConditionSchema(std::move(fields), schema.scene_inputs());
 }
 
-}  // namespace
-
-namespace {
-
 // What a resumed run continued from its checkpoint, for its provenance.
 std::string resumed_text(const GanResumeState& state) {
   if (state.empty()) return " (weights; Adam restarted)";

@@ -17,6 +17,7 @@ namespace motion {
 namespace {
 
 using testing_support::identity_normalization;
+using testing_support::to_float;
 
 // `count` motions of 5 frames; every marker moves along x 1 cm per frame,
 // except for one step of 3 cm from frame 2 to 3.
@@ -31,8 +32,6 @@ TensorD walk_with_a_stride(int64_t count) {
   }
   return x;
 }
-
-using testing_support::to_float;
 
 MarkerPeak uniform(double p) {
   MarkerPeak m;

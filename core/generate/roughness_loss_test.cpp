@@ -14,6 +14,7 @@ namespace motion {
 namespace {
 
 using testing_support::identity_normalization;
+using testing_support::to_float;
 
 // Every coordinate of every marker zig-zags by +-`cm` centimetres about 0.
 TensorD zigzag(int64_t frames, double cm) {
@@ -33,9 +34,7 @@ MarkerRoughness uniform(double r) {
 TEST(RoughnessLossTest, RoughnessIsTheMeanSquaredSecondDifferenceInSquareCentimetres) {
   // A zig-zag of +-1 cm: second differences of 4 cm on each axis, 3 x 16 cm^2.
   const TensorD x = zigzag(5, 1.0);
-  TensorF xf = TensorF::zeros(x.shape());
-  for (int64_t i = 0; i < x.numel(); ++i) xf.data()[i] = static_cast<float>(x.data()[i]);
-  const MarkerRoughness r = marker_roughness(xf, identity_normalization());
+  const MarkerRoughness r = marker_roughness(to_float(x), identity_normalization());
   for (double v : r) EXPECT_NEAR(v, 48.0, 1e-4);
   // A straight line at constant speed is not rough.
   TensorF line = TensorF::zeros({1, 4, kFeatureCount});

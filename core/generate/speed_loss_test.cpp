@@ -16,6 +16,7 @@ namespace motion {
 namespace {
 
 using testing_support::identity_normalization;
+using testing_support::to_float;
 
 // Every marker moves along x by `cm` centimetres per frame.
 TensorD walk(int64_t frames, double cm) {
@@ -25,8 +26,6 @@ TensorD walk(int64_t frames, double cm) {
   }
   return x;
 }
-
-using testing_support::to_float;
 
 MarkerStep uniform(double s) {
   MarkerStep m;
