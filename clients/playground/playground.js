@@ -185,7 +185,7 @@ function applySchema() {
 }
 
 // The generators' labels and serving versions from ListModels (GET /v1/models). Without the
-// route the page keeps its fixed choice (the served default or the label "candidate").
+// route the page keeps its fixed choice (the served default or the label "previous").
 async function listVersions() {
   const select = $('version');
   try {

@@ -2,7 +2,8 @@
 # The Blender add-on (clients/blender) headless in Debian's blender: its operator generates two
 # carries from a live motiond through motion_client (installed as a user would, into a venv on
 # Debian's python3-grpcio, -protobuf and -numpy) and imports them as animated armatures, then two
-# of the candidate version (label "candidate") with a destination and the bowl's size.
+# of the served default version with a destination and the bowl's size (version 10, label "previous",
+# takes neither).
 #   tests/clients/blender_addon.sh MOTIOND MOTIONCTL
 set -euo pipefail
 motiond=$1 motionctl=$2

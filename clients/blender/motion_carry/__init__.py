@@ -2,10 +2,10 @@
 
 A sidebar panel (View3D > Sidebar > Motion) with the server, the carry's labels (weight, balance and the
 bowl's size, for a generator conditioned on it), seed, count, frame rate, character height, the
-generator version (a label such as "candidate" or a number; empty: the one served by default) and an
+generator version (a label such as "previous" or a number; empty: the one served by default) and an
 optional destination: with "Set destination" on, the bowl starts at the origin (the person facing +X)
 and comes to rest at (To X, To Y) in metres, lifted from a table of the start height and put down on
-one of the end height (a generator conditioned on the scene only: the served one refuses them).
+one of the end height (a version conditioned on the scene only: version 10, "previous", refuses them).
 "Generate" calls motiond through the Python client (motion_client, clients/python) for each motion's
 character animation as GLB and imports it with Blender's glTF importer: an armature (the 23-bone rig
 with the `bowl` prop bone, a skinned body and a bowl mesh) playing the motion as its action, named with
@@ -47,7 +47,7 @@ class MotionCarrySettings(bpy.types.PropertyGroup):
     in_place: bpy.props.BoolProperty(name="In place", default=False, description="The root stays at the origin")
     version: bpy.props.StringProperty(
         name="Version", default="",
-        description="The generator version: a label (e.g. candidate) or a number; empty: the served default")
+        description="The generator version: a label (e.g. previous) or a number; empty: the served default")
     size: bpy.props.EnumProperty(
         name="Size", default="default",
         items=[("default", "default", "Leave the size out: the version's default (a version without a size "
@@ -96,7 +96,7 @@ def request_of(s):
 
 
 def asked_beyond_the_labels(kwargs):
-    """The size, version and destination asked, for the armatures' names: "L candidate to 1.5,0.8 h 0.7/0.9"."""
+    """The size, version and destination asked, for the armatures' names: "L to 1.5,0.8 h 0.7/0.9", "previous"."""
     words = []
     if "size" in kwargs:
         words.append(kwargs["size"])
@@ -131,7 +131,7 @@ def version_schema(client, version):
 
 
 def version_name(info):
-    """'generator-cond version 16 (candidate)': the generator, version number and its labels."""
+    """'generator-cond version 10 (previous)': the generator, version number and its labels."""
     labels = sorted(label for label, number in info["version_labels"].items() if number == info["version"])
     return "%s version %d%s" % (info["name"], info["version"], " (%s)" % ", ".join(labels) if labels else "")
 

@@ -6,12 +6,12 @@
 # (frame rate x duration), and the scene's frame rate and range set from it.
 # Then requests the chosen version's schema rules out, each refused by the
 # operator itself (no Generate call) with an error naming the field and the
-# choices or the range: a destination and a size for the served default version
-# (no scene inputs, no size label), a 0.3 m end table and a To X beyond the
-# trained range for the candidate; a version that does not serve is NOT_FOUND.
-# Check version shows the candidate's sizes and trained ranges in the panel.
-# Then the candidate (version label "candidate") with a destination and the
-# bowl's size: the labelled version answers, the motions' bowl marker ends
+# choices or the range: a destination and a size for the version labelled
+# "previous" (no scene inputs, no size label), a 0.3 m end table and a To X
+# beyond the trained range for the served default; a version that does not
+# serve is NOT_FOUND. Check version shows the served default's sizes and
+# trained ranges in the panel. Then the served default with a destination and
+# the bowl's size: it answers, the motions' bowl marker ends
 # where asked (the placement puts its last sample there; the armatures keep it
 # as motion_bowl_end) and the rig's bowl bone starts at the start (the origin)
 # and ends in the direction asked. Not at the point asked: the rig is scaled to
@@ -61,8 +61,7 @@ from motion_client import Client  # noqa: E402
 
 with Client(server) as client:
     served = client.generator_info()
-    candidate_info = client.generator_info(version="candidate")
-candidate = candidate_info["version"]
+    previous = client.generator_info(version="previous")
 generate_calls = []
 real_generate = Client.generate
 
@@ -88,45 +87,45 @@ def refusal(what, *expected):
     print("blender: %s: %s" % (what, str(outcome).strip().splitlines()[-1]))
 
 
-# The served default version knows neither the scene nor the size.
+# The version labelled previous (10) knows neither the scene nor the size.
 TO, HEIGHTS = (1.5, 0.8), (0.7, 0.9)  # where the bowl is to come to rest (lab x, y), the tables' heights
-s.set_destination = True
+s.version, s.set_destination = "previous", True
 s.to_x, s.to_y = TO
 s.start_table_height, s.end_table_height = HEIGHTS
-refusal("the served version %d with a destination" % served["version"], "Set destination", "no scene inputs",
-        "version %d" % served["version"])
+refusal("version %d with a destination" % previous["version"], "Set destination", "no scene inputs",
+        "version %d (previous)" % previous["version"])
 s.set_destination, s.size = False, "L"
-refusal("the served version %d with size L" % served["version"], "Size L", "no size label")
-# The candidate: a table and a destination outside its trained ranges.
-s.version, s.set_destination, s.size, s.seed = "candidate", True, "L", 11
+refusal("version %d with size L" % previous["version"], "Size L", "no size label")
+# The served default: a table and a destination outside its trained ranges.
+s.version, s.set_destination, s.size, s.seed = "", True, "L", 11
 s.end_table_height = 0.3
-refusal("the candidate with a 0.3 m end table", "End table 0.3 m", "[%g, %g]" % candidate_info["scene"][
-    "end_table_height_m"], "version %d (candidate)" % candidate)
-s.end_table_height, s.to_x = HEIGHTS[1], candidate_info["scene"]["bowl_end_x_m"][1] + 0.5
-refusal("the candidate with To X beyond its range", "To X", "[%g, %g]" % candidate_info["scene"]["bowl_end_x_m"])
+refusal("the served version with a 0.3 m end table", "End table 0.3 m", "[%g, %g]" % served["scene"][
+    "end_table_height_m"], "version %d" % served["version"])
+s.end_table_height, s.to_x = HEIGHTS[1], served["scene"]["bowl_end_x_m"][1] + 0.5
+refusal("the served version with To X beyond its range", "To X", "[%g, %g]" % served["scene"]["bowl_end_x_m"])
 s.to_x = TO[0]
 s.version = "no-such-label"
 refusal("a version that does not serve", "NOT_FOUND")
-# Check version: the candidate's sizes and ranges in the panel.
-s.version = "candidate"
+# Check version: the served default's sizes and ranges in the panel.
+s.version = ""
 check(bpy.ops.motion.check_version() == {"FINISHED"}, "Check version did not finish")
-lines = motion_carry._checked.get((s.server, "candidate"), [])
+lines = motion_carry._checked.get((s.server, ""), [])
 check(any(line.startswith("Size: S, M, L, XL") for line in lines), "Check version's lines: %s" % lines)
-check("Start table: %g to %g m" % candidate_info["scene"]["start_table_height_m"] in lines,
+check("Start table: %g to %g m" % served["scene"]["start_table_height_m"] in lines,
       "Check version's lines: %s" % lines)
 print("blender: Check version: %s" % " | ".join(lines))
 
-# The candidate: conditioned on the scene and the bowl's size, asked within its ranges.
+# The served default: conditioned on the scene and the bowl's size, asked within its ranges.
 before = set(bpy.data.objects)
-check(bpy.ops.motion.generate_carry() == {"FINISHED"}, "the operator did not finish for the candidate")
-check(len(generate_calls) == 1, "%d Generate calls in all, expected 1 (the candidate's)" % len(generate_calls))
+check(bpy.ops.motion.generate_carry() == {"FINISHED"}, "the operator did not finish with a destination")
+check(len(generate_calls) == 1, "%d Generate calls in all, expected 1 (with the destination)" % len(generate_calls))
 placed = [o for o in bpy.data.objects if o.type == "ARMATURE" and o not in before]
-check(len(placed) == 2, "%d armatures from the candidate, expected 2" % len(placed))
+check(len(placed) == 2, "%d armatures with the destination, expected 2" % len(placed))
 asked_direction = math.atan2(TO[1], TO[0])
 for a in placed:
-    check(a.get("motion_version") == candidate,
-          "%s: version %s, expected %d" % (a.name, a.get("motion_version"), candidate))
-    check("L candidate to %g,%g" % TO in a.name, "%s: the name does not say what was asked" % a.name)
+    check(a.get("motion_version") == served["version"],
+          "%s: version %s, expected %d" % (a.name, a.get("motion_version"), served["version"]))
+    check("L to %g,%g" % TO in a.name, "%s: the name does not say what was asked" % a.name)
     end = a.get("motion_bowl_end")
     if end is None:
         check(False, "%s: no motion_bowl_end" % a.name)
@@ -157,5 +156,5 @@ motion_carry.unregister()
 if failures:
     print("blender: FAIL\n  " + "\n  ".join(failures))
     sys.exit(1)
-print("blender: the add-on generated and imported %d armatures, then %d from the candidate" % (
+print("blender: the add-on generated and imported %d armatures, then %d with a destination" % (
     len(armatures), len(placed)))

@@ -3,9 +3,9 @@
 // error, Generate renders a canvas that changes between frames, and a dropped
 // Vicon CSV and the same trial as C3D are classified with the same labels shown;
 // the model version choice lists the generator's labels from /v1/models, and the
-// label "candidate" with a destination and a size carries the bowl to the
-// destination (its two tables drawn); the served default, which knows no scene,
-// offers no destination.
+// served default with a destination and a size carries the bowl to the
+// destination (its two tables drawn); the version labelled "previous", which
+// knows no scene, offers no destination.
 //   MOTION_HTTP=http://127.0.0.1:PORT MOTION_TRIAL=trial.csv MOTION_TRIAL_C3D=trial.c3d \
 //     node --test tests/playground.test.mjs
 // MOTION_PLAYGROUND_DIR=DIR: the page's own files (/, /static/playground.js,
@@ -21,7 +21,7 @@ const base = process.env.MOTION_HTTP;
 const trial = process.env.MOTION_TRIAL;
 const trialC3d = process.env.MOTION_TRIAL_C3D;
 const sourceDir = process.env.MOTION_PLAYGROUND_DIR;
-// The destination asked of the candidate; MOTION_EXPECT_BOWL_END="x,y" expects another end (to
+// The destination asked of the served default; MOTION_EXPECT_BOWL_END="x,y" expects another end (to
 // see the check fail).
 const TO = { x: 1.5, y: 0.8, startHeight: 0.7, endHeight: 0.9 };
 const EXPECT = (process.env.MOTION_EXPECT_BOWL_END || `${TO.x},${TO.y}`).split(',').map(Number);
@@ -102,31 +102,31 @@ test('generate plays and a dropped trial is classified', async () => {
   await page.close();
 });
 
-test('the candidate carries the bowl to the destination; the served default offers none', async () => {
+test('the served default carries the bowl to the destination; the previous version offers none', async () => {
   const { page, problems } = await openPlayground();
   assert.equal(await page.getAttribute('body', 'data-versions'), 'listed', 'the versions are not listed from /v1/models');
   assert.equal(await page.getAttribute('body', 'data-tables'), '0', 'tables drawn without a destination');
-  const candidate = await page.$('#version option[data-label="candidate"]');
-  assert.ok(candidate, 'no option for the label candidate: ' +
+  const previous = await page.$('#version option[data-label="previous"]');
+  assert.ok(previous, 'no option for the label previous: ' +
             (await page.$$eval('#version option', (os) => os.map((o) => o.textContent))));
 
-  // The served default has no size and no scene inputs: the size choice offers nothing to send
-  // and the destination cannot be chosen.
-  await page.selectOption('#version', '');
+  // The version labelled previous (10) has no size and no scene inputs: the size choice offers
+  // nothing to send and the destination cannot be chosen.
+  await page.selectOption('#version', await previous.getAttribute('value'));
   assert.deepEqual(await page.$$eval('#size option', (os) => os.map((o) => o.value)), ['']);
   assert.equal(await page.getAttribute('body', 'data-scene'), 'no');
   assert.ok(await page.isDisabled('#destination'), 'a destination offered to a version without scene inputs');
 
-  // The candidate, size L, to (1.5, 0.8) from a 0.7 m table to a 0.9 m one. Its sizes and its
-  // trained table heights are those /v1/models lists for its version.
-  await page.selectOption('#version', await candidate.getAttribute('value'));
+  // The served default, size L, to (1.5, 0.8) from a 0.7 m table to a 0.9 m one. Its sizes and its
+  // trained table heights are those /v1/models lists for the default version.
+  await page.selectOption('#version', '');
   await setDestination(page, TO);
   assert.equal(await page.getAttribute('body', 'data-tables'), '2', 'the destination does not draw two tables');
-  const listed = await page.evaluate(async (number) => {
+  const listed = await page.evaluate(async () => {
     const { models } = await (await fetch('/v1/models')).json();
     const g = models.find((m) => m.name === 'generator-cond');
-    return g.versionSchemas.find((s) => String(s.version) === number);
-  }, await candidate.getAttribute('data-number'));
+    return g.versionSchemas.find((s) => String(s.version) === String(g.version));
+  });
   const sizes = listed.labels.find((l) => l.name === 'size').values;
   assert.deepEqual(await page.$$eval('#size option', (os) => os.map((o) => o.value)), ['', ...sizes]);
   const startRange = listed.sceneInputs.find((r) => r.name === 'start_table_height_m');
@@ -137,24 +137,25 @@ test('the candidate carries the bowl to the destination; the served default offe
   const g = await generate(page);
   assert.equal(g.generated, '1', g.status);
   assert.ok(!g.error, g.status);
-  assert.equal(await page.getAttribute('body', 'data-model'), `generator-cond ${await candidate.getAttribute('data-number')}`);
+  assert.equal(await page.getAttribute('body', 'data-model'), `generator-cond ${listed.version}`);
   const [end] = JSON.parse(await page.getAttribute('body', 'data-bowl-ends'));
   const off = Math.hypot(end[0] - EXPECT[0], end[1] - EXPECT[1]);
   assert.ok(off <= 0.1, `the bowl ends at (${end[0]}, ${end[1]}), ${off.toFixed(3)} m from (${EXPECT})`);
   assert.equal(await page.getAttribute('body', 'data-tables'), '2');
 
-  // A height outside the candidate's trained range: its error in the status line.
+  // A height outside the trained range: its error in the status line.
   await page.fill('#end-height', '0.3');
   const low = await generate(page);
   assert.ok(low.error, 'a 0.3 m table is accepted: ' + low.status);
   assert.match(low.status, /INVALID_ARGUMENT: placement\.end_table_height_m/);
 
-  // Back to the served default: the destination is dropped, its tables too, and Generate is served.
-  await page.selectOption('#version', '');
+  // On to the previous version: the destination is dropped, its tables too, and Generate is served.
+  await page.selectOption('#version', await previous.getAttribute('value'));
   assert.ok(!(await page.isChecked('#destination')), 'the destination stays chosen for a version without scene');
   assert.equal(await page.getAttribute('body', 'data-tables'), '0');
   const plain = await generate(page);
   assert.equal(plain.generated, '1', plain.status);
+  assert.equal(await page.getAttribute('body', 'data-model'), 'generator-cond 10');
   // Chromium logs each refused request; nothing else.
   const refusal = 'Failed to load resource: the server responded with a status of 400 (Bad Request)';
   assert.deepEqual(problems, [refusal], 'console errors');

@@ -174,7 +174,7 @@ class Client:
         version_labels ({label: version}); generators also labels ({name: {"values": [...], "default": value
         or ""}}) and scene ({input: (low, high)}, the trained ranges of a generator conditioned on the scene),
         both of the default version, and version_schemas ({version: {"labels", "scene"}}) for every serving
-        version, a labelled candidate too, and default (True for the one a Generate without a model name
+        version, the labelled ones too, and default (True for the one a Generate without a model name
         reaches)."""
         response = self._call(self._stub.ListModels, pb.ListModelsRequest())
         return [_model(m) for m in response.models]
@@ -227,7 +227,7 @@ class Client:
         unbalanced; size: S | M | L | XL, the bowl's, for a generator conditioned on it); the same seed
         gives the same motions. frame_rate_hz 0 keeps the native 32 frames.
         version: None (the generator's default version), a version number (int) or a label (str, e.g.
-        "candidate"), as models() lists them; one that does not serve is NotFound.
+        "previous"), as models() lists them; one that does not serve is NotFound.
         animation: None, or a dict {"formats": ["glb", "bvh", "skeleton"], "frame_rate_hz": 30,
         "in_place": False, "body_height_m": 1.75} for a character animation of each motion.
         Placement (lab coordinates, metres): bowl_start (x, y), facing_rad; for a generator conditioned

@@ -63,27 +63,37 @@ class ClientTest(unittest.TestCase):
         with self.assertRaises(motion_client.InvalidArgument):
             self.client.generate(weight="heavy", balance="balanced", animation={"formats": ["glb"], "frame_rate_hz": 5})
 
-    def test_generate_a_version_by_label_with_a_scene_and_a_size(self):
+    def test_generate_with_a_scene_and_a_size(self):
         to, heights = (1.5, 0.8), (0.7, 0.9)
-        g = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version="candidate",
-                                 to=to, heights=heights, size="L")
-        candidate = self.client.generator_info("generator-cond")["version_labels"]["candidate"]
-        self.assertGreater(candidate, 10)
-        self.assertEqual((g.model_name, g.model_version), ("generator-cond", candidate))
+        g = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, to=to, heights=heights,
+                                 size="L")
+        served = self.client.generator_info("generator-cond")["version"]
+        self.assertGreater(served, 10)
+        self.assertEqual((g.model_name, g.model_version), ("generator-cond", served))
         for i in range(2):
             np.testing.assert_allclose(g.motions[i, 0, BOWL, :2], (0.0, 0.0), atol=1e-4)
             np.testing.assert_allclose(g.motions[i, g.frames[i] - 1, BOWL, :2], to, atol=1e-4)
-        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=candidate,
+        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=served,
                                          to=to, heights=heights, size="L")
         np.testing.assert_array_equal(by_number.motions, g.motions)
-        served = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=10)
-        self.assertEqual(served.model_version, 10)
-        with self.assertRaises(motion_client.InvalidArgument) as e:  # the candidate's trained heights
-            self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to, heights=(0.2, 0.9))
+        with self.assertRaises(motion_client.InvalidArgument) as e:  # the served version's trained heights
+            self.client.generate(weight="heavy", balance="balanced", to=to, heights=(0.2, 0.9))
         self.assertIn("start_table_height_m", e.exception.message)
+
+    def test_generate_a_version_by_label(self):
+        previous = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version="previous")
+        self.assertEqual((previous.model_name, previous.model_version), ("generator-cond", 10))
+        by_number = self.client.generate(weight="heavy", balance="unbalanced", seed=5, count=2, version=10)
+        np.testing.assert_array_equal(by_number.motions, previous.motions)
+        with self.assertRaises(motion_client.FailedPrecondition):  # version 10 knows no scene
+            self.client.generate(weight="heavy", balance="balanced", version="previous", to=(2.0, 0.5),
+                                 heights=(0.75, 0.9))
+        with self.assertRaises(motion_client.InvalidArgument) as e:  # nor the bowl's size
+            self.client.generate(weight="heavy", balance="balanced", version="previous", size="M")
+        self.assertIn("size", e.exception.message)
         with self.assertRaises(motion_client.NotFound):
             self.client.generate(weight="heavy", balance="balanced", version="no-such-label")
-        for bad in (14.0, "", 0, True, ("candidate",)):
+        for bad in (14.0, "", 0, True, ("previous",)):
             with self.assertRaises(ValueError, msg=repr(bad)) as e:
                 self.client.generate(weight="heavy", balance="balanced", version=bad)
             self.assertIn("version", str(e.exception))
@@ -93,34 +103,32 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(served, self.client.generator_info())  # the only generator is the default one
         self.assertTrue(served["default"])
         self.assertNotIn("default", [m for m in self.client.models() if m["kind"] == "classifier"][0])
-        self.assertEqual(served["version"], 10)
-        self.assertEqual(served["labels"], {"weight": {"values": ["heavy", "heavier", "heaviest"], "default": ""},
-                                            "balance": {"values": ["balanced", "unbalanced"], "default": ""}})
-        self.assertEqual(served["scene"], {})  # version 10 knows no scene
-        self.assertEqual(list(served["version_labels"]), ["candidate"])
-        self.assertIn(served["version_labels"]["candidate"], served["serving_versions"])
+        self.assertGreater(served["version"], 10)
+        self.assertEqual(served["labels"]["weight"], {"values": ["heavy", "heavier", "heaviest"], "default": ""})
+        self.assertEqual(served["labels"]["balance"], {"values": ["balanced", "unbalanced"], "default": ""})
+        self.assertEqual(served["labels"]["size"]["values"], ["S", "M", "L", "XL"])
+        self.assertEqual(set(served["scene"]),
+                         {"bowl_end_x_m", "bowl_end_y_m", "start_table_height_m", "end_table_height_m"})
+        self.assertEqual(served["version_labels"], {"previous": 10})
+        self.assertIn(10, served["serving_versions"])
         with self.assertRaises(motion_client.NotFound):
             self.client.generator_info("classifier-weight")
-        # The candidate, described by its label before it is the default version.
-        candidate = self.client.generator_info("generator-cond", version="candidate")
-        self.assertEqual(candidate["version"], served["version_labels"]["candidate"])
-        self.assertEqual(candidate, self.client.generator_info("generator-cond", version=candidate["version"]))
-        self.assertEqual(candidate, motion_client.generator_version(served, "candidate"))  # no call
-        self.assertEqual(candidate["labels"]["size"]["values"], ["S", "M", "L", "XL"])
-        self.assertEqual(set(candidate["scene"]),
-                         {"bowl_end_x_m", "bowl_end_y_m", "start_table_height_m", "end_table_height_m"})
-        low, high = candidate["scene"]["start_table_height_m"]
+        # A labelled version, described before it is the default one.
+        previous = self.client.generator_info("generator-cond", version="previous")
+        self.assertEqual(previous["version"], 10)
+        self.assertEqual(previous, self.client.generator_info("generator-cond", version=10))
+        self.assertEqual(previous, motion_client.generator_version(served, "previous"))  # no call
+        self.assertEqual(previous["scene"], {})  # version 10 knows no scene
+        self.assertNotIn("size", previous["labels"])
+        low, high = served["scene"]["start_table_height_m"]
         self.assertTrue(0.4 < low < high < 1.2, (low, high))
         # A request just inside the range it lists is served, and just outside refused, naming the field.
         to = (1.0, 0.0)
-        inside = self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to,
-                                      heights=(low + 0.01, 0.8))
-        self.assertEqual(inside.model_version, candidate["version"])
+        inside = self.client.generate(weight="heavy", balance="balanced", to=to, heights=(low + 0.01, 0.8))
+        self.assertEqual(inside.model_version, served["version"])
         with self.assertRaises(motion_client.InvalidArgument) as e:
-            self.client.generate(weight="heavy", balance="balanced", version="candidate", to=to,
-                                 heights=(low - 0.01, 0.8))
+            self.client.generate(weight="heavy", balance="balanced", to=to, heights=(low - 0.01, 0.8))
         self.assertIn("start_table_height_m", e.exception.message)
-        self.assertEqual(self.client.generator_info("generator-cond", version=10)["scene"], {})
         for missing in ("no-such-label", 999):
             with self.assertRaises(motion_client.NotFound):
                 self.client.generator_info("generator-cond", version=missing)
@@ -168,10 +176,8 @@ class ClientTest(unittest.TestCase):
         self.assertTrue(all(m["ok"] for m in self.client.reload()))
         with self.assertRaises(ValueError):
             self.client.classify(np.zeros((10, 5, 3)), frame_rate_hz=100)  # 5 unnamed markers
-        with self.assertRaises(motion_client.FailedPrecondition):  # the served generator knows no scene
-            self.client.generate(weight="heavy", balance="balanced", to=(2.0, 0.5), heights=(0.75, 0.9))
-        with self.assertRaises(motion_client.InvalidArgument) as e:  # nor the bowl's size: the label reaches it
-            self.client.generate(weight="heavy", balance="balanced", size="M")
+        with self.assertRaises(motion_client.InvalidArgument) as e:
+            self.client.generate(weight="heavy", balance="balanced", size="XXL")
         self.assertIn("size", e.exception.message)
         with Client("127.0.0.1:1", timeout=2) as nobody, self.assertRaises(motion_client.Unavailable):
             nobody.models()
