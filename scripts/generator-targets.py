@@ -79,10 +79,20 @@ def spread_targets(d, real_diversity, real_multimodality):
             ("multimodality", abs(mm) <= 0.15, f"{d['multimodality']:.2f} vs {real_multimodality:.2f} ({mm:+.1%})")]
 
 
-def effect_target(name, generated, real):
-    """Same sign as the real effect and within 30 % of its size."""
+def effect_target(name, effects, key):
+    """Same sign as the real effect and within 30 % of its size. Each effect's standard error is
+    shown beside it when the evaluation has one (key + "_se" in place of the unit's "_"), and a real
+    effect within two of its errors of zero is marked: its sign is not known from those motions."""
+    se_key = key.replace("_effect_", "_effect_se_")
+    generated, real = effects["generated"][key], effects["real_train"][key]
     met = generated * real > 0 and abs(generated - real) <= 0.3 * abs(real)
-    return (name, met, f"{generated:+.3f} vs {real:+.3f}")
+    g_se, r_se = effects["generated"].get(se_key), effects["real_train"].get(se_key)
+    if g_se is None or r_se is None:
+        return (name, met, f"{generated:+.3f} vs {real:+.3f}")
+    figure = f"{generated:+.3f} +/- {g_se:.3f} vs {real:+.3f} +/- {r_se:.3f}"
+    if abs(real) < 2 * r_se:
+        figure += " (real within 2 errors of 0)"
+    return (name, met, figure)
 
 
 def scene_targets(d):
@@ -99,9 +109,8 @@ def scene_targets(d):
         g, real = d["accuracy_" + factor], rt["accuracy_" + factor]
         t.append((factor, abs(g - real) <= 0.05, f"{g:.3f} vs {real:.3f} ({100 * (g - real):+.1f} points)"))
     we = d["weight_effects"]
-    t.append(effect_target("tempo effect", we["generated"]["tempo_effect_mps"], we["real_train"]["tempo_effect_mps"]))
-    t.append(effect_target("flexion effect", we["generated"]["flexion_effect_deg"],
-                           we["real_train"]["flexion_effect_deg"]))
+    t.append(effect_target("tempo effect", we, "tempo_effect_mps"))
+    t.append(effect_target("flexion effect", we, "flexion_effect_deg"))
     t += physics_targets(d)
     t += [fid_target("fid", d), fid_target("kinematic fid", d["kinematic"])]
     t += spread_targets(d, rt["diversity"], rt["multimodality"])

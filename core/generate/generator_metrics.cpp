@@ -9,6 +9,7 @@
 #include "core/autograd/grad_mode.h"
 #include "core/classify/classifier_model.h"
 #include "core/eval/feature_metrics.h"
+#include "core/eval/sample_moments.h"
 #include "core/generate/generator_run.h"
 #include "core/ops/ops.h"
 #include "core/train/classifier_trainer.h"
@@ -107,13 +108,6 @@ double median_of(std::vector<double> v) {
   return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
-double mean_of(const std::vector<double>& v) {
-  if (v.empty()) return kNaN;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
 MemorisationStats memorisation_against(const Eigen::MatrixXf& references, const std::vector<FeatureMatrix>& generated,
                                        const std::vector<FeatureMatrix>& unseen, const FeatureNormalization& n) {
   MemorisationStats m;
@@ -124,8 +118,8 @@ MemorisationStats memorisation_against(const Eigen::MatrixXf& references, const 
   m.real = static_cast<int64_t>(r.size());
   m.generated_median = median_of(g);
   m.real_median = median_of(r);
-  m.generated_mean = mean_of(g);
-  m.real_mean = mean_of(r);
+  m.generated_mean = sample_mean(g);
+  m.real_mean = sample_mean(r);
   if (r.empty()) {
     m.generated_below_real_p5 = kNaN;
   } else {

@@ -5,8 +5,11 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "core/eval/quantile.h"
+#include "core/eval/sample_moments.h"
 #include "core/generate/conditional_claims.h"
 #include "core/generate/generator_metrics.h"
 #include "core/generate/scene_accuracy.h"
@@ -65,6 +68,18 @@ double tempo_mps(const TimedMotion& m) {
                        m.features(t, 3 * kBowl + 1) - m.features(t - 1, 3 * kBowl + 1));
   }
   return path / m.duration_s;
+}
+
+// The last label's mean minus the first's, and its standard error, of one figure per motion.
+std::pair<double, double> label_effect(const std::map<std::string, std::vector<double>>& values,
+                                       const std::vector<std::string>& weights) {
+  const auto first = weights.empty() ? values.end() : values.find(weights.front());
+  const auto last = weights.empty() ? values.end() : values.find(weights.back());
+  if (first == values.end() || last == values.end()) return {kNaN, kNaN};
+  const std::vector<double>&a = first->second, &b = last->second;
+  const double variance =
+      sample_variance(a) / static_cast<double>(a.size()) + sample_variance(b) / static_cast<double>(b.size());
+  return {sample_mean(b) - sample_mean(a), std::sqrt(variance)};
 }
 
 }  // namespace
@@ -176,19 +191,17 @@ KinematicFid kinematic_fid(const std::vector<TimedMotion>& generated, const std:
 }
 
 WeightEffects weight_effects(const std::vector<TimedMotion>& motions, const std::vector<std::string>& weights) {
-  WeightEffects e;
-  std::map<std::string, int> count;
+  std::map<std::string, std::vector<double>> tempo, flexion;
   for (const TimedMotion& m : motions) {
-    e.tempo_mps[m.weight] += tempo_mps(m);
-    e.flexion_deg[m.weight] +=
-        trunk_flexion_deg(from_feature_matrix(m.features, static_cast<double>(m.features.rows() - 1) / m.duration_s));
-    ++count[m.weight];
+    tempo[m.weight].push_back(tempo_mps(m));
+    flexion[m.weight].push_back(
+        trunk_flexion_deg(from_feature_matrix(m.features, static_cast<double>(m.features.rows() - 1) / m.duration_s)));
   }
-  for (auto& [w, v] : e.tempo_mps) v /= count[w];
-  for (auto& [w, v] : e.flexion_deg) v /= count[w];
-  const bool ends = !weights.empty() && count[weights.front()] > 0 && count[weights.back()] > 0;
-  e.tempo_effect_mps = ends ? e.tempo_mps[weights.back()] - e.tempo_mps[weights.front()] : kNaN;
-  e.flexion_effect_deg = ends ? e.flexion_deg[weights.back()] - e.flexion_deg[weights.front()] : kNaN;
+  WeightEffects e;
+  for (const auto& [w, v] : tempo) e.tempo_mps[w] = sample_mean(v);
+  for (const auto& [w, v] : flexion) e.flexion_deg[w] = sample_mean(v);
+  std::tie(e.tempo_effect_mps, e.tempo_effect_se_mps) = label_effect(tempo, weights);
+  std::tie(e.flexion_effect_deg, e.flexion_effect_se_deg) = label_effect(flexion, weights);
   return e;
 }
 

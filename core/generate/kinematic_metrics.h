@@ -18,7 +18,11 @@
 // Weight through the body, per weight label: the mean transport tempo (the
 // bowl's horizontal path length over the motion's duration, m/s) and the
 // mean trunk flexion (degrees). A weight's effect is the last weight label's
-// mean minus the first's (heaviest minus heavy in the study's schema).
+// mean minus the first's (heaviest minus heavy in the study's schema), with
+// its standard error from the two labels' spreads, sqrt(s1^2/n1 + s2^2/n2),
+// the motions taken as independent. Real motions of one person are not, so
+// for them it is a lower bound: an effect within two of these errors of zero
+// has a sign the motions do not tell.
 #pragma once
 
 #include <Eigen/Core>
@@ -74,10 +78,12 @@ struct Stepping {
 Stepping stepping(const std::vector<TimedMotion>& motions);
 
 struct WeightEffects {
-  std::map<std::string, double> tempo_mps, flexion_deg;  // per weight label
-  double tempo_effect_mps = 0, flexion_effect_deg = 0;   // last label minus first
+  std::map<std::string, double> tempo_mps, flexion_deg;       // per weight label
+  double tempo_effect_mps = 0, flexion_effect_deg = 0;        // last label minus first
+  double tempo_effect_se_mps = 0, flexion_effect_se_deg = 0;  // their standard errors
 };
-// `weights`: the labels in order (the schema's). NaN effects when either end has no motion.
+// `weights`: the labels in order (the schema's). NaN effects when either end has no motion,
+// NaN errors when either has fewer than two.
 WeightEffects weight_effects(const std::vector<TimedMotion>& motions, const std::vector<std::string>& weights);
 
 }  // namespace motion

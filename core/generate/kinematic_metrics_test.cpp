@@ -128,5 +128,20 @@ TEST(KinematicMetricsTest, WeightEffectsAreTheLastLabelsMeanMinusTheFirsts) {
   EXPECT_TRUE(std::isnan(weight_effects({motions[0]}, {"heavy", "heaviest"}).tempo_effect_mps));
 }
 
+TEST(KinematicMetricsTest, AWeightEffectsErrorComesFromBothEndsSpreads) {
+  // Tempos (m/s): heavy 0.5 and 0.25 (variance 1/32 over 2), heaviest 0.25, 0.25 and 1.0 (variance 3/16 over 3).
+  const std::vector<TimedMotion> motions{carry(2.0, 4.0, "heavy"),    carry(1.0, 4.0, "heavy"),
+                                         carry(1.0, 4.0, "heaviest"), carry(1.0, 4.0, "heaviest"),
+                                         carry(1.0, 1.0, "heaviest"), carry(1.0, 1.0, "heavier")};
+  const WeightEffects e = weight_effects(motions, {"heavy", "heavier", "heaviest"});
+  EXPECT_NEAR(e.tempo_effect_mps, 0.5 - 0.375, 1e-6);
+  EXPECT_NEAR(e.tempo_effect_se_mps, std::sqrt(1.0 / 32 / 2 + 3.0 / 16 / 3), 1e-6);
+  EXPECT_NEAR(e.flexion_effect_se_deg, 0.0, 1e-6);  // every carry leans alike
+  // One motion at an end: an effect, but no error.
+  const WeightEffects lone = weight_effects({motions[0], motions[1], motions[2]}, {"heavy", "heaviest"});
+  EXPECT_NEAR(lone.tempo_effect_mps, 0.25 - 0.375, 1e-6);
+  EXPECT_TRUE(std::isnan(lone.tempo_effect_se_mps));
+}
+
 }  // namespace
 }  // namespace motion

@@ -86,6 +86,16 @@ class GeneratorTargetsTest(unittest.TestCase):
         d["weight_effects"]["generated"]["tempo_effect_mps"] = 0.001
         self.assertFalse(dict((n, m) for n, m, _ in targets_module.scene_targets(d))["tempo effect"])
 
+    def test_effects_show_their_errors_and_a_real_effect_within_noise(self):
+        d = scene_evaluation()
+        d["weight_effects"]["generated"].update({"tempo_effect_se_mps": 0.002, "flexion_effect_se_deg": 0.3})
+        d["weight_effects"]["real_train"].update({"tempo_effect_se_mps": 0.004, "flexion_effect_se_deg": 0.25})
+        got = {name: (met, figure) for name, met, figure in targets_module.scene_targets(d)}
+        # -0.010 is 2.5 errors from 0; -0.4 deg only 1.6: marked, and still counted as missed.
+        self.assertEqual(got["tempo effect"], (True, "-0.012 +/- 0.002 vs -0.010 +/- 0.004"))
+        self.assertEqual(got["flexion effect"],
+                         (False, "+0.500 +/- 0.300 vs -0.400 +/- 0.250 (real within 2 errors of 0)"))
+
     def test_the_stepping_check_asks_half_the_real_toe_travel(self):
         d = scene_evaluation()
         self.assertIsNone(targets_module.stepping_check(d))

@@ -99,7 +99,9 @@ json weight_effects_json(const WeightEffects& w) {
   return {{"tempo_mps", tempo},
           {"flexion_deg", flexion},
           {"tempo_effect_mps", number(w.tempo_effect_mps)},
-          {"flexion_effect_deg", number(w.flexion_effect_deg)}};
+          {"flexion_effect_deg", number(w.flexion_effect_deg)},
+          {"tempo_effect_se_mps", number(w.tempo_effect_se_mps)},
+          {"flexion_effect_se_deg", number(w.flexion_effect_se_deg)}};
 }
 
 json stepping_json(const Stepping& s) {
