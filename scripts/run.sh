@@ -5,7 +5,8 @@
 # classification of simulated carries (written by `motion-lab synth`, read
 # back as a lab's Vicon CSV files). Generation runs too once a generator model
 # is bundled (models/generator-*), over gRPC with motionctl and over the
-# HTTP/JSON API with curl. The server is stopped (SIGTERM, graceful) at the
+# HTTP/JSON API with curl, and once with a destination and table heights as a
+# rigged glTF clip at 60 fps. The server is stopped (SIGTERM, graceful) at the
 # end.
 #   scripts/run.sh [--port N] [--metrics-port N] [--http-port N]
 set -euo pipefail
@@ -64,5 +65,8 @@ if ls -d models/generator-* >/dev/null 2>&1; then
   python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); s = r["sequences"]
 print("   %d motions of %d frames at %.2f Hz from %s version %s" % (len(s), s[0]["frames"], s[0]["frameRateHz"],
       r["modelName"], r["modelVersion"]))' build/run/generated.json
+  # A game's request: the bowl put down 2 m ahead and 0.5 m left on a 0.9 m table, as a rigged clip at 60 fps.
+  ctl generate --weight heavy --balance balanced --seed 42 --count 1 --to 2.0,0.5 --heights 0.7,0.9 --size L \
+    --format glb --fps 60 --out build/run/placed
 fi
 echo "== done; stopping motiond"
