@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/generate/strict_plausibility.h"
-#include "core/generate/torso_box.h"
+#include "core/eval/strict_plausibility.h"
+#include "core/eval/torso_box.h"
 #include "core/mocap/naming/markers.h"
 
 namespace motion {

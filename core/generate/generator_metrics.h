@@ -42,10 +42,10 @@
 
 #include "core/eval/feature_metrics.h"
 #include "core/eval/motion_plausibility.h"
+#include "core/eval/strict_plausibility.h"
 #include "core/generate/kinematic_metrics.h"
 #include "core/generate/motion_recognizer.h"
 #include "core/generate/scene_accuracy.h"
-#include "core/generate/strict_plausibility.h"
 #include "core/generate/wgan_trainer.h"
 
 namespace motion {

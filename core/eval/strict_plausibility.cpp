@@ -1,4 +1,4 @@
-#include "core/generate/strict_plausibility.h"
+#include "core/eval/strict_plausibility.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/eval/motion_plausibility.h"
-#include "core/generate/torso_box.h"
+#include "core/eval/torso_box.h"
 
 namespace motion {
 namespace {

@@ -1,7 +1,7 @@
 // The strict impossible-motion check: a standing person holding a bowl in
 // front is possible; a bowl passing through the torso between two samples,
 // a hand inside it, a toe under the floor and an arm longer than an arm are not.
-#include "core/generate/strict_plausibility.h"
+#include "core/eval/strict_plausibility.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/generate/torso_box.h"
+#include "core/eval/torso_box.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
