@@ -12,6 +12,8 @@ BALANCER_IMAGE=localhost/motion/balancer:0.1.0
 BASE_FULL=docker.io/library/debian:bookworm
 BASE_SLIM=docker.io/library/debian:bookworm-slim
 CHECK_NAME=${CHECK_NAME:-$(basename "$0" .sh)}
+# shellcheck source=scripts/ports-lib.sh
+source "$REPO_ROOT/scripts/ports-lib.sh"
 
 say() { echo "[$CHECK_NAME +${SECONDS}s] $*"; }
 fail() {
@@ -255,11 +257,3 @@ image_commit() {
   echo "${c:0:7}"
 }
 
-# free_ports N: N loopback TCP ports that were free a moment ago, on one line.
-free_ports() {
-  python3 -c '
-import socket, sys
-s = [socket.socket() for _ in range(int(sys.argv[1]))]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])' "$1"
-}

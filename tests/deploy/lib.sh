@@ -65,20 +65,8 @@ watchdog() {
   watchdog_pid=$!
 }
 
-# free_ports N: N distinct loopback TCP ports that were free a moment ago.
-free_ports() {
-  python3 - "$1" <<'EOF'
-import socket, sys
-socks = []
-for _ in range(int(sys.argv[1])):
-    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    s.bind(("127.0.0.1", 0))
-    socks.append(s)
-print(" ".join(str(s.getsockname()[1]) for s in socks))
-for s in socks:
-    s.close()
-EOF
-}
+# shellcheck source=scripts/ports-lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/ports-lib.sh"
 
 # tail_log FILE: the end of a log, for failure messages.
 tail_log() { tail -n 30 "$1" 2>/dev/null | sed 's/^/    | /' >&2 || true; }

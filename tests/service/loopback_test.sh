@@ -25,15 +25,8 @@ fail() {
   exit 1
 }
 
-# A port nothing listens on (bash's /dev/tcp connects when something does).
-free_port() {
-  local p
-  for _ in $(seq 1 200); do
-    p=$((20000 + RANDOM % 40000))
-    (echo >/dev/tcp/127.0.0.1/$p) 2>/dev/null || { echo "$p"; return; }
-  done
-  fail "no free port"
-}
+# shellcheck source=scripts/ports-lib.sh
+source "$root/scripts/ports-lib.sh"
 
 # expect_exit CODE CMD...: runs CMD, fails unless it exits with CODE.
 expect_exit() {
@@ -61,7 +54,7 @@ serve() {
   local log=$1 attempt
   shift
   for attempt in 1 2 3 4 5; do
-    port=$(free_port) mport=$(free_port)
+    read -r port mport < <(free_ports 2)
     "$motiond" --listen "127.0.0.1:$port" --metrics-listen "127.0.0.1:$mport" "$@" >"$log" 2>&1 &
     server=$!
     pids+=("$server")
@@ -224,7 +217,7 @@ expect_exit 2 "${ctl[@]}" classify "$dir/garbage.csv"
 expect_exit 6 "${ctl[@]}" reload
 expect_exit 6 "${ctl[@]}" --token wrong reload
 expect_exit 0 "${ctl[@]}" --token-file "$dir/token" reload
-expect_exit 3 "$motionctl" --addr "127.0.0.1:$(free_port)" --deadline 2 health
+expect_exit 3 "$motionctl" --addr "127.0.0.1:$(free_ports 1)" --deadline 2 health
 # motiond's own flags: a value out of range is refused naming the flag; the default arenas are logged.
 expect_exit 105 "$motiond" --model-root "$dir/models" --malloc-arenas -1
 grep -q -- "--malloc-arenas" "$dir/err" || fail "the flag error does not name --malloc-arenas: $(cat "$dir/err")"
