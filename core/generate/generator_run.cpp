@@ -1,5 +1,6 @@
 #include "core/generate/generator_run.h"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -216,25 +217,35 @@ void finish_generator_run(GeneratorModel& model, const GanTrainingResult& r, int
   p["trained_at"] = now_utc();
 }
 
+namespace {
+
+// The training log's columns after the epoch: the loop's metrics up to the critic steps, the
+// elapsed time, then the motion terms (foot contact always present, the others 0 when absent).
+constexpr std::array<const char*, 8> kLoopColumns{"critic_loss",       "wasserstein",  "gradient_penalty",
+                                                  "generator_loss",    "mismatch_gap", "aux_loss_real",
+                                                  "aux_accuracy_fake", "critic_steps"};
+constexpr std::array<const char*, 7> kOptionalTermColumns{
+    "scene_end_loss", "torso_clearance_loss", "roughness_excess",    "scene_height_loss",
+    "speed_excess",   "swing_lift_loss",      "peak_speed_shortfall"};
+constexpr const char* kFootContactColumn = "foot_contact_loss";
+
+}  // namespace
+
 std::string generator_training_log_header() {
-  return "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
-         "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,"
-         "torso_clearance_loss,roughness_excess,scene_height_loss,speed_excess,swing_lift_loss,peak_speed_shortfall\n";
+  std::string header = "epoch";
+  for (const char* c : kLoopColumns) header += std::string(",") + c;
+  header += std::string(",elapsed_s,") + kFootContactColumn;
+  for (const char* c : kOptionalTermColumns) header += std::string(",") + c;
+  return header + "\n";
 }
 
 std::string generator_training_log_row(const TrainingProgress& e) {
   std::ostringstream row;
-  const auto m = [&e](const char* key) { return e.metrics.at(key); };
-  row << e.epoch << "," << m("critic_loss") << "," << m("wasserstein") << "," << m("gradient_penalty") << ","
-      << m("generator_loss") << "," << m("mismatch_gap") << "," << m("aux_loss_real") << "," << m("aux_accuracy_fake")
-      << "," << m("critic_steps") << "," << e.elapsed_s << "," << m("foot_contact_loss") << ","
-      << (e.metrics.count("scene_end_loss") ? m("scene_end_loss") : 0.0) << ","
-      << (e.metrics.count("torso_clearance_loss") ? m("torso_clearance_loss") : 0.0) << ","
-      << (e.metrics.count("roughness_excess") ? m("roughness_excess") : 0.0) << ","
-      << (e.metrics.count("scene_height_loss") ? m("scene_height_loss") : 0.0) << ","
-      << (e.metrics.count("speed_excess") ? m("speed_excess") : 0.0) << ","
-      << (e.metrics.count("swing_lift_loss") ? m("swing_lift_loss") : 0.0) << ","
-      << (e.metrics.count("peak_speed_shortfall") ? m("peak_speed_shortfall") : 0.0) << "\n";
+  row << e.epoch;
+  for (const char* c : kLoopColumns) row << "," << e.metrics.at(c);
+  row << "," << e.elapsed_s << "," << e.metrics.at(kFootContactColumn);
+  for (const char* c : kOptionalTermColumns) row << "," << (e.metrics.count(c) ? e.metrics.at(c) : 0.0);
+  row << "\n";
   return row.str();
 }
 

@@ -88,5 +88,22 @@ TEST(GeneratorRunTest, ScaleSpreadReachesTheAugmentationAndTheProvenance) {
   EXPECT_GT((none.data.x.vec() - narrow.data.x.vec()).cwiseAbs().maxCoeff(), 1e-3f);
 }
 
+TEST(GeneratorRunTest, TheTrainingLogRowHasTheHeadersColumnsInOrder) {
+  EXPECT_EQ(generator_training_log_header(),
+            "epoch,critic_loss,wasserstein,gradient_penalty,generator_loss,mismatch_gap,aux_loss_real,"
+            "aux_accuracy_fake,critic_steps,elapsed_s,foot_contact_loss,scene_end_loss,torso_clearance_loss,"
+            "roughness_excess,scene_height_loss,speed_excess,swing_lift_loss,peak_speed_shortfall\n");
+  TrainingProgress e;
+  e.epoch = 3;
+  e.elapsed_s = 9.5;
+  e.metrics = {{"critic_loss", 1},        {"wasserstein", 2},   {"gradient_penalty", 3},     {"generator_loss", 4},
+               {"mismatch_gap", 5},       {"aux_loss_real", 6}, {"aux_accuracy_fake", 7},    {"critic_steps", 8},
+               {"foot_contact_loss", 10}, {"speed_excess", 11}, {"peak_speed_shortfall", 12}};
+  // A motion term the run did not have is 0.
+  EXPECT_EQ(generator_training_log_row(e), "3,1,2,3,4,5,6,7,8,9.5,10,0,0,0,0,11,0,12\n");
+  e.metrics.erase("critic_steps");
+  EXPECT_THROW(generator_training_log_row(e), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace motion
