@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/eval/sample_moments.h"
+
 namespace motion {
 
 ClassificationMetrics classification_metrics(const std::vector<int64_t>& truth, const std::vector<int64_t>& predicted,
@@ -41,12 +43,8 @@ ClassificationMetrics classification_metrics(const std::vector<int64_t>& truth, 
 MeanAndSpread mean_and_spread(const std::vector<double>& values) {
   MeanAndSpread s;
   if (values.empty()) return s;
-  double sum = 0;
-  for (double v : values) sum += v;
-  s.mean = sum / static_cast<double>(values.size());
-  double sq = 0;
-  for (double v : values) sq += (v - s.mean) * (v - s.mean);
-  s.stddev = values.size() > 1 ? std::sqrt(sq / static_cast<double>(values.size() - 1)) : 0.0;
+  s.mean = sample_mean(values);
+  s.stddev = values.size() > 1 ? std::sqrt(sample_variance(values)) : 0.0;
   s.min = *std::min_element(values.begin(), values.end());
   s.max = *std::max_element(values.begin(), values.end());
   return s;

@@ -1,5 +1,5 @@
-// The mean and the variance of a sample: the one definition the generator's
-// figures share.
+// The mean and the variance of a sample: the one definition the classifiers'
+// and the generator's figures share (mean_and_spread among them).
 #pragma once
 
 #include <vector>
